@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.20)
+project(glint VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GLINT_BUILD_TESTS "Build the test suite" ON)
+option(GLINT_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+# GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation (GCC PR 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+# Float results must not depend on the compiler contracting a*b+c differently per call site.
+add_compile_options(-ffp-contract=off)
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The default scene is embedded in the binary from scenes/default.json (one source of truth).
+set(GLINT_DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/scenes/default.json)
+set(GLINT_EMBED_CPP ${CMAKE_BINARY_DIR}/generated/default_scene.cpp)
+add_custom_command(
+  OUTPUT ${GLINT_EMBED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DIN=${GLINT_DEFAULT_SCENE} -DOUT=${GLINT_EMBED_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${GLINT_DEFAULT_SCENE} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
+
+add_library(glint_lib STATIC
+  src/core/error.cpp
+  src/core/image.cpp
+  src/core/parallel.cpp
+  src/scene/camera.cpp
+  src/scene/shapes.cpp
+  src/shading/lighting_model.cpp
+  src/raster/rasterizer.cpp
+  src/raster/clip.cpp
+  src/io/json_scene.cpp
+  src/io/obj.cpp
+  src/io/png.cpp
+  src/app/compare.cpp
+  ${GLINT_EMBED_CPP})
+target_include_directories(glint_lib PUBLIC include PRIVATE src)
+target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
+set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
+
+add_executable(glint src/app/main.cpp)
+target_link_libraries(glint PRIVATE glint_lib CLI11::CLI11)
+target_include_directories(glint PRIVATE src)
+
+if(GLINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GLINT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,75 @@
+// The OpenGL fixed-function lighting equation (OpenGL 2.1 spec §2.14.1, eq. 2.1-2.5), as pure
+// functions. Every backend evaluates light here, so backends can be held against each other.
+#pragma once
+#include <glint/scene.h>
+#include <glm/glm.hpp>
+#include <vector>
+
+namespace glint {
+
+// A light resolved to eye space, with the derived values Mesa caches (_CosCutoff, unit vectors).
+struct EyeLight {
+  bool directional = true;       // position.w == 0
+  glm::vec3 position{0, 0, 1};   // eye space point (positional) or unit direction to the light
+  glm::vec3 halfInfinite{0, 0, 1};  // normalize(direction + (0,0,1)) for directional lights
+  bool spot = false;             // cutoff != 180
+  glm::vec3 spotDirection{0, 0, -1};  // eye space, unit
+  float spotExponent = 0.0f;
+  float cosCutoff = -1.0f;
+  bool attenuated = false;       // positional with attenuation != (1,0,0)
+  glm::vec3 attenuation{1, 0, 0};
+  glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
+};
+
+// Transforms a scene light into eye space given the viewing transform (eyeFromWorld).
+EyeLight resolveLight(const Light& light, const glm::mat4& eyeFromWorld);
+
+// Everything the equation needs besides the surface point: enabled lights in eye space,
+// the light model and the reflection model.
+struct LightingState {
+  std::vector<EyeLight> lights;
+  LightModel model;
+  Reflection reflection = Reflection::BlinnPhong;
+};
+
+LightingState makeLightingState(const Scene& scene, const glm::mat4& eyeFromWorld);
+
+// Result of the equation: with single colour, `primary` holds the whole clamped colour and
+// `secondary` is zero; with separate specular, `primary` is the clamped ambient+diffuse+emission
+// and `secondary` the clamped specular sum (OpenGL 2.1 §2.14.1, "separate specular color").
+struct LitColor {
+  glm::vec4 primary{0.0f};
+  glm::vec4 secondary{0.0f};
+};
+
+// Material products a_m*a_l, d_m*d_l, s_m*s_l for one light (Mesa's STATE_LIGHTPROD).
+struct LightProducts {
+  glm::vec3 ambient, diffuse, specular;
+};
+
+// A material prepared against a lighting state: e_m + a_m*a_global and the per-light products.
+struct PreparedMaterial {
+  glm::vec3 sceneColor;  // emission + ambient * global ambient (Mesa's STATE_LIGHTMODEL_SCENECOLOR)
+  float alpha;           // diffuse alpha
+  float shininess;
+  std::vector<LightProducts> products;  // one per LightingState::lights
+};
+
+PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);
+
+// Lights a surface point: pEye the eye-space position, nEye the unit eye-space normal (already
+// flipped for back faces under two-sided lighting).
+LitColor shade(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
+               const glm::vec3& nEye);
+
+// Convenience for tests: prepares the material on every call.
+LitColor shade(const LightingState& state, const Material& material, const glm::vec3& pEye,
+               const glm::vec3& nEye);
+
+// The colour that reaches the framebuffer: primary + secondary, clamped to [0,1].
+glm::vec4 combine(const LitColor& c);
+
+// The normal matrix: inverse transpose of the upper 3x3 of the modelview (§2.11.3).
+glm::mat3 normalMatrix(const glm::mat4& eyeFromObject);
+
+}  // namespace glint

@@ -1,0 +1,243 @@
+// The glint command: argument parsing and wiring only.
+#include <glint/compare.h>
+#include <glint/error.h>
+#include <glint/io.h>
+#include <glint/raster.h>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <unistd.h>
+
+namespace {
+
+using namespace glint;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kExitFailure = 1;  // render or I/O failure
+constexpr int kExitUsage = 2;    // usage or scene errors
+
+const std::map<std::string, Shading> kShadingNames = {
+    {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
+
+struct SceneOverrides {
+  std::string shading;
+  int width = 0, height = 0;
+};
+
+void addOverrides(CLI::App* cmd, SceneOverrides& o) {
+  cmd->add_option("--shading", o.shading, "Shade every object flat, gouraud or phong")
+      ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+  cmd->add_option("--width", o.width, "Image width in pixels (1..16384)")->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", o.height, "Image height in pixels (1..16384)")->check(CLI::Range(1, 16384));
+}
+
+Scene loadWithOverrides(const std::string& path, const SceneOverrides& o) {
+  Scene scene = path.empty() ? defaultScene() : loadScene(path);
+  if (!o.shading.empty()) {
+    scene.render.shading = kShadingNames.at(o.shading);
+    for (auto& obj : scene.objects) obj.shading.reset();
+  }
+  if (o.width) scene.image.width = o.width;
+  if (o.height) scene.image.height = o.height;
+  return scene;
+}
+
+// Prints "glint: rendering 37%" on stderr while a render that has run over a second goes on,
+// only when stderr is a terminal.
+class Progress {
+public:
+  Progress() : enabled_(::isatty(2) == 1), start_(Clock::now()) {
+    if (enabled_) thread_ = std::thread([this] { run(); });
+  }
+  ~Progress() {
+    if (!enabled_) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+  }
+  void update(double fraction) { fraction_.store(fraction, std::memory_order_relaxed); }
+
+private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return done_; })) {
+      double secs = std::chrono::duration<double>(Clock::now() - start_).count();
+      if (secs < 1.0) continue;
+      std::fprintf(stderr, "\rglint: rendering %3.0f%% (%.1f s)", 100.0 * fraction_.load(), secs);
+      std::fflush(stderr);
+      shown_ = true;
+    }
+  }
+  bool enabled_;
+  Clock::time_point start_;
+  std::atomic<double> fraction_{0.0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false, shown_ = false;
+  std::thread thread_;
+};
+
+int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, int threads) {
+  Scene scene = loadWithOverrides(scenePath, o);
+  RasterOptions options;
+  options.threads = threads;
+  Image image;
+  {
+    Progress progress;
+    options.progress = [&progress](double f) { progress.update(f); };
+    image = rasterize(scene, options);
+  }
+  writePng(out, image);
+  return 0;
+}
+
+const char* shadingName(Shading s) { return s == Shading::Flat ? "flat" : s == Shading::Gouraud ? "gouraud" : "phong"; }
+
+int cmdInfo(const std::string& scenePath) {
+  Scene scene = loadScene(scenePath);
+  std::printf("scene: %s\n", scenePath.c_str());
+  std::printf("image: %dx%d, %s\n", scene.image.width, scene.image.height,
+              scene.image.encoding == Encoding::Srgb ? "srgb" : "linear");
+  std::printf("objects: %zu\n", scene.objects.size());
+  for (const auto& obj : scene.objects)
+    std::printf("  %s: %zu triangles, %zu vertices, %s shading\n", obj.name.c_str(), obj.mesh->triangleCount(),
+                obj.mesh->positions.size(), shadingName(obj.shading ? *obj.shading : scene.render.shading));
+  std::printf("triangles: %zu\n", scene.triangleCount());
+  std::size_t enabled = std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; });
+  std::printf("lights: %zu (%zu enabled)\n", scene.lights.size(), enabled);
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& l = scene.lights[i];
+    const char* kind = l.position.w == 0.0f ? "directional" : "positional";
+    std::printf("  %zu: %s%s, %s frame%s\n", i, kind, l.spotCutoff != 180.0f ? " spot" : "",
+                l.frame == LightFrame::Eye ? "eye" : "world", l.enabled ? "" : ", disabled");
+  }
+  std::printf("materials: %zu\n", scene.materials.size());
+  for (const auto& [name, m] : scene.materials) std::printf("  %s\n", name.c_str());
+  return 0;
+}
+
+int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o) {
+  Scene scene = loadWithOverrides(scenePath, o);
+  RasterOptions options;
+  options.threads = threads;
+  RasterRenderer renderer(scene, options);
+  Image image;
+  renderer.render(image);  // warm-up: allocates the buffers
+  std::vector<double> ms;
+  for (int f = 0; f < frames; ++f) {
+    auto t0 = Clock::now();
+    renderer.render(image);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  double median = sorted.size() % 2 ? sorted[sorted.size() / 2] : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+  std::printf("scene=%s size=%dx%d triangles=%zu threads=%d frames=%d min_ms=%.3f max_ms=%.3f\n",
+              scenePath.empty() ? "<default>" : scenePath.c_str(), scene.image.width, scene.image.height,
+              scene.triangleCount(), threads, frames, sorted.front(), sorted.back());
+  std::printf("ms_per_frame=%.3f fps=%.2f\n", median, 1000.0 / median);
+  return 0;
+}
+
+int cmdCompare(const std::string& a, const std::string& b, int tolerance, double maxFraction) {
+  Image ia = readPng(a), ib = readPng(b);
+  if (ia.width != ib.width || ia.height != ib.height) {
+    std::fprintf(stderr, "glint: error: %s is %dx%d but %s is %dx%d\n", a.c_str(), ia.width, ia.height, b.c_str(),
+                 ib.width, ib.height);
+    return kExitFailure;
+  }
+  ImageDiff d = compareImages(ia, ib, tolerance);
+  std::printf("mean_abs=%.4f max_abs=%d psnr=%s fraction_over=%.6f pixels_over=%ld tolerance=%d\n", d.meanAbs, d.maxAbs,
+              std::isinf(d.psnr) ? "inf" : std::to_string(d.psnr).c_str(), d.fractionOver, d.pixelsOver, tolerance);
+  if (d.fractionOver > maxFraction) {
+    std::printf("images differ\n");
+    return kExitFailure;
+  }
+  std::printf("images match\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"glint: OpenGL's classic lighting and shading, rendered exactly"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "glint 0.1.0");
+
+  std::string scenePath, out = "glint.png";
+  SceneOverrides overrides;
+  int threads = 0;
+  auto* render = app.add_subcommand("render", "Render a scene (default: the embedded demo scene) to a PNG");
+  render->add_option("SCENE", scenePath, "Scene file (JSON); omit for the embedded default scene");
+  render->add_option("-o,--output", out, "Output PNG (default glint.png)");
+  addOverrides(render, overrides);
+  render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+
+  std::string infoPath;
+  auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");
+  info->add_option("SCENE", infoPath, "Scene file (JSON)")->required();
+
+  std::string benchPath;
+  int frames = 20, benchThreads = 0;
+  SceneOverrides benchOverrides;
+  auto* bench = app.add_subcommand("bench", "Render N frames after a warm-up and report the median frame time");
+  bench->add_option("SCENE", benchPath, "Scene file (JSON); omit for the default scene");
+  bench->add_option("--frames", frames, "Frames to time (default 20)")->check(CLI::Range(1, 100000));
+  bench->add_option("--threads", benchThreads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  addOverrides(bench, benchOverrides);
+
+  std::string cmpA, cmpB;
+  int tolerance = 0;
+  double maxFraction = 0.0;
+  auto* compare = app.add_subcommand("compare", "Compare two PNGs; exit 1 when they differ beyond the tolerance");
+  compare->add_option("A", cmpA, "First image")->required();
+  compare->add_option("B", cmpB, "Second image")->required();
+  compare->add_option("--tolerance", tolerance, "Largest channel difference (0..255 levels) that still counts as equal")
+      ->check(CLI::Range(0, 255));
+  compare->add_option("--max-fraction", maxFraction, "Fraction of pixels allowed over the tolerance (default 0)")
+      ->check(CLI::Range(0.0, 1.0));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "glint: error: %s (see glint --help)\n", e.what());
+    return kExitUsage;
+  }
+
+  try {
+    if (*render) return cmdRender(scenePath, out, overrides, threads);
+    if (*info) return cmdInfo(infoPath);
+    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
+    if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
+  } catch (const glint::Error& e) {
+    std::fprintf(stderr, "glint: error: %s\n", e.what());
+    return e.kind() == ErrorKind::Io ? kExitFailure : kExitUsage;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "glint: error: out of memory\n");
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "glint: error: %s\n", e.what());
+    return kExitFailure;
+  }
+  return kExitUsage;
+}

@@ -1,0 +1,31 @@
+#include <glint/error.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace glint {
+
+static std::string joinWhat(const std::string& file, const std::string& where, const std::string& message) {
+  std::string s;
+  for (const std::string* part : {&file, &where}) {
+    if (part->empty()) continue;
+    s.append(*part);
+    s.append(": ");
+  }
+  s.append(message);
+  return s;
+}
+
+Error::Error(std::string file, std::string where, std::string message, ErrorKind kind)
+    : std::runtime_error(joinWhat(file, where, message)),
+      file_(std::move(file)),
+      where_(std::move(where)),
+      message_(std::move(message)),
+      kind_(kind) {}
+
+void checkFailed(const char* condition, const char* file, int line) {
+  std::fprintf(stderr, "glint: internal error: %s:%d: check failed: %s\n", file, line, condition);
+  std::abort();
+}
+
+}  // namespace glint

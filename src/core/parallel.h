@@ -1,0 +1,12 @@
+// A minimal fork-join helper: runs fn(i) for i in [0, n) on up to `threads` threads.
+// Work items are claimed dynamically; callers make each item's result independent of which
+// thread runs it, so the output never depends on the thread count.
+#pragma once
+#include <functional>
+
+namespace glint {
+
+int resolveThreadCount(int requested);  // 0 means hardware concurrency
+void parallelFor(int n, int threads, const std::function<void(int item, int thread)>& fn);
+
+}  // namespace glint

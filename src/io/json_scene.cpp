@@ -1,0 +1,535 @@
+// The scene format (docs/scene-format.md): strict JSON, every field optional with OpenGL's default,
+// every error naming the file and the JSON path.
+#include <glint/error.h>
+#include <glint/io.h>
+#include <glint/shapes.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace glint {
+
+namespace {
+
+using json = nlohmann::json;
+
+constexpr int kMaxImageSize = 16384;
+constexpr std::size_t kMaxLights = 4096;
+constexpr std::size_t kMaxObjects = 65535;
+constexpr std::uint64_t kMaxTriangles = 50'000'000;  // whole scene, checked before building meshes
+constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
+
+std::string fmtNumber(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::string joinNames(std::initializer_list<const char*> names) {
+  std::string s;
+  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
+}
+
+const char* typeName(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+    case json::value_t::number_float: return "a number";
+    default: return "an unsupported value";
+  }
+}
+
+// JSON Pointer escaping (RFC 6901) of one key.
+std::string escapeKey(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+class Parser {
+public:
+  Parser(std::string file, std::filesystem::path baseDir) : file_(std::move(file)), baseDir_(std::move(baseDir)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw Error(file_, path.empty() ? "/" : path, message);
+  }
+
+  // --- primitive readers -------------------------------------------------------------------
+  void requireObject(const json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path, std::string("expected an object, got ") + typeName(j));
+  }
+  void allowKeys(const json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
+    requireObject(j, path);
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok)
+        fail(path + "/" + escapeKey(it.key()),
+             "unknown key \"" + it.key() + "\" (expected one of: " + joinNames(allowed) + ")");
+    }
+  }
+  double number(const json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, std::string("expected a number, got ") + typeName(j));
+    double v = j.get<double>();
+    if (!std::isfinite(v)) fail(path, "must be a finite number");
+    return v;
+  }
+  float numberIn(const json& j, const std::string& path, double lo, double hi) const {
+    double v = number(j, path);
+    if (v < lo || v > hi) fail(path, fmtNumber(v) + " is outside [" + fmtNumber(lo) + ", " + fmtNumber(hi) + "]");
+    return float(v);
+  }
+  float positive(const json& j, const std::string& path) const {
+    double v = number(j, path);
+    if (!(v > 0.0) || v > 1e30) fail(path, fmtNumber(v) + " must be greater than 0 (and at most 1e30)");
+    return float(v);
+  }
+  float finiteFloat(const json& j, const std::string& path) const {
+    double v = number(j, path);
+    if (std::fabs(v) > 3.0e38) fail(path, fmtNumber(v) + " does not fit a 32-bit float");
+    return float(v);
+  }
+  int integer(const json& j, const std::string& path, long lo, long hi) const {
+    double v = number(j, path);
+    if (v != std::floor(v)) fail(path, fmtNumber(v) + " must be an integer");
+    if (v < double(lo) || v > double(hi))
+      fail(path, fmtNumber(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return int(v);
+  }
+  bool boolean(const json& j, const std::string& path) const {
+    if (!j.is_boolean()) fail(path, std::string("expected true or false, got ") + typeName(j));
+    return j.get<bool>();
+  }
+  std::string string(const json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, std::string("expected a string, got ") + typeName(j));
+    return j.get<std::string>();
+  }
+  template <typename E>
+  E choice(const json& j, const std::string& path, std::initializer_list<std::pair<const char*, E>> options) const {
+    std::string s = string(j, path);
+    std::string names;
+    for (const auto& [name, value] : options) {
+      if (s == name) return value;
+      names += (names.empty() ? "" : ", ") + std::string("\"") + name + "\"";
+    }
+    fail(path, "\"" + s + "\" is not one of " + names);
+  }
+  std::vector<float> floats(const json& j, const std::string& path, std::size_t minLen, std::size_t maxLen) const {
+    if (!j.is_array()) fail(path, std::string("expected an array of numbers, got ") + typeName(j));
+    if (j.size() < minLen || j.size() > maxLen) {
+      std::string want = minLen == maxLen ? std::to_string(minLen) : std::to_string(minLen) + " or " + std::to_string(maxLen);
+      fail(path, "expected " + want + " numbers, got " + std::to_string(j.size()));
+    }
+    std::vector<float> out;
+    for (std::size_t i = 0; i < j.size(); ++i) out.push_back(finiteFloat(j[i], path + "/" + std::to_string(i)));
+    return out;
+  }
+  glm::vec3 vec3(const json& j, const std::string& path) const {
+    auto v = floats(j, path, 3, 3);
+    return {v[0], v[1], v[2]};
+  }
+  glm::vec4 vec4(const json& j, const std::string& path) const {
+    auto v = floats(j, path, 4, 4);
+    return {v[0], v[1], v[2], v[3]};
+  }
+  // [r,g,b] or [r,g,b,a]; OpenGL accepts any value for colours (they are clamped after lighting).
+  glm::vec4 color(const json& j, const std::string& path) const {
+    auto v = floats(j, path, 3, 4);
+    return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
+  }
+
+  // A list of ops composed as successive glTranslate/glRotate/glScale/glMultMatrix calls:
+  // M = op0 * op1 * ... so the last op touches the vertices first.
+  glm::mat4 transform(const json& j, const std::string& path) const {
+    if (!j.is_array()) fail(path, std::string("expected an array of transform ops, got ") + typeName(j));
+    glm::mat4 m(1.0f);
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string p = path + "/" + std::to_string(i);
+      const json& op = j[i];
+      requireObject(op, p);
+      if (op.size() != 1) fail(p, "a transform op has exactly one key: translate, rotate, scale or matrix");
+      const std::string key = op.begin().key();
+      const std::string vp = p + "/" + escapeKey(key);
+      const json& v = op.begin().value();
+      if (key == "translate") {
+        m = glm::translate(m, vec3(v, vp));
+      } else if (key == "rotate") {
+        auto r = floats(v, vp, 4, 4);
+        glm::vec3 axis(r[1], r[2], r[3]);
+        if (glm::length(axis) == 0.0f) fail(vp, "the rotation axis must not be zero");
+        m = glm::rotate(m, glm::radians(r[0]), axis);  // glRotate normalizes the axis (§2.11.2)
+      } else if (key == "scale") {
+        m = glm::scale(m, vec3(v, vp));
+      } else if (key == "matrix") {
+        auto f = floats(v, vp, 16, 16);
+        m = m * glm::make_mat4(f.data());  // column-major, as glMultMatrixf
+      } else {
+        fail(vp, "unknown transform op \"" + key + "\" (expected one of: translate, rotate, scale, matrix)");
+      }
+    }
+    if (!std::isfinite(glm::determinant(m))) fail(path, "the transform overflows");
+    return m;
+  }
+
+  // --- sections -----------------------------------------------------------------------------
+  void image(const json& j, const std::string& path, ImageSettings& im) const {
+    allowKeys(j, path, {"width", "height", "background", "encoding"});
+    if (j.contains("width")) im.width = integer(j["width"], path + "/width", 1, kMaxImageSize);
+    if (j.contains("height")) im.height = integer(j["height"], path + "/height", 1, kMaxImageSize);
+    if (j.contains("background")) im.background = color(j["background"], path + "/background");
+    if (j.contains("encoding"))
+      im.encoding = choice<Encoding>(j["encoding"], path + "/encoding", {{"linear", Encoding::Linear}, {"srgb", Encoding::Srgb}});
+  }
+
+  void camera(const json& j, const std::string& path, Camera& c) const {
+    requireObject(j, path);
+    if (j.contains("projection"))
+      c.projection = choice<Projection>(j["projection"], path + "/projection",
+                                        {{"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}});
+    if (c.projection == Projection::Perspective)
+      allowKeys(j, path, {"eye", "center", "up", "projection", "fovy", "aspect", "near", "far"});
+    else
+      allowKeys(j, path, {"eye", "center", "up", "projection", "left", "right", "bottom", "top", "near", "far"});
+    if (j.contains("eye")) c.eye = vec3(j["eye"], path + "/eye");
+    if (j.contains("center")) c.center = vec3(j["center"], path + "/center");
+    if (j.contains("up")) c.up = vec3(j["up"], path + "/up");
+    glm::vec3 forward = c.center - c.eye;
+    if (glm::length(forward) == 0.0f) fail(path + "/center", "the camera's center must differ from its eye");
+    if (glm::length(glm::cross(forward, c.up)) <= 1e-6f * glm::length(forward) * glm::length(c.up))
+      fail(path + "/up", "the up vector must not be zero or parallel to the viewing direction");
+    if (c.projection == Projection::Perspective) {
+      if (j.contains("fovy")) {
+        c.fovy = float(number(j["fovy"], path + "/fovy"));
+        if (!(c.fovy > 0.0f && c.fovy < 180.0f)) fail(path + "/fovy", fmtNumber(c.fovy) + " must be in (0, 180) degrees");
+      }
+      if (j.contains("aspect")) c.aspect = positive(j["aspect"], path + "/aspect");
+      if (j.contains("near")) c.near = finiteFloat(j["near"], path + "/near");
+      if (j.contains("far")) c.far = finiteFloat(j["far"], path + "/far");
+      if (!(c.near > 0.0f)) fail(path + "/near", fmtNumber(c.near) + " must be greater than 0 for a perspective camera");
+      if (!(c.far > c.near)) fail(path + "/far", fmtNumber(c.far) + " must be greater than near (" + fmtNumber(c.near) + ")");
+    } else {
+      if (j.contains("left")) c.left = finiteFloat(j["left"], path + "/left");
+      if (j.contains("right")) c.right = finiteFloat(j["right"], path + "/right");
+      if (j.contains("bottom")) c.bottom = finiteFloat(j["bottom"], path + "/bottom");
+      if (j.contains("top")) c.top = finiteFloat(j["top"], path + "/top");
+      if (j.contains("near")) c.near = finiteFloat(j["near"], path + "/near");
+      if (j.contains("far")) c.far = finiteFloat(j["far"], path + "/far");
+      if (c.left == c.right) fail(path + "/right", "left and right must differ (glOrtho)");
+      if (c.bottom == c.top) fail(path + "/top", "bottom and top must differ (glOrtho)");
+      if (c.near == c.far) fail(path + "/far", "near and far must differ (glOrtho)");
+    }
+  }
+
+  void render(const json& j, const std::string& path, RenderSettings& r) const {
+    allowKeys(j, path, {"shading", "reflection", "cull"});
+    if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
+    if (j.contains("reflection"))
+      r.reflection = choice<Reflection>(j["reflection"], path + "/reflection",
+                                        {{"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}});
+    if (j.contains("cull"))
+      r.cull = choice<Cull>(j["cull"], path + "/cull", {{"none", Cull::None}, {"back", Cull::Back}, {"front", Cull::Front}});
+  }
+
+  Shading shading(const json& j, const std::string& path) const {
+    return choice<Shading>(j, path, {{"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}});
+  }
+
+  void lightModel(const json& j, const std::string& path, LightModel& m) const {
+    allowKeys(j, path, {"ambient", "local_viewer", "two_side", "color_control"});
+    if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
+    if (j.contains("local_viewer")) m.localViewer = boolean(j["local_viewer"], path + "/local_viewer");
+    if (j.contains("two_side")) m.twoSide = boolean(j["two_side"], path + "/two_side");
+    if (j.contains("color_control"))
+      m.colorControl = choice<ColorControl>(j["color_control"], path + "/color_control",
+                                            {{"single", ColorControl::Single}, {"separate_specular", ColorControl::SeparateSpecular}});
+  }
+
+  Material material(const json& j, const std::string& path) const {
+    allowKeys(j, path, {"ambient", "diffuse", "specular", "emission", "shininess"});
+    Material m;
+    if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
+    if (j.contains("diffuse")) m.diffuse = color(j["diffuse"], path + "/diffuse");
+    if (j.contains("specular")) m.specular = color(j["specular"], path + "/specular");
+    if (j.contains("emission")) m.emission = color(j["emission"], path + "/emission");
+    if (j.contains("shininess")) m.shininess = numberIn(j["shininess"], path + "/shininess", 0, 128);
+    return m;
+  }
+
+  Light light(const json& j, const std::string& path) const {
+    allowKeys(j, path, {"enabled", "position", "frame", "transform", "ambient", "diffuse", "specular", "spot_direction",
+                        "spot_exponent", "spot_cutoff", "attenuation"});
+    Light l;
+    if (j.contains("enabled")) l.enabled = boolean(j["enabled"], path + "/enabled");
+    if (j.contains("position")) l.position = vec4(j["position"], path + "/position");
+    if (l.position.w == 0.0f && glm::vec3(l.position) == glm::vec3(0.0f))
+      fail(path + "/position", "a directional light (w = 0) needs a non-zero direction");
+    if (j.contains("frame"))
+      l.frame = choice<LightFrame>(j["frame"], path + "/frame", {{"eye", LightFrame::Eye}, {"world", LightFrame::World}});
+    if (j.contains("transform")) l.transform = transform(j["transform"], path + "/transform");
+    if (j.contains("ambient")) l.ambient = color(j["ambient"], path + "/ambient");
+    if (j.contains("diffuse")) l.diffuse = color(j["diffuse"], path + "/diffuse");
+    if (j.contains("specular")) l.specular = color(j["specular"], path + "/specular");
+    if (j.contains("spot_direction")) {
+      l.spotDirection = vec3(j["spot_direction"], path + "/spot_direction");
+      if (l.spotDirection == glm::vec3(0.0f)) fail(path + "/spot_direction", "the spot direction must not be zero");
+    }
+    if (j.contains("spot_exponent")) l.spotExponent = numberIn(j["spot_exponent"], path + "/spot_exponent", 0, 128);
+    if (j.contains("spot_cutoff")) {
+      // glLight: GL_INVALID_VALUE unless the cutoff is in [0, 90] or exactly 180.
+      double c = number(j["spot_cutoff"], path + "/spot_cutoff");
+      if (!((c >= 0.0 && c <= 90.0) || c == 180.0))
+        fail(path + "/spot_cutoff", fmtNumber(c) + " is outside [0, 90] and is not 180");
+      l.spotCutoff = float(c);
+    }
+    if (j.contains("attenuation")) {
+      const std::string p = path + "/attenuation";
+      auto a = floats(j["attenuation"], p, 3, 3);
+      for (int i = 0; i < 3; ++i)
+        if (a[std::size_t(i)] < 0.0f) fail(p + "/" + std::to_string(i), fmtNumber(a[std::size_t(i)]) + " is negative");
+      if (a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f) fail(p, "the attenuation factors must not all be zero");
+      l.attenuation = {a[0], a[1], a[2]};
+    }
+    return l;
+  }
+
+  Material materialRef(const json& j, const std::string& path, const std::map<std::string, Material>& defined) const {
+    if (j.is_string()) {
+      auto it = defined.find(j.get<std::string>());
+      if (it == defined.end()) fail(path, "material \"" + j.get<std::string>() + "\" is not defined in /materials");
+      return it->second;
+    }
+    if (j.is_object()) return material(j, path);
+    fail(path, std::string("expected a material name or an inline material object, got ") + typeName(j));
+  }
+
+  // Triangle count of a shape without building it, so absurd scenes fail before any allocation.
+  std::uint64_t sphereTriangles(int subdivisions, SphereBase base) const {
+    return std::uint64_t(base == SphereBase::Tetrahedron ? 4 : 20) << (2 * subdivisions);
+  }
+
+  std::shared_ptr<const Mesh> shape(const json& j, const std::string& path, std::uint64_t& triangleBudget) {
+    requireObject(j, path);
+    if (!j.contains("type")) fail(path + "/type", "missing: the shape's type (sphere, plane or mesh)");
+    const std::string type = string(j["type"], path + "/type");
+    if (type == "sphere") {
+      allowKeys(j, path, {"type", "radius", "subdivisions", "base", "normals"});
+      float radius = j.contains("radius") ? positive(j["radius"], path + "/radius") : 1.0f;
+      int sub = j.contains("subdivisions") ? integer(j["subdivisions"], path + "/subdivisions", 0, kMaxSphereSubdivisions) : 4;
+      SphereBase base = j.contains("base") ? choice<SphereBase>(j["base"], path + "/base",
+                                                                 {{"tetrahedron", SphereBase::Tetrahedron}, {"icosahedron", SphereBase::Icosahedron}})
+                                           : SphereBase::Tetrahedron;
+      SphereNormals normals = j.contains("normals") ? choice<SphereNormals>(j["normals"], path + "/normals",
+                                                                             {{"vertex", SphereNormals::Vertex}, {"face", SphereNormals::Face}})
+                                                    : SphereNormals::Vertex;
+      spend(sphereTriangles(sub, base), path, triangleBudget);
+      return std::make_shared<const Mesh>(makeSphere(radius, sub, base, normals));
+    }
+    if (type == "plane") {
+      allowKeys(j, path, {"type", "size", "segments"});
+      glm::vec2 size(2.0f);
+      if (j.contains("size")) {
+        auto s = floats(j["size"], path + "/size", 2, 2);
+        for (int i = 0; i < 2; ++i)
+          if (!(s[std::size_t(i)] > 0.0f)) fail(path + "/size/" + std::to_string(i), fmtNumber(s[std::size_t(i)]) + " must be greater than 0");
+        size = {s[0], s[1]};
+      }
+      int segments = j.contains("segments") ? integer(j["segments"], path + "/segments", 1, 4096) : 1;
+      spend(std::uint64_t(segments) * std::uint64_t(segments) * 2, path, triangleBudget);
+      return std::make_shared<const Mesh>(makePlane(size, segments));
+    }
+    if (type == "mesh") {
+      allowKeys(j, path, {"type", "path", "normals"});
+      if (!j.contains("path")) fail(path + "/path", "missing: the model file to load");
+      std::filesystem::path rel = string(j["path"], path + "/path");
+      ObjNormals normals = j.contains("normals") ? choice<ObjNormals>(j["normals"], path + "/normals",
+                                                                       {{"file", ObjNormals::File}, {"face", ObjNormals::Face}, {"averaged", ObjNormals::Averaged}})
+                                                 : ObjNormals::File;
+      std::filesystem::path full = rel.is_absolute() ? rel : baseDir_ / rel;
+      std::string ext = full.extension().string();
+      for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+      if (ext != ".obj") fail(path + "/path", "unsupported model format \"" + ext + "\" (supported: .obj)");
+      auto key = std::make_pair(full.lexically_normal().string(), int(normals));
+      auto it = meshCache_.find(key);
+      if (it != meshCache_.end()) {
+        spend(it->second->triangleCount(), path, triangleBudget);
+        return it->second;
+      }
+      std::shared_ptr<const Mesh> mesh;
+      try {
+        mesh = std::make_shared<const Mesh>(loadObj(full, normals));
+      } catch (const Error& e) {
+        // Keep the model's own location and name the scene entry that asked for it.
+        throw Error(e.file(), e.where(), e.message() + " (loaded by " + file_ + " at " + path + "/path)", e.kind());
+      }
+      spend(mesh->triangleCount(), path, triangleBudget);
+      meshCache_[key] = mesh;
+      return mesh;
+    }
+    fail(path + "/type", "unknown shape type \"" + type + "\" (expected one of: sphere, plane, mesh)");
+  }
+
+  void spend(std::uint64_t triangles, const std::string& path, std::uint64_t& budget) const {
+    if (triangles > budget)
+      fail(path, "the scene would exceed " + std::to_string(kMaxTriangles) + " triangles in all (this shape has " +
+                     std::to_string(triangles) + ")");
+    budget -= triangles;
+  }
+
+  Scene scene(const json& root) {
+    allowKeys(root, "", {"image", "camera", "render", "light_model", "materials", "lights", "objects"});
+    Scene s;
+    if (root.contains("image")) image(root["image"], "/image", s.image);
+    if (root.contains("camera")) camera(root["camera"], "/camera", s.camera);
+    if (root.contains("render")) render(root["render"], "/render", s.render);
+    if (root.contains("light_model")) lightModel(root["light_model"], "/light_model", s.lightModel);
+    if (root.contains("materials")) {
+      const json& m = root["materials"];
+      requireObject(m, "/materials");
+      for (auto it = m.begin(); it != m.end(); ++it) s.materials[it.key()] = material(it.value(), "/materials/" + escapeKey(it.key()));
+    }
+    if (root.contains("lights")) {
+      const json& l = root["lights"];
+      if (!l.is_array()) fail("/lights", std::string("expected an array of lights, got ") + typeName(l));
+      if (l.size() > kMaxLights) fail("/lights", std::to_string(l.size()) + " lights is more than the limit of " + std::to_string(kMaxLights));
+      for (std::size_t i = 0; i < l.size(); ++i) s.lights.push_back(light(l[i], "/lights/" + std::to_string(i)));
+    }
+    if (root.contains("objects")) {
+      const json& o = root["objects"];
+      if (!o.is_array()) fail("/objects", std::string("expected an array of objects, got ") + typeName(o));
+      if (o.size() > kMaxObjects) fail("/objects", std::to_string(o.size()) + " objects is more than the limit of " + std::to_string(kMaxObjects));
+      std::uint64_t budget = kMaxTriangles;
+      for (std::size_t i = 0; i < o.size(); ++i) {
+        const std::string p = "/objects/" + std::to_string(i);
+        const json& oj = o[i];
+        allowKeys(oj, p, {"name", "shape", "material", "back_material", "shading", "transform"});
+        Object obj;
+        obj.name = oj.contains("name") ? string(oj["name"], p + "/name") : "object " + std::to_string(i);
+        if (!oj.contains("shape")) fail(p + "/shape", "missing: every object needs a shape");
+        if (oj.contains("material")) obj.material = materialRef(oj["material"], p + "/material", s.materials);
+        if (oj.contains("back_material")) obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
+        if (oj.contains("shading")) obj.shading = shading(oj["shading"], p + "/shading");
+        if (oj.contains("transform")) obj.worldFromObject = transform(oj["transform"], p + "/transform");
+        obj.mesh = shape(oj["shape"], p + "/shape", budget);
+        s.objects.push_back(std::move(obj));
+      }
+    }
+    return s;
+  }
+
+private:
+  std::string file_;
+  std::filesystem::path baseDir_;
+  std::map<std::pair<std::string, int>, std::shared_ptr<const Mesh>> meshCache_;
+};
+
+// Line and column (1-based) of a byte offset.
+std::pair<std::size_t, std::size_t> lineColumn(std::string_view text, std::size_t offset) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+// Parses with a callback that rejects duplicate keys (nlohmann keeps the last one silently),
+// tracking the JSON path so the error can name it.
+json parseStrict(std::string_view text, const std::string& file) {
+  struct Frame {
+    bool array;
+    std::size_t index = 0;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> stack;
+  auto pathOf = [&](const std::string& lastKey) {
+    std::string p;
+    for (std::size_t i = 0; i + 1 < stack.size(); ++i)
+      p += "/" + (stack[i].array ? std::to_string(stack[i].index) : escapeKey(stack[i].key));
+    return p + "/" + escapeKey(lastKey);
+  };
+  auto elementDone = [&]() {
+    if (!stack.empty() && stack.back().array) ++stack.back().index;
+  };
+  json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: stack.emplace_back().array = false; break;
+      case json::parse_event_t::array_start: stack.emplace_back().array = true; break;
+      case json::parse_event_t::key: {
+        std::string key = parsed.get<std::string>();
+        if (!stack.back().keys.insert(key).second) throw Error(file, pathOf(key), "duplicate key \"" + key + "\"");
+        stack.back().key = key;
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        stack.pop_back();
+        elementDone();
+        break;
+      case json::parse_event_t::value: elementDone(); break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text.begin(), text.end(), cb);
+  } catch (const json::parse_error& e) {
+    auto [line, col] = lineColumn(text, e.byte == 0 ? 0 : e.byte - 1);
+    std::string what = e.what();
+    // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: <reason>"
+    std::size_t colon = what.find(": ", what.find("parse error"));
+    std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+    throw Error(file, "line " + std::to_string(line) + ", column " + std::to_string(col), "invalid JSON: " + reason);
+  }
+}
+
+}  // namespace
+
+Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
+  json root = parseStrict(text, file);
+  Parser parser(file, baseDir);
+  return parser.scene(root);
+}
+
+Scene loadScene(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(name, "", "no such file", ErrorKind::Scene);
+  if (std::filesystem::is_directory(path, ec)) throw Error(name, "", "is a directory, not a scene file", ErrorKind::Scene);
+  auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxSceneFileBytes)
+    throw Error(name, "", "the scene file is " + std::to_string(size) + " bytes, more than the limit of " +
+                              std::to_string(kMaxSceneFileBytes), ErrorKind::Scene);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(name, "", "cannot be read", ErrorKind::Scene);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw Error(name, "", "read failed", ErrorKind::Scene);
+  std::filesystem::path dir = path.parent_path();
+  return parseScene(ss.str(), name, dir.empty() ? std::filesystem::path(".") : dir);
+}
+
+Scene defaultScene() { return parseScene(defaultSceneJson(), "<default scene>", "."); }
+
+}  // namespace glint

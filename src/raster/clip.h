@@ -1,0 +1,23 @@
+// Clipping in homogeneous clip space against the six planes -w <= x, y, z <= w (OpenGL 2.1 §2.12).
+#pragma once
+#include <glm/glm.hpp>
+
+namespace glint {
+
+constexpr int kMaxVaryings = 8;
+// A triangle clipped by 6 planes has at most 3 + 6 vertices.
+constexpr int kMaxClipVertices = 9;
+
+struct ClipVertex {
+  glm::vec4 pos;            // clip coordinates
+  float var[kMaxVaryings];  // attributes, interpolated linearly in clip space (§2.12)
+};
+
+// Bit i set when the vertex is outside plane i.
+unsigned outcode(const glm::vec4& p);
+
+// Sutherland-Hodgman against all planes in `planes` (outcode bits). Returns the vertex count of the
+// clipped convex polygon (0 when nothing is left); the polygon keeps the input's winding.
+int clipPolygon(const ClipVertex in[3], int varyings, unsigned planes, ClipVertex out[kMaxClipVertices]);
+
+}  // namespace glint

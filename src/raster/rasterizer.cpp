@@ -1,0 +1,435 @@
+// The software rasterizer. The pipeline, in the order a frame runs it:
+//   vertex stage     eye/clip transform, normal matrix, per-vertex lighting (flat, Gouraud)
+//   primitive stage  clip (§2.12), viewport, snap to 1/256 pixel, facing and culling (§3.5.1),
+//                    edge and depth set-up, binning into 64x64 tiles, in chunks of triangles
+//   tile stage       per tile, triangles in submission order: top-left fill rule, depth LESS,
+//                    keeping the nearest triangle per pixel; then each visible pixel is shaded
+//                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong)
+// Every stage's work items write disjoint outputs, so the image does not depend on the thread count.
+#include <glint/raster.h>
+
+#include <glint/error.h>
+#include <glint/lighting.h>
+
+#include "core/parallel.h"
+#include "raster/clip.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace glint {
+
+namespace {
+
+constexpr int kTileSize = 64;
+constexpr int kSubPixelBits = 8;  // 8 bits of sub-pixel precision, as Mesa's rasterizers
+constexpr std::int64_t kSubPixel = 1 << kSubPixelBits;
+constexpr std::int64_t kHalfPixel = kSubPixel / 2;
+constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
+constexpr int kChunkTriangles = 1024;  // input triangles per primitive-stage work item
+constexpr int kChunkVertices = 4096;
+
+// Varying layouts. Flat and Gouraud: front colour RGBA in 0..3, back colour in 4..7 (two-sided).
+// Phong: eye position in 0..2, eye normal in 3..5.
+constexpr int kPhongPos = 0, kPhongNormal = 3;
+
+struct ObjectState {
+  const Mesh* mesh = nullptr;
+  Shading shading = Shading::Gouraud;
+  glm::mat4 eyeFromObject{1.0f}, clipFromObject{1.0f};
+  glm::mat3 normalFromObject{1.0f};
+  PreparedMaterial front, back;
+  int varyings = 0;
+  // Vertex stage output.
+  std::vector<glm::vec4> clip;
+  std::vector<unsigned> outcodes;
+  std::vector<float> var;  // varyings per vertex, `varyings` floats each
+};
+
+// A triangle after clipping and set-up, in image space (y down), its vertices ordered so that the
+// doubled signed area is positive and inside means all E_i >= 0.
+struct Tri {
+  std::int64_t ea[3], eb[3], ec[3];  // E_i(X, Y) = ea*X + eb*Y + ec (X, Y in 1/256 px); fill-rule bias in ec
+  std::int64_t bias[3];              // 0 on top-left edges, 1 elsewhere
+  int minX, minY, maxX, maxY;        // covered pixel bounds
+  float zRef, zdx, zdy, xRef, yRef;  // window depth plane around vertex 0, in pixels
+  float invArea;                     // 1 / (doubled area in fixed-point units)
+  float invW[3];
+  float var[3][kMaxVaryings];
+  float flat[4];  // flat shading: the provoking vertex's colour
+  std::uint16_t object;
+  bool back;
+};
+
+struct Chunk {
+  int object;
+  std::size_t firstTriangle, endTriangle;
+  std::vector<Tri> tris;
+  std::vector<std::vector<std::uint16_t>> bins;  // per tile: indices into tris, in order
+};
+
+inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+template <bool kSrgb>
+inline std::uint8_t encode(float c) {
+  if constexpr (kSrgb) return toUnorm8(linearToSrgb(c));
+  return toUnorm8(c);
+}
+
+}  // namespace
+
+struct RasterRenderer::Impl {
+  Scene scene;
+  int threads;
+  int width, height, tilesX, tilesY;
+  LightingState lighting;
+  std::vector<ObjectState> objects;
+  std::vector<Chunk> chunks;
+  struct VertexItem {
+    int object;
+    std::size_t begin, end;
+  };
+  std::vector<VertexItem> vertexItems;
+  struct Scratch {
+    std::vector<float> depth;
+    std::vector<std::uint32_t> id;
+  };
+  std::vector<Scratch> scratch;
+
+  std::function<void(double)> progress;
+  std::atomic<int> tilesDone{0};
+
+  Impl(const Scene& s, const RasterOptions& options) : scene(s), progress(options.progress) {
+    threads = resolveThreadCount(options.threads);
+    width = scene.image.width;
+    height = scene.image.height;
+    GLINT_CHECK(width > 0 && height > 0);
+    tilesX = (width + kTileSize - 1) / kTileSize;
+    tilesY = (height + kTileSize - 1) / kTileSize;
+    const glm::mat4 eyeFromWorld = scene.camera.eyeFromWorld();
+    const glm::mat4 clipFromEye = scene.camera.clipFromEye(width, height);
+    lighting = makeLightingState(scene, eyeFromWorld);
+    const bool twoSide = scene.lightModel.twoSide;
+
+    objects.resize(scene.objects.size());
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      const Object& o = scene.objects[i];
+      ObjectState& st = objects[i];
+      st.mesh = o.mesh.get();
+      st.shading = o.shading ? *o.shading : scene.render.shading;
+      st.eyeFromObject = eyeFromWorld * o.worldFromObject;
+      st.clipFromObject = clipFromEye * st.eyeFromObject;
+      st.normalFromObject = normalMatrix(st.eyeFromObject);
+      st.front = prepareMaterial(lighting, o.material);
+      st.back = prepareMaterial(lighting, o.back());
+      st.varyings = st.shading == Shading::Phong ? 6 : (twoSide ? 8 : 4);
+      std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
+      st.clip.resize(nv);
+      st.outcodes.resize(nv);
+      st.var.resize(nv * std::size_t(st.varyings));
+      for (std::size_t b = 0; b < nv; b += kChunkVertices)
+        vertexItems.push_back({int(i), b, std::min(nv, b + kChunkVertices)});
+      std::size_t nt = st.mesh ? st.mesh->triangleCount() : 0;
+      for (std::size_t b = 0; b < nt; b += kChunkTriangles) {
+        Chunk c;
+        c.object = int(i);
+        c.firstTriangle = b;
+        c.endTriangle = std::min(nt, b + kChunkTriangles);
+        c.bins.resize(std::size_t(tilesX) * std::size_t(tilesY));
+        chunks.push_back(std::move(c));
+      }
+    }
+    GLINT_CHECK(objects.size() < 65536);
+    scratch.resize(std::size_t(threads));
+  }
+
+  void vertexStage(const VertexItem& item) {
+    ObjectState& st = objects[std::size_t(item.object)];
+    const Mesh& mesh = *st.mesh;
+    const int nvar = st.varyings;
+    const bool twoSide = scene.lightModel.twoSide;
+    for (std::size_t v = item.begin; v < item.end; ++v) {
+      const glm::vec4 pObj(mesh.positions[v], 1.0f);
+      const glm::vec4 pEye4 = st.eyeFromObject * pObj;
+      const glm::vec3 pEye(pEye4);
+      const glm::vec4 clip = st.clipFromObject * pObj;
+      st.clip[v] = clip;
+      st.outcodes[v] = outcode(clip);
+      // §2.11.3: normals by the inverse transpose, renormalized (GL_NORMALIZE).
+      glm::vec3 n = st.normalFromObject * mesh.normals[v];
+      float len = glm::length(n);
+      n = len > 0.0f ? n / len : glm::vec3(0.0f);
+      float* out = &st.var[v * std::size_t(nvar)];
+      if (st.shading == Shading::Phong) {
+        out[kPhongPos + 0] = pEye.x;
+        out[kPhongPos + 1] = pEye.y;
+        out[kPhongPos + 2] = pEye.z;
+        out[kPhongNormal + 0] = n.x;
+        out[kPhongNormal + 1] = n.y;
+        out[kPhongNormal + 2] = n.z;
+        continue;
+      }
+      auto store = [&](const LitColor& c, float* dst) {
+        // Unclamped sum of the separately clamped colours; the fragment clamps (§3.9 colour sum).
+        dst[0] = c.primary.r + c.secondary.r;
+        dst[1] = c.primary.g + c.secondary.g;
+        dst[2] = c.primary.b + c.secondary.b;
+        dst[3] = c.primary.a;
+      };
+      store(shade(lighting, st.front, pEye, n), out);
+      if (twoSide) store(shade(lighting, st.back, pEye, -n), out + 4);
+    }
+  }
+
+  // Viewport transform and snapping of one clipped triangle; appends its set-up to the chunk.
+  void setupTriangle(Chunk& chunk, const ObjectState& st, const ClipVertex* v0, const ClipVertex* v1,
+                     const ClipVertex* v2, const float* flatFront, const float* flatBack) {
+    const ClipVertex* vs[3] = {v0, v1, v2};
+    std::int64_t X[3], Y[3];
+    float zw[3], invW[3];
+    const float sx = float(width) * 0.5f, sy = -float(height) * 0.5f;  // image rows run top-down
+    const float tx = float(width) * 0.5f, ty = float(height) * 0.5f;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec4& p = vs[k]->pos;
+      float iw = 1.0f / p.w;
+      float xw = p.x * iw * sx + tx, yw = p.y * iw * sy + ty;
+      X[k] = std::llrint(double(xw) * double(kSubPixel));
+      Y[k] = std::llrint(double(yw) * double(kSubPixel));
+      zw[k] = p.z * iw * 0.5f + 0.5f;  // glDepthRange(0, 1)
+      invW[k] = iw;
+    }
+    // Doubled signed area in image space (y down). OpenGL's window space has y up, so a
+    // counter-clockwise (front-facing, §3.5.1) triangle has a negative area here.
+    std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+    if (area == 0) return;
+    const bool back = area > 0;
+    const Cull cull = scene.render.cull;
+    if ((cull == Cull::Back && back) || (cull == Cull::Front && !back)) return;
+    int order[3] = {0, 1, 2};
+    if (area < 0) {  // make the area positive: inside is then E_i >= 0 for all edges
+      std::swap(order[1], order[2]);
+      area = -area;
+    }
+    std::int64_t minXf = std::min({X[0], X[1], X[2]}), maxXf = std::max({X[0], X[1], X[2]});
+    std::int64_t minYf = std::min({Y[0], Y[1], Y[2]}), maxYf = std::max({Y[0], Y[1], Y[2]});
+    // Pixel centres sit at half-integers: pixel p covers centre p*256 + 128.
+    std::int64_t pminX = std::max<std::int64_t>(0, -floorDiv(-(minXf - kHalfPixel), kSubPixel));
+    std::int64_t pmaxX = std::min<std::int64_t>(width - 1, floorDiv(maxXf - kHalfPixel, kSubPixel));
+    std::int64_t pminY = std::max<std::int64_t>(0, -floorDiv(-(minYf - kHalfPixel), kSubPixel));
+    std::int64_t pmaxY = std::min<std::int64_t>(height - 1, floorDiv(maxYf - kHalfPixel, kSubPixel));
+    if (pminX > pmaxX || pminY > pmaxY) return;
+    if (chunk.tris.size() >= 65535) return;  // cannot happen: 1024 input triangles clip to < 8192
+
+    Tri t;
+    for (int i = 0; i < 3; ++i) {
+      // Edge i runs from vertex i+1 to i+2 (opposite vertex i), so E_i is vertex i's barycentric weight.
+      int a = order[(i + 1) % 3], b = order[(i + 2) % 3];
+      std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
+      t.ea[i] = -dy;
+      t.eb[i] = dx;
+      // Top-left rule in image space (y down) for a positive-area triangle: a top edge is
+      // horizontal with the interior below (dx > 0); a left edge goes up (dy < 0).
+      bool topLeft = dy < 0 || (dy == 0 && dx > 0);
+      t.bias[i] = topLeft ? 0 : 1;
+      t.ec[i] = -(t.ea[i] * X[a] + t.eb[i] * Y[a]) - t.bias[i];
+    }
+    t.minX = int(pminX);
+    t.maxX = int(pmaxX);
+    t.minY = int(pminY);
+    t.maxY = int(pmaxY);
+    t.invArea = float(1.0 / double(area));
+    // Depth plane through the snapped vertices (window z is linear in screen space).
+    {
+      const int i0 = order[0], i1 = order[1], i2 = order[2];
+      double x0 = double(X[i0]) / kSubPixel, y0 = double(Y[i0]) / kSubPixel;
+      double x1 = double(X[i1]) / kSubPixel - x0, y1 = double(Y[i1]) / kSubPixel - y0;
+      double x2 = double(X[i2]) / kSubPixel - x0, y2 = double(Y[i2]) / kSubPixel - y0;
+      double z1 = double(zw[i1]) - zw[i0], z2 = double(zw[i2]) - zw[i0];
+      double det = x1 * y2 - x2 * y1;
+      t.zRef = zw[i0];
+      t.xRef = float(x0);
+      t.yRef = float(y0);
+      t.zdx = float((z1 * y2 - z2 * y1) / det);
+      t.zdy = float((x1 * z2 - x2 * z1) / det);
+    }
+    for (int k = 0; k < 3; ++k) {
+      t.invW[k] = invW[order[k]];
+      std::memcpy(t.var[k], vs[order[k]]->var, sizeof(float) * std::size_t(st.varyings));
+    }
+    t.back = back;
+    t.object = std::uint16_t(&st - objects.data());
+    if (st.shading == Shading::Flat) {
+      const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
+      std::memcpy(t.flat, c, sizeof t.flat);
+    }
+    const std::uint16_t local = std::uint16_t(chunk.tris.size());
+    chunk.tris.push_back(t);
+    const int tx0 = t.minX / kTileSize, tx1 = t.maxX / kTileSize;
+    const int ty0 = t.minY / kTileSize, ty1 = t.maxY / kTileSize;
+    for (int ty_ = ty0; ty_ <= ty1; ++ty_)
+      for (int tx_ = tx0; tx_ <= tx1; ++tx_) chunk.bins[std::size_t(ty_) * std::size_t(tilesX) + std::size_t(tx_)].push_back(local);
+  }
+
+  void primitiveStage(Chunk& chunk) {
+    chunk.tris.clear();
+    for (auto& b : chunk.bins) b.clear();
+    const ObjectState& st = objects[std::size_t(chunk.object)];
+    const Mesh& mesh = *st.mesh;
+    const int nvar = st.varyings;
+    for (std::size_t t = chunk.firstTriangle; t < chunk.endTriangle; ++t) {
+      const std::uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+      // Flat shading: the provoking vertex is the last of each independent triangle (§2.14.7).
+      const float* flatFront = &st.var[std::size_t(i2) * std::size_t(nvar)];
+      const float* flatBack = nvar >= 8 ? flatFront + 4 : flatFront;
+      const unsigned c0 = st.outcodes[i0], c1 = st.outcodes[i1], c2 = st.outcodes[i2];
+      if (c0 & c1 & c2) continue;  // wholly outside one plane
+      ClipVertex in[3];
+      const std::uint32_t idx[3] = {i0, i1, i2};
+      for (int k = 0; k < 3; ++k) {
+        in[k].pos = st.clip[idx[k]];
+        std::memcpy(in[k].var, &st.var[std::size_t(idx[k]) * std::size_t(nvar)], sizeof(float) * std::size_t(nvar));
+      }
+      if ((c0 | c1 | c2) == 0) {
+        setupTriangle(chunk, st, &in[0], &in[1], &in[2], flatFront, flatBack);
+        continue;
+      }
+      ClipVertex poly[kMaxClipVertices];
+      int n = clipPolygon(in, nvar, c0 | c1 | c2, poly);
+      for (int k = 1; k + 1 < n; ++k) setupTriangle(chunk, st, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack);
+    }
+  }
+
+  template <bool kSrgb>
+  void shadeTile(int tile, Scratch& s, Image& out) {
+    const int tx = tile % tilesX, ty = tile / tilesX;
+    const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+    const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
+    std::fill(s.depth.begin(), s.depth.end(), 1.0f);
+    std::fill(s.id.begin(), s.id.end(), kNoTriangle);
+
+    // Visibility: nearest triangle per pixel, depth test LESS, in submission order.
+    for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
+      const Chunk& chunk = chunks[ci];
+      for (std::uint16_t local : chunk.bins[std::size_t(tile)]) {
+        const Tri& t = chunk.tris[local];
+        const int bx0 = std::max(t.minX, x0), bx1 = std::min(t.maxX, x1 - 1);
+        const int by0 = std::max(t.minY, y0), by1 = std::min(t.maxY, y1 - 1);
+        const std::uint32_t tag = (std::uint32_t(ci) << 16) | local;
+        const std::int64_t X0 = std::int64_t(bx0) * kSubPixel + kHalfPixel;
+        const std::int64_t step0 = t.ea[0] * kSubPixel, step1 = t.ea[1] * kSubPixel, step2 = t.ea[2] * kSubPixel;
+        for (int y = by0; y <= by1; ++y) {
+          const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+          std::int64_t e0 = t.ea[0] * X0 + t.eb[0] * Y + t.ec[0];
+          std::int64_t e1 = t.ea[1] * X0 + t.eb[1] * Y + t.ec[1];
+          std::int64_t e2 = t.ea[2] * X0 + t.eb[2] * Y + t.ec[2];
+          const float zRow = t.zRef + t.zdy * (float(y) + 0.5f - t.yRef);
+          float* depthRow = &s.depth[std::size_t(y - y0) * kTileSize];
+          std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
+          for (int x = bx0; x <= bx1; ++x) {
+            if ((e0 | e1 | e2) >= 0) {
+              const float z = zRow + t.zdx * (float(x) + 0.5f - t.xRef);
+              if (z < depthRow[x - x0]) {
+                depthRow[x - x0] = z;
+                idRow[x - x0] = tag;
+              }
+            }
+            e0 += step0;
+            e1 += step1;
+            e2 += step2;
+          }
+        }
+      }
+    }
+
+    // Resolve: shade each visible pixel once.
+    const glm::vec4& bg = scene.image.background;
+    const std::uint8_t bgc[4] = {encode<kSrgb>(bg.r), encode<kSrgb>(bg.g), encode<kSrgb>(bg.b), toUnorm8(bg.a)};
+    const bool twoSide = scene.lightModel.twoSide;
+    for (int y = y0; y < y1; ++y) {
+      const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
+      std::uint8_t* dst = out.pixel(x0, y);
+      for (int x = x0; x < x1; ++x, dst += 4) {
+        const std::uint32_t tag = idRow[x - x0];
+        if (tag == kNoTriangle) {
+          std::memcpy(dst, bgc, 4);
+          continue;
+        }
+        const Tri& t = chunks[tag >> 16].tris[tag & 0xFFFF];
+        const ObjectState& st = objects[t.object];
+        if (st.shading == Shading::Flat) {
+          for (int k = 0; k < 3; ++k) dst[k] = encode<kSrgb>(t.flat[k]);
+          dst[3] = toUnorm8(t.flat[3]);
+          continue;
+        }
+        // Perspective-correct barycentrics (§3.5.1, eq. 3.9) from the exact edge functions.
+        const std::int64_t X = std::int64_t(x) * kSubPixel + kHalfPixel, Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+        float w[3];
+        for (int i = 0; i < 3; ++i)
+          w[i] = float(t.ea[i] * X + t.eb[i] * Y + t.ec[i] + t.bias[i]) * t.invArea * t.invW[i];
+        const float inv = 1.0f / (w[0] + w[1] + w[2]);
+        w[0] *= inv;
+        w[1] *= inv;
+        w[2] *= inv;
+        if (st.shading == Shading::Gouraud) {
+          const int base = (t.back && twoSide) ? 4 : 0;
+          for (int k = 0; k < 3; ++k)
+            dst[k] = encode<kSrgb>(w[0] * t.var[0][base + k] + w[1] * t.var[1][base + k] + w[2] * t.var[2][base + k]);
+          dst[3] = toUnorm8(w[0] * t.var[0][base + 3] + w[1] * t.var[1][base + 3] + w[2] * t.var[2][base + 3]);
+          continue;
+        }
+        // Phong: light the fragment with the interpolated, renormalized normal.
+        glm::vec3 p, n;
+        for (int k = 0; k < 3; ++k) {
+          p[k] = w[0] * t.var[0][kPhongPos + k] + w[1] * t.var[1][kPhongPos + k] + w[2] * t.var[2][kPhongPos + k];
+          n[k] = w[0] * t.var[0][kPhongNormal + k] + w[1] * t.var[1][kPhongNormal + k] + w[2] * t.var[2][kPhongNormal + k];
+        }
+        float len = glm::length(n);
+        n = len > 0.0f ? n / len : glm::vec3(0.0f);
+        const bool useBack = t.back && twoSide;
+        glm::vec4 c = combine(shade(lighting, useBack ? st.back : st.front, p, useBack ? -n : n));
+        dst[0] = encode<kSrgb>(c.r);
+        dst[1] = encode<kSrgb>(c.g);
+        dst[2] = encode<kSrgb>(c.b);
+        dst[3] = toUnorm8(c.a);
+      }
+    }
+  }
+
+  void render(Image& out) {
+    if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
+      out = Image(width, height);
+    parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
+    parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
+    const bool srgb = scene.image.encoding == Encoding::Srgb;
+    tilesDone = 0;
+    parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
+      Scratch& s = scratch[std::size_t(thread)];
+      if (s.depth.empty()) {
+        s.depth.resize(kTileSize * kTileSize);
+        s.id.resize(kTileSize * kTileSize);
+      }
+      if (srgb)
+        shadeTile<true>(tile, s, out);
+      else
+        shadeTile<false>(tile, s, out);
+      if (progress) progress(double(tilesDone.fetch_add(1) + 1) / double(tilesX * tilesY));
+    });
+  }
+};
+
+RasterRenderer::RasterRenderer(const Scene& scene, const RasterOptions& options)
+    : impl_(std::make_unique<Impl>(scene, options)) {}
+RasterRenderer::~RasterRenderer() = default;
+void RasterRenderer::render(Image& out) { impl_->render(out); }
+
+Image rasterize(const Scene& scene, const RasterOptions& options) {
+  RasterRenderer r(scene, options);
+  Image img;
+  r.render(img);
+  return img;
+}
+
+}  // namespace glint

@@ -1,0 +1,23 @@
+#include <glint/scene.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace glint {
+
+// gluLookAt (GLU 1.3 §4.1): the same matrix as glm::lookAtRH.
+glm::mat4 Camera::eyeFromWorld() const { return glm::lookAtRH(eye, center, up); }
+
+// gluPerspective (GLU 1.3 §4.1) and glOrtho (OpenGL 2.1 §2.11.1, eq. 2.7).
+glm::mat4 Camera::clipFromEye(int width, int height) const {
+  if (projection == Projection::Orthographic) return glm::orthoRH_NO(left, right, bottom, top, near, far);
+  float a = aspect ? *aspect : float(width) / float(height);
+  return glm::perspectiveRH_NO(glm::radians(fovy), a, near, far);
+}
+
+std::size_t Scene::triangleCount() const {
+  std::size_t n = 0;
+  for (const auto& o : objects) n += o.mesh ? o.mesh->triangleCount() : 0;
+  return n;
+}
+
+}  // namespace glint

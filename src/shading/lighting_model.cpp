@@ -1,0 +1,132 @@
+// The OpenGL fixed-function lighting equation. References: OpenGL 2.1 specification §2.14.1
+// (equations 2.1-2.5, Table 2.10), Mesa src/mesa/main/light.c (derived light values) and
+// src/mesa/main/ffvertex_prog.c (the order in which Mesa evaluates the terms).
+#include <glint/lighting.h>
+
+#include <glm/gtc/constants.hpp>
+#include <cmath>
+
+namespace glint {
+
+EyeLight resolveLight(const Light& light, const glm::mat4& eyeFromWorld) {
+  // §2.14.2: position and spot direction are transformed by the modelview in force when they are
+  // specified. "eye" frame: identity modelview; "world": the viewing transform.
+  glm::mat4 eyeFromLight = (light.frame == LightFrame::World ? eyeFromWorld : glm::mat4(1.0f)) * light.transform;
+  glm::vec4 p = eyeFromLight * light.position;
+  EyeLight e;
+  e.directional = p.w == 0.0f;
+  if (e.directional) {
+    e.position = glm::normalize(glm::vec3(p));
+    // Mesa's _h_inf_norm: the half vector of a directional light under the infinite viewer.
+    e.halfInfinite = glm::normalize(e.position + glm::vec3(0.0f, 0.0f, 1.0f));
+  } else {
+    e.position = glm::vec3(p) / p.w;  // homogeneous position divided by w (Mesa light.c)
+  }
+  // §2.14.2: the spot direction is transformed by the upper-left 3x3 of the modelview.
+  e.spotDirection = glm::normalize(glm::mat3(eyeFromLight) * light.spotDirection);
+  e.spot = light.spotCutoff != 180.0f;
+  e.spotExponent = light.spotExponent;
+  e.cosCutoff = e.spot ? float(std::cos(double(light.spotCutoff) * glm::pi<double>() / 180.0)) : -1.0f;
+  e.attenuation = light.attenuation;
+  e.attenuated = !e.directional && light.attenuation != glm::vec3(1.0f, 0.0f, 0.0f);
+  e.ambient = light.ambient;
+  e.diffuse = light.diffuse;
+  e.specular = light.specular;
+  return e;
+}
+
+LightingState makeLightingState(const Scene& scene, const glm::mat4& eyeFromWorld) {
+  LightingState s;
+  s.model = scene.lightModel;
+  s.reflection = scene.render.reflection;
+  for (const Light& l : scene.lights)
+    if (l.enabled) s.lights.push_back(resolveLight(l, eyeFromWorld));
+  return s;
+}
+
+PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) {
+  PreparedMaterial pm;
+  // Eq. 2.1, first two terms: e_m + a_m * a_cs.
+  pm.sceneColor = glm::vec3(m.emission) + glm::vec3(m.ambient) * glm::vec3(state.model.ambient);
+  pm.alpha = m.diffuse.a;  // §2.14.1: the alpha of the result is the material's diffuse alpha
+  pm.shininess = m.shininess;
+  pm.products.reserve(state.lights.size());
+  for (const EyeLight& l : state.lights)
+    pm.products.push_back({glm::vec3(m.ambient) * glm::vec3(l.ambient), glm::vec3(m.diffuse) * glm::vec3(l.diffuse),
+                           glm::vec3(m.specular) * glm::vec3(l.specular)});
+  return pm;
+}
+
+static glm::vec3 clamp01(const glm::vec3& c) { return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f)); }
+
+LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
+  const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
+  // §2.14.1: V is the unit vector to the eye, (0,0,1) for the infinite viewer.
+  const glm::vec3 v = state.model.localViewer ? glm::normalize(-pEye) : glm::vec3(0.0f, 0.0f, 1.0f);
+  glm::vec3 primary = m.sceneColor;
+  glm::vec3 secondary(0.0f);
+
+  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+    const EyeLight& l = state.lights[i];
+    const LightProducts& prod = m.products[i];
+    glm::vec3 dirToLight;  // L_i, unit
+    float attSpot = 1.0f;
+    if (l.directional) {
+      dirToLight = l.position;
+    } else {
+      glm::vec3 d = l.position - pEye;
+      float dist = glm::length(d);
+      dirToLight = d / dist;
+      // Eq. 2.2: att_i = 1 / (k0 + k1 d + k2 d^2), positional lights only.
+      if (l.attenuated)
+        attSpot = 1.0f / (l.attenuation.x + l.attenuation.y * dist + l.attenuation.z * dist * dist);
+    }
+    if (l.spot) {
+      // Eq. 2.3: spot_i = (P_pli P_V . s_dli)^s_rli inside the cone, 0 outside; Mesa evaluates it
+      // for directional lights too.
+      float t = glm::dot(-dirToLight, l.spotDirection);
+      if (t < l.cosCutoff) continue;  // att*spot = 0: no ambient, diffuse or specular
+      attSpot *= std::pow(t, l.spotExponent);
+    }
+    glm::vec3 c = prod.ambient;
+    float nDotL = glm::dot(nEye, dirToLight);
+    if (nDotL > 0.0f) {  // f_i = 1 only when n.L > 0
+      c += nDotL * prod.diffuse;
+      float base;
+      if (state.reflection == Reflection::BlinnPhong) {
+        // Eq. 2.1: h_i = P_pli P_V + V normalized (Blinn 1977).
+        glm::vec3 h = (l.directional && !state.model.localViewer) ? l.halfInfinite : glm::normalize(dirToLight + v);
+        base = glm::dot(nEye, h);
+      } else {
+        // Phong 1975: r = 2(n.L)n - L, exponent applied to r.V.
+        glm::vec3 r = 2.0f * nDotL * nEye - dirToLight;
+        base = glm::dot(r, v);
+      }
+      base = base > 0.0f ? base : 0.0f;
+      glm::vec3 spec = std::pow(base, m.shininess) * prod.specular;  // pow(x, 0) = 1, also for x = 0
+      if (separate)
+        secondary += attSpot * spec;
+      else
+        c += spec;
+    }
+    primary += attSpot * c;
+  }
+
+  LitColor out;
+  out.primary = glm::vec4(clamp01(primary), glm::clamp(m.alpha, 0.0f, 1.0f));
+  out.secondary = glm::vec4(clamp01(secondary), 0.0f);
+  return out;
+}
+
+LitColor shade(const LightingState& state, const Material& material, const glm::vec3& pEye, const glm::vec3& nEye) {
+  return shade(state, prepareMaterial(state, material), pEye, nEye);
+}
+
+glm::vec4 combine(const LitColor& c) {
+  // §3.9 colour sum: only RGB of the secondary colour is added.
+  return glm::vec4(clamp01(glm::vec3(c.primary) + glm::vec3(c.secondary)), c.primary.a);
+}
+
+glm::mat3 normalMatrix(const glm::mat4& eyeFromObject) { return glm::transpose(glm::inverse(glm::mat3(eyeFromObject))); }
+
+}  // namespace glint

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and CLI tests: every tests/<area>/*_test.cpp except the Mesa differential suite.
+file(GLOB_RECURSE GLINT_UNIT_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shading/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/raster/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+add_executable(glint_tests ${GLINT_UNIT_TESTS})
+target_link_libraries(glint_tests PRIVATE glint_lib GTest::gtest_main)
+target_include_directories(glint_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(glint_tests PRIVATE
+  GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GLINT_BINARY="$<TARGET_FILE:glint>")
+add_dependencies(glint_tests glint)
+gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
+  add_subdirectory(mesa)
+endif()
