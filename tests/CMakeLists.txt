@@ -18,6 +18,7 @@ target_compile_definitions(glint_tests PRIVATE
 add_dependencies(glint_tests glint)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
+option(GLINT_MESA_TESTS "Build the differential tests against Mesa (needs EGL and llvmpipe)" ON)
+if(GLINT_MESA_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
   add_subdirectory(mesa)
 endif()
