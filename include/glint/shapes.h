@@ -17,6 +17,10 @@ Mesh makeSphere(float radius, int subdivisions, SphereBase base, SphereNormals n
 // segments x segments cells of two triangles each (vertices for Gouraud spotlights to light).
 Mesh makePlane(glm::vec2 size, int segments);
 
+// A torus around the z axis: `wraps` segments around the major circle, `segments` around the tube,
+// two triangles per cell, analytic normals.
+Mesh makeTorus(float majorRadius, float minorRadius, int wraps, int segments);
+
 // Unit face normal of a triangle (counter-clockwise), zero for a degenerate one.
 glm::vec3 faceNormal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
 

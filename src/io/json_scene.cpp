@@ -327,7 +327,7 @@ public:
 
   std::shared_ptr<const Mesh> shape(const json& j, const std::string& path, std::uint64_t& triangleBudget) {
     requireObject(j, path);
-    if (!j.contains("type")) fail(path + "/type", "missing: the shape's type (sphere, plane or mesh)");
+    if (!j.contains("type")) fail(path + "/type", "missing: the shape's type (sphere, plane, torus or mesh)");
     const std::string type = string(j["type"], path + "/type");
     if (type == "sphere") {
       allowKeys(j, path, {"type", "radius", "subdivisions", "base", "normals"});
@@ -354,6 +354,15 @@ public:
       int segments = j.contains("segments") ? integer(j["segments"], path + "/segments", 1, 4096) : 1;
       spend(std::uint64_t(segments) * std::uint64_t(segments) * 2, path, triangleBudget);
       return std::make_shared<const Mesh>(makePlane(size, segments));
+    }
+    if (type == "torus") {
+      allowKeys(j, path, {"type", "major_radius", "minor_radius", "wraps", "segments"});
+      float major = j.contains("major_radius") ? positive(j["major_radius"], path + "/major_radius") : 1.0f;
+      float minor = j.contains("minor_radius") ? positive(j["minor_radius"], path + "/minor_radius") : 0.25f;
+      int wraps = j.contains("wraps") ? integer(j["wraps"], path + "/wraps", 3, 65536) : 48;
+      int segments = j.contains("segments") ? integer(j["segments"], path + "/segments", 3, 65536) : 24;
+      spend(std::uint64_t(wraps) * std::uint64_t(segments) * 2, path, triangleBudget);
+      return std::make_shared<const Mesh>(makeTorus(major, minor, wraps, segments));
     }
     if (type == "mesh") {
       allowKeys(j, path, {"type", "path", "normals"});
@@ -383,7 +392,7 @@ public:
       meshCache_[key] = mesh;
       return mesh;
     }
-    fail(path + "/type", "unknown shape type \"" + type + "\" (expected one of: sphere, plane, mesh)");
+    fail(path + "/type", "unknown shape type \"" + type + "\" (expected one of: sphere, plane, torus, mesh)");
   }
 
   void spend(std::uint64_t triangles, const std::string& path, std::uint64_t& budget) const {

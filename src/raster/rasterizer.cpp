@@ -53,15 +53,20 @@ struct ObjectState {
 // doubled signed area is positive and inside means all E_i >= 0.
 struct Tri {
   std::int64_t ea[3], eb[3], ec[3];  // E_i(X, Y) = ea*X + eb*Y + ec (X, Y in 1/256 px); fill-rule bias in ec
-  std::int64_t bias[3];              // 0 on top-left edges, 1 elsewhere
   int minX, minY, maxX, maxY;        // covered pixel bounds
-  float zRef, zdx, zdy, xRef, yRef;  // window depth plane around vertex 0, in pixels
-  float invArea;                     // 1 / (doubled area in fixed-point units)
-  float invW[3];
-  float var[3][kMaxVaryings];
-  float flat[4];  // flat shading: the provoking vertex's colour
+  float xRef, yRef;                  // vertex 0 in pixels: the planes below are relative to it
+  // Screen-space planes q(x, y) = c + dx*(x - xRef) + dy*(y - yRef): window depth, then 1/w and
+  // each varying divided by w (perspective-correct interpolation, §3.5.1 eq. 3.9).
+  struct Plane {
+    float c, dx, dy;
+    float at(float x, float y) const { return c + dx * x + dy * y; }
+  };
+  Plane z, invW;
+  Plane var[kMaxVaryings];
+  std::uint32_t flatPacked;  // flat shading: the provoking vertex's colour, encoded RGBA8
   std::uint16_t object;
   bool back;
+  bool small;  // extents under kSmallExtent pixels: 32-bit edge evaluation is exact
 };
 
 struct Chunk {
@@ -71,12 +76,116 @@ struct Chunk {
   std::vector<std::vector<std::uint16_t>> bins;  // per tile: indices into tris, in order
 };
 
-inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {  // b > 0
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+inline std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return -floorDiv(-a, b); }  // b > 0
+
+// Depth test (LESS) and visibility write for one triangle over a pixel rectangle of a tile.
+// Large triangles: each row's covered span is solved exactly from the integer edge functions
+// (pixel x is inside edge i when ea*(256x + 128) + r >= 0, r = eb*Y + ec), then the span loop is
+// branch-free and vectorizes.
+__attribute__((target_clones("avx2", "default"))) void coverLarge(const Tri& t, int bx0, int bx1, int by0, int by1,
+                                                                 int tileX0, int tileY0, float* depth,
+                                                                 std::uint32_t* id, std::uint32_t tag) {
+  const float zdx = t.z.dx, xOff = 0.5f - t.xRef;
+  for (int y = by0; y <= by1; ++y) {
+    const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+    std::int64_t lo = bx0, hi = bx1;
+    for (int e = 0; e < 3; ++e) {
+      const std::int64_t a = t.ea[e], r = t.eb[e] * Y + t.ec[e];
+      if (a > 0)
+        lo = std::max(lo, ceilDiv(ceilDiv(-r, a) - kHalfPixel, kSubPixel));
+      else if (a < 0)
+        hi = std::min(hi, floorDiv(floorDiv(r, -a) - kHalfPixel, kSubPixel));
+      else if (r < 0)
+        hi = lo - 1;
+    }
+    if (lo > hi) continue;
+    const float zRow = t.z.c + t.z.dy * (float(y) + 0.5f - t.yRef);
+    float* __restrict d = depth + std::size_t(y - tileY0) * kTileSize + std::size_t(lo - tileX0);
+    std::uint32_t* __restrict ids = id + std::size_t(y - tileY0) * kTileSize + std::size_t(lo - tileX0);
+    const int count = int(hi - lo) + 1;
+    const float xStart = float(lo);
+    for (int i = 0; i < count; ++i) {
+      const float z = zRow + zdx * ((xStart + float(i)) + xOff);
+      const float old = d[i];
+      const bool pass = z < old;
+      d[i] = pass ? z : old;
+      ids[i] = pass ? tag : ids[i];
+    }
+  }
+}
+
+// Small triangles (both extents under kSmallExtent pixels): edge coefficients are below 2^14 and
+// every edge value inside the bounding box below 2^30, so the exact test runs in 32-bit integers
+// over the whole box row, 8 pixels per AVX2 instruction.
+constexpr std::int64_t kSmallExtent = 64;
+__attribute__((target_clones("avx2", "default"))) void coverSmall(const Tri& t, int bx0, int bx1, int by0, int by1,
+                                                                 int tileX0, int tileY0, float* depth,
+                                                                 std::uint32_t* id, std::uint32_t tag) {
+  const float zdx = t.z.dx, xOff = 0.5f - t.xRef;
+  const std::int64_t X0 = std::int64_t(bx0) * kSubPixel + kHalfPixel;
+  const std::int32_t s0 = std::int32_t(t.ea[0] * kSubPixel), s1 = std::int32_t(t.ea[1] * kSubPixel),
+                     s2 = std::int32_t(t.ea[2] * kSubPixel);
+  const int count = bx1 - bx0 + 1;
+  const float xStart = float(bx0);
+  for (int y = by0; y <= by1; ++y) {
+    const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+    const std::int32_t r0 = std::int32_t(t.ea[0] * X0 + t.eb[0] * Y + t.ec[0]);
+    const std::int32_t r1 = std::int32_t(t.ea[1] * X0 + t.eb[1] * Y + t.ec[1]);
+    const std::int32_t r2 = std::int32_t(t.ea[2] * X0 + t.eb[2] * Y + t.ec[2]);
+    const float zRow = t.z.c + t.z.dy * (float(y) + 0.5f - t.yRef);
+    float* __restrict d = depth + std::size_t(y - tileY0) * kTileSize + std::size_t(bx0 - tileX0);
+    std::uint32_t* __restrict ids = id + std::size_t(y - tileY0) * kTileSize + std::size_t(bx0 - tileX0);
+    for (int i = 0; i < count; ++i) {
+      const std::int32_t e0 = r0 + i * s0, e1 = r1 + i * s1, e2 = r2 + i * s2;
+      const float z = zRow + zdx * ((xStart + float(i)) + xOff);
+      const float old = d[i];
+      const bool pass = ((e0 | e1 | e2) >= 0) & (z < old);
+      d[i] = pass ? z : old;
+      ids[i] = pass ? tag : ids[i];
+    }
+  }
+}
 
 template <bool kSrgb>
 inline std::uint8_t encode(float c) {
   if constexpr (kSrgb) return toUnorm8(linearToSrgb(c));
   return toUnorm8(c);
+}
+
+inline std::uint32_t pack(std::uint8_t r, std::uint8_t g, std::uint8_t b, std::uint8_t a) {
+  return std::uint32_t(r) | (std::uint32_t(g) << 8) | (std::uint32_t(b) << 16) | (std::uint32_t(a) << 24);
+}
+
+void fillSpan(std::uint8_t* dst, int n, std::uint32_t rgba) {
+  for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, &rgba, 4);
+}
+
+// Perspective-correct Gouraud colours for n pixels of one row, linear encoding.
+__attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Plane& invW, const Tri::Plane* colour,
+                                                                  int x, int n, float xOff, float fy,
+                                                                  std::uint8_t* dst) {
+  const float wc = invW.c, wdx = invW.dx, wdy = invW.dy;
+  float cc[4], cdx[4], cdy[4];
+  for (int k = 0; k < 4; ++k) {
+    cc[k] = colour[k].c;
+    cdx[k] = colour[k].dx;
+    cdy[k] = colour[k].dy;
+  }
+  const float xStart = float(x);
+  for (int i = 0; i < n; ++i) {
+    const float fx = (xStart + float(i)) + xOff;
+    const float w = 1.0f / ((wc + wdx * fx) + wdy * fy);
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) {
+      const float c = ((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w;
+      const float clamped = std::min(std::max(c, 0.0f), 1.0f);
+      v |= std::uint32_t(int(clamped * 255.0f + 0.5f)) << (8 * k);
+    }
+    std::memcpy(dst + 4 * i, &v, 4);
+  }
 }
 
 }  // namespace
@@ -233,37 +342,39 @@ struct RasterRenderer::Impl {
       // Top-left rule in image space (y down) for a positive-area triangle: a top edge is
       // horizontal with the interior below (dx > 0); a left edge goes up (dy < 0).
       bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-      t.bias[i] = topLeft ? 0 : 1;
-      t.ec[i] = -(t.ea[i] * X[a] + t.eb[i] * Y[a]) - t.bias[i];
+      t.ec[i] = -(t.ea[i] * X[a] + t.eb[i] * Y[a]) - (topLeft ? 0 : 1);
     }
+    t.small = maxXf - minXf < kSmallExtent * kSubPixel && maxYf - minYf < kSmallExtent * kSubPixel;
     t.minX = int(pminX);
     t.maxX = int(pmaxX);
     t.minY = int(pminY);
     t.maxY = int(pmaxY);
-    t.invArea = float(1.0 / double(area));
-    // Depth plane through the snapped vertices (window z is linear in screen space).
     {
+      // Planes through the snapped vertices, solved in double around vertex 0.
       const int i0 = order[0], i1 = order[1], i2 = order[2];
-      double x0 = double(X[i0]) / kSubPixel, y0 = double(Y[i0]) / kSubPixel;
-      double x1 = double(X[i1]) / kSubPixel - x0, y1 = double(Y[i1]) / kSubPixel - y0;
-      double x2 = double(X[i2]) / kSubPixel - x0, y2 = double(Y[i2]) / kSubPixel - y0;
-      double z1 = double(zw[i1]) - zw[i0], z2 = double(zw[i2]) - zw[i0];
-      double det = x1 * y2 - x2 * y1;
-      t.zRef = zw[i0];
+      const double x0 = double(X[i0]) / kSubPixel, y0 = double(Y[i0]) / kSubPixel;
+      const double x1 = double(X[i1]) / kSubPixel - x0, y1 = double(Y[i1]) / kSubPixel - y0;
+      const double x2 = double(X[i2]) / kSubPixel - x0, y2 = double(Y[i2]) / kSubPixel - y0;
+      const double invDet = 1.0 / (x1 * y2 - x2 * y1);
+      auto plane = [&](double q0, double q1, double q2) {
+        double d1 = q1 - q0, d2 = q2 - q0;
+        return Tri::Plane{float(q0), float((d1 * y2 - d2 * y1) * invDet), float((x1 * d2 - x2 * d1) * invDet)};
+      };
       t.xRef = float(x0);
       t.yRef = float(y0);
-      t.zdx = float((z1 * y2 - z2 * y1) / det);
-      t.zdy = float((x1 * z2 - x2 * z1) / det);
-    }
-    for (int k = 0; k < 3; ++k) {
-      t.invW[k] = invW[order[k]];
-      std::memcpy(t.var[k], vs[order[k]]->var, sizeof(float) * std::size_t(st.varyings));
+      t.z = plane(zw[i0], zw[i1], zw[i2]);
+      t.invW = plane(invW[i0], invW[i1], invW[i2]);
+      for (int k = 0; k < st.varyings; ++k)
+        t.var[k] = plane(double(vs[i0]->var[k]) * invW[i0], double(vs[i1]->var[k]) * invW[i1],
+                         double(vs[i2]->var[k]) * invW[i2]);
     }
     t.back = back;
     t.object = std::uint16_t(&st - objects.data());
     if (st.shading == Shading::Flat) {
       const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
-      std::memcpy(t.flat, c, sizeof t.flat);
+      const bool srgb = scene.image.encoding == Encoding::Srgb;
+      t.flatPacked = srgb ? pack(encode<true>(c[0]), encode<true>(c[1]), encode<true>(c[2]), toUnorm8(c[3]))
+                          : pack(encode<false>(c[0]), encode<false>(c[1]), encode<false>(c[2]), toUnorm8(c[3]));
     }
     const std::uint16_t local = std::uint16_t(chunk.tris.size());
     chunk.tris.push_back(t);
@@ -318,82 +429,66 @@ struct RasterRenderer::Impl {
         const int bx0 = std::max(t.minX, x0), bx1 = std::min(t.maxX, x1 - 1);
         const int by0 = std::max(t.minY, y0), by1 = std::min(t.maxY, y1 - 1);
         const std::uint32_t tag = (std::uint32_t(ci) << 16) | local;
-        const std::int64_t X0 = std::int64_t(bx0) * kSubPixel + kHalfPixel;
-        const std::int64_t step0 = t.ea[0] * kSubPixel, step1 = t.ea[1] * kSubPixel, step2 = t.ea[2] * kSubPixel;
-        for (int y = by0; y <= by1; ++y) {
-          const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
-          std::int64_t e0 = t.ea[0] * X0 + t.eb[0] * Y + t.ec[0];
-          std::int64_t e1 = t.ea[1] * X0 + t.eb[1] * Y + t.ec[1];
-          std::int64_t e2 = t.ea[2] * X0 + t.eb[2] * Y + t.ec[2];
-          const float zRow = t.zRef + t.zdy * (float(y) + 0.5f - t.yRef);
-          float* depthRow = &s.depth[std::size_t(y - y0) * kTileSize];
-          std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
-          for (int x = bx0; x <= bx1; ++x) {
-            if ((e0 | e1 | e2) >= 0) {
-              const float z = zRow + t.zdx * (float(x) + 0.5f - t.xRef);
-              if (z < depthRow[x - x0]) {
-                depthRow[x - x0] = z;
-                idRow[x - x0] = tag;
-              }
-            }
-            e0 += step0;
-            e1 += step1;
-            e2 += step2;
-          }
-        }
+        (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, x0, y0, s.depth.data(), s.id.data(), tag);
       }
     }
 
-    // Resolve: shade each visible pixel once.
+    // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
     const glm::vec4& bg = scene.image.background;
-    const std::uint8_t bgc[4] = {encode<kSrgb>(bg.r), encode<kSrgb>(bg.g), encode<kSrgb>(bg.b), toUnorm8(bg.a)};
+    const std::uint32_t bgPacked = pack(encode<kSrgb>(bg.r), encode<kSrgb>(bg.g), encode<kSrgb>(bg.b), toUnorm8(bg.a));
     const bool twoSide = scene.lightModel.twoSide;
     for (int y = y0; y < y1; ++y) {
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
-      std::uint8_t* dst = out.pixel(x0, y);
-      for (int x = x0; x < x1; ++x, dst += 4) {
+      std::uint8_t* rowOut = out.pixel(0, y);
+      for (int x = x0; x < x1;) {
         const std::uint32_t tag = idRow[x - x0];
+        int end = x + 1;
+        while (end < x1 && idRow[end - x0] == tag) ++end;
+        const int n = end - x;
+        std::uint8_t* dst = rowOut + std::size_t(x) * 4;
         if (tag == kNoTriangle) {
-          std::memcpy(dst, bgc, 4);
-          continue;
+          fillSpan(dst, n, bgPacked);
+        } else {
+          const Tri& t = chunks[tag >> 16].tris[tag & 0xFFFF];
+          const ObjectState& st = objects[t.object];
+          const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
+          if (st.shading == Shading::Flat) {
+            fillSpan(dst, n, t.flatPacked);
+          } else if (st.shading == Shading::Gouraud) {
+            const Tri::Plane* colour = &t.var[(t.back && twoSide) ? 4 : 0];
+            if constexpr (kSrgb) {
+              for (int i = 0; i < n; ++i, dst += 4) {
+                const float fx = float(x + i) + xOff;
+                const float w = 1.0f / t.invW.at(fx, fy);
+                for (int k = 0; k < 3; ++k) dst[k] = encode<true>(colour[k].at(fx, fy) * w);
+                dst[3] = toUnorm8(colour[3].at(fx, fy) * w);
+              }
+            } else {
+              gouraudSpan(t.invW, colour, x, n, xOff, fy, dst);
+            }
+          } else {
+            const bool useBack = t.back && twoSide;
+            const PreparedMaterial& material = useBack ? st.back : st.front;
+            for (int i = 0; i < n; ++i, dst += 4) {
+              // Phong: light the fragment with the interpolated, renormalized normal.
+              const float fx = float(x + i) + xOff;
+              const float w = 1.0f / t.invW.at(fx, fy);
+              glm::vec3 p, nrm;
+              for (int k = 0; k < 3; ++k) {
+                p[k] = t.var[kPhongPos + k].at(fx, fy) * w;
+                nrm[k] = t.var[kPhongNormal + k].at(fx, fy) * w;
+              }
+              float len = glm::length(nrm);
+              nrm = len > 0.0f ? nrm / len : glm::vec3(0.0f);
+              glm::vec4 c = combine(shade(lighting, material, p, useBack ? -nrm : nrm));
+              dst[0] = encode<kSrgb>(c.r);
+              dst[1] = encode<kSrgb>(c.g);
+              dst[2] = encode<kSrgb>(c.b);
+              dst[3] = toUnorm8(c.a);
+            }
+          }
         }
-        const Tri& t = chunks[tag >> 16].tris[tag & 0xFFFF];
-        const ObjectState& st = objects[t.object];
-        if (st.shading == Shading::Flat) {
-          for (int k = 0; k < 3; ++k) dst[k] = encode<kSrgb>(t.flat[k]);
-          dst[3] = toUnorm8(t.flat[3]);
-          continue;
-        }
-        // Perspective-correct barycentrics (§3.5.1, eq. 3.9) from the exact edge functions.
-        const std::int64_t X = std::int64_t(x) * kSubPixel + kHalfPixel, Y = std::int64_t(y) * kSubPixel + kHalfPixel;
-        float w[3];
-        for (int i = 0; i < 3; ++i)
-          w[i] = float(t.ea[i] * X + t.eb[i] * Y + t.ec[i] + t.bias[i]) * t.invArea * t.invW[i];
-        const float inv = 1.0f / (w[0] + w[1] + w[2]);
-        w[0] *= inv;
-        w[1] *= inv;
-        w[2] *= inv;
-        if (st.shading == Shading::Gouraud) {
-          const int base = (t.back && twoSide) ? 4 : 0;
-          for (int k = 0; k < 3; ++k)
-            dst[k] = encode<kSrgb>(w[0] * t.var[0][base + k] + w[1] * t.var[1][base + k] + w[2] * t.var[2][base + k]);
-          dst[3] = toUnorm8(w[0] * t.var[0][base + 3] + w[1] * t.var[1][base + 3] + w[2] * t.var[2][base + 3]);
-          continue;
-        }
-        // Phong: light the fragment with the interpolated, renormalized normal.
-        glm::vec3 p, n;
-        for (int k = 0; k < 3; ++k) {
-          p[k] = w[0] * t.var[0][kPhongPos + k] + w[1] * t.var[1][kPhongPos + k] + w[2] * t.var[2][kPhongPos + k];
-          n[k] = w[0] * t.var[0][kPhongNormal + k] + w[1] * t.var[1][kPhongNormal + k] + w[2] * t.var[2][kPhongNormal + k];
-        }
-        float len = glm::length(n);
-        n = len > 0.0f ? n / len : glm::vec3(0.0f);
-        const bool useBack = t.back && twoSide;
-        glm::vec4 c = combine(shade(lighting, useBack ? st.back : st.front, p, useBack ? -n : n));
-        dst[0] = encode<kSrgb>(c.r);
-        dst[1] = encode<kSrgb>(c.g);
-        dst[2] = encode<kSrgb>(c.b);
-        dst[3] = toUnorm8(c.a);
+        x = end;
       }
     }
   }

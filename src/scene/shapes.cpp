@@ -3,6 +3,7 @@
 #include <glint/error.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <unordered_map>
@@ -134,6 +135,29 @@ Mesh makePlane(glm::vec2 size, int segments) {
     for (int i = 0; i < segments; ++i) {
       std::uint32_t a = std::uint32_t(j * n + i), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
       m.indices.insert(m.indices.end(), {a, b, d, a, d, c});  // counter-clockwise seen from +z
+    }
+  return m;
+}
+
+Mesh makeTorus(float majorRadius, float minorRadius, int wraps, int segments) {
+  GLINT_CHECK(wraps >= 3 && segments >= 3);
+  Mesh m;
+  const double twoPi = 6.283185307179586;
+  for (int i = 0; i < wraps; ++i) {
+    double u = twoPi * i / wraps;
+    for (int j = 0; j < segments; ++j) {
+      double v = twoPi * j / segments;
+      glm::dvec3 n(std::cos(u) * std::cos(v), std::sin(u) * std::cos(v), std::sin(v));
+      glm::dvec3 centre(std::cos(u) * majorRadius, std::sin(u) * majorRadius, 0.0);
+      m.positions.push_back(glm::vec3(centre + double(minorRadius) * n));
+      m.normals.push_back(glm::vec3(n));
+    }
+  }
+  for (int i = 0; i < wraps; ++i)
+    for (int j = 0; j < segments; ++j) {
+      auto at = [&](int a, int b) { return std::uint32_t((a % wraps) * segments + (b % segments)); };
+      std::uint32_t p00 = at(i, j), p10 = at(i + 1, j), p01 = at(i, j + 1), p11 = at(i + 1, j + 1);
+      m.indices.insert(m.indices.end(), {p00, p10, p11, p00, p11, p01});  // outward, counter-clockwise
     }
   return m;
 }

@@ -26,7 +26,11 @@ EyeLight resolveLight(const Light& light, const glm::mat4& eyeFromWorld) {
   e.spotDirection = glm::normalize(glm::mat3(eyeFromLight) * light.spotDirection);
   e.spot = light.spotCutoff != 180.0f;
   e.spotExponent = light.spotExponent;
-  e.cosCutoff = e.spot ? float(std::cos(double(light.spotCutoff) * glm::pi<double>() / 180.0)) : -1.0f;
+  // cos(90 degrees) is exactly 0, which the rounded pi/2 would miss; t >= cos(cutoff) must then
+  // include the boundary (§2.14.1, eq. 2.3).
+  e.cosCutoff = !e.spot ? -1.0f
+                : light.spotCutoff == 90.0f ? 0.0f
+                                            : float(std::cos(double(light.spotCutoff) * glm::pi<double>() / 180.0));
   e.attenuation = light.attenuation;
   e.attenuated = !e.directional && light.attenuation != glm::vec3(1.0f, 0.0f, 0.0f);
   e.ambient = light.ambient;
