@@ -429,3 +429,29 @@ TEST(RasterImage, SrgbEncodingAppliesTheTransferFunction) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+TEST(RasterLights, MoreThanEightLightsAllContribute) {
+  // 20 directional lights along +z, each with diffuse 0.03: n.L = 1 gives 20 * 0.03 * 1.0 = 0.6
+  // (material diffuse 1, no ambient anywhere) -> 0.6 * 255 + 0.5 = 153.5 -> 153.
+  Scene s = pixelScene(8, 8);
+  for (int i = 0; i < 20; ++i) {
+    Light l;
+    l.position = {0, 0, 1, 0};
+    l.diffuse = {0.03f, 0.03f, 0.03f, 1};
+    l.specular = {0, 0, 0, 1};
+    s.lights.push_back(l);
+  }
+  Material m;
+  m.ambient = {0, 0, 0, 1};
+  m.diffuse = {1, 1, 1, 1};
+  addTriangles(s, {{-1, -1, 0}, {20, -1, 0}, {-1, 20, 0}}, m, Shading::Gouraud);
+  EXPECT_EQ(px(rasterize(s), 2, 2)[0], 153);
+  s.lights[7].enabled = false;  // 19 lights: 0.57 * 255 + 0.5 = 145.85 -> 145
+  EXPECT_EQ(px(rasterize(s), 2, 2)[0], 145);
+}
+
+}  // namespace
+}  // namespace glint
