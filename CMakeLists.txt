@@ -18,8 +18,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 # Float results must not depend on the compiler contracting a*b+c differently per call site.
 add_compile_options(-ffp-contract=off)
-# Lets the compiler if-convert (and so vectorize) float selects; results stay IEEE-exact.
-add_compile_options(-fno-trapping-math)
+# Let the compiler if-convert (and so vectorize) float selects and inline sqrt and lrint; results
+# stay IEEE-exact (these only drop floating-point traps and errno).
+add_compile_options(-fno-trapping-math -fno-math-errno)
 
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)

@@ -339,10 +339,13 @@ struct RasterRenderer::Impl {
       std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
       t.ea[i] = -dy;
       t.eb[i] = dx;
-      // Top-left rule in image space (y down) for a positive-area triangle: a top edge is
-      // horizontal with the interior below (dx > 0); a left edge goes up (dy < 0).
-      bool topLeft = dy < 0 || (dy == 0 && dx > 0);
-      t.ec[i] = -(t.ea[i] * X[a] + t.eb[i] * Y[a]) - (topLeft ? 0 : 1);
+      // Fill rule, as Mesa's rasterizers apply it to OpenGL window coordinates (measured by
+      // tests/mesa/fill_rule_test.cpp): a pixel centre exactly on an edge belongs to the triangle
+      // when the edge is a left edge or a horizontal edge with the interior at larger GL y (below
+      // it in window space, above it in this image space). For a positive-area triangle in image
+      // space a left edge goes up (dy < 0); that horizontal edge runs leftwards (dx < 0).
+      const bool owns = dy < 0 || (dy == 0 && dx < 0);
+      t.ec[i] = -(t.ea[i] * X[a] + t.eb[i] * Y[a]) - (owns ? 0 : 1);
     }
     t.small = maxXf - minXf < kSmallExtent * kSubPixel && maxYf - minYf < kSmallExtent * kSubPixel;
     t.minX = int(pminX);

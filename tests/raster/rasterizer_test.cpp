@@ -114,7 +114,7 @@ TEST(RasterFillRule, EdgeThroughPixelCentresIsOwnedByExactlyOneTriangle) {
   }
 }
 
-TEST(RasterFillRule, DiagonalOwnershipFollowsTopLeftRule) {
+TEST(RasterFillRule, DiagonalBelongsToTheTriangleWhoseLeftEdgeItIs) {
   // Square split along the diagonal (0.5,0.5)-(12.5,12.5) in GL window space; which triangle owns
   // the pixel centres on the diagonal is checked by colour.
   Scene s = pixelScene(14, 14);
@@ -123,12 +123,24 @@ TEST(RasterFillRule, DiagonalOwnershipFollowsTopLeftRule) {
   Image img = rasterize(s);
   // Pixel k (GL row k) has centre (k+0.5, k+0.5) on the diagonal. In image space (y down) the
   // diagonal runs from bottom-left to top-right; for the lower-right (red) triangle it is a left
-  // edge, so under the top-left rule red owns those centres.
+  // edge, so under the left-edge rule red owns those centres.
   for (int k = 1; k < 12; ++k) {
     const std::uint8_t* p = px(img, k, 13 - k);
     EXPECT_EQ(p[0], 255) << k;
     EXPECT_EQ(p[1], 0) << k;
   }
+}
+
+TEST(RasterFillRule, HorizontalEdgesOwnTheirCentresOnlyWithTheInteriorAbove) {
+  // A square whose horizontal edges pass through pixel centres: bottom edge y = 2.5, top edge
+  // y = 8.5 (GL window space, y up), vertical edges between centres. With OpenGL's convention as
+  // Mesa applies it, the bottom edge (interior at larger y) owns row 2 and the top edge does not
+  // own row 8: rows 2..7 are covered.
+  Scene s = pixelScene(12, 12);
+  addTriangles(s, {{2, 2.5f, 0}, {9, 2.5f, 0}, {9, 8.5f, 0}, {2, 2.5f, 0}, {9, 8.5f, 0}, {2, 8.5f, 0}}, emissive({1, 1, 1}));
+  Image img = rasterize(s);
+  for (int glY = 0; glY < 12; ++glY)
+    EXPECT_EQ(px(img, 5, 11 - glY)[0], (glY >= 2 && glY <= 7) ? 255 : 0) << "GL row " << glY;
 }
 
 TEST(RasterFlat, ProvokingVertexIsTheLastVertex) {
