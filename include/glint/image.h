@@ -1,6 +1,7 @@
 // An 8-bit RGBA image, top row first, as written to PNG.
 #pragma once
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace glint {
@@ -18,10 +19,15 @@ struct Image {
   }
 };
 
-// Float colour in [0,1] to an 8-bit value, rounded to nearest (as Mesa's unorm conversion).
+// Float colour to an 8-bit value: clamped to [0,1], then rounded to nearest with ties to even,
+// exactly as Mesa converts (util's float_to_ubyte): c * 255/256 + 2^15 has a float spacing of
+// 1/256, so the hardware's round-to-nearest-even leaves round(c * 255) in the low mantissa bits.
 inline std::uint8_t toUnorm8(float c) {
-  c = c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
-  return static_cast<std::uint8_t>(c * 255.0f + 0.5f);
+  c = !(c > 0.0f) ? 0.0f : (c > 1.0f ? 1.0f : c);  // NaN becomes 0
+  float f = c * (255.0f / 256.0f) + 32768.0f;
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  return static_cast<std::uint8_t>(bits & 0xFFu);
 }
 
 // The sRGB transfer function (IEC 61966-2-1) for a linear value in [0,1].

@@ -23,7 +23,7 @@ using json = nlohmann::json;
 constexpr int kMaxImageSize = 16384;
 constexpr std::size_t kMaxLights = 4096;
 constexpr std::size_t kMaxObjects = 65535;
-constexpr std::uint64_t kMaxTriangles = 50'000'000;  // whole scene, checked before building meshes
+constexpr std::uint64_t kMaxTriangles = 10'000'000;  // whole scene (about 3 GB to render), checked before building meshes
 constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
 
 std::string fmtNumber(double v) {

@@ -29,7 +29,13 @@ constexpr int kSubPixelBits = 8;  // 8 bits of sub-pixel precision, as Mesa's ra
 constexpr std::int64_t kSubPixel = 1 << kSubPixelBits;
 constexpr std::int64_t kHalfPixel = kSubPixel / 2;
 constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
-constexpr int kChunkTriangles = 1024;  // input triangles per primitive-stage work item
+// Primitive-stage work items: runs of at least kChunkTriangles input triangles (across objects),
+// at most kMaxChunks of them, each binning into its own per-tile lists. The tile stage walks the
+// chunks in order, so triangles keep their submission order whatever the chunking.
+constexpr std::size_t kChunkTriangles = 1024;
+constexpr std::size_t kMaxChunks = 64;
+constexpr int kChunkTagShift = 26;  // tag = chunk << 26 | index within the chunk
+constexpr std::uint32_t kLocalMask = (1u << kChunkTagShift) - 1;
 constexpr int kChunkVertices = 4096;
 
 // Varying layouts. Flat and Gouraud: front colour RGBA in 0..3, back colour in 4..7 (two-sided).
@@ -70,10 +76,9 @@ struct Tri {
 };
 
 struct Chunk {
-  int object;
-  std::size_t firstTriangle, endTriangle;
+  std::size_t firstTriangle, endTriangle;  // global input triangle range
   std::vector<Tri> tris;
-  std::vector<std::vector<std::uint16_t>> bins;  // per tile: indices into tris, in order
+  std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into tris, in order
 };
 
 inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {  // b > 0
@@ -181,8 +186,7 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Pl
     std::uint32_t v = 0;
     for (int k = 0; k < 4; ++k) {
       const float c = ((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w;
-      const float clamped = std::min(std::max(c, 0.0f), 1.0f);
-      v |= std::uint32_t(int(clamped * 255.0f + 0.5f)) << (8 * k);
+      v |= std::uint32_t(toUnorm8(c)) << (8 * k);
     }
     std::memcpy(dst + 4 * i, &v, 4);
   }
@@ -196,6 +200,7 @@ struct RasterRenderer::Impl {
   int width, height, tilesX, tilesY;
   LightingState lighting;
   std::vector<ObjectState> objects;
+  std::vector<std::size_t> objectFirstTriangle;  // global index of each object's first triangle
   std::vector<Chunk> chunks;
   struct VertexItem {
     int object;
@@ -223,6 +228,7 @@ struct RasterRenderer::Impl {
     lighting = makeLightingState(scene, eyeFromWorld);
     const bool twoSide = scene.lightModel.twoSide;
 
+    std::size_t totalTriangles = 0;
     objects.resize(scene.objects.size());
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       const Object& o = scene.objects[i];
@@ -241,15 +247,17 @@ struct RasterRenderer::Impl {
       st.var.resize(nv * std::size_t(st.varyings));
       for (std::size_t b = 0; b < nv; b += kChunkVertices)
         vertexItems.push_back({int(i), b, std::min(nv, b + kChunkVertices)});
-      std::size_t nt = st.mesh ? st.mesh->triangleCount() : 0;
-      for (std::size_t b = 0; b < nt; b += kChunkTriangles) {
-        Chunk c;
-        c.object = int(i);
-        c.firstTriangle = b;
-        c.endTriangle = std::min(nt, b + kChunkTriangles);
-        c.bins.resize(std::size_t(tilesX) * std::size_t(tilesY));
-        chunks.push_back(std::move(c));
-      }
+      objectFirstTriangle.push_back(totalTriangles);
+      totalTriangles += st.mesh ? st.mesh->triangleCount() : 0;
+    }
+    const std::size_t chunkSize = std::max(kChunkTriangles, (totalTriangles + kMaxChunks - 1) / kMaxChunks);
+    GLINT_CHECK(chunkSize * 7 <= kLocalMask);  // a clipped triangle fans into at most 7
+    for (std::size_t b = 0; b < totalTriangles; b += chunkSize) {
+      Chunk c;
+      c.firstTriangle = b;
+      c.endTriangle = std::min(totalTriangles, b + chunkSize);
+      c.bins.resize(std::size_t(tilesX) * std::size_t(tilesY));
+      chunks.push_back(std::move(c));
     }
     GLINT_CHECK(objects.size() < 65536);
     scratch.resize(std::size_t(threads));
@@ -330,7 +338,6 @@ struct RasterRenderer::Impl {
     std::int64_t pminY = std::max<std::int64_t>(0, -floorDiv(-(minYf - kHalfPixel), kSubPixel));
     std::int64_t pmaxY = std::min<std::int64_t>(height - 1, floorDiv(maxYf - kHalfPixel, kSubPixel));
     if (pminX > pmaxX || pminY > pmaxY) return;
-    if (chunk.tris.size() >= 65535) return;  // cannot happen: 1024 input triangles clip to < 8192
 
     Tri t;
     for (int i = 0; i < 3; ++i) {
@@ -379,7 +386,7 @@ struct RasterRenderer::Impl {
       t.flatPacked = srgb ? pack(encode<true>(c[0]), encode<true>(c[1]), encode<true>(c[2]), toUnorm8(c[3]))
                           : pack(encode<false>(c[0]), encode<false>(c[1]), encode<false>(c[2]), toUnorm8(c[3]));
     }
-    const std::uint16_t local = std::uint16_t(chunk.tris.size());
+    const std::uint32_t local = std::uint32_t(chunk.tris.size());
     chunk.tris.push_back(t);
     const int tx0 = t.minX / kTileSize, tx1 = t.maxX / kTileSize;
     const int ty0 = t.minY / kTileSize, ty1 = t.maxY / kTileSize;
@@ -390,10 +397,15 @@ struct RasterRenderer::Impl {
   void primitiveStage(Chunk& chunk) {
     chunk.tris.clear();
     for (auto& b : chunk.bins) b.clear();
-    const ObjectState& st = objects[std::size_t(chunk.object)];
-    const Mesh& mesh = *st.mesh;
-    const int nvar = st.varyings;
-    for (std::size_t t = chunk.firstTriangle; t < chunk.endTriangle; ++t) {
+    // The object holding the chunk's first triangle, then the following ones in order.
+    std::size_t obj = std::size_t(std::upper_bound(objectFirstTriangle.begin(), objectFirstTriangle.end(), chunk.firstTriangle) -
+                                  objectFirstTriangle.begin()) - 1;
+    for (std::size_t g = chunk.firstTriangle; g < chunk.endTriangle; ++g) {
+      while (obj + 1 < objects.size() && g >= objectFirstTriangle[obj + 1]) ++obj;
+      const ObjectState& st = objects[obj];
+      const Mesh& mesh = *st.mesh;
+      const int nvar = st.varyings;
+      const std::size_t t = g - objectFirstTriangle[obj];
       const std::uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
       // Flat shading: the provoking vertex is the last of each independent triangle (§2.14.7).
       const float* flatFront = &st.var[std::size_t(i2) * std::size_t(nvar)];
@@ -427,11 +439,11 @@ struct RasterRenderer::Impl {
     // Visibility: nearest triangle per pixel, depth test LESS, in submission order.
     for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
       const Chunk& chunk = chunks[ci];
-      for (std::uint16_t local : chunk.bins[std::size_t(tile)]) {
+      for (std::uint32_t local : chunk.bins[std::size_t(tile)]) {
         const Tri& t = chunk.tris[local];
         const int bx0 = std::max(t.minX, x0), bx1 = std::min(t.maxX, x1 - 1);
         const int by0 = std::max(t.minY, y0), by1 = std::min(t.maxY, y1 - 1);
-        const std::uint32_t tag = (std::uint32_t(ci) << 16) | local;
+        const std::uint32_t tag = (std::uint32_t(ci) << kChunkTagShift) | local;
         (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, x0, y0, s.depth.data(), s.id.data(), tag);
       }
     }
@@ -452,7 +464,7 @@ struct RasterRenderer::Impl {
         if (tag == kNoTriangle) {
           fillSpan(dst, n, bgPacked);
         } else {
-          const Tri& t = chunks[tag >> 16].tris[tag & 0xFFFF];
+          const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
           if (st.shading == Shading::Flat) {

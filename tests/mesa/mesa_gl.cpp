@@ -1,0 +1,472 @@
+#include "mesa_gl.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace glint::mesa {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::runtime_error("mesa: " + what); }
+
+std::string eglErrorName(EGLint e) {
+  switch (e) {
+    case EGL_SUCCESS: return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    default: return "EGL error 0x" + [&] {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%x", unsigned(e));
+      return std::string(buf);
+    }();
+  }
+}
+
+[[noreturn]] void failEgl(const std::string& what) { fail(what + " failed (" + eglErrorName(eglGetError()) + ")"); }
+
+void checkGl(const char* where) {
+  GLenum e = glGetError();
+  if (e == GL_NO_ERROR) return;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "0x%04x", unsigned(e));
+  std::string msg = std::string("GL error ") + buf + " after " + where;
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  fail(msg);
+}
+
+bool hasExtension(const char* list, const char* name) {
+  if (!list) return false;
+  const std::size_t n = std::strlen(name);
+  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += n)
+    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
+  return false;
+}
+
+void material(GLenum face, const Material& m) {
+  glMaterialfv(face, GL_AMBIENT, glm::value_ptr(m.ambient));
+  glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(m.diffuse));
+  glMaterialfv(face, GL_SPECULAR, glm::value_ptr(m.specular));
+  glMaterialfv(face, GL_EMISSION, glm::value_ptr(m.emission));
+  glMaterialf(face, GL_SHININESS, m.shininess);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Context
+
+struct MesaContext::Impl {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  GLuint fbo = 0, color = 0, depth = 0;
+  int width = 0, height = 0;
+
+  void makeCurrent() const {
+    if (eglGetCurrentContext() != context && !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context))
+      failEgl("eglMakeCurrent");
+  }
+};
+
+MesaContext::MesaContext() : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (!hasExtension(clientExt, "EGL_MESA_platform_surfaceless"))
+    fail("EGL_MESA_platform_surfaceless is not available (is libegl-mesa0 installed?)");
+  auto getPlatformDisplay =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (!getPlatformDisplay) fail("eglGetPlatformDisplayEXT is not available");
+  s.display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (s.display == EGL_NO_DISPLAY) failEgl("eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)");
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(s.display, &major, &minor)) failEgl("eglInitialize");
+  if (!hasExtension(eglQueryString(s.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context"))
+    fail("EGL_KHR_surfaceless_context is not available");
+  if (!eglBindAPI(EGL_OPENGL_API)) failEgl("eglBindAPI(EGL_OPENGL_API)");
+
+  const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                  EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
+                                  EGL_DEPTH_SIZE, 24, EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint count = 0;
+  if (!eglChooseConfig(s.display, configAttribs, &config, 1, &count)) failEgl("eglChooseConfig");
+  if (count == 0) fail("no EGL config with OpenGL, pbuffer, RGBA8 and 24-bit depth");
+  // A compatibility profile: legacy glLight/glMaterial/feedback need it (a core profile has none).
+  const EGLint contextAttribs[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
+                                   EGL_NONE};
+  s.context = eglCreateContext(s.display, config, EGL_NO_CONTEXT, contextAttribs);
+  if (s.context == EGL_NO_CONTEXT) failEgl("eglCreateContext (compatibility profile)");
+  s.makeCurrent();
+}
+
+MesaContext::~MesaContext() {
+  Impl& s = *impl_;
+  if (s.context != EGL_NO_CONTEXT) {
+    s.makeCurrent();
+    if (s.fbo) glDeleteFramebuffers(1, &s.fbo);
+    if (s.color) glDeleteRenderbuffers(1, &s.color);
+    if (s.depth) glDeleteRenderbuffers(1, &s.depth);
+    eglMakeCurrent(s.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(s.display, s.context);
+  }
+  if (s.display != EGL_NO_DISPLAY) eglTerminate(s.display);
+}
+
+MesaContext& MesaContext::instance() {
+  static MesaContext context;
+  return context;
+}
+
+void MesaContext::bindFramebuffer(int width, int height) {
+  Impl& s = *impl_;
+  s.makeCurrent();
+  if (width <= 0 || height <= 0) fail("framebuffer size must be positive");
+  GLint maxSize = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
+  if (width > maxSize || height > maxSize)
+    fail("image size " + std::to_string(width) + "x" + std::to_string(height) + " exceeds GL_MAX_RENDERBUFFER_SIZE " +
+         std::to_string(maxSize));
+  if (!s.fbo || s.width != width || s.height != height) {
+    if (!s.fbo) {
+      glGenFramebuffers(1, &s.fbo);
+      glGenRenderbuffers(1, &s.color);
+      glGenRenderbuffers(1, &s.depth);
+    }
+    glBindRenderbuffer(GL_RENDERBUFFER, s.color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, s.depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, s.color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, s.depth);
+    GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) fail("framebuffer incomplete");
+    s.width = width;
+    s.height = height;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
+  glDrawBuffer(GL_COLOR_ATTACHMENT0);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  checkGl("framebuffer set-up");
+}
+
+void MesaContext::readPixelsRaw(std::uint8_t* dst) const {
+  const Impl& s = *impl_;
+  s.makeCurrent();
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, dst);
+  checkGl("glReadPixels");
+}
+
+Image MesaContext::readPixels() const {
+  const Impl& s = *impl_;
+  Image bottomUp(s.width, s.height);
+  readPixelsRaw(bottomUp.rgba.data());
+  // glReadPixels returns the bottom row first; glint::Image holds the top row first.
+  Image out(s.width, s.height);
+  const std::size_t row = std::size_t(s.width) * 4;
+  for (int y = 0; y < s.height; ++y)
+    std::memcpy(out.pixel(0, y), bottomUp.pixel(0, s.height - 1 - y), row);
+  return out;
+}
+
+std::string MesaContext::renderer() const {
+  impl_->makeCurrent();
+  const GLubyte* r = glGetString(GL_RENDERER);
+  return r ? reinterpret_cast<const char*>(r) : "";
+}
+
+std::string MesaContext::version() const {
+  impl_->makeCurrent();
+  const GLubyte* r = glGetString(GL_VERSION);
+  return r ? reinterpret_cast<const char*>(r) : "";
+}
+
+int MesaContext::maxLights() const {
+  impl_->makeCurrent();
+  GLint n = 0;
+  glGetIntegerv(GL_MAX_LIGHTS, &n);
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------
+// State
+
+void checkRepresentable(const Scene& scene, int maxLights) {
+  if (scene.image.width <= 0 || scene.image.height <= 0) fail("image size must be positive");
+  if (scene.image.encoding != Encoding::Linear) fail("only linear encoding is comparable with OpenGL");
+  if (scene.render.reflection != Reflection::BlinnPhong)
+    fail("fixed-function OpenGL has only Blinn-Phong reflection");
+  int enabled = 0;
+  for (const Light& l : scene.lights) enabled += l.enabled ? 1 : 0;
+  if (enabled > maxLights)
+    fail(std::to_string(enabled) + " enabled lights exceed GL_MAX_LIGHTS = " + std::to_string(maxLights));
+  for (const Object& o : scene.objects) {
+    Shading sh = o.shading ? *o.shading : scene.render.shading;
+    if (sh == Shading::Phong) fail("object '" + o.name + "': Phong shading has no fixed-function equivalent");
+    if (o.mesh && o.mesh->normals.size() != o.mesh->positions.size())
+      fail("object '" + o.name + "': mesh normals do not match its positions");
+    if (o.mesh && o.mesh->indices.size() % 3 != 0) fail("object '" + o.name + "': index count is not a multiple of 3");
+  }
+}
+
+void applySceneState(const Scene& scene, int maxLights) {
+  checkRepresentable(scene, maxLights);
+  const int w = scene.image.width, h = scene.image.height;
+  const glm::mat4 eyeFromWorld = scene.camera.eyeFromWorld();
+
+  glViewport(0, 0, w, h);
+  glDepthRange(0.0, 1.0);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_DITHER);  // glint writes exact rounded values; dithering is allowed to perturb them
+  glDisable(GL_BLEND);
+  glDisable(GL_ALPHA_TEST);
+  glDisable(GL_COLOR_MATERIAL);
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_FOG);
+  glDisable(GL_MULTISAMPLE);
+  glDisable(GL_POLYGON_SMOOTH);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixf(glm::value_ptr(scene.camera.clipFromEye(w, h)));
+
+  // Lights: position and spot direction are transformed by the modelview in force at glLight
+  // time (OpenGL 2.1 §2.14.2), so load the frame's matrix times the light's own transform.
+  glMatrixMode(GL_MODELVIEW);
+  for (int i = 0; i < maxLights; ++i) glDisable(GLenum(GL_LIGHT0 + i));
+  int index = 0;
+  for (const Light& l : scene.lights) {
+    if (!l.enabled) continue;
+    const GLenum id = GLenum(GL_LIGHT0 + index++);
+    const glm::mat4 frame = l.frame == LightFrame::World ? eyeFromWorld : glm::mat4(1.0f);
+    glLoadMatrixf(glm::value_ptr(frame * l.transform));
+    glLightfv(id, GL_POSITION, glm::value_ptr(l.position));
+    glLightfv(id, GL_SPOT_DIRECTION, glm::value_ptr(l.spotDirection));
+    glLightfv(id, GL_AMBIENT, glm::value_ptr(l.ambient));
+    glLightfv(id, GL_DIFFUSE, glm::value_ptr(l.diffuse));
+    glLightfv(id, GL_SPECULAR, glm::value_ptr(l.specular));
+    glLightf(id, GL_SPOT_EXPONENT, l.spotExponent);
+    glLightf(id, GL_SPOT_CUTOFF, l.spotCutoff);
+    glLightf(id, GL_CONSTANT_ATTENUATION, l.attenuation.x);
+    glLightf(id, GL_LINEAR_ATTENUATION, l.attenuation.y);
+    glLightf(id, GL_QUADRATIC_ATTENUATION, l.attenuation.z);
+    glEnable(id);
+  }
+  glLoadIdentity();
+  checkGl("glLight");
+
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, glm::value_ptr(scene.lightModel.ambient));
+  glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, scene.lightModel.localViewer ? GL_TRUE : GL_FALSE);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, scene.lightModel.twoSide ? GL_TRUE : GL_FALSE);
+  glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, scene.lightModel.colorControl == ColorControl::SeparateSpecular
+                                                  ? GL_SEPARATE_SPECULAR_COLOR
+                                                  : GL_SINGLE_COLOR);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_NORMALIZE);  // glint renormalizes every transformed normal
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  const glm::vec4& bg = scene.image.background;
+  glClearColor(bg.r, bg.g, bg.b, bg.a);
+  glClearDepth(1.0);
+
+  glFrontFace(GL_CCW);
+  switch (scene.render.cull) {
+    case Cull::None: glDisable(GL_CULL_FACE); break;
+    case Cull::Back:
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+      break;
+    case Cull::Front:
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_FRONT);
+      break;
+  }
+  // Flat shading takes the last vertex of each triangle (the GL default provoking vertex).
+  glProvokingVertex(GL_LAST_VERTEX_CONVENTION);
+  checkGl("scene state");
+}
+
+void applyObjectState(const Scene& scene, const Object& object) {
+  const glm::mat4 eyeFromObject = scene.camera.eyeFromWorld() * object.worldFromObject;
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixf(glm::value_ptr(eyeFromObject));
+  material(GL_FRONT, object.material);
+  material(GL_BACK, object.back());
+  const Shading shading = object.shading ? *object.shading : scene.render.shading;
+  glShadeModel(shading == Shading::Flat ? GL_FLAT : GL_SMOOTH);
+  checkGl("object state");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Buffers
+
+struct SceneBuffers::MeshBuffers {
+  GLuint positions = 0, normals = 0, indices = 0;
+  GLsizei count = 0;
+  ~MeshBuffers() {
+    const GLuint b[3] = {positions, normals, indices};
+    glDeleteBuffers(3, b);
+  }
+};
+
+SceneBuffers::SceneBuffers(const Scene& scene) {
+  std::map<const Mesh*, std::shared_ptr<MeshBuffers>> uploaded;  // meshes shared between objects go up once
+  for (const Object& o : scene.objects) {
+    const Mesh* mesh = o.mesh.get();
+    if (!mesh || mesh->indices.empty()) {
+      perObject_.push_back(nullptr);
+      continue;
+    }
+    auto& buf = uploaded[mesh];
+    if (!buf) {
+      if (mesh->normals.size() != mesh->positions.size()) fail("object '" + o.name + "': normals do not match positions");
+      buf = std::make_shared<MeshBuffers>();
+      glGenBuffers(1, &buf->positions);
+      glGenBuffers(1, &buf->normals);
+      glGenBuffers(1, &buf->indices);
+      glBindBuffer(GL_ARRAY_BUFFER, buf->positions);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->positions.size() * sizeof(glm::vec3)), mesh->positions.data(),
+                   GL_STATIC_DRAW);
+      glBindBuffer(GL_ARRAY_BUFFER, buf->normals);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->normals.size() * sizeof(glm::vec3)), mesh->normals.data(),
+                   GL_STATIC_DRAW);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)),
+                   mesh->indices.data(), GL_STATIC_DRAW);
+      buf->count = GLsizei(mesh->indices.size() / 3 * 3);
+      glBindBuffer(GL_ARRAY_BUFFER, 0);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+      checkGl("buffer upload");
+    }
+    perObject_.push_back(buf);
+  }
+}
+
+SceneBuffers::~SceneBuffers() = default;
+
+void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  for (std::size_t i = 0; i < scene.objects.size() && i < perObject_.size(); ++i) {
+    const MeshBuffers* buf = perObject_[i].get();
+    if (!buf) continue;
+    applyObjectState(scene, scene.objects[i]);
+    if (passThrough) glPassThrough(GLfloat(i));
+    glBindBuffer(GL_ARRAY_BUFFER, buf->positions);
+    glVertexPointer(3, GL_FLOAT, 0, nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, buf->normals);
+    glNormalPointer(GL_FLOAT, 0, nullptr);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
+    glDrawElements(GL_TRIANGLES, buf->count, GL_UNSIGNED_INT, nullptr);
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisableClientState(GL_NORMAL_ARRAY);
+  checkGl("draw");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Entry points
+
+void clearFrame() { glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT); }
+void finishFrame() { glFinish(); }
+
+Image renderWithMesa(const Scene& scene) {
+  MesaContext& ctx = MesaContext::instance();
+  const int maxLights = ctx.maxLights();
+  checkRepresentable(scene, maxLights);
+  ctx.bindFramebuffer(scene.image.width, scene.image.height);
+  applySceneState(scene, maxLights);
+  SceneBuffers buffers(scene);
+  clearFrame();
+  buffers.draw(scene);
+  finishFrame();
+  return ctx.readPixels();
+}
+
+std::vector<FeedbackPolygon> feedbackPolygons(const Scene& scene) {
+  MesaContext& ctx = MesaContext::instance();
+  const int maxLights = ctx.maxLights();
+  checkRepresentable(scene, maxLights);
+  ctx.bindFramebuffer(scene.image.width, scene.image.height);
+  applySceneState(scene, maxLights);
+  SceneBuffers buffers(scene);
+
+  // GL_3D_COLOR in RGBA mode: x, y, z then 4 colour values per vertex (OpenGL 2.1 §5.3, Table 5.2).
+  constexpr std::size_t kVertexFloats = 7;
+  std::size_t triangles = 0;
+  for (const Object& o : scene.objects) triangles += o.mesh ? o.mesh->triangleCount() : 0;
+  // A triangle clipped by six planes has at most nine vertices; two floats for token and count.
+  std::vector<GLfloat> buffer((triangles * (2 + 9 * kVertexFloats)) + 2 * scene.objects.size() + 16);
+  if (buffer.size() > std::size_t(0x7fffffff)) fail("scene too large for a feedback buffer");
+  glFeedbackBuffer(GLsizei(buffer.size()), GL_3D_COLOR, buffer.data());
+  glRenderMode(GL_FEEDBACK);
+  buffers.draw(scene, /*passThrough=*/true);
+  const GLint used = glRenderMode(GL_RENDER);
+  checkGl("feedback");
+  if (used < 0) fail("feedback buffer overflow");
+
+  std::vector<FeedbackPolygon> out;
+  std::size_t object = 0;
+  std::size_t i = 0;
+  const std::size_t n = std::size_t(used);
+  auto next = [&]() -> float {
+    if (i >= n) fail("truncated feedback buffer");
+    return buffer[i++];
+  };
+  while (i < n) {
+    const GLenum token = GLenum(next());
+    if (token == GL_PASS_THROUGH_TOKEN) {
+      object = std::size_t(next());
+    } else if (token == GL_POLYGON_TOKEN) {
+      FeedbackPolygon p;
+      p.object = object;
+      const int count = int(next());
+      for (int k = 0; k < count; ++k) {
+        FeedbackVertex v;
+        for (int c = 0; c < 3; ++c) v.window[c] = next();
+        for (int c = 0; c < 4; ++c) v.color[c] = next();
+        p.vertices.push_back(v);
+      }
+      out.push_back(std::move(p));
+    } else {
+      fail("unexpected feedback token " + std::to_string(token));
+    }
+  }
+  return out;
+}
+
+std::vector<glm::vec4> feedbackColors(const Scene& scene, std::vector<glm::vec3>* windowPositions) {
+  std::vector<glm::vec4> colors;
+  if (windowPositions) windowPositions->clear();
+  for (const FeedbackPolygon& p : feedbackPolygons(scene))
+    for (const FeedbackVertex& v : p.vertices) {
+      colors.push_back(v.color);
+      if (windowPositions) windowPositions->push_back(v.window);
+    }
+  return colors;
+}
+
+}  // namespace glint::mesa
