@@ -171,6 +171,26 @@ int cmdCompare(const std::string& a, const std::string& b, int tolerance, double
   return 0;
 }
 
+// Errors are one line: control characters from user text (keys, names, paths) are escaped.
+std::string oneLine(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += char(c);
+    }
+  }
+  return out;
+}
+
+void printError(const std::string& message) { std::fprintf(stderr, "glint: error: %s\n", oneLine(message).c_str()); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -220,7 +240,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "glint: error: %s (see glint --help)\n", e.what());
+    printError(std::string(e.what()) + " (see glint --help)");
     return kExitUsage;
   }
 
@@ -230,13 +250,13 @@ int main(int argc, char** argv) {
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
     if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
   } catch (const glint::Error& e) {
-    std::fprintf(stderr, "glint: error: %s\n", e.what());
+    printError(e.what());
     return e.kind() == ErrorKind::Io ? kExitFailure : kExitUsage;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "glint: error: out of memory\n");
     return kExitFailure;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "glint: error: %s\n", e.what());
+    printError(e.what());
     return kExitFailure;
   }
   return kExitUsage;

@@ -8,6 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -26,11 +27,16 @@ constexpr std::size_t kMaxObjects = 65535;
 constexpr std::uint64_t kMaxTriangles = 10'000'000;  // whole scene (about 3 GB to render), checked before building meshes
 constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
 
+// Shortest text that reads back as the same value: a float the scene held as 0.05 prints "0.05".
 std::string fmtNumber(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+std::string fmtNumber(float v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::string joinNames(std::initializer_list<const char*> names) {
@@ -217,7 +223,7 @@ public:
       fail(path + "/up", "the up vector must not be zero or parallel to the viewing direction");
     if (c.projection == Projection::Perspective) {
       if (j.contains("fovy")) {
-        c.fovy = float(number(j["fovy"], path + "/fovy"));
+        c.fovy = finiteFloat(j["fovy"], path + "/fovy");
         if (!(c.fovy > 0.0f && c.fovy < 180.0f)) fail(path + "/fovy", fmtNumber(c.fovy) + " must be in (0, 180) degrees");
       }
       if (j.contains("aspect")) c.aspect = positive(j["aspect"], path + "/aspect");
@@ -395,6 +401,31 @@ public:
     fail(path + "/type", "unknown shape type \"" + type + "\" (expected one of: sphere, plane, torus, mesh)");
   }
 
+  // Triangles a procedural shape will have; 0 for meshes and for fields that validation will reject.
+  static std::uint64_t plannedTriangles(const json& object) {
+    if (!object.is_object() || !object.contains("shape")) return 0;
+    const json& sh = object["shape"];
+    if (!sh.is_object() || !sh.contains("type") || !sh["type"].is_string()) return 0;
+    auto intField = [&](const char* key, std::uint64_t fallback, std::uint64_t max) -> std::uint64_t {
+      if (!sh.contains(key)) return fallback;
+      const json& v = sh[key];
+      if (!v.is_number()) return 0;
+      double d = v.get<double>();
+      return (d >= 0 && d <= double(max) && d == std::floor(d)) ? std::uint64_t(d) : 0;
+    };
+    const std::string type = sh["type"].get<std::string>();
+    if (type == "sphere") {
+      std::uint64_t base = sh.contains("base") && sh["base"] == "icosahedron" ? 20 : 4;
+      return base << (2 * intField("subdivisions", 4, kMaxSphereSubdivisions));
+    }
+    if (type == "plane") {
+      std::uint64_t n = intField("segments", 1, 4096);
+      return 2 * n * n;
+    }
+    if (type == "torus") return 2 * intField("wraps", 48, 65536) * intField("segments", 24, 65536);
+    return 0;
+  }
+
   void spend(std::uint64_t triangles, const std::string& path, std::uint64_t& budget) const {
     if (triangles > budget)
       fail(path, "the scene would exceed " + std::to_string(kMaxTriangles) + " triangles in all (this shape has " +
@@ -424,6 +455,13 @@ public:
       const json& o = root["objects"];
       if (!o.is_array()) fail("/objects", std::string("expected an array of objects, got ") + typeName(o));
       if (o.size() > kMaxObjects) fail("/objects", std::to_string(o.size()) + " objects is more than the limit of " + std::to_string(kMaxObjects));
+      // The procedural shapes' triangles are counted before any is built, so an absurd scene
+      // fails at once rather than after building its first shapes.
+      std::uint64_t planned = 0;
+      for (const json& oj : o) planned += plannedTriangles(oj);
+      if (planned > kMaxTriangles)
+        fail("/objects", "the scene's shapes need " + std::to_string(planned) + " triangles, more than the limit of " +
+                             std::to_string(kMaxTriangles));
       std::uint64_t budget = kMaxTriangles;
       for (std::size_t i = 0; i < o.size(); ++i) {
         const std::string p = "/objects/" + std::to_string(i);
@@ -503,6 +541,13 @@ json parseStrict(std::string_view text, const std::string& file) {
   };
   try {
     return json::parse(text.begin(), text.end(), cb);
+  } catch (const json::out_of_range& e) {
+    // A number too large for a double (e.g. 1e400): name the value's place in the document.
+    std::string p;
+    for (const Frame& f : stack) p += "/" + (f.array ? std::to_string(f.index) : escapeKey(f.key));
+    std::string what = e.what();
+    std::size_t at = what.find("number overflow");
+    throw Error(file, p.empty() ? "/" : p, at == std::string::npos ? what : what.substr(at));
   } catch (const json::parse_error& e) {
     auto [line, col] = lineColumn(text, e.byte == 0 ? 0 : e.byte - 1);
     std::string what = e.what();

@@ -31,8 +31,10 @@ public:
 
   float number(std::string_view tok, std::size_t line) const {
     float v = 0.0f;
-    auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
-    if (ec != std::errc() || ptr != tok.data() + tok.size())
+    std::string_view digits = tok;
+    if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);  // some exporters write +1.0
+    auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (ec != std::errc() || ptr != digits.data() + digits.size())
       fail(line, "\"" + std::string(tok) + "\" is not a number");
     if (!std::isfinite(v)) fail(line, "\"" + std::string(tok) + "\" is not a finite number");
     return v;

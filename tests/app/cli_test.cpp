@@ -1,0 +1,500 @@
+// The glint command, run as a user runs it: the real binary in a scratch directory, checking exit
+// codes (0 success, 1 render or I/O failure, 2 usage or scene error), one-line error messages,
+// atomic output, the info/bench/compare reports and byte-identical images for any thread count.
+#include <glint/image.h>
+#include <glint/io.h>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSourceDir = GLINT_SOURCE_DIR;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void writeFile(const fs::path& path, std::string_view text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Names of the entries in a directory, sorted.
+std::set<std::string> listDir(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+std::size_t countLines(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
+
+class Cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::path(::testing::TempDir()) / (std::string("glint_") + info->test_suite_name() + "_" + info->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "work");
+    work_ = root_ / "work";
+  }
+
+  // Runs `glint <args>` with the work directory as the current directory; stdout and stderr are
+  // captured outside it, so the work directory holds only what glint wrote.
+  Result glint(const std::string& args) const {
+    const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
+    std::string cmd = "cd " + quote(work_.string()) + " && " + quote(GLINT_BINARY) + " " + args + " >" + quote(out.string()) +
+                      " 2>" + quote(err.string()) + " </dev/null";
+    int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(out);
+    r.err = readFile(err);
+    return r;
+  }
+
+  // A scene file in the work directory; returns its name (relative to the work directory).
+  std::string scene(const std::string& name, std::string_view json) const {
+    writeFile(work_ / name, json);
+    return name;
+  }
+
+  static std::string source(const std::string& rel) { return quote((kSourceDir / rel).string()); }
+
+  fs::path root_, work_;
+};
+
+// An error is reported as exactly one line on stderr, "glint: error: ...".
+::testing::AssertionResult OneErrorLine(const Result& r) {
+  if (r.err.rfind("glint: error: ", 0) != 0)
+    return ::testing::AssertionFailure() << "stderr does not start with \"glint: error: \": \"" << r.err << "\"";
+  if (countLines(r.err) != 1 || r.err.back() != '\n')
+    return ::testing::AssertionFailure() << "stderr is not one line: \"" << r.err << "\"";
+  return ::testing::AssertionSuccess();
+}
+
+bool isPng(const std::string& bytes) { return bytes.size() > 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0; }
+
+constexpr std::string_view kSmallScene = R"({
+  "image": {"width": 48, "height": 32},
+  "lights": [{"position": [1, 1, 1, 0]}],
+  "objects": [{"shape": {"type": "sphere", "subdivisions": 2}, "material": {"diffuse": [0.2, 0.6, 0.9]}}]
+})";
+
+constexpr std::string_view kBadScene = R"({"lights": [{"spot_cutoff": 95}]})";
+
+// --- render ---------------------------------------------------------------------------------------
+
+TEST_F(Cli, RenderWithoutSceneWritesGlintPngInTheCurrentDirectory) {
+  Result r = glint("render");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // stderr is not a terminal: no progress line
+  EXPECT_EQ(listDir(work_), std::set<std::string>{"glint.png"});
+  std::string bytes = readFile(work_ / "glint.png");
+  EXPECT_TRUE(isPng(bytes));
+  glint::Image img = glint::readPng(work_ / "glint.png");
+  EXPECT_EQ(img.width, 960);
+  EXPECT_EQ(img.height, 540);
+}
+
+TEST_F(Cli, RenderOutputPath) {
+  fs::create_directories(work_ / "out");
+  std::string s = scene("small.json", kSmallScene);
+  Result r = glint("render " + s + " -o out/a.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = glint("render " + s + " --output out/b.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(work_ / "glint.png"));
+  EXPECT_EQ(listDir(work_ / "out"), (std::set<std::string>{"a.png", "b.png"}));
+  glint::Image img = glint::readPng(work_ / "out" / "a.png");
+  EXPECT_EQ(img.width, 48);
+  EXPECT_EQ(img.height, 32);
+  EXPECT_EQ(readFile(work_ / "out" / "a.png"), readFile(work_ / "out" / "b.png"));
+  // An absolute output path works from any directory.
+  r = glint("render " + s + " -o " + quote((root_ / "abs.png").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(isPng(readFile(root_ / "abs.png")));
+}
+
+TEST_F(Cli, RenderSizeOverrides) {
+  Result r = glint("render --width 64 --height 36 -o small.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  glint::Image img = glint::readPng(work_ / "small.png");
+  EXPECT_EQ(img.width, 64);
+  EXPECT_EQ(img.height, 36);
+  r = glint("render " + scene("s.json", kSmallScene) + " --width 20 -o w.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  img = glint::readPng(work_ / "w.png");
+  EXPECT_EQ(img.width, 20);
+  EXPECT_EQ(img.height, 32);  // from the scene
+}
+
+// --shading replaces every object's own shading, not just render.shading.
+TEST_F(Cli, ShadingFlagOverridesEveryObject) {
+  std::string mixed = scene("mixed.json", R"({
+    "image": {"width": 64, "height": 48}, "render": {"shading": "gouraud"},
+    "lights": [{"position": [1, 2, 3, 0]}],
+    "objects": [
+      {"shape": {"type": "sphere", "subdivisions": 1}, "shading": "phong", "transform": [{"translate": [-1.1, 0, 0]}],
+       "material": {"specular": [1, 1, 1], "shininess": 20}},
+      {"shape": {"type": "sphere", "subdivisions": 1}, "shading": "gouraud", "transform": [{"translate": [1.1, 0, 0]}],
+       "material": {"specular": [1, 1, 1], "shininess": 20}}]})");
+  std::string flat = scene("flat.json", R"({
+    "image": {"width": 64, "height": 48}, "render": {"shading": "flat"},
+    "lights": [{"position": [1, 2, 3, 0]}],
+    "objects": [
+      {"shape": {"type": "sphere", "subdivisions": 1}, "transform": [{"translate": [-1.1, 0, 0]}],
+       "material": {"specular": [1, 1, 1], "shininess": 20}},
+      {"shape": {"type": "sphere", "subdivisions": 1}, "transform": [{"translate": [1.1, 0, 0]}],
+       "material": {"specular": [1, 1, 1], "shininess": 20}}]})");
+  ASSERT_EQ(glint("render " + mixed + " --shading flat -o a.png").code, 0);
+  ASSERT_EQ(glint("render " + flat + " -o b.png").code, 0);
+  ASSERT_EQ(glint("render " + mixed + " -o c.png").code, 0);
+  EXPECT_EQ(readFile(work_ / "a.png"), readFile(work_ / "b.png"));
+  EXPECT_NE(readFile(work_ / "a.png"), readFile(work_ / "c.png"));
+}
+
+TEST_F(Cli, MeshPathIsRelativeToTheSceneFileNotTheCurrentDirectory) {
+  Result r = glint("render " + source("scenes/mesh.json") + " --width 90 --height 36 -o mesh.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(isPng(readFile(work_ / "mesh.png")));
+}
+
+// --- errors and exit codes ------------------------------------------------------------------------
+
+TEST_F(Cli, BadSceneExits2WithOneLine) {
+  Result r = glint("render " + scene("bad.json", kBadScene));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "glint: error: bad.json: /lights/0/spot_cutoff: 95 is outside [0, 90] and is not 180\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(listDir(work_), std::set<std::string>{"bad.json"});  // no glint.png, no temp file
+  r = glint("info bad.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+  r = glint("bench bad.json --frames 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+}
+
+TEST_F(Cli, SceneErrorsOfEveryKindExit2) {
+  struct Case {
+    const char* json;
+    const char* message;
+  } cases[] = {
+      {"{\n  \"image\": {,}\n}", "glint: error: s.json: line 2, column 13: invalid JSON: "},
+      {R"({"imag": {}})", "glint: error: s.json: /imag: unknown key \"imag\""},
+      {R"({"image": {"width": 1, "width": 2}})", "glint: error: s.json: /image/width: duplicate key \"width\""},
+      {R"({"image": {"width": 0}})", "glint: error: s.json: /image/width: 0 is outside [1, 16384]"},
+      {R"({"objects": [{"shape": {"type": "sphere", "subdivisions": 11}}]})",
+       "glint: error: s.json: /objects/0/shape/subdivisions: 11 is outside [0, 10]"},
+      {R"({"objects": [{"shape": {"type": "plane"}, "material": "nope"}]})",
+       "glint: error: s.json: /objects/0/material: material \"nope\" is not defined in /materials"},
+      {R"({"objects": [{"shape": {"type": "mesh", "path": "missing.obj"}}]})", "glint: error: ./missing.obj: no such file"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.json);
+    Result r = glint("render " + scene("s.json", c.json));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(OneErrorLine(r));
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << r.err;
+  }
+}
+
+TEST_F(Cli, MissingSceneFileExits2) {
+  Result r = glint("render nope.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "glint: error: nope.json: no such file\n");
+  r = glint("info nope.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+}
+
+// JSON cannot hold infinity, but 1e400 overflows to it: a scene error (exit 2) naming the file.
+TEST_F(Cli, NumberOverflowIsASceneError) {
+  Result r = glint("render " + scene("big.json", R"({"image": {"background": [1e400, 0, 0]}})"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_EQ(r.err.rfind("glint: error: big.json: ", 0), 0u) << r.err;
+}
+
+// The message stays on one line even when the offending key holds a newline or other control
+// characters (they have to be escaped in the message).
+TEST_F(Cli, ErrorIsOneLineEvenForKeysWithControlCharacters) {
+  Result r = glint("info " + scene("nl.json", R"({"ima\nge": {}})"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+  r = glint("info " + scene("nl2.json", R"({"objects": [{"shape": {"type": "plane"}, "material": "go\nld"}]})"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+}
+
+TEST_F(Cli, BadUsageExits2) {
+  std::string s = scene("s.json", kSmallScene);
+  for (std::string args : {"", "frobnicate", "render --bogus", "render --width 0", "render --width 16385", "render --height -3",
+                           "render --width abc", "render --threads 0", "render --shading smooth", "render a.json b.json",
+                           "render -o", "info", "info --frames 3 s.json", "bench --frames 0", "compare a.png",
+                           "compare a.png b.png --tolerance 256", "compare a.png b.png --tolerance -1", "--bogus"}) {
+    SCOPED_TRACE(args);
+    Result r = glint(args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(OneErrorLine(r));
+    EXPECT_EQ(listDir(work_), std::set<std::string>{"s.json"});
+  }
+}
+
+TEST_F(Cli, MissingOutputDirectoryExits1) {
+  Result r = glint("render " + scene("s.json", kSmallScene) + " -o no/such/dir/out.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_NE(r.err.find("no/such/dir/out.png"), std::string::npos) << r.err;
+  EXPECT_EQ(listDir(work_), std::set<std::string>{"s.json"});
+}
+
+// --- atomic output --------------------------------------------------------------------------------
+
+TEST_F(Cli, ExistingOutputSurvivesAFailedRender) {
+  std::string s = scene("s.json", kSmallScene);
+  ASSERT_EQ(glint("render " + s + " -o out.png").code, 0);
+  const std::string before = readFile(work_ / "out.png");
+  ASSERT_TRUE(isPng(before));
+  // A scene error.
+  Result r = glint("render " + scene("bad.json", kBadScene) + " -o out.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(readFile(work_ / "out.png"), before);
+  // A usage error after a valid scene.
+  r = glint("render " + s + " -o out.png --width 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(readFile(work_ / "out.png"), before);
+  EXPECT_EQ(listDir(work_), (std::set<std::string>{"s.json", "bad.json", "out.png"}));  // no temp files left
+}
+
+TEST_F(Cli, FailedWriteLeavesNoTempFile) {
+  // The output path is a directory: the rename over it fails after the PNG was written to a temp file.
+  fs::create_directories(work_ / "out.png" / "keep");
+  Result r = glint("render " + scene("s.json", kSmallScene) + " -o out.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_TRUE(fs::is_directory(work_ / "out.png" / "keep"));
+  EXPECT_EQ(listDir(work_), (std::set<std::string>{"s.json", "out.png"}));
+  EXPECT_EQ(listDir(work_ / "out.png"), std::set<std::string>{"keep"});
+}
+
+TEST_F(Cli, SuccessfulRenderReplacesTheFileAndLeavesNoTempFile) {
+  writeFile(work_ / "out.png", "not a png, about to be replaced");
+  Result r = glint("render " + scene("s.json", kSmallScene) + " -o out.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(isPng(readFile(work_ / "out.png")));
+  EXPECT_EQ(listDir(work_), (std::set<std::string>{"s.json", "out.png"}));
+  EXPECT_EQ(fs::status(work_ / "out.png").permissions() & fs::perms::owner_read, fs::perms::owner_read);
+}
+
+// --- info -----------------------------------------------------------------------------------------
+
+TEST_F(Cli, InfoPrintsCounts) {
+  writeFile(work_ / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  std::string s = scene("info.json", R"({
+    "materials": {"red": {"diffuse": [1, 0, 0]}, "blue": {"diffuse": [0, 0, 1]}},
+    "lights": [{}, {"position": [0, 4, 0, 1], "spot_cutoff": 30}, {"enabled": false}],
+    "objects": [
+      {"name": "ball", "shape": {"type": "sphere", "subdivisions": 1}, "material": "red"},
+      {"name": "floor", "shape": {"type": "plane", "segments": 2}, "material": "blue", "shading": "phong"},
+      {"name": "ico", "shape": {"type": "sphere", "subdivisions": 0, "base": "icosahedron"}},
+      {"name": "quad", "shape": {"type": "mesh", "path": "quad.obj"}}]})");
+  Result r = glint("info " + s);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  auto hasLine = [&](const std::string& line) {
+    std::istringstream in(r.out);
+    std::string l;
+    while (std::getline(in, l))
+      if (l == line) return true;
+    return false;
+  };
+  EXPECT_TRUE(hasLine("objects: 4")) << r.out;
+  EXPECT_TRUE(hasLine("triangles: 46")) << r.out;  // 16 + 8 + 20 + 2
+  EXPECT_TRUE(hasLine("lights: 3 (2 enabled)")) << r.out;
+  EXPECT_TRUE(hasLine("materials: 2")) << r.out;
+  EXPECT_NE(r.out.find("ball: 16 triangles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("floor: 8 triangles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("phong shading"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("quad: 2 triangles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("image: 512x512"), std::string::npos) << r.out;
+  EXPECT_EQ(listDir(work_), (std::set<std::string>{"info.json", "quad.obj"}));  // info writes nothing
+}
+
+// --- bench ----------------------------------------------------------------------------------------
+
+TEST_F(Cli, BenchEndsWithMsPerFrameLine) {
+  const std::regex last(R"(ms_per_frame=[0-9]+(\.[0-9]+)? fps=[0-9]+(\.[0-9]+)?)");
+  for (std::string args : {std::string("bench --frames 3"), "bench " + scene("s.json", kSmallScene) + " --frames 3 --threads 2 --shading phong"}) {
+    SCOPED_TRACE(args);
+    Result r = glint(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_FALSE(r.out.empty());
+    ASSERT_EQ(r.out.back(), '\n');
+    std::string body = r.out.substr(0, r.out.size() - 1);
+    std::string lastLine = body.substr(body.rfind('\n') == std::string::npos ? 0 : body.rfind('\n') + 1);
+    EXPECT_TRUE(std::regex_match(lastLine, last)) << "last line: \"" << lastLine << "\"";
+    EXPECT_NE(r.out.find("frames=3"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(listDir(work_), std::set<std::string>{"s.json"});  // bench writes no image
+}
+
+// --- compare --------------------------------------------------------------------------------------
+
+class CliCompare : public Cli {
+protected:
+  void SetUp() override {
+    Cli::SetUp();
+    glint::Image a(4, 4);
+    for (std::size_t i = 0; i < a.rgba.size(); i += 4) {
+      a.rgba[i] = 10;
+      a.rgba[i + 1] = 20;
+      a.rgba[i + 2] = 30;
+      a.rgba[i + 3] = 255;
+    }
+    glint::Image b = a;
+    b.pixel(1, 2)[0] = 15;  // one pixel's red channel off by 5
+    glint::Image c(5, 4);
+    glint::writePng(work_ / "a.png", a);
+    glint::writePng(work_ / "a2.png", a);
+    glint::writePng(work_ / "b.png", b);
+    glint::writePng(work_ / "c.png", c);
+  }
+};
+
+TEST_F(CliCompare, IdenticalImagesExit0) {
+  Result r = glint("compare a.png a2.png");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("mean_abs=0.0000 max_abs=0 psnr=inf"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("images match"), std::string::npos) << r.out;
+}
+
+TEST_F(CliCompare, DifferentImagesExit1WithMeanAndMax) {
+  Result r = glint("compare a.png b.png");
+  EXPECT_EQ(r.code, 1);
+  // 5 levels in one channel of 16 pixels x 4 channels: mean 5/64.
+  EXPECT_NE(r.out.find("mean_abs=0.0781 max_abs=5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fraction_over=0.062500 pixels_over=1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("images differ"), std::string::npos) << r.out;
+}
+
+TEST_F(CliCompare, ToleranceAdmitsSmallDifferences) {
+  EXPECT_EQ(glint("compare a.png b.png --tolerance 5").code, 0);
+  EXPECT_EQ(glint("compare a.png b.png --tolerance 4").code, 1);
+  EXPECT_EQ(glint("compare b.png a.png --tolerance 255").code, 0);
+  // Or a fraction of pixels over the tolerance.
+  EXPECT_EQ(glint("compare a.png b.png --max-fraction 0.0625").code, 0);
+  EXPECT_EQ(glint("compare a.png b.png --max-fraction 0.06").code, 1);
+}
+
+TEST_F(CliCompare, SizeMismatchAndUnreadableFilesExit1) {
+  Result r = glint("compare a.png c.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_NE(r.err.find("4x4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("5x4"), std::string::npos) << r.err;
+  r = glint("compare a.png missing.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_NE(r.err.find("missing.png"), std::string::npos) << r.err;
+  writeFile(work_ / "text.png", "hello");
+  r = glint("compare a.png text.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(OneErrorLine(r));
+}
+
+TEST_F(CliCompare, RendersCompareThroughTheCommand) {
+  ASSERT_EQ(glint("render --width 96 --height 54 -o x.png").code, 0);
+  ASSERT_EQ(glint("render --width 96 --height 54 -o y.png --shading flat").code, 0);
+  EXPECT_EQ(glint("compare x.png x.png").code, 0);
+  Result r = glint("compare x.png y.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("images differ"), std::string::npos) << r.out;
+}
+
+// --- help -----------------------------------------------------------------------------------------
+
+TEST_F(Cli, HelpForEachSubcommandExits0) {
+  struct Case {
+    const char* args;
+    std::vector<const char*> mentions;
+  } cases[] = {
+      {"--help", {"render", "info", "bench", "compare"}},
+      {"-h", {"render"}},
+      {"render --help", {"--output", "--shading", "--width", "--height", "--threads"}},
+      {"info --help", {"SCENE"}},
+      {"bench --help", {"--frames", "--threads", "--shading"}},
+      {"compare --help", {"--tolerance"}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    Result r = glint(c.args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    for (const char* m : c.mentions) EXPECT_NE(r.out.find(m), std::string::npos) << m << " not in:\n" << r.out;
+  }
+  EXPECT_TRUE(listDir(work_).empty());
+  EXPECT_EQ(glint("--version").code, 0);
+}
+
+// --- determinism ------------------------------------------------------------------------------------
+
+TEST_F(Cli, ThreadCountDoesNotChangeTheImage) {
+  for (std::string sceneArg : {std::string(""), source("scenes/materials.json"), source("scenes/spotlights.json")}) {
+    SCOPED_TRACE(sceneArg.empty() ? "default scene" : sceneArg);
+    std::string one;
+    for (int threads : {1, 2, 3}) {
+      std::string out = "t" + std::to_string(threads) + ".png";
+      Result r = glint("render " + sceneArg + " --threads " + std::to_string(threads) + " -o " + out);
+      ASSERT_EQ(r.code, 0) << r.err;
+      std::string bytes = readFile(work_ / out);
+      ASSERT_TRUE(isPng(bytes));
+      if (threads == 1)
+        one = bytes;
+      else
+        EXPECT_TRUE(bytes == one) << out << " differs from the single-threaded render";
+    }
+  }
+}
+
+TEST_F(Cli, EveryExampleSceneRenders) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSourceDir / "scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    ++count;
+    SCOPED_TRACE(entry.path().string());
+    Result r = glint("render " + quote(entry.path().string()) + " --width 160 --height 120 -o example.png");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+  }
+  EXPECT_GE(count, 5);
+}
+
+}  // namespace
