@@ -61,6 +61,14 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   return pm;
 }
 
+// x^y for x in [0, 1] and y in [0, 128] (specular and spot exponents): exp2(y log2 x) is within a
+// few units in the 6th digit of std::pow here and several times faster. x^0 = 1, also for x = 0.
+static inline float powUnit(float x, float y) {
+  if (y == 0.0f) return 1.0f;
+  if (!(x > 0.0f)) return 0.0f;
+  return std::exp2(y * std::log2(x));
+}
+
 static glm::vec3 clamp01(const glm::vec3& c) { return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f)); }
 
 LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
@@ -90,7 +98,7 @@ LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm:
       // for directional lights too.
       float t = glm::dot(-dirToLight, l.spotDirection);
       if (t < l.cosCutoff) continue;  // att*spot = 0: no ambient, diffuse or specular
-      attSpot *= std::pow(t, l.spotExponent);
+      attSpot *= powUnit(t, l.spotExponent);
     }
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
@@ -107,7 +115,7 @@ LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm:
         base = glm::dot(r, v);
       }
       base = base > 0.0f ? base : 0.0f;
-      glm::vec3 spec = std::pow(base, m.shininess) * prod.specular;  // pow(x, 0) = 1, also for x = 0
+      glm::vec3 spec = powUnit(base, m.shininess) * prod.specular;
       if (separate)
         secondary += attSpot * spec;
       else
