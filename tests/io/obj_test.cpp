@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include <array>
 #include <filesystem>
 #include <fstream>
@@ -19,13 +21,7 @@ using glint::loadObj;
 using glint::Mesh;
 using glint::ObjNormals;
 
-fs::path freshDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::path(::testing::TempDir()) / (std::string("glint_") + info->test_suite_name() + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using glint::testing::freshDir;
 
 // Writes `text` to model.obj in a fresh directory and returns its path.
 fs::path writeObj(std::string_view text, const std::string& name = "model.obj") {
