@@ -25,6 +25,16 @@ struct Material {
   glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};
   glm::vec4 emission{0.0f, 0.0f, 0.0f, 1.0f};
   float shininess = 0.0f;  // [0, 128]
+
+  // Not part of the fixed-function lighting state; kept for the ray tracer and PBR backends.
+  float ior = 1.0f;   // index of refraction (MTL Ni, glTF KHR_materials_ior)
+  int illum = 2;      // MTL illumination model (3 mirror, 4/6/7 refraction)
+  struct Pbr {        // glTF 2.0 metallic-roughness, when the material came from glTF
+    glm::vec4 baseColor{1.0f};
+    float metallic = 1.0f;
+    float roughness = 1.0f;
+  };
+  std::optional<Pbr> pbr;
 };
 
 // glLight state. Position and spot direction are given in `frame`, then `transform` (the
@@ -69,11 +79,20 @@ struct Camera {
 
 // Triangles as an indexed list: 3 indices per triangle, counter-clockwise front faces.
 // normals[i] belongs to positions[i].
+//
+// A mesh may carry its own materials (OBJ usemtl, glTF primitives): `materials` lists them and
+// `vertexMaterial[i]` says which one vertex i uses. Loaders never share a vertex between two
+// materials, so all three vertices of a triangle agree. Both empty: the object's material.
 struct Mesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<std::uint32_t> indices;
+  std::vector<Material> materials;
+  std::vector<std::string> materialNames;
+  std::vector<std::uint16_t> vertexMaterial;
+  std::size_t droppedTriangles = 0;  // zero-area triangles removed while loading or building
   std::size_t triangleCount() const { return indices.size() / 3; }
+  bool hasMaterials() const { return !materials.empty() && vertexMaterial.size() == positions.size(); }
 };
 
 struct Object {
@@ -81,6 +100,7 @@ struct Object {
   std::shared_ptr<const Mesh> mesh;
   Material material;                      // front (and back unless backMaterial is set)
   std::optional<Material> backMaterial;
+  bool useMeshMaterials = false;          // light with the mesh's own materials (front and back)
   std::optional<Shading> shading;         // overrides RenderSettings::shading
   glm::mat4 worldFromObject{1.0f};
   const Material& back() const { return backMaterial ? *backMaterial : material; }

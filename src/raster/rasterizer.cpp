@@ -47,7 +47,8 @@ struct ObjectState {
   Shading shading = Shading::Gouraud;
   glm::mat4 eyeFromObject{1.0f}, clipFromObject{1.0f};
   glm::mat3 normalFromObject{1.0f};
-  PreparedMaterial front, back;
+  std::vector<PreparedMaterial> front, back;  // one per material (mesh materials or the object's)
+  const std::uint16_t* vertexMaterial = nullptr;  // per vertex, when the mesh has its own materials
   int varyings = 0;
   // Vertex stage output.
   std::vector<glm::vec4> clip;
@@ -71,6 +72,7 @@ struct Tri {
   Plane var[kMaxVaryings];
   std::uint32_t flatPacked;  // flat shading: the provoking vertex's colour, encoded RGBA8
   std::uint16_t object;
+  std::uint16_t material;  // index into the object's materials (its provoking vertex's)
   bool back;
   bool small;  // extents under kSmallExtent pixels: 32-bit edge evaluation is exact
 };
@@ -238,8 +240,16 @@ struct RasterRenderer::Impl {
       st.eyeFromObject = eyeFromWorld * o.worldFromObject;
       st.clipFromObject = clipFromEye * st.eyeFromObject;
       st.normalFromObject = normalMatrix(st.eyeFromObject);
-      st.front = prepareMaterial(lighting, o.material);
-      st.back = prepareMaterial(lighting, o.back());
+      if (o.useMeshMaterials && st.mesh && st.mesh->hasMaterials()) {
+        for (const Material& m : st.mesh->materials) {
+          st.front.push_back(prepareMaterial(lighting, m));
+          st.back.push_back(st.front.back());
+        }
+        st.vertexMaterial = st.mesh->vertexMaterial.data();
+      } else {
+        st.front.push_back(prepareMaterial(lighting, o.material));
+        st.back.push_back(prepareMaterial(lighting, o.back()));
+      }
       st.varyings = st.shading == Shading::Phong ? 6 : (twoSide ? 8 : 4);
       std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
       st.clip.resize(nv);
@@ -296,14 +306,15 @@ struct RasterRenderer::Impl {
         dst[2] = c.primary.b + c.secondary.b;
         dst[3] = c.primary.a;
       };
-      store(shade(lighting, st.front, pEye, n), out);
-      if (twoSide) store(shade(lighting, st.back, pEye, -n), out + 4);
+      const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
+      store(shade(lighting, st.front[m], pEye, n), out);
+      if (twoSide) store(shade(lighting, st.back[m], pEye, -n), out + 4);
     }
   }
 
   // Viewport transform and snapping of one clipped triangle; appends its set-up to the chunk.
   void setupTriangle(Chunk& chunk, const ObjectState& st, const ClipVertex* v0, const ClipVertex* v1,
-                     const ClipVertex* v2, const float* flatFront, const float* flatBack) {
+                     const ClipVertex* v2, const float* flatFront, const float* flatBack, std::uint16_t material) {
     const ClipVertex* vs[3] = {v0, v1, v2};
     std::int64_t X[3], Y[3];
     float zw[3], invW[3];
@@ -380,6 +391,7 @@ struct RasterRenderer::Impl {
     }
     t.back = back;
     t.object = std::uint16_t(&st - objects.data());
+    t.material = material;
     if (st.shading == Shading::Flat) {
       const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
       const bool srgb = scene.image.encoding == Encoding::Srgb;
@@ -410,6 +422,7 @@ struct RasterRenderer::Impl {
       // Flat shading: the provoking vertex is the last of each independent triangle (§2.14.7).
       const float* flatFront = &st.var[std::size_t(i2) * std::size_t(nvar)];
       const float* flatBack = nvar >= 8 ? flatFront + 4 : flatFront;
+      const std::uint16_t material = st.vertexMaterial ? st.vertexMaterial[i2] : 0;
       const unsigned c0 = st.outcodes[i0], c1 = st.outcodes[i1], c2 = st.outcodes[i2];
       if (c0 & c1 & c2) continue;  // wholly outside one plane
       ClipVertex in[3];
@@ -419,12 +432,13 @@ struct RasterRenderer::Impl {
         std::memcpy(in[k].var, &st.var[std::size_t(idx[k]) * std::size_t(nvar)], sizeof(float) * std::size_t(nvar));
       }
       if ((c0 | c1 | c2) == 0) {
-        setupTriangle(chunk, st, &in[0], &in[1], &in[2], flatFront, flatBack);
+        setupTriangle(chunk, st, &in[0], &in[1], &in[2], flatFront, flatBack, material);
         continue;
       }
       ClipVertex poly[kMaxClipVertices];
       int n = clipPolygon(in, nvar, c0 | c1 | c2, poly);
-      for (int k = 1; k + 1 < n; ++k) setupTriangle(chunk, st, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack);
+      for (int k = 1; k + 1 < n; ++k)
+        setupTriangle(chunk, st, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack, material);
     }
   }
 
@@ -483,7 +497,7 @@ struct RasterRenderer::Impl {
             }
           } else {
             const bool useBack = t.back && twoSide;
-            const PreparedMaterial& material = useBack ? st.back : st.front;
+            const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
             for (int i = 0; i < n; ++i, dst += 4) {
               // Phong: light the fragment with the interpolated, renormalized normal.
               const float fx = float(x + i) + xOff;

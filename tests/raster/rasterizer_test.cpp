@@ -467,3 +467,39 @@ TEST(RasterLights, MoreThanEightLightsAllContribute) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+TEST(RasterMaterials, MeshMaterialsPerTriangleAndTheObjectOverride) {
+  // Two triangles, each with its own vertices and mesh material (red, green emission); Gouraud
+  // and Phong both light each with its own material, and without useMeshMaterials the object's
+  // material (blue) applies to both.
+  for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+    Scene s = pixelScene(20, 10);
+    auto mesh = std::make_shared<Mesh>();
+    mesh->positions = {{1, 1, 0}, {9, 1, 0}, {5, 9, 0}, {11, 1, 0}, {19, 1, 0}, {15, 9, 0}};
+    mesh->normals.assign(6, {0, 0, 1});
+    mesh->indices = {0, 1, 2, 3, 4, 5};
+    mesh->materials = {emissive({1, 0, 0}), emissive({0, 1, 0})};
+    mesh->vertexMaterial = {0, 0, 0, 1, 1, 1};
+    Object o;
+    o.mesh = mesh;
+    o.material = emissive({0, 0, 1});
+    o.shading = shading;
+    o.useMeshMaterials = true;
+    s.objects.push_back(o);
+    Image img = rasterize(s);
+    EXPECT_EQ(px(img, 5, 5)[0], 255);
+    EXPECT_EQ(px(img, 5, 5)[1], 0);
+    EXPECT_EQ(px(img, 15, 5)[1], 255);
+    EXPECT_EQ(px(img, 15, 5)[0], 0);
+    s.objects[0].useMeshMaterials = false;
+    img = rasterize(s);
+    EXPECT_EQ(px(img, 5, 5)[2], 255);
+    EXPECT_EQ(px(img, 15, 5)[2], 255);
+  }
+}
+
+}  // namespace
+}  // namespace glint
