@@ -35,6 +35,8 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # The default scene is embedded in the binary from scenes/default.json (one source of truth).
 set(GLINT_DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/scenes/default.json)
@@ -51,21 +53,36 @@ add_library(glint_lib STATIC
   src/core/parallel.cpp
   src/scene/camera.cpp
   src/scene/shapes.cpp
+  src/scene/teapot.cpp
   src/shading/lighting_model.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
   src/io/json_scene.cpp
   src/io/obj.cpp
+  src/io/gltf.cpp
+  src/io/gltf_mapping.cpp
   src/io/png.cpp
   src/app/compare.cpp
   ${GLINT_EMBED_CPP})
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
-target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json
+                      tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 
+# The gl backend: GLSL generated from the lighting state, OpenGL 3.3 core on a headless EGL context.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+add_library(glint_gl STATIC
+  src/shading/lighting_glsl.cpp
+  src/gl/egl_context.cpp
+  src/gl/glsl_program.cpp
+  src/gl/gl_renderer.cpp
+  src/gl/shader_export.cpp)
+target_include_directories(glint_gl PUBLIC include PRIVATE src)
+target_link_libraries(glint_gl PUBLIC glint_lib OpenGL::OpenGL OpenGL::EGL PRIVATE nlohmann_json::nlohmann_json)
+
 add_executable(glint src/app/main.cpp)
-target_link_libraries(glint PRIVATE glint_lib CLI11::CLI11)
+target_link_libraries(glint PRIVATE glint_lib glint_gl CLI11::CLI11)
 target_include_directories(glint PRIVATE src)
 
 if(GLINT_BUILD_TESTS)

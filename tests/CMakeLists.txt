@@ -22,3 +22,4 @@ option(GLINT_MESA_TESTS "Build the differential tests against Mesa (needs EGL an
 if(GLINT_MESA_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
   add_subdirectory(mesa)
 endif()
+add_subdirectory(gl)  # the gl backend (EGL, OpenGL 3.3): tests/gl

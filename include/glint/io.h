@@ -2,9 +2,13 @@
 #pragma once
 #include <glint/image.h>
 #include <glint/scene.h>
+#include <glint/shapes.h>
+#include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace glint {
 
@@ -17,9 +21,68 @@ Scene loadScene(const std::filesystem::path& path);
 std::string_view defaultSceneJson();
 Scene defaultScene();
 
+// Where a model's normals come from: the file's (missing ones: the face normal), each triangle's
+// face normal, or smoothNormals at a crease angle. For OBJ and glTF alike.
 enum class ObjNormals { File, Face, Averaged };
-// Loads a Wavefront OBJ (v, vn, f); polygons fan-triangulated in file order.
+
+struct ModelOptions {
+  ObjNormals normals = ObjNormals::File;
+  float creaseAngle = kDefaultCreaseAngle;  // degrees, for ObjNormals::Averaged
+  // A model with more triangles is an error, raised before its triangles are built.
+  std::uint64_t maxTriangles = 10'000'000;
+  // Warnings (e.g. a shininess clamped to 128) go here; null: printed on stderr, one line each,
+  // as "glint: warning: FILE: MESSAGE".
+  std::vector<std::string>* warnings = nullptr;
+};
+
+// Loads a Wavefront OBJ with its MTL materials (tinyobjloader): v, vn, vt, f, mtllib, usemtl;
+// polygons fan-triangulated in file order. With usemtl the mesh carries its materials per vertex
+// (Mesh::materials, vertexMaterial). Zero-area triangles are dropped and counted. Throws
+// glint::Error naming the file and line (docs/scene-format.md#mesh).
 Mesh loadObj(const std::filesystem::path& path, ObjNormals normals);
+Mesh loadObj(const std::filesystem::path& path, const ModelOptions& options);
+
+// A glTF 2.0 file (.gltf or .glb, tinygltf) as glint sees it: its default scene's meshes placed by
+// their nodes, its KHR_lights_punctual lights and its cameras, all in the model's coordinates.
+struct ImportedObject {
+  std::string name;                       // the node's name, or "node N"
+  std::shared_ptr<const Mesh> mesh;       // shared by the nodes that use the same glTF mesh
+  std::string meshName;                   // the glTF mesh's name, or "mesh N"
+  glm::mat4 modelFromObject{1.0f};        // the node's world matrix in the file
+};
+struct ImportedLight {
+  std::string name;
+  std::string type;                       // "point", "spot" or "directional"
+  Light light;                            // frame World; transform = the node's matrix
+};
+struct ImportedCamera {
+  std::string name;
+  Camera camera;                          // eye, center and up in model coordinates
+};
+struct ImportedModel {
+  std::vector<ImportedObject> objects;
+  std::vector<ImportedLight> lights;
+  std::vector<ImportedCamera> cameras;
+  std::vector<std::string> materialNames; // every material in the file
+  std::vector<std::string> meshNames;     // every glTF mesh used by the scene
+};
+// Throws glint::Error naming the file (and a JSON path into it where there is one).
+ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& options = {});
+
+// What a scene's model files brought in, for `glint info`.
+struct ImportReport {
+  struct File {
+    std::string path;                     // as opened
+    std::string entry;                    // the scene entry that loaded it, e.g. /objects/2/shape/path
+    std::vector<std::string> materials, meshes, lights, cameras;
+  };
+  std::vector<File> files;
+  std::string camera;                     // where the scene's camera came from when a model gave it
+};
+// loadScene and parseScene, also reporting what the model files imported.
+Scene loadScene(const std::filesystem::path& path, ImportReport* report);
+Scene parseScene(std::string_view json, const std::string& file, const std::filesystem::path& baseDir,
+                 ImportReport* report);
 
 // Writes a PNG atomically: to a temporary file beside `path`, then renamed over it.
 void writePng(const std::filesystem::path& path, const Image& image);

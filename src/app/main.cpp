@@ -1,6 +1,7 @@
 // The glint command: argument parsing and wiring only.
 #include <glint/compare.h>
 #include <glint/error.h>
+#include <glint/gl.h>
 #include <glint/io.h>
 #include <glint/raster.h>
 
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -91,8 +93,19 @@ private:
   std::thread thread_;
 };
 
-int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, int threads) {
+// --backend gl: llvmpipe's rasterizer threads come from LP_NUM_THREADS, read when the display opens.
+void setGlThreads(int threads) {
+  if (threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+}
+
+int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, int threads,
+              const std::string& backend) {
   Scene scene = loadWithOverrides(scenePath, o);
+  if (backend == "gl") {
+    setGlThreads(threads);
+    writePng(out, renderGl(scene));
+    return 0;
+  }
   RasterOptions options;
   options.threads = threads;
   Image image;
@@ -108,14 +121,16 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
 const char* shadingName(Shading s) { return s == Shading::Flat ? "flat" : s == Shading::Gouraud ? "gouraud" : "phong"; }
 
 int cmdInfo(const std::string& scenePath) {
-  Scene scene = loadScene(scenePath);
+  ImportReport imports;
+  Scene scene = loadScene(scenePath, &imports);
   std::printf("scene: %s\n", scenePath.c_str());
   std::printf("image: %dx%d, %s\n", scene.image.width, scene.image.height,
               scene.image.encoding == Encoding::Srgb ? "srgb" : "linear");
   std::printf("objects: %zu\n", scene.objects.size());
   for (const auto& obj : scene.objects)
-    std::printf("  %s: %zu triangles, %zu vertices, %s shading\n", obj.name.c_str(), obj.mesh->triangleCount(),
-                obj.mesh->positions.size(), shadingName(obj.shading ? *obj.shading : scene.render.shading));
+    std::printf("  %s: %zu triangles (%zu zero-area dropped), %zu vertices, %s shading\n", obj.name.c_str(),
+                obj.mesh->triangleCount(), obj.mesh->droppedTriangles, obj.mesh->positions.size(),
+                shadingName(obj.shading ? *obj.shading : scene.render.shading));
   std::printf("triangles: %zu\n", scene.triangleCount());
   std::size_t enabled = std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; });
   std::printf("lights: %zu (%zu enabled)\n", scene.lights.size(), enabled);
@@ -127,20 +142,45 @@ int cmdInfo(const std::string& scenePath) {
   }
   std::printf("materials: %zu\n", scene.materials.size());
   for (const auto& [name, m] : scene.materials) std::printf("  %s\n", name.c_str());
+  std::printf("imported: %zu model files\n", imports.files.size());
+  auto list = [](const char* what, const std::vector<std::string>& names) {
+    std::string line;
+    for (const std::string& n : names) line += (line.empty() ? "" : ", ") + n;
+    std::printf("    %s (%zu)%s%s\n", what, names.size(), names.empty() ? "" : ": ", line.c_str());
+  };
+  for (const ImportReport::File& f : imports.files) {
+    std::printf("  %s (%s)\n", f.path.c_str(), f.entry.c_str());
+    list("meshes", f.meshes);
+    list("materials", f.materials);
+    list("lights", f.lights);
+    list("cameras", f.cameras);
+  }
+  if (!imports.camera.empty()) std::printf("camera: %s\n", imports.camera.c_str());
   return 0;
 }
 
-int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o) {
+int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o, const std::string& backend) {
   Scene scene = loadWithOverrides(scenePath, o);
-  RasterOptions options;
-  options.threads = threads;
-  RasterRenderer renderer(scene, options);
+  std::unique_ptr<RasterRenderer> raster;
+  std::unique_ptr<GlRenderer> gl;
+  if (backend == "gl") {
+    setGlThreads(threads);
+    gl = std::make_unique<GlRenderer>(scene);
+    // A gl frame: clear, draws, glFinish, glReadPixels and the row flip into the image.
+    std::printf("backend=gl renderer=\"%s\" platform=%s frame=draw+glFinish+glReadPixels\n", gl->renderer().c_str(),
+                gl->platform().c_str());
+  } else {
+    RasterOptions options;
+    options.threads = threads;
+    raster = std::make_unique<RasterRenderer>(scene, options);
+  }
+  auto renderFrame = [&](Image& img) { gl ? gl->render(img) : raster->render(img); };
   Image image;
-  renderer.render(image);  // warm-up: allocates the buffers
+  renderFrame(image);  // warm-up: allocates the buffers
   std::vector<double> ms;
   for (int f = 0; f < frames; ++f) {
     auto t0 = Clock::now();
-    renderer.render(image);
+    renderFrame(image);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   }
   std::vector<double> sorted = ms;
@@ -150,6 +190,15 @@ int cmdBench(const std::string& scenePath, int frames, int threads, const SceneO
               scenePath.empty() ? "<default>" : scenePath.c_str(), scene.image.width, scene.image.height,
               scene.triangleCount(), threads, frames, sorted.front(), sorted.back());
   std::printf("ms_per_frame=%.3f fps=%.2f\n", median, 1000.0 / median);
+  return 0;
+}
+
+int cmdShaders(const std::string& scenePath, const std::string& shading, const std::string& glsl, const std::string& dir) {
+  SceneOverrides o;
+  o.shading = shading;
+  Scene scene = loadWithOverrides(scenePath, o);
+  const GlslVersion version = glsl == "300es" ? GlslVersion::Essl300 : glsl == "100" ? GlslVersion::Essl100 : GlslVersion::Glsl330;
+  for (const auto& path : writeShaderFiles(exportShaders(scene, version), dir)) std::printf("%s\n", path.string().c_str());
   return 0;
 }
 
@@ -206,6 +255,9 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", out, "Output PNG (default glint.png)");
   addOverrides(render, overrides);
   render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  std::string backend = "raster";
+  render->add_option("--backend", backend, "raster (the software rasterizer) or gl (OpenGL 3.3 through EGL)")
+      ->check(CLI::IsMember({"raster", "gl"}));
 
   std::string infoPath;
   auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");
@@ -219,6 +271,18 @@ int main(int argc, char** argv) {
   bench->add_option("--frames", frames, "Frames to time (default 20)")->check(CLI::Range(1, 100000));
   bench->add_option("--threads", benchThreads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   addOverrides(bench, benchOverrides);
+  std::string benchBackend = "raster";
+  bench->add_option("--backend", benchBackend, "raster or gl (a gl frame is draws + glFinish + glReadPixels)")
+      ->check(CLI::IsMember({"raster", "gl"}));
+
+  std::string shadersPath, shadersShading, shadersGlsl = "330", shadersDir = ".";
+  auto* shaders = app.add_subcommand("shaders", "Write GLSL shaders and uniforms.json reproducing the scene's lighting");
+  shaders->add_option("SCENE", shadersPath, "Scene file (JSON)")->required();
+  shaders->add_option("--shading", shadersShading, "Shade every object flat, gouraud or phong")
+      ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+  shaders->add_option("--glsl", shadersGlsl, "GLSL version: 330 (default), 300es or 100")
+      ->check(CLI::IsMember({"330", "300es", "100"}));
+  shaders->add_option("-o,--output", shadersDir, "Output directory (default: the current one)");
 
   std::string cmpA, cmpB;
   int tolerance = 0;
@@ -245,9 +309,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*render) return cmdRender(scenePath, out, overrides, threads);
+    if (*render) return cmdRender(scenePath, out, overrides, threads, backend);
     if (*info) return cmdInfo(infoPath);
-    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
+    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides, benchBackend);
+    if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
     if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
   } catch (const glint::Error& e) {
     printError(e.what());

@@ -10,6 +10,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -331,22 +332,80 @@ public:
     return std::uint64_t(base == SphereBase::Tetrahedron ? 4 : 20) << (2 * subdivisions);
   }
 
+  // A procedural shape's "normals" and "crease_angle": `vertex` keeps the shape's own normals
+  // (offered unless the shape has only face normals), `face` unshares the vertices into face
+  // normals, `averaged` recomputes them with smoothNormals at the crease angle.
+  enum class ShapeNormals { Vertex, Face, Averaged };
+  struct NormalsSpec {
+    ShapeNormals mode;
+    float creaseAngle = kDefaultCreaseAngle;
+  };
+  NormalsSpec shapeNormals(const json& j, const std::string& path, bool vertexAllowed) const {
+    NormalsSpec spec{vertexAllowed ? ShapeNormals::Vertex : ShapeNormals::Face};
+    if (j.contains("normals"))
+      spec.mode = vertexAllowed ? choice<ShapeNormals>(j["normals"], path + "/normals",
+                                                       {{"vertex", ShapeNormals::Vertex}, {"face", ShapeNormals::Face}, {"averaged", ShapeNormals::Averaged}})
+                                : choice<ShapeNormals>(j["normals"], path + "/normals", {{"face", ShapeNormals::Face}, {"averaged", ShapeNormals::Averaged}});
+    if (j.contains("crease_angle")) {
+      if (spec.mode != ShapeNormals::Averaged)
+        fail(path + "/crease_angle", "applies only with \"normals\": \"averaged\"");
+      spec.creaseAngle = numberIn(j["crease_angle"], path + "/crease_angle", 0, 180);
+    }
+    return spec;
+  }
+  static std::shared_ptr<const Mesh> withNormals(Mesh mesh, const NormalsSpec& spec) {
+    if (spec.mode == ShapeNormals::Face) mesh = withFaceNormals(mesh);
+    if (spec.mode == ShapeNormals::Averaged) mesh = smoothNormals(mesh, spec.creaseAngle);
+    return std::make_shared<const Mesh>(std::move(mesh));
+  }
+  // radius, height, segments and open of a cylinder or a cone.
+  struct RoundSpec {
+    float radius = 1.0f, height = 2.0f;
+    int segments = 32;
+    bool open = false;
+  };
+  RoundSpec roundShape(const json& j, const std::string& path) const {
+    allowKeys(j, path, {"type", "radius", "height", "segments", "open", "normals", "crease_angle"});
+    RoundSpec r;
+    if (j.contains("radius")) r.radius = positive(j["radius"], path + "/radius");
+    if (j.contains("height")) r.height = positive(j["height"], path + "/height");
+    if (j.contains("segments")) r.segments = integer(j["segments"], path + "/segments", 3, kMaxShapeSegments);
+    if (j.contains("open")) r.open = boolean(j["open"], path + "/open");
+    return r;
+  }
+
+  // Identical procedural shapes (the same JSON) are built once and shared by every object.
   std::shared_ptr<const Mesh> shape(const json& j, const std::string& path, std::uint64_t& triangleBudget) {
+    const bool procedural = j.is_object() && j.contains("type") && j["type"].is_string() && j["type"] != "mesh";
+    if (!procedural) return buildShape(j, path, triangleBudget);
+    const std::string key = j.dump();
+    auto it = shapeCache_.find(key);
+    if (it != shapeCache_.end()) {
+      spend(it->second->triangleCount() + it->second->droppedTriangles, path, triangleBudget);
+      return it->second;
+    }
+    std::shared_ptr<const Mesh> mesh = buildShape(j, path, triangleBudget);
+    shapeCache_.emplace(key, mesh);
+    return mesh;
+  }
+
+  std::shared_ptr<const Mesh> buildShape(const json& j, const std::string& path, std::uint64_t& triangleBudget) {
     requireObject(j, path);
-    if (!j.contains("type")) fail(path + "/type", "missing: the shape's type (sphere, plane, torus or mesh)");
+    if (!j.contains("type"))
+      fail(path + "/type", "missing: the shape's type (sphere, plane, cube, cylinder, cone, torus, teapot or mesh)");
     const std::string type = string(j["type"], path + "/type");
     if (type == "sphere") {
-      allowKeys(j, path, {"type", "radius", "subdivisions", "base", "normals"});
+      allowKeys(j, path, {"type", "radius", "subdivisions", "base", "normals", "crease_angle"});
       float radius = j.contains("radius") ? positive(j["radius"], path + "/radius") : 1.0f;
       int sub = j.contains("subdivisions") ? integer(j["subdivisions"], path + "/subdivisions", 0, kMaxSphereSubdivisions) : 4;
       SphereBase base = j.contains("base") ? choice<SphereBase>(j["base"], path + "/base",
                                                                  {{"tetrahedron", SphereBase::Tetrahedron}, {"icosahedron", SphereBase::Icosahedron}})
                                            : SphereBase::Tetrahedron;
-      SphereNormals normals = j.contains("normals") ? choice<SphereNormals>(j["normals"], path + "/normals",
-                                                                             {{"vertex", SphereNormals::Vertex}, {"face", SphereNormals::Face}})
-                                                    : SphereNormals::Vertex;
+      NormalsSpec normals = shapeNormals(j, path, true);
       spend(sphereTriangles(sub, base), path, triangleBudget);
-      return std::make_shared<const Mesh>(makeSphere(radius, sub, base, normals));
+      // Face normals straight from the subdivision (Angel's faceted sphere, vertex for vertex).
+      if (normals.mode == ShapeNormals::Face) return std::make_shared<const Mesh>(makeSphere(radius, sub, base, SphereNormals::Face));
+      return withNormals(makeSphere(radius, sub, base, SphereNormals::Vertex), normals);
     }
     if (type == "plane") {
       allowKeys(j, path, {"type", "size", "segments"});
@@ -362,43 +421,195 @@ public:
       return std::make_shared<const Mesh>(makePlane(size, segments));
     }
     if (type == "torus") {
-      allowKeys(j, path, {"type", "major_radius", "minor_radius", "wraps", "segments"});
+      allowKeys(j, path, {"type", "major_radius", "minor_radius", "wraps", "segments", "normals", "crease_angle"});
       float major = j.contains("major_radius") ? positive(j["major_radius"], path + "/major_radius") : 1.0f;
       float minor = j.contains("minor_radius") ? positive(j["minor_radius"], path + "/minor_radius") : 0.25f;
       int wraps = j.contains("wraps") ? integer(j["wraps"], path + "/wraps", 3, 65536) : 48;
       int segments = j.contains("segments") ? integer(j["segments"], path + "/segments", 3, 65536) : 24;
+      NormalsSpec normals = shapeNormals(j, path, true);
       spend(std::uint64_t(wraps) * std::uint64_t(segments) * 2, path, triangleBudget);
-      return std::make_shared<const Mesh>(makeTorus(major, minor, wraps, segments));
+      return withNormals(makeTorus(major, minor, wraps, segments), normals);
+    }
+    if (type == "cube") {
+      allowKeys(j, path, {"type", "size", "normals", "crease_angle"});
+      glm::vec3 size(2.0f);
+      if (j.contains("size")) {
+        const json& s = j["size"];
+        if (s.is_array()) {
+          size = vec3(s, path + "/size");
+          for (int i = 0; i < 3; ++i)
+            if (!(size[i] > 0.0f)) fail(path + "/size/" + std::to_string(i), fmtNumber(size[i]) + " must be greater than 0");
+        } else if (s.is_number()) {
+          size = glm::vec3(positive(s, path + "/size"));
+        } else {
+          fail(path + "/size", std::string("expected a number or [x, y, z], got ") + typeName(s));
+        }
+      }
+      NormalsSpec normals = shapeNormals(j, path, false);
+      spend(12, path, triangleBudget);
+      // Built with face normals: "face" keeps the cube as it is.
+      if (normals.mode == ShapeNormals::Face) return std::make_shared<const Mesh>(makeCube(size));
+      return withNormals(makeCube(size), normals);
+    }
+    if (type == "cylinder" || type == "cone") {
+      RoundSpec r = roundShape(j, path);
+      NormalsSpec normals = shapeNormals(j, path, true);
+      const bool cone = type == "cone";
+      spend(std::uint64_t(r.segments) * ((cone ? 1u : 2u) + (r.open ? 0u : cone ? 1u : 2u)), path, triangleBudget);
+      return withNormals(cone ? makeCone(r.radius, r.height, r.segments, r.open) : makeCylinder(r.radius, r.height, r.segments, r.open),
+                         normals);
+    }
+    if (type == "teapot") {
+      allowKeys(j, path, {"type", "level", "normals", "crease_angle"});
+      int level = j.contains("level") ? integer(j["level"], path + "/level", 1, kMaxTeapotLevel) : 10;
+      NormalsSpec normals = shapeNormals(j, path, true);
+      spend(teapotTriangles(level), path, triangleBudget);
+      return withNormals(makeTeapot(level), normals);
     }
     if (type == "mesh") {
-      allowKeys(j, path, {"type", "path", "normals"});
-      if (!j.contains("path")) fail(path + "/path", "missing: the model file to load");
-      std::filesystem::path rel = string(j["path"], path + "/path");
-      ObjNormals normals = j.contains("normals") ? choice<ObjNormals>(j["normals"], path + "/normals",
-                                                                       {{"file", ObjNormals::File}, {"face", ObjNormals::Face}, {"averaged", ObjNormals::Averaged}})
-                                                 : ObjNormals::File;
-      std::filesystem::path full = rel.is_absolute() ? rel : baseDir_ / rel;
-      std::string ext = full.extension().string();
-      for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-      if (ext != ".obj") fail(path + "/path", "unsupported model format \"" + ext + "\" (supported: .obj)");
-      auto key = std::make_pair(full.lexically_normal().string(), int(normals));
-      auto it = meshCache_.find(key);
+      const ModelRef ref = modelRef(j, path);
+      GLINT_CHECK(!ref.gltf);  // scene() expands a glTF file into objects before it gets here
+      auto it = meshCache_.find(ref.key);
       if (it != meshCache_.end()) {
         spend(it->second->triangleCount(), path, triangleBudget);
         return it->second;
       }
-      std::shared_ptr<const Mesh> mesh;
-      try {
-        mesh = std::make_shared<const Mesh>(loadObj(full, normals));
-      } catch (const Error& e) {
-        // Keep the model's own location and name the scene entry that asked for it.
-        throw Error(e.file(), e.where(), e.message() + " (loaded by " + file_ + " at " + path + "/path)", e.kind());
-      }
+      auto mesh = std::make_shared<const Mesh>(
+          loadModel(ref, path, triangleBudget, [](const std::filesystem::path& f, const ModelOptions& o) { return loadObj(f, o); }));
       spend(mesh->triangleCount(), path, triangleBudget);
-      meshCache_[key] = mesh;
+      meshCache_[ref.key] = mesh;
+      if (report_) {
+        ImportReport::File f;
+        f.path = ref.full.string();
+        f.entry = path + "/path";
+        f.materials = mesh->materialNames;
+        f.meshes.push_back(ref.full.filename().string());
+        report_->files.push_back(std::move(f));
+      }
       return mesh;
     }
-    fail(path + "/type", "unknown shape type \"" + type + "\" (expected one of: sphere, plane, torus, mesh)");
+    fail(path + "/type",
+         "unknown shape type \"" + type + "\" (expected one of: sphere, plane, cube, cylinder, cone, torus, teapot, mesh)");
+  }
+
+  // --- model files: the `mesh` shape (docs/scene-format.md#mesh) ---------------------------------
+  struct ModelRef {
+    std::filesystem::path full;
+    bool gltf = false;
+    ModelOptions options;
+    std::string key;  // for the caches: the file and how its normals are made
+  };
+  static bool isModelShape(const json& j) {
+    return j.is_object() && j.contains("type") && j["type"].is_string() && j["type"].get<std::string>() == "mesh";
+  }
+  ModelRef modelRef(const json& j, const std::string& path) const {
+    allowKeys(j, path, {"type", "path", "normals", "crease_angle"});
+    if (!j.contains("path")) fail(path + "/path", "missing: the model file to load");
+    std::filesystem::path rel = string(j["path"], path + "/path");
+    ModelRef r;
+    if (j.contains("normals"))
+      r.options.normals = choice<ObjNormals>(j["normals"], path + "/normals",
+                                             {{"file", ObjNormals::File}, {"face", ObjNormals::Face}, {"averaged", ObjNormals::Averaged}});
+    if (j.contains("crease_angle")) {
+      if (r.options.normals != ObjNormals::Averaged) fail(path + "/crease_angle", "applies only with \"normals\": \"averaged\"");
+      r.options.creaseAngle = numberIn(j["crease_angle"], path + "/crease_angle", 0, 180);
+    }
+    r.full = rel.is_absolute() ? rel : baseDir_ / rel;
+    std::string ext = r.full.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    r.gltf = ext == ".gltf" || ext == ".glb";
+    if (ext != ".obj" && !r.gltf) fail(path + "/path", "unsupported model format \"" + ext + "\" (supported: .obj, .gltf, .glb)");
+    r.key = r.full.lexically_normal().string() + "\n" + std::to_string(int(r.options.normals)) + "\n" + fmtNumber(r.options.creaseAngle);
+    return r;
+  }
+
+  // Runs a loader with the triangles left to the scene; its errors keep the model's own location and
+  // name the scene entry that asked for it; its warnings are printed once per scene.
+  template <typename Load>
+  auto loadModel(const ModelRef& ref, const std::string& path, std::uint64_t budget, Load load)
+      -> decltype(load(ref.full, ModelOptions())) {
+    ModelOptions options = ref.options;
+    options.maxTriangles = budget;
+    std::vector<std::string> warnings;
+    options.warnings = &warnings;
+    try {
+      auto result = load(ref.full, options);
+      for (const std::string& w : warnings)
+        if (warned_.insert(w).second) std::fprintf(stderr, "glint: warning: %s\n", w.c_str());
+      return result;
+    } catch (const Error& e) {
+      throw Error(e.file(), e.where(), e.message() + " (loaded by " + file_ + " at " + path + "/path)", e.kind());
+    }
+  }
+
+  // Whether an object lights its mesh with the mesh's own materials: yes unless it gives `material`.
+  bool meshMaterials(const json& oj, const std::string& p, const Mesh& mesh) const {
+    if (oj.contains("material") || !mesh.hasMaterials()) return false;
+    if (oj.contains("back_material"))
+      fail(p + "/back_material", "the model has its own materials, which light both sides; give \"material\" too to override them");
+    return true;
+  }
+
+  // A glTF file's scene: an object for each node with a mesh (placed by the object's transform
+  // times the node's), its lights, and its first camera when the scene file gives none.
+  void addGltf(Scene& s, const Object& proto, const json& oj, const ModelRef& ref, const std::string& p, std::uint64_t& budget) {
+    const std::string path = p + "/shape";
+    std::shared_ptr<const ImportedModel> model;
+    if (auto it = modelCache_.find(ref.key); it != modelCache_.end()) {
+      model = it->second;
+    } else {
+      model = std::make_shared<const ImportedModel>(
+          loadModel(ref, path, budget, [](const std::filesystem::path& f, const ModelOptions& o) { return loadGltf(f, o); }));
+      modelCache_[ref.key] = model;
+      if (report_) {
+        ImportReport::File f;
+        f.path = ref.full.string();
+        f.entry = path + "/path";
+        f.materials = model->materialNames;
+        f.meshes = model->meshNames;
+        for (const ImportedLight& l : model->lights) f.lights.push_back(l.name + " (" + l.type + ")");
+        for (const ImportedCamera& c : model->cameras)
+          f.cameras.push_back(c.name + (c.camera.projection == Projection::Perspective ? " (perspective)" : " (orthographic)"));
+        report_->files.push_back(std::move(f));
+      }
+    }
+    const glm::mat4& world = proto.worldFromObject;
+    for (const ImportedObject& io : model->objects) {
+      Object o = proto;
+      o.name = proto.name + "/" + io.name;
+      o.mesh = io.mesh;
+      o.worldFromObject = world * io.modelFromObject;
+      if (!std::isfinite(glm::determinant(o.worldFromObject)))
+        fail(path + "/path", "node \"" + io.name + "\" of the model: the transform overflows");
+      o.useMeshMaterials = meshMaterials(oj, p, *io.mesh);
+      spend(io.mesh->triangleCount(), path, budget);
+      if (s.objects.size() >= kMaxObjects)
+        fail(path + "/path", "the model's nodes bring the scene over the limit of " + std::to_string(kMaxObjects) + " objects");
+      s.objects.push_back(std::move(o));
+    }
+    for (const ImportedLight& l : model->lights) {
+      Light gl = l.light;
+      gl.transform = world * gl.transform;
+      const bool aimed = gl.position.w == 0.0f || gl.spotCutoff != 180.0f;  // a direction that must survive the transform
+      const glm::vec3 dir = glm::mat3(gl.transform) * (gl.position.w == 0.0f ? glm::vec3(gl.position) : gl.spotDirection);
+      if ((aimed && !(glm::length(dir) > 0.0f)) || !std::isfinite(glm::determinant(gl.transform)))
+        fail(path + "/path", "light \"" + l.name + "\" of the model has a degenerate transform");
+      if (s.lights.size() >= kMaxLights)
+        fail(path + "/path", "the model's lights bring the scene over the limit of " + std::to_string(kMaxLights) + " lights");
+      s.lights.push_back(gl);
+    }
+    if (!model->cameras.empty() && !importedCamera_) {
+      const ImportedCamera& ic = model->cameras.front();
+      Camera c = ic.camera;
+      c.eye = glm::vec3(world * glm::vec4(c.eye, 1.0f));
+      c.center = glm::vec3(world * glm::vec4(c.center, 1.0f));
+      c.up = glm::mat3(world) * c.up;
+      const glm::vec3 forward = c.center - c.eye;
+      if (!(glm::length(forward) > 0.0f) || glm::length(glm::cross(forward, c.up)) <= 1e-6f * glm::length(forward) * glm::length(c.up))
+        fail(path + "/path", "camera \"" + ic.name + "\" of the model is degenerate under the object's transform");
+      importedCamera_ = c;
+      importedCameraFrom_ = "camera \"" + ic.name + "\" of " + ref.full.string();
+    }
   }
 
   // Triangles a procedural shape will have; 0 for meshes and for fields that validation will reject.
@@ -423,6 +634,16 @@ public:
       return 2 * n * n;
     }
     if (type == "torus") return 2 * intField("wraps", 48, 65536) * intField("segments", 24, 65536);
+    if (type == "cube") return 12;
+    if (type == "cylinder" || type == "cone") {
+      const bool open = sh.contains("open") && sh["open"] == true;
+      const std::uint64_t perSegment = type == "cone" ? (open ? 1 : 2) : (open ? 2 : 4);
+      return perSegment * intField("segments", 32, kMaxShapeSegments);
+    }
+    if (type == "teapot") {
+      std::uint64_t level = intField("level", 10, kMaxTeapotLevel);
+      return 64 * level * level;
+    }
     return 0;
   }
 
@@ -474,9 +695,21 @@ public:
         if (oj.contains("back_material")) obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
         if (oj.contains("shading")) obj.shading = shading(oj["shading"], p + "/shading");
         if (oj.contains("transform")) obj.worldFromObject = transform(oj["transform"], p + "/transform");
+        if (isModelShape(oj["shape"])) {
+          const ModelRef ref = modelRef(oj["shape"], p + "/shape");
+          if (ref.gltf) {
+            addGltf(s, obj, oj, ref, p, budget);
+            continue;
+          }
+        }
         obj.mesh = shape(oj["shape"], p + "/shape", budget);
+        obj.useMeshMaterials = meshMaterials(oj, p, *obj.mesh);
         s.objects.push_back(std::move(obj));
       }
+    }
+    if (!root.contains("camera") && importedCamera_) {
+      s.camera = *importedCamera_;
+      if (report_) report_->camera = importedCameraFrom_;
     }
     return s;
   }
@@ -484,7 +717,15 @@ public:
 private:
   std::string file_;
   std::filesystem::path baseDir_;
-  std::map<std::pair<std::string, int>, std::shared_ptr<const Mesh>> meshCache_;
+  std::map<std::string, std::shared_ptr<const Mesh>> meshCache_;
+  std::map<std::string, std::shared_ptr<const Mesh>> shapeCache_;  // procedural shapes by their JSON
+  std::map<std::string, std::shared_ptr<const ImportedModel>> modelCache_;
+  std::set<std::string> warned_;
+  std::optional<Camera> importedCamera_;
+  std::string importedCameraFrom_;
+
+public:
+  ImportReport* report_ = nullptr;
 };
 
 // Line and column (1-based) of a byte offset.
@@ -560,13 +801,21 @@ json parseStrict(std::string_view text, const std::string& file) {
 
 }  // namespace
 
-Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
+Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir,
+                 ImportReport* report) {
   json root = parseStrict(text, file);
   Parser parser(file, baseDir);
+  parser.report_ = report;
   return parser.scene(root);
 }
 
-Scene loadScene(const std::filesystem::path& path) {
+Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
+  return parseScene(text, file, baseDir, nullptr);
+}
+
+Scene loadScene(const std::filesystem::path& path) { return loadScene(path, nullptr); }
+
+Scene loadScene(const std::filesystem::path& path, ImportReport* report) {
   const std::string name = path.string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw Error(name, "", "no such file", ErrorKind::Scene);
@@ -581,7 +830,7 @@ Scene loadScene(const std::filesystem::path& path) {
   ss << in.rdbuf();
   if (in.bad()) throw Error(name, "", "read failed", ErrorKind::Scene);
   std::filesystem::path dir = path.parent_path();
-  return parseScene(ss.str(), name, dir.empty() ? std::filesystem::path(".") : dir);
+  return parseScene(ss.str(), name, dir.empty() ? std::filesystem::path(".") : dir, report);
 }
 
 Scene defaultScene() { return parseScene(defaultSceneJson(), "<default scene>", "."); }

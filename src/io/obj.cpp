@@ -1,183 +1,510 @@
-// Wavefront OBJ geometry: v, vn and f statements (polygons fan-triangulated in file order).
-// Other statements (vt, o, g, s, usemtl, mtllib, l, p) do not affect the geometry and are skipped.
+// Wavefront OBJ with MTL materials, read by tinyobjloader.
+//
+// tinyobjloader is lenient: it fills missing numbers with 0, reports bad references as warnings
+// without a line, and silently ignores an undefined usemtl. So glint first checks the text itself
+// (every number, index, mtllib and usemtl, with the file and line of the first problem), then lets
+// tinyobjloader parse it, and builds the mesh from tinyobjloader's data: positions, normals, face
+// corners and MTL values. The check also records what tinyobjloader does not keep: each vertex's w,
+// each face's corner count and material, and which MTL keys each material gave.
 #include <glint/error.h>
 #include <glint/io.h>
 #include <glint/shapes.h>
 
+#include "io/model_file.h"
+
+#include <tiny_obj_loader.h>
+
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <streambuf>
+#include <unordered_map>
 
 namespace glint {
 
 namespace {
 
-constexpr std::uintmax_t kMaxObjBytes = 1u << 30;
+using detail::fmtNumber;
 
-struct Corner {
-  std::int64_t v, vn;  // 0-based; vn = -1 when absent
+constexpr double kMaxMagnitude = 1e18;  // larger coordinates overflow a float in cross products
+constexpr std::size_t kMaxMaterials = 65535;  // Mesh::vertexMaterial is 16-bit
+constexpr std::uint32_t kNoMaterial = 0xffffffffu;
+
+// Splits text into lines exactly as tinyobjloader's safeGetline does: "\n", "\r\n" or "\r" ends one.
+class Lines {
+public:
+  explicit Lines(std::string_view text) : text_(text) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = text_.find_first_of("\r\n", pos_);
+    if (end == std::string_view::npos) end = text_.size();
+    line = text_.substr(pos_, end - pos_);
+    pos_ = end;
+    if (pos_ < text_.size()) {
+      if (text_[pos_] == '\r' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '\n') ++pos_;
+      ++pos_;
+    }
+    ++number_;
+    return true;
+  }
+  std::size_t number() const { return number_; }
+
+private:
+  std::string_view text_;
+  std::size_t pos_ = 0, number_ = 0;
 };
 
-class ObjReader {
+std::vector<std::string_view> split(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    std::size_t j = i;
+    while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
+    if (j > i) out.emplace_back(s.data() + i, j - i);
+    i = j;
+  }
+  return out;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// Errors at a line of one file.
+struct Where {
+  const std::string& file;
+  std::size_t line;
+  [[noreturn]] void fail(const std::string& msg) const { throw Error(file, "line " + std::to_string(line), msg); }
+};
+
+float number(std::string_view tok, const Where& at) {
+  std::string_view digits = tok;
+  if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);  // some exporters write +1.0
+  double v = 0.0;
+  auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+  if (ptr != digits.data() + digits.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+    at.fail("\"" + std::string(tok) + "\" is not a number");
+  if (std::isnan(v) || (std::isinf(v) && ec == std::errc())) at.fail("\"" + std::string(tok) + "\" is not a finite number");
+  if (ec == std::errc::result_out_of_range && std::fabs(v) < 1.0) v = 0.0;  // underflow: as good as 0
+  else if (ec != std::errc() || std::fabs(v) > kMaxMagnitude)
+    at.fail("\"" + std::string(tok) + "\" is out of range (numbers in a model are at most 1e18 in magnitude)");
+  return float(v);
+}
+
+// --- MTL ------------------------------------------------------------------------------------------
+
+// What the check learned of one material (tinyobjloader gives the values).
+struct MtlInfo {
+  std::string name, file;
+  std::size_t line = 0;
+  bool ka = false, kd = false, ks = false, ke = false, ns = false, d = false, tr = false, ni = false, illum = false;
+  std::array<bool, 4> single{};  // Ka, Kd, Ks, Ke given as one number: g = b = r
+};
+
+struct MtlFile {
+  std::string name;  // path as opened
+  std::string text;
+};
+
+// Checks one MTL file, appending its materials to `out` (names must be unique across files).
+void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::string, std::size_t>& byName,
+              const ModelOptions& options) {
+  Lines lines(mtl.text);
+  std::string_view text;
+  MtlInfo* cur = nullptr;
+  std::size_t clamped = 0, firstClampLine = 0;
+  float firstClamp = 0.0f;
+  while (lines.next(text)) {
+    const Where at{mtl.name, lines.number()};
+    if (text.find('\0') != std::string_view::npos) at.fail("contains a NUL byte");
+    std::vector<std::string_view> tok = split(text);
+    if (tok.empty() || tok[0][0] == '#') continue;
+    const std::string_view key = tok[0];
+    if (key == "newmtl") {
+      std::string name(trim(trim(text).substr(6)));
+      if (name.empty()) at.fail("newmtl needs a material name");
+      auto [it, inserted] = byName.try_emplace(name, out.size());
+      if (!inserted) {
+        const MtlInfo& first = out[it->second];
+        at.fail("material \"" + name + "\" is already defined (" + first.file + " line " + std::to_string(first.line) + ")");
+      }
+      out.push_back({name, mtl.name, lines.number()});
+      cur = &out.back();
+      continue;
+    }
+    const int color = key == "Ka" ? 0 : key == "Kd" ? 1 : key == "Ks" ? 2 : key == "Ke" ? 3 : -1;
+    const bool known = color >= 0 || key == "Ns" || key == "d" || key == "Tr" || key == "Ni" || key == "illum";
+    if (!known) continue;  // Tf, map_Kd, Pr, ...: not part of the lighting model
+    if (!cur) at.fail(std::string(key) + " before any newmtl");
+    const std::size_t n = tok.size() - 1;
+    if (color >= 0) {
+      if (n >= 1 && (tok[1] == "spectral" || tok[1] == "xyz"))
+        at.fail(std::string(key) + " " + std::string(tok[1]) + " is not supported (give r g b)");
+      if (n != 1 && n != 3) at.fail(std::string(key) + " needs 1 or 3 numbers (r [g b]), got " + std::to_string(n));
+      for (std::size_t i = 1; i <= n; ++i) number(tok[i], at);
+      bool* has[] = {&cur->ka, &cur->kd, &cur->ks, &cur->ke};
+      *has[color] = true;
+      cur->single[std::size_t(color)] = n == 1;
+      continue;
+    }
+    if (n != 1) at.fail(std::string(key) + " needs 1 number, got " + std::to_string(n));
+    const float v = number(tok[1], at);
+    if (key == "Ns") {
+      if (v < 0.0f) at.fail("Ns " + fmtNumber(v) + " must not be negative");
+      if (v > 128.0f && clamped++ == 0) {
+        firstClamp = v;
+        firstClampLine = lines.number();
+      }
+      cur->ns = true;
+    } else if (key == "d" || key == "Tr") {
+      if (v < 0.0f || v > 1.0f) at.fail(std::string(key) + " " + fmtNumber(v) + " is outside [0, 1]");
+      (key == "d" ? cur->d : cur->tr) = true;
+    } else if (key == "Ni") {
+      if (v < 0.0f) at.fail("Ni " + fmtNumber(v) + " must not be negative");
+      cur->ni = v > 0.0f;  // some exporters write Ni 0 for "none"
+    } else {  // illum
+      if (v != std::floor(v) || v < 0.0f || v > 10.0f) at.fail("illum " + std::string(tok[1]) + " is not an integer in [0, 10]");
+      cur->illum = true;
+    }
+  }
+  if (clamped > 0)
+    detail::warn(options, mtl.name,
+                 "line " + std::to_string(firstClampLine) + ": Ns " + fmtNumber(firstClamp) +
+                     " is above OpenGL's limit of 128; clamped to 128" +
+                     (clamped > 1 ? " (and " + std::to_string(clamped - 1) + " more Ns in this file)" : ""));
+}
+
+// --- OBJ ------------------------------------------------------------------------------------------
+
+struct Face {
+  std::uint32_t corners;
+  std::uint32_t material;  // index into the check's materials, or kNoMaterial
+};
+
+// The result of checking an OBJ file.
+struct Checked {
+  std::vector<float> w;              // per vertex
+  std::vector<Face> faces;           // in file order
+  std::vector<MtlFile> mtlFiles;     // in order of first mtllib
+  std::vector<MtlInfo> materials;    // in the order tinyobjloader will list them
+  std::size_t corners = 0;
+  std::uint64_t triangles = 0;
+};
+
+class ObjChecker {
 public:
-  ObjReader(std::string file) : file_(std::move(file)) {}
+  ObjChecker(const std::string& file, std::filesystem::path dir, const ModelOptions& options)
+      : file_(file), dir_(std::move(dir)), options_(options) {}
 
-  [[noreturn]] void fail(std::size_t line, const std::string& msg) const {
-    throw Error(file_, "line " + std::to_string(line), msg);
-  }
-
-  float number(std::string_view tok, std::size_t line) const {
-    float v = 0.0f;
-    std::string_view digits = tok;
-    if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);  // some exporters write +1.0
-    auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-    if (ec != std::errc() || ptr != digits.data() + digits.size())
-      fail(line, "\"" + std::string(tok) + "\" is not a number");
-    if (!std::isfinite(v)) fail(line, "\"" + std::string(tok) + "\" is not a finite number");
-    return v;
-  }
-
-  // Resolves a 1-based (or negative, relative) OBJ index against `count` elements so far.
-  std::int64_t index(std::string_view tok, std::size_t count, std::size_t line, const char* what) const {
-    std::int64_t i = 0;
-    auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), i);
-    if (ec != std::errc() || ptr != tok.data() + tok.size())
-      fail(line, "\"" + std::string(tok) + "\" is not a valid " + what + " index");
-    std::int64_t resolved = i > 0 ? i - 1 : std::int64_t(count) + i;
-    if (i == 0 || resolved < 0 || resolved >= std::int64_t(count))
-      fail(line, std::string(what) + " index " + std::to_string(i) + " refers to no " + what + " (" +
-                     std::to_string(count) + " defined so far)");
-    return resolved;
-  }
-
-  void parse(std::istream& in) {
-    std::string text;
-    std::size_t lineNo = 0;
-    while (std::getline(in, text)) {
-      ++lineNo;
-      if (!text.empty() && text.back() == '\r') text.pop_back();
-      std::vector<std::string_view> tok = split(text);
+  Checked check(std::string_view text) {
+    Lines lines(text);
+    std::string_view line;
+    while (lines.next(line)) {
+      const Where at{file_, lines.number()};
+      if (line.find('\0') != std::string_view::npos) at.fail("contains a NUL byte");
+      std::vector<std::string_view> tok = split(line);
       if (tok.empty() || tok[0][0] == '#') continue;
-      if (tok[0] == "v") {
-        if (tok.size() < 4 || tok.size() > 5) fail(lineNo, "a vertex needs 3 coordinates (and an optional w)");
-        glm::vec3 p(number(tok[1], lineNo), number(tok[2], lineNo), number(tok[3], lineNo));
-        if (tok.size() == 5) {
-          float w = number(tok[4], lineNo);
-          if (w == 0.0f) fail(lineNo, "a vertex's w must not be 0");
-          p /= w;
-        }
-        positions_.push_back(p);
-      } else if (tok[0] == "vn") {
-        if (tok.size() != 4) fail(lineNo, "a normal needs 3 coordinates");
-        normals_.push_back({number(tok[1], lineNo), number(tok[2], lineNo), number(tok[3], lineNo)});
-      } else if (tok[0] == "vt") {
+      const std::string_view key = tok[0];
+      if (key == "v") {
+        if (tok.size() < 4 || tok.size() > 5) at.fail("a vertex needs 3 coordinates (and an optional w)");
+        for (int i = 1; i <= 3; ++i) number(tok[std::size_t(i)], at);
+        float w = tok.size() == 5 ? number(tok[4], at) : 1.0f;
+        if (w == 0.0f) at.fail("a vertex's w must not be 0");
+        out_.w.push_back(w);
+      } else if (key == "vn") {
+        if (tok.size() != 4) at.fail("a normal needs 3 coordinates");
+        for (int i = 1; i <= 3; ++i) number(tok[std::size_t(i)], at);
+        ++normals_;
+      } else if (key == "vt") {
+        if (tok.size() < 2 || tok.size() > 4) at.fail("a texture coordinate needs 1 to 3 numbers");
+        for (std::size_t i = 1; i < tok.size(); ++i) number(tok[i], at);
         ++texcoords_;
-      } else if (tok[0] == "f") {
-        if (tok.size() < 4) fail(lineNo, "a face needs at least 3 vertices");
-        std::vector<Corner> face;
-        for (std::size_t k = 1; k < tok.size(); ++k) face.push_back(corner(tok[k], lineNo));
-        for (std::size_t k = 1; k + 1 < face.size(); ++k) triangles_.push_back({face[0], face[k], face[k + 1]});
+      } else if (key == "f") {
+        if (tok.size() < 4) at.fail("a face needs at least 3 vertices");
+        for (std::size_t k = 1; k < tok.size(); ++k) corner(tok[k], at);
+        const std::uint32_t n = std::uint32_t(tok.size() - 1);
+        out_.faces.push_back({n, material_});
+        out_.corners += n;
+        out_.triangles += n - 2;
+        if (out_.triangles > options_.maxTriangles)
+          at.fail("the model has more than " + std::to_string(options_.maxTriangles) +
+                  " triangles, the limit for it here");
+      } else if (key == "l" || key == "p") {
+        for (std::size_t k = 1; k < tok.size(); ++k) corner(tok[k], at);  // tinyobjloader reads these too
+      } else if (key == "vw") {
+        at.fail("\"vw\" (skin weights) is not supported");
+      } else if (key == "mtllib") {
+        if (tok.size() < 2) at.fail("mtllib needs a file name");
+        for (std::size_t k = 1; k < tok.size(); ++k) mtllib(std::string(tok[k]), at);
+      } else if (key == "usemtl") {
+        if (tok.size() != 2) at.fail("usemtl needs one material name (without spaces)");
+        usemtl(std::string(tok[1]), at);
+      } else if (key.substr(0, 6) == "usemtl" || key.substr(0, 6) == "mtllib") {
+        at.fail("\"" + std::string(key) + "\": " + std::string(key.substr(0, 6)) + " needs a space before its argument");
       }
     }
-    if (in.bad()) throw Error(file_, "", "read failed", ErrorKind::Io);
-    if (triangles_.empty()) throw Error(file_, "", "contains no faces");
-  }
-
-  Mesh build(ObjNormals mode) const {
-    Mesh m;
-    std::map<std::pair<std::int64_t, std::int64_t>, std::uint32_t> shared;
-    for (const auto& tri : triangles_) {
-      bool haveNormals = mode == ObjNormals::File && tri[0].vn >= 0 && tri[1].vn >= 0 && tri[2].vn >= 0;
-      if (haveNormals) {
-        for (const Corner& c : tri) {
-          auto [it, inserted] = shared.try_emplace({c.v, c.vn}, std::uint32_t(m.positions.size()));
-          if (inserted) {
-            m.positions.push_back(positions_[std::size_t(c.v)]);
-            glm::vec3 n = normals_[std::size_t(c.vn)];
-            m.normals.push_back(n);
-          }
-          m.indices.push_back(it->second);
-        }
-      } else if (mode == ObjNormals::Averaged) {
-        for (const Corner& c : tri) {
-          auto [it, inserted] = shared.try_emplace({c.v, -1}, std::uint32_t(m.positions.size()));
-          if (inserted) {
-            m.positions.push_back(positions_[std::size_t(c.v)]);
-            m.normals.push_back(glm::vec3(0.0f));
-          }
-          m.indices.push_back(it->second);
-        }
-      } else {
-        glm::vec3 p[3] = {positions_[std::size_t(tri[0].v)], positions_[std::size_t(tri[1].v)], positions_[std::size_t(tri[2].v)]};
-        glm::vec3 n = faceNormal(p[0], p[1], p[2]);
-        for (int k = 0; k < 3; ++k) {
-          m.indices.push_back(std::uint32_t(m.positions.size()));
-          m.positions.push_back(p[k]);
-          m.normals.push_back(n);
-        }
-      }
-    }
-    if (mode == ObjNormals::Averaged) averageNormals(m);
-    // A zero normal from the file would light nothing: fall back to the face normal.
-    for (std::size_t t = 0; t < m.indices.size(); t += 3)
-      for (int k = 0; k < 3; ++k) {
-        glm::vec3& n = m.normals[m.indices[t + std::size_t(k)]];
-        if (n == glm::vec3(0.0f))
-          n = faceNormal(m.positions[m.indices[t]], m.positions[m.indices[t + 1]], m.positions[m.indices[t + 2]]);
-      }
-    return m;
+    if (out_.faces.empty()) throw Error(file_, "", "contains no faces");
+    return std::move(out_);
   }
 
 private:
-  static std::vector<std::string_view> split(const std::string& s) {
-    std::vector<std::string_view> out;
-    std::size_t i = 0;
-    while (i < s.size()) {
-      while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-      std::size_t j = i;
-      while (j < s.size() && s[j] != ' ' && s[j] != '\t') ++j;
-      if (j > i) out.emplace_back(s.data() + i, j - i);
-      i = j;
-    }
-    return out;
+  // Resolves a 1-based (or negative, relative) OBJ index against `count` elements so far.
+  void index(std::string_view tok, std::size_t count, const Where& at, const char* what) const {
+    std::int64_t i = 0;
+    auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), i);
+    if (ec != std::errc() || ptr != tok.data() + tok.size())
+      at.fail("\"" + std::string(tok) + "\" is not a valid " + what + " index");
+    std::int64_t resolved = i > 0 ? i - 1 : std::int64_t(count) + i;
+    if (i == 0 || resolved < 0 || resolved >= std::int64_t(count))
+      at.fail(std::string(what) + " index " + std::to_string(i) + " refers to no " + what + " (" +
+              std::to_string(count) + " defined so far)");
   }
 
-  Corner corner(std::string_view tok, std::size_t line) const {
-    // v, v/vt, v//vn or v/vt/vn
+  // v, v/vt, v//vn or v/vt/vn
+  void corner(std::string_view tok, const Where& at) const {
     std::size_t s1 = tok.find('/');
-    Corner c{index(tok.substr(0, s1), positions_.size(), line, "vertex"), -1};
-    if (s1 == std::string_view::npos) return c;
+    index(tok.substr(0, s1), out_.w.size(), at, "vertex");
+    if (s1 == std::string_view::npos) return;
     std::size_t s2 = tok.find('/', s1 + 1);
     std::string_view vt = tok.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
-    if (!vt.empty()) index(vt, texcoords_, line, "texture coordinate");
-    if (s2 != std::string_view::npos) c.vn = index(tok.substr(s2 + 1), normals_.size(), line, "normal");
-    return c;
+    if (!vt.empty() || s2 == std::string_view::npos) index(vt, texcoords_, at, "texture coordinate");
+    if (s2 != std::string_view::npos) index(tok.substr(s2 + 1), normals_, at, "normal");
   }
 
-  std::string file_;
-  std::vector<glm::vec3> positions_, normals_;
-  std::size_t texcoords_ = 0;
-  std::vector<std::array<Corner, 3>> triangles_;
+  void mtllib(const std::string& name, const Where& at) {
+    std::filesystem::path rel(name);
+    std::filesystem::path full = rel.is_absolute() ? rel : dir_ / rel;
+    const std::string key = full.lexically_normal().string();
+    for (const MtlFile& f : out_.mtlFiles)
+      if (std::filesystem::path(f.name).lexically_normal().string() == key) return;  // loaded already
+    std::error_code ec;
+    if (!std::filesystem::exists(full, ec)) at.fail("material library \"" + name + "\": no such file (tried " + full.string() + ")");
+    if (!std::filesystem::is_regular_file(full, ec)) at.fail("material library \"" + name + "\" is not a file (" + full.string() + ")");
+    MtlFile mtl{full.string(), detail::readModelFile(full, full.string())};
+    checkMtl(mtl, out_.materials, byName_, options_);
+    out_.mtlFiles.push_back(std::move(mtl));
+  }
+
+  void usemtl(const std::string& name, const Where& at) {
+    auto it = byName_.find(name);
+    if (it != byName_.end()) {
+      material_ = std::uint32_t(it->second);
+      return;
+    }
+    if (out_.mtlFiles.empty()) at.fail("material \"" + name + "\" is not defined (no mtllib before this line)");
+    std::string files;
+    for (const MtlFile& f : out_.mtlFiles) files += (files.empty() ? "" : ", ") + f.name;
+    at.fail("material \"" + name + "\" is not defined in " + files);
+  }
+
+  const std::string& file_;
+  std::filesystem::path dir_;
+  const ModelOptions& options_;
+  Checked out_;
+  std::size_t normals_ = 0, texcoords_ = 0;
+  std::uint32_t material_ = kNoMaterial;
+  std::map<std::string, std::size_t> byName_;
 };
+
+// Reads text in place (tinyobjloader takes a stream; a 1 GiB model should not be copied).
+struct MemoryBuf : std::streambuf {
+  MemoryBuf(const std::string& s) {
+    char* p = const_cast<char*>(s.data());
+    setg(p, p, p + s.size());
+  }
+};
+
+// Hands tinyobjloader every MTL file the check read, all at its first mtllib (tinyobjloader reads
+// only the first of several files on one mtllib line; the check has already made sure each usemtl
+// follows the definition of its material).
+class CheckedMaterials : public tinyobj::MaterialReader {
+public:
+  explicit CheckedMaterials(const std::vector<MtlFile>& files) : files_(files) {}
+  bool operator()(const std::string&, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* matMap, std::string* warn, std::string* err) override {
+    if (done_) return true;
+    done_ = true;
+    for (const MtlFile& f : files_) {
+      MemoryBuf buf(f.text);
+      std::istream in(&buf);
+      std::vector<tinyobj::material_t> loaded;
+      std::map<std::string, int> names;
+      tinyobj::LoadMtl(&names, &loaded, &in, warn, err);
+      // LoadMtl also appends an unnamed material at the end of a file without newmtl; the named
+      // ones are the file's newmtl in order, as the check listed them.
+      for (tinyobj::material_t& m : loaded) {
+        if (m.name.empty()) continue;
+        matMap->emplace(m.name, int(materials->size()));
+        materials->push_back(std::move(m));
+      }
+    }
+    return true;
+  }
+
+private:
+  const std::vector<MtlFile>& files_;
+  bool done_ = false;
+};
+
+glm::vec4 rgb(const tinyobj::real_t* c, bool single, float alpha = 1.0f) {
+  return single ? glm::vec4(c[0], c[0], c[0], alpha) : glm::vec4(c[0], c[1], c[2], alpha);
+}
+
+// MTL → glMaterial; keys the file does not give keep OpenGL's defaults.
+Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info) {
+  Material m;
+  if (info.ka) m.ambient = rgb(t.ambient, info.single[0]);
+  if (info.kd) m.diffuse = rgb(t.diffuse, info.single[1]);
+  if (info.ks) m.specular = rgb(t.specular, info.single[2]);
+  if (info.ke) m.emission = rgb(t.emission, info.single[3]);
+  if (info.d || info.tr) m.diffuse.a = t.dissolve;  // d wins over Tr (= 1 - d), as in tinyobjloader
+  if (info.ns) m.shininess = std::min(float(t.shininess), 128.0f);
+  if (info.ni) m.ior = t.ior;
+  if (info.illum) m.illum = t.illum;
+  return m;
+}
+
+struct VertexKey {
+  std::int64_t v, vn;
+  std::uint32_t material;
+  bool operator==(const VertexKey&) const = default;
+};
+struct VertexKeyHash {
+  std::size_t operator()(const VertexKey& k) const {
+    std::uint64_t h = std::uint64_t(k.v) * 0x9E3779B97F4A7C15ull;
+    h ^= (std::uint64_t(k.vn) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
+    h ^= (std::uint64_t(k.material) + 0x85EBCA77C2B2AE63ull + (h << 6) + (h >> 2));
+    return std::size_t(h);
+  }
+};
+
+Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<tinyobj::shape_t>& shapes,
+           const std::vector<tinyobj::material_t>& materials, const ModelOptions& options, const std::string& file) {
+  // Averaged: face normals first, then smoothNormals welds and smooths them.
+  const ObjNormals mode = options.normals == ObjNormals::Averaged ? ObjNormals::Face : options.normals;
+  // tinyobjloader's face corners, concatenated in file order.
+  std::vector<const tinyobj::index_t*> corners;
+  corners.reserve(c.corners);
+  for (const auto& s : shapes)
+    for (const auto& i : s.mesh.indices) corners.push_back(&i);
+  GLINT_CHECK(corners.size() == c.corners);
+  GLINT_CHECK(materials.size() == c.materials.size());
+  GLINT_CHECK(attrib.vertices.size() == 3 * c.w.size());
+
+  Mesh m;
+  // Materials in order of first use; faces before any usemtl take OpenGL's default material.
+  std::vector<std::uint32_t> slot(c.materials.size() + 1, kNoMaterial);
+  bool anyMaterial = false;
+  for (const Face& f : c.faces) anyMaterial = anyMaterial || f.material != kNoMaterial;
+  auto slotOf = [&](std::uint32_t material) -> std::uint32_t {
+    if (!anyMaterial) return 0;
+    std::uint32_t& s = slot[material == kNoMaterial ? c.materials.size() : material];
+    if (s == kNoMaterial) {
+      if (m.materials.size() >= kMaxMaterials)
+        throw Error(file, "", "uses more than " + std::to_string(kMaxMaterials) + " materials");
+      s = std::uint32_t(m.materials.size());
+      if (material == kNoMaterial) {
+        m.materials.push_back(Material{});
+        m.materialNames.push_back("(default)");
+      } else {
+        m.materials.push_back(toMaterial(materials[material], c.materials[material]));
+        m.materialNames.push_back(c.materials[material].name);
+      }
+    }
+    return s;
+  };
+
+  auto position = [&](std::int64_t v) {
+    const float* p = &attrib.vertices[std::size_t(v) * 3];
+    return glm::vec3(p[0], p[1], p[2]) / c.w[std::size_t(v)];
+  };
+  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> shared;
+  std::vector<std::uint16_t> vertexMaterial;
+  auto emit = [&](const VertexKey& key, bool share, const glm::vec3& p, const glm::vec3& n) {
+    if (share) {
+      auto [it, inserted] = shared.try_emplace(key, std::uint32_t(m.positions.size()));
+      if (!inserted) {
+        m.indices.push_back(it->second);
+        return;
+      }
+    }
+    m.indices.push_back(std::uint32_t(m.positions.size()));
+    m.positions.push_back(p);
+    m.normals.push_back(n);
+    vertexMaterial.push_back(std::uint16_t(key.material));
+  };
+
+  std::size_t next = 0;
+  for (const Face& f : c.faces) {
+    const std::uint32_t s = slotOf(f.material);
+    const tinyobj::index_t* const* face = &corners[next];
+    next += f.corners;
+    for (std::uint32_t k = 1; k + 1 < f.corners; ++k) {
+      const tinyobj::index_t* tri[3] = {face[0], face[k], face[k + 1]};
+      glm::vec3 p[3];
+      for (int i = 0; i < 3; ++i) p[i] = position(tri[i]->vertex_index);
+      if (glm::cross(p[1] - p[0], p[2] - p[0]) == glm::vec3(0.0f)) {
+        ++m.droppedTriangles;
+        continue;
+      }
+      const bool fileNormals =
+          mode == ObjNormals::File && tri[0]->normal_index >= 0 && tri[1]->normal_index >= 0 && tri[2]->normal_index >= 0;
+      if (fileNormals) {
+        for (const tinyobj::index_t* i : tri) {
+          const float* n = &attrib.normals[std::size_t(i->normal_index) * 3];
+          emit({i->vertex_index, i->normal_index, s}, true, position(i->vertex_index), glm::vec3(n[0], n[1], n[2]));
+        }
+      } else {
+        const glm::vec3 n = faceNormal(p[0], p[1], p[2]);
+        for (int i = 0; i < 3; ++i) emit({tri[i]->vertex_index, -1, s}, false, p[i], n);
+      }
+    }
+  }
+  if (m.indices.empty())
+    throw Error(file, "", "all of its " + std::to_string(m.droppedTriangles) + " triangles have zero area");
+  // A zero normal from the file would light nothing: fall back to the face normal.
+  for (std::size_t t = 0; t < m.indices.size(); t += 3)
+    for (int k = 0; k < 3; ++k) {
+      glm::vec3& n = m.normals[m.indices[t + std::size_t(k)]];
+      if (n == glm::vec3(0.0f) || !std::isfinite(n.x + n.y + n.z))
+        n = faceNormal(m.positions[m.indices[t]], m.positions[m.indices[t + 1]], m.positions[m.indices[t + 2]]);
+    }
+  if (!m.materials.empty()) m.vertexMaterial = std::move(vertexMaterial);
+  if (options.normals == ObjNormals::Averaged) m = smoothNormals(m, options.creaseAngle);
+  return m;
+}
 
 }  // namespace
 
-Mesh loadObj(const std::filesystem::path& path, ObjNormals normals) {
+Mesh loadObj(const std::filesystem::path& path, const ModelOptions& options) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(name, "", "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw Error(name, "", "is a directory, not a model file");
-  auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxObjBytes)
-    throw Error(name, "", "the model is " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(kMaxObjBytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(name, "", "cannot be read");
-  ObjReader reader(name);
-  reader.parse(in);
-  return reader.build(normals);
+  const std::string text = detail::readModelFile(path, name);
+  std::filesystem::path dir = path.parent_path();
+  ObjChecker checker(name, dir.empty() ? std::filesystem::path(".") : dir, options);
+  const Checked checked = checker.check(text);
+
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn, err;
+  CheckedMaterials reader(checked.mtlFiles);
+  MemoryBuf buf(text);
+  std::istream in(&buf);
+  // No triangulation: tinyobjloader splits quads along their shorter diagonal; glint fans in file order.
+  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &reader, /*triangulate=*/false,
+                        /*default_vcols_fallback=*/false))
+    throw Error(name, "", "tinyobjloader: " + std::string(trim(err.substr(0, err.find('\n')))));
+  return build(checked, attrib, shapes, materials, options, name);
+}
+
+Mesh loadObj(const std::filesystem::path& path, ObjNormals normals) {
+  ModelOptions options;
+  options.normals = normals;
+  return loadObj(path, options);
 }
 
 }  // namespace glint

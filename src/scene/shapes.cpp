@@ -2,11 +2,15 @@
 
 #include <glint/error.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace glint {
 
@@ -182,6 +186,10 @@ void averageNormals(Mesh& mesh) {
 
 Mesh withFaceNormals(const Mesh& mesh) {
   Mesh out;
+  out.materials = mesh.materials;
+  out.materialNames = mesh.materialNames;
+  out.droppedTriangles = mesh.droppedTriangles;
+  const bool materials = mesh.hasMaterials();
   out.positions.reserve(mesh.indices.size());
   out.normals.reserve(mesh.indices.size());
   out.indices.reserve(mesh.indices.size());
@@ -193,7 +201,284 @@ Mesh withFaceNormals(const Mesh& mesh) {
       out.indices.push_back(std::uint32_t(out.positions.size()));
       out.positions.push_back(p[k]);
       out.normals.push_back(n);
+      if (materials) out.vertexMaterial.push_back(mesh.vertexMaterial[mesh.indices[t + std::size_t(k)]]);
     }
+  }
+  return out;
+}
+
+Mesh makeCube(glm::vec3 size) {
+  GLINT_CHECK(size.x > 0.0f && size.y > 0.0f && size.z > 0.0f);
+  Mesh m;
+  const glm::vec3 h = 0.5f * size;
+  // Face of normal s*e_a: tangents u = e_(a+1), v = e_(a+2) (u x v = e_a), swapped when s < 0, so
+  // the corners -u-v, +u-v, +u+v, -u+v run counter-clockwise seen from outside.
+  for (int a = 0; a < 3; ++a)
+    for (float s : {1.0f, -1.0f}) {
+      glm::vec3 n(0.0f), u(0.0f), v(0.0f);
+      n[a] = s;
+      u[(a + 1) % 3] = 1.0f;
+      v[(a + 2) % 3] = 1.0f;
+      if (s < 0.0f) std::swap(u, v);
+      const std::uint32_t base = std::uint32_t(m.positions.size());
+      for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+        m.positions.push_back(h * (n + c.x * u + c.y * v));
+        m.normals.push_back(n);
+      }
+      m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+  return m;
+}
+
+namespace {
+
+// cos and sin of 2*pi*i/segments for i in [0, segments), computed once so the ring closes exactly.
+std::vector<glm::dvec2> unitCircle(int segments) {
+  std::vector<glm::dvec2> ring(static_cast<std::size_t>(segments));
+  const double twoPi = 6.283185307179586;
+  for (int i = 0; i < segments; ++i) {
+    double phi = twoPi * i / segments;
+    ring[std::size_t(i)] = {std::cos(phi), std::sin(phi)};
+  }
+  return ring;
+}
+
+// A fan cap at height y with face normal (0, ny, 0), ny = +-1; counter-clockwise seen from ny.
+void addCap(Mesh& m, const std::vector<glm::dvec2>& ring, float radius, float y, float ny) {
+  const std::uint32_t centre = std::uint32_t(m.positions.size());
+  const glm::vec3 n(0.0f, ny, 0.0f);
+  m.positions.push_back({0.0f, y, 0.0f});
+  m.normals.push_back(n);
+  for (const glm::dvec2& cs : ring) {
+    m.positions.push_back({float(radius * cs.x), y, float(radius * cs.y)});
+    m.normals.push_back(n);
+  }
+  const std::uint32_t segments = std::uint32_t(ring.size());
+  for (std::uint32_t i = 0; i < segments; ++i) {
+    std::uint32_t a = centre + 1 + i, b = centre + 1 + (i + 1) % segments;
+    // (c, p_i, p_i+1) has normal along -y: cross(p_i, p_i+1).y = sin(phi_i - phi_i+1) < 0.
+    if (ny < 0.0f) m.indices.insert(m.indices.end(), {centre, a, b});
+    else m.indices.insert(m.indices.end(), {centre, b, a});
+  }
+}
+
+}  // namespace
+
+Mesh makeCylinder(float radius, float height, int segments, bool open) {
+  GLINT_CHECK(radius > 0.0f && height > 0.0f && segments >= 3 && segments <= kMaxShapeSegments);
+  Mesh m;
+  const auto ring = unitCircle(segments);
+  const float y0 = -0.5f * height, y1 = 0.5f * height;
+  // Side: vertex 2i on the bottom ring, 2i+1 on the top, both with the radial normal.
+  for (const glm::dvec2& cs : ring) {
+    glm::vec3 n(float(cs.x), 0.0f, float(cs.y));
+    m.positions.push_back({float(radius * cs.x), y0, float(radius * cs.y)});
+    m.normals.push_back(n);
+    m.positions.push_back({float(radius * cs.x), y1, float(radius * cs.y)});
+    m.normals.push_back(n);
+  }
+  const std::uint32_t s = std::uint32_t(segments);
+  for (std::uint32_t i = 0; i < s; ++i) {
+    std::uint32_t b0 = 2 * i, t0 = b0 + 1, b1 = 2 * ((i + 1) % s), t1 = b1 + 1;
+    // cross(t0 - b0, t1 - b0) = h * (dz, 0, -dx): radial, outward, for phi increasing.
+    m.indices.insert(m.indices.end(), {b0, t0, t1, b0, t1, b1});
+  }
+  if (!open) {
+    addCap(m, ring, radius, y0, -1.0f);
+    addCap(m, ring, radius, y1, 1.0f);
+  }
+  return m;
+}
+
+Mesh makeCone(float radius, float height, int segments, bool open) {
+  GLINT_CHECK(radius > 0.0f && height > 0.0f && segments >= 3 && segments <= kMaxShapeSegments);
+  Mesh m;
+  const auto ring = unitCircle(segments);
+  const double r = radius, h = height, len = std::sqrt(h * h + r * r);
+  const float y0 = -0.5f * height, y1 = 0.5f * height;
+  // The surface (r (1 - t) cos phi, y0 + h t, r (1 - t) sin phi) has d/dt x d/dphi along
+  // (h cos phi, r, h sin phi): the normal is the same along each generator, apex included.
+  auto sideNormal = [&](double c, double sn) { return glm::vec3(glm::dvec3(h * c, r, h * sn) / len); };
+  for (const glm::dvec2& cs : ring) {
+    m.positions.push_back({float(r * cs.x), y0, float(r * cs.y)});
+    m.normals.push_back(sideNormal(cs.x, cs.y));
+  }
+  const double twoPi = 6.283185307179586;
+  const std::uint32_t s = std::uint32_t(segments);
+  for (std::uint32_t i = 0; i < s; ++i) {
+    // The apex is split: each side triangle's apex carries the normal at its middle angle.
+    double mid = twoPi * (double(i) + 0.5) / segments;
+    std::uint32_t apex = std::uint32_t(m.positions.size());
+    m.positions.push_back({0.0f, y1, 0.0f});
+    m.normals.push_back(sideNormal(std::cos(mid), std::sin(mid)));
+    // cross(apex - b0, b1 - b0) = r dphi (h cos phi, r, h sin phi) to first order: outward.
+    m.indices.insert(m.indices.end(), {i, apex, (i + 1) % s});
+  }
+  if (!open) addCap(m, ring, radius, y0, -1.0f);
+  return m;
+}
+
+Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
+  GLINT_CHECK(creaseAngleDegrees >= 0.0f && creaseAngleDegrees <= 180.0f);
+  constexpr std::uint32_t kNone = ~std::uint32_t(0);
+  GLINT_CHECK(mesh.indices.size() < std::size_t(kNone));
+  const bool materials = mesh.hasMaterials();
+
+  // Positions welded by exact bits: pid[v] for each input vertex.
+  std::vector<std::uint32_t> pid(mesh.positions.size());
+  std::size_t positions = 0;
+  {
+    std::vector<std::pair<PosKey, std::uint32_t>> sorted(mesh.positions.size());
+    for (std::size_t v = 0; v < sorted.size(); ++v) sorted[v] = {keyOf(mesh.positions[v]), std::uint32_t(v)};
+    std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+      return std::tie(a.first.x, a.first.y, a.first.z, a.second) < std::tie(b.first.x, b.first.y, b.first.z, b.second);
+    });
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      if (i > 0 && !(sorted[i].first == sorted[i - 1].first)) ++positions;
+      pid[sorted[i].second] = std::uint32_t(positions);
+    }
+    if (!sorted.empty()) ++positions;
+  }
+
+  // Kept triangles (first index in mesh.indices) and their unit normals; zero-area ones are dropped.
+  std::vector<std::uint32_t> tri;
+  std::vector<glm::dvec3> faceN;  // double: the crease test resolves angles far below a degree
+  tri.reserve(mesh.triangleCount());
+  faceN.reserve(mesh.triangleCount());
+  std::size_t dropped = 0;
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    glm::dvec3 a(mesh.positions[mesh.indices[t]]), b(mesh.positions[mesh.indices[t + 1]]), c(mesh.positions[mesh.indices[t + 2]]);
+    glm::dvec3 n = glm::cross(b - a, c - a);
+    double len = glm::length(n);
+    if (!(len > 0.0) || !std::isfinite(len)) {
+      ++dropped;
+      continue;
+    }
+    tri.push_back(std::uint32_t(t));
+    faceN.push_back(n / len);
+  }
+  // Corner c = 3 * kept triangle + k; its triangle's edges run prev(c) -> c -> next(c).
+  const std::size_t corners = 3 * tri.size();
+  auto vertexOf = [&](std::size_t c) { return mesh.indices[tri[c / 3] + c % 3]; };
+  auto next = [](std::size_t c) { return c - c % 3 + (c % 3 + 1) % 3; };
+  auto prev = [](std::size_t c) { return c - c % 3 + (c % 3 + 2) % 3; };
+
+  // The corners at each position (its fan), in corner order.
+  std::vector<std::uint32_t> fanStart(positions + 1, 0), fan(corners);
+  for (std::size_t c = 0; c < corners; ++c) ++fanStart[pid[vertexOf(c)] + 1];
+  for (std::size_t p = 0; p < positions; ++p) fanStart[p + 1] += fanStart[p];
+  {
+    std::vector<std::uint32_t> fill(fanStart.begin(), fanStart.end() - 1);
+    for (std::size_t c = 0; c < corners; ++c) fan[fill[pid[vertexOf(c)]]++] = std::uint32_t(c);
+  }
+
+  // Each fan on its own. Its corners are joined across the smooth edges around the position: the
+  // edge to a neighbouring position q is smooth when exactly one triangle runs it outwards (p -> q)
+  // and one inwards (q -> p) and their normals are within the crease angle. The joined sets are the
+  // smoothing groups; each gets one angle-weighted normal and one vertex per material.
+  const double cosCrease = std::cos(double(creaseAngleDegrees) * 3.14159265358979323846 / 180.0);
+  std::vector<std::uint32_t> cornerVertex(corners);
+  std::vector<glm::vec3> vertexNormal;
+  std::vector<std::uint32_t> vertexSource;  // the input vertex each new vertex copies
+  vertexNormal.reserve(mesh.positions.size());
+  vertexSource.reserve(mesh.positions.size());
+  struct Use {
+    std::uint32_t neighbour, inward, local;  // inward: the triangle runs neighbour -> this position
+    bool operator<(const Use& o) const { return std::tie(neighbour, inward, local) < std::tie(o.neighbour, o.inward, o.local); }
+  };
+  std::vector<Use> uses;
+  std::vector<std::uint32_t> parent, rootVertex;
+  std::vector<glm::dvec3> sum;
+  std::vector<double> weight;
+  std::unordered_map<std::uint64_t, std::uint32_t> otherMaterial;  // (group, material) after a group's first
+  auto newVertex = [&](std::uint32_t source, const glm::vec3& n) {
+    vertexNormal.push_back(n);
+    vertexSource.push_back(source);
+    return std::uint32_t(vertexNormal.size() - 1);
+  };
+  for (std::size_t p = 0; p < positions; ++p) {
+    const std::uint32_t* at = fan.data() + fanStart[p];
+    const std::uint32_t k = fanStart[p + 1] - fanStart[p];
+    uses.clear();
+    for (std::uint32_t a = 0; a < k; ++a) {
+      uses.push_back({pid[vertexOf(next(at[a]))], 0, a});
+      uses.push_back({pid[vertexOf(prev(at[a]))], 1, a});
+    }
+    std::sort(uses.begin(), uses.end());
+    parent.resize(k);
+    for (std::uint32_t a = 0; a < k; ++a) parent[a] = a;
+    auto find = [&](std::uint32_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (std::size_t i = 0; i < uses.size();) {
+      std::size_t j = i + 1;
+      while (j < uses.size() && uses[j].neighbour == uses[i].neighbour) ++j;
+      // Anything but one outward and one inward use is sharp: an open edge (one triangle), a
+      // non-manifold one (three or more) or two triangles wound inconsistently (both one way).
+      // Sharp only when the angle is above the crease: faces exactly at it (a 90 degree hinge at a
+      // 90 degree crease) are smooth, so the rounding of cos(90 degrees) = 6e-17 is allowed for.
+      if (j - i == 2 && uses[i].inward == 0 && uses[i + 1].inward == 1) {
+        std::uint32_t a = uses[i].local, b = uses[i + 1].local;
+        if (glm::dot(faceN[at[a] / 3], faceN[at[b] / 3]) >= cosCrease - 1e-12) {
+          std::uint32_t ra = find(a), rb = find(b);
+          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // the root stays the first corner
+        }
+      }
+      i = j;
+    }
+    // Angle-weighted sums per group (Thurmer & Wuthrich 1998), in corner order: deterministic.
+    sum.assign(k, glm::dvec3(0.0));
+    weight.assign(k, 0.0);
+    for (std::uint32_t a = 0; a < k; ++a) {
+      const std::size_t c = at[a];
+      const glm::dvec3 o(mesh.positions[vertexOf(c)]);
+      const glm::dvec3 e1 = glm::dvec3(mesh.positions[vertexOf(next(c))]) - o, e2 = glm::dvec3(mesh.positions[vertexOf(prev(c))]) - o;
+      const double angle = std::atan2(glm::length(glm::cross(e1, e2)), glm::dot(e1, e2));  // stable for any angle
+      const std::uint32_t r = find(a);
+      sum[r] += angle * faceN[c / 3];
+      weight[r] += angle;
+    }
+    rootVertex.assign(k, kNone);
+    otherMaterial.clear();
+    for (std::uint32_t a = 0; a < k; ++a) {
+      const std::size_t c = at[a];
+      const std::uint32_t v = vertexOf(c), r = find(a);
+      const double len = glm::length(sum[r]);
+      if (!(len > 1e-6 * weight[r])) {  // normals that cancel (triangles back to back): the face's own
+        cornerVertex[c] = newVertex(v, glm::vec3(faceN[c / 3]));
+        continue;
+      }
+      const glm::vec3 n(sum[r] / len);
+      if (rootVertex[r] == kNone) rootVertex[r] = newVertex(v, n);
+      std::uint32_t& chosen = cornerVertex[c] = rootVertex[r];
+      if (materials && mesh.vertexMaterial[vertexSource[chosen]] != mesh.vertexMaterial[v]) {
+        auto [it, inserted] = otherMaterial.try_emplace((std::uint64_t(r) << 16) | mesh.vertexMaterial[v], 0);
+        if (inserted) it->second = newVertex(v, n);
+        chosen = it->second;
+      }
+    }
+  }
+
+  // The new vertices numbered in the order the triangles first use them.
+  Mesh out;
+  out.materials = mesh.materials;
+  out.materialNames = mesh.materialNames;
+  out.droppedTriangles = mesh.droppedTriangles + dropped;
+  out.positions.reserve(vertexNormal.size());
+  out.normals.reserve(vertexNormal.size());
+  out.indices.reserve(corners);
+  std::vector<std::uint32_t> renumber(vertexNormal.size(), kNone);
+  for (std::size_t c = 0; c < corners; ++c) {
+    std::uint32_t& id = renumber[cornerVertex[c]];
+    if (id == kNone) {
+      id = std::uint32_t(out.positions.size());
+      const std::uint32_t v = vertexSource[cornerVertex[c]];
+      out.positions.push_back(mesh.positions[v]);
+      out.normals.push_back(vertexNormal[cornerVertex[c]]);
+      if (materials) out.vertexMaterial.push_back(mesh.vertexMaterial[v]);
+    }
+    out.indices.push_back(id);
   }
   return out;
 }

@@ -1,5 +1,6 @@
 // The Wavefront OBJ loader: v, vn, f in every corner form, negative indices, fan triangulation in
-// file order, face and averaged normals, and errors that name the file and the line.
+// file order, face and averaged normals, MTL materials per face (usemtl), and errors that name the
+// file and the line.
 #include <glint/error.h>
 #include <glint/io.h>
 
@@ -8,6 +9,7 @@
 #include "test_util.h"
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -164,36 +166,50 @@ TEST(ObjParse, MixedFacesWithAndWithoutNormals) {
   for (int k = 3; k < 6; ++k) expectVec(m.normals[m.indices[std::size_t(k)]], {1, 0, 0}, 1e-6f);  // (0,1,0)x(0,0,1)
 }
 
+// "averaged" is smoothNormals at a crease angle (default 60 degrees): angle-weighted unit face
+// normals across smooth edges, the file's normals ignored.
+Mesh loadAveraged(std::string_view text, float creaseAngle) {
+  glint::ModelOptions o;
+  o.normals = ObjNormals::Averaged;
+  o.creaseAngle = creaseAngle;
+  return loadObj(writeObj(text), o);
+}
+
 TEST(ObjParse, AveragedNormals) {
   // Two triangles meeting at a right angle along the edge v1-v2: face normals +z and +y.
   const char* text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 1 0 0\nf 1//1 2//1 3//1\nf 1 4 2\n";
-  Mesh m = load(text, ObjNormals::Averaged);
+  Mesh m = loadAveraged(text, 180.0f);
   ASSERT_EQ(m.triangleCount(), 2u);
   ASSERT_EQ(m.positions.size(), 4u);  // shared by position, file normals ignored
   EXPECT_EQ(triples(m), (std::vector<std::array<std::uint32_t, 3>>{{0, 1, 2}, {0, 3, 1}}));
   const float h = std::sqrt(0.5f);
-  expectVec(m.normals[0], {0, h, h}, 1e-6f);  // shared: the (equal-area) average
+  expectVec(m.normals[0], {0, h, h}, 1e-6f);  // on the shared edge: equal angles (90 and 45 degrees each side)
   expectVec(m.normals[1], {0, h, h}, 1e-6f);
   expectVec(m.normals[2], {0, 0, 1}, 1e-6f);  // only in the first triangle
   expectVec(m.normals[3], {0, 1, 0}, 1e-6f);  // only in the second
+  // At the default crease angle (60 degrees) the right-angled edge stays sharp: face normals.
+  Mesh sharp = load(text, ObjNormals::Averaged);
+  ASSERT_EQ(sharp.triangleCount(), 2u);
+  for (int k = 0; k < 3; ++k) expectVec(sharp.normals[sharp.indices[std::size_t(k)]], {0, 0, 1}, 1e-6f);
+  for (int k = 3; k < 6; ++k) expectVec(sharp.normals[sharp.indices[std::size_t(k)]], {0, 1, 0}, 1e-6f);
 }
 
-TEST(ObjParse, AveragedNormalsAreAreaWeighted) {
-  // A big triangle facing +z and a small one facing +y share the vertex at the origin.
-  Mesh m = load("v 0 0 0\nv 3 0 0\nv 0 3 0\nv 0 0 1\nv 1 0 0\nf 1 2 3\nf 1 4 5\n", ObjNormals::Averaged);
-  // Weights: twice the areas, 9 (+z) and 1 (+y).
-  glm::vec3 want = glm::normalize(glm::vec3(0, 1, 9));
+TEST(ObjParse, AveragedNormalsAreAngleWeighted) {
+  // They share the edge from the origin to (1, 0, 0), smooth at a 180 degree crease. At the origin
+  // one faces +z with a 90 degree corner, the other +y with a 45 degree corner (edges to (1, 0, 1)
+  // and (1, 0, 0)): the normal there weighs them 2 : 1 (area weighting would give 1 : 1).
+  Mesh m = loadAveraged("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 1\nf 1 2 3\nf 1 4 2\n", 180.0f);
+  const float a = 3.14159265f / 2, b = 3.14159265f / 4;
+  glm::vec3 want = glm::normalize(a * glm::vec3(0, 0, 1) + b * glm::vec3(0, 1, 0));
   expectVec(m.normals[m.indices[0]], want, 1e-6f);
 }
 
 TEST(ObjParse, VertexWAndOtherStatements) {
   Mesh m = load(
       "# a comment\r\n"
-      "mtllib thing.mtl\r\n"
       "o thing\r\n"
       "g group\r\n"
       "s 1\r\n"
-      "usemtl red\r\n"
       "v 0 0 0 2\r\n"
       "v\t2 0 0  2\r\n"
       "v 0 4 0 2\r\n"
@@ -256,9 +272,14 @@ TEST(ObjErrors, BadNumber) {
   EXPECT_EQ(errorOf(p), p.string() + ": line 4: \"1x\" is not a number");
   p = writeObj("v 0 0 nan\n");
   EXPECT_EQ(errorOf(p), p.string() + ": line 1: \"nan\" is not a finite number");
+  p = writeObj("v 0 0 inf\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: \"inf\" is not a finite number");
   p = writeObj("v 0 1e39 0\n");  // overflows a float
-  std::string e = errorOf(p);
-  EXPECT_EQ(e.rfind(p.string() + ": line 1: \"1e39\" is not", 0), 0u) << e;
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: \"1e39\" is out of range (numbers in a model are at most 1e18 in magnitude)");
+  p = writeObj("v 0 0 0\nv 1 0 0\nvn 0 -2e19 0\n");  // absurd: its square overflows a float
+  EXPECT_EQ(errorOf(p), p.string() + ": line 3: \"-2e19\" is out of range (numbers in a model are at most 1e18 in magnitude)");
+  p = writeObj("v 0 0 0\nvt 0.5 nan\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 2: \"nan\" is not a finite number");
 }
 
 TEST(ObjErrors, WrongCoordinateCounts) {
@@ -303,6 +324,427 @@ TEST(ObjParse, LeadingPlusSignOnNumbers) {
   EXPECT_EQ(m.positions[1], glm::vec3(0, 2.5f, 0));
   std::string e = errorOf(writeObj("v +-1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n"));
   EXPECT_NE(e.find("line 1: \"+-1\" is not a number"), std::string::npos) << e;
+}
+
+}  // namespace
+
+// --- MTL materials --------------------------------------------------------------------------------
+
+namespace {
+
+using glint::Material;
+using glint::ModelOptions;
+using glint::testing::writeFile;
+
+// A directory holding the given files; returns the path of the first.
+fs::path writeFiles(std::initializer_list<std::pair<const char*, std::string_view>> files) {
+  fs::path dir = freshDir();
+  for (const auto& [name, text] : files) writeFile(dir / name, text);
+  return dir / files.begin()->first;
+}
+
+Mesh loadWithWarnings(const fs::path& path, std::vector<std::string>& warnings, ObjNormals normals = ObjNormals::File) {
+  ModelOptions o;
+  o.normals = normals;
+  o.warnings = &warnings;
+  return loadObj(path, o);
+}
+
+void expectColor(const glm::vec4& got, const glm::vec4& want) {
+  for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(got[i], want[i]) << "component " << i;
+}
+
+// Two quads side by side sharing the edge v2-v5, the left one red, the right one blue.
+constexpr std::string_view kTwoQuads =
+    "mtllib two.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+    "vn 0 0 1\n"
+    "usemtl red\n"
+    "f 1//1 2//1 3//1 4//1\n"
+    "usemtl blue\n"
+    "f 2//1 5//1 6//1 3//1\n";
+constexpr std::string_view kTwoMtl = "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n";
+
+// No vertex belongs to triangles of two materials, and each triangle's three vertices agree.
+void expectNoVertexSharedAcrossMaterials(const Mesh& m) {
+  ASSERT_TRUE(m.hasMaterials());
+  for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+    const std::uint16_t mat = m.vertexMaterial[m.indices[t]];
+    EXPECT_EQ(m.vertexMaterial[m.indices[t + 1]], mat) << "triangle " << t / 3;
+    EXPECT_EQ(m.vertexMaterial[m.indices[t + 2]], mat) << "triangle " << t / 3;
+  }
+}
+
+TEST(ObjMtl, EveryKeyMapsOntoGlMaterial) {
+  fs::path p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"},
+                           {"m.mtl",
+                            "# exported\n"
+                            "newmtl shiny\n"
+                            "  Ka 0.1 0.2 0.3\n"
+                            "  Kd 0.4 0.5 0.6\n"
+                            "  Ks 0.7 0.8 0.9\n"
+                            "  Ke 0.05 0.06 0.07\n"
+                            "  Ns 96.5\n"
+                            "  d 0.75\n"
+                            "  Ni 1.45\n"
+                            "  illum 3\n"
+                            "  map_Kd texture.png\n"
+                            "  Tf 1 1 1\n"}});
+  Mesh m = loadObj(p, ObjNormals::File);
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.materialNames, std::vector<std::string>{"shiny"});
+  const Material& mat = m.materials[0];
+  expectColor(mat.ambient, {0.1f, 0.2f, 0.3f, 1});
+  expectColor(mat.diffuse, {0.4f, 0.5f, 0.6f, 0.75f});  // d is the diffuse alpha
+  expectColor(mat.specular, {0.7f, 0.8f, 0.9f, 1});
+  expectColor(mat.emission, {0.05f, 0.06f, 0.07f, 1});
+  EXPECT_FLOAT_EQ(mat.shininess, 96.5f);  // the same Phong exponent, unchanged
+  EXPECT_FLOAT_EQ(mat.ior, 1.45f);
+  EXPECT_EQ(mat.illum, 3);
+  EXPECT_FALSE(mat.pbr.has_value());
+  EXPECT_EQ(m.vertexMaterial, (std::vector<std::uint16_t>{0, 0, 0}));
+}
+
+TEST(ObjMtl, KeysNotGivenKeepOpenGLDefaults) {
+  fs::path p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl plain\nf 1 2 3\n"},
+                           {"m.mtl", "newmtl plain\nKs 1 1 1\n"}});
+  const Material mat = loadObj(p, ObjNormals::File).materials.at(0);
+  const Material gl;
+  expectColor(mat.ambient, gl.ambient);
+  expectColor(mat.diffuse, gl.diffuse);
+  expectColor(mat.emission, gl.emission);
+  expectColor(mat.specular, {1, 1, 1, 1});
+  EXPECT_EQ(mat.shininess, 0.0f);
+  EXPECT_EQ(mat.ior, 1.0f);
+  EXPECT_EQ(mat.illum, 2);
+}
+
+TEST(ObjMtl, OneNumberColourIsGrey) {
+  // MTL: "Kd r" means g = b = r.
+  fs::path p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl g\nf 1 2 3\n"},
+                           {"m.mtl", "newmtl g\nKa 0.25\nKd 0.5\nKs 0.75\nKe 0.125\n"}});
+  const Material mat = loadObj(p, ObjNormals::File).materials.at(0);
+  expectColor(mat.ambient, {0.25f, 0.25f, 0.25f, 1});
+  expectColor(mat.diffuse, {0.5f, 0.5f, 0.5f, 1});
+  expectColor(mat.specular, {0.75f, 0.75f, 0.75f, 1});
+  expectColor(mat.emission, {0.125f, 0.125f, 0.125f, 1});
+}
+
+TEST(ObjMtl, TransparencyFromDOrTr) {
+  fs::path p = writeFiles({{"m.obj",
+                            "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 2 2 0\nv 3 3 0\nv 4 3 0\n"
+                            "usemtl tr\nf 1 2 3\nusemtl d_then_tr\nf 2 4 3\nusemtl tr_then_d\nf 4 5 6\nusemtl opaque\nf 5 7 8\n"},
+                           {"m.mtl",
+                            "newmtl tr\nTr 0.25\n"                   // Tr = 1 - d
+                            "newmtl d_then_tr\nd 0.4\nTr 0.9\n"      // d wins
+                            "newmtl tr_then_d\nTr 0.9\nd 0.4\n"      // d wins in either order
+                            "newmtl opaque\nKd 1 1 1\n"}});
+  Mesh m = loadObj(p, ObjNormals::File);
+  ASSERT_EQ(m.materials.size(), 4u);
+  EXPECT_FLOAT_EQ(m.materials[0].diffuse.a, 0.75f);
+  EXPECT_FLOAT_EQ(m.materials[1].diffuse.a, 0.4f);
+  EXPECT_FLOAT_EQ(m.materials[2].diffuse.a, 0.4f);
+  EXPECT_FLOAT_EQ(m.materials[3].diffuse.a, 1.0f);
+  // Only the diffuse alpha carries it (OpenGL's lit alpha is the diffuse alpha).
+  EXPECT_FLOAT_EQ(m.materials[0].ambient.a, 1.0f);
+  EXPECT_FLOAT_EQ(m.materials[0].specular.a, 1.0f);
+}
+
+TEST(ObjMtl, ShininessAbove128IsClampedWithOneWarningPerFile) {
+  fs::path p = writeFiles({{"m.obj",
+                            "mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 2 0\nv 3 2 0\n"
+                            "usemtl a1\nf 1 2 3\nusemtl a2\nf 2 4 3\nusemtl b1\nf 4 5 6\n"},
+                           {"a.mtl", "newmtl a1\nNs 200\nnewmtl a2\nNs 1000\nnewmtl a3\nNs 129\n"},
+                           {"b.mtl", "newmtl b1\nKs 1 1 1\nNs 128.5\n"}});
+  std::vector<std::string> warnings;
+  Mesh m = loadWithWarnings(p, warnings);
+  ASSERT_EQ(m.materials.size(), 3u);
+  for (const Material& mat : m.materials) EXPECT_EQ(mat.shininess, 128.0f);
+  const std::string a = (p.parent_path() / "a.mtl").string(), b = (p.parent_path() / "b.mtl").string();
+  EXPECT_EQ(warnings, (std::vector<std::string>{
+                          a + ": line 2: Ns 200 is above OpenGL's limit of 128; clamped to 128 (and 2 more Ns in this file)",
+                          b + ": line 3: Ns 128.5 is above OpenGL's limit of 128; clamped to 128"}));
+  // Without a sink: one line on stderr per file.
+  ::testing::internal::CaptureStderr();
+  loadObj(p, ObjNormals::File);
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "glint: warning: " + warnings[0] + "\nglint: warning: " + warnings[1] + "\n");
+  // Exactly 128 is fine.
+  p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n"}, {"m.mtl", "newmtl a\nNs 128\n"}});
+  warnings.clear();
+  EXPECT_EQ(loadWithWarnings(p, warnings).materials.at(0).shininess, 128.0f);
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(ObjMtl, UsemtlGivesPerFaceMaterialsWithoutSharedVertices) {
+  fs::path p = writeFiles({{"q.obj", kTwoQuads}, {"two.mtl", kTwoMtl}});
+  Mesh m = loadObj(p, ObjNormals::File);
+  ASSERT_EQ(m.triangleCount(), 4u);
+  EXPECT_EQ(m.materialNames, (std::vector<std::string>{"red", "blue"}));
+  expectColor(m.materials[0].diffuse, {1, 0, 0, 1});
+  expectColor(m.materials[1].diffuse, {0, 0, 1, 1});
+  expectNoVertexSharedAcrossMaterials(m);
+  // The shared edge v2-v3 is duplicated: 4 + 4 vertices, not 6.
+  EXPECT_EQ(m.positions.size(), 8u);
+  EXPECT_EQ(m.vertexMaterial, (std::vector<std::uint16_t>{0, 0, 0, 0, 1, 1, 1, 1}));
+  // Within one material, vertices are still shared, and the faces stay in file order.
+  EXPECT_EQ(triples(m), (std::vector<std::array<std::uint32_t, 3>>{{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}}));
+  expectVec(m.positions[4], {1, 0, 0});
+}
+
+TEST(ObjMtl, MaterialsInOrderOfFirstUseAndTheDefaultForFacesBeforeUsemtl) {
+  fs::path p = writeFiles({{"m.obj",
+                            "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+                            "f 1 2 3\n"  // before any usemtl: OpenGL's default material
+                            "usemtl b\nf 2 4 3\ng other\nusemtl a\nf 1 2 4\nusemtl b\nf 1 4 3\n"},
+                           {"m.mtl", "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 1 0\nnewmtl unused\nKd 0 0 1\n"}});
+  Mesh m = loadObj(p, ObjNormals::Face);
+  EXPECT_EQ(m.materialNames, (std::vector<std::string>{"(default)", "b", "a"}));
+  expectColor(m.materials[0].diffuse, Material().diffuse);
+  std::vector<std::uint16_t> perTriangle;
+  for (std::size_t t = 0; t < m.indices.size(); t += 3) perTriangle.push_back(m.vertexMaterial[m.indices[t]]);
+  EXPECT_EQ(perTriangle, (std::vector<std::uint16_t>{0, 1, 2, 1}));
+  expectNoVertexSharedAcrossMaterials(m);
+}
+
+TEST(ObjMtl, AveragedNormalsAreSmoothAcrossMaterials) {
+  // A roof: two quads meeting at 30 degrees at the ridge, each its own material.
+  fs::path p = writeFiles({{"r.obj",
+                            "mtllib two.mtl\nv 0 0 0\nv 0 0 1\nv 1 0.2679492 0\nv 1 0.2679492 1\nv 2 0 0\nv 2 0 1\n"
+                            "usemtl red\nf 1 2 4 3\nusemtl blue\nf 3 4 6 5\n"},
+                           {"two.mtl", kTwoMtl}});
+  Mesh m = loadObj(p, ObjNormals::Averaged);
+  expectNoVertexSharedAcrossMaterials(m);
+  // The ridge vertices appear once per material, with the same smoothed normal (straight up).
+  int ridge = 0;
+  for (std::size_t i = 0; i < m.positions.size(); ++i)
+    if (m.positions[i].x == 1.0f) {
+      ++ridge;
+      expectVec(m.normals[i], {0, 1, 0}, 1e-5f);
+    }
+  EXPECT_EQ(ridge, 4);
+}
+
+TEST(ObjMtl, SeveralLibrariesAndOneMtllibListingTwo) {
+  fs::path p = writeFiles({{"m.obj",
+                            "mtllib a.mtl b.mtl\nmtllib c.mtl\nmtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+                            "usemtl fromB\nf 1 2 3\nusemtl fromC\nf 2 4 3\nusemtl fromA\nf 1 2 4\n"},
+                           {"a.mtl", "newmtl fromA\nKd 1 0 0\n"},
+                           {"b.mtl", "newmtl fromB\nKd 0 1 0\n"},
+                           {"c.mtl", "newmtl fromC\nKd 0 0 1\n"}});
+  Mesh m = loadObj(p, ObjNormals::File);
+  EXPECT_EQ(m.materialNames, (std::vector<std::string>{"fromB", "fromC", "fromA"}));
+  expectColor(m.materials[0].diffuse, {0, 1, 0, 1});
+  expectColor(m.materials[1].diffuse, {0, 0, 1, 1});
+  expectColor(m.materials[2].diffuse, {1, 0, 0, 1});
+}
+
+TEST(ObjMtl, NoUsemtlMeansNoMeshMaterials) {
+  fs::path p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"}, {"m.mtl", "newmtl a\nKd 1 0 0\n"}});
+  Mesh m = loadObj(p, ObjNormals::File);
+  EXPECT_FALSE(m.hasMaterials());
+  EXPECT_TRUE(m.materials.empty());
+  EXPECT_TRUE(m.vertexMaterial.empty());
+}
+
+TEST(ObjMtl, LibraryInASubdirectoryAndCrlf) {
+  fs::path dir = freshDir();
+  fs::create_directories(dir / "mtl");
+  writeFile(dir / "m.obj", "mtllib mtl/m.mtl\r\nv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nusemtl a\r\nf 1 2 3\r\n");
+  writeFile(dir / "mtl" / "m.mtl", "newmtl a\r\nKd 0.5 0.25 1\r\n");
+  expectColor(loadObj(dir / "m.obj", ObjNormals::File).materials.at(0).diffuse, {0.5f, 0.25f, 1, 1});
+}
+
+// --- MTL and reference errors ----------------------------------------------------------------------
+
+TEST(ObjMtlErrors, MissingLibrary) {
+  fs::path p = writeFiles({{"m.obj", "v 0 0 0\nmtllib nope.mtl\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 2: material library \"nope.mtl\": no such file (tried " +
+                            (p.parent_path() / "nope.mtl").string() + ")");
+  p = writeFiles({{"m.obj", "mtllib\nf 1 2 3\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: mtllib needs a file name");
+  fs::create_directories(p.parent_path() / "lib.mtl");
+  writeFile(p, "mtllib lib.mtl\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: material library \"lib.mtl\" is not a file (" +
+                            (p.parent_path() / "lib.mtl").string() + ")");
+}
+
+TEST(ObjMtlErrors, UndefinedMaterial) {
+  fs::path p = writeFiles({{"m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 4: material \"red\" is not defined (no mtllib before this line)");
+  p = writeFiles({{"m.obj", "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Red\nf 1 2 3\n"}, {"a.mtl", "newmtl red\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 5: material \"Red\" is not defined in " + (p.parent_path() / "a.mtl").string());
+  // A material is usable only after the mtllib that defines it.
+  p = writeFiles({{"m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nmtllib a.mtl\nf 1 2 3\n"}, {"a.mtl", "newmtl red\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 4: material \"red\" is not defined (no mtllib before this line)");
+  p = writeFiles({{"m.obj", "usemtl\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: usemtl needs one material name (without spaces)");
+  p = writeFiles({{"m.obj", "usemtl my red\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: usemtl needs one material name (without spaces)");
+  p = writeFiles({{"m.obj", "usemtlred\n"}});
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: \"usemtlred\": usemtl needs a space before its argument");
+}
+
+TEST(ObjMtlErrors, BadMtlValuesNameTheMtlFileAndLine) {
+  const std::string obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  struct Case {
+    const char* mtl;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"newmtl a\nKd 1 nan 0\n", "line 2: \"nan\" is not a finite number"},
+      {"newmtl a\nKd 1 0 inf\n", "line 2: \"inf\" is not a finite number"},
+      {"newmtl a\nKs 1 x 0\n", "line 2: \"x\" is not a number"},
+      {"newmtl a\n\nKa 1e300 0 0\n", "line 3: \"1e300\" is out of range (numbers in a model are at most 1e18 in magnitude)"},
+      {"newmtl a\nKd 1 0\n", "line 2: Kd needs 1 or 3 numbers (r [g b]), got 2"},
+      {"newmtl a\nKe\n", "line 2: Ke needs 1 or 3 numbers (r [g b]), got 0"},
+      {"newmtl a\nKd spectral red.rfl\n", "line 2: Kd spectral is not supported (give r g b)"},
+      {"newmtl a\nKa xyz 1 1 1\n", "line 2: Ka xyz is not supported (give r g b)"},
+      {"newmtl a\nNs -1\n", "line 2: Ns -1 must not be negative"},
+      {"newmtl a\nNs 10 20\n", "line 2: Ns needs 1 number, got 2"},
+      {"newmtl a\nd 1.5\n", "line 2: d 1.5 is outside [0, 1]"},
+      {"newmtl a\nTr -0.5\n", "line 2: Tr -0.5 is outside [0, 1]"},
+      {"newmtl a\nd -halo 0.5\n", "line 2: d needs 1 number, got 2"},
+      {"newmtl a\nNi -1.5\n", "line 2: Ni -1.5 must not be negative"},
+      {"newmtl a\nillum 2.5\n", "line 2: illum 2.5 is not an integer in [0, 10]"},
+      {"newmtl a\nillum 11\n", "line 2: illum 11 is not an integer in [0, 10]"},
+      {"# no material yet\nKd 1 0 0\n", "line 2: Kd before any newmtl"},
+      {"newmtl\n", "line 1: newmtl needs a material name"},
+      {"newmtl a\nnewmtl b\nnewmtl a\n", "line 3: material \"a\" is already defined ("},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.mtl);
+    fs::path p = writeFiles({{"m.obj", obj}, {"m.mtl", c.mtl}});
+    const std::string mtl = (p.parent_path() / "m.mtl").string();
+    std::string e = errorOf(p);
+    EXPECT_EQ(e.rfind(mtl + ": " + c.message, 0), 0u) << e;
+  }
+  // A duplicate across libraries names the first definition.
+  fs::path p = writeFiles({{"m.obj", "mtllib a.mtl b.mtl\nf 1 2 3\n"}, {"a.mtl", "newmtl x\n"}, {"b.mtl", "\nnewmtl x\n"}});
+  EXPECT_EQ(errorOf(p), (p.parent_path() / "b.mtl").string() + ": line 2: material \"x\" is already defined (" +
+                            (p.parent_path() / "a.mtl").string() + " line 1)");
+}
+
+TEST(ObjMtlErrors, NulByteInMtl) {
+  const std::string mtl("newmtl a\nKd 1 0 0\0\n", 19);
+  fs::path p = writeFiles({{"m.obj", "mtllib m.mtl\nf 1 2 3\n"}, {"m.mtl", mtl}});
+  EXPECT_EQ(errorOf(p), (p.parent_path() / "m.mtl").string() + ": line 2: contains a NUL byte");
+}
+
+// --- other limits and checks -------------------------------------------------------------------------
+
+TEST(ObjErrors, NulByteAndOtherStatements) {
+  fs::path p = writeObj(std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3") + '\0' + " 4\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 4: contains a NUL byte");
+  p = writeObj("v 0 0 0\nv 1 0 0\nvw 0 0 0.5\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 3: \"vw\" (skin weights) is not supported");
+  p = writeObj("v 0 0 0\nv 1 0 0\nl 1 3\n");  // lines are not drawn, but their indices are checked
+  EXPECT_EQ(errorOf(p), p.string() + ": line 3: vertex index 3 refers to no vertex (2 defined so far)");
+  p = writeObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0 0 0\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 4: a texture coordinate needs 1 to 3 numbers");
+  p = writeObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/ 2/1 3/1\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 5: \"\" is not a valid texture coordinate index");
+}
+
+TEST(ObjParse, BareCarriageReturnsEndLines) {
+  // As tinyobjloader reads them: "\r" alone ends a line too.
+  Mesh m = load("v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r");
+  EXPECT_EQ(m.triangleCount(), 1u);
+  fs::path p = writeObj("v 0 0 0\rv 1 0 0\r\rf 1 2 3\r");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 4: vertex index 3 refers to no vertex (2 defined so far)");
+}
+
+TEST(ObjParse, ZeroAreaTrianglesAreDroppedAndCounted) {
+  // A quad with a repeated corner: (1 2 2) has zero area, (1 2 3) does not; and a collinear triangle.
+  Mesh m = load("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 2 0 0\nf 1 2 2 3\nf 1 2 4\n");
+  EXPECT_EQ(m.triangleCount(), 1u);
+  EXPECT_EQ(m.droppedTriangles, 2u);
+  expectCorners(m, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {1, 2, 3});
+  fs::path p = writeObj("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 3 2 1\n");
+  EXPECT_EQ(errorOf(p), p.string() + ": all of its 2 triangles have zero area");
+}
+
+TEST(ObjErrors, TooManyTrianglesFailBeforeBuilding) {
+  ModelOptions o;
+  o.maxTriangles = 3;
+  fs::path p = writeObj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 1 0\nf 1 2 3 4\nf 1 3 4 5\n");
+  try {
+    loadObj(p, o);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), p.string() + ": line 7: the model has more than 3 triangles, the limit for it here");
+  }
+  o.maxTriangles = 4;
+  EXPECT_EQ(loadObj(p, o).triangleCount(), 4u);
+}
+
+TEST(ObjErrors, FileSizeLimitBeforeReading) {
+  fs::path p = writeObj("v 0 0 0\n");
+  fs::resize_file(p, (std::uintmax_t(1) << 30) + 1);  // sparse: nothing is written
+  EXPECT_EQ(errorOf(p), p.string() + ": the file is 1073741825 bytes, more than the limit of 1073741824");
+  fs::path mtl = p.parent_path() / "big.mtl";
+  writeFile(mtl, "");
+  fs::resize_file(mtl, (std::uintmax_t(1) << 30) + 1);
+  writeFile(p, "mtllib big.mtl\n");
+  EXPECT_EQ(errorOf(p), mtl.string() + ": the file is 1073741825 bytes, more than the limit of 1073741824");
+  fs::remove(p);
+  fs::remove(mtl);
+}
+
+// --- in a scene: the object's material overrides the file's -------------------------------------
+
+TEST(ObjScene, FileMaterialsUnlessTheObjectGivesOne) {
+  fs::path dir = writeFiles({{"q.obj", kTwoQuads}, {"two.mtl", kTwoMtl}}).parent_path();
+  glint::Scene s = glint::parseScene(R"({"materials": {"gold": {"diffuse": [1, 0.8, 0]}}, "objects": [
+      {"shape": {"type": "mesh", "path": "q.obj"}},
+      {"shape": {"type": "mesh", "path": "q.obj"}, "material": "gold"},
+      {"shape": {"type": "mesh", "path": "q.obj"}, "material": {"diffuse": [0, 1, 0]}, "back_material": "gold"},
+      {"shape": {"type": "sphere", "subdivisions": 0}}]})",
+                                     "s.json", dir);
+  ASSERT_EQ(s.objects.size(), 4u);
+  EXPECT_TRUE(s.objects[0].useMeshMaterials);
+  EXPECT_FALSE(s.objects[1].useMeshMaterials);
+  expectColor(s.objects[1].material.diffuse, {1, 0.8f, 0, 1});
+  EXPECT_FALSE(s.objects[2].useMeshMaterials);
+  EXPECT_FALSE(s.objects[3].useMeshMaterials);  // no materials of its own
+  EXPECT_EQ(s.objects[0].mesh, s.objects[1].mesh);  // loaded once
+  EXPECT_TRUE(s.objects[1].mesh->hasMaterials());  // kept, just not used
+  // A back material alone would be ignored (the file's materials light both sides): an error.
+  try {
+    glint::parseScene(R"({"objects": [{"shape": {"type": "mesh", "path": "q.obj"}, "back_material": {}}]})", "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "s.json: /objects/0/back_material: the model has its own materials, which light both "
+                                     "sides; give \"material\" too to override them");
+  }
+}
+
+TEST(ObjScene, ModelErrorsNameTheSceneEntry) {
+  fs::path dir = writeFiles({{"q.obj", "mtllib two.mtl\nv 0 0 0\nusemtl green\n"}, {"two.mtl", kTwoMtl}}).parent_path();
+  try {
+    glint::parseScene(R"({"objects": [{"shape": {"type": "mesh", "path": "q.obj"}}]})", "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "q.obj").string() + ": line 3: material \"green\" is not defined in " +
+                                         (dir / "two.mtl").string() + " (loaded by s.json at /objects/0/shape/path)");
+  }
+}
+
+TEST(ObjScene, CreaseAngle) {
+  fs::path dir = writeFiles({{"q.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 4 2\n"}}).parent_path();
+  auto normalAt0 = [&](const char* shape) {
+    glint::Scene s = glint::parseScene(std::string(R"({"objects": [{"shape": )") + shape + "}]}", "s.json", dir);
+    return s.objects.at(0).mesh->normals.at(0);
+  };
+  const float h = std::sqrt(0.5f);
+  expectVec(normalAt0(R"({"type": "mesh", "path": "q.obj", "normals": "averaged", "crease_angle": 120})"), {0, h, h}, 1e-6f);
+  expectVec(normalAt0(R"({"type": "mesh", "path": "q.obj", "normals": "averaged"})"), {0, 0, 1}, 1e-6f);  // 60: sharp
+  try {
+    glint::parseScene(R"({"objects": [{"shape": {"type": "mesh", "path": "q.obj", "crease_angle": 30}}]})", "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "s.json: /objects/0/shape/crease_angle: applies only with \"normals\": \"averaged\"");
+  }
 }
 
 }  // namespace

@@ -649,10 +649,10 @@ TEST(SceneJsonObjects, MaterialsMayFollowObjectsInTheFile) {
 TEST(SceneJsonObjects, ShapeErrors) {
   EXPECT_TRUE(Rejects(R"({"objects": [{}]})", "/objects/0/shape: missing: every object needs a shape"));
   EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {}}]})", "/objects/0/shape/type: missing: the shape's type"));
-  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "cube"}}]})", "/objects/0/shape/type: unknown shape type \"cube\""));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "dodecahedron"}}]})", "/objects/0/shape/type: unknown shape type \"dodecahedron\""));
   EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "mesh"}}]})", "/objects/0/shape/path: missing: the model file to load"));
   EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "mesh", "path": "bunny.stl"}}]})",
-                      "/objects/0/shape/path: unsupported model format \".stl\" (supported: .obj)"));
+                      "/objects/0/shape/path: unsupported model format \".stl\" (supported: .obj, .gltf, .glb)"));
   EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "mesh", "path": "m.obj", "normals": "smooth"}}]})",
                       "/objects/0/shape/normals: \"smooth\" is not one of \"file\", \"face\", \"averaged\""));
 }
@@ -837,6 +837,22 @@ TEST(SceneJsonDocs, EveryJsonExampleParses) {
   }
   EXPECT_FALSE(inJson) << "unterminated example";
   EXPECT_GE(examples, 20);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SceneJsonObjects, IdenticalProceduralShapesShareOneMesh) {
+  glint::Scene s = glint::parseScene(R"({"objects": [
+      {"shape": {"type": "sphere", "subdivisions": 3}},
+      {"shape": {"type": "sphere", "subdivisions": 3}},
+      {"shape": {"type": "sphere", "subdivisions": 2}}]})", "scene.json", ".");
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.objects[0].mesh.get(), s.objects[1].mesh.get());
+  EXPECT_NE(s.objects[0].mesh.get(), s.objects[2].mesh.get());
+  // Shared meshes still count against the triangle budget once per object: 4 * 4^3 * 2 + 4 * 4^2.
+  EXPECT_EQ(s.triangleCount(), 512u + 64u);
 }
 
 }  // namespace

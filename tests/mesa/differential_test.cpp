@@ -160,7 +160,11 @@ TEST(MesaContext, RejectsUnrepresentableScenes) {
   Scene s;
   s.image.width = s.image.height = 8;
   Object o;
-  o.mesh = std::make_shared<const Mesh>(Mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}}, {0, 1, 2}});
+  Mesh triangle;
+  triangle.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  triangle.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  triangle.indices = {0, 1, 2};
+  o.mesh = std::make_shared<const Mesh>(std::move(triangle));
   s.objects.push_back(o);
   s.render.shading = Shading::Phong;
   EXPECT_THROW(renderWithMesa(s), std::runtime_error);

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include <cstdint>
 #include <cstring>
 #include <map>
 #include <stdexcept>
@@ -324,6 +325,12 @@ void applyObjectState(const Scene& scene, const Object& object) {
 struct SceneBuffers::MeshBuffers {
   GLuint positions = 0, normals = 0, indices = 0;
   GLsizei count = 0;
+  // A mesh with its own materials: consecutive triangles of one material, in order.
+  struct Run {
+    std::uint16_t material;
+    GLsizei first, count;  // in indices
+  };
+  std::vector<Run> runs;
   ~MeshBuffers() {
     const GLuint b[3] = {positions, normals, indices};
     glDeleteBuffers(3, b);
@@ -355,6 +362,13 @@ SceneBuffers::SceneBuffers(const Scene& scene) {
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)),
                    mesh->indices.data(), GL_STATIC_DRAW);
       buf->count = GLsizei(mesh->indices.size() / 3 * 3);
+      if (mesh->hasMaterials())
+        for (GLsizei i = 0; i < buf->count; i += 3) {
+          const std::uint16_t m = mesh->vertexMaterial[mesh->indices[std::size_t(i)]];
+          if (m >= mesh->materials.size()) fail("object '" + o.name + "': vertex material out of range");
+          if (buf->runs.empty() || buf->runs.back().material != m) buf->runs.push_back({m, i, 0});
+          buf->runs.back().count += 3;
+        }
       glBindBuffer(GL_ARRAY_BUFFER, 0);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
       checkGl("buffer upload");
@@ -378,7 +392,17 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
     glBindBuffer(GL_ARRAY_BUFFER, buf->normals);
     glNormalPointer(GL_FLOAT, 0, nullptr);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
-    glDrawElements(GL_TRIANGLES, buf->count, GL_UNSIGNED_INT, nullptr);
+    const Object& o = scene.objects[i];
+    if (o.useMeshMaterials && !buf->runs.empty()) {
+      // As glint lights them: the mesh's material on both faces, switched between runs.
+      for (const MeshBuffers::Run& run : buf->runs) {
+        material(GL_FRONT_AND_BACK, o.mesh->materials[run.material]);
+        glDrawElements(GL_TRIANGLES, run.count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(std::uintptr_t(run.first) * sizeof(std::uint32_t)));
+      }
+    } else {
+      glDrawElements(GL_TRIANGLES, buf->count, GL_UNSIGNED_INT, nullptr);
+    }
   }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);

@@ -1,0 +1,56 @@
+// The OpenGL backend: the scene through real OpenGL 3.3 core on a headless EGL context (Mesa
+// llvmpipe without a GPU, the vendor driver where one exists), with GLSL generated from the
+// scene's lighting state; and the export of those shaders for use in other programs.
+#pragma once
+#include <glint/image.h>
+#include <glint/scene.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace glint {
+
+// Renders as RasterRenderer does, through OpenGL: the same matrices, per-vertex data and lighting
+// equation. Throws glint::Error (ErrorKind::Io) when no EGL display or context can be opened or a
+// generated shader fails to compile or link (with the first line of the GL info log).
+Image renderGl(const Scene& scene);
+
+// The GL renderer keeping its context, programs and buffers between frames. The scene is copied;
+// its meshes are shared. llvmpipe's thread count follows LP_NUM_THREADS at the first construction.
+class GlRenderer {
+public:
+  explicit GlRenderer(const Scene& scene);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  // One frame into `out` (resized to the image size): clear, draw every object, glFinish,
+  // glReadPixels, rows flipped to top-row-first.
+  void render(Image& out);
+  std::string renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  std::string platform() const;  // the EGL platform used: "surfaceless", "device" or "default"
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+enum class GlslVersion { Glsl330, Essl300, Essl100 };
+
+// `glint shaders`: NAME.vert and NAME.frag for each shading mode the scene's objects use (flat,
+// gouraud, phong) and uniforms.json with every uniform value (see docs/glsl.md). Throws
+// glint::Error (ErrorKind::Scene) for flat shading under GLSL ES 1.00 (no flat interpolation).
+struct ShaderFile {
+  std::string name;  // file name, relative to the output directory
+  std::string text;
+};
+std::vector<ShaderFile> exportShaders(const Scene& scene, GlslVersion version);
+
+// Writes each file atomically (a temporary file renamed over it) into `dir`, created if missing.
+// Returns the paths written. Throws glint::Error (ErrorKind::Io) on failure.
+std::vector<std::filesystem::path> writeShaderFiles(const std::vector<ShaderFile>& files,
+                                                    const std::filesystem::path& dir);
+
+}  // namespace glint

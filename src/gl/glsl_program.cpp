@@ -1,0 +1,416 @@
+// The shader programs of a scene. The vertex and fragment stages mirror the software rasterizer's
+// pipeline (src/raster/rasterizer.cpp): the vertex stage transforms, renormalizes the normal and,
+// for flat and Gouraud, lights the vertex; flat takes the provoking (last) vertex's colours through
+// `flat` outputs; Gouraud interpolates them perspective-correctly; Phong interpolates the eye
+// position and normal and lights each fragment. Two-sided lighting picks the back material and the
+// negated normal with gl_FrontFacing; separate specular is summed per fragment (§3.9).
+#include "gl/glsl_program.h"
+
+#include <glint/error.h>
+#include <glint/image.h>
+#include <glint/lighting.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+
+namespace glint::gl {
+
+namespace {
+
+using glsl::LightingShape;
+
+const char* shadingName(Shading s) { return s == Shading::Flat ? "flat" : s == Shading::Gouraud ? "gouraud" : "phong"; }
+
+struct Words {  // the keywords that differ between the dialects
+  const char* in;
+  const char* out;
+  const char* fragIn;
+  bool flat;
+};
+Words words(Dialect d) {
+  if (d == Dialect::Essl100) return {"attribute", "varying", "varying", false};
+  return {"in", "out", "in", true};
+}
+
+std::string describe(const Scene& scene, const LightingShape& shape, Shading shading) {
+  std::string s = "// glint: OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1), ";
+  s += shading == Shading::Phong ? "lit per fragment (Phong shading)" : shading == Shading::Flat
+                                                                            ? "lit per vertex, flat (provoking vertex: the last)"
+                                                                            : "lit per vertex (Gouraud shading)";
+  s += ".\n// Generated from the scene's lighting state; the lighting code mirrors glint::shade()\n"
+       "// (src/shading/lighting_model.cpp). Uniform values, in eye space: uniforms.json.\n";
+  s += "// " + std::to_string(shape.lights.size()) + " light(s); " +
+       (shape.reflection == Reflection::BlinnPhong ? "Blinn-Phong" : "Phong") + " reflection; " +
+       (shape.localViewer ? "local" : "infinite") + " viewer; " + (scene.lightModel.twoSide ? "two-sided" : "one-sided") +
+       "; " + (shape.separateSpecular ? "separate specular" : "single colour") + "; " +
+       (scene.image.encoding == Encoding::Srgb ? "sRGB" : "linear") + " output.\n";
+  return s;
+}
+
+std::string attributes(Dialect d, bool materialIndex) {
+  const Words w = words(d);
+  std::string s;
+  auto attr = [&](int loc, const char* type, const char* name, const char* comment) {
+    if (d == Dialect::Essl100)
+      s += std::string(w.in) + " " + type + " " + name + ";  // location " + std::to_string(loc) + " (glBindAttribLocation); " + comment + "\n";
+    else
+      s += "layout(location = " + std::to_string(loc) + ") in " + type + " " + name + ";  // " + comment + "\n";
+  };
+  attr(kPositionLocation, "vec3", "position", "object space");
+  attr(kNormalLocation, "vec3", "normal", "object space");
+  if (materialIndex) attr(kMaterialIndexLocation, "float", "materialIndex", "index into frontMaterial[]");
+  s += "\nuniform mat4 clipFromObject;    // projection * modelview\n"
+       "uniform mat4 eyeFromObject;     // modelview\n"
+       "uniform mat3 normalFromObject;  // inverse transpose of the modelview's upper 3x3 (§2.11.3)\n\n";
+  return s;
+}
+
+// The vertex stage's common part: rasterizer.cpp vertexStage().
+std::string vertexPrologue() {
+  return "  vec3 pEye = (eyeFromObject * vec4(position, 1.0)).xyz;\n"
+         "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
+         "  // §2.11.3: normals by the inverse transpose, renormalized (GL_NORMALIZE).\n"
+         "  vec3 n = normalFromObject * normal;\n"
+         "  float len = length(n);\n"
+         "  n = len > 0.0 ? n / len : vec3(0.0);\n";
+}
+
+std::string fragmentOutput(Dialect d, bool srgb) {
+  // The colour buffer is RGBA8 and linear: the encoding is applied here, as the rasterizer does.
+  const std::string target = d == Dialect::Essl100 ? "gl_FragColor" : "fragColor";
+  return srgb ? "  " + target + " = vec4(linearToSrgb(color.rgb), color.a);\n" : "  " + target + " = color;\n";
+}
+
+std::string fragmentDeclaration(Dialect d) {
+  return d == Dialect::Essl100 ? "" : "layout(location = 0) out vec4 fragColor;\n";
+}
+
+// GLSL ES 1.00 fragment shaders may index uniform arrays by constants only, and functions may not
+// return structs holding arrays: shade() is called once per material index.
+std::string materialSelector(const char* array, int materials) {
+  std::string s = std::string("LitColor shade_") + array + "(float k, vec3 pEye, vec3 nEye) {\n";
+  for (int i = 0; i + 1 < materials; ++i)
+    s += "  if (k < " + std::to_string(i) + ".5) return shade(" + array + "[" + std::to_string(i) + "], pEye, nEye);\n";
+  s += "  return shade(" + std::string(array) + "[" + std::to_string(materials - 1) + "], pEye, nEye);\n}\n";
+  return s;
+}
+
+ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials) {
+  ProgramText p;
+  p.shading = shading;
+  p.name = shadingName(shading);
+  p.materials = materials;
+  p.materialIndex = materials > 1;
+  const bool twoSide = scene.lightModel.twoSide;
+  const bool separate = shape.separateSpecular;
+  const bool srgb = scene.image.encoding == Encoding::Srgb;
+  const bool blocks = glsl::hasUniformBlocks(d);
+  if (blocks) {
+    p.lightsBlockSize = shape.lights.size() * glsl::lightStride();
+    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide);
+  }
+  const Words w = words(d);
+  const std::string head = describe(scene, shape, shading);
+  const std::string lighting = glsl::lightingDeclarations(shape, d, materials, twoSide) + "\n" + glsl::shadeFunction(shape);
+
+  std::string& vs = p.vertex;
+  std::string& fs = p.fragment;
+  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex);
+  fs = glsl::versionHeader(d, true) + head + "\n";
+
+  if (shading == Shading::Phong) {
+    const char* flatInt = d == Dialect::Essl100 ? "" : "flat ";
+    vs += std::string(w.out) + " vec3 vPosEye;     // eye space\n" + w.out + " vec3 vNormalEye;  // eye space, unit at the vertices\n";
+    if (p.materialIndex) vs += std::string(flatInt) + w.out + " float vMaterial;  // the provoking vertex's material\n";
+    vs += "\nvoid main() {\n" + vertexPrologue() + "  vPosEye = pEye;\n  vNormalEye = n;\n";
+    if (p.materialIndex) vs += "  vMaterial = materialIndex;\n";
+    vs += "}\n";
+
+    fs += std::string(w.fragIn) + " vec3 vPosEye;\n" + w.fragIn + " vec3 vNormalEye;\n";
+    if (p.materialIndex) fs += std::string(flatInt) + w.fragIn + " float vMaterial;\n";
+    fs += fragmentDeclaration(d) + "\n" + lighting + "\n" + glsl::combineFunction();
+    if (srgb) fs += "\n" + glsl::srgbFunction();
+    std::string shadeFront = "shade(frontMaterial[0], vPosEye, ", shadeBack = "shade(backMaterial[0], vPosEye, ";
+    if (p.materialIndex) {
+      if (d == Dialect::Essl100) {
+        fs += "\n" + materialSelector("frontMaterial", materials);
+        if (twoSide) fs += materialSelector("backMaterial", materials);
+        shadeFront = "shade_frontMaterial(vMaterial, vPosEye, ";
+        shadeBack = "shade_backMaterial(vMaterial, vPosEye, ";
+      } else {
+        shadeFront = "shade(frontMaterial[int(vMaterial)], vPosEye, ";
+        shadeBack = "shade(backMaterial[int(vMaterial)], vPosEye, ";
+      }
+    }
+    fs += "\nvoid main() {\n"
+          "  // Phong: light the fragment with the interpolated, renormalized normal.\n"
+          "  vec3 n = vNormalEye;\n"
+          "  float len = length(n);\n"
+          "  n = len > 0.0 ? n / len : vec3(0.0);\n";
+    if (twoSide)
+      fs += "  // Two-sided lighting: back faces take the back material and the negated normal.\n"
+            "  LitColor lit = gl_FrontFacing ? " + shadeFront + "n) : " + shadeBack + "-n);\n";
+    else
+      fs += "  LitColor lit = " + shadeFront + "n);\n";
+    fs += "  vec4 color = combine(lit);\n" + fragmentOutput(d, srgb) + "}\n";
+    return p;
+  }
+
+  // Flat and Gouraud: lit per vertex; the colours are interpolated (or taken from the provoking
+  // vertex) and summed per fragment.
+  const std::string q = shading == Shading::Flat ? "flat " : "";
+  std::vector<std::string> outs = {"vFrontPrimary"};
+  if (separate) outs.push_back("vFrontSecondary");
+  if (twoSide) {
+    outs.push_back("vBackPrimary");
+    if (separate) outs.push_back("vBackSecondary");
+  }
+  vs += lighting + "\n";
+  for (const std::string& o : outs) vs += q + w.out + " vec4 " + o + ";\n";
+  vs += "\nvoid main() {\n" + vertexPrologue();
+  const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
+  vs += "  LitColor front = shade(frontMaterial[" + k + "], pEye, n);\n  vFrontPrimary = front.primary;\n";
+  if (separate) vs += "  vFrontSecondary = front.secondary;\n";
+  if (twoSide) {
+    vs += "  LitColor back = shade(backMaterial[" + k + "], pEye, -n);  // two-sided: negated normal\n"
+          "  vBackPrimary = back.primary;\n";
+    if (separate) vs += "  vBackSecondary = back.secondary;\n";
+  }
+  vs += "}\n";
+
+  for (const std::string& o : outs) fs += q + w.fragIn + " vec4 " + o + ";\n";
+  fs += fragmentDeclaration(d) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
+  if (srgb) fs += "\n" + glsl::srgbFunction();
+  fs += "\nvoid main() {\n";
+  const std::string frontSecondary = separate ? "vFrontSecondary" : "vec4(0.0)";
+  const std::string backSecondary = separate ? "vBackSecondary" : "vec4(0.0)";
+  if (twoSide)
+    fs += "  // Two-sided lighting: the colours lit for the polygon's facing.\n"
+          "  LitColor lit = gl_FrontFacing ? LitColor(vFrontPrimary, " + frontSecondary + ") : LitColor(vBackPrimary, " +
+          backSecondary + ");\n";
+  else
+    fs += "  LitColor lit = LitColor(vFrontPrimary, " + frontSecondary + ");\n";
+  fs += std::string("  vec4 color = combine(lit);") + (separate ? "  // separate specular: summed per fragment (§3.9)" : "") +
+        "\n" + fragmentOutput(d, srgb) + "}\n";
+  return p;
+}
+
+std::vector<float> matrixValue(const glm::mat4& m) {
+  std::vector<float> v;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) v.push_back(m[c][r]);
+  return v;
+}
+std::vector<float> matrixValue(const glm::mat3& m) {
+  std::vector<float> v;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) v.push_back(m[c][r]);
+  return v;
+}
+
+// A float as the double of its shortest decimal text, so that the JSON prints 0.1 for 0.1f
+// (not 0.10000000149011612) and reads back to the same float.
+double shortest(float f) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf - 1, f);
+  *r.ptr = '\0';
+  return std::strtod(buf, nullptr);
+}
+
+// JSON with one key per line but arrays of numbers on one line, so matrices and colours read as rows.
+void dumpJson(const nlohmann::ordered_json& j, std::string& out, int indent) {
+  const std::string pad(std::size_t(indent) * 2, ' '), inner(std::size_t(indent + 1) * 2, ' ');
+  if (j.is_object()) {
+    if (j.empty()) {
+      out += "{}";
+      return;
+    }
+    out += "{\n";
+    std::size_t i = 0;
+    for (auto it = j.begin(); it != j.end(); ++it, ++i) {
+      out += inner + nlohmann::ordered_json(it.key()).dump() + ": ";
+      dumpJson(it.value(), out, indent + 1);
+      out += i + 1 < j.size() ? ",\n" : "\n";
+    }
+    out += pad + "}";
+  } else if (j.is_array()) {
+    const bool flat = std::all_of(j.begin(), j.end(), [](const auto& e) { return e.is_primitive(); });
+    if (flat || j.empty()) {
+      out += "[";
+      for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + j[i].dump();
+      out += "]";
+      return;
+    }
+    out += "[\n";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      out += inner;
+      dumpJson(j[i], out, indent + 1);
+      out += i + 1 < j.size() ? ",\n" : "\n";
+    }
+    out += pad + "]";
+  } else {
+    out += j.dump();
+  }
+}
+
+}  // namespace
+
+const char* dialectName(Dialect d) {
+  switch (d) {
+    case Dialect::Glsl330: return "330";
+    case Dialect::Essl300: return "300es";
+    case Dialect::Essl100: return "100";
+  }
+  return "";
+}
+
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
+  SceneShaders out;
+  out.dialect = dialect;
+  // Exactly the rasterizer's set-up (RasterRenderer::Impl): the same matrices and prepared materials.
+  const glm::mat4 eyeFromWorld = scene.camera.eyeFromWorld();
+  const glm::mat4 clipFromEye = scene.camera.clipFromEye(scene.image.width, scene.image.height);
+  const LightingState lighting = makeLightingState(scene, eyeFromWorld);
+  const LightingShape shape = glsl::shapeOf(lighting);
+  const bool twoSide = scene.lightModel.twoSide;
+  out.lights = glsl::lightUniforms(lighting, dialect);
+
+  struct Prepared {
+    Shading shading;
+    bool meshMaterials;
+    std::vector<PreparedMaterial> front, back;
+  };
+  std::vector<Prepared> prepared;
+  std::map<Shading, int> materialsPerShading;  // the largest material count among its objects
+  for (const Object& o : scene.objects) {
+    Prepared p;
+    p.shading = o.shading ? *o.shading : scene.render.shading;
+    p.meshMaterials = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+    if (p.meshMaterials) {
+      for (const Material& m : o.mesh->materials) p.front.push_back(prepareMaterial(lighting, m));
+      p.back = p.front;
+    } else {
+      p.front.push_back(prepareMaterial(lighting, o.material));
+      p.back.push_back(prepareMaterial(lighting, o.back()));
+    }
+    if (!twoSide) p.back.clear();
+    int& m = materialsPerShading[p.shading];
+    m = std::max(m, int(p.front.size()));
+    prepared.push_back(std::move(p));
+  }
+  if (dialect == Dialect::Essl100 && materialsPerShading.count(Shading::Flat))
+    throw Error("", "", "GLSL ES 1.00 has no flat interpolation: flat shading needs --glsl 330 or 300es (or --shading gouraud|phong)");
+
+  std::map<Shading, std::size_t> programIndex;
+  for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+    auto it = materialsPerShading.find(s);
+    if (it == materialsPerShading.end()) continue;
+    programIndex[s] = out.programs.size();
+    out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second));
+  }
+
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    const Prepared& p = prepared[i];
+    ObjectUniforms u;
+    u.program = programIndex.at(p.shading);
+    u.meshMaterials = p.meshMaterials;
+    const glm::mat4 eyeFromObject = eyeFromWorld * o.worldFromObject;
+    const glm::mat4 clipFromObject = clipFromEye * eyeFromObject;
+    u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(clipFromObject), "", 0});
+    u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(eyeFromObject), "", 0});
+    u.uniforms.push_back({"normalFromObject", "mat3", matrixValue(normalMatrix(eyeFromObject)), "", 0});
+    const int materials = out.programs[u.program].materials;
+    for (UniformValue& v : glsl::materialUniforms(p.front, p.back, materials, lighting.lights.size(), dialect))
+      u.uniforms.push_back(std::move(v));
+    out.objects.push_back(std::move(u));
+  }
+  return out;
+}
+
+std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
+  using json = nlohmann::ordered_json;
+  json j;
+  j["generator"] = "glint shaders";
+  j["glsl"] = dialectName(shaders.dialect);
+  const bool srgb = scene.image.encoding == Encoding::Srgb;
+  j["image"] = {{"width", scene.image.width}, {"height", scene.image.height}, {"encoding", srgb ? "srgb" : "linear"}};
+  const glm::vec4& bg = scene.image.background;
+  // The shaders encode their output; the clear colour is encoded here the same way.
+  auto enc = [&](float c) { return srgb ? linearToSrgb(c) : c; };
+  json state;
+  state["viewport"] = {0, 0, scene.image.width, scene.image.height};
+  state["clear_color"] = {shortest(enc(bg.r)), shortest(enc(bg.g)), shortest(enc(bg.b)), shortest(bg.a)};
+  state["clear_depth"] = 1.0;
+  state["depth_func"] = "GL_LESS";
+  state["cull_face"] = scene.render.cull == Cull::None ? "none" : scene.render.cull == Cull::Back ? "GL_BACK" : "GL_FRONT";
+  state["front_face"] = "GL_CCW";
+  state["provoking_vertex"] = "GL_LAST_VERTEX_CONVENTION";
+  state["color_buffer"] = "GL_RGBA8 (linear; the shaders apply the scene's encoding)";
+  j["state"] = state;
+  json attributes;
+  attributes["position"] = {{"location", kPositionLocation}, {"type", "vec3"}};
+  attributes["normal"] = {{"location", kNormalLocation}, {"type", "vec3"}};
+  if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return p.materialIndex; }))
+    attributes["materialIndex"] = {{"location", kMaterialIndexLocation}, {"type", "float"},
+                                   {"when", "programs with materials > 1; objects without mesh_materials: 0"}};
+  j["attributes"] = attributes;
+
+  auto uniformList = [](const std::vector<UniformValue>& list) {
+    json a = json::array();
+    for (const UniformValue& u : list) {
+      json e;
+      e["name"] = u.name;
+      e["type"] = u.type;
+      json value = json::array();
+      for (float f : u.value) value.push_back(shortest(f));
+      e["value"] = value;
+      if (!u.block.empty()) {
+        e["block"] = u.block;
+        e["offset"] = u.offset;
+      }
+      a.push_back(e);
+    }
+    return a;
+  };
+  json programs = json::array();
+  for (const ProgramText& p : shaders.programs) {
+    json e;
+    e["name"] = p.name;
+    e["vertex"] = p.name + ".vert";
+    e["fragment"] = p.name + ".frag";
+    e["materials"] = p.materials;
+    json blocks = json::array();
+    if (p.lightsBlockSize) blocks.push_back({{"name", "Lights"}, {"binding", kLightsBinding}, {"size", p.lightsBlockSize}});
+    if (p.materialsBlockSize)
+      blocks.push_back({{"name", "Materials"}, {"binding", kMaterialsBinding}, {"size", p.materialsBlockSize}});
+    e["blocks"] = blocks;
+    programs.push_back(e);
+  }
+  j["programs"] = programs;
+  j["uniforms"] = uniformList(shaders.lights);
+  json objects = json::array();
+  for (std::size_t i = 0; i < shaders.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    const ObjectUniforms& u = shaders.objects[i];
+    json e;
+    e["name"] = o.name;
+    e["program"] = shaders.programs[u.program].name;
+    e["vertices"] = o.mesh ? o.mesh->positions.size() : 0;
+    e["triangles"] = o.mesh ? o.mesh->triangleCount() : 0;
+    e["mesh_materials"] = u.meshMaterials;
+    e["uniforms"] = uniformList(u.uniforms);
+    objects.push_back(e);
+  }
+  j["objects"] = objects;
+  std::string text;
+  dumpJson(j, text, 0);
+  return text + "\n";
+}
+
+}  // namespace glint::gl

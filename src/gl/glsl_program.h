@@ -1,0 +1,58 @@
+// Shader programs for a scene: the vertex and fragment shaders of each shading mode its objects
+// use (the lighting code from src/shading/lighting_glsl.cpp), and every uniform value they need,
+// in eye space, exactly as the gl backend and `glint shaders` hand them to OpenGL.
+#pragma once
+#include <glint/scene.h>
+
+#include "shading/lighting_glsl.h"
+
+#include <string>
+#include <vector>
+
+namespace glint::gl {
+
+using glsl::Dialect;
+using glsl::UniformValue;
+
+// Vertex attribute locations (layout(location) in GLSL 3.30 / ES 3.00, glBindAttribLocation in ES 1.00).
+constexpr int kPositionLocation = 0;       // vec3, object space
+constexpr int kNormalLocation = 1;         // vec3, object space
+constexpr int kMaterialIndexLocation = 2;  // float, index into frontMaterial[] (mesh materials only)
+// Uniform block bindings (glUniformBlockBinding).
+constexpr int kLightsBinding = 0;
+constexpr int kMaterialsBinding = 1;
+
+struct ProgramText {
+  Shading shading = Shading::Gouraud;
+  std::string name;             // "flat", "gouraud", "phong": the file names NAME.vert, NAME.frag
+  int materials = 1;            // size of frontMaterial[] (and backMaterial[])
+  bool materialIndex = false;   // reads the materialIndex attribute (materials > 1)
+  std::string vertex, fragment;
+  std::size_t lightsBlockSize = 0;     // std140 bytes of block Lights (0: no block)
+  std::size_t materialsBlockSize = 0;  // std140 bytes of block Materials (0: no block)
+};
+
+struct ObjectUniforms {
+  std::size_t program = 0;     // index into SceneShaders::programs
+  bool meshMaterials = false;  // lit with its mesh's own materials, chosen per vertex by materialIndex
+  std::vector<UniformValue> uniforms;  // clipFromObject, eyeFromObject, normalFromObject, materials
+};
+
+struct SceneShaders {
+  Dialect dialect = Dialect::Glsl330;
+  std::vector<ProgramText> programs;
+  std::vector<UniformValue> lights;     // shared by every program
+  std::vector<ObjectUniforms> objects;  // one per scene.objects, in order
+};
+
+// Throws glint::Error (ErrorKind::Scene) for flat shading in GLSL ES 1.00, which has no flat
+// interpolation qualifier.
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect);
+
+const char* dialectName(Dialect dialect);  // "330", "300es", "100"
+
+// The uniform values as JSON (see docs/glsl.md): GL state, attributes, programs and their
+// blocks, the light uniforms and each object's matrices and materials.
+std::string uniformsJson(const SceneShaders& shaders, const Scene& scene);
+
+}  // namespace glint::gl

@@ -1,0 +1,61 @@
+// `glint shaders`: the gl backend's programs as files, for use in other programs.
+#include <glint/gl.h>
+
+#include <glint/error.h>
+
+#include "gl/glsl_program.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace glint {
+
+std::vector<ShaderFile> exportShaders(const Scene& scene, GlslVersion version) {
+  const gl::Dialect dialect = version == GlslVersion::Glsl330   ? gl::Dialect::Glsl330
+                              : version == GlslVersion::Essl300 ? gl::Dialect::Essl300
+                                                                : gl::Dialect::Essl100;
+  const gl::SceneShaders shaders = gl::generateSceneShaders(scene, dialect);
+  std::vector<ShaderFile> files;
+  for (const gl::ProgramText& p : shaders.programs) {
+    files.push_back({p.name + ".vert", p.vertex});
+    files.push_back({p.name + ".frag", p.fragment});
+  }
+  files.push_back({"uniforms.json", gl::uniformsJson(shaders, scene)});
+  return files;
+}
+
+std::vector<std::filesystem::path> writeShaderFiles(const std::vector<ShaderFile>& files, const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir.string(), "", "cannot create the directory: " + ec.message(), ErrorKind::Io);
+  std::vector<std::filesystem::path> written;
+  for (const ShaderFile& f : files) {
+    const std::filesystem::path path = dir / f.name;
+    // Atomic: a temporary file beside the target, renamed over it once complete.
+    const std::filesystem::path tmp = dir / ("." + f.name + ".tmp" + std::to_string(::getpid()));
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      out << f.text;
+      out.close();
+      if (!out) {
+        const int err = errno;
+        std::filesystem::remove(tmp, ec);
+        throw Error(path.string(), "", std::string("cannot write: ") + std::strerror(err ? err : EIO), ErrorKind::Io);
+      }
+    }
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw Error(path.string(), "", "cannot write: " + ec.message(), ErrorKind::Io);
+    }
+    written.push_back(path);
+  }
+  return written;
+}
+
+}  // namespace glint

@@ -1,0 +1,42 @@
+// glTF → the lighting model (docs/scene-format.md#gltf).
+#include "io/gltf_mapping.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace glint::detail {
+
+Material materialFromPbr(glm::vec4 baseColor, float metallic, float roughness, glm::vec3 emissive, float ior) {
+  Material m;
+  const glm::vec3 base(baseColor);
+  // What a surface reflects of uniform surrounding light: its diffuse albedo (dielectric) or F0 (metal).
+  m.ambient = glm::vec4(base, 1.0f);
+  m.diffuse = glm::vec4(base * (1.0f - metallic), baseColor.a);
+  // Fresnel at normal incidence: 0.04 for dielectrics, the base colour for metals (glTF 2.0 spec, Appendix B).
+  m.specular = glm::vec4(glm::mix(glm::vec3(0.04f), base, metallic), 1.0f);
+  m.emission = glm::vec4(emissive, 1.0f);
+  // Blinn-Phong exponent with the same highlight width as a Beckmann lobe of slope alpha:
+  // s = 2 / alpha^2 - 2 (Walter et al. 2007, "Microfacet Models for Refraction", eq. 30), alpha = roughness^2.
+  const double alpha = double(roughness) * double(roughness);
+  m.shininess = alpha <= 0.0 ? 128.0f : float(std::clamp(2.0 / (alpha * alpha) - 2.0, 0.0, 128.0));
+  m.ior = ior;
+  m.pbr = Material::Pbr{baseColor, metallic, roughness};
+  return m;
+}
+
+// The exponent makes cos(theta)^e equal glTF's recommended falloff
+// ((cos theta - cos outer) / (cos inner - cos outer))^2 (KHR_lights_punctual, "Inner and Outer Cone
+// Angles") at the angle midway between the two cones.
+std::pair<float, float> spotFromCone(float inner, float outer) {
+  const float cutoff = glm::degrees(outer);
+  const double ci = std::cos(double(inner)), co = std::cos(double(outer));
+  if (ci - co <= 1e-9) return {cutoff, 0.0f};  // a hard edge
+  const double cm = std::cos(0.5 * (double(inner) + double(outer)));
+  const double t = (cm - co) / (ci - co);
+  const double e = std::log(t * t) / std::log(cm);
+  return {cutoff, float(std::clamp(e, 0.0, 128.0))};
+}
+
+}  // namespace glint::detail

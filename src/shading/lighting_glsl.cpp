@@ -1,0 +1,269 @@
+// GLSL text of the OpenGL lighting equation, one formula per statement, each mirroring the
+// statement of glint::shade() (lighting_model.cpp) with the same variable names; the comment on
+// each emitted line names that statement. Tests (tests/gl/lighting_glsl_test.cpp) run the emitted
+// shade() on the GL through transform feedback and hold it against the C++ for every
+// specialisation. Change a formula in lighting_model.cpp, change it here.
+#include "shading/lighting_glsl.h"
+
+#include <string>
+
+namespace glint::glsl {
+
+namespace {
+
+// The GLSL structs are rows of vec4s; these tables are the one description of each row, used for
+// the declaration, the uniform values and the std140 offsets alike.
+struct LightRow {
+  const char* name;
+  const char* comment;
+  glm::vec4 (*value)(const EyeLight&);
+};
+const LightRow kLightRows[] = {
+    {"position", "xyz: eye-space point (w 1) or unit direction to the light (w 0)",
+     [](const EyeLight& l) { return glm::vec4(l.position, l.directional ? 0.0f : 1.0f); }},
+    {"halfInfinite", "xyz: normalize(direction + (0,0,1)), Mesa's _h_inf_norm",
+     [](const EyeLight& l) { return glm::vec4(l.halfInfinite, 0.0f); }},
+    {"spotDirection", "xyz: unit eye-space spot direction; w: spot exponent",
+     [](const EyeLight& l) { return glm::vec4(l.spotDirection, l.spotExponent); }},
+    {"attenuation", "xyz: constant, linear, quadratic factors; w: cos(spot cutoff)",
+     [](const EyeLight& l) { return glm::vec4(l.attenuation, l.cosCutoff); }},
+};
+constexpr std::size_t kLightRowCount = sizeof kLightRows / sizeof kLightRows[0];
+constexpr std::size_t kVec4 = 16;
+constexpr std::size_t kMaterialHeadRows = 2;   // sceneColor, shininess
+constexpr std::size_t kProductRows = 3;        // ambient, diffuse, specular
+
+std::string num(std::size_t v) { return std::to_string(v); }
+
+void add(std::vector<UniformValue>& out, std::string name, const glm::vec4& v, const std::string& block,
+         std::size_t offset) {
+  out.push_back({std::move(name), "vec4", {v.x, v.y, v.z, v.w}, block, offset});
+}
+
+}  // namespace
+
+std::string versionHeader(Dialect dialect, bool fragment) {
+  switch (dialect) {
+    case Dialect::Glsl330: return "#version 330 core\n";
+    case Dialect::Essl300: return "#version 300 es\nprecision highp float;\nprecision highp int;\n";
+    case Dialect::Essl100:
+      // GLSL ES 1.00 fragment shaders have no default float precision; highp is optional there.
+      return fragment ? "#version 100\n#ifdef GL_FRAGMENT_PRECISION_HIGH\nprecision highp float;\n#else\n"
+                        "precision mediump float;\n#endif\n"
+                      : "#version 100\nprecision highp float;\n";
+  }
+  return "";
+}
+
+bool hasUniformBlocks(Dialect dialect) { return dialect != Dialect::Essl100; }
+
+std::size_t lightStride() { return kLightRowCount * kVec4; }
+std::size_t materialStride(std::size_t lightCount) { return (kMaterialHeadRows + kProductRows * lightCount) * kVec4; }
+std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide) {
+  return std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1);
+}
+
+LightingShape shapeOf(const LightingState& state) {
+  LightingShape s;
+  for (const EyeLight& l : state.lights) s.lights.push_back({l.directional, l.spot, l.attenuated});
+  s.localViewer = state.model.localViewer;
+  s.separateSpecular = state.model.colorControl == ColorControl::SeparateSpecular;
+  s.reflection = state.reflection;
+  return s;
+}
+
+std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide) {
+  const std::size_t n = shape.lights.size();
+  const bool blocks = hasUniformBlocks(dialect);
+  std::string s;
+  if (n > 0) {
+    s += "// A light in eye space: glint::EyeLight (src/shading/lighting.h).\nstruct Light {\n";
+    for (const LightRow& r : kLightRows) {
+      const std::string name = std::string(r.name) + ";";
+      s += "  vec4 " + name + std::string(16 - name.size(), ' ') + "// " + r.comment + "\n";
+    }
+    s += "};\n";
+    s += blocks ? "layout(std140) uniform Lights {\n  Light lights[" + num(n) + "];\n};\n"
+                : "uniform Light lights[" + num(n) + "];\n";
+    s += "\n// Mesa's STATE_LIGHTPROD: material times light colours, per light (glint::LightProducts).\n"
+         "struct LightProducts {\n"
+         "  vec4 ambient;   // rgb: a_m * a_l\n"
+         "  vec4 diffuse;   // rgb: d_m * d_l\n"
+         "  vec4 specular;  // rgb: s_m * s_l\n"
+         "};\n";
+  }
+  s += "// A material prepared against the lights: glint::PreparedMaterial.\nstruct Material {\n"
+       "  vec4 sceneColor;  // rgb: e_m + a_m * a_global (Mesa's STATE_LIGHTMODEL_SCENECOLOR); a: diffuse alpha\n"
+       "  vec4 shininess;   // x: specular exponent\n";
+  if (n > 0) s += "  LightProducts products[" + num(n) + "];\n";
+  s += "};\n";
+  const std::string m = num(std::size_t(materials));
+  if (blocks) {
+    s += "layout(std140) uniform Materials {\n  Material frontMaterial[" + m + "];\n";
+    if (twoSide) s += "  Material backMaterial[" + m + "];\n";
+    s += "};\n";
+  } else {
+    s += "uniform Material frontMaterial[" + m + "];\n";
+    if (twoSide) s += "uniform Material backMaterial[" + m + "];\n";
+  }
+  s += "\n" + litColorDeclaration();
+  return s;
+}
+
+std::string litColorDeclaration() {
+  return "// glint::LitColor: the primary colour and, with separate specular, the secondary (specular) colour.\n"
+         "struct LitColor {\n  vec4 primary;\n  vec4 secondary;\n};\n";
+}
+
+std::string combineFunction() {
+  // combine(): §3.9 colour sum, only RGB of the secondary colour is added.
+  return "// glint::combine(): the colour sum of §3.9, clamped.\n"
+         "vec4 combine(LitColor c) {\n"
+         "  return vec4(clamp(c.primary.rgb + c.secondary.rgb, 0.0, 1.0), c.primary.a);\n"
+         "}\n";
+}
+
+std::string srgbFunction() {
+  // linearToSrgb() in src/core/image.cpp, IEC 61966-2-1.
+  return "// glint::linearToSrgb() (src/core/image.cpp): IEC 61966-2-1 sRGB encoding.\n"
+         "float linearToSrgb(float c) {\n"
+         "  c = c < 0.0 ? 0.0 : (c > 1.0 ? 1.0 : c);\n"
+         "  return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;\n"
+         "}\n"
+         "vec3 linearToSrgb(vec3 c) {\n"
+         "  return vec3(linearToSrgb(c.r), linearToSrgb(c.g), linearToSrgb(c.b));\n"
+         "}\n";
+}
+
+std::string shadeFunction(const LightingShape& shape) {
+  const bool separate = shape.separateSpecular;
+  const bool blinn = shape.reflection == Reflection::BlinnPhong;
+  std::string s;
+  // powUnit() in lighting_model.cpp: x^y = exp2(y log2 x) for x in [0,1], x^0 = 1 also for x = 0.
+  s += "// glint::powUnit(): x^y for x in [0, 1], y in [0, 128]; x^0 = 1 also for x = 0.\n"
+       "float powUnit(float x, float y) {\n"
+       "  if (y == 0.0) return 1.0;\n"
+       "  if (!(x > 0.0)) return 0.0;\n"
+       "  return exp2(y * log2(x));\n"
+       "}\n\n";
+  s += "// glint::shade() (src/shading/lighting_model.cpp): the OpenGL 2.1 lighting equation (§2.14.1,\n"
+       "// eq. 2.1-2.3) at eye-space point pEye with unit normal nEye, unrolled per light.\n"
+       "LitColor shade(Material m, vec3 pEye, vec3 nEye) {\n";
+  // shade(): const glm::vec3 v = localViewer ? normalize(-pEye) : (0,0,1);
+  s += shape.localViewer ? "  vec3 v = normalize(-pEye);  // local viewer: unit vector to the eye\n"
+                         : "  vec3 v = vec3(0.0, 0.0, 1.0);  // infinite viewer\n";
+  // shade(): glm::vec3 primary = m.sceneColor; glm::vec3 secondary(0.0f);
+  s += "  vec3 primary = m.sceneColor.rgb;  // e_m + a_m * a_global\n";
+  if (separate) s += "  vec3 secondary = vec3(0.0);\n";
+  for (std::size_t i = 0; i < shape.lights.size(); ++i) {
+    const LightingShape::LightShape& l = shape.lights[i];
+    const std::string L = "lights[" + num(i) + "]";
+    const std::string P = "m.products[" + num(i) + "]";
+    std::string kind = l.directional ? "directional" : "positional";
+    if (l.attenuated) kind += ", attenuated";
+    if (l.spot) kind += ", spot";
+    s += "  {  // light " + num(i) + ": " + kind + "\n";
+    std::string in = "    ";
+    const bool hasAttSpot = l.attenuated || l.spot;
+    if (l.directional) {
+      // shade(): if (l.directional) dirToLight = l.position;
+      s += in + "vec3 dirToLight = " + L + ".position.xyz;  // L_i, unit\n";
+    } else {
+      // shade(): glm::vec3 d = l.position - pEye; float dist = glm::length(d); dirToLight = d / dist;
+      s += in + "vec3 d = " + L + ".position.xyz - pEye;\n";
+      s += in + "float dist = length(d);\n";
+      s += in + "vec3 dirToLight = d / dist;  // L_i, unit\n";
+    }
+    if (hasAttSpot) {
+      // shade(): float attSpot = 1.0f; if (l.attenuated) attSpot = 1.0f / (k.x + k.y * dist + k.z * dist * dist);
+      if (l.attenuated)
+        s += in + "float attSpot = 1.0 / (" + L + ".attenuation.x + " + L + ".attenuation.y * dist + " + L +
+             ".attenuation.z * dist * dist);  // eq. 2.2\n";
+      else
+        s += in + "float attSpot = 1.0;\n";
+    }
+    if (l.spot) {
+      // shade(): if (t < cosCutoff) continue; attSpot *= powUnit(t, spotExponent);
+      s += in + "float t = dot(-dirToLight, " + L + ".spotDirection.xyz);  // eq. 2.3\n";
+      s += in + "if (!(t < " + L + ".attenuation.w)) {  // inside the cone; outside, att*spot = 0\n";
+      in = "      ";
+      s += in + "attSpot *= powUnit(t, " + L + ".spotDirection.w);\n";
+    }
+    // shade(): glm::vec3 c = prod.ambient; float nDotL = glm::dot(nEye, dirToLight); if (nDotL > 0.0f) {
+    s += in + "vec3 c = " + P + ".ambient.rgb;\n";
+    s += in + "float nDotL = dot(nEye, dirToLight);\n";
+    s += in + "if (nDotL > 0.0) {  // f_i = 1 only when n.L > 0\n";
+    const std::string in2 = in + "  ";
+    // shade(): c += nDotL * prod.diffuse;
+    s += in2 + "c += nDotL * " + P + ".diffuse.rgb;\n";
+    // shade(): h = (l.directional && !localViewer) ? l.halfInfinite : normalize(dirToLight + v); base = dot(nEye, h);
+    // or, Phong: glm::vec3 r = 2.0f * nDotL * nEye - dirToLight; base = glm::dot(r, v);
+    if (blinn) {
+      if (l.directional && !shape.localViewer)
+        s += in2 + "float base = dot(nEye, " + L + ".halfInfinite.xyz);  // h_i of a directional light, infinite viewer\n";
+      else
+        s += in2 + "float base = dot(nEye, normalize(dirToLight + v));  // h_i = L_i + V normalized (Blinn 1977)\n";
+    } else {
+      s += in2 + "vec3 r = 2.0 * nDotL * nEye - dirToLight;  // Phong 1975: mirror direction\n";
+      s += in2 + "float base = dot(r, v);\n";
+    }
+    // shade(): base = base > 0.0f ? base : 0.0f; glm::vec3 spec = powUnit(base, m.shininess) * prod.specular;
+    s += in2 + "base = base > 0.0 ? base : 0.0;\n";
+    s += in2 + "vec3 spec = powUnit(base, m.shininess.x) * " + P + ".specular.rgb;\n";
+    // shade(): if (separate) secondary += attSpot * spec; else c += spec;  (attSpot = 1 is left out)
+    if (separate)
+      s += in2 + (hasAttSpot ? "secondary += attSpot * spec;\n" : "secondary += spec;\n");
+    else
+      s += in2 + "c += spec;\n";
+    s += in + "}\n";
+    // shade(): primary += attSpot * c;
+    s += in + (hasAttSpot ? "primary += attSpot * c;\n" : "primary += c;\n");
+    if (l.spot) s += "    }\n";
+    s += "  }\n";
+  }
+  // shade(): out.primary = (clamp01(primary), clamp(m.alpha, 0, 1)); out.secondary = (clamp01(secondary), 0);
+  s += "  return LitColor(vec4(clamp(primary, 0.0, 1.0), clamp(m.sceneColor.a, 0.0, 1.0)),\n";
+  s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n"
+                : "                  vec4(0.0));\n";
+  s += "}\n";
+  return s;
+}
+
+std::vector<UniformValue> lightUniforms(const LightingState& state, Dialect dialect) {
+  std::vector<UniformValue> out;
+  const std::string block = hasUniformBlocks(dialect) ? "Lights" : "";
+  for (std::size_t i = 0; i < state.lights.size(); ++i)
+    for (std::size_t r = 0; r < kLightRowCount; ++r)
+      add(out, "lights[" + num(i) + "]." + kLightRows[r].name, kLightRows[r].value(state.lights[i]), block,
+          i * lightStride() + r * kVec4);
+  return out;
+}
+
+std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& front,
+                                           const std::vector<PreparedMaterial>& back, int materials,
+                                           std::size_t lightCount, Dialect dialect) {
+  std::vector<UniformValue> out;
+  const std::string block = hasUniformBlocks(dialect) ? "Materials" : "";
+  const std::size_t stride = materialStride(lightCount);
+  auto emit = [&](const std::vector<PreparedMaterial>& list, const char* array, std::size_t base) {
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const PreparedMaterial& pm = list[k];
+      const std::string prefix = std::string(array) + "[" + num(k) + "].";
+      const std::size_t at = base + k * stride;
+      add(out, prefix + "sceneColor", glm::vec4(pm.sceneColor, pm.alpha), block, at);
+      add(out, prefix + "shininess", glm::vec4(pm.shininess, 0.0f, 0.0f, 0.0f), block, at + kVec4);
+      for (std::size_t i = 0; i < lightCount; ++i) {
+        const std::string p = prefix + "products[" + num(i) + "].";
+        const std::size_t pat = at + (kMaterialHeadRows + kProductRows * i) * kVec4;
+        add(out, p + "ambient", glm::vec4(pm.products[i].ambient, 0.0f), block, pat);
+        add(out, p + "diffuse", glm::vec4(pm.products[i].diffuse, 0.0f), block, pat + kVec4);
+        add(out, p + "specular", glm::vec4(pm.products[i].specular, 0.0f), block, pat + 2 * kVec4);
+      }
+    }
+  };
+  emit(front, "frontMaterial", 0);
+  emit(back, "backMaterial", std::size_t(materials) * stride);
+  return out;
+}
+
+}  // namespace glint::glsl

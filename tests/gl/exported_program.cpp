@@ -1,0 +1,233 @@
+#include "exported_program.h"
+
+#include "gl/gl_api.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace glint::gltest {
+
+namespace {
+
+using json = nlohmann::json;
+
+std::string readText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+GLuint compileStage(GLenum type, const std::string& text, const std::string& file) {
+  const GLuint s = glCreateShader(type);
+  const char* src = text.c_str();
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    ADD_FAILURE() << file << ": " << log;
+  }
+  return s;
+}
+
+std::vector<float> floats(const json& value) {
+  std::vector<float> v;
+  for (const auto& x : value) v.push_back(x.get<float>());
+  return v;
+}
+
+// A plain uniform (GLSL ES 1.00 everything; otherwise the matrices).
+void setUniform(GLuint program, const json& u) {
+  const GLint loc = glGetUniformLocation(program, u["name"].get<std::string>().c_str());
+  if (loc < 0) return;  // unused by this program
+  const std::vector<float> v = floats(u["value"]);
+  const std::string type = u["type"];
+  if (type == "mat4") glUniformMatrix4fv(loc, 1, GL_FALSE, v.data());
+  else if (type == "mat3") glUniformMatrix3fv(loc, 1, GL_FALSE, v.data());
+  else glUniform4fv(loc, 1, v.data());
+}
+
+struct Program {
+  GLuint id = 0;
+  std::map<std::string, std::size_t> blockSize;  // block name -> std140 size
+  std::map<std::string, GLuint> blockBinding;
+};
+
+}  // namespace
+
+Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::Api api, bool checkOffsets) {
+  const json j = json::parse(readText(dir / "uniforms.json"));
+  const bool es2 = j["glsl"] == "100";
+  const int width = j["image"]["width"], height = j["image"]["height"];
+
+  // 1. Programs: compile, bind attribute locations (GLSL ES 1.00 has no layout qualifiers), link,
+  //    and connect each uniform block to its binding point.
+  std::map<std::string, Program> programs;
+  for (const auto& p : j["programs"]) {
+    Program prog;
+    prog.id = glCreateProgram();
+    const GLuint vs = compileStage(GL_VERTEX_SHADER, readText(dir / p["vertex"].get<std::string>()), p["vertex"]);
+    const GLuint fs = compileStage(GL_FRAGMENT_SHADER, readText(dir / p["fragment"].get<std::string>()), p["fragment"]);
+    glAttachShader(prog.id, vs);
+    glAttachShader(prog.id, fs);
+    for (const auto& [name, a] : j["attributes"].items()) glBindAttribLocation(prog.id, a["location"].get<GLuint>(), name.c_str());
+    glLinkProgram(prog.id);
+    GLint ok = 0;
+    glGetProgramiv(prog.id, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      glGetProgramInfoLog(prog.id, sizeof log, nullptr, log);
+      ADD_FAILURE() << "link " << p["name"] << ": " << log;
+    }
+    for (const auto& b : p["blocks"]) {
+      const std::string name = b["name"];
+      const GLuint index = glGetUniformBlockIndex(prog.id, name.c_str());
+      if (index == GL_INVALID_INDEX) continue;
+      glUniformBlockBinding(prog.id, index, b["binding"].get<GLuint>());
+      prog.blockSize[name] = b["size"];
+      prog.blockBinding[name] = b["binding"];
+      GLint size = 0;
+      glGetActiveUniformBlockiv(prog.id, index, GL_UNIFORM_BLOCK_DATA_SIZE, &size);
+      EXPECT_EQ(std::size_t(size), b["size"].get<std::size_t>()) << p["name"] << " block " << name;
+    }
+    programs[p["name"]] = prog;
+  }
+
+  // std140 offsets as the GL lays them out, against uniforms.json.
+  auto checkOffset = [&](const Program& prog, const json& u) {
+    if (!checkOffsets || !u.contains("block") || !prog.blockSize.count(u["block"])) return;
+    const std::string name = u["name"];
+    const char* names[] = {name.c_str()};
+    GLuint index = GL_INVALID_INDEX;
+    glGetUniformIndices(prog.id, 1, names, &index);
+    if (index == GL_INVALID_INDEX) return;
+    GLint offset = -1;
+    glGetActiveUniformsiv(prog.id, 1, &index, GL_UNIFORM_OFFSET, &offset);
+    EXPECT_EQ(std::size_t(offset), u["offset"].get<std::size_t>()) << name;
+  };
+  // Block members go into a buffer image at their offsets; plain uniforms straight to the program.
+  auto fill = [](std::vector<std::uint8_t>& block, const json& u) {
+    const std::vector<float> v = floats(u["value"]);
+    std::memcpy(&block[u["offset"].get<std::size_t>()], v.data(), v.size() * sizeof(float));
+  };
+
+  // 2. The lights: one Lights block for every program (or plain uniforms in each program).
+  GLuint lightsUbo = 0, materialsUbo = 0;
+  std::size_t lightsSize = 0;
+  GLuint lightsBinding = 0;
+  for (const auto& [name, prog] : programs)
+    if (prog.blockSize.count("Lights")) {
+      lightsSize = prog.blockSize.at("Lights");
+      lightsBinding = prog.blockBinding.at("Lights");
+    }
+  std::vector<std::uint8_t> lights(lightsSize, 0);
+  for (const auto& u : j["uniforms"]) {
+    if (u.contains("block")) fill(lights, u);
+    for (const auto& [name, prog] : programs) {
+      checkOffset(prog, u);
+      if (!u.contains("block")) {
+        glUseProgram(prog.id);
+        setUniform(prog.id, u);
+      }
+    }
+  }
+  if (lightsSize) {
+    glGenBuffers(1, &lightsUbo);
+    glBindBuffer(GL_UNIFORM_BUFFER, lightsUbo);
+    glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(lights.size()), lights.data(), GL_STATIC_DRAW);
+    glBindBufferBase(GL_UNIFORM_BUFFER, lightsBinding, lightsUbo);
+  }
+  if (!es2) glGenBuffers(1, &materialsUbo);
+
+  // 3. The GL state uniforms.json lists.
+  gl::Framebuffer fbo(width, height);
+  fbo.bind();
+  const auto& st = j["state"];
+  glViewport(st["viewport"][0], st["viewport"][1], st["viewport"][2], st["viewport"][3]);
+  const std::vector<float> clear = floats(st["clear_color"]);
+  glClearColor(clear[0], clear[1], clear[2], clear[3]);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_DITHER);
+  glFrontFace(GL_CCW);
+  if (st["cull_face"] == "none") {
+    glDisable(GL_CULL_FACE);
+  } else {
+    glEnable(GL_CULL_FACE);
+    glCullFace(st["cull_face"] == "GL_BACK" ? GL_BACK : GL_FRONT);
+  }
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  GLuint vao = 0;
+  if (api == gl::Api::GlCore33) {  // a core profile draws only with a vertex array object bound
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+  }
+
+  // 4. Each object: its program, matrices and materials, then its mesh.
+  GLuint buffers[4];
+  glGenBuffers(4, buffers);
+  for (std::size_t i = 0; i < j["objects"].size(); ++i) {
+    const json& o = j["objects"][i];
+    const Mesh* mesh = scene.objects.at(i).mesh.get();
+    if (!mesh || mesh->indices.empty()) continue;
+    const Program& prog = programs.at(o["program"]);
+    glUseProgram(prog.id);
+    std::vector<std::uint8_t> materials(prog.blockSize.count("Materials") ? prog.blockSize.at("Materials") : 0, 0);
+    for (const auto& u : o["uniforms"]) {
+      checkOffset(prog, u);
+      if (u.contains("block")) fill(materials, u);
+      else setUniform(prog.id, u);
+    }
+    if (!materials.empty()) {
+      glBindBuffer(GL_UNIFORM_BUFFER, materialsUbo);
+      glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(materials.size()), materials.data(), GL_STREAM_DRAW);
+      glBindBufferBase(GL_UNIFORM_BUFFER, prog.blockBinding.at("Materials"), materialsUbo);
+    }
+    const auto& attr = j["attributes"];
+    const GLuint pos = attr["position"]["location"], nrm = attr["normal"]["location"];
+    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->positions.size() * sizeof(glm::vec3)), mesh->positions.data(), GL_STREAM_DRAW);
+    glVertexAttribPointer(pos, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(pos);
+    glBindBuffer(GL_ARRAY_BUFFER, buffers[1]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->normals.size() * sizeof(glm::vec3)), mesh->normals.data(), GL_STREAM_DRAW);
+    glVertexAttribPointer(nrm, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(nrm);
+    if (attr.contains("materialIndex")) {
+      const GLuint loc = attr["materialIndex"]["location"];
+      if (o["mesh_materials"]) {
+        std::vector<float> index(mesh->vertexMaterial.begin(), mesh->vertexMaterial.end());
+        glBindBuffer(GL_ARRAY_BUFFER, buffers[2]);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(index.size() * sizeof(float)), index.data(), GL_STREAM_DRAW);
+        glVertexAttribPointer(loc, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(loc);
+      } else {
+        glDisableVertexAttribArray(loc);
+        glVertexAttrib1f(loc, 0.0f);
+      }
+    }
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[3]);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)), mesh->indices.data(),
+                 GL_STREAM_DRAW);
+    glDrawElements(GL_TRIANGLES, GLsizei(mesh->indices.size() / 3 * 3), GL_UNSIGNED_INT, nullptr);
+  }
+  EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+  Image out;
+  fbo.read(out);
+  glDeleteBuffers(4, buffers);
+  if (vao) glDeleteVertexArrays(1, &vao);
+  if (lightsUbo) glDeleteBuffers(1, &lightsUbo);
+  if (materialsUbo) glDeleteBuffers(1, &materialsUbo);
+  for (auto& [name, prog] : programs) glDeleteProgram(prog.id);
+  return out;
+}
+
+}  // namespace glint::gltest

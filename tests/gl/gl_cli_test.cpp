@@ -1,0 +1,132 @@
+// The glint command's gl parts as a user runs them: `render --backend gl`, `bench --backend gl`,
+// `shaders`, and the one-line errors (exit 1 when no EGL display can be opened, 2 for usage).
+#include "gl_test_util.h"
+
+#include "../test_util.h"
+
+#include <glint/io.h>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <fstream>
+#include <iterator>
+#include <regex>
+
+namespace glint::gltest {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+class GlCli : public ::testing::Test {
+protected:
+  void SetUp() override { work_ = glint::testing::freshDir(); }
+  // Runs glint with `args` in the work directory; `env` is prepended (VAR=value ...).
+  Result glint(const std::string& args, const std::string& env = "") {
+    const std::string cmd = "cd '" + work_.string() + "' && " + env + " '" + GLINT_BINARY + "' " + args + " > out.txt 2> err.txt";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(work_ / "out.txt");
+    r.err = readFile(work_ / "err.txt");
+    fs::remove(work_ / "out.txt");
+    fs::remove(work_ / "err.txt");
+    return r;
+  }
+  static std::string source(const std::string& rel) { return "'" + (fs::path(GLINT_SOURCE_DIR) / rel).string() + "'"; }
+  static bool oneErrorLine(const Result& r) {
+    return r.err.rfind("glint: error: ", 0) == 0 && r.err.find('\n') == r.err.size() - 1;
+  }
+  fs::path work_;
+};
+
+TEST_F(GlCli, RenderBackendGlMatchesTheRasterizer) {
+  const std::string scene = source("scenes/two_sided.json");
+  ASSERT_EQ(glint("render " + scene + " --backend gl -o gl.png").code, 0);
+  ASSERT_EQ(glint("render " + scene + " --backend raster -o raster.png").code, 0);
+  expectAgree(readPng(work_ / "gl.png"), readPng(work_ / "raster.png"), "cli_two_sided", "gl", "raster");
+  Result r = glint("render --backend gl --width 64 --height 48 --shading phong --threads 2 -o default.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image img = readPng(work_ / "default.png");
+  EXPECT_EQ(img.width, 64);
+  EXPECT_EQ(img.height, 48);
+}
+
+TEST_F(GlCli, BenchBackendGlReportsTheRendererAndEndsWithMsPerFrame) {
+  Result r = glint("bench " + source("bench/scenes/torus.json") + " --backend gl --frames 3 --width 128 --height 128 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("backend=gl renderer=\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frame=draw+glFinish+glReadPixels"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames=3"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(\nms_per_frame=[0-9]+(\.[0-9]+)? fps=[0-9]+(\.[0-9]+)?\n$)"))) << r.out;
+}
+
+TEST_F(GlCli, NoEglDisplayIsAOneLineIoError) {
+  // GLVND with no vendor library finds no EGL implementation at all.
+  Result r = glint("render --backend gl -o x.png", "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_TRUE(oneErrorLine(r)) << r.err;
+  EXPECT_NE(r.err.find("no EGL display could be opened"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(work_ / "x.png"));
+}
+
+TEST_F(GlCli, ShadersWritesProgramsAndUniforms) {
+  Result r = glint("shaders " + source("scenes/default.json") + " -o out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"flat.vert", "flat.frag", "gouraud.vert", "gouraud.frag", "phong.vert", "phong.frag", "uniforms.json"}) {
+    EXPECT_TRUE(fs::exists(work_ / "out" / f)) << f;
+    EXPECT_NE(r.out.find(f), std::string::npos) << r.out;
+  }
+  r = glint("shaders " + source("scenes/default.json") + " --shading phong --glsl 300es -o es3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(work_ / "es3" / "phong.frag"));
+  EXPECT_FALSE(fs::exists(work_ / "es3" / "flat.vert"));
+  EXPECT_EQ(readFile(work_ / "es3" / "phong.frag").rfind("#version 300 es\n", 0), 0u);
+  r = glint("shaders " + source("scenes/default.json") + " --shading gouraud --glsl 100 -o es2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(readFile(work_ / "es2" / "gouraud.vert").rfind("#version 100\n", 0), 0u);
+  // The default output directory is the current one.
+  r = glint("shaders " + source("scenes/materials.json") + " --shading gouraud");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(work_ / "gouraud.vert"));
+  EXPECT_TRUE(fs::exists(work_ / "uniforms.json"));
+}
+
+TEST_F(GlCli, ShadersUsageAndSceneErrorsExit2) {
+  Result r = glint("shaders " + source("scenes/default.json") + " --glsl 100 -o x");  // has a flat object
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(oneErrorLine(r)) << r.err;
+  EXPECT_NE(r.err.find("flat"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(work_ / "x"));
+  for (const char* args : {"shaders", "shaders s.json --glsl 450", "shaders s.json --shading toon", "render --backend vulkan",
+                           "bench --backend"}) {
+    r = glint(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_TRUE(oneErrorLine(r)) << args << ": " << r.err;
+  }
+  r = glint("shaders missing.json");
+  EXPECT_EQ(r.code, 2) << r.err;  // as `glint render missing.json`
+  EXPECT_TRUE(oneErrorLine(r)) << r.err;
+}
+
+TEST_F(GlCli, HelpMentionsTheGlOptions) {
+  EXPECT_NE(glint("--help").out.find("shaders"), std::string::npos);
+  EXPECT_NE(glint("render --help").out.find("--backend"), std::string::npos);
+  EXPECT_NE(glint("bench --help").out.find("--backend"), std::string::npos);
+  const std::string h = glint("shaders --help").out;
+  for (const char* m : {"--shading", "--glsl", "--output", "SCENE"}) EXPECT_NE(h.find(m), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace glint::gltest

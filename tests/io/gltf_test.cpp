@@ -1,0 +1,723 @@
+// The glTF 2.0 loader: meshes (indexed or not, with or without normals) placed by the node
+// hierarchy, metallic-roughness materials mapped by the documented formulas, KHR_lights_punctual,
+// cameras, .glb, buffers by relative URI, and errors naming the file and the JSON path.
+#include <glint/error.h>
+#include <glint/io.h>
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using glint::ImportedModel;
+using glint::Material;
+using glint::Mesh;
+using glint::ModelOptions;
+using glint::ObjNormals;
+using glint::testing::freshDir;
+using glint::testing::writeFile;
+using json = nlohmann::json;
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string base64(const std::vector<unsigned char>& data) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < data.size(); i += 3) {
+    std::uint32_t v = std::uint32_t(data[i]) << 16;
+    if (i + 1 < data.size()) v |= std::uint32_t(data[i + 1]) << 8;
+    if (i + 2 < data.size()) v |= data[i + 2];
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < data.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < data.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+// Builds a glTF document with one buffer: accessors append their data to it.
+struct Gltf {
+  json doc = {{"asset", {{"version", "2.0"}}}};
+  std::vector<unsigned char> bin;
+
+  int view(const void* data, std::size_t bytes, std::size_t stride = 0) {
+    while (bin.size() % 4) bin.push_back(0);
+    json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}};
+    if (stride) v["byteStride"] = stride;
+    const auto* p = static_cast<const unsigned char*>(data);
+    bin.insert(bin.end(), p, p + bytes);
+    doc["bufferViews"].push_back(v);
+    return int(doc["bufferViews"].size()) - 1;
+  }
+  int accessor(int view, int componentType, std::size_t count, const char* type) {
+    doc["accessors"].push_back({{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}});
+    return int(doc["accessors"].size()) - 1;
+  }
+  int vec3s(const std::vector<glm::vec3>& v) { return accessor(view(v.data(), v.size() * 12), 5126, v.size(), "VEC3"); }
+  int indices16(const std::vector<std::uint16_t>& v) { return accessor(view(v.data(), v.size() * 2), 5123, v.size(), "SCALAR"); }
+  int indices32(const std::vector<std::uint32_t>& v) { return accessor(view(v.data(), v.size() * 4), 5125, v.size(), "SCALAR"); }
+
+  // A mesh of one primitive; returns its index.
+  int mesh(int positions, int normals = -1, int indices = -1, int material = -1, const char* name = nullptr) {
+    json prim = {{"attributes", {{"POSITION", positions}}}};
+    if (normals >= 0) prim["attributes"]["NORMAL"] = normals;
+    if (indices >= 0) prim["indices"] = indices;
+    if (material >= 0) prim["material"] = material;
+    json m = {{"primitives", json::array({prim})}};
+    if (name) m["name"] = name;
+    doc["meshes"].push_back(m);
+    return int(doc["meshes"].size()) - 1;
+  }
+  int node(json n) {
+    doc["nodes"].push_back(std::move(n));
+    return int(doc["nodes"].size()) - 1;
+  }
+  void scene(std::vector<int> roots) { doc["scenes"] = json::array({{{"nodes", roots}}}); }
+
+  // The document with its buffer as a data URI.
+  std::string text() const {
+    json d = doc;
+    if (!bin.empty())
+      d["buffers"] = json::array({{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+    return d.dump();
+  }
+  fs::path write(const fs::path& dir, const std::string& name = "model.gltf") const {
+    writeFile(dir / name, text());
+    return dir / name;
+  }
+  // A .glb: 12-byte header, the JSON chunk (space padded) and the BIN chunk (zero padded).
+  std::vector<unsigned char> glb() const {
+    json d = doc;
+    d["buffers"] = json::array({{{"byteLength", bin.size()}}});
+    std::string js = d.dump();
+    while (js.size() % 4) js += ' ';
+    std::vector<unsigned char> b = bin;
+    while (b.size() % 4) b.push_back(0);
+    std::vector<unsigned char> out;
+    auto u32 = [&](std::uint32_t v) {
+      for (int i = 0; i < 4; ++i) out.push_back((v >> (8 * i)) & 0xff);
+    };
+    out.insert(out.end(), {'g', 'l', 'T', 'F'});
+    u32(2);
+    u32(std::uint32_t(12 + 8 + js.size() + 8 + b.size()));
+    u32(std::uint32_t(js.size()));
+    u32(0x4E4F534A);  // JSON
+    out.insert(out.end(), js.begin(), js.end());
+    u32(std::uint32_t(b.size()));
+    u32(0x004E4942);  // BIN
+    out.insert(out.end(), b.begin(), b.end());
+    return out;
+  }
+};
+
+const std::vector<glm::vec3> kTriangle = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+
+ImportedModel load(const fs::path& p, ObjNormals normals = ObjNormals::File, std::vector<std::string>* warnings = nullptr) {
+  ModelOptions o;
+  o.normals = normals;
+  std::vector<std::string> sink;
+  o.warnings = warnings ? warnings : &sink;
+  return glint::loadGltf(p, o);
+}
+
+std::string errorOf(const fs::path& p) {
+  try {
+    load(p);
+  } catch (const glint::Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("<not a glint::Error: ") + e.what() + ">";
+  }
+  return "<no error>";
+}
+
+void expectVec(const glm::vec3& got, const glm::vec3& want, float eps = 1e-6f) {
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(got[i], want[i], eps) << "component " << i;
+}
+void expectVec4(const glm::vec4& got, const glm::vec4& want, float eps = 1e-6f) {
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(got[i], want[i], eps) << "component " << i;
+}
+glm::vec3 apply(const glm::mat4& m, const glm::vec3& p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
+
+// --- meshes ----------------------------------------------------------------------------------------
+
+TEST(GltfMesh, SingleTriangleWithoutIndicesOrNormals) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.scene({g.node({{"mesh", 0}})});
+  ImportedModel m = load(g.write(freshDir()));
+  ASSERT_EQ(m.objects.size(), 1u);
+  EXPECT_EQ(m.objects[0].name, "node 0");
+  EXPECT_EQ(m.objects[0].meshName, "mesh 0");
+  EXPECT_EQ(m.objects[0].modelFromObject, glm::mat4(1.0f));
+  const Mesh& mesh = *m.objects[0].mesh;
+  ASSERT_EQ(mesh.triangleCount(), 1u);
+  for (int k = 0; k < 3; ++k) expectVec(mesh.positions[mesh.indices[std::size_t(k)]], kTriangle[std::size_t(k)]);
+  for (const glm::vec3& n : mesh.normals) expectVec(n, {0, 0, 1});  // missing normals: the face normal
+  EXPECT_FALSE(mesh.hasMaterials());
+  EXPECT_TRUE(m.lights.empty());
+  EXPECT_TRUE(m.cameras.empty());
+}
+
+TEST(GltfMesh, IndexedWithNormalsSharesVertices) {
+  Gltf g;
+  const std::vector<glm::vec3> quad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const std::vector<glm::vec3> normals = {{0, 0, 1}, {0, 0.6f, 0.8f}, {0, 0, 1}, {0.6f, 0, 0.8f}};
+  g.mesh(g.vec3s(quad), g.vec3s(normals), g.indices16({0, 1, 2, 0, 2, 3}), -1, "quad");
+  g.node({{"mesh", 0}, {"name", "floor"}});
+  ImportedModel m = load(g.write(freshDir()));  // no scenes: the root nodes
+  ASSERT_EQ(m.objects.size(), 1u);
+  EXPECT_EQ(m.objects[0].name, "floor");
+  EXPECT_EQ(m.objects[0].meshName, "quad");
+  const Mesh& mesh = *m.objects[0].mesh;
+  EXPECT_EQ(mesh.positions.size(), 4u);
+  EXPECT_EQ(mesh.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  for (std::size_t i = 0; i < 4; ++i) expectVec(mesh.normals[i], normals[i]);
+  // Face normals and smoothed normals when asked for.
+  const auto facesPtr = load(g.write(freshDir()), ObjNormals::Face).objects[0].mesh;
+  const Mesh& faces = *facesPtr;
+  EXPECT_EQ(faces.positions.size(), 6u);
+  for (const glm::vec3& n : faces.normals) expectVec(n, {0, 0, 1});
+  const auto smoothPtr = load(g.write(freshDir()), ObjNormals::Averaged).objects[0].mesh;
+  const Mesh& smooth = *smoothPtr;
+  EXPECT_EQ(smooth.positions.size(), 4u);
+  for (const glm::vec3& n : smooth.normals) expectVec(n, {0, 0, 1});
+}
+
+TEST(GltfMesh, InterleavedStrideAnd32BitIndicesStripsAndFans) {
+  Gltf g;
+  // Position and normal interleaved in one view: 24 bytes per vertex.
+  std::vector<float> data = {0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 1, 1, 1, 0, 0, 0, 1};
+  int v = g.view(data.data(), data.size() * 4, 24);
+  g.doc["accessors"].push_back({{"bufferView", v}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}});
+  g.doc["accessors"].push_back({{"bufferView", v}, {"byteOffset", 12}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}});
+  json strip = {{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", g.indices32({0, 1, 2, 3})}, {"mode", 5}};
+  json fan = {{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", g.indices32({0, 1, 3, 2})}, {"mode", 6}};
+  g.doc["meshes"].push_back({{"primitives", json::array({strip, fan})}});
+  g.node({{"mesh", 0}});
+  const auto meshPtr = load(g.write(freshDir())).objects.at(0).mesh;
+  const Mesh& mesh = *meshPtr;
+  // Strip (0 1 2 3): (0 1 2), (1 3 2), the odd one's order swapped so both are counter-clockwise.
+  // Fan (0 1 3 2): (1 3 0), (3 2 0). The fan's vertices follow the strip's four.
+  ASSERT_EQ(mesh.triangleCount(), 4u);
+  EXPECT_EQ(mesh.indices, (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2, 5, 7, 4, 7, 6, 4}));
+  for (std::size_t t = 0; t < 4; ++t) {
+    glm::vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]], c = mesh.positions[mesh.indices[3 * t + 2]];
+    EXPECT_GT(glm::cross(b - a, c - a).z, 0.0f) << "triangle " << t;
+  }
+  for (const glm::vec3& n : mesh.normals) expectVec(n, {0, 0, 1});
+}
+
+TEST(GltfMesh, NodeHierarchyPlacesMeshes) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  const float s = float(std::sqrt(0.5));
+  // root: translate (1, 2, 3), rotate 90 degrees about z; child: translate (1, 0, 0), scale 2;
+  // grandchild: a matrix translating by (0, 0, 5).
+  int grandchild = g.node({{"name", "grandchild"}, {"mesh", 0},
+                           {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1}}});
+  int child = g.node({{"name", "child"}, {"mesh", 0}, {"translation", {1, 0, 0}}, {"scale", {2, 2, 2}}, {"children", {grandchild}}});
+  int root = g.node({{"name", "root"}, {"translation", {1, 2, 3}}, {"rotation", {0, 0, s, s}}, {"children", {child}}});
+  g.node({{"name", "not in the scene"}, {"mesh", 0}});
+  g.scene({root});
+  ImportedModel m = load(g.write(freshDir()));
+  ASSERT_EQ(m.objects.size(), 2u);
+  EXPECT_EQ(m.objects[0].name, "child");
+  EXPECT_EQ(m.objects[1].name, "grandchild");
+  EXPECT_EQ(m.objects[0].mesh, m.objects[1].mesh);  // one glTF mesh, one glint mesh
+  EXPECT_EQ(m.meshNames, std::vector<std::string>{"mesh 0"});
+  // By hand: child p -> scale 2 -> + (1, 0, 0) -> rotate 90 about z ((x, y) -> (-y, x)) -> + (1, 2, 3).
+  // (1, 0, 0): (2, 0, 0), (3, 0, 0), (0, 3, 0), (1, 5, 3). (0, 1, 0): (0, 2, 0), (1, 2, 0), (-2, 1, 0), (-1, 3, 3).
+  expectVec(apply(m.objects[0].modelFromObject, {0, 0, 0}), {1, 3, 3}, 1e-5f);
+  expectVec(apply(m.objects[0].modelFromObject, {1, 0, 0}), {1, 5, 3}, 1e-5f);
+  expectVec(apply(m.objects[0].modelFromObject, {0, 1, 0}), {-1, 3, 3}, 1e-5f);
+  // Grandchild: + (0, 0, 5) first, then the child's and root's transforms: z scaled by 2 -> +10.
+  expectVec(apply(m.objects[1].modelFromObject, {1, 0, 0}), {1, 5, 13}, 1e-5f);
+  expectVec(apply(m.objects[1].modelFromObject, {0, 0, 1}), {1, 3, 15}, 1e-5f);
+}
+
+TEST(GltfMesh, DefaultSceneIsTheOneDrawn) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"name", "a"}, {"mesh", 0}});
+  g.node({{"name", "b"}, {"mesh", 0}});
+  g.doc["scenes"] = json::array({{{"nodes", {0}}}, {{"nodes", {1}}}});
+  g.doc["scene"] = 1;
+  ImportedModel m = load(g.write(freshDir()));
+  ASSERT_EQ(m.objects.size(), 1u);
+  EXPECT_EQ(m.objects[0].name, "b");
+  g.doc.erase("scene");  // none named: the first
+  m = load(g.write(freshDir()));
+  ASSERT_EQ(m.objects.size(), 1u);
+  EXPECT_EQ(m.objects[0].name, "a");
+}
+
+TEST(GltfMesh, ZeroAreaTrianglesDroppedAndPointsSkipped) {
+  Gltf g;
+  int pos = g.vec3s({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}});
+  json tris = {{"attributes", {{"POSITION", pos}}}, {"indices", g.indices16({0, 1, 2, 0, 1, 3})}};
+  json points = {{"attributes", {{"POSITION", pos}}}, {"mode", 0}};
+  g.doc["meshes"].push_back({{"primitives", json::array({tris, points})}});
+  g.node({{"mesh", 0}});
+  std::vector<std::string> warnings;
+  const auto meshPtr = load(g.write(freshDir()), ObjNormals::File, &warnings).objects.at(0).mesh;
+  const Mesh& mesh = *meshPtr;
+  EXPECT_EQ(mesh.triangleCount(), 1u);
+  EXPECT_EQ(mesh.droppedTriangles, 1u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("points and lines are not drawn"), std::string::npos) << warnings[0];
+}
+
+TEST(GltfMesh, BinaryGlb) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle), -1, g.indices16({0, 1, 2}));
+  g.node({{"mesh", 0}, {"translation", {0, 0, -2}}});
+  fs::path p = freshDir() / "model.glb";
+  std::vector<unsigned char> bytes = g.glb();
+  writeFile(p, std::string(bytes.begin(), bytes.end()));
+  ImportedModel m = load(p);
+  ASSERT_EQ(m.objects.size(), 1u);
+  EXPECT_EQ(m.objects[0].mesh->triangleCount(), 1u);
+  expectVec(apply(m.objects[0].modelFromObject, {1, 0, 0}), {1, 0, -2});
+}
+
+TEST(GltfMesh, BufferByUriRelativeToTheGltfFile) {
+  fs::path dir = freshDir();
+  fs::create_directories(dir / "models" / "bin");
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  json d = g.doc;
+  d["buffers"] = json::array({{{"byteLength", g.bin.size()}, {"uri", "bin/tri%20data.bin"}}});
+  writeFile(dir / "models" / "m.gltf", d.dump());
+  writeFile(dir / "models" / "bin" / "tri data.bin", std::string(g.bin.begin(), g.bin.end()));
+  // Loaded through a scene one directory up: the URI still resolves against the .gltf's directory.
+  glint::Scene s = glint::parseScene(R"({"objects": [{"shape": {"type": "mesh", "path": "models/m.gltf"}}]})", "s.json", dir);
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_EQ(s.objects[0].mesh->triangleCount(), 1u);
+  // A missing buffer file, and one outside reach: a URI with a scheme is not fetched.
+  d["buffers"][0]["uri"] = "bin/missing.bin";
+  writeFile(dir / "models" / "m.gltf", d.dump());
+  std::string e = errorOf(dir / "models" / "m.gltf");
+  EXPECT_EQ(e.rfind((dir / "models" / "m.gltf").string() + ": malformed glTF: File not found : bin/missing.bin", 0), 0u) << e;
+  // A buffer file over the size limit is refused before it is read (a sparse file: nothing is written).
+  d["buffers"][0]["uri"] = "bin/big.bin";
+  writeFile(dir / "models" / "m.gltf", d.dump());
+  writeFile(dir / "models" / "bin" / "big.bin", "");
+  fs::resize_file(dir / "models" / "bin" / "big.bin", (std::uintmax_t(1) << 30) + 1);
+  e = errorOf(dir / "models" / "m.gltf");
+  EXPECT_NE(e.find("the file is 1073741825 bytes, more than the limit of 1073741824"), std::string::npos) << e;
+  fs::remove(dir / "models" / "bin" / "big.bin");
+  d["buffers"][0]["uri"] = "https://example.com/tri.bin";
+  writeFile(dir / "models" / "m.gltf", d.dump());
+  e = errorOf(dir / "models" / "m.gltf");
+  EXPECT_EQ(e.rfind((dir / "models" / "m.gltf").string() + ": malformed glTF: File not found : https://example.com/tri.bin", 0), 0u) << e;
+}
+
+// --- materials ---------------------------------------------------------------------------------------
+
+TEST(GltfMaterial, MetallicRoughnessMapping) {
+  Gltf g;
+  g.doc["materials"] = json::array(
+      {{{"name", "painted"},
+        {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.4, 0.2, 0.5}}, {"metallicFactor", 0.25}, {"roughnessFactor", 0.5}}},
+        {"emissiveFactor", {0.1, 0.2, 0.3}}},
+       {{"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.6}}},
+        {"extensions", {{"KHR_materials_ior", {{"ior", 1.33}}}, {"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}},
+        {"emissiveFactor", {0.5, 0.25, 0}}}});
+  g.mesh(g.vec3s(kTriangle), -1, -1, 0);
+  g.mesh(g.vec3s(kTriangle), -1, -1, 1);
+  g.node({{"mesh", 0}});
+  g.node({{"mesh", 1}});
+  ImportedModel m = load(g.write(freshDir()));
+  EXPECT_EQ(m.materialNames, (std::vector<std::string>{"painted", "material 1"}));
+  ASSERT_EQ(m.objects.size(), 2u);
+  const Mesh& a = *m.objects[0].mesh;
+  ASSERT_TRUE(a.hasMaterials());
+  EXPECT_EQ(a.materialNames, std::vector<std::string>{"painted"});
+  const Material& p = a.materials[0];
+  // By hand (docs/scene-format.md#gltf): base (0.8, 0.4, 0.2, 0.5), metallic 0.25, roughness 0.5.
+  expectVec4(p.ambient, {0.8f, 0.4f, 0.2f, 1});                // base colour
+  expectVec4(p.diffuse, {0.6f, 0.3f, 0.15f, 0.5f});            // base * (1 - metallic), alpha = base alpha
+  expectVec4(p.specular, {0.23f, 0.13f, 0.08f, 1});            // 0.04 * 0.75 + base * 0.25
+  expectVec4(p.emission, {0.1f, 0.2f, 0.3f, 1});
+  EXPECT_NEAR(p.shininess, 30.0f, 1e-4f);                      // alpha = 0.25: 2 / 0.0625 - 2
+  EXPECT_FLOAT_EQ(p.ior, 1.5f);                                // glTF's default
+  ASSERT_TRUE(p.pbr.has_value());
+  expectVec4(p.pbr->baseColor, {0.8f, 0.4f, 0.2f, 0.5f});
+  EXPECT_FLOAT_EQ(p.pbr->metallic, 0.25f);
+  EXPECT_FLOAT_EQ(p.pbr->roughness, 0.5f);
+  const Material& d = m.objects[1].mesh->materials.at(0);
+  expectVec4(d.diffuse, {1, 1, 1, 1});                         // a dielectric: all of the base colour
+  expectVec4(d.specular, {0.04f, 0.04f, 0.04f, 1});
+  EXPECT_NEAR(d.shininess, 2.0 / std::pow(0.36, 2) - 2.0, 1e-3);  // alpha = 0.36: 13.43
+  EXPECT_FLOAT_EQ(d.ior, 1.33f);
+  expectVec4(d.emission, {2, 1, 0, 1});                        // times the emissive strength
+}
+
+TEST(GltfMaterial, ShininessClampsAtTheEnds) {
+  auto shininess = [](double roughness) {
+    Gltf g;
+    g.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"roughnessFactor", roughness}}}}});
+    g.mesh(g.vec3s(kTriangle), -1, -1, 0);
+    g.node({{"mesh", 0}});
+    return load(g.write(freshDir())).objects.at(0).mesh->materials.at(0).shininess;
+  };
+  EXPECT_EQ(shininess(0.0), 128.0f);   // a mirror: as sharp as OpenGL allows
+  EXPECT_EQ(shininess(0.3), 128.0f);   // 2 / 0.09^2 - 2 = 244.9, clamped
+  EXPECT_EQ(shininess(1.0), 0.0f);     // 2 / 1 - 2
+  EXPECT_NEAR(shininess(0.7), 2.0 / std::pow(0.49, 2) - 2.0, 1e-4);
+}
+
+TEST(GltfMaterial, PrimitivesBecomePerVertexMaterials) {
+  Gltf g;
+  g.doc["materials"] = json::array({{{"name", "red"}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicFactor", 0}}}},
+                                    {{"name", "blue"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 1, 1}}, {"metallicFactor", 0}}}}});
+  int pos = g.vec3s(kTriangle), pos2 = g.vec3s({{1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  json p0 = {{"attributes", {{"POSITION", pos}}}, {"material", 1}};
+  json p1 = {{"attributes", {{"POSITION", pos2}}}, {"material", 0}};
+  json p2 = {{"attributes", {{"POSITION", pos}}}};  // no material: glTF's default material
+  g.doc["meshes"].push_back({{"primitives", json::array({p0, p1, p2, p0})}});
+  g.node({{"mesh", 0}});
+  const auto meshPtr = load(g.write(freshDir())).objects.at(0).mesh;
+  const Mesh& mesh = *meshPtr;
+  ASSERT_EQ(mesh.triangleCount(), 4u);
+  EXPECT_EQ(mesh.materialNames, (std::vector<std::string>{"blue", "red", "(glTF default)"}));
+  expectVec4(mesh.materials[0].diffuse, {0, 0, 1, 1});
+  expectVec4(mesh.materials[2].diffuse, {0, 0, 0, 1});  // white metal: no diffuse
+  expectVec4(mesh.materials[2].specular, {1, 1, 1, 1});
+  std::vector<std::uint16_t> perTriangle;
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3) {
+    const std::uint16_t mat = mesh.vertexMaterial[mesh.indices[t]];
+    EXPECT_EQ(mesh.vertexMaterial[mesh.indices[t + 1]], mat);
+    EXPECT_EQ(mesh.vertexMaterial[mesh.indices[t + 2]], mat);
+    perTriangle.push_back(mat);
+  }
+  EXPECT_EQ(perTriangle, (std::vector<std::uint16_t>{0, 1, 2, 0}));
+}
+
+// --- lights and cameras ----------------------------------------------------------------------------
+
+TEST(GltfLights, EachPunctualType) {
+  Gltf g;
+  const double inner = 0.2, outer = 0.4;
+  g.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+  g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+      {{{"name", "bulb"}, {"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 4}},
+       {{"name", "sun"}, {"type", "directional"}, {"intensity", 2}},
+       {{"name", "torch"}, {"type", "spot"}, {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}},
+       {{"type", "spot"}, {"spot", {{"innerConeAngle", 0.5}, {"outerConeAngle", 0.5}}}, {"range", 10}}});
+  auto lightNode = [&](int light, json extra) {
+    extra["extensions"]["KHR_lights_punctual"]["light"] = light;
+    return g.node(extra);
+  };
+  const float s = float(std::sqrt(0.5));
+  lightNode(0, {{"translation", {0, 3, 0}}});
+  lightNode(1, {{"rotation", {-s, 0, 0, s}}});  // -90 degrees about x: -z turns to -y, shining down
+  lightNode(2, {{"translation", {1, 2, 3}}, {"rotation", {-s, 0, 0, s}}});
+  lightNode(3, json::object());
+  std::vector<std::string> warnings;
+  ImportedModel m = load(g.write(freshDir()), ObjNormals::File, &warnings);
+  ASSERT_EQ(m.lights.size(), 4u);
+
+  const glint::Light& bulb = m.lights[0].light;
+  EXPECT_EQ(m.lights[0].name, "bulb");
+  EXPECT_EQ(m.lights[0].type, "point");
+  EXPECT_EQ(bulb.frame, glint::LightFrame::World);
+  expectVec4(bulb.position, {0, 0, 0, 1});
+  expectVec(apply(bulb.transform, glm::vec3(bulb.position)), {0, 3, 0});
+  expectVec4(bulb.diffuse, {4, 2, 1, 1});  // colour * intensity
+  expectVec4(bulb.specular, {4, 2, 1, 1});
+  expectVec4(bulb.ambient, {0, 0, 0, 1});
+  expectVec(bulb.attenuation, {0, 0, 1});  // inverse square
+  EXPECT_EQ(bulb.spotCutoff, 180.0f);
+
+  const glint::Light& sun = m.lights[1].light;
+  EXPECT_EQ(sun.position.w, 0.0f);
+  expectVec(glm::mat3(sun.transform) * glm::vec3(sun.position), {0, 1, 0});  // towards the light: up
+  expectVec4(sun.diffuse, {2, 2, 2, 1});
+  expectVec(sun.attenuation, {1, 0, 0});
+
+  const glint::Light& torch = m.lights[2].light;
+  expectVec(apply(torch.transform, glm::vec3(torch.position)), {1, 2, 3});
+  expectVec(glm::mat3(torch.transform) * torch.spotDirection, {0, -1, 0});
+  EXPECT_NEAR(torch.spotCutoff, outer * 180.0 / kPi, 1e-4);  // 22.918 degrees
+  // The exponent, by the documented formula: at the middle angle the GL falloff cos^e equals
+  // glTF's ((cos - cos outer) / (cos inner - cos outer))^2.
+  const double cm = std::cos((inner + outer) / 2), t = (cm - std::cos(outer)) / (std::cos(inner) - std::cos(outer));
+  EXPECT_NEAR(torch.spotExponent, std::log(t * t) / std::log(cm), 1e-3);
+  EXPECT_NEAR(torch.spotExponent, 23.78, 0.01);
+  EXPECT_NEAR(std::pow(cm, double(torch.spotExponent)), t * t, 1e-4);
+
+  const glint::Light& hard = m.lights[3].light;  // inner = outer: a hard edge
+  EXPECT_EQ(m.lights[3].name, "light 3");
+  EXPECT_EQ(hard.spotExponent, 0.0f);
+  EXPECT_NEAR(hard.spotCutoff, 0.5 * 180.0 / kPi, 1e-4);
+  ASSERT_EQ(warnings.size(), 1u);  // the range
+  EXPECT_NE(warnings[0].find("range is ignored"), std::string::npos) << warnings[0];
+}
+
+TEST(GltfCameras, PerspectiveAndOrthographic) {
+  Gltf g;
+  g.doc["cameras"] = json::array(
+      {{{"name", "main"}, {"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.5}, {"zfar", 200}, {"aspectRatio", 1.5}}}},
+       {{"type", "orthographic"}, {"orthographic", {{"xmag", 2}, {"ymag", 1.5}, {"znear", 0.1}, {"zfar", 50}}}},
+       {{"type", "perspective"}, {"perspective", {{"yfov", 1.0}, {"znear", 0.25}}}}});
+  const float s = float(std::sqrt(0.5));
+  g.node({{"camera", 0}, {"translation", {0, 1, 10}}});
+  g.node({{"camera", 1}, {"translation", {0, 5, 0}}, {"rotation", {-s, 0, 0, s}}});  // looking down
+  g.node({{"camera", 2}});
+  ImportedModel m = load(g.write(freshDir()));
+  ASSERT_EQ(m.cameras.size(), 3u);
+  EXPECT_EQ(m.cameras[0].name, "main");
+  const glint::Camera& c = m.cameras[0].camera;
+  EXPECT_EQ(c.projection, glint::Projection::Perspective);
+  expectVec(c.eye, {0, 1, 10});
+  expectVec(c.center, {0, 1, 9});
+  expectVec(c.up, {0, 1, 0});
+  EXPECT_NEAR(c.fovy, 0.8 * 180.0 / kPi, 1e-4);
+  EXPECT_FLOAT_EQ(c.near, 0.5f);
+  EXPECT_FLOAT_EQ(c.far, 200.0f);
+  ASSERT_TRUE(c.aspect.has_value());
+  EXPECT_FLOAT_EQ(*c.aspect, 1.5f);
+  const glint::Camera& o = m.cameras[1].camera;
+  EXPECT_EQ(o.projection, glint::Projection::Orthographic);
+  expectVec(o.eye, {0, 5, 0});
+  expectVec(o.center, {0, 4, 0});
+  expectVec(o.up, {0, 0, -1});
+  EXPECT_EQ(o.left, -2.0f);
+  EXPECT_EQ(o.right, 2.0f);
+  EXPECT_EQ(o.bottom, -1.5f);
+  EXPECT_EQ(o.top, 1.5f);
+  EXPECT_FLOAT_EQ(o.near, 0.1f);
+  EXPECT_EQ(o.far, 50.0f);
+  const glint::Camera& inf = m.cameras[2].camera;
+  EXPECT_FLOAT_EQ(inf.far, 250.0f);  // no zfar (infinite): 1000 * znear
+  EXPECT_FALSE(inf.aspect.has_value());  // the image's
+}
+
+// --- in a scene --------------------------------------------------------------------------------------
+
+// A model with a material, two nodes using its mesh, a point light and a camera.
+fs::path sceneModel(const fs::path& dir) {
+  Gltf g;
+  g.doc["materials"] = json::array({{{"name", "steel"}, {"pbrMetallicRoughness", {{"metallicFactor", 1}, {"roughnessFactor", 0.5}}}}});
+  g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"name", "lamp"}, {"type", "point"}}});
+  g.doc["cameras"] = json::array({{{"name", "view"}, {"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 1}}}}});
+  g.mesh(g.vec3s(kTriangle), -1, -1, 0, "tri");
+  g.node({{"name", "left"}, {"mesh", 0}, {"translation", {-1, 0, 0}}});
+  g.node({{"name", "right"}, {"mesh", 0}, {"translation", {1, 0, 0}}});
+  g.node({{"name", "lamp node"}, {"translation", {0, 2, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  g.node({{"name", "camera node"}, {"camera", 0}, {"translation", {0, 0, 4}}});
+  g.scene({0, 1, 2, 3});
+  return g.write(dir, "robot.gltf");
+}
+
+TEST(GltfScene, ExpandsIntoObjectsLightsAndTheCamera) {
+  fs::path dir = freshDir();
+  sceneModel(dir);
+  glint::ImportReport report;
+  glint::Scene s = glint::parseScene(R"({"lights": [{"position": [0, 0, 1, 0]}], "objects": [
+      {"name": "robot", "shape": {"type": "mesh", "path": "robot.gltf"}, "transform": [{"translate": [0, 0, -10]}, {"scale": [2, 2, 2]}]},
+      {"name": "gold robot", "shape": {"type": "mesh", "path": "robot.gltf"}, "material": {"diffuse": [1, 0.8, 0]}}]})",
+                                     "s.json", dir, &report);
+  ASSERT_EQ(s.objects.size(), 4u);
+  EXPECT_EQ(s.objects[0].name, "robot/left");
+  EXPECT_EQ(s.objects[1].name, "robot/right");
+  EXPECT_EQ(s.objects[2].name, "gold robot/left");
+  EXPECT_TRUE(s.objects[0].useMeshMaterials);
+  EXPECT_FALSE(s.objects[2].useMeshMaterials);  // the object's material overrides the file's
+  expectVec4(s.objects[2].material.diffuse, {1, 0.8f, 0, 1});
+  // The object's transform, then the node's: (1, 0, 0) -> (0, 0, 0) (left) -> (0, 0, 0) * 2 - 10 z.
+  expectVec(apply(s.objects[0].worldFromObject, {1, 0, 0}), {0, 0, -10});
+  expectVec(apply(s.objects[1].worldFromObject, {1, 0, 0}), {4, 0, -10});
+  EXPECT_EQ(s.objects[0].mesh, s.objects[2].mesh);  // loaded once
+  // The scene's light, then the model's (once per object that loads it).
+  ASSERT_EQ(s.lights.size(), 3u);
+  EXPECT_EQ(s.lights[1].frame, glint::LightFrame::World);
+  expectVec(apply(s.lights[1].transform, glm::vec3(s.lights[1].position)), {0, 4, -10});
+  expectVec(apply(s.lights[2].transform, glm::vec3(s.lights[2].position)), {0, 2, 0});
+  // No camera in the scene file: the first object's model camera, placed by its transform.
+  expectVec(s.camera.eye, {0, 0, -2});
+  expectVec(s.camera.center, {0, 0, -4});
+  EXPECT_NEAR(s.camera.fovy, 0.5 * 180.0 / kPi, 1e-4);
+  EXPECT_FLOAT_EQ(s.camera.near, 1.0f);
+  // What was imported, for glint info.
+  ASSERT_EQ(report.files.size(), 1u);
+  EXPECT_EQ(report.files[0].path, (dir / "robot.gltf").string());
+  EXPECT_EQ(report.files[0].entry, "/objects/0/shape/path");
+  EXPECT_EQ(report.files[0].materials, std::vector<std::string>{"steel"});
+  EXPECT_EQ(report.files[0].meshes, std::vector<std::string>{"tri"});
+  EXPECT_EQ(report.files[0].lights, std::vector<std::string>{"lamp (point)"});
+  EXPECT_EQ(report.files[0].cameras, std::vector<std::string>{"view (perspective)"});
+  EXPECT_EQ(report.camera, "camera \"view\" of " + (dir / "robot.gltf").string());
+  // A camera in the scene file wins.
+  glint::Scene own = glint::parseScene(R"({"camera": {"eye": [0, 0, 9]}, "objects": [{"shape": {"type": "mesh", "path": "robot.gltf"}}]})",
+                                       "s.json", dir);
+  expectVec(own.camera.eye, {0, 0, 9});
+}
+
+TEST(GltfScene, UnsupportedExtensionAndErrorsNameTheEntry) {
+  fs::path dir = freshDir();
+  writeFile(dir / "bad.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [{\"mesh\": 3}]}");
+  try {
+    glint::parseScene(R"({"objects": [{"shape": {"type": "mesh", "path": "bad.gltf"}}]})", "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "bad.gltf").string() +
+                                         ": /nodes/0/mesh: mesh 3 refers to no mesh (0 in the file) (loaded by s.json at /objects/0/shape/path)");
+  }
+  try {
+    glint::parseScene(R"({"objects": [{"shape": {"type": "mesh", "path": "bunny.ply"}}]})", "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), "s.json: /objects/0/shape/path: unsupported model format \".ply\" (supported: .obj, .gltf, .glb)");
+  }
+}
+
+// --- errors ------------------------------------------------------------------------------------------
+
+TEST(GltfErrors, MalformedFiles) {
+  fs::path dir = freshDir();
+  writeFile(dir / "a.gltf", "{\"asset\": {\"version\": \"2.0\"},\n  \"nodes\": [}");
+  std::string e = errorOf(dir / "a.gltf");
+  EXPECT_EQ(e.rfind((dir / "a.gltf").string() + ": line 2, column 13: invalid JSON: syntax error", 0), 0u) << e;
+  writeFile(dir / "a.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"x\": 1e400}");
+  e = errorOf(dir / "a.gltf");
+  EXPECT_EQ(e.rfind((dir / "a.gltf").string() + ": line 1, column ", 0), 0u) << e;
+  EXPECT_NE(e.find("invalid JSON: number overflow"), std::string::npos) << e;
+  // Too deep or too big for tinygltf's stack and memory, refused before it parses.
+  writeFile(dir / "deep.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"extras\": " + std::string(200, '[') + std::string(200, ']') + "}");
+  EXPECT_EQ(errorOf(dir / "deep.gltf"), (dir / "deep.gltf").string() + ": malformed glTF: the JSON nests deeper than 128 levels");
+  std::string many = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": [0";
+  for (int i = 0; i < (1 << 22); ++i) many += ",0";
+  writeFile(dir / "big.gltf", many + "]}");
+  EXPECT_EQ(errorOf(dir / "big.gltf"),
+            (dir / "big.gltf").string() + ": malformed glTF: the JSON has more than 4194304 values, the limit for a glTF file");
+  writeFile(dir / "b.gltf", "{\"meshes\": []}");
+  e = errorOf(dir / "b.gltf");
+  EXPECT_EQ(e.rfind((dir / "b.gltf").string() + ": malformed glTF", 0), 0u) << e;
+  writeFile(dir / "c.glb", "glTF\x02\0\0\0garbage");
+  e = errorOf(dir / "c.glb");
+  EXPECT_EQ(e.rfind((dir / "c.glb").string() + ": malformed glTF", 0), 0u) << e;
+  EXPECT_EQ(errorOf(dir / "none.gltf"), (dir / "none.gltf").string() + ": no such file");
+  EXPECT_EQ(errorOf(dir), dir.string() + ": is a directory, not a model file");
+}
+
+// Each broken reference or value: the file and the JSON path of the problem.
+TEST(GltfErrors, BadReferencesAndValues) {
+  struct Case {
+    const char* what;
+    std::function<void(Gltf&)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"index out of range", [](Gltf& g) { g.doc["meshes"][0]["primitives"][0]["indices"] = g.indices16({0, 1, 5}); },
+       "/meshes/0/primitives/0/indices: index 5 (element 2) refers to no vertex (3 in the primitive)"},
+      {"accessor past its view", [](Gltf& g) { g.doc["accessors"][0]["count"] = 4; },
+       "/accessors/0: its 4 elements do not fit in buffer view 0 (36 bytes)"},
+      {"view past its buffer", [](Gltf& g) { g.doc["bufferViews"][0]["byteLength"] = 400; },
+       "/bufferViews/0: bytes 0 to 400 lie outside buffer 0 (36 bytes)"},
+      {"missing POSITION", [](Gltf& g) { g.doc["meshes"][0]["primitives"][0]["attributes"] = {{"NORMAL", 0}}; },
+       "/meshes/0/primitives/0/attributes: missing: POSITION"},
+      {"POSITION not float", [](Gltf& g) { g.doc["accessors"][0]["componentType"] = 5123; },
+       "/accessors/0: the accessor for POSITION (VEC3 of FLOAT) has the wrong type or component type"},
+      {"sparse", [](Gltf& g) {
+         g.doc["accessors"][0]["sparse"] = {{"count", 1}, {"indices", {{"bufferView", 0}, {"componentType", 5125}}}, {"values", {{"bufferView", 0}}}};
+       }, "/accessors/0/sparse: sparse accessors are not supported"},
+      {"bad node mesh", [](Gltf& g) { g.doc["nodes"][0]["mesh"] = 7; }, "/nodes/0/mesh: mesh 7 refers to no mesh (1 in the file)"},
+      {"cycle", [](Gltf& g) { g.doc["nodes"][0]["children"] = {0}; },
+       "/nodes/0/children: node 0 is reached twice (the node hierarchy must be a set of disjoint trees)"},
+      {"bad child", [](Gltf& g) { g.doc["nodes"][0]["children"] = {9}; }, "/nodes/0/children: child 9 refers to no node (1 in the file)"},
+      {"zero quaternion", [](Gltf& g) { g.doc["nodes"][0]["rotation"] = {0, 0, 0, 0}; }, "/nodes/0/rotation: the rotation quaternion must not be zero"},
+      {"absurd translation", [](Gltf& g) { g.doc["nodes"][0]["translation"] = {0, 1e30, 0}; },
+       "/nodes/0/translation/1: 1e+30 is out of range (numbers in a model are at most 1e18 in magnitude)"},
+      {"bad default scene", [](Gltf& g) { g.doc["scene"] = 2; }, "/scene: scene 2 refers to no scene (1 in the file)"},
+      {"base colour out of range", [](Gltf& g) {
+         g.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 2, 0, 1}}}}}});
+         g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+       }, "/materials/0/pbrMetallicRoughness/baseColorFactor/1: 2 is outside [0, 1]"},
+      {"bad material", [](Gltf& g) { g.doc["meshes"][0]["primitives"][0]["material"] = 3; },
+       "/meshes/0/primitives/0/material: material 3 refers to no material (0 in the file)"},
+      {"required extension", [](Gltf& g) { g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
+       "/extensionsRequired: requires the extension KHR_draco_mesh_compression, which glint does not support"},
+      {"bad light", [](Gltf& g) {
+         g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"type", "area"}}});
+         g.doc["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 0;
+       }, "/extensions/KHR_lights_punctual/lights/0/type: \"area\" is not one of \"point\", \"spot\", \"directional\""},
+      {"light index", [](Gltf& g) { g.doc["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 2; },
+       "/nodes/0/extensions/KHR_lights_punctual/light: light 2 refers to no light (0 in the file)"},
+      {"spot cone", [](Gltf& g) {
+         g.doc["extensions"]["KHR_lights_punctual"]["lights"] =
+             json::array({{{"type", "spot"}, {"spot", {{"innerConeAngle", 0.6}, {"outerConeAngle", 0.5}}}}});
+         g.doc["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 0;
+       }, "/extensions/KHR_lights_punctual/lights/0/spot/innerConeAngle: 0.6 must be in [0, outerConeAngle (0.5)]"},
+      {"negative intensity", [](Gltf& g) {
+         g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"type", "point"}, {"intensity", -1}}});
+         g.doc["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 0;
+       }, "/extensions/KHR_lights_punctual/lights/0/intensity: -1 must not be negative"},
+      {"camera zfar", [](Gltf& g) {
+         g.doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 1}, {"znear", 2}, {"zfar", 1}}}}});
+         g.doc["nodes"][0]["camera"] = 0;
+       }, "/cameras/0/perspective/zfar: 1 must be greater than znear (2)"},
+      {"camera yfov", [](Gltf& g) {
+         g.doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 4}, {"znear", 1}}}}});
+         g.doc["nodes"][0]["camera"] = 0;
+       }, "/cameras/0/perspective/yfov: 4 must be in (0, pi) radians"},
+      {"ortho xmag", [](Gltf& g) {
+         g.doc["cameras"] = json::array({{{"type", "orthographic"}, {"orthographic", {{"xmag", 0}, {"ymag", 1}, {"znear", 0}, {"zfar", 1}}}}});
+         g.doc["nodes"][0]["camera"] = 0;
+       }, "/cameras/0/orthographic/xmag: must not be zero"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    Gltf g;
+    g.mesh(g.vec3s(kTriangle));
+    g.scene({g.node({{"mesh", 0}})});
+    c.edit(g);
+    fs::path p = g.write(freshDir());
+    EXPECT_EQ(errorOf(p), p.string() + ": " + c.message);
+  }
+}
+
+TEST(GltfErrors, NonFinitePositionInTheBuffer) {
+  Gltf g;
+  g.mesh(g.vec3s({{0, 0, 0}, {1, std::nanf(""), 0}, {0, 1, 0}}));
+  g.node({{"mesh", 0}});
+  fs::path p = g.write(freshDir());
+  EXPECT_EQ(errorOf(p), p.string() + ": /meshes/0/primitives/0/attributes/POSITION: element 1 is not a finite number within 1e18");
+  Gltf h;
+  h.mesh(h.vec3s(kTriangle), h.vec3s({{0, 0, 1}, {0, 0, INFINITY}, {0, 0, 1}}));
+  h.node({{"mesh", 0}});
+  p = h.write(freshDir());
+  EXPECT_EQ(errorOf(p), p.string() + ": /meshes/0/primitives/0/attributes/NORMAL: element 1 is not a finite number within 1e18");
+}
+
+TEST(GltfErrors, TooManyTrianglesFailBeforeBuilding) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  fs::path p = g.write(freshDir());
+  ModelOptions o;
+  o.maxTriangles = 0;
+  try {
+    glint::loadGltf(p, o);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()), p.string() + ": the model has 1 triangles, more than the limit of 0 for it here");
+  }
+}
+
+}  // namespace
