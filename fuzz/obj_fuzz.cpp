@@ -20,9 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::fwrite(data, 1, size, f);
     std::fclose(f);
   }
-  const glint::ObjNormals mode = size > 0 ? glint::ObjNormals(data[0] % 3) : glint::ObjNormals::File;
+  std::vector<std::string> warnings;  // keeps stderr quiet
+  glint::ModelOptions options;
+  options.warnings = &warnings;
+  options.normals = size > 0 ? glint::ObjNormals(data[0] % 3) : glint::ObjNormals::File;
   try {
-    glint::Mesh mesh = glint::loadObj(file, mode);
+    glint::Mesh mesh = glint::loadObj(file, options);
     (void)mesh.triangleCount();
   } catch (const glint::Error&) {
   }
