@@ -2,6 +2,8 @@
 #pragma once
 #include <glint/scene.h>
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdint>
 #include <map>
@@ -9,6 +11,22 @@
 #include <utility>
 
 namespace glint::testing {
+
+inline void expectVec3(const glm::vec3& v, float x, float y, float z, float tol = 1e-5f) {
+  EXPECT_NEAR(v.x, x, tol);
+  EXPECT_NEAR(v.y, y, tol);
+  EXPECT_NEAR(v.z, z, tol);
+}
+// EXPECT_VEC3(v, x, y, z[, tol]) names the expression on failure.
+#define EXPECT_VEC3(v, ...)       \
+  do {                            \
+    SCOPED_TRACE(#v);             \
+    expectVec3((v), __VA_ARGS__); \
+  } while (0)
+
+// Corner k of triangle tri: its position and its normal.
+inline glm::vec3 corner(const Mesh& m, std::size_t tri, int k) { return m.positions[m.indices[3 * tri + std::size_t(k)]]; }
+inline glm::vec3 cornerNormal(const Mesh& m, std::size_t tri, int k) { return m.normals[m.indices[3 * tri + std::size_t(k)]]; }
 
 // Signed volume by the divergence theorem: V = (1/6) sum over triangles (a, b, c) of a . (b x c).
 // Positive for a closed mesh whose triangles run counter-clockwise seen from outside.

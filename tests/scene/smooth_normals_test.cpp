@@ -9,6 +9,8 @@
 #include <set>
 #include <string>
 
+#include "scene/mesh_checks.h"
+
 namespace glint {
 namespace {
 
@@ -16,19 +18,9 @@ using glm::vec3;
 
 constexpr float kTol = 1e-5f;
 
-void expectVec3(const vec3& v, float x, float y, float z, float tol = kTol) {
-  EXPECT_NEAR(v.x, x, tol);
-  EXPECT_NEAR(v.y, y, tol);
-  EXPECT_NEAR(v.z, z, tol);
-}
-#define EXPECT_VEC3(v, ...)       \
-  do {                            \
-    SCOPED_TRACE(#v);             \
-    expectVec3((v), __VA_ARGS__); \
-  } while (0)
-
-vec3 corner(const Mesh& m, std::size_t tri, int k) { return m.positions[m.indices[3 * tri + std::size_t(k)]]; }
-vec3 cornerNormal(const Mesh& m, std::size_t tri, int k) { return m.normals[m.indices[3 * tri + std::size_t(k)]]; }
+using testing::corner;
+using testing::cornerNormal;
+using testing::expectVec3;
 
 // A triangle soup: each triangle its own three vertices (as a loader with face normals makes it).
 Mesh soup(std::initializer_list<std::array<vec3, 3>> triangles) {

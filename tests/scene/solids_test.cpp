@@ -24,19 +24,9 @@ using testing::surfaceArea;
 constexpr double kPi = 3.14159265358979323846;
 constexpr float kTol = 1e-5f;
 
-void expectVec3(const vec3& v, float x, float y, float z, float tol = kTol) {
-  EXPECT_NEAR(v.x, x, tol);
-  EXPECT_NEAR(v.y, y, tol);
-  EXPECT_NEAR(v.z, z, tol);
-}
-#define EXPECT_VEC3(v, ...)       \
-  do {                            \
-    SCOPED_TRACE(#v);             \
-    expectVec3((v), __VA_ARGS__); \
-  } while (0)
-
-vec3 corner(const Mesh& m, std::size_t tri, int k) { return m.positions[m.indices[3 * tri + std::size_t(k)]]; }
-vec3 cornerNormal(const Mesh& m, std::size_t tri, int k) { return m.normals[m.indices[3 * tri + std::size_t(k)]]; }
+using testing::corner;
+using testing::cornerNormal;
+using testing::expectVec3;
 vec3 triangleNormal(const Mesh& m, std::size_t tri) {
   return glm::normalize(glm::cross(corner(m, tri, 1) - corner(m, tri, 0), corner(m, tri, 2) - corner(m, tri, 0)));
 }
