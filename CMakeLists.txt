@@ -63,6 +63,7 @@ add_library(glint_lib STATIC
   src/io/gltf_mapping.cpp
   src/io/png.cpp
   src/app/compare.cpp
+  src/view/view_state.cpp
   ${GLINT_EMBED_CPP})
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json
@@ -76,13 +77,22 @@ add_library(glint_gl STATIC
   src/shading/lighting_glsl.cpp
   src/gl/egl_context.cpp
   src/gl/glsl_program.cpp
+  src/gl/gl_program.cpp
+  src/gl/scene_draw.cpp
   src/gl/gl_renderer.cpp
   src/gl/shader_export.cpp)
 target_include_directories(glint_gl PUBLIC include PRIVATE src)
 target_link_libraries(glint_gl PUBLIC glint_lib OpenGL::OpenGL OpenGL::EGL PRIVATE nlohmann_json::nlohmann_json)
 
+# glint view: the interactive viewer (a GLFW window drawing through the gl backend's programs).
+find_package(glfw3 3.3 REQUIRED)
+add_library(glint_view STATIC src/view/viewer.cpp)
+target_include_directories(glint_view PUBLIC include PRIVATE src)
+target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb)
+target_link_libraries(glint_view PUBLIC glint_gl PRIVATE glfw)
+
 add_executable(glint src/app/main.cpp)
-target_link_libraries(glint PRIVATE glint_lib glint_gl CLI11::CLI11)
+target_link_libraries(glint PRIVATE glint_lib glint_gl glint_view CLI11::CLI11)
 target_include_directories(glint PRIVATE src)
 
 if(GLINT_BUILD_TESTS)

@@ -8,6 +8,7 @@ file(GLOB_RECURSE GLINT_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/shading/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/raster/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/view/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
 add_executable(glint_tests ${GLINT_UNIT_TESTS})
 target_link_libraries(glint_tests PRIVATE glint_lib GTest::gtest_main)
@@ -23,3 +24,4 @@ if(GLINT_MESA_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
   add_subdirectory(mesa)
 endif()
 add_subdirectory(gl)  # the gl backend (EGL, OpenGL 3.3): tests/gl
+add_subdirectory(view)  # glint view in a real window under Xvfb: tests/view

@@ -5,6 +5,8 @@
 #include <glint/io.h>
 #include <glint/raster.h>
 
+#include "view/viewer.h"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -202,6 +204,15 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
   return 0;
 }
 
+int cmdView(const std::string& scenePath, const SceneOverrides& o, const std::string& screenshotDir) {
+  view::ViewerOptions options;
+  options.scenePath = scenePath;
+  options.load = [scenePath, o] { return loadWithOverrides(scenePath, o); };
+  options.screenshotDir = screenshotDir;
+  view::runViewer(options);
+  return 0;
+}
+
 int cmdCompare(const std::string& a, const std::string& b, int tolerance, double maxFraction) {
   Image ia = readPng(a), ib = readPng(b);
   if (ia.width != ib.width || ia.height != ib.height) {
@@ -284,6 +295,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"330", "300es", "100"}));
   shaders->add_option("-o,--output", shadersDir, "Output directory (default: the current one)");
 
+  std::string viewPath, viewShots = ".";
+  SceneOverrides viewOverrides;
+  auto* viewCmd = app.add_subcommand("view", "Open a window on the scene (OpenGL); h in the window lists the keys");
+  viewCmd->add_option("SCENE", viewPath, "Scene file (JSON), reloaded when it changes; omit for the default scene");
+  addOverrides(viewCmd, viewOverrides);
+  viewCmd->add_option("--screenshot-dir", viewShots, "Where s writes glint-view-NNNN.png (default: the current directory)");
+
   std::string cmpA, cmpB;
   int tolerance = 0;
   double maxFraction = 0.0;
@@ -313,6 +331,7 @@ int main(int argc, char** argv) {
     if (*info) return cmdInfo(infoPath);
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides, benchBackend);
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
+    if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
     if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
   } catch (const glint::Error& e) {
     printError(e.what());

@@ -49,6 +49,7 @@ public:
   Framebuffer& operator=(const Framebuffer&) = delete;
 
   void bind() const;
+  unsigned id() const { return fbo_; }
   // glReadPixels of the colour buffer into `out` (resized), rows flipped to top-row-first.
   void read(Image& out) const;
   int width() const { return width_; }

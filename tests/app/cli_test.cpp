@@ -317,6 +317,37 @@ TEST_F(Cli, SuccessfulRenderReplacesTheFileAndLeavesNoTempFile) {
 
 // --- info -----------------------------------------------------------------------------------------
 
+// --- view (errors only: the window itself is tested under Xvfb in tests/view) ----------------
+
+TEST_F(Cli, ViewWithoutADisplayExits1WithOneLine) {
+  const std::string name = scene("small.json", kSmallScene);
+  Result r;  // run without DISPLAY and WAYLAND_DISPLAY, whatever the environment has
+  std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + quote(GLINT_BINARY) + " view " + quote((work_ / name).string()) +
+                    " >" + quote((root_ / "out.txt").string()) + " 2>" + quote((root_ / "err.txt").string()) + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = readFile(root_ / "out.txt");
+  r.err = readFile(root_ / "err.txt");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_NE(r.err.find("view: cannot open a window: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("DISPLAY"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, ViewChecksTheSceneAndScreenshotDirectoryBeforeOpeningAWindow) {
+  Result r = glint("view " + scene("bad.json", kBadScene));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "glint: error: bad.json: /lights/0/spot_cutoff: 95 is outside [0, 90] and is not 180\n");
+  r = glint("view missing.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  r = glint("view " + scene("small.json", kSmallScene) + " --screenshot-dir no/such/dir");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "glint: error: view: the screenshot directory 'no/such/dir' does not exist\n");
+}
+
 TEST_F(Cli, InfoPrintsCounts) {
   writeFile(work_ / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
   std::string s = scene("info.json", R"({

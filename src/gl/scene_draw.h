@@ -1,0 +1,73 @@
+// Drawing a scene with its generated GLSL programs in whatever OpenGL 3.3 context is current:
+// the gl backend's headless EGL context (GlRenderer) or the viewer's window (glint view).
+#pragma once
+#include <glint/scene.h>
+
+#include "gl/glsl_program.h"
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace glint::gl {
+
+class SceneDraw {
+public:
+  // Generates, compiles and uploads everything in the current context. Throws glint::Error (Io)
+  // when a program fails to compile or link or a uniform block is over GL's limit.
+  explicit SceneDraw(const Scene& scene);
+  ~SceneDraw();
+  SceneDraw(const SceneDraw&) = delete;
+  SceneDraw& operator=(const SceneDraw&) = delete;
+
+  // A changed scene (camera, lights, lighting model, materials, shading, transforms, meshes):
+  // the shaders are generated again, only programs whose text changed are compiled, only meshes
+  // not drawn before are uploaded, and every uniform is uploaded again. The image size is the
+  // caller's business (the framebuffer it draws into).
+  void update(const Scene& scene);
+
+  // Sets the fixed state the rasterizer defines (depth test, culling, last-vertex provoking, no
+  // blending, dithering or sRGB conversion) and the viewport to the image size, clears and draws
+  // every object into the bound draw framebuffer. `wireframe` draws triangle edges only
+  // (glPolygonMode GL_LINE), a viewer aid outside OpenGL's lighting.
+  void draw(bool wireframe = false);
+
+  const Scene& scene() const { return scene_; }
+
+private:
+  struct PlainUniform {
+    int location;
+    const glsl::UniformValue* value;
+  };
+  struct ObjectDraw {
+    std::size_t program = 0;
+    unsigned vao = 0;
+    int count = 0;
+    long materialsOffset = 0;
+    std::vector<PlainUniform> uniforms;
+  };
+  struct MeshBuffers {
+    unsigned vao = 0;
+    std::vector<unsigned> buffers;
+    int count = 0;
+    std::shared_ptr<const Mesh> mesh;  // keeps the key's address unique while cached
+  };
+  using MeshKey = std::pair<const Mesh*, bool>;  // (mesh, read per-vertex material indices)
+
+  void build();
+  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, bool materialIndex);
+  static void release(MeshBuffers& m);
+
+  Scene scene_;
+  SceneShaders shaders_;
+  std::map<std::string, unsigned> programCache_;  // vertex + "\n//--\n" + fragment -> program
+  std::vector<unsigned> programs_;                // per shaders_.programs
+  std::map<MeshKey, MeshBuffers> meshes_;
+  std::vector<ObjectDraw> draws_;
+  unsigned lightsUbo_ = 0, materialsUbo_ = 0;
+  float clearColor_[4] = {0, 0, 0, 1};
+};
+
+}  // namespace glint::gl

@@ -1,0 +1,174 @@
+#include "view/view_state.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace glint::view {
+
+namespace {
+
+bool fileFlat(const Scene& file) { return file.render.shading == Shading::Flat; }
+bool filePerFragment(const Scene& file) { return file.render.shading == Shading::Phong; }
+
+glm::vec3 rotated(const glm::vec3& v, float degrees, const glm::vec3& axis) {
+  return glm::vec3(glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis) * glm::vec4(v, 0.0f));
+}
+
+// The unit direction from the target to the eye and the camera's unit up vector; false when the
+// camera is degenerate (eye on the target, or up along the line of sight).
+bool cameraFrame(const Camera& c, glm::vec3& dir, glm::vec3& up, glm::vec3& right) {
+  const glm::vec3 offset = c.eye - c.center;
+  if (glm::length(offset) == 0.0f || glm::length(c.up) == 0.0f) return false;
+  dir = glm::normalize(offset);
+  up = glm::normalize(c.up);
+  const glm::vec3 r = glm::cross(up, dir);  // = cross(forward, up)
+  if (glm::length(r) < 1e-6f) return false;
+  right = glm::normalize(r);
+  return true;
+}
+
+// Pitch limits keeping the eye within 89 degrees of either pole of the up axis.
+void pitchLimits(const Scene& file, float& lo, float& hi) {
+  glm::vec3 dir, up, right;
+  lo = -89.0f;
+  hi = 89.0f;
+  if (!cameraFrame(file.camera, dir, up, right)) return;
+  const float elevation = glm::degrees(std::asin(std::clamp(glm::dot(dir, up), -1.0f, 1.0f)));
+  lo = -89.0f - elevation;
+  hi = 89.0f - elevation;
+}
+
+}  // namespace
+
+Shading effectiveShading(const ViewState& v, const Scene& file) {
+  const bool flat = v.flat.value_or(fileFlat(file));
+  const bool perFragment = v.perFragment.value_or(filePerFragment(file));
+  return flat ? Shading::Flat : perFragment ? Shading::Phong : Shading::Gouraud;
+}
+
+Scene applyView(const Scene& file, const ViewState& v) {
+  Scene s = file;
+  for (int i = 0; i < kToggleLights && std::size_t(i) < s.lights.size(); ++i)
+    if (v.lightEnabled[std::size_t(i)]) s.lights[std::size_t(i)].enabled = *v.lightEnabled[std::size_t(i)];
+  if (v.flat || v.perFragment) {
+    s.render.shading = effectiveShading(v, file);
+    for (Object& o : s.objects) o.shading.reset();
+  }
+  if (v.reflection) s.render.reflection = *v.reflection;
+  if (v.localViewer) s.lightModel.localViewer = *v.localViewer;
+  if (v.twoSide) s.lightModel.twoSide = *v.twoSide;
+
+  glm::vec3 dir, up, right;
+  const bool frame = cameraFrame(file.camera, dir, up, right);
+  // The objects' spin about the target (left exactly as loaded when there is none).
+  if (frame && (v.spinYaw != 0.0f || v.spinPitch != 0.0f)) {
+    const glm::vec3 c = file.camera.center;
+    const glm::mat4 spin = glm::translate(glm::mat4(1.0f), c) * glm::rotate(glm::mat4(1.0f), glm::radians(v.spinYaw), up) *
+                           glm::rotate(glm::mat4(1.0f), glm::radians(v.spinPitch), right) *
+                           glm::translate(glm::mat4(1.0f), -c);
+    for (Object& o : s.objects) o.worldFromObject = spin * o.worldFromObject;
+  }
+  // The camera's orbit and zoom.
+  if (frame && (v.orbitYaw != 0.0f || v.orbitPitch != 0.0f)) {
+    float lo, hi;
+    pitchLimits(file, lo, hi);
+    const float pitch = std::clamp(v.orbitPitch, lo, hi);
+    glm::vec3 d = rotated(dir, v.orbitYaw, up);
+    const glm::vec3 r = glm::normalize(glm::cross(up, d));
+    d = rotated(d, -pitch, r);
+    s.camera.eye = file.camera.center + d * glm::length(file.camera.eye - file.camera.center);
+  }
+  if (v.zoom != 1.0f) {
+    Camera& c = s.camera;
+    if (c.projection == Projection::Perspective) {
+      c.eye = c.center + (c.eye - c.center) * v.zoom;
+    } else {
+      c.left *= v.zoom;
+      c.right *= v.zoom;
+      c.bottom *= v.zoom;
+      c.top *= v.zoom;
+    }
+  }
+  return s;
+}
+
+void toggleLight(ViewState& v, const Scene& file, int index) {
+  if (index < 0 || index >= kToggleLights || std::size_t(index) >= file.lights.size()) return;
+  auto& o = v.lightEnabled[std::size_t(index)];
+  o = !o.value_or(file.lights[std::size_t(index)].enabled);
+}
+
+void toggleFlat(ViewState& v, const Scene& file) { v.flat = !v.flat.value_or(fileFlat(file)); }
+
+void togglePerFragment(ViewState& v, const Scene& file) {
+  const bool flat = v.flat.value_or(fileFlat(file));
+  const bool perFragment = v.perFragment.value_or(filePerFragment(file));
+  // From flat shading 'p' goes to per-fragment Phong; between the smooth modes it toggles.
+  v.perFragment = flat ? true : !perFragment;
+  v.flat = false;
+}
+
+void toggleReflection(ViewState& v, const Scene& file) {
+  const Reflection now = v.reflection.value_or(file.render.reflection);
+  v.reflection = now == Reflection::BlinnPhong ? Reflection::Phong : Reflection::BlinnPhong;
+}
+
+void toggleLocalViewer(ViewState& v, const Scene& file) { v.localViewer = !v.localViewer.value_or(file.lightModel.localViewer); }
+
+void toggleTwoSide(ViewState& v, const Scene& file) { v.twoSide = !v.twoSide.value_or(file.lightModel.twoSide); }
+
+void reset(ViewState& v) { v = ViewState{}; }
+
+void orbit(ViewState& v, const ViewState& start, const Scene& file, double dx, double dy) {
+  float lo, hi;
+  pitchLimits(file, lo, hi);
+  v.orbitYaw = std::remainder(start.orbitYaw - float(dx) * kDegreesPerPixel, 360.0f);
+  v.orbitPitch = std::clamp(start.orbitPitch + float(dy) * kDegreesPerPixel, lo, hi);
+}
+
+void zoom(ViewState& v, double notches) {
+  v.zoom = std::clamp(v.zoom * float(std::pow(double(kZoomPerNotch), notches)), 0.05f, 20.0f);
+}
+
+std::string describe(const ViewState& v, const Scene& file) {
+  const Scene s = applyView(file, v);
+  const bool perObject = !v.flat && !v.perFragment &&
+                         std::any_of(s.objects.begin(), s.objects.end(), [](const Object& o) { return o.shading.has_value(); });
+  const Shading sh = s.render.shading;
+  std::string text = sh == Shading::Flat ? "flat" : sh == Shading::Gouraud ? "gouraud" : "phong";
+  if (perObject) text += " (objects may differ)";
+  text += s.render.reflection == Reflection::BlinnPhong ? ", blinn-phong" : ", phong reflection";
+  text += s.lightModel.localViewer ? ", local viewer" : ", infinite viewer";
+  text += s.lightModel.twoSide ? ", two-sided" : ", one-sided";
+  if (!s.lights.empty()) {
+    text += ", lights";
+    for (std::size_t i = 0; i < s.lights.size() && i < std::size_t(kToggleLights); ++i)
+      text += std::string(" ") + (s.lights[i].enabled ? "" : "-") + std::to_string(i + 1);
+    if (s.lights.size() > std::size_t(kToggleLights)) text += " +" + std::to_string(s.lights.size() - kToggleLights);
+  }
+  if (v.wireframe) text += ", wireframe";
+  if (v.animate) text += ", animating";
+  return text;
+}
+
+const char* helpText() {
+  return "mouse drag   orbit the camera\n"
+         "scroll       zoom\n"
+         "1-8          toggle light 1-8\n"
+         "f            flat / smooth shading\n"
+         "p            per-fragment Phong / Gouraud\n"
+         "b            Blinn-Phong / Phong reflection\n"
+         "l            local / infinite viewer\n"
+         "t            two-sided / one-sided lighting\n"
+         "w            wireframe\n"
+         "a            animate rotation\n"
+         "arrow keys   spin the objects\n"
+         "r            reset to the scene file\n"
+         "s            screenshot to PNG\n"
+         "h            this help\n"
+         "q, Esc       quit";
+}
+
+}  // namespace glint::view

@@ -1,0 +1,68 @@
+// What the interactive viewer changes in a scene: the user's toggles of the lighting state, the
+// camera orbit and zoom, and the objects' spin, applied to the scene as loaded from its file.
+// Pure data and functions (no window, no GL), so every key's meaning is testable on its own.
+#pragma once
+#include <glint/scene.h>
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace glint::view {
+
+constexpr int kToggleLights = 8;          // keys 1..8: lights 0..7
+constexpr float kDegreesPerPixel = 0.5f;  // orbit: mouse drag
+constexpr float kZoomPerNotch = 0.9f;     // scroll: distance to the target times this per notch (in)
+constexpr float kSpinStep = 5.0f;         // arrow keys: degrees per press
+constexpr float kSpinRate = 30.0f;        // 'a': degrees per second about the camera's up axis
+
+// Every toggle is an override of the file's value; unset means "as the file says". Overrides
+// survive a live reload of the file; reset() drops them all.
+struct ViewState {
+  std::array<std::optional<bool>, kToggleLights> lightEnabled;
+  std::optional<bool> flat;         // 'f': flat, else smooth
+  std::optional<bool> perFragment;  // 'p': smooth is Phong (per fragment), else Gouraud
+  std::optional<Reflection> reflection;  // 'b'
+  std::optional<bool> localViewer;       // 'l'
+  std::optional<bool> twoSide;           // 't'
+  bool wireframe = false;                // 'w'
+  bool animate = false;                  // 'a'
+  bool help = false;                     // 'h'
+  // The camera orbits its target (Camera::center): yaw about the camera's up vector, then pitch
+  // (elevation, degrees, positive: from above) about its right vector; zoom scales the distance
+  // (the orthographic window for an orthographic camera).
+  float orbitYaw = 0.0f, orbitPitch = 0.0f, zoom = 1.0f;
+  // Objects spin about the target: yaw about the file camera's up vector, pitch about its right
+  // vector (arrow keys, 'a').
+  float spinYaw = 0.0f, spinPitch = 0.0f;
+};
+
+// The scene the viewer draws: `file` with every override, orbit and spin of `v` applied.
+Scene applyView(const Scene& file, const ViewState& v);
+
+// Key actions; each changes `v` as its key does, judged against the file's values.
+void toggleLight(ViewState& v, const Scene& file, int index);  // index >= lights: no change
+void toggleFlat(ViewState& v, const Scene& file);
+void togglePerFragment(ViewState& v, const Scene& file);  // also leaves flat shading
+void toggleReflection(ViewState& v, const Scene& file);
+void toggleLocalViewer(ViewState& v, const Scene& file);
+void toggleTwoSide(ViewState& v, const Scene& file);
+void reset(ViewState& v);
+
+// Orbit by a mouse drag of (dx, dy) window pixels from the state `start` (taken at the press):
+// dragging right turns the scene right (the camera moves left), dragging down shows it from
+// above. Pitch is kept within 89 degrees of the poles of the camera's up axis.
+void orbit(ViewState& v, const ViewState& start, const Scene& file, double dx, double dy);
+void zoom(ViewState& v, double notches);  // scroll: positive is in (closer); 0.05x .. 20x
+
+// The shading every object gets once 'f' or 'p' has been pressed (the file's otherwise).
+Shading effectiveShading(const ViewState& v, const Scene& file);
+
+// One line for the window title and the help overlay: "gouraud, blinn-phong, infinite viewer,
+// one-sided, lights 1 2 -3".
+std::string describe(const ViewState& v, const Scene& file);
+
+// The help overlay's text, one key per line.
+const char* helpText();
+
+}  // namespace glint::view

@@ -1,0 +1,161 @@
+// The viewer's keys and mouse as changes of the scene, against hand-worked cameras and transforms.
+#include "view/view_state.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace glint::view {
+namespace {
+
+Scene twoLights() {
+  Scene s;
+  s.camera.eye = {0.0f, 0.0f, 6.0f};
+  s.lights.resize(2);
+  s.lights[1].enabled = false;
+  Object o;
+  o.name = "a";
+  o.shading = Shading::Flat;  // a per-object override in the file
+  s.objects.push_back(o);
+  return s;
+}
+
+void expectNear(const glm::vec3& a, const glm::vec3& b, float eps = 1e-5f) {
+  EXPECT_NEAR(a.x, b.x, eps);
+  EXPECT_NEAR(a.y, b.y, eps);
+  EXPECT_NEAR(a.z, b.z, eps);
+}
+
+TEST(ViewState, UntouchedLeavesTheSceneExactlyAsLoaded) {
+  const Scene file = twoLights();
+  const Scene s = applyView(file, ViewState{});
+  EXPECT_EQ(s.camera.eye, file.camera.eye);
+  EXPECT_TRUE(s.lights[0].enabled);
+  EXPECT_FALSE(s.lights[1].enabled);
+  EXPECT_EQ(s.objects[0].shading, Shading::Flat);
+  EXPECT_EQ(s.objects[0].worldFromObject, glm::mat4(1.0f));
+}
+
+TEST(ViewState, NumberKeysToggleTheirLightFromTheFilesValue) {
+  const Scene file = twoLights();
+  ViewState v;
+  toggleLight(v, file, 0);
+  toggleLight(v, file, 1);
+  Scene s = applyView(file, v);
+  EXPECT_FALSE(s.lights[0].enabled);
+  EXPECT_TRUE(s.lights[1].enabled);
+  toggleLight(v, file, 0);
+  EXPECT_TRUE(applyView(file, v).lights[0].enabled);
+  toggleLight(v, file, 5);  // no light 6: nothing happens
+  toggleLight(v, file, 8);  // beyond the keys
+  EXPECT_EQ(applyView(file, v).lights.size(), 2u);
+}
+
+TEST(ViewState, FlatAndPerFragmentKeys) {
+  Scene file = twoLights();
+  file.render.shading = Shading::Gouraud;
+  ViewState v;
+  toggleFlat(v, file);
+  Scene s = applyView(file, v);
+  EXPECT_EQ(s.render.shading, Shading::Flat);
+  EXPECT_FALSE(s.objects[0].shading.has_value()) << "a key overrides the objects' own shading";
+  togglePerFragment(v, file);  // from flat: per-fragment Phong
+  EXPECT_EQ(applyView(file, v).render.shading, Shading::Phong);
+  toggleFlat(v, file);
+  EXPECT_EQ(applyView(file, v).render.shading, Shading::Flat);
+  toggleFlat(v, file);
+  EXPECT_EQ(applyView(file, v).render.shading, Shading::Phong) << "smooth again keeps per-fragment";
+  togglePerFragment(v, file);
+  EXPECT_EQ(applyView(file, v).render.shading, Shading::Gouraud);
+}
+
+TEST(ViewState, LightModelKeysAndReset) {
+  Scene file = twoLights();
+  file.lightModel.localViewer = true;
+  ViewState v;
+  toggleReflection(v, file);
+  toggleLocalViewer(v, file);
+  toggleTwoSide(v, file);
+  Scene s = applyView(file, v);
+  EXPECT_EQ(s.render.reflection, Reflection::Phong);
+  EXPECT_FALSE(s.lightModel.localViewer);
+  EXPECT_TRUE(s.lightModel.twoSide);
+  EXPECT_EQ(describe(v, file), "gouraud (objects may differ), phong reflection, infinite viewer, two-sided, lights 1 -2");
+  reset(v);
+  s = applyView(file, v);
+  EXPECT_EQ(s.render.reflection, Reflection::BlinnPhong);
+  EXPECT_TRUE(s.lightModel.localViewer);
+  EXPECT_FALSE(s.lightModel.twoSide);
+}
+
+TEST(ViewState, DragRightTurnsTheCameraLeftAroundTheTarget) {
+  const Scene file = twoLights();
+  ViewState v;
+  orbit(v, ViewState{}, file, 180.0, 0.0);  // 90 degrees
+  expectNear(applyView(file, v).camera.eye, {-6.0f, 0.0f, 0.0f});
+  orbit(v, ViewState{}, file, -180.0, 0.0);
+  expectNear(applyView(file, v).camera.eye, {6.0f, 0.0f, 0.0f});
+}
+
+TEST(ViewState, DragDownLooksFromAboveAndStopsShortOfThePole) {
+  const Scene file = twoLights();
+  ViewState v;
+  orbit(v, ViewState{}, file, 0.0, 60.0);  // 30 degrees up
+  expectNear(applyView(file, v).camera.eye, {0.0f, 3.0f, 6.0f * std::sqrt(3.0f) / 2.0f});
+  orbit(v, ViewState{}, file, 0.0, 1000.0);
+  EXPECT_FLOAT_EQ(v.orbitPitch, 89.0f);
+  const glm::vec3 eye = applyView(file, v).camera.eye;
+  EXPECT_NEAR(eye.y, 6.0f * std::sin(glm::radians(89.0f)), 1e-4f);
+  EXPECT_GT(eye.z, 0.0f);
+  // A drag continues from the state at the press.
+  ViewState start = v;
+  orbit(v, start, file, 0.0, -60.0);
+  EXPECT_FLOAT_EQ(v.orbitPitch, 59.0f);
+}
+
+TEST(ViewState, ZoomScalesTheDistanceOrTheOrthographicWindow) {
+  Scene file = twoLights();
+  ViewState v;
+  zoom(v, 2.0);
+  expectNear(applyView(file, v).camera.eye, {0.0f, 0.0f, 6.0f * 0.81f});
+  zoom(v, -1000.0);
+  EXPECT_FLOAT_EQ(v.zoom, 20.0f);
+  file.camera.projection = Projection::Orthographic;
+  ViewState w;
+  zoom(w, 1.0);
+  const Scene s = applyView(file, w);
+  EXPECT_EQ(s.camera.eye, file.camera.eye);
+  EXPECT_FLOAT_EQ(s.camera.right, 0.9f);
+  EXPECT_FLOAT_EQ(s.camera.bottom, -0.9f);
+}
+
+TEST(ViewState, SpinTurnsTheObjectsAboutTheTarget) {
+  Scene file = twoLights();
+  file.camera.center = {1.0f, 0.0f, 0.0f};
+  file.camera.eye = {1.0f, 0.0f, 6.0f};
+  ViewState v;
+  v.spinYaw = 90.0f;  // 18 presses of the right arrow
+  const Scene s = applyView(file, v);
+  // The point in front of the target, (1, 0, 1), goes to the right of it, (2, 0, 0).
+  const glm::vec4 p = s.objects[0].worldFromObject * glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);
+  expectNear(glm::vec3(p), {2.0f, 0.0f, 0.0f});
+  v.spinYaw = 0.0f;
+  v.spinPitch = -90.0f;  // 18 presses of the up arrow: the front goes up
+  const glm::vec4 q = applyView(file, v).objects[0].worldFromObject * glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);
+  expectNear(glm::vec3(q), {1.0f, 1.0f, 0.0f});
+  EXPECT_EQ(applyView(file, v).lights[0].position, file.lights[0].position) << "lights stay";
+}
+
+TEST(ViewState, DegenerateCameraIsLeftAlone) {
+  Scene file = twoLights();
+  file.camera.eye = file.camera.center;
+  ViewState v;
+  orbit(v, ViewState{}, file, 100.0, 100.0);
+  v.spinYaw = 30.0f;
+  const Scene s = applyView(file, v);
+  EXPECT_EQ(s.camera.eye, file.camera.eye);
+  EXPECT_EQ(s.objects[0].worldFromObject, glm::mat4(1.0f));
+}
+
+}  // namespace
+}  // namespace glint::view

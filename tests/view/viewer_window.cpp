@@ -1,0 +1,291 @@
+// `glint view` in a real window on an Xvfb server of the test's own: keys and mouse through the
+// XTEST extension, screenshots (and the window's own pixels) compared with the gl backend
+// rendering the scene as each key defines it — the expected scenes are written out by hand here,
+// not derived from the viewer's code.
+#include "x11_session.h"
+
+#include "../gl/gl_test_util.h"
+#include "../test_util.h"
+
+#include <glint/compare.h>
+#include <glint/gl.h>
+#include <glint/io.h>
+
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+namespace glint {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace viewtest;
+
+// Two lights (a positional one fixed in the world, a directional one in eye space), a shiny
+// material so that the reflection model and the viewer model show, and a tilted torus beside a
+// cube so that no turn maps the scene onto itself.
+constexpr const char* kScene = R"({
+  "image": {"width": 200, "height": 150, "background": [0.1, 0.1, 0.15, 1]},
+  "camera": {"eye": [0, 0, 6], "center": [0, 0, 0], "up": [0, 1, 0], "fovy": 40},
+  "lights": [
+    {"position": [2, 3, 4, 1], "frame": "world", "diffuse": [1, 0.9, 0.8, 1]},
+    {"position": [-1, 0.5, 1, 0], "diffuse": [0.3, 0.4, 0.9, 1], "specular": [0.5, 0.5, 1, 1]}
+  ],
+  "materials": {
+    "shiny": {"ambient": [0.2, 0.1, 0.1, 1], "diffuse": [0.8, 0.3, 0.2, 1], "specular": [0.9, 0.9, 0.9, 1], "shininess": 30}
+  },
+  "objects": [
+    {"shape": {"type": "torus", "major_radius": 1.2, "minor_radius": 0.45, "wraps": 24, "segments": 16},
+     "material": "shiny", "transform": [{"rotate": [40, 1, 0, 0]}]},
+    {"shape": {"type": "cube", "size": 0.8}, "material": "shiny",
+     "transform": [{"translate": [1.9, 0.6, 0]}, {"rotate": [25, 0, 1, 1]}]}
+  ]
+})";
+
+Image screenshot(XClient& x, ViewerProcess& viewer) {
+  x.key("s");
+  const std::string line = viewer.waitLine("glint view: screenshot ", 20s);
+  return readPng(line.substr(std::string("glint view: screenshot ").size()));
+}
+
+::testing::AssertionResult sameBytes(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height)
+    return ::testing::AssertionFailure() << a.width << "x" << a.height << " vs " << b.width << "x" << b.height;
+  const ImageDiff d = compareImages(a, b, 0);
+  if (d.pixelsOver == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << d.pixelsOver << " pixels differ, max " << d.maxAbs << "/255";
+}
+
+// RGB only: the window has no alpha.
+::testing::AssertionResult sameRgb(Image a, Image b) {
+  for (Image* img : {&a, &b})
+    for (std::size_t i = 3; i < img->rgba.size(); i += 4) img->rgba[i] = 255;
+  return sameBytes(a, b);
+}
+
+class ViewerWindow : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = testing::freshDir();
+    scenePath = dir / "scene.json";
+    testing::writeFile(scenePath, kScene);
+    shots = dir / "shots";
+    fs::create_directories(shots);
+    try {
+      xvfb = std::make_unique<Xvfb>(640, 480, dir / "xvfb.log");
+      x = std::make_unique<XClient>(xvfb->display());
+    } catch (const std::exception& e) {
+      FAIL() << e.what();
+    }
+  }
+
+  Scene fileScene() const { return loadScene(scenePath.string()); }
+
+  void start() {
+    viewer = std::make_unique<ViewerProcess>(
+        xvfb->display(), std::vector<std::string>{scenePath.string(), "--screenshot-dir", shots.string()}, dir / "stderr.txt");
+    viewer->waitLine("glint view: ready", 60s);
+    window = x->findWindow("glint view", 10s);
+    // Keyboard focus follows the pointer without a window manager: keep it over the window.
+    x->moveTo(window.x + window.width / 2, window.y + window.height / 2);
+    x->sync();
+  }
+
+  // The window's pixels once they equal `expected` (the swap may land a moment after the
+  // viewer's report); the last capture otherwise.
+  Image windowShowing(const Image& expected) {
+    Image shown;
+    for (int i = 0; i < 100; ++i) {
+      shown = x->capture(window);
+      if (sameRgb(shown, expected)) break;
+      std::this_thread::sleep_for(20ms);
+    }
+    return shown;
+  }
+
+  fs::path dir, scenePath, shots;
+  std::unique_ptr<Xvfb> xvfb;
+  std::unique_ptr<XClient> x;
+  std::unique_ptr<ViewerProcess> viewer;
+  XClient::Window window;
+};
+
+TEST_F(ViewerWindow, ShowsTheGlBackendsImageAndScreenshotsIt) {
+  start();
+  const Image expected = renderGl(fileScene());
+  EXPECT_EQ(window.width, 200);
+  EXPECT_EQ(window.height, 150);
+  EXPECT_TRUE(sameRgb(windowShowing(expected), expected)) << "the window shows the gl backend's image 1:1";
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), expected));
+  EXPECT_TRUE(fs::exists(shots / "glint-view-0001.png"));
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
+}
+
+TEST_F(ViewerWindow, LightingKeysMatchTheGlBackend) {
+  start();
+  const Scene file = fileScene();
+
+  // 1: light 1 off; p: per-fragment Phong.
+  x->key("1");
+  x->key("p");
+  Scene expected = file;
+  expected.lights[0].enabled = false;
+  expected.render.shading = Shading::Phong;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected))) << "1 p";
+
+  // b: Phong reflection; l: local viewer; t: two-sided; 1 again: light 1 back on; 2: light 2 off.
+  for (const char* k : {"b", "l", "t", "1", "2"}) x->key(k);
+  expected.lights[0].enabled = true;
+  expected.lights[1].enabled = false;
+  expected.render.reflection = Reflection::Phong;
+  expected.lightModel.localViewer = true;
+  expected.lightModel.twoSide = true;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected))) << "b l t 1 2";
+  EXPECT_NE(x->windowName(window.id).find("phong reflection, local viewer, two-sided, lights 1 -2"), std::string::npos)
+      << x->windowName(window.id);
+
+  // f: flat; f again: smooth (still per-fragment); p: Gouraud.
+  x->key("f");
+  expected.render.shading = Shading::Flat;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected))) << "f";
+  x->key("f");
+  expected.render.shading = Shading::Phong;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected))) << "f f";
+  x->key("p");
+  expected.render.shading = Shading::Gouraud;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected))) << "p";
+
+  // r: back to the file.
+  x->key("r");
+  const Image original = renderGl(file);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "r";
+  EXPECT_TRUE(sameRgb(windowShowing(original), original));
+}
+
+TEST_F(ViewerWindow, MouseOrbitZoomAndArrowSpinMatchTheirScenes) {
+  start();
+  const Scene file = fileScene();
+  const int cx = window.x + window.width / 2, cy = window.y + window.height / 2;
+
+  // A drag 180 pixels to the right at 0.5 degrees per pixel: the camera goes a quarter turn
+  // left around the target, from (0, 0, 6) to (-6, 0, 0).
+  x->moveTo(cx - 90, cy);
+  x->button(1, true);
+  for (int dx = -80; dx <= 90; dx += 10) x->moveTo(cx + dx, cy);
+  x->button(1, false);
+  Scene expected = file;
+  expected.camera.eye = glm::vec3(-6.0f, 0.0f, 0.0f);
+  EXPECT_TRUE(gltest::expectAgree(screenshot(*x, *viewer), renderGl(expected), "orbit", "viewer", "gl"));
+
+  // r, then one wheel notch in: 0.9 of the distance.
+  x->moveTo(cx, cy);
+  x->key("r");
+  x->button(4, true);
+  x->button(4, false);
+  expected = file;
+  expected.camera.eye = glm::vec3(0.0f, 0.0f, 6.0f * 0.9f);
+  EXPECT_TRUE(gltest::expectAgree(screenshot(*x, *viewer), renderGl(expected), "zoom", "viewer", "gl"));
+
+  // r, then Right 18 times at 5 degrees: the objects a quarter turn about the up axis.
+  x->key("r");
+  for (int i = 0; i < 18; ++i) x->key("Right");
+  expected = file;
+  const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), glm::vec3(0, 1, 0));
+  for (Object& o : expected.objects) o.worldFromObject = turn * o.worldFromObject;
+  EXPECT_TRUE(gltest::expectAgree(screenshot(*x, *viewer), renderGl(expected), "spin", "viewer", "gl"));
+
+  // Up 18 times on top: then a quarter turn about the camera's right axis, the front going up.
+  for (int i = 0; i < 18; ++i) x->key("Up");
+  const glm::mat4 tip = glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1, 0, 0));
+  for (Object& o : expected.objects) o.worldFromObject = turn * tip * glm::inverse(turn) * o.worldFromObject;
+  EXPECT_TRUE(gltest::expectAgree(screenshot(*x, *viewer), renderGl(expected), "spin+tip", "viewer", "gl"));
+}
+
+TEST_F(ViewerWindow, WireframeAnimationAndHelpChangeTheView) {
+  start();
+  const Scene file = fileScene();
+  const Image filled = renderGl(file);
+  const std::uint8_t* bg = filled.pixel(0, 0);
+  auto covered = [&](const Image& img) {
+    long n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        if (std::memcmp(img.pixel(x, y), bg, 3) != 0) ++n;
+    return n;
+  };
+
+  x->key("w");
+  const Image wire = screenshot(*x, *viewer);
+  EXPECT_GT(covered(wire), 200) << "the edges are drawn";
+  EXPECT_LT(covered(wire), covered(filled) * 3 / 4) << "wireframe leaves the triangles' insides empty";
+  x->key("w");
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), filled)) << "w twice";
+
+  // h: the help is drawn over the window, never into screenshots.
+  x->key("h");
+  Image shown = filled;
+  for (int i = 0; i < 100 && sameRgb(shown, filled); ++i) {
+    std::this_thread::sleep_for(20ms);
+    shown = x->capture(window);
+  }
+  EXPECT_FALSE(sameRgb(shown, filled)) << "the help overlay is on screen";
+  writePng((dir / "window_with_help.png").string(), shown);  // for a look by eye
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), filled)) << "the screenshot has no overlay";
+  x->key("h");
+  EXPECT_TRUE(sameRgb(windowShowing(filled), filled)) << "h again hides it";
+
+  // a: the objects turn while it is on, and stay where they are when it is off.
+  x->key("a");
+  std::this_thread::sleep_for(500ms);
+  x->key("a");
+  const Image turned = screenshot(*x, *viewer);
+  EXPECT_FALSE(sameBytes(turned, filled)) << "animation turned the objects";
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), turned)) << "and stopped";
+}
+
+TEST_F(ViewerWindow, ReloadsTheSceneFileWhenItChanges) {
+  start();
+  // A changed material and a third light, written as editors do (a new file renamed over it).
+  std::string text = kScene;
+  const std::string from = "\"diffuse\": [0.8, 0.3, 0.2, 1]", to = "\"diffuse\": [0.2, 0.7, 0.3, 1]";
+  text.replace(text.find(from), from.size(), to);
+  testing::writeFile(dir / "next.json", text);
+  fs::rename(dir / "next.json", scenePath);
+  viewer->waitLine("glint view: reloaded ", 20s);
+  const Image reloaded = renderGl(fileScene());
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), reloaded));
+
+  // A broken file: one error line on stderr naming the file, the last good scene stays.
+  testing::writeFile(dir / "next.json", "{\"image\": {\"width\": -3}}");
+  fs::rename(dir / "next.json", scenePath);
+  std::string err;
+  for (int i = 0; i < 200 && err.find("error") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(25ms);
+    err = viewer->stderrText();
+  }
+  EXPECT_NE(err.find("glint: error: "), std::string::npos) << err;
+  EXPECT_NE(err.find("scene.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("width"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), reloaded)) << "the last good scene is still shown";
+  EXPECT_NE(x->windowName(window.id).find("(reload failed)"), std::string::npos) << x->windowName(window.id);
+
+  // Toggles survive a reload; fixed file again.
+  x->key("1");
+  testing::writeFile(dir / "next.json", kScene);
+  fs::rename(dir / "next.json", scenePath);
+  viewer->waitLine("glint view: reloaded ", 20s);
+  Scene expected = fileScene();
+  expected.lights[0].enabled = false;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected)));
+  x->key("q");
+  EXPECT_EQ(viewer->wait(20s), 0);
+}
+
+}  // namespace
+}  // namespace glint
