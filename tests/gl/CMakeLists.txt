@@ -9,6 +9,7 @@ add_executable(glint_gl_tests
   gl_backend_test.cpp
   shader_export_test.cpp
   gl_cli_test.cpp
+  doc_sample_test.cpp
   exported_program.cpp
   gl_test_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../mesa/mesa_test_util.cpp)
@@ -18,4 +19,14 @@ target_compile_definitions(glint_gl_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GLINT_BINARY="$<TARGET_FILE:glint>")
 add_dependencies(glint_gl_tests glint)
+
+# docs/glsl.md's sample program, extracted so that it is compiled (and tested) as documented.
+set(GLINT_DOC_SAMPLE ${CMAKE_CURRENT_BINARY_DIR}/generated/glsl_doc_sample.inc)
+add_custom_command(
+  OUTPUT ${GLINT_DOC_SAMPLE}
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/docs/glsl.md "-DHEADING=## A minimal program"
+          -DOUT=${GLINT_DOC_SAMPLE} -P ${CMAKE_SOURCE_DIR}/cmake/extract_doc_block.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/docs/glsl.md ${CMAKE_SOURCE_DIR}/cmake/extract_doc_block.cmake)
+target_sources(glint_gl_tests PRIVATE ${GLINT_DOC_SAMPLE})
+target_include_directories(glint_gl_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 gtest_discover_tests(glint_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)

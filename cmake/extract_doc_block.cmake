@@ -1,0 +1,22 @@
+# Writes the first ```cpp block after the heading HEADING in the Markdown file IN to OUT, so that
+# documented code is compiled (and tested) as it stands. Usage:
+#   cmake -DIN=docs/glsl.md -DHEADING="## A minimal program" -DOUT=sample.inc -P extract_doc_block.cmake
+file(READ ${IN} text)
+string(FIND "${text}" "${HEADING}\n" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "${IN}: no heading '${HEADING}'")
+endif()
+string(SUBSTRING "${text}" ${at} -1 text)
+string(FIND "${text}" "```cpp\n" begin)
+if(begin EQUAL -1)
+  message(FATAL_ERROR "${IN}: no ```cpp block after '${HEADING}'")
+endif()
+math(EXPR begin "${begin} + 7")
+string(SUBSTRING "${text}" ${begin} -1 text)
+string(FIND "${text}" "\n```" end)
+if(end EQUAL -1)
+  message(FATAL_ERROR "${IN}: the ```cpp block after '${HEADING}' does not end")
+endif()
+string(SUBSTRING "${text}" 0 ${end} code)
+file(WRITE ${OUT}.tmp "// Extracted from ${IN} (${HEADING}) at build time: do not edit.\n${code}\n")
+file(RENAME ${OUT}.tmp ${OUT})
