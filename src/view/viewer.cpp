@@ -16,6 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -461,6 +464,13 @@ private:
 }  // namespace
 
 void runViewer(const ViewerOptions& options) {
+#if defined(__GLIBC__)
+  // llvmpipe mallocs and frees its vertex buffers on every draw; glibc's default 128 KiB trim
+  // threshold hands those pages back each frame and faults them in again on the next (up to
+  // 2.6x the frame time on many small triangles, docs/PERFORMANCE.md). This process only draws.
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+#endif
   Viewer viewer(options);
   viewer.run();
 }
