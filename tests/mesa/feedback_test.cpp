@@ -52,6 +52,11 @@ VertexResult compareFeedback(const Scene& scene, const std::string& label) {
     const glm::mat3 normalFromObject = normalMatrix(eyeFromObject);
     const PreparedMaterial front = prepareMaterial(lighting, o.material);
     const PreparedMaterial back = prepareMaterial(lighting, o.back());
+    // Mesh materials (OBJ usemtl, glTF primitives): each vertex's own, on both faces.
+    std::vector<PreparedMaterial> meshMaterials;
+    const bool perVertex = o.useMeshMaterials && mesh.hasMaterials();
+    if (perVertex)
+      for (const Material& m : mesh.materials) meshMaterials.push_back(prepareMaterial(lighting, m));
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
       glm::vec3 win[3], pEye[3], nEye[3];
       for (int k = 0; k < 3; ++k) {
@@ -103,7 +108,10 @@ VertexResult compareFeedback(const Scene& scene, const std::string& label) {
       const FeedbackPolygon& p = polys[next - 1];
       for (std::size_t fv = 0; fv < 3; ++fv) {
         const int k = match[fv];
-        const LitColor lit = useBack ? shade(lighting, back, pEye[k], -nEye[k]) : shade(lighting, front, pEye[k], nEye[k]);
+        const std::uint32_t vi = mesh.indices[3 * t + std::size_t(k)];
+        const PreparedMaterial& f = perVertex ? meshMaterials[mesh.vertexMaterial[vi]] : front;
+        const PreparedMaterial& b = perVertex ? meshMaterials[mesh.vertexMaterial[vi]] : back;
+        const LitColor lit = useBack ? shade(lighting, b, pEye[k], -nEye[k]) : shade(lighting, f, pEye[k], nEye[k]);
         const glm::vec4 expected = separate ? lit.primary : combine(lit);
         const glm::vec4 got = p.vertices[fv].color;
         const glm::vec4 diff = glm::abs(expected - got);
@@ -216,6 +224,39 @@ TEST(MesaFeedback, EightMixedLights) {
   }
   s.camera.eye = {1.0f, 2.0f, 5.0f};
   compareFeedback(s, "eight mixed lights");
+}
+
+TEST(MesaFeedback, MeshMaterialsPerVertex) {
+  // The sphere unshared, its triangles in three materials by turns (as the OBJ and glTF loaders
+  // give them), lit two-sided (back faces too, with the negated normal): every vertex with its own material.
+  Scene s = sphereScene(2);
+  s.lightModel.twoSide = true;
+  s.lights.resize(2);
+  s.lights[0].position = {1.0f, 2.0f, 3.0f, 0.0f};
+  s.lights[1].position = {-0.5f, 0.3f, 0.2f, 1.0f};  // positional, near the eye
+  s.lights[1].diffuse = {0.3f, 0.6f, 0.9f, 1.0f};
+  const Mesh& shared = *s.objects[0].mesh;
+  Mesh m;
+  for (std::size_t t = 0; t < shared.triangleCount(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = shared.indices[3 * t + std::size_t(k)];
+      m.indices.push_back(std::uint32_t(m.positions.size()));
+      m.positions.push_back(shared.positions[i]);
+      m.normals.push_back(shared.normals[i]);
+      m.vertexMaterial.push_back(std::uint16_t(t % 3));
+    }
+  m.materials.resize(3);
+  m.materials[0].diffuse = {0.9f, 0.2f, 0.1f, 1.0f};
+  m.materials[1].diffuse = {0.1f, 0.8f, 0.2f, 0.6f};
+  m.materials[1].specular = {0.8f, 0.8f, 0.8f, 1.0f};
+  m.materials[1].shininess = 40.0f;
+  m.materials[2].emission = {0.1f, 0.0f, 0.2f, 1.0f};
+  m.materials[2].ambient = {0.5f, 0.5f, 0.1f, 1.0f};
+  m.materialNames = {"red", "green", "glow"};
+  s.objects[0].mesh = std::make_shared<const Mesh>(std::move(m));
+  s.objects[0].useMeshMaterials = true;
+  const VertexResult r = compareFeedback(s, "mesh materials, two-sided");
+  EXPECT_GT(r.vertices, 0u);
 }
 
 TEST(MesaFeedback, TwoSidedBackMaterial) {
