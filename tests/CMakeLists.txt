@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Scratch files go under the build directory (GoogleTest's TempDir() follows TEST_TMPDIR), so two
+# builds' test runs at the same time never share a directory.
+set(GLINT_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${GLINT_TEST_TMPDIR})
+
 # Unit and CLI tests: every tests/<area>/*_test.cpp except the Mesa differential suite.
 file(GLOB_RECURSE GLINT_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp
@@ -17,7 +22,7 @@ target_compile_definitions(glint_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GLINT_BINARY="$<TARGET_FILE:glint>")
 add_dependencies(glint_tests glint)
-gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT TEST_TMPDIR=${GLINT_TEST_TMPDIR})
 
 option(GLINT_MESA_TESTS "Build the differential tests against Mesa (needs EGL and llvmpipe)" ON)
 if(GLINT_MESA_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)

@@ -29,4 +29,4 @@ add_custom_command(
   DEPENDS ${CMAKE_SOURCE_DIR}/docs/glsl.md ${CMAKE_SOURCE_DIR}/cmake/extract_doc_block.cmake)
 target_sources(glint_gl_tests PRIVATE ${GLINT_DOC_SAMPLE})
 target_include_directories(glint_gl_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-gtest_discover_tests(glint_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
+gtest_discover_tests(glint_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT TEST_TMPDIR=${GLINT_TEST_TMPDIR} LABELS gl)

@@ -9,4 +9,4 @@ add_executable(glint_mesa_tests
   mesa_test_util.cpp)
 target_link_libraries(glint_mesa_tests PRIVATE glint_mesa glint_lib OpenGL::OpenGL OpenGL::EGL GTest::gtest_main)
 target_compile_definitions(glint_mesa_tests PRIVATE GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(glint_mesa_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mesa)
+gtest_discover_tests(glint_mesa_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT TEST_TMPDIR=${GLINT_TEST_TMPDIR} LABELS mesa)

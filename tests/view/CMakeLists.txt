@@ -16,4 +16,4 @@ target_compile_definitions(glint_view_tests PRIVATE
   GLINT_BINARY="$<TARGET_FILE:glint>")
 add_dependencies(glint_view_tests glint)
 # Each test starts its own Xvfb (-displayfd picks a free display), so they may run in parallel.
-gtest_discover_tests(glint_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS view TIMEOUT 300)
+gtest_discover_tests(glint_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT TEST_TMPDIR=${GLINT_TEST_TMPDIR} LABELS view TIMEOUT 300)
