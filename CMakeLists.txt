@@ -55,6 +55,7 @@ add_library(glint_lib STATIC
   src/scene/shapes.cpp
   src/scene/teapot.cpp
   src/shading/lighting_model.cpp
+  src/shading/lighting_batch.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
   src/io/json_scene.cpp
@@ -69,6 +70,9 @@ target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json
                       tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
+# Its 8-lane vector helpers are always inlined, so GCC's note that passing them by value between
+# AVX and non-AVX code would change the ABI does not apply.
+set_source_files_properties(src/shading/lighting_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 
 # The gl backend: GLSL generated from the lighting state, OpenGL 3.3 core on a headless EGL context.

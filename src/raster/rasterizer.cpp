@@ -13,6 +13,7 @@
 
 #include "core/parallel.h"
 #include "raster/clip.h"
+#include "shading/lighting_batch.h"
 
 #include <algorithm>
 #include <atomic>
@@ -191,6 +192,34 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Pl
       v |= std::uint32_t(toUnorm8(c)) << (8 * k);
     }
     std::memcpy(dst + 4 * i, &v, 4);
+  }
+}
+
+// Phong's inputs for `lanes` (1..8) pixels of a row from x on: eye position and renormalized
+// eye normal (negated for a back face), perspective-correct; unused lanes repeat the last pixel.
+__attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy,
+                                                                  bool negate, SurfaceBatch& in) {
+  float fx[kBatch], w[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
+  for (int j = 0; j < kBatch; ++j) fx[j] = float(x + std::min(j, lanes - 1)) + xOff;
+  for (int j = 0; j < kBatch; ++j) w[j] = 1.0f / t.invW.at(fx[j], fy);
+  const Tri::Plane* pos = &t.var[kPhongPos];
+  const Tri::Plane* nrm = &t.var[kPhongNormal];
+  for (int j = 0; j < kBatch; ++j) {
+    in.px[j] = pos[0].at(fx[j], fy) * w[j];
+    in.py[j] = pos[1].at(fx[j], fy) * w[j];
+    in.pz[j] = pos[2].at(fx[j], fy) * w[j];
+    nx[j] = nrm[0].at(fx[j], fy) * w[j];
+    ny[j] = nrm[1].at(fx[j], fy) * w[j];
+    nz[j] = nrm[2].at(fx[j], fy) * w[j];
+  }
+  const float sign = negate ? -1.0f : 1.0f;
+  for (int j = 0; j < kBatch; ++j) {
+    const float len = std::sqrt((nx[j] * nx[j] + ny[j] * ny[j]) + nz[j] * nz[j]);  // glm::length
+    const bool ok = len > 0.0f;
+    const float d = ok ? len : 1.0f;
+    in.nx[j] = ok ? (nx[j] / d) * sign : 0.0f;
+    in.ny[j] = ok ? (ny[j] / d) * sign : 0.0f;
+    in.nz[j] = ok ? (nz[j] / d) * sign : 0.0f;
   }
 }
 
@@ -442,6 +471,26 @@ struct RasterRenderer::Impl {
     }
   }
 
+  // Phong: each fragment lit with its interpolated position and renormalized normal, eight at a
+  // time (lighting_batch.h; a span's last batch has unused lanes).
+  template <bool kSrgb>
+  void phongSpan(const Tri& t, const PreparedMaterial& material, bool useBack, int x, int n, float xOff, float fy,
+                 std::uint8_t* dst) const {
+    SurfaceBatch in;
+    ColorBatch c;
+    for (int i0 = 0; i0 < n; i0 += kBatch) {
+      const int lanes = std::min(kBatch, n - i0);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, in);
+      shadeBatch(lighting, material, in, c);
+      for (int j = 0; j < lanes; ++j, dst += 4) {
+        dst[0] = encode<kSrgb>(c.r[j]);
+        dst[1] = encode<kSrgb>(c.g[j]);
+        dst[2] = encode<kSrgb>(c.b[j]);
+        dst[3] = toUnorm8(c.a[j]);
+      }
+    }
+  }
+
   template <bool kSrgb>
   void shadeTile(int tile, Scratch& s, Image& out) {
     const int tx = tile % tilesX, ty = tile / tilesX;
@@ -498,23 +547,7 @@ struct RasterRenderer::Impl {
           } else {
             const bool useBack = t.back && twoSide;
             const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-            for (int i = 0; i < n; ++i, dst += 4) {
-              // Phong: light the fragment with the interpolated, renormalized normal.
-              const float fx = float(x + i) + xOff;
-              const float w = 1.0f / t.invW.at(fx, fy);
-              glm::vec3 p, nrm;
-              for (int k = 0; k < 3; ++k) {
-                p[k] = t.var[kPhongPos + k].at(fx, fy) * w;
-                nrm[k] = t.var[kPhongNormal + k].at(fx, fy) * w;
-              }
-              float len = glm::length(nrm);
-              nrm = len > 0.0f ? nrm / len : glm::vec3(0.0f);
-              glm::vec4 c = combine(shade(lighting, material, p, useBack ? -nrm : nrm));
-              dst[0] = encode<kSrgb>(c.r);
-              dst[1] = encode<kSrgb>(c.g);
-              dst[2] = encode<kSrgb>(c.b);
-              dst[3] = toUnorm8(c.a);
-            }
+            phongSpan<kSrgb>(t, material, useBack, x, n, xOff, fy, dst);
           }
         }
         x = end;

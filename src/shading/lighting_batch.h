@@ -1,0 +1,27 @@
+// The lighting equation of lighting_model.cpp for eight surface points at once (SIMD lanes), for
+// per-fragment (Phong) shading. Each lane computes what shade() + combine() compute for its point,
+// in the same order of operations; x^y is exp2(y log2 x) as there, with log2 and exp2 evaluated
+// by polynomials (relative error below 1e-6, tests/shading/lighting_batch_test.cpp holds every
+// lane against shade()).
+#pragma once
+#include <glint/lighting.h>
+
+namespace glint {
+
+constexpr int kBatch = 8;
+
+// Surface points in eye space, structure of arrays; normals unit length (zero allowed) and
+// already flipped for back faces under two-sided lighting. Unused lanes may hold anything finite.
+struct SurfaceBatch {
+  alignas(32) float px[kBatch], py[kBatch], pz[kBatch];
+  alignas(32) float nx[kBatch], ny[kBatch], nz[kBatch];
+};
+
+// combine(shade(...)) per lane: RGBA in [0, 1].
+struct ColorBatch {
+  alignas(32) float r[kBatch], g[kBatch], b[kBatch], a[kBatch];
+};
+
+void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out);
+
+}  // namespace glint

@@ -1,0 +1,85 @@
+// shadeBatch against shade() + combine(), lane by lane, over random surface points and every
+// branch of the equation: directional, positional, attenuated and spot lights, Blinn-Phong and
+// Phong reflection, local and infinite viewer, single colour and separate specular, shininess 0.
+#include "shading/lighting_batch.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+#include <random>
+
+namespace glint {
+namespace {
+
+LightingState randomState(std::mt19937& rng, bool localViewer, Reflection reflection, bool separate) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
+  LightingState s;
+  s.model.localViewer = localViewer;
+  s.model.colorControl = separate ? ColorControl::SeparateSpecular : ColorControl::Single;
+  s.model.ambient = {0.2f, 0.15f, 0.1f, 1.0f};
+  s.reflection = reflection;
+  for (int i = 0; i < 6; ++i) {
+    Light l;
+    const bool directional = i % 2 == 0;
+    l.position = {3 * u(rng), 3 * u(rng), 2 + 3 * pos(rng), directional ? 0.0f : 1.0f};
+    l.ambient = {0.1f * pos(rng), 0.1f * pos(rng), 0.1f * pos(rng), 1.0f};
+    l.diffuse = {pos(rng), pos(rng), pos(rng), 1.0f};
+    l.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+    if (i >= 2) {  // spots, some with an exponent of 0 (a hard edge)
+      l.spotCutoff = 20.0f + 60.0f * pos(rng);
+      l.spotExponent = i == 3 ? 0.0f : 50.0f * pos(rng);
+      l.spotDirection = {u(rng), u(rng), -2.0f};
+    }
+    if (!directional) l.attenuation = {1.0f, 0.2f * pos(rng), 0.1f * pos(rng)};
+    s.lights.push_back(resolveLight(l, glm::mat4(1.0f)));
+  }
+  return s;
+}
+
+TEST(LightingBatch, EveryLaneIsShadeOfItsPoint) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
+  int compared = 0;
+  float worst = 0.0f;
+  for (int config = 0; config < 16; ++config) {
+    const LightingState state =
+        randomState(rng, config & 1, (config & 2) ? Reflection::Phong : Reflection::BlinnPhong, config & 4);
+    Material m;
+    m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
+    m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.emission = {0.1f * pos(rng), 0.0f, 0.1f * pos(rng), 1.0f};
+    m.shininess = (config & 8) ? 0.0f : 128.0f * pos(rng);
+    const PreparedMaterial pm = prepareMaterial(state, m);
+    for (int batch = 0; batch < 200; ++batch) {
+      SurfaceBatch in;
+      glm::vec3 p[kBatch], n[kBatch];
+      for (int j = 0; j < kBatch; ++j) {
+        p[j] = {2 * u(rng), 2 * u(rng), -3 - 2 * pos(rng)};
+        n[j] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0, 0, 0.3f));
+        if (batch == 0 && j == 0) n[j] = glm::vec3(0.0f);  // a zero normal: ambient and emission only
+        in.px[j] = p[j].x, in.py[j] = p[j].y, in.pz[j] = p[j].z;
+        in.nx[j] = n[j].x, in.ny[j] = n[j].y, in.nz[j] = n[j].z;
+      }
+      ColorBatch out;
+      shadeBatch(state, pm, in, out);
+      for (int j = 0; j < kBatch; ++j) {
+        const glm::vec4 want = combine(shade(state, pm, p[j], n[j]));
+        const glm::vec4 got{out.r[j], out.g[j], out.b[j], out.a[j]};
+        for (int k = 0; k < 4; ++k) {
+          const float d = std::abs(got[k] - want[k]);
+          worst = std::max(worst, d);
+          ASSERT_LE(d, 2e-6f) << "config " << config << " batch " << batch << " lane " << j << " channel " << k
+                              << ": batch " << got[k] << ", shade() " << want[k];
+        }
+        ++compared;
+      }
+    }
+  }
+  std::printf("[ batch    ] %d points, worst difference from shade() %.3g\n", compared, double(worst));
+}
+
+}  // namespace
+}  // namespace glint
