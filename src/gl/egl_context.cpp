@@ -129,19 +129,46 @@ Display openDisplay() {
   return out;
 }
 
-const Display& sharedDisplay() {
-  static std::once_flag once;
-  static Display display;
-  std::call_once(once, [] { display = openDisplay(); });
-  if (display.display == EGL_NO_DISPLAY) fail(display.error);
-  return display;
+// Mesa's surfaceless platform alone, whatever else the machine has.
+Display openSurfaceless() {
+  Display out;
+  const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  auto getPlatformDisplay =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (!getPlatformDisplay || !inList(clientExt, "EGL_EXT_platform_base") ||
+      !inList(clientExt, "EGL_MESA_platform_surfaceless")) {
+    out.error = "EGL_MESA_platform_surfaceless is not available (on Debian install libegl-mesa0 libgl1-mesa-dri)";
+    return out;
+  }
+  EGLDisplay d = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (!initialize(d)) {
+    out.error = "the EGL surfaceless display could not be initialized (" + eglErrorName(eglGetError()) + ")";
+    return out;
+  }
+  return {d, "surfaceless", ""};
 }
 
-EGLenum eglApi(Api api) { return api == Api::GlCore33 ? EGL_OPENGL_API : EGL_OPENGL_ES_API; }
+const Display& sharedDisplay(DisplayChoice choice) {
+  static std::once_flag bestOnce, surfacelessOnce;
+  static Display best, surfaceless;
+  Display* display = nullptr;
+  if (choice == DisplayChoice::Best) {
+    std::call_once(bestOnce, [] { best = openDisplay(); });
+    display = &best;
+  } else {
+    std::call_once(surfacelessOnce, [] { surfaceless = openSurfaceless(); });
+    display = &surfaceless;
+  }
+  if (display->display == EGL_NO_DISPLAY) fail(display->error);
+  return *display;
+}
+
+EGLenum eglApi(Api api) { return api == Api::GlCore33 || api == Api::GlCompat ? EGL_OPENGL_API : EGL_OPENGL_ES_API; }
 
 const char* apiName(Api api) {
   switch (api) {
     case Api::GlCore33: return "OpenGL 3.3 core";
+    case Api::GlCompat: return "OpenGL compatibility profile";
     case Api::Gles3: return "OpenGL ES 3.0";
     case Api::Gles2: return "OpenGL ES 2.0";
   }
@@ -157,8 +184,8 @@ struct EglContext::Impl {
   std::string platform;
 };
 
-EglContext::EglContext(Api api) : impl_(std::make_unique<Impl>()) {
-  const Display& d = sharedDisplay();
+EglContext::EglContext(Api api, DisplayChoice choice) : impl_(std::make_unique<Impl>()) {
+  const Display& d = sharedDisplay(choice);
   Impl& s = *impl_;
   s.display = d.display;
   s.platform = d.platform;
@@ -166,7 +193,9 @@ EglContext::EglContext(Api api) : impl_(std::make_unique<Impl>()) {
   if (!inList(eglQueryString(s.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context"))
     fail("the EGL display (" + s.platform + ") lacks EGL_KHR_surfaceless_context");
   if (!eglBindAPI(eglApi(api))) fail(std::string("eglBindAPI for ") + apiName(api) + " failed (" + eglErrorName(eglGetError()) + ")");
-  const EGLint renderable = api == Api::GlCore33 ? EGL_OPENGL_BIT : api == Api::Gles3 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_ES2_BIT;
+  const EGLint renderable = api == Api::GlCore33 || api == Api::GlCompat ? EGL_OPENGL_BIT
+                            : api == Api::Gles3                          ? EGL_OPENGL_ES3_BIT
+                                                                         : EGL_OPENGL_ES2_BIT;
   EGLConfig config = nullptr;
   EGLint count = 0;
   // Rendering goes to a framebuffer object; a pbuffer-capable config is only asked for first
@@ -181,6 +210,8 @@ EglContext::EglContext(Api api) : impl_(std::make_unique<Impl>()) {
   if (api == Api::GlCore33)
     attribs = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
                EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  else if (api == Api::GlCompat)  // legacy glLight, glMaterial and feedback: only here
+    attribs = {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT, EGL_NONE};
   else
     attribs = {EGL_CONTEXT_MAJOR_VERSION, api == Api::Gles3 ? 3 : 2, EGL_NONE};
   s.context = eglCreateContext(s.display, config, EGL_NO_CONTEXT, attribs.data());

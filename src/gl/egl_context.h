@@ -15,16 +15,23 @@ namespace glint::gl {
 
 enum class Api {
   GlCore33,  // OpenGL 3.3 core profile (the gl backend)
+  GlCompat,  // OpenGL compatibility profile: legacy glLight/glMaterial (the Mesa reference renderer)
   Gles3,     // OpenGL ES 3.0 (GLSL ES 3.00)
   Gles2,     // OpenGL ES 2.0 (GLSL ES 1.00)
 };
 
+enum class DisplayChoice {
+  Best,             // the order above: the vendor driver where one exists
+  MesaSurfaceless,  // Mesa's surfaceless platform only (llvmpipe without a GPU): the reference
+};
+
 // Throws glint::Error (ErrorKind::Io) naming every display it tried when none can be opened, or
 // the EGL error when the context cannot be created. Current on the creating thread after
-// construction; makeCurrent() before use when other contexts share the thread.
+// construction; makeCurrent() before use when other contexts share the thread. Displays are
+// opened once per process and never terminated (contexts of both choices may share one).
 class EglContext {
 public:
-  explicit EglContext(Api api = Api::GlCore33);
+  explicit EglContext(Api api = Api::GlCore33, DisplayChoice choice = DisplayChoice::Best);
   ~EglContext();
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;

@@ -1,8 +1,8 @@
 #include "mesa_gl.h"
 
+#include "gl/egl_context.h"
+
 #define GL_GLEXT_PROTOTYPES 1
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
 
@@ -20,29 +20,6 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("mesa: " + what); }
 
-std::string eglErrorName(EGLint e) {
-  switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
-    default: return "EGL error 0x" + [&] {
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%x", unsigned(e));
-      return std::string(buf);
-    }();
-  }
-}
-
-[[noreturn]] void failEgl(const std::string& what) { fail(what + " failed (" + eglErrorName(eglGetError()) + ")"); }
-
 void checkGl(const char* where) {
   GLenum e = glGetError();
   if (e == GL_NO_ERROR) return;
@@ -52,14 +29,6 @@ void checkGl(const char* where) {
   while (glGetError() != GL_NO_ERROR) {
   }
   fail(msg);
-}
-
-bool hasExtension(const char* list, const char* name) {
-  if (!list) return false;
-  const std::size_t n = std::strlen(name);
-  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += n)
-    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
-  return false;
 }
 
 void material(GLenum face, const Material& m) {
@@ -75,60 +44,19 @@ void material(GLenum face, const Material& m) {
 // ---------------------------------------------------------------------------------------------
 // Context
 
+// The backend's EGL context class, asked for a compatibility profile on Mesa's surfaceless
+// display (the reference is Mesa, whatever driver the gl backend would pick), and its FBO.
 struct MesaContext::Impl {
-  EGLDisplay display = EGL_NO_DISPLAY;
-  EGLContext context = EGL_NO_CONTEXT;
-  GLuint fbo = 0, color = 0, depth = 0;
-  int width = 0, height = 0;
-
-  void makeCurrent() const {
-    if (eglGetCurrentContext() != context && !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context))
-      failEgl("eglMakeCurrent");
-  }
+  gl::EglContext context{gl::Api::GlCompat, gl::DisplayChoice::MesaSurfaceless};
+  std::unique_ptr<gl::Framebuffer> framebuffer;
+  void makeCurrent() const { context.makeCurrent(); }
 };
 
-MesaContext::MesaContext() : impl_(std::make_unique<Impl>()) {
-  Impl& s = *impl_;
-  const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (!hasExtension(clientExt, "EGL_MESA_platform_surfaceless"))
-    fail("EGL_MESA_platform_surfaceless is not available (is libegl-mesa0 installed?)");
-  auto getPlatformDisplay =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (!getPlatformDisplay) fail("eglGetPlatformDisplayEXT is not available");
-  s.display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (s.display == EGL_NO_DISPLAY) failEgl("eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)");
-  EGLint major = 0, minor = 0;
-  if (!eglInitialize(s.display, &major, &minor)) failEgl("eglInitialize");
-  if (!hasExtension(eglQueryString(s.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context"))
-    fail("EGL_KHR_surfaceless_context is not available");
-  if (!eglBindAPI(EGL_OPENGL_API)) failEgl("eglBindAPI(EGL_OPENGL_API)");
-
-  const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                  EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
-                                  EGL_DEPTH_SIZE, 24, EGL_NONE};
-  EGLConfig config = nullptr;
-  EGLint count = 0;
-  if (!eglChooseConfig(s.display, configAttribs, &config, 1, &count)) failEgl("eglChooseConfig");
-  if (count == 0) fail("no EGL config with OpenGL, pbuffer, RGBA8 and 24-bit depth");
-  // A compatibility profile: legacy glLight/glMaterial/feedback need it (a core profile has none).
-  const EGLint contextAttribs[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
-                                   EGL_NONE};
-  s.context = eglCreateContext(s.display, config, EGL_NO_CONTEXT, contextAttribs);
-  if (s.context == EGL_NO_CONTEXT) failEgl("eglCreateContext (compatibility profile)");
-  s.makeCurrent();
-}
+MesaContext::MesaContext() : impl_(std::make_unique<Impl>()) {}
 
 MesaContext::~MesaContext() {
-  Impl& s = *impl_;
-  if (s.context != EGL_NO_CONTEXT) {
-    s.makeCurrent();
-    if (s.fbo) glDeleteFramebuffers(1, &s.fbo);
-    if (s.color) glDeleteRenderbuffers(1, &s.color);
-    if (s.depth) glDeleteRenderbuffers(1, &s.depth);
-    eglMakeCurrent(s.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(s.display, s.context);
-  }
-  if (s.display != EGL_NO_DISPLAY) eglTerminate(s.display);
+  impl_->makeCurrent();
+  impl_->framebuffer.reset();
 }
 
 MesaContext& MesaContext::instance() {
@@ -140,30 +68,11 @@ void MesaContext::bindFramebuffer(int width, int height) {
   Impl& s = *impl_;
   s.makeCurrent();
   if (width <= 0 || height <= 0) fail("framebuffer size must be positive");
-  GLint maxSize = 0;
-  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
-  if (width > maxSize || height > maxSize)
-    fail("image size " + std::to_string(width) + "x" + std::to_string(height) + " exceeds GL_MAX_RENDERBUFFER_SIZE " +
-         std::to_string(maxSize));
-  if (!s.fbo || s.width != width || s.height != height) {
-    if (!s.fbo) {
-      glGenFramebuffers(1, &s.fbo);
-      glGenRenderbuffers(1, &s.color);
-      glGenRenderbuffers(1, &s.depth);
-    }
-    glBindRenderbuffer(GL_RENDERBUFFER, s.color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    glBindRenderbuffer(GL_RENDERBUFFER, s.depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, s.color);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, s.depth);
-    GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) fail("framebuffer incomplete");
-    s.width = width;
-    s.height = height;
+  if (!s.framebuffer || s.framebuffer->width() != width || s.framebuffer->height() != height) {
+    s.framebuffer.reset();
+    s.framebuffer = std::make_unique<gl::Framebuffer>(width, height);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
+  s.framebuffer->bind();
   glDrawBuffer(GL_COLOR_ATTACHMENT0);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   checkGl("framebuffer set-up");
@@ -172,20 +81,18 @@ void MesaContext::bindFramebuffer(int width, int height) {
 void MesaContext::readPixelsRaw(std::uint8_t* dst) const {
   const Impl& s = *impl_;
   s.makeCurrent();
+  if (!s.framebuffer) fail("readPixelsRaw before bindFramebuffer");
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, dst);
+  glReadPixels(0, 0, s.framebuffer->width(), s.framebuffer->height(), GL_RGBA, GL_UNSIGNED_BYTE, dst);
   checkGl("glReadPixels");
 }
 
 Image MesaContext::readPixels() const {
   const Impl& s = *impl_;
-  Image bottomUp(s.width, s.height);
-  readPixelsRaw(bottomUp.rgba.data());
-  // glReadPixels returns the bottom row first; glint::Image holds the top row first.
-  Image out(s.width, s.height);
-  const std::size_t row = std::size_t(s.width) * 4;
-  for (int y = 0; y < s.height; ++y)
-    std::memcpy(out.pixel(0, y), bottomUp.pixel(0, s.height - 1 - y), row);
+  s.makeCurrent();
+  if (!s.framebuffer) fail("readPixels before bindFramebuffer");
+  Image out;
+  s.framebuffer->read(out);  // rows flipped to top-row-first
   return out;
 }
 
