@@ -45,8 +45,8 @@ void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   cmd->add_option("--height", o.height, "Image height in pixels (1..16384)")->check(CLI::Range(1, 16384));
 }
 
-Scene loadWithOverrides(const std::string& path, const SceneOverrides& o) {
-  Scene scene = path.empty() ? defaultScene() : loadScene(path);
+Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, ImportReport* imports = nullptr) {
+  Scene scene = path.empty() ? defaultScene() : loadScene(path, imports);
   if (!o.shading.empty()) {
     scene.render.shading = kShadingNames.at(o.shading);
     for (auto& obj : scene.objects) obj.shading.reset();
@@ -207,7 +207,7 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
 int cmdView(const std::string& scenePath, const SceneOverrides& o, const std::string& screenshotDir) {
   view::ViewerOptions options;
   options.scenePath = scenePath;
-  options.load = [scenePath, o] { return loadWithOverrides(scenePath, o); };
+  options.load = [scenePath, o](ImportReport* imports) { return loadWithOverrides(scenePath, o, imports); };
   options.screenshotDir = screenshotDir;
   view::runViewer(options);
   return 0;

@@ -170,8 +170,7 @@ public:
     std::error_code ec;
     if (!std::filesystem::is_directory(options_.screenshotDir, ec))
       fail("the screenshot directory '" + options_.screenshotDir.string() + "' does not exist");
-    file_ = options_.load();
-    if (!options_.scenePath.empty()) stamp(options_.scenePath, stamp_);
+    file_ = load();
 
     glfw_ = std::make_unique<Glfw>();
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -341,13 +340,32 @@ private:
     }
   }
 
+  // Loads the scene and notes the files to watch: the scene file and the model files it imported
+  // (an OBJ's MTL files and a glTF's buffers are read through those and not watched).
+  Scene load() {
+    ImportReport report;
+    Scene scene = options_.load(&report);
+    watched_.clear();
+    if (!options_.scenePath.empty()) {
+      watched_.push_back({options_.scenePath, {}});
+      for (const ImportReport::File& f : report.files) watched_.push_back({f.path, {}});
+      for (auto& [path, st] : watched_) stamp(path, st);
+    }
+    return scene;
+  }
+
   void reloadIfChanged() {
-    if (options_.scenePath.empty()) return;
-    FileStamp now;
-    if (!stamp(options_.scenePath, now) || now == stamp_) return;
-    stamp_ = now;
+    bool changed = false;
+    for (auto& [path, st] : watched_) {
+      FileStamp now;
+      if (stamp(path, now) && !(now == st)) {
+        st = now;
+        changed = true;
+      }
+    }
+    if (!changed) return;
     try {
-      Scene fresh = options_.load();
+      Scene fresh = load();
       if (fresh.image.width != framebuffer_->width() || fresh.image.height != framebuffer_->height())
         framebuffer_ = std::make_unique<gl::Framebuffer>(fresh.image.width, fresh.image.height);
       file_ = std::move(fresh);
@@ -449,7 +467,7 @@ private:
   ViewerOptions options_;
   std::unique_ptr<Glfw> glfw_;
   Scene file_;
-  FileStamp stamp_;
+  std::vector<std::pair<std::filesystem::path, FileStamp>> watched_;
   ViewState state_, dragStart_;
   GLFWwindow* window_ = nullptr;
   std::unique_ptr<gl::Framebuffer> framebuffer_;

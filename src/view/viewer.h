@@ -2,6 +2,7 @@
 // into an FBO of the scene's image size, shown scaled to the window. Keys and mouse change the
 // view (view_state.h); the scene file is reloaded when it changes.
 #pragma once
+#include <glint/io.h>
 #include <glint/scene.h>
 
 #include <filesystem>
@@ -11,14 +12,14 @@
 namespace glint::view {
 
 struct ViewerOptions {
-  std::filesystem::path scenePath;                 // watched for changes; empty: nothing to watch
-  std::function<Scene()> load;                     // loads (and reloads) the scene
+  std::filesystem::path scenePath;  // watched for changes, with the model files it imports; empty: none
+  std::function<Scene(ImportReport*)> load;        // loads (and reloads) the scene, listing its model files
   std::filesystem::path screenshotDir = ".";       // 's' writes glint-view-NNNN.png here
 };
 
 // Runs until the window is closed (or q / Esc). Prints on stdout, one line each and flushed:
 // "glint view: ready" after the first frame is shown, "glint view: screenshot PATH" for each
-// screenshot, "glint view: reloaded PATH" after a reload; a failed reload prints the error on
+// screenshot, "glint view: reloaded PATH" after a reload (the scene file or a model file it imports changed); a failed reload prints the error on
 // stderr and keeps the previous scene. Throws glint::Error (ErrorKind::Io) when no window with an
 // OpenGL 3.3 core context can be opened (with GLFW's reason).
 void runViewer(const ViewerOptions& options);

@@ -287,5 +287,29 @@ TEST_F(ViewerWindow, ReloadsTheSceneFileWhenItChanges) {
   EXPECT_EQ(viewer->wait(20s), 0);
 }
 
+TEST_F(ViewerWindow, ReloadsWhenAModelFileItImportsChanges) {
+  // A scene drawing an OBJ beside the file: editing the OBJ alone reloads it.
+  const char* tetra = "v 0 1 0\nv -1 -0.6 0.6\nv 1 -0.6 0.6\nv 0 -0.6 -1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
+  const char* square = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+  testing::writeFile(dir / "model.obj", tetra);
+  testing::writeFile(scenePath, R"({
+    "image": {"width": 120, "height": 90},
+    "lights": [{"position": [1, 2, 3, 0]}],
+    "objects": [{"shape": {"type": "mesh", "path": "model.obj", "normals": "face"},
+                 "material": {"diffuse": [0.9, 0.6, 0.2, 1]}, "transform": [{"rotate": [20, 1, 1, 0]}]}]
+  })");
+  start();
+  const Image tetrahedron = renderGl(fileScene());
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), tetrahedron));
+  testing::writeFile(dir / "next.obj", square);
+  fs::rename(dir / "next.obj", dir / "model.obj");
+  viewer->waitLine("glint view: reloaded ", 20s);
+  const Image quad = renderGl(fileScene());
+  EXPECT_FALSE(sameBytes(quad, tetrahedron)) << "the model's change shows";
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), quad));
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0);
+}
+
 }  // namespace
 }  // namespace glint
