@@ -10,143 +10,189 @@ namespace glint {
 
 namespace {
 
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
 using F8 = float __attribute__((vector_size(32)));
 using I8 = std::int32_t __attribute__((vector_size(32)));
 
+// The lane types: 8 lanes where AVX2 is available, two halves of 4 lanes (SSE2) elsewhere. Both
+// compute every lane with the same IEEE operations, so the results are the same bits.
+template <class F>
+struct LaneTraits;
+template <>
+struct LaneTraits<F4> {
+  using I = I4;
+  static constexpr int n = 4;
+};
+template <>
+struct LaneTraits<F8> {
+  using I = I8;
+  static constexpr int n = 8;
+};
+
 #define GLINT_INLINE inline __attribute__((always_inline))
 
-GLINT_INLINE F8 load(const float* p) {
-  F8 v;
+template <class F>
+GLINT_INLINE F load(const float* p) {
+  F v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-GLINT_INLINE void store(float* p, F8 v) { std::memcpy(p, &v, sizeof v); }
-GLINT_INLINE F8 splat(float s) { return F8{} + s; }
-GLINT_INLINE F8 select(I8 mask, F8 a, F8 b) { return mask ? a : b; }
-GLINT_INLINE F8 vsqrt(F8 x) {
-  F8 r;
-  for (int i = 0; i < kBatch; ++i) r[i] = __builtin_sqrtf(x[i]);
+template <class F>
+GLINT_INLINE void store(float* p, F v) {
+  std::memcpy(p, &v, sizeof v);
+}
+template <class F>
+GLINT_INLINE F splat(float s) {
+  return F{} + s;
+}
+template <class F, class I>
+GLINT_INLINE F select(I mask, F a, F b) {
+  return mask ? a : b;
+}
+template <class F>
+GLINT_INLINE F vsqrt(F x) {
+  F r;
+  for (int i = 0; i < LaneTraits<F>::n; ++i) r[i] = __builtin_sqrtf(x[i]);
   return r;
 }
-GLINT_INLINE I8 asInt(F8 x) {
-  I8 i;
+template <class F, class I = typename LaneTraits<F>::I>
+GLINT_INLINE I asInt(F x) {
+  I i;
   std::memcpy(&i, &x, sizeof i);
   return i;
 }
-GLINT_INLINE F8 asFloat(I8 i) {
-  F8 x;
+template <class F, class I>
+GLINT_INLINE F asFloat(I i) {
+  F x;
   std::memcpy(&x, &i, sizeof x);
   return x;
 }
 
+template <class F>
 struct V3 {
-  F8 x, y, z;
+  F x, y, z;
 };
-GLINT_INLINE F8 dot(const V3& a, const V3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }  // glm's order
-GLINT_INLINE V3 normalize(const V3& v) {  // glm: v * inversesqrt(dot(v, v))
-  const F8 s = 1.0f / vsqrt(dot(v, v));
+template <class F>
+GLINT_INLINE F dot(const V3<F>& a, const V3<F>& b) {
+  return (a.x * b.x + a.y * b.y) + a.z * b.z;  // glm's order
+}
+template <class F>
+GLINT_INLINE V3<F> normalize(const V3<F>& v) {  // glm: v * inversesqrt(dot(v, v))
+  const F s = 1.0f / vsqrt(dot(v, v));
   return {v.x * s, v.y * s, v.z * s};
+}
+template <class F>
+GLINT_INLINE V3<F> splat3(const glm::vec3& v) {
+  return {splat<F>(v.x), splat<F>(v.y), splat<F>(v.z)};
 }
 
 // log2(x) for normal x > 0: x = m 2^e with m in [sqrt(1/2), sqrt(2)), log2 m = (2 / ln 2)
 // atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172, by its series to s^9 (truncation below 4e-10).
-GLINT_INLINE F8 log2Positive(F8 x) {
-  const I8 bits = asInt(x);
-  I8 e = ((bits >> 23) & 0xff) - 127;
-  F8 m = asFloat((bits & 0x007fffff) | 0x3f800000);  // [1, 2)
-  const I8 big = m > 1.41421356f;
+template <class F>
+GLINT_INLINE F log2Positive(F x) {
+  using I = typename LaneTraits<F>::I;
+  const I bits = asInt(x);
+  I e = ((bits >> 23) & 0xff) - 127;
+  F m = asFloat<F>((bits & 0x007fffff) | 0x3f800000);  // [1, 2)
+  const I big = m > 1.41421356f;
   m = select(big, m * 0.5f, m);
   e = e + (big & 1);
-  const F8 s = (m - 1.0f) / (m + 1.0f);
-  const F8 s2 = s * s;
+  const F s = (m - 1.0f) / (m + 1.0f);
+  const F s2 = s * s;
   constexpr float c1 = 2.88539008177792681f;  // 2 / ln 2
-  const F8 series = s * (c1 + s2 * (c1 / 3.0f + s2 * (c1 / 5.0f + s2 * (c1 / 7.0f + s2 * (c1 / 9.0f)))));
-  return __builtin_convertvector(e, F8) + series;
+  const F series = s * (c1 + s2 * (c1 / 3.0f + s2 * (c1 / 5.0f + s2 * (c1 / 7.0f + s2 * (c1 / 9.0f)))));
+  return __builtin_convertvector(e, F) + series;
 }
 
 // 2^t: t = n + f with n = round(t), |f| <= 1/2; 2^f = e^g, g = f ln 2, by Taylor to g^7
 // (truncation below 6e-9); 2^n from the exponent bits. t is clamped to [-126, 126].
-GLINT_INLINE F8 exp2Clamped(F8 t) {
-  t = select(t < -126.0f, splat(-126.0f), t);
-  t = select(t > 126.0f, splat(126.0f), t);
-  const F8 n = (t + 12582912.0f) - 12582912.0f;  // round to nearest (1.5 * 2^23)
-  const F8 g = (t - n) * 0.693147180559945309f;
-  const F8 p =
+template <class F>
+GLINT_INLINE F exp2Clamped(F t) {
+  using I = typename LaneTraits<F>::I;
+  t = select(t < -126.0f, splat<F>(-126.0f), t);
+  t = select(t > 126.0f, splat<F>(126.0f), t);
+  const F n = (t + 12582912.0f) - 12582912.0f;  // round to nearest (1.5 * 2^23)
+  const F g = (t - n) * 0.693147180559945309f;
+  const F p =
       1.0f +
       g * (1.0f + g * (0.5f + g * (1.0f / 6.0f + g * (1.0f / 24.0f + g * (1.0f / 120.0f + g * (1.0f / 720.0f + g * (1.0f / 5040.0f)))))));
-  const I8 scale = (__builtin_convertvector(n, I8) + 127) << 23;
-  return p * asFloat(scale);
+  const I scale = (__builtin_convertvector(n, I) + 127) << 23;
+  return p * asFloat<F>(scale);
 }
 
 // powUnit(x, y) of lighting_model.cpp: x^0 = 1, also for x = 0; 0 for x <= 0 (or NaN).
-GLINT_INLINE F8 powUnit(F8 x, float y) {
-  if (y == 0.0f) return splat(1.0f);
-  const I8 positive = x > 0.0f;
-  const F8 safe = select(positive, x, splat(1.0f));
-  return select(positive, exp2Clamped(y * log2Positive(safe)), splat(0.0f));
+template <class F>
+GLINT_INLINE F powUnit(F x, float y) {
+  if (y == 0.0f) return splat<F>(1.0f);
+  const auto positive = x > 0.0f;
+  const F safe = select(positive, x, splat<F>(1.0f));
+  return select(positive, exp2Clamped(y * log2Positive(safe)), splat<F>(0.0f));
 }
 
-GLINT_INLINE F8 clamp01(F8 c) {  // glm::clamp(c, 0, 1) = min(max(c, 0), 1) with glm's comparisons
-  c = select(c < 0.0f, splat(0.0f), c);
-  return select(1.0f < c, splat(1.0f), c);
+template <class F>
+GLINT_INLINE F clamp01(F c) {  // glm::clamp(c, 0, 1) = min(max(c, 0), 1) with glm's comparisons
+  c = select(c < 0.0f, splat<F>(0.0f), c);
+  return select(1.0f < c, splat<F>(1.0f), c);
 }
 
-}  // namespace
-
-__attribute__((target_clones("avx2", "default"))) void shadeBatch(const LightingState& state, const PreparedMaterial& m,
-                                                                 const SurfaceBatch& in, ColorBatch& out) {
+// Lanes lane0 .. lane0 + LaneTraits<F>::n - 1 of the batch.
+template <class F>
+GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                             ColorBatch& out, int lane0) {
+  using I = typename LaneTraits<F>::I;
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
-  const V3 p{load(in.px), load(in.py), load(in.pz)};
-  const V3 n{load(in.nx), load(in.ny), load(in.nz)};
+  using V = V3<F>;
+  const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
+  const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
   // V: normalize(-pEye) for the local viewer, else (0, 0, 1).
-  const V3 v = state.model.localViewer ? normalize(V3{-p.x, -p.y, -p.z}) : V3{splat(0.0f), splat(0.0f), splat(1.0f)};
-  V3 primary{splat(m.sceneColor.x), splat(m.sceneColor.y), splat(m.sceneColor.z)};
-  V3 secondary{splat(0.0f), splat(0.0f), splat(0.0f)};
+  const V v = state.model.localViewer ? normalize(V{-p.x, -p.y, -p.z}) : splat3<F>(glm::vec3(0.0f, 0.0f, 1.0f));
+  V primary = splat3<F>(m.sceneColor);
+  V secondary = splat3<F>(glm::vec3(0.0f));
 
   for (std::size_t i = 0; i < state.lights.size(); ++i) {
     const EyeLight& l = state.lights[i];
     const LightProducts& prod = m.products[i];
-    V3 L;
-    F8 attSpot = splat(1.0f);
+    V L;
+    F attSpot = splat<F>(1.0f);
     if (l.directional) {
-      L = {splat(l.position.x), splat(l.position.y), splat(l.position.z)};
+      L = splat3<F>(l.position);
     } else {
-      const V3 d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
-      const F8 dist = vsqrt(dot(d, d));  // glm::length
+      const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
+      const F dist = vsqrt(dot(d, d));  // glm::length
       L = {d.x / dist, d.y / dist, d.z / dist};
       if (l.attenuated)  // eq. 2.2
         attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
     }
-    I8 inside = I8{} - 1;  // every lane
+    I inside = I{} - 1;  // every lane
     if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light
-      const V3 minusL{-L.x, -L.y, -L.z};
-      const V3 s{splat(l.spotDirection.x), splat(l.spotDirection.y), splat(l.spotDirection.z)};
-      const F8 t = dot(minusL, s);
+      const V minusL{-L.x, -L.y, -L.z};
+      const F t = dot(minusL, splat3<F>(l.spotDirection));
       inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
       attSpot = attSpot * powUnit(t, l.spotExponent);
     }
-    V3 c{splat(prod.ambient.x), splat(prod.ambient.y), splat(prod.ambient.z)};
-    const F8 nDotL = dot(n, L);
-    const I8 lit = nDotL > 0.0f;  // f_i
-    V3 cLit{c.x + nDotL * prod.diffuse.x, c.y + nDotL * prod.diffuse.y, c.z + nDotL * prod.diffuse.z};
-    F8 base;
+    V c = splat3<F>(prod.ambient);
+    const F nDotL = dot(n, L);
+    const I lit = nDotL > 0.0f;  // f_i
+    V cLit{c.x + nDotL * prod.diffuse.x, c.y + nDotL * prod.diffuse.y, c.z + nDotL * prod.diffuse.z};
+    F base;
     if (state.reflection == Reflection::BlinnPhong) {
-      V3 h;
+      V h;
       if (l.directional && !state.model.localViewer)
-        h = {splat(l.halfInfinite.x), splat(l.halfInfinite.y), splat(l.halfInfinite.z)};
+        h = splat3<F>(l.halfInfinite);
       else
-        h = normalize(V3{L.x + v.x, L.y + v.y, L.z + v.z});
+        h = normalize(V{L.x + v.x, L.y + v.y, L.z + v.z});
       base = dot(n, h);
     } else {
-      const F8 twoNDotL = 2.0f * nDotL;
-      const V3 r{twoNDotL * n.x - L.x, twoNDotL * n.y - L.y, twoNDotL * n.z - L.z};
+      const F twoNDotL = 2.0f * nDotL;
+      const V r{twoNDotL * n.x - L.x, twoNDotL * n.y - L.y, twoNDotL * n.z - L.z};
       base = dot(r, v);
     }
-    base = select(base > 0.0f, base, splat(0.0f));
-    const F8 power = powUnit(base, m.shininess);
-    const V3 spec{power * prod.specular.x, power * prod.specular.y, power * prod.specular.z};
+    base = select(base > 0.0f, base, splat<F>(0.0f));
+    const F power = powUnit(base, m.shininess);
+    const V spec{power * prod.specular.x, power * prod.specular.y, power * prod.specular.z};
     if (separate) {
-      const I8 add = lit & inside;
+      const I add = lit & inside;
       secondary = {select(add, secondary.x + attSpot * spec.x, secondary.x),
                    select(add, secondary.y + attSpot * spec.y, secondary.y),
                    select(add, secondary.z + attSpot * spec.z, secondary.z)};
@@ -159,11 +205,33 @@ __attribute__((target_clones("avx2", "default"))) void shadeBatch(const Lighting
   }
 
   // combine(): clamp01(clamp01(primary) + clamp01(secondary)), alpha the material's.
-  store(out.r, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
-  store(out.g, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
-  store(out.b, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
+  store(out.r + lane0, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
+  store(out.g + lane0, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
+  store(out.b + lane0, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
   const float alpha = m.alpha < 0.0f ? 0.0f : (1.0f < m.alpha ? 1.0f : m.alpha);
-  store(out.a, splat(alpha));
+  store(out.a + lane0, splat<F>(alpha));
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) void detail::shadeBatchAvx2(const LightingState& state, const PreparedMaterial& m,
+                                               const SurfaceBatch& in, ColorBatch& out) {
+  shadeLanes<F8>(state, m, in, out, 0);
+}
+
+void detail::shadeBatchSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                            ColorBatch& out) {
+  shadeLanes<F4>(state, m, in, out, 0);
+  shadeLanes<F4>(state, m, in, out, 4);
+}
+
+bool detail::haveAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+
+void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out) {
+  (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out);
 }
 
 }  // namespace glint

@@ -24,4 +24,14 @@ struct ColorBatch {
 
 void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out);
 
+namespace detail {
+// The two paths shadeBatch chooses between (AVX2: 8 lanes; SSE2: two halves of 4), exposed so
+// that the tests can hold them to the same bits.
+void shadeBatchAvx2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
+                    ColorBatch& out);
+void shadeBatchSse2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
+                    ColorBatch& out);
+bool haveAvx2();
+}  // namespace detail
+
 }  // namespace glint

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace glint {
@@ -65,6 +66,15 @@ TEST(LightingBatch, EveryLaneIsShadeOfItsPoint) {
       }
       ColorBatch out;
       shadeBatch(state, pm, in, out);
+      // Both paths, the same bits: an image does not depend on the CPU it was rendered on.
+      ColorBatch sse2;
+      detail::shadeBatchSse2(state, pm, in, sse2);
+      ASSERT_EQ(std::memcmp(&sse2, &out, sizeof out), 0) << "config " << config << " batch " << batch;
+      if (detail::haveAvx2()) {
+        ColorBatch avx2;
+        detail::shadeBatchAvx2(state, pm, in, avx2);
+        ASSERT_EQ(std::memcmp(&avx2, &out, sizeof out), 0) << "config " << config << " batch " << batch;
+      }
       for (int j = 0; j < kBatch; ++j) {
         const glm::vec4 want = combine(shade(state, pm, p[j], n[j]));
         const glm::vec4 got{out.r[j], out.g[j], out.b[j], out.a[j]};
