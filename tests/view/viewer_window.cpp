@@ -287,6 +287,22 @@ TEST_F(ViewerWindow, ReloadsTheSceneFileWhenItChanges) {
   EXPECT_EQ(viewer->wait(20s), 0);
 }
 
+TEST_F(ViewerWindow, DefaultSceneLargerThanTheScreenIsShownScaled) {
+  // No scene file: the embedded default scene, whose image is larger than this 640x480 screen.
+  viewer = std::make_unique<ViewerProcess>(xvfb->display(), std::vector<std::string>{"--screenshot-dir", shots.string()},
+                                           dir / "stderr.txt");
+  viewer->waitLine("glint view: ready", 60s);
+  window = x->findWindow("glint view - default scene", 10s);
+  const Scene scene = defaultScene();
+  EXPECT_LE(window.width, 640);
+  EXPECT_LE(window.height, 480);
+  EXPECT_NEAR(double(window.width) / window.height, double(scene.image.width) / scene.image.height, 0.02);
+  x->moveTo(window.x + window.width / 2, window.y + window.height / 2);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(scene))) << "screenshots keep the image size";
+  x->key("q");
+  EXPECT_EQ(viewer->wait(20s), 0);
+}
+
 TEST_F(ViewerWindow, ReloadsWhenAModelFileItImportsChanges) {
   // A scene drawing an OBJ beside the file: editing the OBJ alone reloads it.
   const char* tetra = "v 0 1 0\nv -1 -0.6 0.6\nv 1 -0.6 0.6\nv 0 -0.6 -1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
