@@ -2,8 +2,12 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <string_view>
 
@@ -23,6 +27,37 @@ inline std::filesystem::path freshDir() {
 inline void writeFile(const std::filesystem::path& path, std::string_view text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
+}
+
+inline std::string readFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A shell command's exit status (-1 when it did not exit normally) and what it wrote.
+struct CommandResult {
+  int code = -1;
+  std::string out, err;
+};
+
+// `s` as one word for the shell, in single quotes.
+inline std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs `command` through the shell with stdout and stderr redirected to the two files, then
+// reads them.
+inline CommandResult runShell(const std::string& command, const std::filesystem::path& outFile,
+                              const std::filesystem::path& errFile) {
+  const std::string cmd = command + " >" + shellQuote(outFile.string()) + " 2>" + shellQuote(errFile.string());
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = readFile(outFile);
+  r.err = readFile(errFile);
+  return r;
 }
 
 }  // namespace glint::testing

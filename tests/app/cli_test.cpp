@@ -6,12 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
+#include "../test_util.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -25,15 +24,8 @@ namespace fs = std::filesystem;
 
 const fs::path kSourceDir = GLINT_SOURCE_DIR;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using Result = ::glint::testing::CommandResult;
+using ::glint::testing::readFile;
 
 void writeFile(const fs::path& path, std::string_view text) {
   std::ofstream out(path, std::ios::binary);
@@ -41,11 +33,7 @@ void writeFile(const fs::path& path, std::string_view text) {
   ASSERT_TRUE(out.good()) << path;
 }
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+std::string quote(const std::string& s) { return ::glint::testing::shellQuote(s); }
 
 // Names of the entries in a directory, sorted.
 std::set<std::string> listDir(const fs::path& dir) {
@@ -67,17 +55,12 @@ protected:
   }
 
   // Runs `glint <args>` with the work directory as the current directory; stdout and stderr are
-  // captured outside it, so the work directory holds only what glint wrote.
-  Result glint(const std::string& args) const {
-    const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
-    std::string cmd = "cd " + quote(work_.string()) + " && " + quote(GLINT_BINARY) + " " + args + " >" + quote(out.string()) +
-                      " 2>" + quote(err.string()) + " </dev/null";
-    int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readFile(out);
-    r.err = readFile(err);
-    return r;
+  // captured outside it, so the work directory holds only what glint wrote. `env` is prepended
+  // (e.g. "env -u DISPLAY").
+  Result glint(const std::string& args, const std::string& env = "") const {
+    const std::string cmd = "cd " + quote(work_.string()) + " && " + env + (env.empty() ? "" : " ") + quote(GLINT_BINARY) +
+                            " " + args + " </dev/null";
+    return ::glint::testing::runShell(cmd, root_ / "stdout.txt", root_ / "stderr.txt");
   }
 
   // A scene file in the work directory; returns its name (relative to the work directory).
@@ -321,13 +304,8 @@ TEST_F(Cli, SuccessfulRenderReplacesTheFileAndLeavesNoTempFile) {
 
 TEST_F(Cli, ViewWithoutADisplayExits1WithOneLine) {
   const std::string name = scene("small.json", kSmallScene);
-  Result r;  // run without DISPLAY and WAYLAND_DISPLAY, whatever the environment has
-  std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + quote(GLINT_BINARY) + " view " + quote((work_ / name).string()) +
-                    " >" + quote((root_ / "out.txt").string()) + " 2>" + quote((root_ / "err.txt").string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = readFile(root_ / "out.txt");
-  r.err = readFile(root_ / "err.txt");
+  // Without DISPLAY and WAYLAND_DISPLAY, whatever the environment has.
+  const Result r = glint("view " + name, "env -u DISPLAY -u WAYLAND_DISPLAY");
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(OneErrorLine(r));
   EXPECT_NE(r.err.find("view: cannot open a window: "), std::string::npos) << r.err;

@@ -8,10 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <fstream>
-#include <iterator>
 #include <regex>
 
 namespace glint::gltest {
@@ -19,27 +15,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using Result = ::glint::testing::CommandResult;
+using ::glint::testing::readFile;
 
 class GlCli : public ::testing::Test {
 protected:
-  void SetUp() override { work_ = glint::testing::freshDir(); }
+  void SetUp() override { work_ = ::glint::testing::freshDir(); }
   // Runs glint with `args` in the work directory; `env` is prepended (VAR=value ...).
   Result glint(const std::string& args, const std::string& env = "") {
-    const std::string cmd = "cd '" + work_.string() + "' && " + env + " '" + GLINT_BINARY + "' " + args + " > out.txt 2> err.txt";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readFile(work_ / "out.txt");
-    r.err = readFile(work_ / "err.txt");
+    const std::string cmd = "cd '" + work_.string() + "' && " + env + " '" + GLINT_BINARY + "' " + args;
+    const Result r = ::glint::testing::runShell(cmd, work_ / "out.txt", work_ / "err.txt");
     fs::remove(work_ / "out.txt");
     fs::remove(work_ / "err.txt");
     return r;
