@@ -341,15 +341,28 @@ private:
   }
 
   // Loads the scene and notes the files to watch: the scene file and the model files it imported
-  // (an OBJ's MTL files and a glTF's buffers are read through those and not watched).
+  // (an OBJ's MTL files and a glTF's buffers are read through those and not watched). Files
+  // already watched keep the stamps reloadIfChanged took before this read, so an edit made while
+  // loading still triggers the next reload; only newly named model files are stamped after it.
   Scene load() {
+    std::vector<std::pair<std::filesystem::path, FileStamp>> before = watched_;
+    if (before.empty() && !options_.scenePath.empty()) {
+      before.push_back({options_.scenePath, {}});
+      stamp(options_.scenePath, before.back().second);
+    }
     ImportReport report;
     Scene scene = options_.load(&report);
+    auto stampOf = [&](const std::filesystem::path& path) {
+      for (const auto& [p, st] : before)
+        if (p == path) return st;
+      FileStamp st;
+      stamp(path, st);
+      return st;
+    };
     watched_.clear();
     if (!options_.scenePath.empty()) {
-      watched_.push_back({options_.scenePath, {}});
-      for (const ImportReport::File& f : report.files) watched_.push_back({f.path, {}});
-      for (auto& [path, st] : watched_) stamp(path, st);
+      watched_.push_back({options_.scenePath, stampOf(options_.scenePath)});
+      for (const ImportReport::File& f : report.files) watched_.push_back({f.path, stampOf(f.path)});
     }
     return scene;
   }
