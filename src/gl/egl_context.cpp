@@ -59,6 +59,22 @@ bool initialize(EGLDisplay d) {
   return d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor);
 }
 
+// Mesa's surfaceless display, initialized; EGL_NO_DISPLAY with the reason in `why` otherwise.
+EGLDisplay surfacelessDisplay(std::string& why) {
+  const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);  // null without client extensions
+  auto getPlatformDisplay =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (!getPlatformDisplay || !inList(clientExt, "EGL_EXT_platform_base") ||
+      !inList(clientExt, "EGL_MESA_platform_surfaceless")) {
+    why = "EGL_MESA_platform_surfaceless not supported";
+    return EGL_NO_DISPLAY;
+  }
+  EGLDisplay d = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (initialize(d)) return d;
+  why = eglErrorName(eglGetError());
+  return EGL_NO_DISPLAY;
+}
+
 Display openDisplay() {
   Display out;
   std::string tried;
@@ -93,29 +109,25 @@ Display openDisplay() {
   };
 
   // 1. Mesa's surfaceless platform.
-  if (platforms && inList(clientExt, "EGL_MESA_platform_surfaceless")) {
-    EGLDisplay d = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (initialize(d)) {
-      // A software driver while a hardware EGL device exists (e.g. NVIDIA's, which Mesa cannot
-      // drive): prefer the device, unless software rendering was asked for.
-      bool isSoftware = false;
-      if (inList(eglQueryString(d, EGL_EXTENSIONS), "EGL_MESA_query_driver")) {
-        using GetDriverName = const char* (*)(EGLDisplay);
-        auto name = reinterpret_cast<GetDriverName>(eglGetProcAddress("eglGetDisplayDriverName"));
-        const char* driver = name ? name(d) : nullptr;
-        isSoftware = driver && (std::strcmp(driver, "swrast") == 0 || std::strcmp(driver, "kms_swrast") == 0);
-      }
-      const char* forceSoftware = std::getenv("LIBGL_ALWAYS_SOFTWARE");
-      if (isSoftware && !hardware.empty() && !(forceSoftware && *forceSoftware && std::strcmp(forceSoftware, "0") != 0)) {
-        for (EGLDeviceEXT dev : hardware)
-          if (EGLDisplay hd = tryDevice(dev); hd != EGL_NO_DISPLAY) return {hd, "device", ""};
-      }
-      return {d, "surfaceless", ""};
+  std::string why;
+  if (EGLDisplay d = surfacelessDisplay(why); d != EGL_NO_DISPLAY) {
+    // A software driver while a hardware EGL device exists (e.g. NVIDIA's, which Mesa cannot
+    // drive): prefer the device, unless software rendering was asked for.
+    bool isSoftware = false;
+    if (inList(eglQueryString(d, EGL_EXTENSIONS), "EGL_MESA_query_driver")) {
+      using GetDriverName = const char* (*)(EGLDisplay);
+      auto name = reinterpret_cast<GetDriverName>(eglGetProcAddress("eglGetDisplayDriverName"));
+      const char* driver = name ? name(d) : nullptr;
+      isSoftware = driver && (std::strcmp(driver, "swrast") == 0 || std::strcmp(driver, "kms_swrast") == 0);
     }
-    note("surfaceless: " + eglErrorName(eglGetError()));
-  } else {
-    note("surfaceless: EGL_MESA_platform_surfaceless not supported");
+    const char* forceSoftware = std::getenv("LIBGL_ALWAYS_SOFTWARE");
+    if (isSoftware && !hardware.empty() && !(forceSoftware && *forceSoftware && std::strcmp(forceSoftware, "0") != 0)) {
+      for (EGLDeviceEXT dev : hardware)
+        if (EGLDisplay hd = tryDevice(dev); hd != EGL_NO_DISPLAY) return {hd, "device", ""};
+    }
+    return {d, "surfaceless", ""};
   }
+  note("surfaceless: " + why);
   // 2. EGL devices.
   if (hardware.empty() && software.empty()) note("device: no EGL_EXT_platform_device devices");
   for (auto* list : {&hardware, &software})
@@ -131,21 +143,10 @@ Display openDisplay() {
 
 // Mesa's surfaceless platform alone, whatever else the machine has.
 Display openSurfaceless() {
-  Display out;
-  const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  auto getPlatformDisplay =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (!getPlatformDisplay || !inList(clientExt, "EGL_EXT_platform_base") ||
-      !inList(clientExt, "EGL_MESA_platform_surfaceless")) {
-    out.error = "EGL_MESA_platform_surfaceless is not available (on Debian install libegl-mesa0 libgl1-mesa-dri)";
-    return out;
-  }
-  EGLDisplay d = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (!initialize(d)) {
-    out.error = "the EGL surfaceless display could not be initialized (" + eglErrorName(eglGetError()) + ")";
-    return out;
-  }
-  return {d, "surfaceless", ""};
+  std::string why;
+  if (EGLDisplay d = surfacelessDisplay(why); d != EGL_NO_DISPLAY) return {d, "surfaceless", ""};
+  return {EGL_NO_DISPLAY, "", "the EGL surfaceless display could not be opened (" + why +
+                                  "); on Debian install libegl-mesa0 libgl1-mesa-dri"};
 }
 
 const Display& sharedDisplay(DisplayChoice choice) {
