@@ -327,5 +327,23 @@ TEST_F(ViewerWindow, ReloadsWhenAModelFileItImportsChanges) {
   EXPECT_EQ(viewer->wait(20s), 0);
 }
 
+TEST(ViewerWithoutGlx, ExitsWithOneErrorLine) {
+  // A display without the GLX extension: no OpenGL window can be had.
+  const fs::path dir = testing::freshDir();
+  testing::writeFile(dir / "scene.json", kScene);
+  std::unique_ptr<Xvfb> xvfb;
+  try {
+    xvfb = std::make_unique<Xvfb>(640, 480, dir / "xvfb.log", std::vector<std::string>{"-extension", "GLX"});
+  } catch (const std::exception& e) {
+    FAIL() << e.what();
+  }
+  ViewerProcess viewer(xvfb->display(), {(dir / "scene.json").string()}, dir / "stderr.txt");
+  EXPECT_EQ(viewer.wait(30s), 1);
+  const std::string err = viewer.stderrText();
+  EXPECT_EQ(err.rfind("glint: error: view: cannot open a window", 0), 0u) << err;
+  EXPECT_NE(err.find("GLX"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
 }  // namespace
 }  // namespace glint

@@ -49,7 +49,7 @@ void killAndReap(int pid) {
 
 }  // namespace
 
-Xvfb::Xvfb(int width, int height, const std::filesystem::path& log) {
+Xvfb::Xvfb(int width, int height, const std::filesystem::path& log, const std::vector<std::string>& extra) {
   const char* candidates[] = {"/usr/bin/Xvfb", "/usr/local/bin/Xvfb"};
   std::string binary;
   for (const char* c : candidates)
@@ -67,8 +67,12 @@ Xvfb::Xvfb(int width, int height, const std::filesystem::path& log) {
       ::dup2(logFd, 1);
       ::dup2(logFd, 2);
     }
-    ::execl(binary.c_str(), binary.c_str(), "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten", "tcp",
-            "-noreset", static_cast<char*>(nullptr));
+    std::vector<std::string> args = {binary, "-displayfd", fd, "-screen", "0", screen, "-nolisten", "tcp", "-noreset"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(binary.c_str(), argv.data());
     ::_exit(127);
   }
   ::close(fds[1]);

@@ -18,7 +18,8 @@ using namespace std::chrono_literals;
 // std::runtime_error when Xvfb is missing or does not start.
 class Xvfb {
 public:
-  Xvfb(int width, int height, const std::filesystem::path& log);
+  // `extra`: more server arguments, e.g. {"-extension", "GLX"} for a server without GLX.
+  Xvfb(int width, int height, const std::filesystem::path& log, const std::vector<std::string>& extra = {});
   ~Xvfb();
   Xvfb(const Xvfb&) = delete;
   Xvfb& operator=(const Xvfb&) = delete;
