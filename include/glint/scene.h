@@ -15,6 +15,7 @@ enum class Reflection { BlinnPhong, Phong };
 enum class Cull { None, Back, Front };
 enum class ColorControl { Single, SeparateSpecular };
 enum class Encoding { Linear, Srgb };
+enum class ExrPixels { Half, Float };
 enum class Projection { Perspective, Orthographic };
 enum class LightFrame { Eye, World };
 
@@ -110,7 +111,9 @@ struct ImageSettings {
   int width = 512;
   int height = 512;
   glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
-  Encoding encoding = Encoding::Linear;
+  Encoding encoding = Encoding::Linear;  // the transfer function of 8-bit outputs (PNG)
+  float exposure = 1.0f;                 // linear multiplier applied at output, before encoding
+  ExrPixels exr = ExrPixels::Half;       // pixel type of .exr outputs (linear, exposure applied)
 };
 
 struct RenderSettings {
