@@ -48,23 +48,27 @@ add_custom_command(
   DEPENDS ${GLINT_DEFAULT_SCENE} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
 
 add_library(glint_lib STATIC
+  src/core/compare.cpp
   src/core/error.cpp
+  src/core/film.cpp
   src/core/image.cpp
   src/core/parallel.cpp
   src/scene/camera.cpp
   src/scene/shapes.cpp
   src/scene/teapot.cpp
+  src/shading/frame.cpp
   src/shading/lighting_model.cpp
   src/shading/lighting_batch.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
+  src/io/json_models.cpp
+  src/io/json_reader.cpp
   src/io/json_scene.cpp
+  src/io/json_shapes.cpp
   src/io/obj.cpp
   src/io/gltf.cpp
   src/io/gltf_mapping.cpp
   src/io/png.cpp
-  src/app/compare.cpp
-  src/view/view_state.cpp
   ${GLINT_EMBED_CPP})
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json
@@ -90,13 +94,23 @@ target_link_libraries(glint_gl PUBLIC glint_lib OpenGL::OpenGL OpenGL::EGL PRIVA
 
 # glint view: the interactive viewer (a GLFW window drawing through the gl backend's programs).
 find_package(glfw3 3.3 REQUIRED)
+# What each key and drag does to a scene (pure, unit-tested in glint_tests), then the window.
+add_library(glint_view_state STATIC src/view/view_state.cpp)
+target_include_directories(glint_view_state PUBLIC include PRIVATE src)
+target_link_libraries(glint_view_state PUBLIC glint_lib)
 add_library(glint_view STATIC src/view/viewer.cpp)
 target_include_directories(glint_view PUBLIC include PRIVATE src)
 target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb)
-target_link_libraries(glint_view PUBLIC glint_gl PRIVATE glfw)
+target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw)
+
+# Every backend by name (include/glint/renderer.h): the one dispatch of the CLI and the tests.
+add_library(glint_render STATIC src/render/renderer.cpp)
+target_include_directories(glint_render PUBLIC include PRIVATE src)
+target_link_libraries(glint_render PUBLIC glint_lib glint_gl)
+target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)
 
 add_executable(glint src/app/main.cpp)
-target_link_libraries(glint PRIVATE glint_lib glint_gl glint_view CLI11::CLI11)
+target_link_libraries(glint PRIVATE glint_render glint_view CLI11::CLI11)
 target_include_directories(glint PRIVATE src)
 
 if(GLINT_BUILD_TESTS)

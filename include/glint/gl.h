@@ -2,7 +2,9 @@
 // llvmpipe without a GPU, the vendor driver where one exists), with GLSL generated from the
 // scene's lighting state; and the export of those shaders for use in other programs.
 #pragma once
+#include <glint/film.h>
 #include <glint/image.h>
+#include <glint/renderer.h>
 #include <glint/scene.h>
 
 #include <filesystem>
@@ -19,16 +21,21 @@ Image renderGl(const Scene& scene);
 
 // The GL renderer keeping its context, programs and buffers between frames. The scene is copied;
 // its meshes are shared. llvmpipe's thread count follows LP_NUM_THREADS at the first construction.
-class GlRenderer {
+class GlRenderer final : public Renderer {
 public:
   explicit GlRenderer(const Scene& scene);
-  ~GlRenderer();
+  ~GlRenderer() override;
   GlRenderer(const GlRenderer&) = delete;
   GlRenderer& operator=(const GlRenderer&) = delete;
 
   // One frame into `out` (resized to the image size): clear, draw every object, glFinish,
-  // glReadPixels, rows flipped to top-row-first.
-  void render(Image& out);
+  // glReadPixels, rows flipped to top-row-first. The shaders encode (linear or sRGB) into the
+  // 8-bit framebuffer, so image.exposure is applied only to the film below.
+  void render(Image& out) override;
+  // The framebuffer's values decoded exactly (decode() in film.h): encoding the film with
+  // exposure 1 gives render(Image&)'s bytes; values are those of the 8-bit framebuffer.
+  void render(Film& film) override;
+  std::string description() const override;  // backend=gl renderer="..." platform=...
   std::string renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
   std::string platform() const;  // the EGL platform used: "surfaceless", "device" or "default"
 

@@ -2,7 +2,6 @@
 #pragma once
 #include <glint/image.h>
 #include <glint/scene.h>
-#include <glint/shapes.h>
 #include <cstdint>
 #include <filesystem>
 #include <memory>

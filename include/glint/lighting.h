@@ -3,6 +3,7 @@
 #pragma once
 #include <glint/scene.h>
 #include <glm/glm.hpp>
+#include <span>
 #include <vector>
 
 namespace glint {
@@ -57,8 +58,31 @@ struct PreparedMaterial {
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);
 
-// Lights a surface point: pEye the eye-space position, nEye the unit eye-space normal (already
-// flipped for back faces under two-sided lighting).
+// The unclamped sums of eq. 2.1 at one surface point, before any clamping: `primary` is
+// emission + scene ambient + each light's att*spot*(ambient + diffuse [+ specular]); `secondary`
+// each light's att*spot*specular when the colour control is separate specular, else zero.
+struct LightSum {
+  glm::vec3 primary{0.0f};
+  glm::vec3 secondary{0.0f};
+  float alpha = 1.0f;  // the material's diffuse alpha, unclamped
+};
+
+// The core of the lighting equation, for every backend: pEye the eye-space point, nEye the unit
+// normal facing the viewer's side (flipped for back faces under two-sided lighting), vEye the
+// unit vector from the point towards the viewer along which it is seen (any direction: -pEye
+// normalized, GL's (0,0,1), or back along a reflected ray), and `visibility` one factor in [0, 1]
+// per state.lights (empty: every light fully visible) scaling that light's diffuse and specular
+// terms: a blocked light (0) leaves only its ambient term, as a shadow does. Spot cones and
+// attenuation act on all three terms, as in eq. 2.1.
+LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
+                        const glm::vec3& nEye, const glm::vec3& vEye, std::span<const float> visibility = {});
+
+// OpenGL's V (§2.14.1): the unit vector from pEye to the eye under a local viewer, (0, 0, 1) under
+// the infinite one.
+glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye);
+
+// Lights a surface point as OpenGL does (the raster and gl paths): shadeUnclamped with
+// viewVector and every light visible, each colour clamped to [0, 1].
 LitColor shade(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
                const glm::vec3& nEye);
 

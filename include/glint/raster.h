@@ -1,32 +1,33 @@
-// The software rasterizer backend: Image rasterize(scene, options).
+// The software rasterizer backend.
 #pragma once
+#include <glint/film.h>
 #include <glint/image.h>
+#include <glint/renderer.h>
 #include <glint/scene.h>
 
-#include <functional>
 #include <memory>
 
 namespace glint {
 
-struct RasterOptions {
-  int threads = 0;  // 0: all hardware threads. The output does not depend on this.
-  // Called from worker threads with the fraction of tiles done; must be thread-safe.
-  std::function<void(double)> progress;
-};
+using RasterOptions = RenderOptions;
 
+// One frame of the scene's view.
 Image rasterize(const Scene& scene, const RasterOptions& options = {});
 
-// The same renderer, keeping its buffers between frames (for benchmarks and viewers).
-// The scene is copied; its meshes are shared.
-class RasterRenderer {
+// The rasterizer keeping its buffers between frames (for benchmarks and viewers). The scene is
+// copied; its meshes are shared. A view other than the scene's (a light's, for a shadow-map pass)
+// renders the scene's objects and lights from there into a target of the view's size.
+class RasterRenderer final : public Renderer {
 public:
-  RasterRenderer(const Scene& scene, const RasterOptions& options);
-  ~RasterRenderer();
+  RasterRenderer(const Scene& scene, const RasterOptions& options = {});
+  RasterRenderer(const Scene& scene, const View& view, const RasterOptions& options = {});
+  ~RasterRenderer() override;
   RasterRenderer(const RasterRenderer&) = delete;
   RasterRenderer& operator=(const RasterRenderer&) = delete;
 
-  // Renders one frame into `out` (resized to the scene's image size).
-  void render(Image& out);
+  void render(Film& film) override;
+  void render(Image& out) override;  // resized to the view's size
+  std::string description() const override;
 
 private:
   struct Impl;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace glint {
@@ -19,7 +20,31 @@ enum class ExrPixels { Half, Float };
 enum class Projection { Perspective, Orthographic };
 enum class LightFrame { Eye, World };
 
-// glMaterial state (OpenGL 2.1 Table 6.8 defaults).
+// A texture a material refers to (used by the physically based backends of later issues): the
+// image's file, or "FILE#images/N" for an image embedded in a model file; empty: none.
+struct TextureRef {
+  std::string source;
+  int texCoord = 0;  // which TEXCOORD_n set
+  bool empty() const { return source.empty(); }
+};
+
+// glTF 2.0's metallic-roughness material (glTF 2.0 spec §3.9.2): what physically based backends
+// shade with. Importers also derive the GL terms of Material from it (docs/scene-format.md#gltf).
+struct PbrMaterial {
+  glm::vec4 baseColor{1.0f};   // linear RGBA
+  float metallic = 1.0f;       // [0, 1]
+  float roughness = 1.0f;      // [0, 1], perceptual (alpha = roughness^2)
+  glm::vec3 emissive{0.0f};    // emitted radiance, linear RGB (emissiveStrength applied)
+  float normalScale = 1.0f;
+  float occlusionStrength = 1.0f;
+  TextureRef baseColorTexture, metallicRoughnessTexture, normalTexture, occlusionTexture, emissiveTexture;
+};
+
+// How light leaves a surface. The GL terms are glMaterial's state (OpenGL 2.1 Table 6.8
+// defaults), used by every backend's local lighting. The optics are what ray backends add:
+// a perfect mirror weighted per channel by `reflective`, a perfect refraction weighted by
+// `transmissive` with index `ior`. `pbr` describes the surface physically when a model gave it.
+// `emission` makes an object a light source for the global-illumination backends.
 struct Material {
   glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1.0f};
   glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f};
@@ -27,15 +52,13 @@ struct Material {
   glm::vec4 emission{0.0f, 0.0f, 0.0f, 1.0f};
   float shininess = 0.0f;  // [0, 128]
 
-  // Not part of the fixed-function lighting state; kept for the ray tracer and PBR backends.
-  float ior = 1.0f;   // index of refraction (MTL Ni, glTF KHR_materials_ior)
-  int illum = 2;      // MTL illumination model (3 mirror, 4/6/7 refraction)
-  struct Pbr {        // glTF 2.0 metallic-roughness, when the material came from glTF
-    glm::vec4 baseColor{1.0f};
-    float metallic = 1.0f;
-    float roughness = 1.0f;
-  };
-  std::optional<Pbr> pbr;
+  glm::vec3 reflective{0.0f};    // [0, 1] per channel: mirror weight
+  glm::vec3 transmissive{0.0f};  // [0, 1] per channel: refracted weight
+  float ior = 1.0f;              // index of refraction (>= 1; 1: no bending)
+
+  std::optional<PbrMaterial> pbr;
+
+  bool emits() const { return emission.r > 0.0f || emission.g > 0.0f || emission.b > 0.0f; }
 };
 
 // glLight state. Position and spot direction are given in `frame`, then `transform` (the
@@ -52,6 +75,9 @@ struct Light {
   float spotExponent = 0.0f;  // [0, 128]
   float spotCutoff = 180.0f;  // [0, 90] or 180
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // constant, linear, quadratic; each >= 0
+  // > 0: a spherical area light of this radius around `position` (positional lights only), for
+  // the ray backends' soft shadows. The raster and gl backends light from its centre.
+  float radius = 0.0f;
 };
 
 // glLightModel state.
@@ -78,6 +104,23 @@ struct Camera {
   glm::mat4 clipFromEye(int width, int height) const;
 };
 
+enum class SphereBase { Tetrahedron, Icosahedron };
+// Where the normals of a shape's triangles come from: the shape's own (the exact sphere's), each
+// triangle's face normal, or smoothNormals (shapes.h) at a crease angle.
+enum class ShapeNormals { Vertex, Face, Averaged };
+constexpr float kDefaultCreaseAngle = 60.0f;  // degrees; smoothNormals' default for "averaged"
+
+// An exact sphere in object coordinates: ray backends intersect it as it is; the backends that
+// draw triangles draw tessellate(sphere) (shapes.h), made from the fields below.
+struct Sphere {
+  glm::vec3 center{0.0f};
+  float radius = 1.0f;
+  int subdivisions = 4;  // recursive subdivisions of the base solid
+  SphereBase base = SphereBase::Tetrahedron;
+  ShapeNormals normals = ShapeNormals::Vertex;
+  float creaseAngle = kDefaultCreaseAngle;  // for ShapeNormals::Averaged
+};
+
 // Triangles as an indexed list: 3 indices per triangle, counter-clockwise front faces.
 // normals[i] belongs to positions[i].
 //
@@ -98,7 +141,8 @@ struct Mesh {
 
 struct Object {
   std::string name;                       // for messages and `glint info`
-  std::shared_ptr<const Mesh> mesh;
+  std::optional<Sphere> sphere;           // the exact shape, when the object is a sphere
+  std::shared_ptr<const Mesh> mesh;       // the triangles (for a sphere: tessellate(*sphere))
   Material material;                      // front (and back unless backMaterial is set)
   std::optional<Material> backMaterial;
   bool useMeshMaterials = false;          // light with the mesh's own materials (front and back)
@@ -116,10 +160,29 @@ struct ImageSettings {
   ExrPixels exr = ExrPixels::Half;       // pixel type of .exr outputs (linear, exposure applied)
 };
 
+// The backends (renderer.h makes one by name). Later: trace, path, radiosity.
+enum class Backend { Raster, Gl };
+
+// render.raster: the software rasterizer's settings.
+struct RasterSettings {
+  int threads = 0;  // 0: all hardware threads (--threads overrides). The image does not depend on it.
+};
+
+// render.gl: the OpenGL backend's settings.
+enum class GlDisplay { Best, Mesa };
+struct GlSettings {
+  // best: a GPU's driver where one exists, else Mesa (llvmpipe); mesa: Mesa's surfaceless
+  // platform only, the same renderer on every machine.
+  GlDisplay display = GlDisplay::Best;
+};
+
 struct RenderSettings {
+  Backend backend = Backend::Raster;
   Shading shading = Shading::Gouraud;
   Reflection reflection = Reflection::BlinnPhong;
   Cull cull = Cull::None;
+  RasterSettings raster;
+  GlSettings gl;
 };
 
 struct Scene {
@@ -133,5 +196,40 @@ struct Scene {
 
   std::size_t triangleCount() const;
 };
+
+// What a renderer draws into: a camera and a target size (the scene's camera and image size, or a
+// light's view for a shadow-map pass).
+struct View {
+  Camera camera;
+  int width = 512, height = 512;
+};
+View sceneView(const Scene& scene);
+
+// The one spelling of each setting's names, for the scene format, the CLI and the viewer.
+template <class E>
+struct NamedValue {
+  const char* name;
+  E value;
+};
+inline constexpr NamedValue<Shading> kShadingNames[] = {
+    {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
+inline constexpr NamedValue<Reflection> kReflectionNames[] = {
+    {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}};
+inline constexpr NamedValue<Backend> kBackendNames[] = {{"raster", Backend::Raster}, {"gl", Backend::Gl}};
+const char* nameOf(Shading shading);
+const char* nameOf(Reflection reflection);
+const char* nameOf(Backend backend);
+template <class E, std::size_t N>
+std::optional<E> valueNamed(const NamedValue<E> (&names)[N], std::string_view name) {
+  for (const NamedValue<E>& n : names)
+    if (name == n.name) return n.value;
+  return std::nullopt;
+}
+template <class E, std::size_t N>
+std::vector<std::string> namesOf(const NamedValue<E> (&names)[N]) {
+  std::vector<std::string> out;
+  for (const NamedValue<E>& n : names) out.emplace_back(n.name);
+  return out;
+}
 
 }  // namespace glint

@@ -4,7 +4,6 @@
 
 namespace glint {
 
-enum class SphereBase { Tetrahedron, Icosahedron };
 enum class SphereNormals { Vertex, Face };
 
 constexpr int kMaxSphereSubdivisions = 10;
@@ -12,6 +11,13 @@ constexpr int kMaxSphereSubdivisions = 10;
 // The classic recursive subdivision of a tetrahedron (or icosahedron) onto the unit sphere,
 // scaled by radius. Vertex normals are the true sphere normals; face normals the triangle's.
 Mesh makeSphere(float radius, int subdivisions, SphereBase base, SphereNormals normals);
+
+// The triangles of an exact sphere for the backends that draw triangles: makeSphere at the
+// sphere's subdivision and base, moved to its centre, with its normals (Vertex: the true sphere
+// normals; Face: the subdivision's face normals; Averaged: smoothNormals at the crease angle).
+// The one function every triangle backend's sphere comes from.
+Mesh tessellate(const Sphere& sphere);
+std::uint64_t sphereTriangles(int subdivisions, SphereBase base);  // before any is built
 
 // A grid of size.x by size.y in the x-y plane, centred at the origin, facing +z, with
 // segments x segments cells of two triangles each (vertices for Gouraud spotlights to light).
@@ -23,7 +29,6 @@ Mesh makeTorus(float majorRadius, float minorRadius, int wraps, int segments);
 
 constexpr int kMaxShapeSegments = 65536;  // cylinder and cone segments around the axis
 constexpr int kMaxTeapotLevel = 256;      // 32 * 2 * 256^2 = 4,194,304 triangles, as a sphere at 10
-constexpr float kDefaultCreaseAngle = 60.0f;  // degrees; smoothNormals' default for "averaged"
 
 // An axis-aligned box centred at the origin with edge lengths `size`: 6 faces of 4 unshared
 // vertices carrying the face normal, 12 triangles, counter-clockwise seen from outside.

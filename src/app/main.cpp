@@ -4,6 +4,7 @@
 #include <glint/gl.h>
 #include <glint/io.h>
 #include <glint/raster.h>
+#include <glint/renderer.h>
 
 #include "view/viewer.h"
 
@@ -30,17 +31,21 @@ using Clock = std::chrono::steady_clock;
 constexpr int kExitFailure = 1;  // render or I/O failure
 constexpr int kExitUsage = 2;    // usage or scene errors
 
-const std::map<std::string, Shading> kShadingNames = {
-    {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
-
 struct SceneOverrides {
-  std::string shading;
+  std::string shading, backend;
   int width = 0, height = 0;
 };
 
+void addShadingOption(CLI::App* cmd, std::string& shading) {
+  cmd->add_option("--shading", shading, "Shade every object flat, gouraud or phong")->check(CLI::IsMember(namesOf(kShadingNames)));
+}
+
+void addBackendOption(CLI::App* cmd, SceneOverrides& o, const std::string& help) {
+  cmd->add_option("--backend", o.backend, help)->check(CLI::IsMember(namesOf(kBackendNames)));
+}
+
 void addOverrides(CLI::App* cmd, SceneOverrides& o) {
-  cmd->add_option("--shading", o.shading, "Shade every object flat, gouraud or phong")
-      ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+  addShadingOption(cmd, o.shading);
   cmd->add_option("--width", o.width, "Image width in pixels (1..16384)")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Image height in pixels (1..16384)")->check(CLI::Range(1, 16384));
 }
@@ -48,9 +53,10 @@ void addOverrides(CLI::App* cmd, SceneOverrides& o) {
 Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, ImportReport* imports = nullptr) {
   Scene scene = path.empty() ? defaultScene() : loadScene(path, imports);
   if (!o.shading.empty()) {
-    scene.render.shading = kShadingNames.at(o.shading);
+    scene.render.shading = *valueNamed(kShadingNames, o.shading);
     for (auto& obj : scene.objects) obj.shading.reset();
   }
+  if (!o.backend.empty()) scene.render.backend = *valueNamed(kBackendNames, o.backend);
   if (o.width) scene.image.width = o.width;
   if (o.height) scene.image.height = o.height;
   return scene;
@@ -63,8 +69,11 @@ public:
   Progress() : enabled_(::isatty(2) == 1), start_(Clock::now()) {
     if (enabled_) thread_ = std::thread([this] { run(); });
   }
-  ~Progress() {
-    if (!enabled_) return;
+  ~Progress() { stop(); }
+  // Ends the display (before the output is written, so a write error is not overdrawn).
+  void stop() {
+    if (!enabled_ || stopped_) return;
+    stopped_ = true;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       done_ = true;
@@ -91,36 +100,28 @@ private:
   std::atomic<double> fraction_{0.0};
   std::mutex mutex_;
   std::condition_variable cv_;
-  bool done_ = false, shown_ = false;
+  bool done_ = false, shown_ = false, stopped_ = false;
   std::thread thread_;
 };
 
-// --backend gl: llvmpipe's rasterizer threads come from LP_NUM_THREADS, read when the display opens.
-void setGlThreads(int threads) {
-  if (threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
-}
-
-int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, int threads,
-              const std::string& backend) {
+int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, int threads) {
   Scene scene = loadWithOverrides(scenePath, o);
-  if (backend == "gl") {
-    setGlThreads(threads);
-    writePng(out, renderGl(scene));
-    return 0;
-  }
-  RasterOptions options;
+  RenderOptions options;
   options.threads = threads;
-  Image image;
-  {
-    Progress progress;
-    options.progress = [&progress](double f) { progress.update(f); };
-    image = rasterize(scene, options);
+  Progress progress;
+  options.progress = [&progress](double f) { progress.update(f); };
+  std::unique_ptr<Renderer> renderer = makeRenderer(scene, options);
+  if (isExrPath(out)) {
+    Film film = renderFilm(*renderer);
+    progress.stop();
+    writeImage(out, film, scene.image);
+  } else {
+    Image image = renderImage(*renderer);
+    progress.stop();
+    writePng(out, image);
   }
-  writePng(out, image);
   return 0;
 }
-
-const char* shadingName(Shading s) { return s == Shading::Flat ? "flat" : s == Shading::Gouraud ? "gouraud" : "phong"; }
 
 int cmdInfo(const std::string& scenePath) {
   ImportReport imports;
@@ -132,7 +133,7 @@ int cmdInfo(const std::string& scenePath) {
   for (const auto& obj : scene.objects)
     std::printf("  %s: %zu triangles (%zu zero-area dropped), %zu vertices, %s shading\n", obj.name.c_str(),
                 obj.mesh->triangleCount(), obj.mesh->droppedTriangles, obj.mesh->positions.size(),
-                shadingName(obj.shading ? *obj.shading : scene.render.shading));
+                nameOf(obj.shading ? *obj.shading : scene.render.shading));
   std::printf("triangles: %zu\n", scene.triangleCount());
   std::size_t enabled = std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; });
   std::printf("lights: %zu (%zu enabled)\n", scene.lights.size(), enabled);
@@ -161,22 +162,13 @@ int cmdInfo(const std::string& scenePath) {
   return 0;
 }
 
-int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o, const std::string& backend) {
+int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o) {
   Scene scene = loadWithOverrides(scenePath, o);
-  std::unique_ptr<RasterRenderer> raster;
-  std::unique_ptr<GlRenderer> gl;
-  if (backend == "gl") {
-    setGlThreads(threads);
-    gl = std::make_unique<GlRenderer>(scene);
-    // A gl frame: clear, draws, glFinish, glReadPixels and the row flip into the image.
-    std::printf("backend=gl renderer=\"%s\" platform=%s frame=draw+glFinish+glReadPixels\n", gl->renderer().c_str(),
-                gl->platform().c_str());
-  } else {
-    RasterOptions options;
-    options.threads = threads;
-    raster = std::make_unique<RasterRenderer>(scene, options);
-  }
-  auto renderFrame = [&](Image& img) { gl ? gl->render(img) : raster->render(img); };
+  RenderOptions options;
+  options.threads = threads;
+  std::unique_ptr<Renderer> renderer = makeRenderer(scene, options);
+  std::printf("%s\n", renderer->description().c_str());
+  auto renderFrame = [&](Image& img) { renderer->render(img); };
   Image image;
   renderFrame(image);  // warm-up: allocates the buffers
   std::vector<double> ms;
@@ -266,9 +258,8 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", out, "Output PNG (default glint.png)");
   addOverrides(render, overrides);
   render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  std::string backend = "raster";
-  render->add_option("--backend", backend, "raster (the software rasterizer) or gl (OpenGL 3.3 through EGL)")
-      ->check(CLI::IsMember({"raster", "gl"}));
+  addBackendOption(render, overrides,
+                   "raster (the software rasterizer) or gl (OpenGL 3.3 through EGL); default: the scene's render.backend");
 
   std::string infoPath;
   auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");
@@ -282,15 +273,12 @@ int main(int argc, char** argv) {
   bench->add_option("--frames", frames, "Frames to time (default 20)")->check(CLI::Range(1, 100000));
   bench->add_option("--threads", benchThreads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   addOverrides(bench, benchOverrides);
-  std::string benchBackend = "raster";
-  bench->add_option("--backend", benchBackend, "raster or gl (a gl frame is draws + glFinish + glReadPixels)")
-      ->check(CLI::IsMember({"raster", "gl"}));
+  addBackendOption(bench, benchOverrides, "raster or gl (a gl frame is draws + glFinish + glReadPixels)");
 
   std::string shadersPath, shadersShading, shadersGlsl = "330", shadersDir = ".";
   auto* shaders = app.add_subcommand("shaders", "Write GLSL shaders and uniforms.json reproducing the scene's lighting");
   shaders->add_option("SCENE", shadersPath, "Scene file (JSON)")->required();
-  shaders->add_option("--shading", shadersShading, "Shade every object flat, gouraud or phong")
-      ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+  addShadingOption(shaders, shadersShading);
   shaders->add_option("--glsl", shadersGlsl, "GLSL version: 330 (default), 300es or 100")
       ->check(CLI::IsMember({"330", "300es", "100"}));
   shaders->add_option("-o,--output", shadersDir, "Output directory (default: the current one)");
@@ -327,9 +315,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*render) return cmdRender(scenePath, out, overrides, threads, backend);
+    if (*render) return cmdRender(scenePath, out, overrides, threads);
     if (*info) return cmdInfo(infoPath);
-    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides, benchBackend);
+    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
     if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);

@@ -11,11 +11,13 @@
 namespace glint {
 
 struct GlRenderer::Impl {
-  gl::EglContext context{gl::Api::GlCore33};
+  gl::EglContext context;
   std::unique_ptr<gl::Framebuffer> framebuffer;
   std::unique_ptr<gl::SceneDraw> draw;
 
-  explicit Impl(const Scene& scene) {
+  explicit Impl(const Scene& scene)
+      : context(gl::Api::GlCore33,
+                scene.render.gl.display == GlDisplay::Mesa ? gl::DisplayChoice::MesaSurfaceless : gl::DisplayChoice::Best) {
     context.makeCurrent();
     if (scene.image.width <= 0 || scene.image.height <= 0)
       throw Error("", "", "gl: image size must be positive", ErrorKind::Io);
@@ -42,14 +44,21 @@ struct GlRenderer::Impl {
 GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 GlRenderer::~GlRenderer() = default;
 void GlRenderer::render(Image& out) { impl_->render(out); }
+void GlRenderer::render(Film& film) {
+  Image image;
+  impl_->render(image);
+  film = decode(image, impl_->draw->scene().image.encoding);
+}
+std::string GlRenderer::description() const {
+  // A gl frame: clear, draws, glFinish, glReadPixels and the row flip into the image.
+  return "backend=gl renderer=\"" + renderer() + "\" platform=" + platform() + " frame=draw+glFinish+glReadPixels";
+}
 std::string GlRenderer::renderer() const { return impl_->context.renderer(); }
 std::string GlRenderer::platform() const { return impl_->context.platform(); }
 
 Image renderGl(const Scene& scene) {
   GlRenderer r(scene);
-  Image img;
-  r.render(img);
-  return img;
+  return renderImage(r);
 }
 
 }  // namespace glint

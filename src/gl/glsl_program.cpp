@@ -10,6 +10,8 @@
 #include <glint/image.h>
 #include <glint/lighting.h>
 
+#include "shading/frame.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -23,8 +25,6 @@ namespace glint::gl {
 namespace {
 
 using glsl::LightingShape;
-
-const char* shadingName(Shading s) { return s == Shading::Flat ? "flat" : s == Shading::Gouraud ? "gouraud" : "phong"; }
 
 struct Words {  // the keywords that differ between the dialects
   const char* in;
@@ -103,7 +103,7 @@ std::string materialSelector(const char* array, int materials) {
 ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials) {
   ProgramText p;
   p.shading = shading;
-  p.name = shadingName(shading);
+  p.name = nameOf(shading);
   p.materials = materials;
   p.materialIndex = materials > 1;
   const bool twoSide = scene.lightModel.twoSide;
@@ -272,36 +272,17 @@ const char* dialectName(Dialect d) {
 SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   SceneShaders out;
   out.dialect = dialect;
-  // Exactly the rasterizer's set-up (RasterRenderer::Impl): the same matrices and prepared materials.
-  const glm::mat4 eyeFromWorld = scene.camera.eyeFromWorld();
-  const glm::mat4 clipFromEye = scene.camera.clipFromEye(scene.image.width, scene.image.height);
-  const LightingState lighting = makeLightingState(scene, eyeFromWorld);
+  // The rasterizer's set-up (shading/frame.h): the same matrices and prepared materials.
+  const Frame frame = makeFrame(scene, sceneView(scene));
+  const LightingState& lighting = frame.lighting;
   const LightingShape shape = glsl::shapeOf(lighting);
   const bool twoSide = scene.lightModel.twoSide;
   out.lights = glsl::lightUniforms(lighting, dialect);
 
-  struct Prepared {
-    Shading shading;
-    bool meshMaterials;
-    std::vector<PreparedMaterial> front, back;
-  };
-  std::vector<Prepared> prepared;
   std::map<Shading, int> materialsPerShading;  // the largest material count among its objects
-  for (const Object& o : scene.objects) {
-    Prepared p;
-    p.shading = o.shading ? *o.shading : scene.render.shading;
-    p.meshMaterials = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
-    if (p.meshMaterials) {
-      for (const Material& m : o.mesh->materials) p.front.push_back(prepareMaterial(lighting, m));
-      p.back = p.front;
-    } else {
-      p.front.push_back(prepareMaterial(lighting, o.material));
-      p.back.push_back(prepareMaterial(lighting, o.back()));
-    }
-    if (!twoSide) p.back.clear();
-    int& m = materialsPerShading[p.shading];
-    m = std::max(m, int(p.front.size()));
-    prepared.push_back(std::move(p));
+  for (const ObjectFrame& o : frame.objects) {
+    int& m = materialsPerShading[o.shading];
+    m = std::max(m, int(o.front.size()));
   }
   if (dialect == Dialect::Essl100 && materialsPerShading.count(Shading::Flat))
     throw Error("", "", "GLSL ES 1.00 has no flat interpolation: flat shading needs --glsl 330 or 300es (or --shading gouraud|phong)");
@@ -314,19 +295,16 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
     out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second));
   }
 
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const Object& o = scene.objects[i];
-    const Prepared& p = prepared[i];
+  for (const ObjectFrame& o : frame.objects) {
     ObjectUniforms u;
-    u.program = programIndex.at(p.shading);
-    u.meshMaterials = p.meshMaterials;
-    const glm::mat4 eyeFromObject = eyeFromWorld * o.worldFromObject;
-    const glm::mat4 clipFromObject = clipFromEye * eyeFromObject;
-    u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(clipFromObject), "", 0});
-    u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(eyeFromObject), "", 0});
-    u.uniforms.push_back({"normalFromObject", "mat3", matrixValue(normalMatrix(eyeFromObject)), "", 0});
+    u.program = programIndex.at(o.shading);
+    u.meshMaterials = o.meshMaterials;
+    u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
+    u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(o.eyeFromObject), "", 0});
+    u.uniforms.push_back({"normalFromObject", "mat3", matrixValue(o.normalFromObject), "", 0});
     const int materials = out.programs[u.program].materials;
-    for (UniformValue& v : glsl::materialUniforms(p.front, p.back, materials, lighting.lights.size(), dialect))
+    const std::vector<PreparedMaterial> none;
+    for (UniformValue& v : glsl::materialUniforms(o.front, twoSide ? o.back : none, materials, lighting.lights.size(), dialect))
       u.uniforms.push_back(std::move(v));
     out.objects.push_back(std::move(u));
   }

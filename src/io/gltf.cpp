@@ -10,6 +10,7 @@
 #include <glint/shapes.h>
 
 #include "io/gltf_mapping.h"
+#include "core/text.h"
 #include "io/model_file.h"
 
 #include <nlohmann/json.hpp>
@@ -30,7 +31,6 @@ namespace glint {
 
 namespace {
 
-using detail::fmtNumber;
 
 constexpr double kMaxMagnitude = 1e18;        // as for OBJ: larger coordinates overflow cross products
 constexpr std::size_t kMaxMaterials = 65535;  // Mesh::vertexMaterial is 16-bit
@@ -158,16 +158,7 @@ void scanJson(std::string_view json, const std::string& file, const char* what) 
   if (nlohmann::json::sax_parse(json.begin(), json.end(), &scan)) return;
   if (scan.error.empty()) scan.error = "cannot be parsed";
   if (scan.errorAt == 0) throw Error(file, "", "malformed glTF: " + scan.error);
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i + 1 < scan.errorAt && i < json.size(); ++i) {
-    if (json[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  throw Error(file, std::string(what) + "line " + std::to_string(line) + ", column " + std::to_string(col),
+  throw Error(file, std::string(what) + lineColumnText(json, scan.errorAt - 1),
               "invalid JSON: " + scan.error);
 }
 

@@ -22,7 +22,12 @@ Material materialFromPbr(glm::vec4 baseColor, float metallic, float roughness, g
   const double alpha = double(roughness) * double(roughness);
   m.shininess = alpha <= 0.0 ? 128.0f : float(std::clamp(2.0 / (alpha * alpha) - 2.0, 0.0, 128.0));
   m.ior = ior;
-  m.pbr = Material::Pbr{baseColor, metallic, roughness};
+  PbrMaterial pbr;
+  pbr.baseColor = baseColor;
+  pbr.metallic = metallic;
+  pbr.roughness = roughness;
+  pbr.emissive = emissive;
+  m.pbr = pbr;
   return m;
 }
 

@@ -1,10 +1,9 @@
 // Helpers shared by the model loaders (obj.cpp, gltf.cpp): reading a file within the size limit,
-// reporting warnings, printing numbers as written.
+// reporting warnings.
 #pragma once
 #include <glint/error.h>
 #include <glint/io.h>
 
-#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,13 +37,6 @@ inline void warn(const ModelOptions& options, const std::string& file, const std
   std::string line = file + ": " + message;
   if (options.warnings) options.warnings->push_back(line);
   else std::fprintf(stderr, "glint: warning: %s\n", line.c_str());
-}
-
-// Shortest text that reads back as the same value.
-inline std::string fmtNumber(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
 }
 
 }  // namespace glint::detail

@@ -10,6 +10,7 @@
 #include <glint/io.h>
 #include <glint/shapes.h>
 
+#include "core/text.h"
 #include "io/model_file.h"
 
 #include <tiny_obj_loader.h>
@@ -25,7 +26,6 @@ namespace glint {
 
 namespace {
 
-using detail::fmtNumber;
 
 constexpr double kMaxMagnitude = 1e18;  // larger coordinates overflow a float in cross products
 constexpr std::size_t kMaxMaterials = 65535;  // Mesh::vertexMaterial is 16-bit
@@ -101,8 +101,9 @@ float number(std::string_view tok, const Where& at) {
 struct MtlInfo {
   std::string name, file;
   std::size_t line = 0;
-  bool ka = false, kd = false, ks = false, ke = false, ns = false, d = false, tr = false, ni = false, illum = false;
-  std::array<bool, 4> single{};  // Ka, Kd, Ks, Ke given as one number: g = b = r
+  bool ka = false, kd = false, ks = false, ke = false, tf = false, ns = false, d = false, tr = false, ni = false, illum = false;
+  int illumModel = 2;
+  std::array<bool, 5> single{};  // Ka, Kd, Ks, Ke, Tf given as one number: g = b = r
 };
 
 struct MtlFile {
@@ -136,17 +137,18 @@ void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::strin
       cur = &out.back();
       continue;
     }
-    const int color = key == "Ka" ? 0 : key == "Kd" ? 1 : key == "Ks" ? 2 : key == "Ke" ? 3 : -1;
+    const int color = key == "Ka" ? 0 : key == "Kd" ? 1 : key == "Ks" ? 2 : key == "Ke" ? 3 : key == "Tf" ? 4 : -1;
     const bool known = color >= 0 || key == "Ns" || key == "d" || key == "Tr" || key == "Ni" || key == "illum";
-    if (!known) continue;  // Tf, map_Kd, Pr, ...: not part of the lighting model
+    if (!known) continue;  // map_Kd, Pr, ...: not part of the lighting model
     if (!cur) at.fail(std::string(key) + " before any newmtl");
     const std::size_t n = tok.size() - 1;
     if (color >= 0) {
+      if (color == 4 && n >= 1 && (tok[1] == "spectral" || tok[1] == "xyz")) continue;  // Tf: optics only, left out
       if (n >= 1 && (tok[1] == "spectral" || tok[1] == "xyz"))
         at.fail(std::string(key) + " " + std::string(tok[1]) + " is not supported (give r g b)");
       if (n != 1 && n != 3) at.fail(std::string(key) + " needs 1 or 3 numbers (r [g b]), got " + std::to_string(n));
       for (std::size_t i = 1; i <= n; ++i) number(tok[i], at);
-      bool* has[] = {&cur->ka, &cur->kd, &cur->ks, &cur->ke};
+      bool* has[] = {&cur->ka, &cur->kd, &cur->ks, &cur->ke, &cur->tf};
       *has[color] = true;
       cur->single[std::size_t(color)] = n == 1;
       continue;
@@ -169,6 +171,7 @@ void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::strin
     } else {  // illum
       if (v != std::floor(v) || v < 0.0f || v > 10.0f) at.fail("illum " + std::string(tok[1]) + " is not an integer in [0, 10]");
       cur->illum = true;
+      cur->illumModel = int(v);
     }
   }
   if (clamped > 0)
@@ -364,7 +367,13 @@ Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info) {
   if (info.d || info.tr) m.diffuse.a = t.dissolve;  // d wins over Tr (= 1 - d), as in tinyobjloader
   if (info.ns) m.shininess = std::min(float(t.shininess), 128.0f);
   if (info.ni) m.ior = t.ior;
-  if (info.illum) m.illum = t.illum;
+  // The ray-traced illumination models (MTL spec, "illum"): 3-7 add a mirror reflection weighted
+  // by Ks; 4, 6, 7 and 9 a refraction weighted by Tf (the transmission filter), or by 1 - d
+  // without Tf.
+  const int illum = info.illum ? info.illumModel : 2;
+  if (illum >= 3 && illum <= 7) m.reflective = glm::vec3(m.specular);
+  if (illum == 4 || illum == 6 || illum == 7 || illum == 9)
+    m.transmissive = info.tf ? glm::vec3(rgb(t.transmittance, info.single[4])) : glm::vec3(1.0f - m.diffuse.a);
   return m;
 }
 

@@ -5,6 +5,7 @@
 //   tile stage       per tile, triangles in submission order: top-left fill rule, depth LESS,
 //                    keeping the nearest triangle per pixel; then each visible pixel is shaded
 //                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong)
+//                    into the tile's linear colours, which go to the film or, encoded, the image
 // Every stage's work items write disjoint outputs, so the image does not depend on the thread count.
 #include <glint/raster.h>
 
@@ -13,6 +14,7 @@
 
 #include "core/parallel.h"
 #include "raster/clip.h"
+#include "shading/frame.h"
 #include "shading/lighting_batch.h"
 
 #include <algorithm>
@@ -43,12 +45,9 @@ constexpr int kChunkVertices = 4096;
 // Phong: eye position in 0..2, eye normal in 3..5.
 constexpr int kPhongPos = 0, kPhongNormal = 3;
 
-struct ObjectState {
-  const Mesh* mesh = nullptr;
-  Shading shading = Shading::Gouraud;
-  glm::mat4 eyeFromObject{1.0f}, clipFromObject{1.0f};
-  glm::mat3 normalFromObject{1.0f};
-  std::vector<PreparedMaterial> front, back;  // one per material (mesh materials or the object's)
+// The frame's object set-up (front, back: one prepared material per mesh material, or the
+// object's) and the vertex stage's buffers.
+struct ObjectState : ObjectFrame {
   const std::uint16_t* vertexMaterial = nullptr;  // per vertex, when the mesh has its own materials
   int varyings = 0;
   // Vertex stage output.
@@ -71,7 +70,7 @@ struct Tri {
   };
   Plane z, invW;
   Plane var[kMaxVaryings];
-  std::uint32_t flatPacked;  // flat shading: the provoking vertex's colour, encoded RGBA8
+  float flat[4];  // flat shading: the provoking vertex's colour
   std::uint16_t object;
   std::uint16_t material;  // index into the object's materials (its provoking vertex's)
   bool back;
@@ -157,24 +156,13 @@ __attribute__((target_clones("avx2", "default"))) void coverSmall(const Tri& t, 
   }
 }
 
-template <bool kSrgb>
-inline std::uint8_t encode(float c) {
-  if constexpr (kSrgb) return toUnorm8(linearToSrgb(c));
-  return toUnorm8(c);
+void fillSpan(float* dst, int n, const float* rgba) {
+  for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, rgba, 4 * sizeof(float));
 }
 
-inline std::uint32_t pack(std::uint8_t r, std::uint8_t g, std::uint8_t b, std::uint8_t a) {
-  return std::uint32_t(r) | (std::uint32_t(g) << 8) | (std::uint32_t(b) << 16) | (std::uint32_t(a) << 24);
-}
-
-void fillSpan(std::uint8_t* dst, int n, std::uint32_t rgba) {
-  for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, &rgba, 4);
-}
-
-// Perspective-correct Gouraud colours for n pixels of one row, linear encoding.
+// Perspective-correct Gouraud colours for n pixels of one row.
 __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Plane& invW, const Tri::Plane* colour,
-                                                                  int x, int n, float xOff, float fy,
-                                                                  std::uint8_t* dst) {
+                                                                  int x, int n, float xOff, float fy, float* dst) {
   const float wc = invW.c, wdx = invW.dx, wdy = invW.dy;
   float cc[4], cdx[4], cdy[4];
   for (int k = 0; k < 4; ++k) {
@@ -186,12 +174,7 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Pl
   for (int i = 0; i < n; ++i) {
     const float fx = (xStart + float(i)) + xOff;
     const float w = 1.0f / ((wc + wdx * fx) + wdy * fy);
-    std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) {
-      const float c = ((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w;
-      v |= std::uint32_t(toUnorm8(c)) << (8 * k);
-    }
-    std::memcpy(dst + 4 * i, &v, 4);
+    for (int k = 0; k < 4; ++k) dst[4 * i + k] = ((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w;
   }
 }
 
@@ -227,9 +210,12 @@ __attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t,
 
 struct RasterRenderer::Impl {
   Scene scene;
+  View view;
+  Frame frame;
+  Encoder encoder;
   int threads;
   int width, height, tilesX, tilesY;
-  LightingState lighting;
+  const LightingState& lighting;
   std::vector<ObjectState> objects;
   std::vector<std::size_t> objectFirstTriangle;  // global index of each object's first triangle
   std::vector<Chunk> chunks;
@@ -241,44 +227,30 @@ struct RasterRenderer::Impl {
   struct Scratch {
     std::vector<float> depth;
     std::vector<std::uint32_t> id;
+    std::vector<float> color;  // the tile's linear RGBA, kTileSize floats * 4 a row
   };
   std::vector<Scratch> scratch;
 
   std::function<void(double)> progress;
   std::atomic<int> tilesDone{0};
 
-  Impl(const Scene& s, const RasterOptions& options) : scene(s), progress(options.progress) {
-    threads = resolveThreadCount(options.threads);
-    width = scene.image.width;
-    height = scene.image.height;
+  Impl(const Scene& s, const View& v, const RasterOptions& options)
+      : scene(s), view(v), frame(makeFrame(scene, view)), encoder(encoderFor(scene.image)), lighting(frame.lighting),
+        progress(options.progress) {
+    threads = resolveThreadCount(options.threads ? options.threads : scene.render.raster.threads);
+    width = view.width;
+    height = view.height;
     GLINT_CHECK(width > 0 && height > 0);
     tilesX = (width + kTileSize - 1) / kTileSize;
     tilesY = (height + kTileSize - 1) / kTileSize;
-    const glm::mat4 eyeFromWorld = scene.camera.eyeFromWorld();
-    const glm::mat4 clipFromEye = scene.camera.clipFromEye(width, height);
-    lighting = makeLightingState(scene, eyeFromWorld);
     const bool twoSide = scene.lightModel.twoSide;
 
     std::size_t totalTriangles = 0;
-    objects.resize(scene.objects.size());
-    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-      const Object& o = scene.objects[i];
+    objects.resize(frame.objects.size());
+    for (std::size_t i = 0; i < frame.objects.size(); ++i) {
       ObjectState& st = objects[i];
-      st.mesh = o.mesh.get();
-      st.shading = o.shading ? *o.shading : scene.render.shading;
-      st.eyeFromObject = eyeFromWorld * o.worldFromObject;
-      st.clipFromObject = clipFromEye * st.eyeFromObject;
-      st.normalFromObject = normalMatrix(st.eyeFromObject);
-      if (o.useMeshMaterials && st.mesh && st.mesh->hasMaterials()) {
-        for (const Material& m : st.mesh->materials) {
-          st.front.push_back(prepareMaterial(lighting, m));
-          st.back.push_back(st.front.back());
-        }
-        st.vertexMaterial = st.mesh->vertexMaterial.data();
-      } else {
-        st.front.push_back(prepareMaterial(lighting, o.material));
-        st.back.push_back(prepareMaterial(lighting, o.back()));
-      }
+      static_cast<ObjectFrame&>(st) = std::move(frame.objects[i]);
+      if (st.meshMaterials) st.vertexMaterial = st.mesh->vertexMaterial.data();
       st.varyings = st.shading == Shading::Phong ? 6 : (twoSide ? 8 : 4);
       std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
       st.clip.resize(nv);
@@ -289,6 +261,7 @@ struct RasterRenderer::Impl {
       objectFirstTriangle.push_back(totalTriangles);
       totalTriangles += st.mesh ? st.mesh->triangleCount() : 0;
     }
+    frame.objects.clear();
     const std::size_t chunkSize = std::max(kChunkTriangles, (totalTriangles + kMaxChunks - 1) / kMaxChunks);
     GLINT_CHECK(chunkSize * 7 <= kLocalMask);  // a clipped triangle fans into at most 7
     for (std::size_t b = 0; b < totalTriangles; b += chunkSize) {
@@ -423,9 +396,7 @@ struct RasterRenderer::Impl {
     t.material = material;
     if (st.shading == Shading::Flat) {
       const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
-      const bool srgb = scene.image.encoding == Encoding::Srgb;
-      t.flatPacked = srgb ? pack(encode<true>(c[0]), encode<true>(c[1]), encode<true>(c[2]), toUnorm8(c[3]))
-                          : pack(encode<false>(c[0]), encode<false>(c[1]), encode<false>(c[2]), toUnorm8(c[3]));
+      std::memcpy(t.flat, c, sizeof t.flat);
     }
     const std::uint32_t local = std::uint32_t(chunk.tris.size());
     chunk.tris.push_back(t);
@@ -473,9 +444,8 @@ struct RasterRenderer::Impl {
 
   // Phong: each fragment lit with its interpolated position and renormalized normal, eight at a
   // time (lighting_batch.h; a span's last batch has unused lanes).
-  template <bool kSrgb>
   void phongSpan(const Tri& t, const PreparedMaterial& material, bool useBack, int x, int n, float xOff, float fy,
-                 std::uint8_t* dst) const {
+                 float* dst) const {
     SurfaceBatch in;
     ColorBatch c;
     for (int i0 = 0; i0 < n; i0 += kBatch) {
@@ -483,16 +453,16 @@ struct RasterRenderer::Impl {
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, in);
       shadeBatch(lighting, material, in, c);
       for (int j = 0; j < lanes; ++j, dst += 4) {
-        dst[0] = encode<kSrgb>(c.r[j]);
-        dst[1] = encode<kSrgb>(c.g[j]);
-        dst[2] = encode<kSrgb>(c.b[j]);
-        dst[3] = toUnorm8(c.a[j]);
+        dst[0] = c.r[j];
+        dst[1] = c.g[j];
+        dst[2] = c.b[j];
+        dst[3] = c.a[j];
       }
     }
   }
 
-  template <bool kSrgb>
-  void shadeTile(int tile, Scratch& s, Image& out) {
+  // The tile's linear colours into s.color (row stride kTileSize pixels).
+  void shadeTile(int tile, Scratch& s) {
     const int tx = tile % tilesX, ty = tile / tilesX;
     const int x0 = tx * kTileSize, y0 = ty * kTileSize;
     const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
@@ -513,41 +483,31 @@ struct RasterRenderer::Impl {
 
     // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
     const glm::vec4& bg = scene.image.background;
-    const std::uint32_t bgPacked = pack(encode<kSrgb>(bg.r), encode<kSrgb>(bg.g), encode<kSrgb>(bg.b), toUnorm8(bg.a));
+    const float bgColor[4] = {bg.r, bg.g, bg.b, bg.a};
     const bool twoSide = scene.lightModel.twoSide;
     for (int y = y0; y < y1; ++y) {
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
-      std::uint8_t* rowOut = out.pixel(0, y);
+      float* rowOut = &s.color[std::size_t(y - y0) * kTileSize * 4];
       for (int x = x0; x < x1;) {
         const std::uint32_t tag = idRow[x - x0];
         int end = x + 1;
         while (end < x1 && idRow[end - x0] == tag) ++end;
         const int n = end - x;
-        std::uint8_t* dst = rowOut + std::size_t(x) * 4;
+        float* dst = rowOut + std::size_t(x - x0) * 4;
         if (tag == kNoTriangle) {
-          fillSpan(dst, n, bgPacked);
+          fillSpan(dst, n, bgColor);
         } else {
           const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
           if (st.shading == Shading::Flat) {
-            fillSpan(dst, n, t.flatPacked);
+            fillSpan(dst, n, t.flat);
           } else if (st.shading == Shading::Gouraud) {
-            const Tri::Plane* colour = &t.var[(t.back && twoSide) ? 4 : 0];
-            if constexpr (kSrgb) {
-              for (int i = 0; i < n; ++i, dst += 4) {
-                const float fx = float(x + i) + xOff;
-                const float w = 1.0f / t.invW.at(fx, fy);
-                for (int k = 0; k < 3; ++k) dst[k] = encode<true>(colour[k].at(fx, fy) * w);
-                dst[3] = toUnorm8(colour[3].at(fx, fy) * w);
-              }
-            } else {
-              gouraudSpan(t.invW, colour, x, n, xOff, fy, dst);
-            }
+            gouraudSpan(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);
           } else {
             const bool useBack = t.back && twoSide;
             const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-            phongSpan<kSrgb>(t, material, useBack, x, n, xOff, fy, dst);
+            phongSpan(t, material, useBack, x, n, xOff, fy, dst);
           }
         }
         x = end;
@@ -555,38 +515,52 @@ struct RasterRenderer::Impl {
     }
   }
 
-  void render(Image& out) {
-    if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
-      out = Image(width, height);
+  // Runs the stages; each finished tile goes to `emit(tile x0, y0, x1, y1, colours)`.
+  template <class Emit>
+  void run(Emit emit) {
     parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
     parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
-    const bool srgb = scene.image.encoding == Encoding::Srgb;
     tilesDone = 0;
     parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
       Scratch& s = scratch[std::size_t(thread)];
       if (s.depth.empty()) {
         s.depth.resize(kTileSize * kTileSize);
         s.id.resize(kTileSize * kTileSize);
+        s.color.resize(kTileSize * kTileSize * 4);
       }
-      if (srgb)
-        shadeTile<true>(tile, s, out);
-      else
-        shadeTile<false>(tile, s, out);
+      shadeTile(tile, s);
+      const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+      const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
+      for (int y = y0; y < y1; ++y) emit(x0, y, x1 - x0, &s.color[std::size_t(y - y0) * kTileSize * 4]);
       if (progress) progress(double(tilesDone.fetch_add(1) + 1) / double(tilesX * tilesY));
     });
+  }
+
+  void render(Film& out) {
+    if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
+      out = Film(width, height);
+    run([&](int x, int y, int n, const float* rgba) { std::memcpy(out.pixel(x, y), rgba, std::size_t(n) * 4 * sizeof(float)); });
+  }
+
+  void render(Image& out) {
+    if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
+      out = Image(width, height);
+    run([&](int x, int y, int n, const float* rgba) { encoder.encodeRow(rgba, n, out.pixel(x, y)); });
   }
 };
 
 RasterRenderer::RasterRenderer(const Scene& scene, const RasterOptions& options)
-    : impl_(std::make_unique<Impl>(scene, options)) {}
+    : impl_(std::make_unique<Impl>(scene, sceneView(scene), options)) {}
+RasterRenderer::RasterRenderer(const Scene& scene, const View& view, const RasterOptions& options)
+    : impl_(std::make_unique<Impl>(scene, view, options)) {}
 RasterRenderer::~RasterRenderer() = default;
+void RasterRenderer::render(Film& film) { impl_->render(film); }
 void RasterRenderer::render(Image& out) { impl_->render(out); }
+std::string RasterRenderer::description() const { return "backend=raster threads=" + std::to_string(impl_->threads); }
 
 Image rasterize(const Scene& scene, const RasterOptions& options) {
   RasterRenderer r(scene, options);
-  Image img;
-  r.render(img);
-  return img;
+  return renderImage(r);
 }
 
 }  // namespace glint

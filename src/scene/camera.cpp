@@ -20,4 +20,16 @@ std::size_t Scene::triangleCount() const {
   return n;
 }
 
+View sceneView(const Scene& scene) { return {scene.camera, scene.image.width, scene.image.height}; }
+
+template <class E, std::size_t N>
+static const char* nameIn(const NamedValue<E> (&names)[N], E value) {
+  for (const NamedValue<E>& n : names)
+    if (n.value == value) return n.name;
+  return "?";
+}
+const char* nameOf(Shading shading) { return nameIn(kShadingNames, shading); }
+const char* nameOf(Reflection reflection) { return nameIn(kReflectionNames, reflection); }
+const char* nameOf(Backend backend) { return nameIn(kBackendNames, backend); }
+
 }  // namespace glint

@@ -123,6 +123,20 @@ Mesh makeSphere(float radius, int subdivisions, SphereBase base, SphereNormals n
   return builder.take();
 }
 
+std::uint64_t sphereTriangles(int subdivisions, SphereBase base) {
+  return std::uint64_t(base == SphereBase::Tetrahedron ? 4 : 20) << (2 * subdivisions);
+}
+
+Mesh tessellate(const Sphere& s) {
+  // Face normals come straight from the subdivision (Angel's faceted sphere, vertex for vertex).
+  Mesh m = makeSphere(s.radius, s.subdivisions, s.base,
+                      s.normals == ShapeNormals::Face ? SphereNormals::Face : SphereNormals::Vertex);
+  if (s.normals == ShapeNormals::Averaged) m = smoothNormals(m, s.creaseAngle);
+  if (s.center != glm::vec3(0.0f))  // skipped at the origin, which would turn -0 into +0
+    for (glm::vec3& p : m.positions) p += s.center;
+  return m;
+}
+
 Mesh makePlane(glm::vec2 size, int segments) {
   GLINT_CHECK(segments >= 1);
   Mesh m;

@@ -3,6 +3,8 @@
 // src/mesa/main/ffvertex_prog.c (the order in which Mesa evaluates the terms).
 #include <glint/lighting.h>
 
+#include <glint/error.h>
+
 #include <glm/gtc/constants.hpp>
 #include <cmath>
 
@@ -71,12 +73,20 @@ static inline float powUnit(float x, float y) {
 
 static glm::vec3 clamp01(const glm::vec3& c) { return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f)); }
 
-LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
-  const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
+glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye) {
   // §2.14.1: V is the unit vector to the eye, (0,0,1) for the infinite viewer.
-  const glm::vec3 v = state.model.localViewer ? glm::normalize(-pEye) : glm::vec3(0.0f, 0.0f, 1.0f);
-  glm::vec3 primary = m.sceneColor;
-  glm::vec3 secondary(0.0f);
+  return state.model.localViewer ? glm::normalize(-pEye) : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
+                        const glm::vec3& nEye, const glm::vec3& v, std::span<const float> visibility) {
+  GLINT_CHECK(visibility.empty() || visibility.size() == state.lights.size());
+  const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
+  // Mesa's _h_inf_norm applies when V is GL's infinite-viewer direction.
+  const bool infiniteV = v == glm::vec3(0.0f, 0.0f, 1.0f);
+  LightSum out;
+  out.primary = m.sceneColor;
+  out.alpha = m.alpha;  // §2.14.1: the alpha of the result is the material's diffuse alpha
 
   for (std::size_t i = 0; i < state.lights.size(); ++i) {
     const EyeLight& l = state.lights[i];
@@ -100,14 +110,16 @@ LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm:
       if (t < l.cosCutoff) continue;  // att*spot = 0: no ambient, diffuse or specular
       attSpot *= powUnit(t, l.spotExponent);
     }
+    // A shadowed light keeps its ambient term; 1 * x is exact, so visible lights are unchanged.
+    const float vis = visibility.empty() ? 1.0f : visibility[i];
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
-    if (nDotL > 0.0f) {  // f_i = 1 only when n.L > 0
-      c += nDotL * prod.diffuse;
+    if (nDotL > 0.0f && vis > 0.0f) {  // f_i = 1 only when n.L > 0
+      c += vis * (nDotL * prod.diffuse);
       float base;
       if (state.reflection == Reflection::BlinnPhong) {
         // Eq. 2.1: h_i = P_pli P_V + V normalized (Blinn 1977).
-        glm::vec3 h = (l.directional && !state.model.localViewer) ? l.halfInfinite : glm::normalize(dirToLight + v);
+        glm::vec3 h = (l.directional && infiniteV) ? l.halfInfinite : glm::normalize(dirToLight + v);
         base = glm::dot(nEye, h);
       } else {
         // Phong 1975: r = 2(n.L)n - L, exponent applied to r.V.
@@ -115,18 +127,22 @@ LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm:
         base = glm::dot(r, v);
       }
       base = base > 0.0f ? base : 0.0f;
-      glm::vec3 spec = powUnit(base, m.shininess) * prod.specular;
+      glm::vec3 spec = vis * (powUnit(base, m.shininess) * prod.specular);
       if (separate)
-        secondary += attSpot * spec;
+        out.secondary += attSpot * spec;
       else
         c += spec;
     }
-    primary += attSpot * c;
+    out.primary += attSpot * c;
   }
+  return out;
+}
 
+LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
+  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, viewVector(state, pEye));
   LitColor out;
-  out.primary = glm::vec4(clamp01(primary), glm::clamp(m.alpha, 0.0f, 1.0f));
-  out.secondary = glm::vec4(clamp01(secondary), 0.0f);
+  out.primary = glm::vec4(clamp01(sum.primary), glm::clamp(sum.alpha, 0.0f, 1.0f));
+  out.secondary = glm::vec4(clamp01(sum.secondary), 0.0f);
   return out;
 }
 

@@ -137,7 +137,7 @@ std::string describe(const ViewState& v, const Scene& file) {
   const bool perObject = !v.flat && !v.perFragment &&
                          std::any_of(s.objects.begin(), s.objects.end(), [](const Object& o) { return o.shading.has_value(); });
   const Shading sh = s.render.shading;
-  std::string text = sh == Shading::Flat ? "flat" : sh == Shading::Gouraud ? "gouraud" : "phong";
+  std::string text = nameOf(sh);
   if (perObject) text += " (objects may differ)";
   text += s.render.reflection == Reflection::BlinnPhong ? ", blinn-phong" : ", phong reflection";
   text += s.lightModel.localViewer ? ", local viewer" : ", infinite viewer";

@@ -400,7 +400,8 @@ TEST(ObjMtl, EveryKeyMapsOntoGlMaterial) {
   expectColor(mat.emission, {0.05f, 0.06f, 0.07f, 1});
   EXPECT_FLOAT_EQ(mat.shininess, 96.5f);  // the same Phong exponent, unchanged
   EXPECT_FLOAT_EQ(mat.ior, 1.45f);
-  EXPECT_EQ(mat.illum, 3);
+  expectColor(glm::vec4(mat.reflective, 1), {0.7f, 0.8f, 0.9f, 1});  // illum 3: a mirror weighted by Ks
+  expectColor(glm::vec4(mat.transmissive, 1), {0, 0, 0, 1});        // no refraction under illum 3
   EXPECT_FALSE(mat.pbr.has_value());
   EXPECT_EQ(m.vertexMaterial, (std::vector<std::uint16_t>{0, 0, 0}));
 }

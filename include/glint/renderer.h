@@ -1,0 +1,52 @@
+// The renderer interface: every backend renders a scene's view into a film of linear RGBA floats
+// (or straight into an 8-bit image encoded with the scene's image settings); makeRenderer makes
+// one by name. The CLI, the benchmarks and the tests dispatch through here, once.
+#pragma once
+#include <glint/film.h>
+#include <glint/image.h>
+#include <glint/scene.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace glint {
+
+struct RenderOptions {
+  int threads = 0;  // 0: render.raster.threads, then every hardware thread. Output does not depend on it.
+  // Called from worker threads with the fraction done; must be thread-safe. May be empty.
+  std::function<void(double)> progress;
+};
+
+class Renderer {
+public:
+  virtual ~Renderer() = default;
+  // One frame of linear RGBA values; `film` is resized to the view.
+  virtual void render(Film& film) = 0;
+  // One frame encoded for 8-bit output: the bytes of encode(film, encoderFor(scene.image)).
+  virtual void render(Image& image) = 0;
+  // What renders, for `glint bench`: "backend=raster threads=2".
+  virtual std::string description() const = 0;
+};
+
+// Whether this glint was built with the backend (gl needs EGL and OpenGL at build time).
+bool backendBuiltIn(Backend backend);
+
+// The backend of scene.render.backend, or the one named. Throws glint::Error (ErrorKind::Io)
+// naming the backend when it is not built in, or when it cannot start (no EGL display).
+std::unique_ptr<Renderer> makeRenderer(const Scene& scene, const RenderOptions& options = {});
+std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, const RenderOptions& options = {});
+
+// One frame from a renderer.
+inline Film renderFilm(Renderer& renderer) {
+  Film film;
+  renderer.render(film);
+  return film;
+}
+inline Image renderImage(Renderer& renderer) {
+  Image image;
+  renderer.render(image);
+  return image;
+}
+
+}  // namespace glint

@@ -1,0 +1,50 @@
+// The backends by name: the one place that knows which exist and which this build has.
+#include <glint/renderer.h>
+
+#include <glint/error.h>
+#include <glint/raster.h>
+#ifdef GLINT_HAVE_GL
+#include <glint/gl.h>
+#endif
+
+#include <cstdlib>
+#include <string>
+
+namespace glint {
+
+bool backendBuiltIn(Backend backend) {
+  switch (backend) {
+    case Backend::Raster: return true;
+    case Backend::Gl:
+#ifdef GLINT_HAVE_GL
+      return true;
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, const RenderOptions& options) {
+  if (!backendBuiltIn(backend))
+    throw Error("", "", std::string("the ") + nameOf(backend) + " backend is not built into this glint", ErrorKind::Io);
+  switch (backend) {
+    case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
+    case Backend::Gl:
+#ifdef GLINT_HAVE_GL
+      // llvmpipe's rasterizer threads come from LP_NUM_THREADS, read when the display opens.
+      if (options.threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(options.threads).c_str(), 1);
+      return std::make_unique<GlRenderer>(scene);
+#else
+      break;
+#endif
+  }
+  GLINT_CHECK(false);
+  return nullptr;
+}
+
+std::unique_ptr<Renderer> makeRenderer(const Scene& scene, const RenderOptions& options) {
+  return makeRenderer(scene.render.backend, scene, options);
+}
+
+}  // namespace glint

@@ -1,0 +1,33 @@
+#include "shading/frame.h"
+
+namespace glint {
+
+Frame makeFrame(const Scene& scene, const View& view) {
+  Frame f;
+  f.view = view;
+  f.eyeFromWorld = view.camera.eyeFromWorld();
+  f.clipFromEye = view.camera.clipFromEye(view.width, view.height);
+  f.lighting = makeLightingState(scene, f.eyeFromWorld);
+  f.objects.reserve(scene.objects.size());
+  for (const Object& o : scene.objects) {
+    ObjectFrame of;
+    of.object = &o;
+    of.mesh = o.mesh.get();
+    of.shading = o.shading ? *o.shading : scene.render.shading;
+    of.eyeFromObject = f.eyeFromWorld * o.worldFromObject;
+    of.clipFromObject = f.clipFromEye * of.eyeFromObject;
+    of.normalFromObject = normalMatrix(of.eyeFromObject);
+    of.meshMaterials = o.useMeshMaterials && of.mesh && of.mesh->hasMaterials();
+    if (of.meshMaterials) {
+      for (const Material& m : of.mesh->materials) of.front.push_back(prepareMaterial(f.lighting, m));
+      of.back = of.front;
+    } else {
+      of.front.push_back(prepareMaterial(f.lighting, o.material));
+      of.back.push_back(prepareMaterial(f.lighting, o.back()));
+    }
+    f.objects.push_back(std::move(of));
+  }
+  return f;
+}
+
+}  // namespace glint

@@ -1,0 +1,34 @@
+// One frame's set-up, shared by every backend that draws the scene's triangles (the rasterizer,
+// the gl backend and its exported shaders): the view's matrices, the lights in eye space, and
+// per object its matrices, shading mode and materials prepared against the lights.
+#pragma once
+#include <glint/lighting.h>
+#include <glint/scene.h>
+
+#include <vector>
+
+namespace glint {
+
+struct ObjectFrame {
+  const Object* object = nullptr;
+  const Mesh* mesh = nullptr;  // may be null or empty
+  Shading shading = Shading::Gouraud;
+  glm::mat4 eyeFromObject{1.0f}, clipFromObject{1.0f};
+  glm::mat3 normalFromObject{1.0f};
+  // Lit with the mesh's own materials (one per Mesh::materials, chosen per vertex by
+  // vertexMaterial) or with the object's (one material, front and back).
+  bool meshMaterials = false;
+  std::vector<PreparedMaterial> front, back;  // mesh materials light both sides: back == front
+};
+
+struct Frame {
+  View view;
+  glm::mat4 eyeFromWorld{1.0f}, clipFromEye{1.0f};
+  LightingState lighting;
+  std::vector<ObjectFrame> objects;  // one per scene.objects, in order
+};
+
+// The scene seen from `view`; the scene must outlive the frame (objects point into it).
+Frame makeFrame(const Scene& scene, const View& view);
+
+}  // namespace glint
