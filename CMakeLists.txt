@@ -63,6 +63,7 @@ add_library(glint_lib STATIC
   src/io/gltf.cpp
   src/io/gltf_mapping.cpp
   src/io/png.cpp
+  src/io/atomic_file.cpp
   src/app/compare.cpp
   src/view/view_state.cpp
   ${GLINT_EMBED_CPP})

@@ -1,14 +1,13 @@
-// PNG via stb_image_write / stb_image, written atomically: a temporary file in the same directory,
-// flushed, then renamed over the target, so a failure never leaves a partial or clobbered file.
+// PNG via stb_image_write / stb_image, written atomically (writeFileAtomically), so a failure never
+// leaves a partial or clobbered file.
 #include <glint/error.h>
 #include <glint/io.h>
+
+#include "io/atomic_file.h"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
@@ -46,36 +45,7 @@ void writePng(const std::filesystem::path& path, const Image& image) {
   if (!stbi_write_png_to_func(appendBytes, &png, image.width, image.height, 4, image.rgba.data(), image.width * 4))
     ioFail(path, "PNG encoding failed");
 
-  std::filesystem::path dir = path.parent_path();
-  if (dir.empty()) dir = ".";
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp.XXXXXX")).string();
-  std::vector<char> name(tmpl.begin(), tmpl.end());
-  name.push_back('\0');
-  int fd = ::mkstemp(name.data());
-  if (fd < 0) ioFail(path, std::string("cannot create a temporary file in ") + dir.string() + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < png.size()) {
-    ssize_t n = ::write(fd, png.data() + done, png.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      int err = errno;
-      ::close(fd);
-      ::unlink(name.data());
-      ioFail(path, std::string("write failed: ") + std::strerror(err));
-    }
-    done += std::size_t(n);
-  }
-  ::fchmod(fd, 0644);
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    int err = errno;
-    ::unlink(name.data());
-    ioFail(path, std::string("write failed: ") + std::strerror(err));
-  }
-  if (std::rename(name.data(), path.c_str()) != 0) {
-    int err = errno;
-    ::unlink(name.data());
-    ioFail(path, std::string("cannot replace the file: ") + std::strerror(err));
-  }
+  writeFileAtomically(path, png);
 }
 
 Image readPng(const std::filesystem::path& path) {
