@@ -50,6 +50,7 @@ add_custom_command(
 add_library(glint_lib STATIC
   src/core/error.cpp
   src/core/image.cpp
+  src/core/film.cpp
   src/core/parallel.cpp
   src/scene/camera.cpp
   src/scene/shapes.cpp
