@@ -37,6 +37,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(OpenEXR REQUIRED)
 
 # The default scene is embedded in the binary from scenes/default.json (one source of truth).
 set(GLINT_DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/scenes/default.json)
@@ -65,12 +66,13 @@ add_library(glint_lib STATIC
   src/io/gltf_mapping.cpp
   src/io/png.cpp
   src/io/atomic_file.cpp
+  src/io/exr.cpp
   src/app/compare.cpp
   src/view/view_state.cpp
   ${GLINT_EMBED_CPP})
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json
-                      tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
+                      tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR)
 target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
 # Its 8-lane vector helpers are always inlined, so GCC's note that passing them by value between
 # AVX and non-AVX code would change the ABI does not apply.

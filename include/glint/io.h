@@ -1,5 +1,6 @@
 // Reading scenes and models, writing and reading images.
 #pragma once
+#include <glint/film.h>
 #include <glint/image.h>
 #include <glint/scene.h>
 #include <glint/shapes.h>
@@ -87,5 +88,13 @@ Scene parseScene(std::string_view json, const std::string& file, const std::file
 // Writes a PNG atomically: to a temporary file beside `path`, then renamed over it.
 void writePng(const std::filesystem::path& path, const Image& image);
 Image readPng(const std::filesystem::path& path);
+
+// Writes an OpenEXR file atomically, like writePng: channels R, G, B, A, ZIP compressed, of
+// image.exr's pixel type; rgb times image.exposure, linear (no transfer function, no clamping),
+// alpha as it is. With Half, NaN stays NaN and magnitudes beyond 65504 become infinite.
+void writeExr(const std::filesystem::path& path, const Film& film, const ImageSettings& image);
+// The film as `path`'s extension asks: .exr (any case) by writeExr, anything else a PNG of
+// encode(film, encoderFor(image)). Throws glint::Error (ErrorKind::Io) naming `path`.
+void writeImage(const std::filesystem::path& path, const Film& film, const ImageSettings& image);
 
 }  // namespace glint
