@@ -32,9 +32,9 @@ namespace {
 using DecodeTable = std::array<float, 256>;
 
 // For each byte v the linear value whose exposure-1 encoding is v: the analytic inverse of the
-// transfer function at v / 255 (IEC 61966-2-1 for sRGB, in double), then stepped one float at a
-// time towards v should float rounding in the encoder land it on a neighbour (the encoder is
-// monotonic, so this ends).
+// transfer function at v / 255 (IEC 61966-2-1 for sRGB, in double). That round-trips every byte
+// today; should the encoder's float rounding ever land it on a neighbour, it is stepped one float
+// at a time towards v (the encoder is monotonic, so this ends).
 DecodeTable makeDecodeTable(Encoding encoding) {
   const Encoder encoder{1.0f, encoding};
   DecodeTable table{};
