@@ -53,7 +53,6 @@ add_library(glint_lib STATIC
   src/core/error.cpp
   src/core/film.cpp
   src/core/image.cpp
-  src/core/film.cpp
   src/core/parallel.cpp
   src/scene/camera.cpp
   src/scene/shapes.cpp
@@ -71,13 +70,8 @@ add_library(glint_lib STATIC
   src/io/gltf.cpp
   src/io/gltf_mapping.cpp
   src/io/png.cpp
-<<<<<<< HEAD
-=======
   src/io/atomic_file.cpp
   src/io/exr.cpp
-  src/app/compare.cpp
-  src/view/view_state.cpp
->>>>>>> film
   ${GLINT_EMBED_CPP})
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json
