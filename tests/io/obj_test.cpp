@@ -417,7 +417,8 @@ TEST(ObjMtl, KeysNotGivenKeepOpenGLDefaults) {
   expectColor(mat.specular, {1, 1, 1, 1});
   EXPECT_EQ(mat.shininess, 0.0f);
   EXPECT_EQ(mat.ior, 1.0f);
-  EXPECT_EQ(mat.illum, 2);
+  EXPECT_EQ(mat.reflective, glm::vec3(0.0f));  // no illum: model 2, local lighting only
+  EXPECT_EQ(mat.transmissive, glm::vec3(0.0f));
 }
 
 TEST(ObjMtl, OneNumberColourIsGrey) {
