@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+
 #include "../test_util.h"
 
 #include <algorithm>
@@ -124,6 +128,44 @@ TEST_F(Cli, RenderOutputPath) {
   r = glint("render " + s + " -o " + quote((root_ / "abs.png").string()));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(isPng(readFile(root_ / "abs.png")));
+}
+
+// An .exr output holds the film: its linear values, times the exposure, which the PNG of the same
+// render encodes (linear encoding: toUnorm8 of each value).
+TEST_F(Cli, RenderToExrWritesTheFilmThePngEncodes) {
+  const std::string base = R"({"image": {"width": 24, "height": 16, "background": [0.1, 0.2, 0.3, 1], "exr": "float")";
+  const std::string objects = R"(}, "lights": [{"position": [1, 1, 1, 0]}],
+      "objects": [{"shape": {"type": "sphere", "subdivisions": 2}, "shading": "phong",
+                   "material": {"diffuse": [0.2, 0.6, 0.9], "specular": [1, 1, 1], "shininess": 20}}]})";
+  std::string s1 = scene("e1.json", base + objects), s2 = scene("e2.json", base + R"(, "exposure": 0.5)" + objects);
+  for (const std::string& args : {"render " + s1 + " -o a.png", "render " + s1 + " -o a.exr", "render " + s2 + " -o b.EXR"}) {
+    Result r = glint(args);
+    ASSERT_EQ(r.code, 0) << args << ": " << r.err;
+  }
+  auto readExr = [&](const fs::path& path) {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    EXPECT_EQ(dw.max.x, 23);
+    EXPECT_EQ(dw.max.y, 15);
+    std::vector<float> rgba(24 * 16 * 4);
+    Imf::FrameBuffer frame;
+    const char* names[4] = {"R", "G", "B", "A"};
+    for (int k = 0; k < 4; ++k)
+      frame.insert(names[k], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + k), 4 * sizeof(float), 24 * 4 * sizeof(float)));
+    file.setFrameBuffer(frame);
+    file.readPixels(0, 15);
+    return rgba;
+  };
+  const std::vector<float> a = readExr(work_ / "a.exr"), b = readExr(work_ / "b.EXR");
+  const glint::Image png = glint::readPng(work_ / "a.png");
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(glint::toUnorm8(a[i]), png.rgba[i]) << "value " << i;
+    EXPECT_EQ(b[i], i % 4 == 3 ? a[i] : 0.5f * a[i]) << "value " << i;  // exposure scales colour, not alpha
+    lit += i % 4 == 0 && a[i] != a[0];
+  }
+  EXPECT_GT(lit, 30u);  // the sphere (about 8 pixels across) is there, not only the background
+  EXPECT_FLOAT_EQ(a[0], 0.1f);  // the background's corner pixel, unquantized
 }
 
 TEST_F(Cli, RenderSizeOverrides) {

@@ -392,7 +392,7 @@ TEST(SceneJsonKeys, UnknownKeyAtTopLevel) {
 }
 
 TEST(SceneJsonKeys, UnknownKeyNested) {
-  EXPECT_TRUE(Rejects(R"({"image": {"widht": 10}})", "/image/widht: unknown key \"widht\" (expected one of: width, height, background, encoding)"));
+  EXPECT_TRUE(Rejects(R"({"image": {"widht": 10}})", "/image/widht: unknown key \"widht\" (expected one of: width, height, background, encoding, exposure, exr)"));
   EXPECT_TRUE(Rejects(R"({"render": {"shade": "flat"}})", "/render/shade: unknown key \"shade\""));
   EXPECT_TRUE(Rejects(R"({"light_model": {"twoside": true}})", "/light_model/twoside: unknown key \"twoside\""));
   EXPECT_TRUE(Rejects(R"({"materials": {"m": {"shinyness": 3}}})", "/materials/m/shinyness: unknown key \"shinyness\""));
@@ -853,6 +853,121 @@ TEST(SceneJsonObjects, IdenticalProceduralShapesShareOneMesh) {
   EXPECT_NE(s.objects[0].mesh.get(), s.objects[2].mesh.get());
   // Shared meshes still count against the triangle budget once per object: 4 * 4^3 * 2 + 4 * 4^2.
   EXPECT_EQ(s.triangleCount(), 512u + 64u);
+}
+
+}  // namespace
+
+// --- the model every backend shares (architecture issue) -----------------------------------------
+
+namespace {
+
+TEST(SceneJsonModel, SpheresStaySpheresBesideTheirTriangles) {
+  Scene s = parse(R"({"objects": [
+      {"shape": {"type": "sphere", "center": [1, 2, 3], "radius": 0.5, "subdivisions": 2, "base": "icosahedron"}},
+      {"shape": {"type": "sphere"}},
+      {"shape": {"type": "cube"}}]})");
+  ASSERT_EQ(s.objects.size(), 3u);
+  ASSERT_TRUE(s.objects[0].sphere.has_value());
+  const glint::Sphere& sp = *s.objects[0].sphere;
+  expectVec(sp.center, glm::vec3(1, 2, 3));
+  EXPECT_EQ(sp.radius, 0.5f);
+  EXPECT_EQ(sp.subdivisions, 2);
+  EXPECT_EQ(sp.base, glint::SphereBase::Icosahedron);
+  // Its triangles are the tessellation around the centre: 20 * 4^2 of them, every vertex at the radius.
+  const glint::Mesh& m = *s.objects[0].mesh;
+  EXPECT_EQ(m.triangleCount(), 320u);
+  for (const glm::vec3& p : m.positions) EXPECT_NEAR(glm::length(p - glm::vec3(1, 2, 3)), 0.5f, 1e-6f);
+  ASSERT_TRUE(s.objects[1].sphere.has_value());  // the defaults: the unit sphere at the origin
+  expectVec(s.objects[1].sphere->center, glm::vec3(0));
+  EXPECT_EQ(s.objects[1].sphere->radius, 1.0f);
+  EXPECT_EQ(s.objects[1].sphere->subdivisions, 4);
+  EXPECT_FALSE(s.objects[2].sphere.has_value());  // other shapes are meshes only
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "sphere", "center": [1, 2]}}]})",
+                      "/objects/0/shape/center: expected 3 numbers, got 2"));
+}
+
+TEST(SceneJsonModel, MaterialOptics) {
+  Scene s = parse(R"({"materials": {
+      "glass": {"reflective": [0.1, 0.1, 0.1], "transmissive": [0.9, 0.8, 0.7], "ior": 1.5},
+      "plain": {}}})");
+  const glint::Material& g = s.materials.at("glass");
+  expectVec(g.reflective, glm::vec3(0.1f));
+  expectVec(g.transmissive, glm::vec3(0.9f, 0.8f, 0.7f));
+  EXPECT_EQ(g.ior, 1.5f);
+  const glint::Material& p = s.materials.at("plain");  // no optics: local lighting only
+  expectVec(p.reflective, glm::vec3(0));
+  expectVec(p.transmissive, glm::vec3(0));
+  EXPECT_EQ(p.ior, 1.0f);
+  EXPECT_FALSE(p.pbr.has_value());
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"reflective": [0, 1.5, 0]}}})", "/materials/m/reflective/1: 1.5 is outside [0, 1]"));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"transmissive": [0.5, 0.5]}}})", "/materials/m/transmissive: expected 3 numbers, got 2"));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"ior": 0.5}}})", "/materials/m/ior: 0.5 is outside [1, 10]"));
+}
+
+TEST(SceneJsonModel, PhysicallyBasedDescription) {
+  Scene s = parse(R"({"materials": {"gold": {"pbr": {"base_color": [1, 0.8, 0.3], "metallic": 1, "roughness": 0.25,
+                                                      "emissive": [0, 0, 2]}}}})");
+  const glint::Material& m = s.materials.at("gold");
+  ASSERT_TRUE(m.pbr.has_value());
+  expectVec(m.pbr->baseColor, glm::vec4(1, 0.8f, 0.3f, 1));
+  EXPECT_EQ(m.pbr->metallic, 1.0f);
+  EXPECT_EQ(m.pbr->roughness, 0.25f);
+  expectVec(m.pbr->emissive, glm::vec3(0, 0, 2));
+  expectVec(m.diffuse, glm::vec4(0.8f, 0.8f, 0.8f, 1));  // the GL terms stay glMaterial's defaults
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"pbr": {"roughness": 2}}}})", "/materials/m/pbr/roughness: 2 is outside [0, 1]"));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"pbr": {"base_color": [0, -1, 0]}}}})", "/materials/m/pbr/base_color/1: -1 is outside [0, 1]"));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"pbr": {"sheen": 1}}}})", "/materials/m/pbr/sheen: unknown key \"sheen\""));
+}
+
+TEST(SceneJsonModel, AreaLights) {
+  Scene s = parse(R"({"lights": [{"position": [0, 4, 0, 1], "radius": 0.25}, {"position": [0, 4, 0, 1]}]})");
+  EXPECT_EQ(s.lights[0].radius, 0.25f);
+  EXPECT_EQ(s.lights[1].radius, 0.0f);  // a point light
+  EXPECT_TRUE(Rejects(R"({"lights": [{"position": [0, 0, 1, 0], "radius": 1}]})",
+                      "/lights/0/radius: a directional light (w = 0) has no size"));
+  EXPECT_TRUE(Rejects(R"({"lights": [{"radius": -1}]})", "/lights/0/radius: -1 is outside [0, 1e+30]"));
+}
+
+TEST(SceneJsonModel, EmissiveObjectsAreLightSources) {
+  Scene s = parse(R"({"objects": [{"shape": {"type": "plane"}, "material": {"emission": [4, 4, 4]}},
+                                  {"shape": {"type": "plane"}}]})");
+  EXPECT_TRUE(s.objects[0].material.emits());
+  EXPECT_FALSE(s.objects[1].material.emits());
+}
+
+TEST(SceneJsonModel, ImageExposureAndExrPixels) {
+  Scene s = parse(R"({"image": {"exposure": 2.5, "exr": "float"}})");
+  EXPECT_EQ(s.image.exposure, 2.5f);
+  EXPECT_EQ(s.image.exr, glint::ExrPixels::Float);
+  Scene d = parse("{}");
+  EXPECT_EQ(d.image.exposure, 1.0f);
+  EXPECT_EQ(d.image.exr, glint::ExrPixels::Half);
+  EXPECT_TRUE(Rejects(R"({"image": {"exposure": 0}})", "/image/exposure: 0 must be greater than 0"));
+  EXPECT_TRUE(Rejects(R"({"image": {"exr": "double"}})", "/image/exr: \"double\" is not one of \"half\", \"float\""));
+}
+
+TEST(SceneJsonModel, BackendAndItsSettings) {
+  Scene s = parse(R"({"render": {"backend": "gl", "raster": {"threads": 3}, "gl": {"display": "mesa"}}})");
+  EXPECT_EQ(s.render.backend, glint::Backend::Gl);
+  EXPECT_EQ(s.render.raster.threads, 3);
+  EXPECT_EQ(s.render.gl.display, glint::GlDisplay::Mesa);
+  Scene d = parse("{}");
+  EXPECT_EQ(d.render.backend, glint::Backend::Raster);
+  EXPECT_EQ(d.render.raster.threads, 0);
+  EXPECT_EQ(d.render.gl.display, glint::GlDisplay::Best);
+  EXPECT_TRUE(Rejects(R"({"render": {"backend": "trace"}})", "/render/backend: \"trace\" is not one of \"raster\", \"gl\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"raster": {"tiles": 4}}})", "/render/raster/tiles: unknown key \"tiles\" (expected one of: threads)"));
+  EXPECT_TRUE(Rejects(R"({"render": {"gl": {"display": "gpu"}}})", "/render/gl/display: \"gpu\" is not one of \"best\", \"mesa\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"gl": []}})", "/render/gl: expected an object, got an array"));
+  EXPECT_TRUE(Rejects(R"({"render": {"raster": {"threads": 2000}}})", "/render/raster/threads: 2000 is outside [0, 1024]"));
+}
+
+TEST(SceneJsonModel, EqualShapesWrittenDifferentlyShareOneMesh) {
+  // The same shape with and without its default values: one build.
+  Scene s = parse(R"({"objects": [{"shape": {"type": "torus"}}, {"shape": {"type": "torus", "wraps": 48, "segments": 24}},
+                                  {"shape": {"type": "torus", "wraps": 12}}]})");
+  EXPECT_EQ(s.objects[0].mesh.get(), s.objects[1].mesh.get());
+  EXPECT_NE(s.objects[0].mesh.get(), s.objects[2].mesh.get());
 }
 
 }  // namespace

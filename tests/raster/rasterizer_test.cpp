@@ -503,3 +503,71 @@ TEST(RasterMaterials, MeshMaterialsPerTriangleAndTheObjectOverride) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+// The film holds the linear values the 8-bit image encodes: encode(film) is the image, byte for
+// byte, for both encodings, every shading mode and any exposure.
+TEST(RasterFilm, TheImageIsTheFilmEncoded) {
+  for (Encoding e : {Encoding::Linear, Encoding::Srgb})
+    for (float exposure : {1.0f, 0.7f})
+      for (Shading sh : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        SCOPED_TRACE(std::string(nameOf(sh)) + (e == Encoding::Srgb ? " srgb" : " linear") + " exposure " + std::to_string(exposure));
+        Scene s = defaultScene();
+        s.image.width = 150;
+        s.image.height = 90;
+        s.image.encoding = e;
+        s.image.exposure = exposure;
+        s.render.shading = sh;
+        for (auto& o : s.objects) o.shading.reset();
+        RasterRenderer r(s);
+        Film film = renderFilm(r);
+        Image img = renderImage(r);
+        ASSERT_EQ(film.width, 150);
+        ASSERT_EQ(film.height, 90);
+        EXPECT_TRUE(encode(film, encoderFor(s.image)).rgba == img.rgba);
+      }
+}
+
+TEST(RasterFilm, ExposureScalesTheLinearValueBeforeEncoding) {
+  Scene s = pixelScene(2, 2);
+  s.image.background = {0.2f, 0.4f, 0.1f, 0.5f};
+  s.image.exposure = 2.0f;
+  Image img = rasterize(s);
+  EXPECT_EQ(px(img, 0, 0)[0], 102);  // 0.4 * 255 = 102
+  EXPECT_EQ(px(img, 0, 0)[1], 204);  // 0.8 * 255 = 204
+  EXPECT_EQ(px(img, 0, 0)[2], 51);   // 0.2 * 255 = 51
+  EXPECT_EQ(px(img, 0, 0)[3], 128);  // alpha is not exposed: 0.5 -> 127.5 -> 128 (ties to even)
+  RasterRenderer r(s);
+  Film film = renderFilm(r);
+  EXPECT_EQ(film.pixel(1, 1)[0], 0.2f);  // the film is before exposure
+}
+
+// A view other than the scene's camera renders what a scene with that camera and size renders
+// (the seam a shadow-map pass uses).
+TEST(RasterView, AnotherViewIsTheSceneSeenFromThere) {
+  Scene s = defaultScene();
+  s.image.width = 120;
+  s.image.height = 80;
+  View v;
+  v.camera = s.camera;
+  v.camera.eye = {4.0f, 6.0f, 3.0f};
+  v.camera.fovy = 60.0f;
+  v.width = 64;
+  v.height = 48;
+  RasterRenderer fromView(s, v);
+  Image a = renderImage(fromView);
+  Scene moved = s;
+  moved.camera = v.camera;
+  moved.image.width = v.width;
+  moved.image.height = v.height;
+  Image b = rasterize(moved);
+  ASSERT_EQ(a.width, 64);
+  ASSERT_EQ(a.height, 48);
+  EXPECT_TRUE(a.rgba == b.rgba);
+  EXPECT_FALSE(rasterize(s).rgba.size() == a.rgba.size());  // not the scene's own view
+}
+
+}  // namespace
+}  // namespace glint

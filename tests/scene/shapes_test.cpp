@@ -415,3 +415,42 @@ TEST(ShapeNormals, WithFaceNormalsDegenerateTriangleGetsZeroNormal) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+// tessellate(): the exact sphere's triangles for the triangle backends.
+TEST(Tessellate, SphereAroundItsCentreWithItsNormals) {
+  Sphere s;
+  s.center = {1.0f, -2.0f, 0.5f};
+  s.radius = 2.0f;
+  s.subdivisions = 1;
+  const Mesh m = tessellate(s);
+  EXPECT_EQ(m.triangleCount(), sphereTriangles(1, SphereBase::Tetrahedron));
+  EXPECT_EQ(m.triangleCount(), 16u);  // 4 * 4^1
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    const vec3 r = m.positions[i] - s.center;
+    EXPECT_NEAR(glm::length(r), 2.0f, 1e-5f);
+    const vec3 n = r / 2.0f;  // vertex normals: the true sphere normal
+    EXPECT_VEC3(m.normals[i], n.x, n.y, n.z, 1e-5f);
+  }
+  // At the origin it is makeSphere's mesh, vertex for vertex.
+  Sphere o;
+  o.subdivisions = 2;
+  o.base = SphereBase::Icosahedron;
+  const Mesh a = tessellate(o), b = makeSphere(1.0f, 2, SphereBase::Icosahedron, SphereNormals::Vertex);
+  EXPECT_EQ(sphereTriangles(2, SphereBase::Icosahedron), 320u);
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.normals, b.normals);
+  EXPECT_EQ(a.indices, b.indices);
+  o.normals = ShapeNormals::Face;
+  const Mesh f = tessellate(o), g = makeSphere(1.0f, 2, SphereBase::Icosahedron, SphereNormals::Face);
+  EXPECT_EQ(f.normals, g.normals);
+  o.normals = ShapeNormals::Averaged;
+  o.creaseAngle = 30.0f;
+  const Mesh s30 = tessellate(o), t30 = smoothNormals(b, 30.0f);
+  EXPECT_EQ(s30.normals, t30.normals);
+}
+
+}  // namespace
+}  // namespace glint
