@@ -82,39 +82,50 @@ target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
 set_source_files_properties(src/shading/lighting_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 
-# The gl backend: GLSL generated from the lighting state, OpenGL 3.3 core on a headless EGL context.
-find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
-add_library(glint_gl STATIC
-  src/shading/lighting_glsl.cpp
-  src/gl/egl_context.cpp
-  src/gl/glsl_program.cpp
-  src/gl/gl_program.cpp
-  src/gl/scene_draw.cpp
-  src/gl/gl_renderer.cpp
-  src/gl/shader_export.cpp)
-target_include_directories(glint_gl PUBLIC include PRIVATE src)
-target_link_libraries(glint_gl PUBLIC glint_lib OpenGL::OpenGL OpenGL::EGL PRIVATE nlohmann_json::nlohmann_json)
-
-# glint view: the interactive viewer (a GLFW window drawing through the gl backend's programs).
-find_package(glfw3 3.3 REQUIRED)
-# What each key and drag does to a scene (pure, unit-tested in glint_tests), then the window.
+# What each key and drag of glint view does to a scene: pure, unit-tested in glint_tests.
 add_library(glint_view_state STATIC src/view/view_state.cpp)
 target_include_directories(glint_view_state PUBLIC include PRIVATE src)
 target_link_libraries(glint_view_state PUBLIC glint_lib)
-add_library(glint_view STATIC src/view/viewer.cpp)
-target_include_directories(glint_view PUBLIC include PRIVATE src)
-target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb)
-target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw)
+
+option(GLINT_GL "Build the OpenGL backend, glint shaders, glint view and their tests (EGL, OpenGL, GLFW)" ON)
+if(GLINT_GL)
+  # The gl backend: GLSL generated from the lighting state, OpenGL 3.3 core on a headless EGL context.
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  add_library(glint_gl STATIC
+    src/shading/lighting_glsl.cpp
+    src/gl/egl_context.cpp
+    src/gl/glsl_program.cpp
+    src/gl/gl_program.cpp
+    src/gl/scene_draw.cpp
+    src/gl/gl_renderer.cpp
+    src/gl/shader_export.cpp)
+  target_include_directories(glint_gl PUBLIC include PRIVATE src)
+  target_link_libraries(glint_gl PUBLIC glint_lib OpenGL::OpenGL OpenGL::EGL PRIVATE nlohmann_json::nlohmann_json)
+
+  # glint view: the interactive viewer, a GLFW window drawing through the gl backend's programs.
+  find_package(glfw3 3.3 REQUIRED)
+  add_library(glint_view STATIC src/view/viewer.cpp)
+  target_include_directories(glint_view PUBLIC include PRIVATE src)
+  target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb)
+  target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw)
+endif()
 
 # Every backend by name (include/glint/renderer.h): the one dispatch of the CLI and the tests.
 add_library(glint_render STATIC src/render/renderer.cpp)
 target_include_directories(glint_render PUBLIC include PRIVATE src)
-target_link_libraries(glint_render PUBLIC glint_lib glint_gl)
-target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)
+target_link_libraries(glint_render PUBLIC glint_lib)
+if(GLINT_GL)
+  target_link_libraries(glint_render PUBLIC glint_gl)
+  target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)
+endif()
 
 add_executable(glint src/app/main.cpp)
-target_link_libraries(glint PRIVATE glint_render glint_view CLI11::CLI11)
+target_link_libraries(glint PRIVATE glint_render CLI11::CLI11)
 target_include_directories(glint PRIVATE src)
+if(GLINT_GL)
+  target_link_libraries(glint PRIVATE glint_view)
+  target_compile_definitions(glint PRIVATE GLINT_HAVE_GL)
+endif()
 
 if(GLINT_BUILD_TESTS)
   enable_testing()

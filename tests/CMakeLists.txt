@@ -25,8 +25,10 @@ add_dependencies(glint_tests glint)
 gtest_discover_tests(glint_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT TEST_TMPDIR=${GLINT_TEST_TMPDIR})
 
 option(GLINT_MESA_TESTS "Build the differential tests against Mesa (needs EGL and llvmpipe)" ON)
-if(GLINT_MESA_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
-  add_subdirectory(mesa)
+if(GLINT_GL)
+  if(GLINT_MESA_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mesa/CMakeLists.txt)
+    add_subdirectory(mesa)
+  endif()
+  add_subdirectory(gl)  # the gl backend (EGL, OpenGL 3.3): tests/gl
+  add_subdirectory(view)  # glint view in a real window under Xvfb: tests/view
 endif()
-add_subdirectory(gl)  # the gl backend (EGL, OpenGL 3.3): tests/gl
-add_subdirectory(view)  # glint view in a real window under Xvfb: tests/view

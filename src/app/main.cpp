@@ -1,12 +1,16 @@
 // The glint command: argument parsing and wiring only.
 #include <glint/compare.h>
 #include <glint/error.h>
+#ifdef GLINT_HAVE_GL
 #include <glint/gl.h>
+#endif
 #include <glint/io.h>
 #include <glint/raster.h>
 #include <glint/renderer.h>
 
+#ifdef GLINT_HAVE_GL
 #include "view/viewer.h"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -191,18 +195,31 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
   SceneOverrides o;
   o.shading = shading;
   Scene scene = loadWithOverrides(scenePath, o);
+#ifndef GLINT_HAVE_GL
+  (void)glsl;
+  (void)dir;
+  throw Error("", "", "glint shaders is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
+#else
   const GlslVersion version = glsl == "300es" ? GlslVersion::Essl300 : glsl == "100" ? GlslVersion::Essl100 : GlslVersion::Glsl330;
   for (const auto& path : writeShaderFiles(exportShaders(scene, version), dir)) std::printf("%s\n", path.string().c_str());
   return 0;
+#endif
 }
 
 int cmdView(const std::string& scenePath, const SceneOverrides& o, const std::string& screenshotDir) {
+#ifndef GLINT_HAVE_GL
+  (void)scenePath;
+  (void)o;
+  (void)screenshotDir;
+  throw Error("", "", "glint view is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
+#else
   view::ViewerOptions options;
   options.scenePath = scenePath;
   options.load = [scenePath, o](ImportReport* imports) { return loadWithOverrides(scenePath, o, imports); };
   options.screenshotDir = screenshotDir;
   view::runViewer(options);
   return 0;
+#endif
 }
 
 int cmdCompare(const std::string& a, const std::string& b, int tolerance, double maxFraction) {

@@ -27,7 +27,7 @@ bool backendBuiltIn(Backend backend) {
 
 std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, const RenderOptions& options) {
   if (!backendBuiltIn(backend))
-    throw Error("", "", std::string("the ") + nameOf(backend) + " backend is not built into this glint", ErrorKind::Io);
+    throw Error("", "", std::string("the ") + nameOf(backend) + " backend is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Gl:

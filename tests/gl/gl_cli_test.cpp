@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <regex>
 
 namespace glint::gltest {
@@ -46,6 +47,30 @@ TEST_F(GlCli, RenderBackendGlMatchesTheRasterizer) {
   const Image img = readPng(work_ / "default.png");
   EXPECT_EQ(img.width, 64);
   EXPECT_EQ(img.height, 48);
+}
+
+// render.backend in the scene chooses the backend; --backend overrides it; render.gl.display
+// "mesa" renders on Mesa's surfaceless platform (llvmpipe here) like the default choice.
+TEST_F(GlCli, SceneChoosesTheBackendAndTheFlagOverridesIt) {
+  const std::string body = R"("image": {"width": 40, "height": 30}, "lights": [{"position": [1, 1, 1, 0]}],
+      "objects": [{"shape": {"type": "torus"}, "shading": "phong", "material": {"specular": [1, 1, 1], "shininess": 30}}])";
+  std::ofstream(work_ / "gl.json") << "{\"render\": {\"backend\": \"gl\", \"gl\": {\"display\": \"mesa\"}}, " << body << "}";
+  std::ofstream(work_ / "plain.json") << "{" << body << "}";
+  for (const std::string& args : {std::string("render gl.json -o scene_gl.png"), std::string("render plain.json --backend gl -o flag_gl.png"),
+                                  std::string("render gl.json --backend raster -o flag_raster.png"),
+                                  std::string("render plain.json -o raster.png")}) {
+    Result r = glint(args);
+    ASSERT_EQ(r.code, 0) << args << ": " << r.err;
+  }
+  EXPECT_EQ(readFile(work_ / "scene_gl.png"), readFile(work_ / "flag_gl.png"));
+  EXPECT_EQ(readFile(work_ / "flag_raster.png"), readFile(work_ / "raster.png"));
+  // The two backends agree within the differential suite's tolerance; bench names the backend used.
+  expectAgree(readPng(work_ / "scene_gl.png"), readPng(work_ / "raster.png"), "cli_scene_backend", "gl", "raster");
+  Result bench = glint("bench gl.json --frames 1");
+  ASSERT_EQ(bench.code, 0) << bench.err;
+  EXPECT_NE(bench.out.find("backend=gl renderer=\""), std::string::npos) << bench.out;
+  bench = glint("bench plain.json --frames 1 --threads 2");
+  EXPECT_NE(bench.out.find("backend=raster threads=2"), std::string::npos) << bench.out;
 }
 
 TEST_F(GlCli, BenchBackendGlReportsTheRendererAndEndsWithMsPerFrame) {
