@@ -65,19 +65,23 @@ auto ModelImporter::load(const ModelRef& ref, const std::string& path, std::uint
   }
 }
 
+ImportReport::File* ModelImporter::reportFile(const ModelRef& ref, const std::string& path) {
+  if (!report_) return nullptr;
+  ImportReport::File& f = report_->files.emplace_back();
+  f.path = ref.full.string();
+  f.entry = path + "/path";
+  return &f;
+}
+
 std::shared_ptr<const Mesh> ModelImporter::loadObj(const ModelRef& ref, const std::string& path, std::uint64_t budget) {
   GLINT_CHECK(!ref.gltf);
   if (auto it = meshes_.find(ref.key); it != meshes_.end()) return it->second;
   auto mesh = std::make_shared<const Mesh>(
       load(ref, path, budget, [](const std::filesystem::path& f, const ModelOptions& o) { return glint::loadObj(f, o); }));
   meshes_[ref.key] = mesh;
-  if (report_) {
-    ImportReport::File f;
-    f.path = ref.full.string();
-    f.entry = path + "/path";
-    f.materials = mesh->materialNames;
-    f.meshes.push_back(ref.full.filename().string());
-    report_->files.push_back(std::move(f));
+  if (ImportReport::File* f = reportFile(ref, path)) {
+    f->materials = mesh->materialNames;
+    f->meshes.push_back(ref.full.filename().string());
   }
   return mesh;
 }
@@ -91,16 +95,12 @@ void ModelImporter::addGltf(Scene& s, const Object& proto, bool overrideMaterial
     model = std::make_shared<const ImportedModel>(
         load(ref, path, budget, [](const std::filesystem::path& f, const ModelOptions& o) { return glint::loadGltf(f, o); }));
     models_[ref.key] = model;
-    if (report_) {
-      ImportReport::File f;
-      f.path = ref.full.string();
-      f.entry = path + "/path";
-      f.materials = model->materialNames;
-      f.meshes = model->meshNames;
-      for (const ImportedLight& l : model->lights) f.lights.push_back(l.name + " (" + l.type + ")");
+    if (ImportReport::File* f = reportFile(ref, path)) {
+      f->materials = model->materialNames;
+      f->meshes = model->meshNames;
+      for (const ImportedLight& l : model->lights) f->lights.push_back(l.name + " (" + l.type + ")");
       for (const ImportedCamera& c : model->cameras)
-        f.cameras.push_back(c.name + (c.camera.projection == Projection::Perspective ? " (perspective)" : " (orthographic)"));
-      report_->files.push_back(std::move(f));
+        f->cameras.push_back(c.name + (c.camera.projection == Projection::Perspective ? " (perspective)" : " (orthographic)"));
     }
   }
   const glm::mat4& world = proto.worldFromObject;

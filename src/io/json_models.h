@@ -51,6 +51,8 @@ private:
   template <typename Load>
   auto load(const ModelRef& ref, const std::string& path, std::uint64_t budget, Load load)
       -> decltype(load(ref.full, ModelOptions()));
+  // A new entry of the import report for `ref` (null without a report).
+  ImportReport::File* reportFile(const ModelRef& ref, const std::string& path);
 
   const JsonReader& in_;
   std::filesystem::path baseDir_;
