@@ -62,6 +62,7 @@ add_library(glint_lib STATIC
   src/shading/lighting_batch.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
+  src/io/input_file.cpp
   src/io/json_models.cpp
   src/io/json_reader.cpp
   src/io/json_scene.cpp

@@ -18,6 +18,8 @@ public:
   const std::string& where() const { return where_; }
   const std::string& message() const { return message_; }
   ErrorKind kind() const { return kind_; }
+  // "file: where: message", whole: what() stops at a NUL byte that a key or name may hold.
+  std::string text() const;
 
 private:
   std::string file_, where_, message_;

@@ -104,6 +104,10 @@ struct Camera {
   glm::mat4 clipFromEye(int width, int height) const;
 };
 
+// Whether gluLookAt has a frame: the eye differs from the centre and the up vector is neither zero
+// nor parallel to the viewing direction (computed in double, so large coordinates do not overflow).
+bool upIsUsable(const Camera& camera);
+
 enum class SphereBase { Tetrahedron, Icosahedron };
 // Where the normals of a shape's triangles come from: the shape's own (the exact sphere's), each
 // triangle's face normal, or smoothNormals (shapes.h) at a crease angle.

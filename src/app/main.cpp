@@ -240,14 +240,43 @@ int cmdCompare(const std::string& a, const std::string& b, int tolerance, double
   return 0;
 }
 
-// Errors are one line: control characters from user text (keys, names, paths) are escaped.
+// The length of the valid UTF-8 sequence at text[i], or 0 (RFC 3629: no overlongs, surrogates or
+// code points past U+10FFFF).
+std::size_t utf8Length(const std::string& text, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char c = b(i);
+  std::size_t n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((b(i + k) & 0xC0) != 0x80) return 0;
+  const unsigned char d = b(i + 1);
+  if ((c == 0xE0 && d < 0xA0) || (c == 0xED && d >= 0xA0) || (c == 0xF0 && d < 0x90) || (c == 0xF4 && d >= 0x90)) return 0;
+  return n;
+}
+
+// Errors are one line: control characters and bytes that are not UTF-8 from user text (keys,
+// names, paths) are escaped, and a message quoting megabytes of input is cut.
 std::string oneLine(const std::string& text) {
+  constexpr std::size_t kMaxChars = 2000;
   std::string out;
-  for (unsigned char c : text) {
+  for (std::size_t i = 0; i < text.size();) {
+    if (out.size() >= kMaxChars) {
+      out += "... (" + std::to_string(text.size() - i) + " more bytes)";
+      break;
+    }
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x80) {
+      if (const std::size_t n = utf8Length(text, i)) {
+        out.append(text, i, n);
+        i += n;
+        continue;
+      }
+    }
+    ++i;
     if (c == '\n') out += "\\n";
     else if (c == '\r') out += "\\r";
     else if (c == '\t') out += "\\t";
-    else if (c < 0x20 || c == 0x7f) {
+    else if (c < 0x20 || c == 0x7f || c >= 0x80) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\x%02x", c);
       out += buf;
@@ -339,7 +368,7 @@ int main(int argc, char** argv) {
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
     if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
   } catch (const glint::Error& e) {
-    printError(e.what());
+    printError(e.text());
     return e.kind() == ErrorKind::Io ? kExitFailure : kExitUsage;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "glint: error: out of memory\n");

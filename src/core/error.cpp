@@ -23,6 +23,8 @@ Error::Error(std::string file, std::string where, std::string message, ErrorKind
       message_(std::move(message)),
       kind_(kind) {}
 
+std::string Error::text() const { return joinWhat(file_, where_, message_); }
+
 void checkFailed(const char* condition, const char* file, int line) {
   std::fprintf(stderr, "glint: internal error: %s:%d: check failed: %s\n", file, line, condition);
   std::abort();

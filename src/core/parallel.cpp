@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -21,15 +24,30 @@ void parallelFor(int n, int threads, const std::function<void(int, int)>& fn) {
     return;
   }
   std::atomic<int> next{0};
+  // An exception in a worker (bad_alloc, a glint::Error) stops the loop and is rethrown here, on
+  // the caller's thread, after every worker has finished: never std::terminate.
+  std::exception_ptr error;
+  std::mutex errorMutex;
   auto worker = [&](int t) {
-    for (int i = next.fetch_add(1, std::memory_order_relaxed); i < n; i = next.fetch_add(1, std::memory_order_relaxed))
-      fn(i, t);
+    try {
+      for (int i = next.fetch_add(1, std::memory_order_relaxed); i < n; i = next.fetch_add(1, std::memory_order_relaxed))
+        fn(i, t);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error) error = std::current_exception();
+      next.store(n, std::memory_order_relaxed);
+    }
   };
   std::vector<std::thread> pool;
   pool.reserve(std::size_t(threads - 1));
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  try {
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  } catch (const std::system_error&) {
+    // A thread could not be started: those that did, and this one, do the work.
+  }
   worker(0);
   for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace glint

@@ -1,6 +1,7 @@
 // A minimal fork-join helper: runs fn(i) for i in [0, n) on up to `threads` threads.
 // Work items are claimed dynamically; callers make each item's result independent of which
-// thread runs it, so the output never depends on the thread count.
+// thread runs it, so the output never depends on the thread count. The first exception a work
+// item throws stops the remaining items and is rethrown to the caller.
 #pragma once
 #include <functional>
 

@@ -134,8 +134,7 @@ void ModelImporter::addGltf(Scene& s, const Object& proto, bool overrideMaterial
     c.eye = glm::vec3(world * glm::vec4(c.eye, 1.0f));
     c.center = glm::vec3(world * glm::vec4(c.center, 1.0f));
     c.up = glm::mat3(world) * c.up;
-    const glm::vec3 forward = c.center - c.eye;
-    if (!(glm::length(forward) > 0.0f) || glm::length(glm::cross(forward, c.up)) <= 1e-6f * glm::length(forward) * glm::length(c.up))
+    if (!upIsUsable(c))
       in_.fail(path + "/path", "camera \"" + ic.name + "\" of the model is degenerate under the object's transform");
     camera_ = c;
     cameraFrom_ = "camera \"" + ic.name + "\" of " + ref.full.string();

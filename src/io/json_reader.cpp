@@ -158,60 +158,86 @@ glm::vec3 JsonReader::unitColor(const json& j, const std::string& path) const {
   return {v[0], v[1], v[2]};
 }
 
-// Parses with a callback that rejects duplicate keys (nlohmann keeps the last one silently),
-// tracking the JSON path so the error can name it.
-json parseStrict(std::string_view text, const std::string& file) {
+namespace {
+
+constexpr std::size_t kMaxDepth = 256;  // scenes nest 5 deep; this bounds the DOM's recursion
+
+// A first pass over the text that builds nothing: duplicate keys (nlohmann keeps the last one
+// silently), nesting too deep, numbers that overflow a double and syntax errors, each reported
+// with its JSON path or line and column. Linear in the text: nlohmann's callback parser, used
+// before, scanned every sibling at each object's end (quadratic on 80,000 materials).
+class StrictScan : public json::json_sax_t {
+public:
+  StrictScan(std::string_view text, const std::string& file) : text_(text), file_(file) {}
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& key) override {
+    Frame& f = stack_.back();
+    f.key = key;
+    if (!f.keys.insert(key).second) throw Error(file_, path(), "duplicate key \"" + key + "\"");
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) override {
+    std::string what = e.what();
+    if (e.id == 406) {  // out_of_range.406: a number too large for a double (e.g. 1e400)
+      const std::size_t at = what.find("number overflow");
+      throw Error(file_, path(), at == std::string::npos ? what : what.substr(at));
+    }
+    // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: <reason>"
+    const std::size_t colon = what.find(": ", what.find("parse error"));
+    const std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+    throw Error(file_, lineColumnText(text_, position == 0 ? 0 : position - 1), "invalid JSON: " + reason);
+  }
+
+private:
   struct Frame {
     bool array;
-    std::size_t index = 0;
-    std::string key;
+    std::size_t index = 0;  // arrays: the element being read
+    std::string key;        // objects: the member being read
     std::set<std::string> keys;
   };
-  std::vector<Frame> stack;
-  auto pathOf = [&](const std::string& lastKey) {
+  // The path of the value being read.
+  std::string path() const {
     std::string p;
-    for (std::size_t i = 0; i + 1 < stack.size(); ++i)
-      p += "/" + (stack[i].array ? std::to_string(stack[i].index) : escapeKey(stack[i].key));
-    return p + "/" + escapeKey(lastKey);
-  };
-  auto elementDone = [&]() {
-    if (!stack.empty() && stack.back().array) ++stack.back().index;
-  };
-  json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start: stack.emplace_back().array = false; break;
-      case json::parse_event_t::array_start: stack.emplace_back().array = true; break;
-      case json::parse_event_t::key: {
-        std::string key = parsed.get<std::string>();
-        if (!stack.back().keys.insert(key).second) throw Error(file, pathOf(key), "duplicate key \"" + key + "\"");
-        stack.back().key = key;
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        stack.pop_back();
-        elementDone();
-        break;
-      case json::parse_event_t::value: elementDone(); break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text.begin(), text.end(), cb);
-  } catch (const json::out_of_range& e) {
-    // A number too large for a double (e.g. 1e400): name the value's place in the document.
-    std::string p;
-    for (const Frame& f : stack) p += "/" + (f.array ? std::to_string(f.index) : escapeKey(f.key));
-    std::string what = e.what();
-    std::size_t at = what.find("number overflow");
-    throw Error(file, p.empty() ? "/" : p, at == std::string::npos ? what : what.substr(at));
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: <reason>"
-    std::size_t colon = what.find(": ", what.find("parse error"));
-    std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw Error(file, lineColumnText(text, e.byte == 0 ? 0 : e.byte - 1), "invalid JSON: " + reason);
+    for (const Frame& f : stack_) p += "/" + (f.array ? std::to_string(f.index) : escapeKey(f.key));
+    return p.empty() ? "/" : p;
   }
+  bool value() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  bool open(bool array) {
+    if (stack_.size() >= kMaxDepth)
+      throw Error(file_, path(), "the JSON nests deeper than " + std::to_string(kMaxDepth) + " levels");
+    stack_.emplace_back().array = array;
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return value();
+  }
+
+  std::string_view text_;
+  const std::string& file_;
+  std::vector<Frame> stack_;
+};
+
+}  // namespace
+
+json parseStrict(std::string_view text, const std::string& file) {
+  StrictScan scan(text, file);
+  json::sax_parse(text.begin(), text.end(), &scan);
+  return json::parse(text.begin(), text.end());  // valid now, and at most kMaxDepth deep
 }
 
 }  // namespace glint::json_io

@@ -7,6 +7,7 @@
 #include "core/text.h"
 #include "io/json_models.h"
 #include "io/json_reader.h"
+#include "io/input_file.h"
 #include "io/json_shapes.h"
 
 #include <cmath>
@@ -21,6 +22,8 @@ namespace {
 using namespace json_io;
 
 constexpr int kMaxImageSize = 16384;
+constexpr float kMaxProjectionScale = 1e30f;    // the largest entry a projection matrix may have
+constexpr float kMaxCameraCoordinate = 1e18f;   // as for models: squares stay within a float
 constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
 
 class SceneReader : public JsonReader {
@@ -49,23 +52,34 @@ public:
       allowKeys(j, path, {"eye", "center", "up", "projection", "fovy", "aspect", "near", "far"});
     else
       allowKeys(j, path, {"eye", "center", "up", "projection", "left", "right", "bottom", "top", "near", "far"});
-    if (j.contains("eye")) c.eye = vec3(j["eye"], path + "/eye");
-    if (j.contains("center")) c.center = vec3(j["center"], path + "/center");
+    if (j.contains("eye")) c.eye = point(j["eye"], path + "/eye");
+    if (j.contains("center")) c.center = point(j["center"], path + "/center");
     if (j.contains("up")) c.up = vec3(j["up"], path + "/up");
-    glm::vec3 forward = c.center - c.eye;
-    if (glm::length(forward) == 0.0f) fail(path + "/center", "the camera's center must differ from its eye");
-    if (glm::length(glm::cross(forward, c.up)) <= 1e-6f * glm::length(forward) * glm::length(c.up))
-      fail(path + "/up", "the up vector must not be zero or parallel to the viewing direction");
+    if (c.center == c.eye) fail(path + "/center", "the camera's center must differ from its eye");
+    if (!upIsUsable(c)) fail(path + "/up", "the up vector must not be zero or parallel to the viewing direction");
     if (c.projection == Projection::Perspective) {
       if (j.contains("fovy")) {
         c.fovy = finiteFloat(j["fovy"], path + "/fovy");
         if (!(c.fovy > 0.0f && c.fovy < 180.0f)) fail(path + "/fovy", fmtNumber(c.fovy) + " must be in (0, 180) degrees");
       }
-      if (j.contains("aspect")) c.aspect = positive(j["aspect"], path + "/aspect");
+      // gluPerspective's f = cot(fovy / 2) and f / aspect must be finite (not a degenerate projection).
+      const float f = 1.0f / std::tan(glm::radians(c.fovy) / 2.0f);
+      if (!(f < kMaxProjectionScale))
+        fail(path + "/fovy", fmtNumber(c.fovy) + " degrees is too narrow: the projection overflows (at least 1e-3 works)");
+      if (j.contains("aspect")) {
+        c.aspect = positive(j["aspect"], path + "/aspect");
+        if (!(f / *c.aspect < kMaxProjectionScale && f * *c.aspect < kMaxProjectionScale))
+          fail(path + "/aspect", fmtNumber(*c.aspect) + " makes the projection overflow");
+      }
       if (j.contains("near")) c.near = finiteFloat(j["near"], path + "/near");
       if (j.contains("far")) c.far = finiteFloat(j["far"], path + "/far");
       if (!(c.near > 0.0f)) fail(path + "/near", fmtNumber(c.near) + " must be greater than 0 for a perspective camera");
       if (!(c.far > c.near)) fail(path + "/far", fmtNumber(c.far) + " must be greater than near (" + fmtNumber(c.near) + ")");
+      // Window depth is 1 - ~2 near / distance: past 2^24 times near it rounds to the clear depth.
+      if (double(c.far) / double(c.near) > double(1 << 24))
+        warn(path + "/far", "far / near = " + fmtNumber(double(c.far) / double(c.near)) +
+                                ": beyond about 1.7e7 times near (" + fmtNumber(double(c.near) * double(1 << 24)) +
+                                ") every depth rounds to the clear depth and nothing is drawn there");
     } else {
       if (j.contains("left")) c.left = finiteFloat(j["left"], path + "/left");
       if (j.contains("right")) c.right = finiteFloat(j["right"], path + "/right");
@@ -76,7 +90,30 @@ public:
       if (c.left == c.right) fail(path + "/right", "left and right must differ (glOrtho)");
       if (c.bottom == c.top) fail(path + "/top", "bottom and top must differ (glOrtho)");
       if (c.near == c.far) fail(path + "/far", "near and far must differ (glOrtho)");
+      // glOrtho's 2 / (right - left) and the like must be finite and non-zero.
+      auto span = [&](float lo, float hi, const char* key) {
+        const float d = hi - lo;
+        if (!(std::fabs(d) < 3e38f) || !(std::fabs(2.0f / d) < kMaxProjectionScale) || 2.0f / d == 0.0f)
+          fail(path + "/" + key, "the planes are too close or too far apart: the projection is degenerate");
+      };
+      span(c.left, c.right, "right");
+      span(c.bottom, c.top, "top");
+      span(c.near, c.far, "far");
     }
+  }
+
+  // A camera position: a vec3 within kMaxCameraCoordinate.
+  glm::vec3 point(const json& j, const std::string& path) const {
+    const glm::vec3 p = vec3(j, path);
+    for (int i = 0; i < 3; ++i)
+      if (std::fabs(p[i]) > kMaxCameraCoordinate)
+        fail(path + "/" + std::to_string(i), fmtNumber(p[i]) + " is out of range (camera coordinates are at most 1e18 in magnitude)");
+    return p;
+  }
+
+  // Once per scene, on stderr: "glint: warning: FILE: PATH: MESSAGE".
+  void warn(const std::string& path, const std::string& message) const {
+    std::fprintf(stderr, "glint: warning: %s: %s: %s\n", file().c_str(), path.c_str(), message.c_str());
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
@@ -317,20 +354,9 @@ Scene loadScene(const std::filesystem::path& path) { return loadScene(path, null
 
 Scene loadScene(const std::filesystem::path& path, ImportReport* report) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(name, "", "no such file", ErrorKind::Scene);
-  if (std::filesystem::is_directory(path, ec)) throw Error(name, "", "is a directory, not a scene file", ErrorKind::Scene);
-  auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxSceneFileBytes)
-    throw Error(name, "", "the scene file is " + std::to_string(size) + " bytes, more than the limit of " +
-                              std::to_string(kMaxSceneFileBytes), ErrorKind::Scene);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(name, "", "cannot be read", ErrorKind::Scene);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw Error(name, "", "read failed", ErrorKind::Scene);
+  const std::string text = readInputFile(path, name, {kMaxSceneFileBytes, "scene file", ErrorKind::Scene});
   std::filesystem::path dir = path.parent_path();
-  return parseScene(ss.str(), name, dir.empty() ? std::filesystem::path(".") : dir, report);
+  return parseScene(text, name, dir.empty() ? std::filesystem::path(".") : dir, report);
 }
 
 Scene defaultScene() { return parseScene(defaultSceneJson(), "<default scene>", "."); }

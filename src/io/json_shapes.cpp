@@ -10,6 +10,18 @@ namespace {
 
 constexpr int kMaxPlaneSegments = 4096;
 constexpr int kMaxTorusSegments = 65536;
+constexpr float kMaxShapeSize = 1e18f;  // as for model coordinates: squares stay within a float
+
+// A size or radius: > 0 and at most kMaxShapeSize.
+float size(const JsonReader& in, const json& j, const std::string& path) {
+  const float v = in.positive(j, path);
+  if (v > kMaxShapeSize) in.fail(path, fmtNumber(v) + " is out of range (shape sizes are at most 1e18)");
+  return v;
+}
+void checkSize(const JsonReader& in, float v, const std::string& path) {
+  if (!(v > 0.0f)) in.fail(path, fmtNumber(v) + " must be greater than 0");
+  if (v > kMaxShapeSize) in.fail(path, fmtNumber(v) + " is out of range (shape sizes are at most 1e18)");
+}
 
 // A shape's "normals" and "crease_angle": `vertex` keeps the shape's own normals (offered unless
 // the shape has only face normals), `face` unshares the vertices into face normals, `averaged`
@@ -54,7 +66,7 @@ ShapeSpec readShape(const JsonReader& in, const json& j, const std::string& path
     in.allowKeys(j, path, {"type", "center", "radius", "subdivisions", "base", "normals", "crease_angle"});
     Sphere& sp = s.sphere;
     if (j.contains("center")) sp.center = in.vec3(j["center"], path + "/center");
-    if (j.contains("radius")) sp.radius = in.positive(j["radius"], path + "/radius");
+    if (j.contains("radius")) sp.radius = size(in, j["radius"], path + "/radius");
     if (j.contains("subdivisions"))
       sp.subdivisions = in.integer(j["subdivisions"], path + "/subdivisions", 0, kMaxSphereSubdivisions);
     if (j.contains("base"))
@@ -70,9 +82,7 @@ ShapeSpec readShape(const JsonReader& in, const json& j, const std::string& path
     in.allowKeys(j, path, {"type", "size", "segments"});
     if (j.contains("size")) {
       auto v = in.floats(j["size"], path + "/size", 2, 2);
-      for (int i = 0; i < 2; ++i)
-        if (!(v[std::size_t(i)] > 0.0f))
-          in.fail(path + "/size/" + std::to_string(i), fmtNumber(v[std::size_t(i)]) + " must be greater than 0");
+      for (int i = 0; i < 2; ++i) checkSize(in, v[std::size_t(i)], path + "/size/" + std::to_string(i));
       s.planeSize = {v[0], v[1]};
     }
     s.segments = j.contains("segments") ? in.integer(j["segments"], path + "/segments", 1, kMaxPlaneSegments) : 1;
@@ -82,8 +92,8 @@ ShapeSpec readShape(const JsonReader& in, const json& j, const std::string& path
   if (type == "torus") {
     s.type = ShapeSpec::Type::Torus;
     in.allowKeys(j, path, {"type", "major_radius", "minor_radius", "wraps", "segments", "normals", "crease_angle"});
-    if (j.contains("major_radius")) s.majorRadius = in.positive(j["major_radius"], path + "/major_radius");
-    if (j.contains("minor_radius")) s.minorRadius = in.positive(j["minor_radius"], path + "/minor_radius");
+    if (j.contains("major_radius")) s.majorRadius = size(in, j["major_radius"], path + "/major_radius");
+    if (j.contains("minor_radius")) s.minorRadius = size(in, j["minor_radius"], path + "/minor_radius");
     if (j.contains("wraps")) s.wraps = in.integer(j["wraps"], path + "/wraps", 3, kMaxTorusSegments);
     s.segments = j.contains("segments") ? in.integer(j["segments"], path + "/segments", 3, kMaxTorusSegments) : 24;
     readNormals(in, j, path, true, s);
@@ -96,10 +106,9 @@ ShapeSpec readShape(const JsonReader& in, const json& j, const std::string& path
       const json& v = j["size"];
       if (v.is_array()) {
         s.cubeSize = in.vec3(v, path + "/size");
-        for (int i = 0; i < 3; ++i)
-          if (!(s.cubeSize[i] > 0.0f)) in.fail(path + "/size/" + std::to_string(i), fmtNumber(s.cubeSize[i]) + " must be greater than 0");
+        for (int i = 0; i < 3; ++i) checkSize(in, s.cubeSize[i], path + "/size/" + std::to_string(i));
       } else if (v.is_number()) {
-        s.cubeSize = glm::vec3(in.positive(v, path + "/size"));
+        s.cubeSize = glm::vec3(size(in, v, path + "/size"));
       } else {
         in.fail(path + "/size", std::string("expected a number or [x, y, z], got ") + typeName(v));
       }
@@ -110,8 +119,8 @@ ShapeSpec readShape(const JsonReader& in, const json& j, const std::string& path
   if (type == "cylinder" || type == "cone") {
     s.type = type == "cone" ? ShapeSpec::Type::Cone : ShapeSpec::Type::Cylinder;
     in.allowKeys(j, path, {"type", "radius", "height", "segments", "open", "normals", "crease_angle"});
-    if (j.contains("radius")) s.radius = in.positive(j["radius"], path + "/radius");
-    if (j.contains("height")) s.height = in.positive(j["height"], path + "/height");
+    if (j.contains("radius")) s.radius = size(in, j["radius"], path + "/radius");
+    if (j.contains("height")) s.height = size(in, j["height"], path + "/height");
     s.segments = j.contains("segments") ? in.integer(j["segments"], path + "/segments", 3, kMaxShapeSegments) : 32;
     if (j.contains("open")) s.open = in.boolean(j["open"], path + "/open");
     readNormals(in, j, path, true, s);

@@ -81,7 +81,13 @@ struct Where {
   [[noreturn]] void fail(const std::string& msg) const { throw Error(file, "line " + std::to_string(line), msg); }
 };
 
+// tinyobjloader accumulates every digit of a number in a double: a longer number (which no
+// exporter writes) can overflow there to inf or NaN even when its value is fine.
+constexpr std::size_t kMaxNumberChars = 100;
+
 float number(std::string_view tok, const Where& at) {
+  if (tok.size() > kMaxNumberChars)
+    at.fail("a number of " + std::to_string(tok.size()) + " characters (at most " + std::to_string(kMaxNumberChars) + ")");
   std::string_view digits = tok;
   if (digits.size() > 1 && digits[0] == '+' && digits[1] != '-') digits.remove_prefix(1);  // some exporters write +1.0
   double v = 0.0;
@@ -214,9 +220,13 @@ public:
       const std::string_view key = tok[0];
       if (key == "v") {
         if (tok.size() < 4 || tok.size() > 5) at.fail("a vertex needs 3 coordinates (and an optional w)");
-        for (int i = 1; i <= 3; ++i) number(tok[std::size_t(i)], at);
+        float xyz[3];
+        for (int i = 1; i <= 3; ++i) xyz[i - 1] = number(tok[std::size_t(i)], at);
         float w = tok.size() == 5 ? number(tok[4], at) : 1.0f;
         if (w == 0.0f) at.fail("a vertex's w must not be 0");
+        for (float x : xyz)  // the position is (x, y, z) / w
+          if (std::fabs(double(x) / double(w)) > kMaxMagnitude)
+            at.fail("the vertex divided by its w (" + std::string(tok[4]) + ") is out of range (at most 1e18 in magnitude)");
         out_.w.push_back(w);
       } else if (key == "vn") {
         if (tok.size() != 4) at.fail("a normal needs 3 coordinates");
@@ -377,6 +387,16 @@ Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info) {
   return m;
 }
 
+bool finiteMaterial(const Material& m) {
+  for (const glm::vec4& c : {m.ambient, m.diffuse, m.specular, m.emission})
+    for (int k = 0; k < 4; ++k)
+      if (!std::isfinite(c[k])) return false;
+  for (const glm::vec3& c : {m.reflective, m.transmissive})
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(c[k])) return false;
+  return std::isfinite(m.shininess) && std::isfinite(m.ior);
+}
+
 struct VertexKey {
   std::int64_t v, vn;
   std::uint32_t material;
@@ -403,6 +423,10 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
   GLINT_CHECK(corners.size() == c.corners);
   GLINT_CHECK(materials.size() == c.materials.size());
   GLINT_CHECK(attrib.vertices.size() == 3 * c.w.size());
+  // The check above read every number; tinyobjloader's own parse must agree that they are finite.
+  for (const auto* values : {&attrib.vertices, &attrib.normals, &attrib.texcoords})
+    for (float v : *values)
+      if (!std::isfinite(v)) throw Error(file, "", "tinyobjloader read a number as infinite or NaN (a number it cannot parse)");
 
   Mesh m;
   // Materials in order of first use; faces before any usemtl take OpenGL's default material.
@@ -421,6 +445,9 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
         m.materialNames.push_back("(default)");
       } else {
         m.materials.push_back(toMaterial(materials[material], c.materials[material]));
+        if (!finiteMaterial(m.materials.back()))
+          throw Error(c.materials[material].file, "line " + std::to_string(c.materials[material].line),
+                      "material \"" + c.materials[material].name + "\": tinyobjloader read a value as infinite or NaN");
         m.materialNames.push_back(c.materials[material].name);
       }
     }

@@ -4,6 +4,7 @@
 #include <glint/io.h>
 
 #include "io/atomic_file.h"
+#include "io/input_file.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -49,20 +50,14 @@ void writePng(const std::filesystem::path& path, const Image& image) {
 }
 
 Image readPng(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) ioFail(path, "no such file");
-  FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) ioFail(path, std::string("cannot be read: ") + std::strerror(errno));
-  std::vector<unsigned char> bytes;
-  unsigned char buf[65536];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.insert(bytes.end(), buf, buf + n);
-  std::fclose(f);
+  // A PNG of the largest size accepted below is at most a few GiB; 1 GiB is plenty for 8-bit RGBA.
+  const std::string file = readInputFile(path, path.string(), {std::uintmax_t(1) << 30, "PNG image", ErrorKind::Io});
+  const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
   int w = 0, h = 0, comp = 0;
-  if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &comp)) ioFail(path, "not a PNG image");
+  if (!stbi_info_from_memory(bytes, int(file.size()), &w, &h, &comp)) ioFail(path, "not a PNG image");
   if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || std::uint64_t(w) * std::uint64_t(h) > (1ull << 30))
     ioFail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large");
-  unsigned char* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &comp, 4);
+  unsigned char* data = stbi_load_from_memory(bytes, int(file.size()), &w, &h, &comp, 4);
   if (!data) ioFail(path, std::string("cannot decode PNG: ") + stbi_failure_reason());
   Image img(w, h);
   std::memcpy(img.rgba.data(), data, img.rgba.size());

@@ -31,6 +31,7 @@ constexpr int kTileSize = 64;
 constexpr int kSubPixelBits = 8;  // 8 bits of sub-pixel precision, as Mesa's rasterizers
 constexpr std::int64_t kSubPixel = 1 << kSubPixelBits;
 constexpr std::int64_t kHalfPixel = kSubPixel / 2;
+constexpr float kGuardBand = float(1 << 22);  // pixels: 2^30 in sub-pixels, so products stay below 2^62
 constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 // Primitive-stage work items: runs of at least kChunkTriangles input triangles (across objects),
 // at most kMaxChunks of them, each binning into its own per-tile lists. The tile stage walks the
@@ -40,6 +41,10 @@ constexpr std::size_t kMaxChunks = 64;
 constexpr int kChunkTagShift = 26;  // tag = chunk << 26 | index within the chunk
 constexpr std::uint32_t kLocalMask = (1u << kChunkTagShift) - 1;
 constexpr int kChunkVertices = 4096;
+// Binning memory: every (triangle, tile) overlap is a 4-byte entry. Past this many in all (1 GiB),
+// the render fails with an error instead of exhausting memory; each chunk gets its share, so the
+// outcome does not depend on the thread count.
+constexpr std::uint64_t kMaxBinEntries = std::uint64_t(1) << 28;
 
 // Varying layouts. Flat and Gouraud: front colour RGBA in 0..3, back colour in 4..7 (two-sided).
 // Phong: eye position in 0..2, eye normal in 3..5.
@@ -79,6 +84,7 @@ struct Tri {
 
 struct Chunk {
   std::size_t firstTriangle, endTriangle;  // global input triangle range
+  std::uint64_t binEntries = 0, maxBinEntries = 0;
   std::vector<Tri> tris;
   std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into tris, in order
 };
@@ -271,6 +277,7 @@ struct RasterRenderer::Impl {
       c.bins.resize(std::size_t(tilesX) * std::size_t(tilesY));
       chunks.push_back(std::move(c));
     }
+    for (Chunk& c : chunks) c.maxBinEntries = kMaxBinEntries / chunks.size();
     GLINT_CHECK(objects.size() < 65536);
     scratch.resize(std::size_t(threads));
   }
@@ -326,6 +333,10 @@ struct RasterRenderer::Impl {
       const glm::vec4& p = vs[k]->pos;
       float iw = 1.0f / p.w;
       float xw = p.x * iw * sx + tx, yw = p.y * iw * sy + ty;
+      // Clipping keeps window coordinates within the viewport; only non-finite input (or a w of
+      // ~0 that clipping could not resolve) leaves them outside this guard band, and such a
+      // triangle is dropped: it would overflow the integer edge functions.
+      if (!(std::fabs(xw) <= kGuardBand && std::fabs(yw) <= kGuardBand)) return;
       X[k] = std::llrint(double(xw) * double(kSubPixel));
       Y[k] = std::llrint(double(yw) * double(kSubPixel));
       zw[k] = p.z * iw * 0.5f + 0.5f;  // glDepthRange(0, 1)
@@ -402,12 +413,19 @@ struct RasterRenderer::Impl {
     chunk.tris.push_back(t);
     const int tx0 = t.minX / kTileSize, tx1 = t.maxX / kTileSize;
     const int ty0 = t.minY / kTileSize, ty1 = t.maxY / kTileSize;
+    chunk.binEntries += std::uint64_t(tx1 - tx0 + 1) * std::uint64_t(ty1 - ty0 + 1);
+    if (chunk.binEntries > chunk.maxBinEntries)
+      throw Error("", "", "the scene's triangles overlap the image's " + std::to_string(kTileSize) + "x" + std::to_string(kTileSize) +
+                              " tiles more than " + std::to_string(kMaxBinEntries) +
+                              " times in all (1 GiB of binning memory): use fewer or smaller triangles or a smaller image",
+                  ErrorKind::Io);
     for (int ty_ = ty0; ty_ <= ty1; ++ty_)
       for (int tx_ = tx0; tx_ <= tx1; ++tx_) chunk.bins[std::size_t(ty_) * std::size_t(tilesX) + std::size_t(tx_)].push_back(local);
   }
 
   void primitiveStage(Chunk& chunk) {
     chunk.tris.clear();
+    chunk.binEntries = 0;
     for (auto& b : chunk.bins) b.clear();
     // The object holding the chunk's first triangle, then the following ones in order.
     std::size_t obj = std::size_t(std::upper_bound(objectFirstTriangle.begin(), objectFirstTriangle.end(), chunk.firstTriangle) -

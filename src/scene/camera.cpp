@@ -20,6 +20,12 @@ std::size_t Scene::triangleCount() const {
   return n;
 }
 
+bool upIsUsable(const Camera& c) {
+  const glm::dvec3 forward = glm::dvec3(c.center) - glm::dvec3(c.eye), up(c.up);
+  const double f = glm::length(forward), u = glm::length(up);
+  return f > 0.0 && glm::length(glm::cross(forward, up)) > 1e-6 * f * u;
+}
+
 View sceneView(const Scene& scene) { return {scene.camera, scene.image.width, scene.image.height}; }
 
 template <class E, std::size_t N>
