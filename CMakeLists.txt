@@ -69,6 +69,9 @@ add_library(glint_lib STATIC
   src/io/obj.cpp
   src/io/gltf.cpp
   src/io/gltf_mapping.cpp
+  src/io/gltf_materials.cpp
+  src/io/gltf_meshes.cpp
+  src/io/gltf_nodes.cpp
   src/io/png.cpp
   src/io/atomic_file.cpp
   src/io/exr.cpp

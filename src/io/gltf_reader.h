@@ -1,0 +1,93 @@
+// What the glTF importer's files share: the reader that turns a model tinygltf has parsed into
+// glint's objects, checking everything it reads. gltf.cpp loads the file and runs it;
+// gltf_nodes.cpp walks the scene (transforms, cameras, lights), gltf_materials.cpp reads the
+// materials, gltf_meshes.cpp the accessors and primitives.
+#pragma once
+#include <glint/error.h>
+#include <glint/io.h>
+#include <glint/scene.h>
+
+#include "io/model_file.h"
+
+#include <tiny_gltf.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace glint::detail {
+
+constexpr double kMaxMagnitude = 1e18;  // as for OBJ: larger coordinates overflow cross products
+
+// A JSON path into the document: "/array/i".
+inline std::string gltfPath(const char* array, std::size_t i) { return std::string("/") + array + "/" + std::to_string(i); }
+
+class GltfReader {
+public:
+  GltfReader(const tinygltf::Model& model, const std::string& file, const ModelOptions& options)
+      : g_(model), file_(file), options_(options) {}
+
+  ImportedModel read();
+
+private:
+  [[noreturn]] void fail(const std::string& where, const std::string& message) const { throw Error(file_, where, message); }
+  void warnOnce(const std::string& what) {
+    if (warned_.insert(what).second) warn(options_, file_, what);
+  }
+  std::string name(const std::string& given, const char* kind, std::size_t i) const {
+    return given.empty() ? std::string(kind) + " " + std::to_string(i) : given;
+  }
+  std::string materialName(std::size_t i) const { return name(g_.materials[i].name, "material", i); }
+  double finite(double v, const std::string& where) const;  // within kMaxMagnitude
+  float unit(double v, const std::string& where) const;     // finite and in [0, 1]
+
+  // gltf_nodes.cpp: the scene's node trees, cameras and lights.
+  std::vector<int> sceneRoots() const;
+  glm::mat4 localMatrix(const tinygltf::Node& node, const std::string& where) const;
+  void visit(const tinygltf::Node& node, std::size_t n, const glm::mat4& world);
+  ImportedCamera camera(std::size_t i, const glm::mat4& world) const;
+  ImportedLight light(std::size_t i, const glm::mat4& world);
+
+  // gltf_materials.cpp: materials.
+  Material material(int index);
+
+  // gltf_meshes.cpp: accessors, primitives and the meshes built from them.
+  struct Data {
+    const unsigned char* bytes = nullptr;  // null: all zeros (an accessor without a bufferView)
+    std::size_t stride = 0, count = 0;
+    int componentType = 0;
+  };
+  struct Primitive {
+    std::string where;
+    int mode;
+    int material;
+    Data positions, normals, indices;
+    bool hasNormals = false, hasIndices = false;
+    std::size_t corners() const { return hasIndices ? indices.count : positions.count; }
+    std::uint64_t triangles() const {
+      const std::size_t n = corners();
+      return mode == TINYGLTF_MODE_TRIANGLES ? n / 3 : (n >= 3 ? n - 2 : 0);
+    }
+  };
+  const tinygltf::BufferView& bufferView(int index, const std::string& where) const;
+  Data accessor(int index, const std::string& where, int type, std::initializer_list<int> componentTypes, const char* what) const;
+  static glm::vec3 vec3At(const Data& d, std::size_t i);
+  static std::uint32_t indexAt(const Data& d, std::size_t i);
+  std::vector<Primitive> primitives(std::size_t m);
+  void countTriangles(const std::vector<int>& roots);
+  std::shared_ptr<const Mesh> meshOf(std::size_t m);
+  std::shared_ptr<const Mesh> buildMesh(std::size_t m);
+
+  const tinygltf::Model& g_;
+  const std::string& file_;
+  const ModelOptions& options_;
+  ImportedModel out_;
+  std::map<std::size_t, std::shared_ptr<const Mesh>> meshes_;
+  std::set<std::string> warned_;
+};
+
+}  // namespace glint::detail
