@@ -1,11 +1,11 @@
 // glTF 2.0 (.gltf and .glb), read by tinygltf: the default scene's triangle meshes with their node
-// transforms, metallic-roughness materials mapped onto glMaterial, KHR_lights_punctual lights and
-// cameras, as docs/scene-format.md#gltf describes.
+// transforms, metallic-roughness materials (their textures named, not read) mapped onto glMaterial,
+// KHR_lights_punctual lights and cameras, as docs/scene-format.md#gltf describes.
 //
 // This file loads the document: tinygltf parses the JSON, decodes data URIs and reads the .bin
-// files (through the file callbacks below, which keep it inside the model's directory); then
-// GltfReader (gltf_reader.h) checks everything it reads: indices, accessor ranges inside their
-// buffers, numbers, the node hierarchy.
+// files (through the file callbacks below, which keep it inside the model's directory and away
+// from images); then GltfReader (gltf_reader.h) checks everything it reads: indices, accessor
+// ranges inside their buffers, numbers, the node hierarchy.
 #include <glint/error.h>
 #include <glint/io.h>
 
@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <set>
 
 namespace glint {
 
@@ -33,7 +34,8 @@ constexpr std::size_t kMaxJsonDepth = 128;
 
 struct FsContext {
   std::string baseDir;  // absolute, ending in '/'
-  std::uintmax_t bytesRead = 0;  // the .bin and image files together
+  std::set<std::string> images;  // the image files the URIs name: glint names them, never reads them
+  std::uintmax_t bytesRead = 0;  // the .bin files together
 };
 
 // Only files under the model's directory, reached by a relative URI: not tinygltf's fallback to the
@@ -54,6 +56,8 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
     if (err) *err += why;
     return false;
   };
+  // Refusing an image is safe: tinygltf then keeps its URI, with a warning glint does not show.
+  if (fs->images.count(path)) return failWith("images are not read");
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) return failWith("cannot be read");
@@ -75,7 +79,7 @@ bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsi
   return false;
 }
 
-// Images are not decoded: glint draws no textures.
+// Images are not decoded: glint draws no textures yet.
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
   return true;
 }
@@ -90,21 +94,30 @@ std::string firstLine(const std::string& text) {
 }
 
 // A pass over the JSON before tinygltf parses it, building nothing: a syntax error gets its line and
-// column, and a document too big or too deep for tinygltf's memory and stack is refused.
+// column, and a document too big or too deep for tinygltf's memory and stack is refused. It notes
+// the URIs of the images (/images/N/uri), so that the file callbacks can leave those files unread.
 class JsonScan : public nlohmann::json_sax<nlohmann::json> {
 public:
   std::string error;
   std::size_t errorAt = 0;
+  std::vector<std::string> imageUris;  // not data URIs
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
   bool number_integer(number_integer_t) override { return value(); }
   bool number_unsigned(number_unsigned_t) override { return value(); }
   bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
+  bool string(string_t& s) override {
+    if (imageUri_ && s.rfind("data:", 0) != 0) imageUris.push_back(s);
+    return value();
+  }
   bool binary(binary_t&) override { return value(); }
   bool start_object(std::size_t) override { return open(); }
-  bool key(string_t&) override { return true; }
+  bool key(string_t& k) override {
+    if (depth_ == 1) inImages_ = k == "images";
+    imageUri_ = inImages_ && depth_ == 3 && k == "uri";
+    return true;
+  }
   bool end_object() override { return close(); }
   bool start_array(std::size_t) override { return open(); }
   bool end_array() override { return close(); }
@@ -120,6 +133,7 @@ public:
 
 private:
   bool value() {
+    imageUri_ = false;
     if (++values_ <= kMaxJsonValues) return true;
     error = "the JSON has more than " + std::to_string(kMaxJsonValues) + " values, the limit for a glTF file";
     return false;
@@ -136,11 +150,13 @@ private:
     return true;
   }
   std::size_t values_ = 0, depth_ = 0;
+  bool inImages_ = false, imageUri_ = false;  // within the top level's "images"; the next value is an image's "uri"
 };
 
-void scanJson(std::string_view json, const std::string& file, const char* what) {
+// The URIs of the document's images.
+std::vector<std::string> scanJson(std::string_view json, const std::string& file, const char* what) {
   JsonScan scan;
-  if (nlohmann::json::sax_parse(json.begin(), json.end(), &scan)) return;
+  if (nlohmann::json::sax_parse(json.begin(), json.end(), &scan)) return scan.imageUris;
   if (scan.error.empty()) scan.error = "cannot be parsed";
   if (scan.errorAt == 0) throw Error(file, "", "malformed glTF: " + scan.error);
   throw Error(file, std::string(what) + lineColumnText(json, scan.errorAt - 1),
@@ -148,6 +164,28 @@ void scanJson(std::string_view json, const std::string& file, const char* what) 
 }
 
 }  // namespace
+
+// As tinygltf's dlib::urldecode, '+' included, so that the path is the one it opens.
+std::string detail::decodeUri(const std::string& uri) {
+  auto hex = [](char c) -> unsigned {
+    if (c >= '0' && c <= '9') return unsigned(c - '0');
+    if (c >= 'a' && c <= 'f') return unsigned(c - 'a' + 10);
+    if (c >= 'A' && c <= 'F') return unsigned(c - 'A' + 10);
+    return 0;
+  };
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '+') {
+      out += ' ';
+    } else if (uri[i] == '%' && uri.size() > i + 2) {
+      out += char((hex(uri[i + 1]) << 4) | hex(uri[i + 2]));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
 
 ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& options) {
   const std::string name = path.string();
@@ -166,13 +204,16 @@ ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& op
   bool ok = false;
   const bool binary = data.size() >= 4 && std::memcmp(data.data(), "glTF", 4) == 0;
   const std::size_t size = data.size();
+  std::vector<std::string> imageUris;
   if (!binary) {
-    scanJson(data, name, "");
+    imageUris = scanJson(data, name, "");
   } else if (size >= 20) {  // header, then the JSON chunk's length and type; tinygltf checks the rest
     std::uint32_t jsonLength;
     std::memcpy(&jsonLength, data.data() + 12, 4);
-    if (std::uint64_t(jsonLength) + 20 <= size) scanJson(std::string_view(data).substr(20, jsonLength), name, "the JSON chunk, ");
+    if (std::uint64_t(jsonLength) + 20 <= size)
+      imageUris = scanJson(std::string_view(data).substr(20, jsonLength), name, "the JSON chunk, ");
   }
+  for (const std::string& uri : imageUris) fs.images.insert(fs.baseDir + detail::decodeUri(uri));  // tinygltf's join
   data.append(16, '\0');  // slack: tinygltf's GLB reader may look a few bytes past a short chunk
   try {
     if (binary)

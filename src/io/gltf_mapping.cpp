@@ -8,25 +8,22 @@
 
 namespace glint::detail {
 
-Material materialFromPbr(glm::vec4 baseColor, float metallic, float roughness, glm::vec3 emissive, float ior) {
+Material materialFromPbr(const PbrMaterial& pbr, float ior, float transmission) {
   Material m;
-  const glm::vec3 base(baseColor);
+  const glm::vec3 base(pbr.baseColor);
   // What a surface reflects of uniform surrounding light: its diffuse albedo (dielectric) or F0 (metal).
   m.ambient = glm::vec4(base, 1.0f);
-  m.diffuse = glm::vec4(base * (1.0f - metallic), baseColor.a);
+  m.diffuse = glm::vec4(base * (1.0f - pbr.metallic), pbr.baseColor.a);
   // Fresnel at normal incidence: 0.04 for dielectrics, the base colour for metals (glTF 2.0 spec, Appendix B).
-  m.specular = glm::vec4(glm::mix(glm::vec3(0.04f), base, metallic), 1.0f);
-  m.emission = glm::vec4(emissive, 1.0f);
+  m.specular = glm::vec4(glm::mix(glm::vec3(0.04f), base, pbr.metallic), 1.0f);
+  m.emission = glm::vec4(pbr.emissive, 1.0f);
   // Blinn-Phong exponent with the same highlight width as a Beckmann lobe of slope alpha:
   // s = 2 / alpha^2 - 2 (Walter et al. 2007, "Microfacet Models for Refraction", eq. 30), alpha = roughness^2.
-  const double alpha = double(roughness) * double(roughness);
+  const double alpha = double(pbr.roughness) * double(pbr.roughness);
   m.shininess = alpha <= 0.0 ? 128.0f : float(std::clamp(2.0 / (alpha * alpha) - 2.0, 0.0, 128.0));
   m.ior = ior;
-  PbrMaterial pbr;
-  pbr.baseColor = baseColor;
-  pbr.metallic = metallic;
-  pbr.roughness = roughness;
-  pbr.emissive = emissive;
+  // Transmitted light is tinted by the base colour (KHR_materials_transmission, "Tinting").
+  m.transmissive = transmission * base;
   m.pbr = pbr;
   return m;
 }

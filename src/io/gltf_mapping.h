@@ -6,8 +6,9 @@
 
 namespace glint::detail {
 
-// Metallic-roughness → the nearest glMaterial; the PBR values are kept in Material::pbr.
-Material materialFromPbr(glm::vec4 baseColor, float metallic, float roughness, glm::vec3 emissive, float ior);
+// Metallic-roughness → the nearest glMaterial, with the optics (ior, KHR_materials_transmission's
+// factor); the PBR description is kept in Material::pbr.
+Material materialFromPbr(const PbrMaterial& pbr, float ior, float transmission);
 
 // KHR_lights_punctual's cone (inner, outer, radians) → {GL_SPOT_CUTOFF (degrees), GL_SPOT_EXPONENT}.
 std::pair<float, float> spotFromCone(float inner, float outer);

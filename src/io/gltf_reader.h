@@ -1,7 +1,7 @@
 // What the glTF importer's files share: the reader that turns a model tinygltf has parsed into
 // glint's objects, checking everything it reads. gltf.cpp loads the file and runs it;
 // gltf_nodes.cpp walks the scene (transforms, cameras, lights), gltf_materials.cpp reads the
-// materials, gltf_meshes.cpp the accessors and primitives.
+// materials and their textures, gltf_meshes.cpp the accessors and primitives.
 #pragma once
 #include <glint/error.h>
 #include <glint/io.h>
@@ -15,6 +15,7 @@
 #include <initializer_list>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ constexpr double kMaxMagnitude = 1e18;  // as for OBJ: larger coordinates overfl
 
 // A JSON path into the document: "/array/i".
 inline std::string gltfPath(const char* array, std::size_t i) { return std::string("/") + array + "/" + std::to_string(i); }
+
+// A URI's percent-escapes decoded as tinygltf decodes them before it opens the file.
+std::string decodeUri(const std::string& uri);
 
 class GltfReader {
 public:
@@ -52,8 +56,12 @@ private:
   ImportedCamera camera(std::size_t i, const glm::mat4& world) const;
   ImportedLight light(std::size_t i, const glm::mat4& world);
 
-  // gltf_materials.cpp: materials.
+  // gltf_materials.cpp: materials, with their textures named but not read.
   Material material(int index);
+  std::optional<double> extensionNumber(const tinygltf::Material& gm, const char* extension, const char* key,
+                                        const std::string& where) const;
+  TextureRef texture(int index, int texCoord, const std::string& where);
+  std::string imageSource(std::size_t image);
 
   // gltf_meshes.cpp: accessors, primitives and the meshes built from them.
   struct Data {

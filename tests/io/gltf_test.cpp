@@ -1,6 +1,7 @@
 // The glTF 2.0 loader: meshes (indexed or not, with or without normals) placed by the node
-// hierarchy, metallic-roughness materials mapped by the documented formulas, KHR_lights_punctual,
-// cameras, .glb, buffers by relative URI, and errors naming the file and the JSON path.
+// hierarchy, metallic-roughness materials mapped by the documented formulas with their PBR
+// description and texture references, KHR_lights_punctual, cameras, .glb, buffers by relative URI,
+// and errors naming the file and the JSON path.
 #include <glint/error.h>
 #include <glint/io.h>
 
@@ -408,6 +409,128 @@ TEST(GltfMaterial, PrimitivesBecomePerVertexMaterials) {
   EXPECT_EQ(perTriangle, (std::vector<std::uint16_t>{0, 1, 2, 0}));
 }
 
+// The document's mesh drawn with `material` (material 0).
+void withMaterial(Gltf& g, json material) {
+  g.doc["materials"] = json::array({std::move(material)});
+  g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+}
+
+TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
+  fs::path dir = freshDir();
+  fs::create_directories(dir / "models");
+  fs::create_directories(dir / "textures");
+  writeFile(dir / "textures" / "base color.png", "not a PNG: glint names the file, never reads or decodes it");
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  const std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  const int pngView = g.view(png.data(), png.size());
+  g.doc["images"] = json::array({{{"uri", "../textures/base%20color.png"}},
+                                 {{"bufferView", pngView}, {"mimeType", "image/png"}},
+                                 {{"uri", "data:image/png;base64," + base64(png)}}});
+  g.doc["textures"] = json::array({{{"source", 0}}, {{"source", 1}}, {{"source", 2}}});
+  withMaterial(g, {{"pbrMetallicRoughness",
+                    {{"baseColorFactor", {0.8, 0.4, 0.2, 1}}, {"metallicFactor", 0.5}, {"roughnessFactor", 0.25},
+                     {"baseColorTexture", {{"index", 0}, {"texCoord", 1}}},
+                     {"metallicRoughnessTexture", {{"index", 1}}}}},
+                   {"normalTexture", {{"index", 2}, {"texCoord", 2}, {"scale", 0.5}}},
+                   {"occlusionTexture", {{"index", 0}, {"strength", 0.25}}},
+                   {"emissiveTexture", {{"index", 1}, {"texCoord", 3}}},
+                   {"emissiveFactor", {0.1, 0.2, 0.3}}});
+  const fs::path p = g.write(dir / "models", "m.gltf");
+  std::vector<std::string> warnings;
+  ImportedModel m = load(p, ObjNormals::File, &warnings);
+  const Material& mat = m.objects.at(0).mesh->materials.at(0);
+  ASSERT_TRUE(mat.pbr.has_value());
+  const glint::PbrMaterial& pbr = *mat.pbr;
+  expectVec4(pbr.baseColor, {0.8f, 0.4f, 0.2f, 1});
+  EXPECT_FLOAT_EQ(pbr.metallic, 0.5f);
+  EXPECT_FLOAT_EQ(pbr.roughness, 0.25f);
+  expectVec(pbr.emissive, {0.1f, 0.2f, 0.3f});
+  EXPECT_FLOAT_EQ(pbr.normalScale, 0.5f);
+  EXPECT_FLOAT_EQ(pbr.occlusionStrength, 0.25f);
+  // A URI image: its file, decoded and resolved against the model's directory.
+  const std::string file = (dir / "textures" / "base color.png").lexically_normal().string();
+  EXPECT_EQ(pbr.baseColorTexture.source, file);
+  EXPECT_EQ(pbr.baseColorTexture.texCoord, 1);
+  EXPECT_EQ(pbr.occlusionTexture.source, file);
+  EXPECT_EQ(pbr.occlusionTexture.texCoord, 0);
+  // An image in a buffer view or a data URI: the model file and the image's index.
+  EXPECT_EQ(pbr.metallicRoughnessTexture.source, p.string() + "#images/1");
+  EXPECT_EQ(pbr.metallicRoughnessTexture.texCoord, 0);
+  EXPECT_EQ(pbr.emissiveTexture.source, p.string() + "#images/1");
+  EXPECT_EQ(pbr.emissiveTexture.texCoord, 3);
+  EXPECT_EQ(pbr.normalTexture.source, p.string() + "#images/2");
+  EXPECT_EQ(pbr.normalTexture.texCoord, 2);
+  // The GL terms come from the factors alone.
+  expectVec4(mat.diffuse, {0.4f, 0.2f, 0.1f, 1});
+  expectVec4(mat.emission, {0.1f, 0.2f, 0.3f, 1});
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("textures are not drawn yet: materials use their factors"), std::string::npos) << warnings[0];
+}
+
+TEST(GltfMaterial, WithoutTexturesThePbrDescriptionHasItsDefaults) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  withMaterial(g, {{"pbrMetallicRoughness", {{"metallicFactor", 0}}}});
+  std::vector<std::string> warnings;
+  const Material mat = load(g.write(freshDir()), ObjNormals::File, &warnings).objects.at(0).mesh->materials.at(0);
+  ASSERT_TRUE(mat.pbr.has_value());
+  EXPECT_FLOAT_EQ(mat.pbr->normalScale, 1.0f);
+  EXPECT_FLOAT_EQ(mat.pbr->occlusionStrength, 1.0f);
+  for (const glint::TextureRef* t : {&mat.pbr->baseColorTexture, &mat.pbr->metallicRoughnessTexture, &mat.pbr->normalTexture,
+                                     &mat.pbr->occlusionTexture, &mat.pbr->emissiveTexture})
+    EXPECT_TRUE(t->empty()) << t->source;
+  expectVec(mat.transmissive, {0, 0, 0});
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(GltfMaterial, TextureWithoutAFileIsLeftOut) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  g.doc["images"] = json::array({{{"uri", "https://example.com/wood.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}, json::object()});  // the second: no image (an extension's)
+  withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}, {"normalTexture", {{"index", 1}}}});
+  std::vector<std::string> warnings;
+  const Material mat = load(g.write(freshDir()), ObjNormals::File, &warnings).objects.at(0).mesh->materials.at(0);
+  EXPECT_TRUE(mat.pbr->baseColorTexture.empty());
+  EXPECT_TRUE(mat.pbr->normalTexture.empty());
+  ASSERT_EQ(warnings.size(), 3u);
+  EXPECT_NE(warnings[0].find("/images/0/uri: \"https://example.com/wood.png\" is not a file glint reads"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("/textures/1: the texture names no image glint reads"), std::string::npos) << warnings[1];
+  EXPECT_NE(warnings[2].find("textures are not drawn yet"), std::string::npos) << warnings[2];
+}
+
+TEST(GltfMaterial, TransmissionTintedByTheBaseColour) {
+  auto material = [](json extensions) {
+    Gltf g;
+    g.mesh(g.vec3s(kTriangle));
+    g.node({{"mesh", 0}});
+    json m = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.4, 0.2, 1}}, {"metallicFactor", 0.25}, {"roughnessFactor", 0.5}}}};
+    if (!extensions.is_null()) {
+      m["extensions"] = extensions;
+      g.doc["extensionsRequired"] = {"KHR_materials_transmission"};  // supported
+      g.doc["extensionsUsed"] = {"KHR_materials_transmission"};
+    }
+    withMaterial(g, m);
+    return load(g.write(freshDir())).objects.at(0).mesh->materials.at(0);
+  };
+  const Material glass = material({{"KHR_materials_transmission", {{"transmissionFactor", 0.5}}}});
+  expectVec(glass.transmissive, {0.4f, 0.2f, 0.1f});  // KHR_materials_transmission: factor * base colour
+  expectVec(material({{"KHR_materials_transmission", json::object()}}).transmissive, {0, 0, 0});  // factor 0 by default
+  // The GL terms are those of the same material without transmission.
+  const Material opaque = material(nullptr);
+  expectVec(opaque.transmissive, {0, 0, 0});
+  expectVec4(glass.ambient, opaque.ambient);
+  expectVec4(glass.diffuse, opaque.diffuse);
+  expectVec4(glass.specular, opaque.specular);
+  expectVec4(glass.emission, opaque.emission);
+  EXPECT_EQ(glass.shininess, opaque.shininess);
+  EXPECT_EQ(glass.ior, opaque.ior);
+}
+
 // --- lights and cameras ----------------------------------------------------------------------------
 
 TEST(GltfLights, EachPunctualType) {
@@ -649,6 +772,30 @@ TEST(GltfErrors, BadReferencesAndValues) {
          g.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 2, 0, 1}}}}}});
          g.doc["meshes"][0]["primitives"][0]["material"] = 0;
        }, "/materials/0/pbrMetallicRoughness/baseColorFactor/1: 2 is outside [0, 1]"},
+      {"texture index", [](Gltf& g) { withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 3}}}}}}); },
+       "/materials/0/pbrMetallicRoughness/baseColorTexture/index: texture 3 refers to no texture (0 in the file)"},
+      {"texCoord", [](Gltf& g) {
+         g.doc["images"] = json::array({{{"uri", "n.png"}}});
+         g.doc["textures"] = json::array({{{"source", 0}}});
+         withMaterial(g, {{"normalTexture", {{"index", 0}, {"texCoord", -1}}}});
+       }, "/materials/0/normalTexture/texCoord: -1 must not be negative"},
+      {"texture source", [](Gltf& g) {
+         g.doc["textures"] = json::array({{{"source", 4}}});
+         withMaterial(g, {{"emissiveTexture", {{"index", 0}}}});
+       }, "/textures/0/source: image 4 refers to no image (0 in the file)"},
+      {"image view past its buffer", [](Gltf& g) {
+         g.doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 400}});
+         g.doc["images"] = json::array({{{"bufferView", 1}, {"mimeType", "image/png"}}});
+         g.doc["textures"] = json::array({{{"source", 0}}});
+         withMaterial(g, {{"occlusionTexture", {{"index", 0}}}});
+       }, "/bufferViews/1: bytes 0 to 400 lie outside buffer 0 (36 bytes)"},
+      {"occlusion strength", [](Gltf& g) { withMaterial(g, {{"occlusionTexture", {{"index", -1}, {"strength", 1.5}}}}); },
+       "/materials/0/occlusionTexture/strength: 1.5 is outside [0, 1]"},
+      {"normal scale", [](Gltf& g) { withMaterial(g, {{"normalTexture", {{"index", -1}, {"scale", 1e30}}}}); },
+       "/materials/0/normalTexture/scale: 1e+30 is out of range (numbers in a model are at most 1e18 in magnitude)"},
+      {"transmission factor", [](Gltf& g) {
+         withMaterial(g, {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 2}}}}}});
+       }, "/materials/0/extensions/KHR_materials_transmission/transmissionFactor: 2 is outside [0, 1]"},
       {"bad material", [](Gltf& g) { g.doc["meshes"][0]["primitives"][0]["material"] = 3; },
        "/meshes/0/primitives/0/material: material 3 refers to no material (0 in the file)"},
       {"required extension", [](Gltf& g) { g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
