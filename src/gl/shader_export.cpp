@@ -4,13 +4,9 @@
 #include <glint/error.h>
 
 #include "gl/glsl_program.h"
+#include "io/atomic_file.h"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace glint {
 
@@ -35,24 +31,7 @@ std::vector<std::filesystem::path> writeShaderFiles(const std::vector<ShaderFile
   std::vector<std::filesystem::path> written;
   for (const ShaderFile& f : files) {
     const std::filesystem::path path = dir / f.name;
-    // Atomic: a temporary file beside the target, renamed over it once complete.
-    const std::filesystem::path tmp = dir / ("." + f.name + ".tmp" + std::to_string(::getpid()));
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      out << f.text;
-      out.close();
-      if (!out) {
-        const int err = errno;
-        std::filesystem::remove(tmp, ec);
-        throw Error(path.string(), "", std::string("cannot write: ") + std::strerror(err ? err : EIO), ErrorKind::Io);
-      }
-    }
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw Error(path.string(), "", "cannot write: " + ec.message(), ErrorKind::Io);
-    }
+    writeFileAtomically(path, std::vector<unsigned char>(f.text.begin(), f.text.end()));
     written.push_back(path);
   }
   return written;

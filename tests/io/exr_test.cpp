@@ -224,8 +224,9 @@ TEST(ExrWriteImage, ExistingTargetSurvivesAFailedWrite) {
   }
 }
 
-// rename fails when the target is a non-empty directory: it stays, and no temporary file remains.
-TEST(ExrWriteImage, FailedRenameLeavesTheTargetAndNoTemporary) {
+// A directory in the target's place is refused before anything is written: it stays, and no
+// temporary file is made.
+TEST(ExrWriteImage, ADirectoryTargetIsRefusedAndLeftAsItIs) {
   const auto dir = freshDir();
   std::filesystem::create_directories(dir / "t.exr" / "inside");
   try {
@@ -233,7 +234,7 @@ TEST(ExrWriteImage, FailedRenameLeavesTheTargetAndNoTemporary) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.file(), (dir / "t.exr").string());
-    EXPECT_NE(std::string(e.what()).find("cannot replace the file"), std::string::npos) << e.what();
+    EXPECT_EQ(e.message(), "is a directory");
   }
   EXPECT_TRUE(std::filesystem::is_directory(dir / "t.exr" / "inside"));
   EXPECT_EQ(dirEntries(dir), std::vector<std::string>{"t.exr"});
