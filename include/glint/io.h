@@ -30,6 +30,9 @@ struct ModelOptions {
   float creaseAngle = kDefaultCreaseAngle;  // degrees, for ObjNormals::Averaged
   // A model with more triangles is an error, raised before its triangles are built.
   std::uint64_t maxTriangles = 10'000'000;
+  // glTF buffer and image URIs may only name files inside the model's directory tree (after ".."
+  // and symbolic links are resolved); false allows any file.
+  bool confineUris = true;
   // Warnings (e.g. a shininess clamped to 128) go here; null: printed on stderr, one line each,
   // as "glint: warning: FILE: MESSAGE".
   std::vector<std::string>* warnings = nullptr;

@@ -34,17 +34,37 @@ constexpr std::size_t kMaxJsonDepth = 128;
 
 struct FsContext {
   std::string baseDir;  // absolute, ending in '/'
+  bool confine = true;  // ModelOptions::confineUris
+  std::filesystem::path realBase;  // baseDir with symbolic links resolved
+  std::string refused;  // the first file refused for lying outside the model's directory
   std::set<std::string> images;  // the image files the URIs name: glint names them, never reads them
   std::uintmax_t bytesRead = 0;  // the .bin files together
 };
 
-// Only files under the model's directory, reached by a relative URI: not tinygltf's fallback to the
-// current directory, and nothing with a scheme (there is no network access).
+// Whether `p` (normalized, links resolved) lies inside the directory `dir`.
+bool isInside(const std::filesystem::path& p, const std::filesystem::path& dir) {
+  auto d = dir.begin(), q = p.begin();
+  for (; d != dir.end(); ++d, ++q)
+    if (q == p.end() || *q != *d) return false;
+  return q != p.end();
+}
+
+// Only regular files reached by a URI relative to the model's directory (not tinygltf's fallback
+// to the current directory, nothing with a scheme: there is no network access), and unless the
+// scene opts out (confine_uris), only files inside that directory's tree once ".." and symbolic
+// links are resolved: a model cannot make glint read /etc/passwd.
 bool fileExists(const std::string& path, void* user) {
-  const auto* fs = static_cast<const FsContext*>(user);
+  auto* fs = static_cast<FsContext*>(user);
   if (path.compare(0, fs->baseDir.size(), fs->baseDir) != 0) return false;
   if (path.find("://") != std::string::npos) return false;
   std::error_code ec;
+  if (fs->confine) {
+    const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
+    if (ec || !isInside(real, fs->realBase)) {
+      if (fs->refused.empty()) fs->refused = path.substr(fs->baseDir.size());
+      return false;
+    }
+  }
   return std::filesystem::is_regular_file(path, ec);
 }
 
@@ -195,6 +215,8 @@ ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& op
   std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
   fs.baseDir = dir.string();
   if (fs.baseDir.empty() || fs.baseDir.back() != '/') fs.baseDir += '/';
+  fs.confine = options.confineUris;
+  fs.realBase = std::filesystem::weakly_canonical(dir, ec);
 
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &fs});
@@ -227,6 +249,9 @@ ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& op
     throw Error(name, "", std::string("malformed glTF: ") + e.what());
   }
   if (!ok) {
+    if (!fs.refused.empty())
+      throw Error(name, "", "the URI \"" + fs.refused +
+                                "\" leads outside the model's directory (give the mesh shape \"confine_uris\": false to allow it)");
     std::string why = firstLine(err);
     throw Error(name, "", "malformed glTF" + (why.empty() ? std::string() : ": " + why));
   }

@@ -2,6 +2,8 @@
 // primitives of each mesh, and one glint mesh per glTF mesh the scene uses.
 #include "io/gltf_reader.h"
 
+#include <map>
+
 #include <glint/shapes.h>
 
 #include <algorithm>
@@ -133,9 +135,12 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
   return out;
 }
 
-// All triangles the scene will build, before any is: a huge model fails without allocating.
+// All triangles and vertices the scene will draw, before any is built, counted per node that
+// draws a mesh (each instance is drawn, and rasterized, on its own): a huge model fails without
+// allocating, also when one large mesh is used by many nodes.
 void GltfReader::countTriangles(const std::vector<int>& roots) {
-  std::set<int> meshes;
+  std::map<int, std::pair<std::uint64_t, std::uint64_t>> perMesh;  // mesh -> (triangles, vertices)
+  std::uint64_t total = 0, vertices = 0;
   std::vector<int> todo = roots;
   std::vector<bool> seen(g_.nodes.size(), false);
   while (!todo.empty()) {
@@ -144,17 +149,20 @@ void GltfReader::countTriangles(const std::vector<int>& roots) {
     if (n < 0 || std::size_t(n) >= g_.nodes.size() || seen[std::size_t(n)]) continue;  // reported later
     seen[std::size_t(n)] = true;
     const tinygltf::Node& node = g_.nodes[std::size_t(n)];
-    if (node.mesh >= 0 && std::size_t(node.mesh) < g_.meshes.size()) meshes.insert(node.mesh);
+    if (node.mesh >= 0 && std::size_t(node.mesh) < g_.meshes.size()) {
+      auto [it, fresh] = perMesh.try_emplace(node.mesh);
+      if (fresh)
+        for (const Primitive& p : primitives(std::size_t(node.mesh))) {
+          it->second.first += p.triangles();
+          it->second.second += p.positions.count;
+        }
+      total += it->second.first;
+      vertices += it->second.second;
+    }
     todo.insert(todo.end(), node.children.begin(), node.children.end());
   }
-  std::uint64_t total = 0, vertices = 0;
-  for (int m : meshes)
-    for (const Primitive& p : primitives(std::size_t(m))) {
-      total += p.triangles();
-      vertices += p.positions.count;
-    }
   if (vertices > kMaxVertices)
-    fail("", "the model's primitives have " + std::to_string(vertices) + " vertices, more than the limit of " +
+    fail("", "the model's nodes draw " + std::to_string(vertices) + " vertices, more than the limit of " +
                  std::to_string(kMaxVertices));
   if (total > options_.maxTriangles)
     fail("", "the model has " + std::to_string(total) + " triangles, more than the limit of " +

@@ -26,7 +26,7 @@ bool useMeshMaterials(const JsonReader& in, const json& oj, const std::string& p
 }
 
 ModelRef ModelImporter::read(const json& j, const std::string& path) const {
-  in_.allowKeys(j, path, {"type", "path", "normals", "crease_angle"});
+  in_.allowKeys(j, path, {"type", "path", "normals", "crease_angle", "confine_uris"});
   if (!j.contains("path")) in_.fail(path + "/path", "missing: the model file to load");
   std::filesystem::path rel = in_.string(j["path"], path + "/path");
   ModelRef r;
@@ -37,12 +37,14 @@ ModelRef ModelImporter::read(const json& j, const std::string& path) const {
     if (r.options.normals != ObjNormals::Averaged) in_.fail(path + "/crease_angle", "applies only with \"normals\": \"averaged\"");
     r.options.creaseAngle = in_.numberIn(j["crease_angle"], path + "/crease_angle", 0, 180);
   }
+  if (j.contains("confine_uris")) r.options.confineUris = in_.boolean(j["confine_uris"], path + "/confine_uris");
   r.full = rel.is_absolute() ? rel : baseDir_ / rel;
   std::string ext = r.full.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   r.gltf = ext == ".gltf" || ext == ".glb";
   if (ext != ".obj" && !r.gltf) in_.fail(path + "/path", "unsupported model format \"" + ext + "\" (supported: .obj, .gltf, .glb)");
-  r.key = r.full.lexically_normal().string() + "\n" + std::to_string(int(r.options.normals)) + "\n" + fmtNumber(r.options.creaseAngle);
+  r.key = r.full.lexically_normal().string() + "\n" + std::to_string(int(r.options.normals)) + "\n" + fmtNumber(r.options.creaseAngle) +
+          (r.options.confineUris ? "" : "\nanywhere");
   return r;
 }
 
