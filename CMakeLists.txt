@@ -84,8 +84,11 @@ set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 
 # The gl backend: GLSL generated from the lighting state, OpenGL 3.3 core on a headless EGL context.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+# lighting_glsl.cpp lives in shading/ beside the equation it mirrors, but only GLSL programs use its
+# text (it needs no GL header), so it is built with them here rather than into glint_lib.
 add_library(glint_gl STATIC
   src/shading/lighting_glsl.cpp
+  src/gl/glsl_layout.cpp
   src/gl/egl_context.cpp
   src/gl/glsl_program.cpp
   src/gl/gl_program.cpp

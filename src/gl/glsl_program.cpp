@@ -11,6 +11,7 @@
 #include <glint/lighting.h>
 
 #include "shading/frame.h"
+#include "shading/lighting_glsl.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,10 +1,11 @@
 // Shader programs for a scene: the vertex and fragment shaders of each shading mode its objects
-// use (the lighting code from src/shading/lighting_glsl.cpp), and every uniform value they need,
-// in eye space, exactly as the gl backend and `glint shaders` hand them to OpenGL.
+// use (the lighting equation from src/shading/lighting_glsl.cpp, its uniforms from
+// gl/glsl_layout.cpp), and every uniform value they need, in eye space, exactly as the gl backend
+// and `glint shaders` hand them to OpenGL.
 #pragma once
 #include <glint/scene.h>
 
-#include "shading/lighting_glsl.h"
+#include "gl/glsl_layout.h"
 
 #include <string>
 #include <vector>

@@ -1,10 +1,12 @@
-// The GLSL of the lighting equation (src/shading/lighting_glsl.cpp) against glint::shade()
-// (src/shading/lighting_model.cpp): the emitted shade() runs on the GL in a vertex shader, its
-// results come back through transform feedback and must equal the C++ for random points, normals
-// and lighting states covering every specialisation (directional or positional, spot, attenuated,
-// local or infinite viewer, Blinn-Phong or Phong, single or separate specular, zero lights).
+// The GLSL of the lighting equation (src/shading/lighting_glsl.cpp, its uniforms from
+// src/gl/glsl_layout.cpp) against glint::shade() (src/shading/lighting_model.cpp): the emitted
+// shade() runs on the GL in a vertex shader, its results come back through transform feedback and
+// must equal the C++ for random points, normals and lighting states covering every specialisation
+// (directional or positional, spot, attenuated, local or infinite viewer, Blinn-Phong or Phong,
+// single or separate specular, zero lights).
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
+#include "gl/glsl_layout.h"
 #include "shading/lighting_glsl.h"
 
 #include <glint/image.h>

@@ -1,0 +1,140 @@
+// The GLSL side of the lighting data: dialect headers, std140 layout, uniform declarations and
+// values. The emitted Light and Material structs must match EyeLight and PreparedMaterial
+// (include/glint/lighting.h) and what shadeFunction() reads from them.
+#include "gl/glsl_layout.h"
+
+#include <string>
+#include <utility>
+
+namespace glint::glsl {
+
+namespace {
+
+// The GLSL structs are rows of vec4s; these tables are the one description of each row, used for
+// the declaration, the uniform values and the std140 offsets alike.
+struct LightRow {
+  const char* name;
+  const char* comment;
+  glm::vec4 (*value)(const EyeLight&);
+};
+const LightRow kLightRows[] = {
+    {"position", "xyz: eye-space point (w 1) or unit direction to the light (w 0)",
+     [](const EyeLight& l) { return glm::vec4(l.position, l.directional ? 0.0f : 1.0f); }},
+    {"halfInfinite", "xyz: normalize(direction + (0,0,1)), Mesa's _h_inf_norm",
+     [](const EyeLight& l) { return glm::vec4(l.halfInfinite, 0.0f); }},
+    {"spotDirection", "xyz: unit eye-space spot direction; w: spot exponent",
+     [](const EyeLight& l) { return glm::vec4(l.spotDirection, l.spotExponent); }},
+    {"attenuation", "xyz: constant, linear, quadratic factors; w: cos(spot cutoff)",
+     [](const EyeLight& l) { return glm::vec4(l.attenuation, l.cosCutoff); }},
+};
+constexpr std::size_t kLightRowCount = sizeof kLightRows / sizeof kLightRows[0];
+constexpr std::size_t kVec4 = 16;
+constexpr std::size_t kMaterialHeadRows = 2;   // sceneColor, shininess
+constexpr std::size_t kProductRows = 3;        // ambient, diffuse, specular
+
+std::string num(std::size_t v) { return std::to_string(v); }
+
+void add(std::vector<UniformValue>& out, std::string name, const glm::vec4& v, const std::string& block,
+         std::size_t offset) {
+  out.push_back({std::move(name), "vec4", {v.x, v.y, v.z, v.w}, block, offset});
+}
+
+}  // namespace
+
+std::string versionHeader(Dialect dialect, bool fragment) {
+  switch (dialect) {
+    case Dialect::Glsl330: return "#version 330 core\n";
+    case Dialect::Essl300: return "#version 300 es\nprecision highp float;\nprecision highp int;\n";
+    case Dialect::Essl100:
+      // GLSL ES 1.00 fragment shaders have no default float precision; highp is optional there.
+      return fragment ? "#version 100\n#ifdef GL_FRAGMENT_PRECISION_HIGH\nprecision highp float;\n#else\n"
+                        "precision mediump float;\n#endif\n"
+                      : "#version 100\nprecision highp float;\n";
+  }
+  return "";
+}
+
+bool hasUniformBlocks(Dialect dialect) { return dialect != Dialect::Essl100; }
+
+std::size_t lightStride() { return kLightRowCount * kVec4; }
+std::size_t materialStride(std::size_t lightCount) { return (kMaterialHeadRows + kProductRows * lightCount) * kVec4; }
+std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide) {
+  return std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1);
+}
+
+std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide) {
+  const std::size_t n = shape.lights.size();
+  const bool blocks = hasUniformBlocks(dialect);
+  std::string s;
+  if (n > 0) {
+    s += "// A light in eye space: glint::EyeLight (src/shading/lighting.h).\nstruct Light {\n";
+    for (const LightRow& r : kLightRows) {
+      const std::string name = std::string(r.name) + ";";
+      s += "  vec4 " + name + std::string(16 - name.size(), ' ') + "// " + r.comment + "\n";
+    }
+    s += "};\n";
+    s += blocks ? "layout(std140) uniform Lights {\n  Light lights[" + num(n) + "];\n};\n"
+                : "uniform Light lights[" + num(n) + "];\n";
+    s += "\n// Mesa's STATE_LIGHTPROD: material times light colours, per light (glint::LightProducts).\n"
+         "struct LightProducts {\n"
+         "  vec4 ambient;   // rgb: a_m * a_l\n"
+         "  vec4 diffuse;   // rgb: d_m * d_l\n"
+         "  vec4 specular;  // rgb: s_m * s_l\n"
+         "};\n";
+  }
+  s += "// A material prepared against the lights: glint::PreparedMaterial.\nstruct Material {\n"
+       "  vec4 sceneColor;  // rgb: e_m + a_m * a_global (Mesa's STATE_LIGHTMODEL_SCENECOLOR); a: diffuse alpha\n"
+       "  vec4 shininess;   // x: specular exponent\n";
+  if (n > 0) s += "  LightProducts products[" + num(n) + "];\n";
+  s += "};\n";
+  const std::string m = num(std::size_t(materials));
+  if (blocks) {
+    s += "layout(std140) uniform Materials {\n  Material frontMaterial[" + m + "];\n";
+    if (twoSide) s += "  Material backMaterial[" + m + "];\n";
+    s += "};\n";
+  } else {
+    s += "uniform Material frontMaterial[" + m + "];\n";
+    if (twoSide) s += "uniform Material backMaterial[" + m + "];\n";
+  }
+  s += "\n" + litColorDeclaration();
+  return s;
+}
+
+std::vector<UniformValue> lightUniforms(const LightingState& state, Dialect dialect) {
+  std::vector<UniformValue> out;
+  const std::string block = hasUniformBlocks(dialect) ? "Lights" : "";
+  for (std::size_t i = 0; i < state.lights.size(); ++i)
+    for (std::size_t r = 0; r < kLightRowCount; ++r)
+      add(out, "lights[" + num(i) + "]." + kLightRows[r].name, kLightRows[r].value(state.lights[i]), block,
+          i * lightStride() + r * kVec4);
+  return out;
+}
+
+std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& front,
+                                           const std::vector<PreparedMaterial>& back, int materials,
+                                           std::size_t lightCount, Dialect dialect) {
+  std::vector<UniformValue> out;
+  const std::string block = hasUniformBlocks(dialect) ? "Materials" : "";
+  const std::size_t stride = materialStride(lightCount);
+  auto emit = [&](const std::vector<PreparedMaterial>& list, const char* array, std::size_t base) {
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const PreparedMaterial& pm = list[k];
+      const std::string prefix = std::string(array) + "[" + num(k) + "].";
+      const std::size_t at = base + k * stride;
+      add(out, prefix + "sceneColor", glm::vec4(pm.sceneColor, pm.alpha), block, at);
+      add(out, prefix + "shininess", glm::vec4(pm.shininess, 0.0f, 0.0f, 0.0f), block, at + kVec4);
+      for (std::size_t i = 0; i < lightCount; ++i) {
+        const std::string p = prefix + "products[" + num(i) + "].";
+        const std::size_t pat = at + (kMaterialHeadRows + kProductRows * i) * kVec4;
+        add(out, p + "ambient", glm::vec4(pm.products[i].ambient, 0.0f), block, pat);
+        add(out, p + "diffuse", glm::vec4(pm.products[i].diffuse, 0.0f), block, pat + kVec4);
+        add(out, p + "specular", glm::vec4(pm.products[i].specular, 0.0f), block, pat + 2 * kVec4);
+      }
+    }
+  };
+  emit(front, "frontMaterial", 0);
+  emit(back, "backMaterial", std::size_t(materials) * stride);
+  return out;
+}
+
+}  // namespace glint::glsl

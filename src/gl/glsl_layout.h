@@ -1,0 +1,49 @@
+// How the lighting data reaches a GLSL program: the dialect's version header, the std140 layout of
+// the Light and Material structs, their declarations (uniform blocks, or plain uniform arrays in
+// GLSL ES 1.00) and their uniform values. The equation that reads them is shading/lighting_glsl.h.
+#pragma once
+#include <glint/lighting.h>
+
+#include "shading/lighting_glsl.h"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace glint::glsl {
+
+enum class Dialect { Glsl330, Essl300, Essl100 };
+
+// "#version 330 core" and the like, with the default precision statements of the ES dialects.
+std::string versionHeader(Dialect dialect, bool fragment);
+bool hasUniformBlocks(Dialect dialect);  // Essl100: plain uniform arrays instead
+
+// One uniform (or uniform-block member) value, named as GL names it (lights[0].position).
+// Matrices are column-major. `offset` is the std140 byte offset when `block` is not empty.
+struct UniformValue {
+  std::string name;
+  std::string type;  // vec4, mat3, mat4
+  std::vector<float> value;
+  std::string block;
+  std::size_t offset = 0;
+};
+
+// The std140 layout of the lighting data (every member is a vec4, so sizes are plain sums).
+std::size_t lightStride();                          // bytes per Light
+std::size_t materialStride(std::size_t lightCount);  // bytes per Material
+std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide);
+
+// Declarations every stage that lights needs: struct Light, LightProducts, Material, LitColor, the
+// light uniforms (block `Lights` or array `lights`) and the material uniforms `frontMaterial[M]`
+// (and `backMaterial[M]` when twoSide), in block `Materials` or as plain arrays.
+std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide);
+
+// Uniform values: the scene's lights (EyeLight) and one object's prepared materials.
+std::vector<UniformValue> lightUniforms(const LightingState& state, Dialect dialect);
+// Material k of `front` lands in frontMaterial[k]; `back` (empty unless two-sided) in backMaterial[k].
+// `materials` is the array size the shader declares (>= front.size()); block offsets follow it.
+std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& front,
+                                           const std::vector<PreparedMaterial>& back, int materials,
+                                           std::size_t lightCount, Dialect dialect);
+
+}  // namespace glint::glsl
