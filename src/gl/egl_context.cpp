@@ -14,8 +14,6 @@ namespace glint::gl {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw Error("", "", "gl: " + message, ErrorKind::Io); }
-
 std::string eglErrorName(EGLint e) {
   switch (e) {
     case EGL_SUCCESS: return "EGL_SUCCESS";
@@ -267,6 +265,8 @@ bool EglContext::hasExtension(const char* name) const {
   }
   return false;
 }
+
+void fail(const std::string& message) { throw Error("", "", "gl: " + message, ErrorKind::Io); }
 
 void checkGlError(const char* what) {
   const GLenum e = glGetError();

@@ -68,6 +68,9 @@ private:
   mutable std::vector<std::uint8_t> bottomUp_;
 };
 
+// Throws glint::Error (Io) "gl: MESSAGE": the one way the gl backend reports a GL or EGL failure.
+[[noreturn]] void fail(const std::string& message);
+
 // Throws glint::Error (Io) "gl: WHAT: GL error 0x0502" when glGetError reports one.
 void checkGlError(const char* what);
 

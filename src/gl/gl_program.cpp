@@ -1,8 +1,7 @@
 // Compiling and linking GLSL programs in the current context.
 #include "gl/gl_program.h"
 
-#include <glint/error.h>
-
+#include "gl/egl_context.h"
 #include "gl/gl_api.h"
 
 #include <algorithm>
@@ -10,8 +9,6 @@
 namespace glint {
 
 namespace {
-
-[[noreturn]] void fail(const std::string& message) { throw Error("", "", "gl: " + message, ErrorKind::Io); }
 
 std::string firstLine(std::string log) {
   while (!log.empty() && (log.back() == '\n' || log.back() == '\r' || log.back() == ' ' || log.back() == '\0')) log.pop_back();
@@ -32,7 +29,7 @@ GLuint compileShader(GLenum type, const std::string& source, const std::string& 
     std::string log(std::size_t(std::max(len, 1)), '\0');
     glGetShaderInfoLog(s, GLsizei(log.size()), nullptr, log.data());
     glDeleteShader(s);
-    fail(what + " shader failed to compile: " + firstLine(log));
+    gl::fail(what + " shader failed to compile: " + firstLine(log));
   }
   return s;
 }
@@ -62,7 +59,7 @@ unsigned gl::linkProgram(const std::string& name, const std::string& vertex, con
     std::string log(std::size_t(std::max(len, 1)), '\0');
     glGetProgramInfoLog(prog, GLsizei(log.size()), nullptr, log.data());
     glDeleteProgram(prog);
-    fail("the " + name + " program failed to link: " + firstLine(log));
+    gl::fail("the " + name + " program failed to link: " + firstLine(log));
   }
   return prog;
 }

@@ -16,8 +16,6 @@ namespace glint::gl {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw Error("", "", "gl: " + message, ErrorKind::Io); }
-
 // Binds a uniform block to its binding point and checks that GL's std140 size is the generator's.
 void bindBlock(GLuint prog, const char* name, GLuint binding, std::size_t expectedSize) {
   const GLuint index = glGetUniformBlockIndex(prog, name);
