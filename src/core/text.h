@@ -1,6 +1,7 @@
 // Text helpers shared by the readers: numbers printed as written, places in a text.
 #pragma once
 #include <charconv>
+#include <cstdio>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -15,6 +16,13 @@ std::string fmtNumber(T v) {
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+// Three significant digits, for derived values in messages (a ratio, a distance).
+inline std::string fmtShort(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
 }
 
 // Line and column (1-based) of the byte at `offset`.

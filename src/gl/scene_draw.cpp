@@ -62,6 +62,12 @@ void SceneDraw::update(const Scene& scene) {
 }
 
 void SceneDraw::build() {
+  // The generated shade() is straight-line code per light: its compile time grows with the light
+  // count (llvmpipe: 6 s for 100 lights), so past kMaxGlLights a scene is refused, not hung.
+  const auto enabled = std::count_if(scene_.lights.begin(), scene_.lights.end(), [](const Light& l) { return l.enabled; });
+  if (std::size_t(enabled) > kMaxGlLights)
+    fail("the gl backend draws at most " + std::to_string(kMaxGlLights) + " enabled lights (its shaders are specialised per light); this scene has " +
+         std::to_string(enabled) + ": use --backend raster");
   shaders_ = generateSceneShaders(scene_, Dialect::Glsl330);
 
   GLint maxBlock = 0, alignment = 1;
@@ -95,7 +101,8 @@ void SceneDraw::build() {
   programCache_ = std::move(cache);
 
   // The lights: one block shared by every program.
-  if (!shaders_.lights.empty()) {
+  // (A scene with lights but nothing to draw has no programs, and needs no block.)
+  if (!shaders_.lights.empty() && !shaders_.programs.empty()) {
     std::vector<std::uint8_t> data(shaders_.programs.front().lightsBlockSize, 0);
     pack(data, 0, shaders_.lights, "Lights");
     uploadUniformBuffer(lightsUbo_, data);

@@ -13,6 +13,8 @@
 
 namespace glint::gl {
 
+constexpr std::size_t kMaxGlLights = 64;
+
 class SceneDraw {
 public:
   // Generates, compiles and uploads everything in the current context. Throws glint::Error (Io)

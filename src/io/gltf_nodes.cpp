@@ -63,6 +63,12 @@ ImportedModel GltfReader::read() {
       stack.push_back({child, world});
     }
   }
+  // Without scenes every node is a root or some node's child: one never reached is in a cycle.
+  if (g_.scenes.empty())
+    for (std::size_t n = 0; n < g_.nodes.size(); ++n)
+      if (parentOf[n] == -2)
+        fail(gltfPath("nodes", n) + "/children", "node " + std::to_string(n) +
+                                                     " is in a cycle of children (the node hierarchy must be a set of disjoint trees)");
   return std::move(out_);
 }
 

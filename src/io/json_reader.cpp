@@ -58,6 +58,14 @@ void JsonReader::allowKeys(const json& j, const std::string& path, std::initiali
            "unknown key \"" + it.key() + "\" (expected one of: " + joinNames(allowed) + ")");
   }
 }
+// A number as the file wrote it, for messages: integers exactly (18446744073709551615, not the
+// double nearest it), others as the shortest text of their double.
+std::string numberText(const json& j) {
+  if (j.is_number_unsigned()) return std::to_string(j.get<std::uint64_t>());
+  if (j.is_number_integer()) return std::to_string(j.get<std::int64_t>());
+  return fmtNumber(j.get<double>());
+}
+
 double JsonReader::number(const json& j, const std::string& path) const {
   if (!j.is_number()) fail(path, std::string("expected a number, got ") + typeName(j));
   double v = j.get<double>();
@@ -66,24 +74,24 @@ double JsonReader::number(const json& j, const std::string& path) const {
 }
 float JsonReader::numberIn(const json& j, const std::string& path, double lo, double hi) const {
   double v = number(j, path);
-  if (v < lo || v > hi) fail(path, fmtNumber(v) + " is outside [" + fmtNumber(lo) + ", " + fmtNumber(hi) + "]");
+  if (v < lo || v > hi) fail(path, numberText(j) + " is outside [" + fmtNumber(lo) + ", " + fmtNumber(hi) + "]");
   return float(v);
 }
 float JsonReader::positive(const json& j, const std::string& path) const {
   double v = number(j, path);
-  if (!(v > 0.0) || v > 1e30) fail(path, fmtNumber(v) + " must be greater than 0 (and at most 1e30)");
+  if (!(v > 0.0) || v > 1e30) fail(path, numberText(j) + " must be greater than 0 (and at most 1e30)");
   return float(v);
 }
 float JsonReader::finiteFloat(const json& j, const std::string& path) const {
   double v = number(j, path);
-  if (std::fabs(v) > 3.0e38) fail(path, fmtNumber(v) + " does not fit a 32-bit float");
+  if (std::fabs(v) > 3.0e38) fail(path, numberText(j) + " does not fit a 32-bit float");
   return float(v);
 }
 int JsonReader::integer(const json& j, const std::string& path, long lo, long hi) const {
   double v = number(j, path);
-  if (v != std::floor(v)) fail(path, fmtNumber(v) + " must be an integer");
+  if (v != std::floor(v)) fail(path, numberText(j) + " must be an integer");
   if (v < double(lo) || v > double(hi))
-    fail(path, fmtNumber(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    fail(path, numberText(j) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return int(v);
 }
 bool JsonReader::boolean(const json& j, const std::string& path) const {

@@ -20,6 +20,7 @@ using json = nlohmann::json;
 const char* typeName(const json& j);
 std::string escapeKey(const std::string& key);  // JSON Pointer escaping (RFC 6901)
 std::string joinNames(std::initializer_list<const char*> names);
+std::string numberText(const json& j);  // a number for messages, integers exactly
 
 // Parses strict JSON: duplicate keys are an error naming their path; syntax errors name the line
 // and column.

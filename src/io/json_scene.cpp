@@ -77,9 +77,9 @@ public:
       if (!(c.far > c.near)) fail(path + "/far", fmtNumber(c.far) + " must be greater than near (" + fmtNumber(c.near) + ")");
       // Window depth is 1 - ~2 near / distance: past 2^24 times near it rounds to the clear depth.
       if (double(c.far) / double(c.near) > double(1 << 24))
-        warn(path + "/far", "far / near = " + fmtNumber(double(c.far) / double(c.near)) +
-                                ": beyond about 1.7e7 times near (" + fmtNumber(double(c.near) * double(1 << 24)) +
-                                ") every depth rounds to the clear depth and nothing is drawn there");
+        warn(path + "/far", "far / near = " + fmtShort(double(c.far) / double(c.near)) + ": beyond about " +
+                                fmtShort(double(c.near) * double(1 << 24)) +
+                                " (1.68e+07 times near) every depth rounds to the clear depth and nothing is drawn there");
     } else {
       if (j.contains("left")) c.left = finiteFloat(j["left"], path + "/left");
       if (j.contains("right")) c.right = finiteFloat(j["right"], path + "/right");

@@ -140,3 +140,32 @@ TEST_F(GlCli, HelpMentionsTheGlOptions) {
 
 }  // namespace
 }  // namespace glint::gltest
+
+namespace glint::gltest {
+namespace {
+
+// Hardening class 2: lights with nothing to draw (or a glTF with no drawable node) draw the
+// background; class 8: more lights than the gl backend's specialised shaders take is a one-line
+// error naming the limit, at once, not a compile that runs for minutes.
+TEST_F(GlCli, LightsWithoutObjectsAndTooManyLights) {
+  std::ofstream(work_ / "empty.json") << R"({"image": {"width": 8, "height": 8, "background": [0.2, 0.4, 0.6, 1]},
+                                            "lights": [{"position": [0, 0, 1, 0]}]})";
+  Result r = glint("render empty.json --backend gl -o e.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Image img = readPng(work_ / "e.png");
+  EXPECT_EQ(int(img.pixel(3, 3)[0]), 51);  // 0.2 * 255
+  EXPECT_EQ(int(img.pixel(3, 3)[2]), 153);
+  std::string lights;
+  for (int i = 0; i < 1000; ++i) lights += std::string(i ? "," : "") + R"({"position": [0, 0, 1, 0], "diffuse": [0.001, 0.001, 0.001]})";
+  std::ofstream(work_ / "many.json") << R"({"image": {"width": 8, "height": 8}, "lights": [)" << lights
+                                     << R"(], "objects": [{"shape": {"type": "cube"}}]})";
+  r = glint("render many.json --backend gl -o m.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "glint: error: gl: the gl backend draws at most 64 enabled lights (its shaders are specialised per light); "
+                   "this scene has 1000: use --backend raster\n");
+  EXPECT_FALSE(fs::exists(work_ / "m.png"));
+  EXPECT_EQ(glint("render many.json -o m.png").code, 0);  // the rasterizer takes any number
+}
+
+}  // namespace
+}  // namespace glint::gltest

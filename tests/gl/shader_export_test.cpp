@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 namespace glint::gltest {
 namespace {
 
@@ -94,6 +96,27 @@ TEST(ShaderExportMeshMaterials, RoundTripInEveryDialect) {
       expectAgree(renderExported(dir, scene, apiFor(v), true), backend,
                   std::string("mesh_materials_") + versionName(v) + "_" + shadingName(sh), "exported", "gl");
     }
+}
+
+}  // namespace
+}  // namespace glint::gltest
+
+namespace glint::gltest {
+namespace {
+
+// Hardening class 12: a symbolic link planted where the old writer put its temporary file (a name
+// predictable from the PID) is never followed: the temporary files are made by mkstemp.
+TEST(ShaderExportFiles, PlantedLinksAtPredictableNamesAreNotFollowed) {
+  const fs::path dir = ::glint::testing::freshDir();
+  const fs::path victim = dir / "victim.txt";
+  ::glint::testing::writeFile(victim, "precious");
+  fs::create_directories(dir / "out");
+  for (const char* name : {"uniforms.json", "gouraud.vert", "gouraud.frag"})
+    fs::create_symlink(victim, dir / "out" / ("." + std::string(name) + ".tmp" + std::to_string(::getpid())));
+  const auto written = writeShaderFiles(exportShaders(defaultScene(), GlslVersion::Glsl330), dir / "out");
+  EXPECT_FALSE(written.empty());
+  EXPECT_EQ(::glint::testing::readFile(victim), "precious");
+  EXPECT_NE(::glint::testing::readFile(dir / "out" / "uniforms.json").find("\"generator\": \"glint shaders\""), std::string::npos);
 }
 
 }  // namespace

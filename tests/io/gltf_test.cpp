@@ -868,3 +868,66 @@ TEST(GltfErrors, TooManyTrianglesFailBeforeBuilding) {
 }
 
 }  // namespace
+
+namespace {
+
+// Hardening: buffer URIs stay inside the model's directory tree (after ".." and symbolic links)
+// unless the scene's mesh shape gives "confine_uris": false.
+TEST(GltfHardening, UrisStayInsideTheModelsDirectory) {
+  fs::path dir = freshDir();
+  fs::create_directories(dir / "models");
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  writeFile(dir / "outside.bin", std::string(g.bin.begin(), g.bin.end()));
+  fs::create_symlink(dir / "outside.bin", dir / "models" / "link.bin");
+  json d = g.doc;
+  d["buffers"] = json::array({{{"byteLength", g.bin.size()}, {"uri", "../outside.bin"}}});
+  writeFile(dir / "models" / "up.gltf", d.dump());
+  d["buffers"][0]["uri"] = "link.bin";
+  writeFile(dir / "models" / "link.gltf", d.dump());
+  for (const char* name : {"up.gltf", "link.gltf"}) {
+    const std::string e = errorOf(dir / "models" / name);
+    EXPECT_EQ(e, (dir / "models" / name).string() + ": the URI \"" + (name[0] == 'u' ? "../outside.bin" : "link.bin") +
+                     "\" leads outside the model's directory (give the mesh shape \"confine_uris\": false to allow it)");
+    glint::Scene s = glint::parseScene(std::string(R"({"objects": [{"shape": {"type": "mesh", "path": "models/)") + name +
+                                           R"(", "confine_uris": false}}]})",
+                                       "s.json", dir);
+    ASSERT_EQ(s.objects.size(), 1u) << name;
+    EXPECT_EQ(s.objects[0].mesh->triangleCount(), 1u);
+  }
+  // Inside the tree, through "..", is fine.
+  fs::create_directories(dir / "models" / "sub");
+  writeFile(dir / "models" / "in.bin", std::string(g.bin.begin(), g.bin.end()));
+  d["buffers"][0]["uri"] = "../in.bin";
+  writeFile(dir / "models" / "sub" / "in.gltf", d.dump());
+  EXPECT_EQ(errorOf(dir / "models" / "sub" / "in.gltf").rfind("the URI", 0), std::string::npos);
+}
+
+// Hardening class 6: the vertex limit counts every node that draws a mesh: one accessor of
+// 16,777,216 zero vertices (no buffer view, 940 bytes of file) drawn by 8 nodes is refused before
+// anything is built (it took 5.1 GB).
+TEST(GltfHardening, VertexLimitCountsEveryInstance) {
+  fs::path dir = freshDir();
+  Gltf g;
+  g.doc["accessors"].push_back({{"componentType", 5126}, {"count", 16777216}, {"type", "VEC3"}});
+  g.mesh(0);
+  std::vector<int> roots;
+  for (int i = 0; i < 8; ++i) roots.push_back(g.node({{"mesh", 0}}));
+  g.scene(roots);
+  const fs::path p = g.write(dir);
+  EXPECT_EQ(errorOf(p), p.string() + ": the model's nodes draw 134217728 vertices, more than the limit of 30000000");
+}
+
+// A node hierarchy that is a cycle, in a file without scenes, is an error (not an empty model).
+TEST(GltfHardening, CycleWithoutScenesIsAnError) {
+  fs::path dir = freshDir();
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}, {"children", {1}}});
+  g.node({{"children", {0}}});
+  const fs::path p = g.write(dir);
+  EXPECT_EQ(errorOf(p), p.string() + ": /nodes/0/children: node 0 is in a cycle of children (the node hierarchy must be a set of disjoint trees)");
+}
+
+}  // namespace

@@ -571,3 +571,25 @@ TEST(RasterView, AnotherViewIsTheSceneSeenFromThere) {
 
 }  // namespace
 }  // namespace glint
+
+namespace glint {
+namespace {
+
+// Hardening class 10: vertices that are NaN or infinite (made in code: the readers refuse them)
+// drop their triangles without undefined behaviour (llrint of NaN, overflowing edge functions),
+// and the other triangles are drawn as ever.
+TEST(RasterGuard, NonFiniteVerticesDropTheirTrianglesOnly) {
+  Scene s = pixelScene(16, 16);
+  const float nan = std::nanf(""), inf = INFINITY;
+  addTriangles(s, {{nan, 1, 0}, {8, 1, 0}, {1, 8, 0}, {1, 1, 0}, {inf, 1, 0}, {1, 8, 0}}, emissive({1, 0, 0}));
+  addTriangles(s, {{9, 9, 0}, {15, 9, 0}, {9, 15, 0}}, emissive({0, 1, 0}));
+  for (Shading sh : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+    for (auto& o : s.objects) o.shading = sh;
+    Image img = rasterize(s);
+    EXPECT_EQ(px(img, 2, 13)[0], 0) << nameOf(sh);   // the non-finite triangles are not drawn
+    EXPECT_EQ(px(img, 10, 5)[1], 255) << nameOf(sh);  // the finite one is (image row 5 is GL y 10)
+  }
+}
+
+}  // namespace
+}  // namespace glint
