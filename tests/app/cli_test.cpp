@@ -6,10 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfInputFile.h>
 
+#include "../exr_read.h"
 #include "../test_util.h"
 
 #include <algorithm>
@@ -142,21 +140,10 @@ TEST_F(Cli, RenderToExrWritesTheFilmThePngEncodes) {
     Result r = glint(args);
     ASSERT_EQ(r.code, 0) << args << ": " << r.err;
   }
-  auto readExr = [&](const fs::path& path) {
-    Imf::InputFile file(path.c_str());
-    const Imath::Box2i dw = file.header().dataWindow();
-    EXPECT_EQ(dw.max.x, 23);
-    EXPECT_EQ(dw.max.y, 15);
-    std::vector<float> rgba(24 * 16 * 4);
-    Imf::FrameBuffer frame;
-    const char* names[4] = {"R", "G", "B", "A"};
-    for (int k = 0; k < 4; ++k)
-      frame.insert(names[k], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + k), 4 * sizeof(float), 24 * 4 * sizeof(float)));
-    file.setFrameBuffer(frame);
-    file.readPixels(0, 15);
-    return rgba;
-  };
-  const std::vector<float> a = readExr(work_ / "a.exr"), b = readExr(work_ / "b.EXR");
+  const glint::testing::ExrRgba ea = glint::testing::readExrRgba(work_ / "a.exr"), eb = glint::testing::readExrRgba(work_ / "b.EXR");
+  ASSERT_EQ(ea.width, 24);
+  ASSERT_EQ(ea.height, 16);
+  const std::vector<float>&a = ea.rgba, &b = eb.rgba;
   const glint::Image png = glint::readPng(work_ / "a.png");
   std::size_t lit = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {

@@ -26,9 +26,9 @@ class Hostile : public ::testing::Test {
 protected:
   void SetUp() override { work_ = ::glint::testing::freshDir(); }
   // glint with `args` in the work directory, under `timeout` so that a hang fails the test (exit
-  // 124) instead of stalling the suite; `prefix` runs before it (e.g. "ulimit -v 4000000;").
-  Result glint(const std::string& args, const std::string& prefix = "") const {
-    const std::string cmd = "cd " + shellQuote(work_.string()) + " && " + prefix + " timeout 60 " + shellQuote(GLINT_BINARY) +
+  // 124) instead of stalling the suite.
+  Result glint(const std::string& args) const {
+    const std::string cmd = "cd " + shellQuote(work_.string()) + " && timeout 60 " + shellQuote(GLINT_BINARY) +
                             " " + args + " </dev/null";
     return ::glint::testing::runShell(cmd, work_.parent_path() / (work_.filename().string() + ".out"),
                                       work_.parent_path() / (work_.filename().string() + ".err"));
@@ -75,18 +75,17 @@ TEST_F(Hostile, InputsMustBeRegularFiles) {
   EXPECT_TRUE(FailsWith(glint("compare a.png fifo"), 1, "fifo: is a FIFO, not a regular file"));
 }
 
-// Class 5: a render that needs more memory than it may have ends in a one-line error, exit 1
-// (binning memory is bounded; an allocation failing in a worker thread reaches main).
+// Class 5: a render that would need unbounded binning memory ends in a one-line error, exit 1
+// (an allocation failing in a worker thread reaches main too: ParallelFor's tests).
 TEST_F(Hostile, HugeBinningIsAnErrorNotAnAbort) {
   std::string objects;
   for (int i = 0; i < 5000; ++i)  // 10,000 triangles, each over all 65,536 tiles
     objects += std::string(i ? "," : "") + R"({"shape": {"type": "plane", "size": [100, 100]}})";
   const std::string s = file("planes.json", R"({"image": {"width": 16384, "height": 16384}, "camera": {"eye": [0, 0, 1]},
       "objects": [)" + objects + "]}");
-  const Result r = glint("render " + s + " -o out.png", "ulimit -v 4000000;");
-  EXPECT_TRUE(FailsWith(r, 1, "the scene's triangles overlap the image's 64x64 tiles more than 268435456 times") ||
-              FailsWith(r, 1, "out of memory"))
-      << r.err;
+  // (No ulimit -v here: the sanitizer build reserves terabytes of address space.)
+  const Result r = glint("render " + s + " -o out.png");
+  EXPECT_TRUE(FailsWith(r, 1, "the scene's triangles overlap the image's 64x64 tiles more than 268435456 times"));
   EXPECT_FALSE(fs::exists(work_ / "out.png"));
 }
 

@@ -13,7 +13,7 @@ add_executable(glint_gl_tests
   exported_program.cpp
   gl_test_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../mesa/mesa_test_util.cpp)
-target_link_libraries(glint_gl_tests PRIVATE glint_gl glint_mesa glint_lib nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(glint_gl_tests PRIVATE glint_gl glint_mesa glint_lib nlohmann_json::nlohmann_json OpenEXR::OpenEXR GTest::gtest_main)
 target_include_directories(glint_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(glint_gl_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -2,6 +2,7 @@
 // `shaders`, and the one-line errors (exit 1 when no EGL display can be opened, 2 for usage).
 #include "gl_test_util.h"
 
+#include "../exr_read.h"
 #include "../test_util.h"
 
 #include <glint/io.h>
@@ -165,6 +166,35 @@ TEST_F(GlCli, LightsWithoutObjectsAndTooManyLights) {
                    "this scene has 1000: use --backend raster\n");
   EXPECT_FALSE(fs::exists(work_ / "m.png"));
   EXPECT_EQ(glint("render many.json -o m.png").code, 0);  // the rasterizer takes any number
+}
+
+}  // namespace
+}  // namespace glint::gltest
+
+namespace glint::gltest {
+namespace {
+
+// The gl backend's film is its 8-bit framebuffer decoded exactly: the .exr it writes (read back by
+// OpenEXR) encodes to the bytes of its PNG, in both encodings.
+TEST_F(GlCli, ExrOfTheGlBackendEncodesToItsPng) {
+  for (const char* encoding : {"linear", "srgb"}) {
+    SCOPED_TRACE(encoding);
+    std::ofstream(work_ / "s.json") << R"({"image": {"width": 20, "height": 14, "exr": "float", "encoding": ")" << encoding
+                                    << R"("}, "lights": [{"position": [1, 1, 1, 0]}], "objects": [{"shape": {"type": "sphere"},
+                                          "shading": "phong", "material": {"specular": [1, 1, 1], "shininess": 20}}]})";
+    ASSERT_EQ(glint("render s.json --backend gl -o g.png").code, 0);
+    Result r = glint("render s.json --backend gl -o g.exr");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image png = readPng(work_ / "g.png");
+    const ::glint::testing::ExrRgba exr = ::glint::testing::readExrRgba(work_ / "g.exr");
+    ASSERT_EQ(exr.width, 20);
+    ASSERT_EQ(exr.height, 14);
+    Film film(20, 14);
+    film.rgba = exr.rgba;
+    ImageSettings settings;
+    settings.encoding = std::string(encoding) == "srgb" ? Encoding::Srgb : Encoding::Linear;
+    EXPECT_TRUE(encode(film, encoderFor(settings)).rgba == png.rgba);
+  }
 }
 
 }  // namespace

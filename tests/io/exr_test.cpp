@@ -90,16 +90,21 @@ std::vector<std::string> dirEntries(const std::filesystem::path& dir) {
   return names;
 }
 
+// The layout glint writes for the 3x2 test film: R, G, B, A of one type, ZIP compressed.
+void expectLayout(const ExrContents& c, Imf::PixelType type) {
+  EXPECT_EQ(c.channels, (std::vector<std::string>{"A", "B", "G", "R"}));
+  for (Imf::PixelType t : c.types) EXPECT_EQ(t, type);
+  EXPECT_EQ(c.dataWindow.max.x, 2);
+  EXPECT_EQ(c.dataWindow.max.y, 1);
+  EXPECT_EQ(c.compression, Imf::ZIP_COMPRESSION);
+}
+
 TEST(Exr, FloatIsLinearTimesExposureExactly) {
   const auto dir = freshDir();
   const Film film = testFilm();
   writeExr(dir / "f.exr", film, settings(ExrPixels::Float, 2.0f));
   const ExrContents c = readExr(dir / "f.exr");
-  EXPECT_EQ(c.channels, (std::vector<std::string>{"A", "B", "G", "R"}));
-  for (Imf::PixelType t : c.types) EXPECT_EQ(t, Imf::FLOAT);
-  EXPECT_EQ(c.dataWindow.max.x, 2);
-  EXPECT_EQ(c.dataWindow.max.y, 1);
-  EXPECT_EQ(c.compression, Imf::ZIP_COMPRESSION);
+  expectLayout(c, Imf::FLOAT);
   ASSERT_EQ(c.rgba.size(), film.rgba.size());
   for (std::size_t i = 0; i < c.rgba.size(); ++i) {
     const float want = i % 4 == 3 ? film.rgba[i] : 2.0f * film.rgba[i];
@@ -113,11 +118,7 @@ TEST(Exr, HalfIsLinearTimesExposureInHalfPrecision) {
   const Film film = testFilm();
   writeExr(dir / "h.exr", film, settings(ExrPixels::Half, 2.0f));
   const ExrContents c = readExr(dir / "h.exr");
-  EXPECT_EQ(c.channels, (std::vector<std::string>{"A", "B", "G", "R"}));
-  for (Imf::PixelType t : c.types) EXPECT_EQ(t, Imf::HALF);
-  EXPECT_EQ(c.dataWindow.max.x, 2);
-  EXPECT_EQ(c.dataWindow.max.y, 1);
-  EXPECT_EQ(c.compression, Imf::ZIP_COMPRESSION);
+  expectLayout(c, Imf::HALF);
   ASSERT_EQ(c.rgba.size(), film.rgba.size());
   for (std::size_t i = 0; i < c.rgba.size(); ++i) {
     const float exact = i % 4 == 3 ? film.rgba[i] : 2.0f * film.rgba[i];
