@@ -4,10 +4,35 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 
 namespace glint {
 
+namespace {
+
+// The linear encoding of n RGBA pixels: exactly channel() and alpha() (rgb times exposure, alpha
+// times 1, which is exact; toUnorm8 written out so that the loop vectorizes).
+__attribute__((target_clones("avx2", "default"))) void encodeLinear(const float* in, std::size_t n, float exposure,
+                                                                   std::uint8_t* out) {
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t k = 0; k < 4; ++k) {
+      float c = (k == 3 ? 1.0f : exposure) * in[4 * p + k];
+      c = c > 0.0f ? c : 0.0f;  // NaN becomes 0
+      c = c < 1.0f ? c : 1.0f;
+      const float f = c * (255.0f / 256.0f) + 32768.0f;
+      std::uint32_t bits;
+      std::memcpy(&bits, &f, sizeof bits);
+      out[4 * p + k] = std::uint8_t(bits);
+    }
+}
+
+}  // namespace
+
 void Encoder::encodeRow(const float* rgba, int n, std::uint8_t* out) const {
+  if (encoding == Encoding::Linear) {
+    encodeLinear(rgba, std::size_t(n), exposure, out);
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     const float* p = rgba + std::size_t(i) * 4;
     std::uint8_t* o = out + std::size_t(i) * 4;

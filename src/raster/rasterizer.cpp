@@ -184,6 +184,72 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Pl
   }
 }
 
+// The same colours encoded for 8-bit output, linear encoding: Encoder::channel() and alpha()
+// written out (rgb times exposure, alpha times 1, toUnorm8) so that the loop vectorizes.
+__attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const Tri::Plane& invW, const Tri::Plane* colour,
+                                                                         int x, int n, float xOff, float fy, float exposure,
+                                                                         std::uint8_t* dst) {
+  const float wc = invW.c, wdx = invW.dx, wdy = invW.dy;
+  float cc[4], cdx[4], cdy[4];
+  for (int k = 0; k < 4; ++k) {
+    cc[k] = colour[k].c;
+    cdx[k] = colour[k].dx;
+    cdy[k] = colour[k].dy;
+  }
+  const float scale[4] = {exposure, exposure, exposure, 1.0f};
+  const float xStart = float(x);
+  for (int i = 0; i < n; ++i) {
+    const float fx = (xStart + float(i)) + xOff;
+    const float w = 1.0f / ((wc + wdx * fx) + wdy * fy);
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v |= std::uint32_t(toUnorm8(scale[k] * (((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w))) << (8 * k);
+    std::memcpy(dst + 4 * i, &v, 4);
+  }
+}
+
+// Where the tile stage writes: the film's linear floats, or the image's bytes encoded by the
+// scene's Encoder (the one encoding; the 8-bit path encodes as it goes instead of keeping floats).
+struct FilmWriter {
+  using Pixel = float;
+  static void fill(float* dst, int n, const float* rgba) { fillSpan(dst, n, rgba); }
+  static void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, float* dst) {
+    gouraudSpan(invW, colour, x, n, xOff, fy, dst);
+  }
+  static void put(float* dst, float r, float g, float b, float a) {
+    dst[0] = r;
+    dst[1] = g;
+    dst[2] = b;
+    dst[3] = a;
+  }
+};
+
+struct ImageWriter {
+  using Pixel = std::uint8_t;
+  Encoder encoder;
+  void fill(std::uint8_t* dst, int n, const float* rgba) const {
+    std::uint8_t px[4];
+    put(px, rgba[0], rgba[1], rgba[2], rgba[3]);
+    std::uint32_t v;
+    std::memcpy(&v, px, 4);
+    for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, &v, 4);
+  }
+  void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, std::uint8_t* dst) const {
+    if (encoder.encoding == Encoding::Linear) {
+      gouraudSpanLinear8(invW, colour, x, n, xOff, fy, encoder.exposure, dst);
+      return;
+    }
+    float rgba[4 * kTileSize];
+    gouraudSpan(invW, colour, x, n, xOff, fy, rgba);
+    encoder.encodeRow(rgba, n, dst);
+  }
+  void put(std::uint8_t* dst, float r, float g, float b, float a) const {
+    dst[0] = encoder.channel(r);
+    dst[1] = encoder.channel(g);
+    dst[2] = encoder.channel(b);
+    dst[3] = Encoder::alpha(a);
+  }
+};
+
 // Phong's inputs for `lanes` (1..8) pixels of a row from x on: eye position and renormalized
 // eye normal (negated for a back face), perspective-correct; unused lanes repeat the last pixel.
 __attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy,
@@ -233,7 +299,6 @@ struct RasterRenderer::Impl {
   struct Scratch {
     std::vector<float> depth;
     std::vector<std::uint32_t> id;
-    std::vector<float> color;  // the tile's linear RGBA, kTileSize floats * 4 a row
   };
   std::vector<Scratch> scratch;
 
@@ -462,25 +527,23 @@ struct RasterRenderer::Impl {
 
   // Phong: each fragment lit with its interpolated position and renormalized normal, eight at a
   // time (lighting_batch.h; a span's last batch has unused lanes).
-  void phongSpan(const Tri& t, const PreparedMaterial& material, bool useBack, int x, int n, float xOff, float fy,
-                 float* dst) const {
+  template <class Writer>
+  void phongSpan(const Writer& w, const Tri& t, const PreparedMaterial& material, bool useBack, int x, int n, float xOff,
+                 float fy, typename Writer::Pixel* dst) const {
     SurfaceBatch in;
     ColorBatch c;
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, in);
       shadeBatch(lighting, material, in, c);
-      for (int j = 0; j < lanes; ++j, dst += 4) {
-        dst[0] = c.r[j];
-        dst[1] = c.g[j];
-        dst[2] = c.b[j];
-        dst[3] = c.a[j];
-      }
+      for (int j = 0; j < lanes; ++j, dst += 4) w.put(dst, c.r[j], c.g[j], c.b[j], c.a[j]);
     }
   }
 
-  // The tile's linear colours into s.color (row stride kTileSize pixels).
-  void shadeTile(int tile, Scratch& s) {
+  // One tile: visibility, then each visible pixel shaded once into `rows(y)`, the destination row
+  // for image row y, starting at the tile's first column.
+  template <class Writer, class Rows>
+  void shadeTile(int tile, Scratch& s, const Writer& w, Rows rows) {
     const int tx = tile % tilesX, ty = tile / tilesX;
     const int x0 = tx * kTileSize, y0 = ty * kTileSize;
     const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
@@ -505,27 +568,27 @@ struct RasterRenderer::Impl {
     const bool twoSide = scene.lightModel.twoSide;
     for (int y = y0; y < y1; ++y) {
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
-      float* rowOut = &s.color[std::size_t(y - y0) * kTileSize * 4];
+      typename Writer::Pixel* rowOut = rows(y);
       for (int x = x0; x < x1;) {
         const std::uint32_t tag = idRow[x - x0];
         int end = x + 1;
         while (end < x1 && idRow[end - x0] == tag) ++end;
         const int n = end - x;
-        float* dst = rowOut + std::size_t(x - x0) * 4;
+        typename Writer::Pixel* dst = rowOut + std::size_t(x - x0) * 4;
         if (tag == kNoTriangle) {
-          fillSpan(dst, n, bgColor);
+          w.fill(dst, n, bgColor);
         } else {
           const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
           if (st.shading == Shading::Flat) {
-            fillSpan(dst, n, t.flat);
+            w.fill(dst, n, t.flat);
           } else if (st.shading == Shading::Gouraud) {
-            gouraudSpan(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);
+            w.gouraud(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);
           } else {
             const bool useBack = t.back && twoSide;
             const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-            phongSpan(t, material, useBack, x, n, xOff, fy, dst);
+            phongSpan(w, t, material, useBack, x, n, xOff, fy, dst);
           }
         }
         x = end;
@@ -533,9 +596,9 @@ struct RasterRenderer::Impl {
     }
   }
 
-  // Runs the stages; each finished tile goes to `emit(tile x0, y0, x1, y1, colours)`.
-  template <class Emit>
-  void run(Emit emit) {
+  // Runs the stages; each tile is written through `w` into `rows`.
+  template <class Writer, class Rows>
+  void run(const Writer& w, Rows rows) {
     parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
     parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
     tilesDone = 0;
@@ -544,12 +607,9 @@ struct RasterRenderer::Impl {
       if (s.depth.empty()) {
         s.depth.resize(kTileSize * kTileSize);
         s.id.resize(kTileSize * kTileSize);
-        s.color.resize(kTileSize * kTileSize * 4);
       }
-      shadeTile(tile, s);
-      const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
-      const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
-      for (int y = y0; y < y1; ++y) emit(x0, y, x1 - x0, &s.color[std::size_t(y - y0) * kTileSize * 4]);
+      const int x0 = (tile % tilesX) * kTileSize;
+      shadeTile(tile, s, w, [&](int y) { return rows(x0, y); });
       if (progress) progress(double(tilesDone.fetch_add(1) + 1) / double(tilesX * tilesY));
     });
   }
@@ -557,13 +617,13 @@ struct RasterRenderer::Impl {
   void render(Film& out) {
     if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
       out = Film(width, height);
-    run([&](int x, int y, int n, const float* rgba) { std::memcpy(out.pixel(x, y), rgba, std::size_t(n) * 4 * sizeof(float)); });
+    run(FilmWriter{}, [&](int x, int y) { return out.pixel(x, y); });
   }
 
   void render(Image& out) {
     if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
       out = Image(width, height);
-    run([&](int x, int y, int n, const float* rgba) { encoder.encodeRow(rgba, n, out.pixel(x, y)); });
+    run(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
   }
 };
 
