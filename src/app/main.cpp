@@ -5,7 +5,6 @@
 #include <glint/gl.h>
 #endif
 #include <glint/io.h>
-#include <glint/raster.h>
 #include <glint/renderer.h>
 
 #ifdef GLINT_HAVE_GL

@@ -37,12 +37,7 @@ void writeFile(const fs::path& path, std::string_view text) {
 
 std::string quote(const std::string& s) { return ::glint::testing::shellQuote(s); }
 
-// Names of the entries in a directory, sorted.
-std::set<std::string> listDir(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
+using ::glint::testing::listDir;
 
 std::size_t countLines(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
 

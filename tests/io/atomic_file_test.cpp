@@ -18,15 +18,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using glint::testing::freshDir;
+using glint::testing::listDir;
 using glint::testing::readFile;
 
 std::vector<unsigned char> bytes(const std::string& s) { return {s.begin(), s.end()}; }
 
-std::set<std::string> names(const fs::path& dir) {
-  std::set<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
-  return out;
-}
 
 std::string errorOf(const fs::path& path, const std::string& text = "x") {
   try {
@@ -49,7 +45,7 @@ TEST(AtomicFile, ReplacingKeepsThePermissionBits) {
   ASSERT_EQ(::stat((dir / "new.txt").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 07777, 0600u);
   EXPECT_EQ(readFile(dir / "new.txt"), "two");
-  EXPECT_EQ(names(dir), std::set<std::string>{"new.txt"});
+  EXPECT_EQ(listDir(dir), std::set<std::string>{"new.txt"});
 }
 
 TEST(AtomicFile, SymbolicLinksAreWrittenThroughToTheirTarget) {
@@ -62,7 +58,7 @@ TEST(AtomicFile, SymbolicLinksAreWrittenThroughToTheirTarget) {
   EXPECT_TRUE(fs::is_symlink(dir / "link.png"));
   EXPECT_TRUE(fs::is_symlink(dir / "link2.png"));
   EXPECT_EQ(readFile(dir / "real" / "target.png"), "new");
-  EXPECT_EQ(names(dir / "real"), std::set<std::string>{"target.png"});  // the temporary file was beside the target
+  EXPECT_EQ(listDir(dir / "real"), std::set<std::string>{"target.png"});  // the temporary file was beside the target
   // A dangling link creates its target.
   fs::create_symlink("real/made.png", dir / "dangling.png");
   glint::writeFileAtomically(dir / "dangling.png", bytes("made"));
@@ -91,7 +87,7 @@ TEST(AtomicFile, DirectoriesAndFifosAreRefused) {
   EXPECT_EQ(errorOf(dir / "d"), (dir / "d").string() + ": is a directory");
   ASSERT_EQ(::mkfifo((dir / "f").c_str(), 0644), 0);
   EXPECT_EQ(errorOf(dir / "f"), (dir / "f").string() + ": is a FIFO: glint writes regular files (and character devices)");
-  EXPECT_EQ(names(dir), (std::set<std::string>{"d", "f"}));
+  EXPECT_EQ(listDir(dir), (std::set<std::string>{"d", "f"}));
 }
 
 TEST(AtomicFile, NamesNearTheLimitStillWork) {
@@ -99,7 +95,7 @@ TEST(AtomicFile, NamesNearTheLimitStillWork) {
   const std::string name = std::string(250, 'n') + ".png";  // 254 bytes: the usual temporary name would not fit
   glint::writeFileAtomically(dir / name, bytes("long"));
   EXPECT_EQ(readFile(dir / name), "long");
-  EXPECT_EQ(names(dir), std::set<std::string>{name});
+  EXPECT_EQ(listDir(dir), std::set<std::string>{name});
 }
 
 TEST(AtomicFile, ASignalDuringTheWriteLeavesTheOldFileAndNoTemporary) {
@@ -111,7 +107,7 @@ TEST(AtomicFile, ASignalDuringTheWriteLeavesTheOldFileAndNoTemporary) {
     EXPECT_EXIT(glint::writeFileAtomically(dir / "out.png", bytes("new"), [sig] { std::raise(sig); }),
                 ::testing::KilledBySignal(sig), "");
     EXPECT_EQ(readFile(dir / "out.png"), "old");
-    EXPECT_EQ(names(dir), std::set<std::string>{"out.png"});
+    EXPECT_EQ(listDir(dir), std::set<std::string>{"out.png"});
   }
 }
 

@@ -25,6 +25,7 @@ namespace glint {
 namespace {
 
 using glint::testing::freshDir;
+using glint::testing::listDir;
 using glint::testing::readFile;
 
 struct ExrContents {
@@ -83,12 +84,6 @@ ImageSettings settings(ExrPixels pixels, float exposure) {
 bool isExr(const std::string& bytes) { return bytes.size() >= 4 && bytes.compare(0, 4, "\x76\x2f\x31\x01") == 0; }
 bool isPng(const std::string& bytes) { return bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }
 
-std::vector<std::string> dirEntries(const std::filesystem::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // The layout glint writes for the 3x2 test film: R, G, B, A of one type, ZIP compressed.
 void expectLayout(const ExrContents& c, Imf::PixelType type) {
@@ -184,7 +179,7 @@ TEST(ExrWriteImage, MissingDirectoryThrowsNamingThePathAndLeavesNothing) {
     }
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
-  EXPECT_TRUE(dirEntries(dir).empty());
+  EXPECT_TRUE(listDir(dir).empty());
 }
 
 // A write that fails part way (the file size limit, which binds root too) keeps the old file and
@@ -220,7 +215,7 @@ TEST(ExrWriteImage, ExistingTargetSurvivesAFailedWrite) {
 
     EXPECT_NE(message.find("write failed"), std::string::npos) << name << ": " << message;
     EXPECT_EQ(readFile(path), before) << name;
-    EXPECT_EQ(dirEntries(dir), std::vector<std::string>{name}) << "a temporary file was left behind";
+    EXPECT_EQ(listDir(dir), std::set<std::string>{name}) << "a temporary file was left behind";
     std::filesystem::remove(path);
   }
 }
@@ -238,7 +233,7 @@ TEST(ExrWriteImage, ADirectoryTargetIsRefusedAndLeftAsItIs) {
     EXPECT_EQ(e.message(), "is a directory");
   }
   EXPECT_TRUE(std::filesystem::is_directory(dir / "t.exr" / "inside"));
-  EXPECT_EQ(dirEntries(dir), std::vector<std::string>{"t.exr"});
+  EXPECT_EQ(listDir(dir), std::set<std::string>{"t.exr"});
 }
 
 }  // namespace
