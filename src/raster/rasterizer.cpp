@@ -76,6 +76,7 @@ struct Tri {
   Plane z, invW;
   Plane var[kMaxVaryings];
   float flat[4];  // flat shading: the provoking vertex's colour
+  std::uint32_t flatEncoded;  // and that colour encoded for 8-bit output (RGBA8)
   std::uint16_t object;
   std::uint16_t material;  // index into the object's materials (its provoking vertex's)
   bool back;
@@ -166,9 +167,11 @@ void fillSpan(float* dst, int n, const float* rgba) {
   for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, rgba, 4 * sizeof(float));
 }
 
-// Perspective-correct Gouraud colours for n pixels of one row.
-__attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Plane& invW, const Tri::Plane* colour,
-                                                                  int x, int n, float xOff, float fy, float* dst) {
+// Perspective-correct Gouraud colours for n pixels of one row: put(i, rgba) for pixel i. Inlined
+// into each span below, so both vectorize.
+template <class Put>
+inline __attribute__((always_inline)) void gouraudPixels(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n,
+                                                         float xOff, float fy, Put put) {
   const float wc = invW.c, wdx = invW.dx, wdy = invW.dy;
   float cc[4], cdx[4], cdy[4];
   for (int k = 0; k < 4; ++k) {
@@ -180,8 +183,18 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Pl
   for (int i = 0; i < n; ++i) {
     const float fx = (xStart + float(i)) + xOff;
     const float w = 1.0f / ((wc + wdx * fx) + wdy * fy);
-    for (int k = 0; k < 4; ++k) dst[4 * i + k] = ((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w;
+    float c[4];
+    for (int k = 0; k < 4; ++k) c[k] = ((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w;
+    put(i, c);
   }
+}
+
+// The linear colours, for the film.
+__attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Plane& invW, const Tri::Plane* colour,
+                                                                  int x, int n, float xOff, float fy, float* dst) {
+  gouraudPixels(invW, colour, x, n, xOff, fy, [dst](int i, const float* c) {
+    for (int k = 0; k < 4; ++k) dst[4 * i + k] = c[k];
+  });
 }
 
 // The same colours encoded for 8-bit output, linear encoding: Encoder::channel() and alpha()
@@ -189,29 +202,24 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpan(const Tri::Pl
 __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const Tri::Plane& invW, const Tri::Plane* colour,
                                                                          int x, int n, float xOff, float fy, float exposure,
                                                                          std::uint8_t* dst) {
-  const float wc = invW.c, wdx = invW.dx, wdy = invW.dy;
-  float cc[4], cdx[4], cdy[4];
-  for (int k = 0; k < 4; ++k) {
-    cc[k] = colour[k].c;
-    cdx[k] = colour[k].dx;
-    cdy[k] = colour[k].dy;
-  }
   const float scale[4] = {exposure, exposure, exposure, 1.0f};
-  const float xStart = float(x);
-  for (int i = 0; i < n; ++i) {
-    const float fx = (xStart + float(i)) + xOff;
-    const float w = 1.0f / ((wc + wdx * fx) + wdy * fy);
+  gouraudPixels(invW, colour, x, n, xOff, fy, [dst, &scale](int i, const float* c) {
     std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) v |= std::uint32_t(toUnorm8(scale[k] * (((cc[k] + cdx[k] * fx) + cdy[k] * fy) * w))) << (8 * k);
+    for (int k = 0; k < 4; ++k) v |= std::uint32_t(toUnorm8(scale[k] * c[k])) << (8 * k);
     std::memcpy(dst + 4 * i, &v, 4);
-  }
+  });
 }
 
 // Where the tile stage writes: the film's linear floats, or the image's bytes encoded by the
 // scene's Encoder (the one encoding; the 8-bit path encodes as it goes instead of keeping floats).
 struct FilmWriter {
   using Pixel = float;
-  static void fill(float* dst, int n, const float* rgba) { fillSpan(dst, n, rgba); }
+  struct Prepared {
+    float rgba[4];
+  };
+  static Prepared prepare(const float* rgba) { return {{rgba[0], rgba[1], rgba[2], rgba[3]}}; }
+  static void fill(float* dst, int n, const Prepared& p) { fillSpan(dst, n, p.rgba); }
+  static void fillFlat(float* dst, int n, const Tri& t) { fillSpan(dst, n, t.flat); }
   static void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, float* dst) {
     gouraudSpan(invW, colour, x, n, xOff, fy, dst);
   }
@@ -226,13 +234,18 @@ struct FilmWriter {
 struct ImageWriter {
   using Pixel = std::uint8_t;
   Encoder encoder;
-  void fill(std::uint8_t* dst, int n, const float* rgba) const {
+  using Prepared = std::uint32_t;  // the encoded pixel
+  Prepared prepare(const float* rgba) const {
     std::uint8_t px[4];
     put(px, rgba[0], rgba[1], rgba[2], rgba[3]);
     std::uint32_t v;
     std::memcpy(&v, px, 4);
+    return v;
+  }
+  static void fill(std::uint8_t* dst, int n, Prepared v) {
     for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, &v, 4);
   }
+  static void fillFlat(std::uint8_t* dst, int n, const Tri& t) { fill(dst, n, t.flatEncoded); }
   void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, std::uint8_t* dst) const {
     if (encoder.encoding == Encoding::Linear) {
       gouraudSpanLinear8(invW, colour, x, n, xOff, fy, encoder.exposure, dst);
@@ -473,6 +486,7 @@ struct RasterRenderer::Impl {
     if (st.shading == Shading::Flat) {
       const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
       std::memcpy(t.flat, c, sizeof t.flat);
+      t.flatEncoded = ImageWriter{encoder}.prepare(c);
     }
     const std::uint32_t local = std::uint32_t(chunk.tris.size());
     chunk.tris.push_back(t);
@@ -565,6 +579,7 @@ struct RasterRenderer::Impl {
     // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
     const glm::vec4& bg = scene.image.background;
     const float bgColor[4] = {bg.r, bg.g, bg.b, bg.a};
+    const auto background = w.prepare(bgColor);
     const bool twoSide = scene.lightModel.twoSide;
     for (int y = y0; y < y1; ++y) {
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
@@ -576,13 +591,13 @@ struct RasterRenderer::Impl {
         const int n = end - x;
         typename Writer::Pixel* dst = rowOut + std::size_t(x - x0) * 4;
         if (tag == kNoTriangle) {
-          w.fill(dst, n, bgColor);
+          w.fill(dst, n, background);
         } else {
           const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
           if (st.shading == Shading::Flat) {
-            w.fill(dst, n, t.flat);
+            w.fillFlat(dst, n, t);
           } else if (st.shading == Shading::Gouraud) {
             w.gouraud(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);
           } else {
