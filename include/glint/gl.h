@@ -30,10 +30,10 @@ public:
 
   // One frame into `out` (resized to the image size): clear, draw every object, glFinish,
   // glReadPixels, rows flipped to top-row-first. The shaders encode (linear or sRGB) into the
-  // 8-bit framebuffer, so image.exposure is applied only to the film below.
+  // 8-bit framebuffer; with an image.exposure other than 1 the frame is the film below encoded.
   void render(Image& out) override;
   // The framebuffer's values decoded exactly (decode() in film.h): encoding the film with
-  // exposure 1 gives render(Image&)'s bytes; values are those of the 8-bit framebuffer.
+  // exposure 1 gives the framebuffer's bytes; exposure scales values already rounded to 8 bits.
   void render(Film& film) override;
   std::string description() const override;  // backend=gl renderer="..." platform=...
   std::string renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"

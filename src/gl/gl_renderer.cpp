@@ -43,7 +43,16 @@ struct GlRenderer::Impl {
 
 GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 GlRenderer::~GlRenderer() = default;
-void GlRenderer::render(Image& out) { impl_->render(out); }
+void GlRenderer::render(Image& out) {
+  const ImageSettings& image = impl_->draw->scene().image;
+  if (image.exposure == 1.0f) {
+    impl_->render(out);  // the framebuffer's bytes are the encoded film
+    return;
+  }
+  Film film;
+  render(film);
+  out = encode(film, encoderFor(image));
+}
 void GlRenderer::render(Film& film) {
   Image image;
   impl_->render(image);

@@ -199,3 +199,23 @@ TEST_F(GlCli, ExrOfTheGlBackendEncodesToItsPng) {
 
 }  // namespace
 }  // namespace glint::gltest
+
+namespace glint::gltest {
+namespace {
+
+// image.exposure applies to the gl backend's PNG too: its framebuffer decoded, scaled, encoded.
+TEST_F(GlCli, ExposureAppliesToTheGlBackendsPng) {
+  const std::string body = R"("lights": [{"position": [1, 1, 1, 0]}], "objects": [{"shape": {"type": "sphere"}}])";
+  std::ofstream(work_ / "one.json") << R"({"image": {"width": 16, "height": 12}, )" << body << "}";
+  std::ofstream(work_ / "two.json") << R"({"image": {"width": 16, "height": 12, "exposure": 2}, )" << body << "}";
+  ASSERT_EQ(glint("render one.json --backend gl -o one.png").code, 0);
+  ASSERT_EQ(glint("render two.json --backend gl -o two.png").code, 0);
+  const Image one = readPng(work_ / "one.png"), two = readPng(work_ / "two.png");
+  ImageSettings settings;
+  settings.exposure = 2.0f;
+  EXPECT_TRUE(encode(decode(one, Encoding::Linear), encoderFor(settings)).rgba == two.rgba);
+  EXPECT_FALSE(one.rgba == two.rgba);
+}
+
+}  // namespace
+}  // namespace glint::gltest
