@@ -5,7 +5,7 @@
 //   tile stage       per tile, triangles in submission order: top-left fill rule, depth LESS,
 //                    keeping the nearest triangle per pixel; then each visible pixel is shaded
 //                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong)
-//                    into the tile's linear colours, which go to the film or, encoded, the image
+//                    straight into the film (linear floats) or the image (bytes, through the Encoder)
 // Every stage's work items write disjoint outputs, so the image does not depend on the thread count.
 #include <glint/raster.h>
 
