@@ -38,6 +38,7 @@ find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(OpenEXR REQUIRED)
+find_package(embree 3.13 REQUIRED)
 
 # The default scene is embedded in the binary from scenes/default.json (one source of truth).
 set(GLINT_DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/scenes/default.json)
@@ -117,10 +118,21 @@ if(GLINT_GL)
   target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw)
 endif()
 
+# The ray backends over Embree: the Embree scene (src/accel/, shared with radiosity) and the
+# Whitted and path tracers (src/trace/).
+add_library(glint_trace STATIC
+  src/accel/accel_scene.cpp
+  src/shading/optics.cpp
+  src/trace/camera_rays.cpp
+  src/trace/pixel_loop.cpp
+  src/trace/whitted.cpp)
+target_include_directories(glint_trace PUBLIC include PRIVATE src)
+target_link_libraries(glint_trace PUBLIC glint_lib PRIVATE embree)
+
 # Every backend by name (include/glint/renderer.h): the one dispatch of the CLI and the tests.
 add_library(glint_render STATIC src/render/renderer.cpp)
 target_include_directories(glint_render PUBLIC include PRIVATE src)
-target_link_libraries(glint_render PUBLIC glint_lib)
+target_link_libraries(glint_render PUBLIC glint_lib glint_trace)
 if(GLINT_GL)
   target_link_libraries(glint_render PUBLIC glint_gl)
   target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)

@@ -70,12 +70,12 @@ struct LightSum {
 // The core of the lighting equation, for every backend: pEye the eye-space point, nEye the unit
 // normal facing the viewer's side (flipped for back faces under two-sided lighting), vEye the
 // unit vector from the point towards the viewer along which it is seen (any direction: -pEye
-// normalized, GL's (0,0,1), or back along a reflected ray), and `visibility` one factor in [0, 1]
+// normalized, GL's (0,0,1), or back along a reflected ray), and `visibility` one RGB factor in [0, 1]
 // per state.lights (empty: every light fully visible) scaling that light's diffuse and specular
 // terms: a blocked light (0) leaves only its ambient term, as a shadow does. Spot cones and
 // attenuation act on all three terms, as in eq. 2.1.
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
-                        const glm::vec3& nEye, const glm::vec3& vEye, std::span<const float> visibility = {});
+                        const glm::vec3& nEye, const glm::vec3& vEye, std::span<const glm::vec3> visibility = {});
 
 // OpenGL's V (§2.14.1): the unit vector from pEye to the eye under a local viewer, (0, 0, 1) under
 // the infinite one.

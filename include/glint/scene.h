@@ -78,6 +78,9 @@ struct Light {
   // > 0: a spherical area light of this radius around `position` (positional lights only), for
   // the ray backends' soft shadows. The raster and gl backends light from its centre.
   float radius = 0.0f;
+  // The path tracer's physical reading: radiant intensity (point, spot) or irradiance
+  // (directional) is diffuse * intensity. The GL backends ignore it.
+  float intensity = 1.0f;
 };
 
 // glLightModel state.
@@ -164,8 +167,8 @@ struct ImageSettings {
   ExrPixels exr = ExrPixels::Half;       // pixel type of .exr outputs (linear, exposure applied)
 };
 
-// The backends (renderer.h makes one by name). Later: trace, path, radiosity.
-enum class Backend { Raster, Gl };
+// The backends (renderer.h makes one by name). Later: radiosity.
+enum class Backend { Raster, Gl, Trace, Path };
 
 // render.raster: the software rasterizer's settings.
 struct RasterSettings {
@@ -180,6 +183,20 @@ struct GlSettings {
   GlDisplay display = GlDisplay::Best;
 };
 
+// render.trace: the Whitted ray tracer (docs/scene-format.md#trace gives the exact semantics).
+struct TraceSettings {
+  int samples = 1;         // stratified samples per pixel; 1: through the pixel centre
+  int maxDepth = 5;        // reflection and refraction levels; a ray past it contributes black
+  int lightSamples = 16;   // shadow rays per area light (a light with radius > 0)
+  bool shadows = true;     // false: every light is visible from everywhere (the raster image)
+};
+
+// render.path: the path tracer (docs/scene-format.md#path: the physical reading of the scene).
+struct PathSettings {
+  int samples = 64;   // stratified samples per pixel
+  int maxDepth = 32;  // path vertices after the camera's
+};
+
 struct RenderSettings {
   Backend backend = Backend::Raster;
   Shading shading = Shading::Gouraud;
@@ -187,6 +204,8 @@ struct RenderSettings {
   Cull cull = Cull::None;
   RasterSettings raster;
   GlSettings gl;
+  TraceSettings trace;
+  PathSettings path;
 };
 
 struct Scene {
@@ -219,7 +238,8 @@ inline constexpr NamedValue<Shading> kShadingNames[] = {
     {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
 inline constexpr NamedValue<Reflection> kReflectionNames[] = {
     {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}};
-inline constexpr NamedValue<Backend> kBackendNames[] = {{"raster", Backend::Raster}, {"gl", Backend::Gl}};
+inline constexpr NamedValue<Backend> kBackendNames[] = {
+    {"raster", Backend::Raster}, {"gl", Backend::Gl}, {"trace", Backend::Trace}, {"path", Backend::Path}};
 const char* nameOf(Shading shading);
 const char* nameOf(Reflection reflection);
 const char* nameOf(Backend backend);

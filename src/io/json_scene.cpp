@@ -117,7 +117,7 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "raster", "gl"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "raster", "gl", "trace", "path"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
@@ -134,6 +134,22 @@ public:
       allowKeys(j["gl"], p, {"display"});
       if (j["gl"].contains("display"))
         r.gl.display = choice<GlDisplay>(j["gl"]["display"], p + "/display", {{"best", GlDisplay::Best}, {"mesa", GlDisplay::Mesa}});
+    }
+    if (j.contains("trace")) {
+      const std::string p = path + "/trace";
+      const json& t = j["trace"];
+      allowKeys(t, p, {"samples", "max_depth", "light_samples", "shadows"});
+      if (t.contains("samples")) r.trace.samples = integer(t["samples"], p + "/samples", 1, 65536);
+      if (t.contains("max_depth")) r.trace.maxDepth = integer(t["max_depth"], p + "/max_depth", 0, 64);
+      if (t.contains("light_samples")) r.trace.lightSamples = integer(t["light_samples"], p + "/light_samples", 1, 4096);
+      if (t.contains("shadows")) r.trace.shadows = boolean(t["shadows"], p + "/shadows");
+    }
+    if (j.contains("path")) {
+      const std::string p = path + "/path";
+      const json& t = j["path"];
+      allowKeys(t, p, {"samples", "max_depth"});
+      if (t.contains("samples")) r.path.samples = integer(t["samples"], p + "/samples", 1, 1 << 20);
+      if (t.contains("max_depth")) r.path.maxDepth = integer(t["max_depth"], p + "/max_depth", 1, 1024);
     }
   }
 
@@ -189,7 +205,7 @@ public:
 
   Light light(const json& j, const std::string& path) const {
     allowKeys(j, path, {"enabled", "position", "frame", "transform", "ambient", "diffuse", "specular", "spot_direction",
-                        "spot_exponent", "spot_cutoff", "attenuation", "radius"});
+                        "spot_exponent", "spot_cutoff", "attenuation", "radius", "intensity"});
     Light l;
     if (j.contains("enabled")) l.enabled = boolean(j["enabled"], path + "/enabled");
     if (j.contains("position")) l.position = vec4(j["position"], path + "/position");
@@ -221,6 +237,7 @@ public:
       if (a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f) fail(p, "the attenuation factors must not all be zero");
       l.attenuation = {a[0], a[1], a[2]};
     }
+    if (j.contains("intensity")) l.intensity = numberIn(j["intensity"], path + "/intensity", 0, 1e30);
     if (j.contains("radius")) {
       l.radius = numberIn(j["radius"], path + "/radius", 0, 1e30);
       if (l.position.w == 0.0f && l.radius > 0.0f)

@@ -3,6 +3,7 @@
 
 #include <glint/error.h>
 #include <glint/raster.h>
+#include <glint/trace.h>
 #ifdef GLINT_HAVE_GL
 #include <glint/gl.h>
 #endif
@@ -15,6 +16,8 @@ namespace glint {
 bool backendBuiltIn(Backend backend) {
   switch (backend) {
     case Backend::Raster: return true;
+    case Backend::Trace: return true;
+    case Backend::Path: return false;
     case Backend::Gl:
 #ifdef GLINT_HAVE_GL
       return true;
@@ -27,9 +30,12 @@ bool backendBuiltIn(Backend backend) {
 
 std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, const RenderOptions& options) {
   if (!backendBuiltIn(backend))
-    throw Error("", "", std::string("the ") + nameOf(backend) + " backend is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
+    throw Error("", "", std::string("the ") + nameOf(backend) + " backend is not built into this glint" +
+                            (backend == Backend::Gl ? " (it was configured with -DGLINT_GL=OFF)" : ""), ErrorKind::Io);
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
+    case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);
+    case Backend::Path: break;
     case Backend::Gl:
 #ifdef GLINT_HAVE_GL
       // llvmpipe's rasterizer threads come from LP_NUM_THREADS, read when the display opens.

@@ -79,7 +79,7 @@ glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye) {
 }
 
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
-                        const glm::vec3& nEye, const glm::vec3& v, std::span<const float> visibility) {
+                        const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility) {
   GLINT_CHECK(visibility.empty() || visibility.size() == state.lights.size());
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   // Mesa's _h_inf_norm applies when V is GL's infinite-viewer direction.
@@ -111,10 +111,10 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
       attSpot *= powUnit(t, l.spotExponent);
     }
     // A shadowed light keeps its ambient term; 1 * x is exact, so visible lights are unchanged.
-    const float vis = visibility.empty() ? 1.0f : visibility[i];
+    const glm::vec3 vis = visibility.empty() ? glm::vec3(1.0f) : visibility[i];
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
-    if (nDotL > 0.0f && vis > 0.0f) {  // f_i = 1 only when n.L > 0
+    if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
       c += vis * (nDotL * prod.diffuse);
       float base;
       if (state.reflection == Reflection::BlinnPhong) {

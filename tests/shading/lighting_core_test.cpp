@@ -61,7 +61,7 @@ TEST(LightingCore, VisibleLightIsTheWholeUnclampedSum) {
 
 TEST(LightingCore, BlockedLightLeavesOnlyItsAmbientTerm) {
   Lit s = setup({0, 0, 1, 0});
-  const float blocked[] = {0.0f}, half[] = {0.5f};
+  const glm::vec3 blocked[] = {glm::vec3(0.0f)}, half[] = {glm::vec3(0.5f)};
   expectGrey(shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp, blocked).primary, 0.02f);
   // Half visible (a penumbra): 0.02 + 0.5 * (0.5 + 1) = 0.77.
   expectGrey(shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp, half).primary, 0.77f);
@@ -70,7 +70,7 @@ TEST(LightingCore, BlockedLightLeavesOnlyItsAmbientTerm) {
 TEST(LightingCore, AttenuationActsOnTheAmbientTermOfABlockedLight) {
   // A point light 2 units above, attenuation 1 / (1 + 0.25 d^2) = 0.5.
   Lit s = setup({0, 0, 2, 1}, {1, 0, 0.25f});
-  const float blocked[] = {0.0f};
+  const glm::vec3 blocked[] = {glm::vec3(0.0f)};
   expectGrey(shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp, blocked).primary, 0.01f);
   expectGrey(shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp).primary, 0.76f);  // 0.5 * 1.52
 }
@@ -90,7 +90,7 @@ TEST(LightingCore, AnyViewVector) {
 
 TEST(LightingCore, SeparateSpecularIsScaledByVisibilityToo) {
   Lit s = setup({0, 0, 1, 0}, {1, 0, 0}, true);
-  const float half[] = {0.5f};
+  const glm::vec3 half[] = {glm::vec3(0.5f)};
   LightSum sum = shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp, half);
   expectGrey(sum.primary, 0.02f + 0.25f);
   expectGrey(sum.secondary, 0.5f);
@@ -98,8 +98,18 @@ TEST(LightingCore, SeparateSpecularIsScaledByVisibilityToo) {
 
 TEST(LightingCore, VisibilityIsPerLight) {
   Lit s = setup({0, 0, 1, 0}, {1, 0, 0}, false, Reflection::BlinnPhong, 2);
-  const float one[] = {0.0f, 1.0f};
+  const glm::vec3 one[] = {glm::vec3(0.0f), glm::vec3(1.0f)};
   expectGrey(shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp, one).primary, 0.02f + 1.52f);
+}
+
+TEST(LightingCore, VisibilityIsPerChannel) {
+  // A light seen through red glass (transmissive (1, 0, 0)): only its red diffuse and specular.
+  Lit s = setup({0, 0, 1, 0});
+  const glm::vec3 red[] = {glm::vec3(1.0f, 0.0f, 0.0f)};
+  const glm::vec3 c = shadeUnclamped(s.state, s.material, kOrigin, kUp, kUp, red).primary;
+  EXPECT_FLOAT_EQ(c.r, 1.52f);
+  EXPECT_FLOAT_EQ(c.g, 0.02f);
+  EXPECT_FLOAT_EQ(c.b, 0.02f);
 }
 
 TEST(LightingCore, ViewVectorIsGlsV) {

@@ -1,0 +1,33 @@
+// The ray-tracing backends over Embree: `trace` (Whitted: the OpenGL lighting equation at each hit
+// with shadow rays, mirrors and glass) and `path` (Monte Carlo path tracing of the rendering
+// equation, the physical reading of the same scene). docs/scene-format.md#trace and #path give
+// their exact semantics.
+#pragma once
+#include <glint/film.h>
+#include <glint/image.h>
+#include <glint/renderer.h>
+#include <glint/scene.h>
+
+#include <memory>
+
+namespace glint {
+
+class TraceRenderer final : public Renderer {
+public:
+  // The scene is copied (its meshes shared); Embree's scene is built here. Throws glint::Error
+  // (ErrorKind::Io) when Embree cannot start.
+  TraceRenderer(const Scene& scene, const RenderOptions& options = {});
+  ~TraceRenderer() override;
+  void render(Film& film) override;
+  void render(Image& image) override;
+  // Rows [y0, y1) only: every pixel is traced alone, so the rows equal those of the whole frame.
+  void renderRows(Film& film, int y0, int y1);
+  std::string description() const override;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+
+}  // namespace glint
