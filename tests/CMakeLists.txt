@@ -12,11 +12,13 @@ file(GLOB_RECURSE GLINT_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shading/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/raster/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/accel/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/trace/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/view/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
 add_executable(glint_tests ${GLINT_UNIT_TESTS})
-target_link_libraries(glint_tests PRIVATE glint_lib glint_view_state OpenEXR::OpenEXR GTest::gtest_main)  # OpenEXR: reading back .exr
+target_link_libraries(glint_tests PRIVATE glint_lib glint_trace glint_view_state OpenEXR::OpenEXR GTest::gtest_main)  # OpenEXR: reading back .exr
 target_include_directories(glint_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(glint_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
