@@ -30,22 +30,30 @@ glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& n) {
   return out;
 }
 
-double intersectSphere(const glm::dvec3& origin, const glm::dvec3& direction, const glm::dvec3& center, double radius,
-                       double tnear, double tfar) {
+bool sphereRoots(const glm::dvec3& origin, const glm::dvec3& direction, const glm::dvec3& center, double radius,
+                 double& t0, double& t1) {
   // |f + t d|^2 = r^2 with f = o - c: a t^2 + 2 b t + c = 0. The discriminant is written as
   // a (r^2 - |f - (b/a) d|^2), which does not cancel for rays far from the sphere (Haines et al.,
   // "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems 2019, ch. 7).
   const glm::dvec3 f = origin - center;
   const double a = glm::dot(direction, direction);
-  if (!(a > 0.0)) return -1.0;
+  if (!(a > 0.0)) return false;
   const double b = glm::dot(f, direction);
   const glm::dvec3 l = f - (b / a) * direction;
   const double disc = a * (radius * radius - glm::dot(l, l));
-  if (disc < 0.0) return -1.0;
+  if (!(disc >= 0.0)) return false;
   const double c = glm::dot(f, f) - radius * radius;
   const double q = -b - std::copysign(std::sqrt(disc), b);
-  double t0 = q != 0.0 ? c / q : 0.0, t1 = q / a;
+  t0 = q != 0.0 ? c / q : 0.0;
+  t1 = q / a;
   if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+double intersectSphere(const glm::dvec3& origin, const glm::dvec3& direction, const glm::dvec3& center, double radius,
+                       double tnear, double tfar) {
+  double t0, t1;
+  if (!sphereRoots(origin, direction, center, radius, t0, t1)) return -1.0;
   if (t0 > tnear && t0 < tfar) return t0;
   if (t1 > tnear && t1 < tfar) return t1;
   return -1.0;
@@ -334,7 +342,10 @@ SurfacePoint AccelScene::surface(const Ray& ray, const Hit& hit) const {
     const SphereShape& s = shape.sphere;
     const glm::dvec3 oObj = glm::dvec3(s.objectFromWorld * glm::dvec4(glm::dvec3(ray.origin), 1.0));
     const glm::dvec3 dObj = glm::dmat3(s.objectFromWorld) * glm::dvec3(ray.direction);
-    glm::dvec3 pObj = oObj + double(hit.t) * dObj;
+    // hit.t is a float: solve again in double and take the root it rounded from.
+    double t = double(hit.t), t0, t1;
+    if (sphereRoots(oObj, dObj, s.center, s.radius, t0, t1)) t = std::fabs(t0 - t) <= std::fabs(t1 - t) ? t0 : t1;
+    glm::dvec3 pObj = oObj + t * dObj;
     // Project onto the sphere so the point is on the surface to double precision.
     const glm::dvec3 r = pObj - s.center;
     const double len = glm::length(r);

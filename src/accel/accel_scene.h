@@ -60,6 +60,9 @@ glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& n);
 // their precision.
 double intersectSphere(const glm::dvec3& origin, const glm::dvec3& direction, const glm::dvec3& center, double radius,
                        double tnear, double tfar);
+// Both roots (t0 <= t1) of the same quadratic; false when the ray misses.
+bool sphereRoots(const glm::dvec3& origin, const glm::dvec3& direction, const glm::dvec3& center, double radius,
+                 double& t0, double& t1);
 
 class AccelScene {
 public:
