@@ -8,9 +8,17 @@
 #include <glint/renderer.h>
 #include <glint/scene.h>
 
+#include <cstdint>
 #include <memory>
 
 namespace glint {
+
+// Rays cast by the last render(), for benchmarks: camera rays, shadow rays, and the mirror and
+// refraction rays of secondary bounces.
+struct RayCounts {
+  std::uint64_t primary = 0, shadow = 0, secondary = 0;
+  std::uint64_t total() const { return primary + shadow + secondary; }
+};
 
 class TraceRenderer final : public Renderer {
 public:
@@ -23,6 +31,7 @@ public:
   // Rows [y0, y1) only: every pixel is traced alone, so the rows equal those of the whole frame.
   void renderRows(Film& film, int y0, int y1);
   std::string description() const override;
+  RayCounts rayCounts() const;
 
 private:
   struct Impl;

@@ -38,6 +38,7 @@ struct Scratch {
   std::vector<glm::vec2> samples, lightSamples;
   std::vector<int> perm;
   std::vector<std::uint32_t> crossed;
+  RayCounts rays;
 };
 
 float maxOf(const glm::vec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
@@ -97,6 +98,7 @@ struct TraceRenderer::Impl {
   // What reaches the end of a shadow ray: 0 behind an opaque surface, else the product of the
   // transmissive colours of the objects it passes through (each object once), unbent.
   glm::vec3 transmittance(accel::Ray ray, Scratch& s) const {
+    ++s.rays.shadow;
     if (!anyTransmissive) return accel.occluded(ray) ? glm::vec3(0.0f) : glm::vec3(1.0f);
     glm::vec3 t(1.0f);
     s.crossed.clear();
@@ -190,6 +192,7 @@ struct TraceRenderer::Impl {
   glm::vec4 radiance(const accel::Ray& ray, int depth, float weight, trace::Rng& rng, Scratch& s) const {
     if (depth > scene.render.trace.maxDepth) return glm::vec4(0.0f);
     const bool primary = depth == 0;
+    ++(primary ? s.rays.primary : s.rays.secondary);
     const accel::Hit hit = primary ? primaryHit(ray) : accel.intersect(ray);
     if (!hit.found()) return scene.image.background;
     const accel::SurfacePoint sp = accel.surface(ray, hit);
@@ -282,6 +285,7 @@ TraceRenderer::~TraceRenderer() = default;
 
 void TraceRenderer::renderRows(Film& film, int y0, int y1) {
   const Impl& impl = *impl_;
+  for (Scratch& s : impl.scratch) s.rays = {};
   trace::renderTiles(film, impl.view.width, y0, y1, impl.options,
                      [&impl](int x, int y, int thread, float* rgba) { impl.pixel(x, y, thread, rgba); });
 }
@@ -292,6 +296,16 @@ void TraceRenderer::render(Image& image) {
   Film film;
   render(film);
   image = encode(film, encoderFor(impl_->scene.image));
+}
+
+RayCounts TraceRenderer::rayCounts() const {
+  RayCounts sum;
+  for (const Scratch& s : impl_->scratch) {
+    sum.primary += s.rays.primary;
+    sum.shadow += s.rays.shadow;
+    sum.secondary += s.rays.secondary;
+  }
+  return sum;
 }
 
 std::string TraceRenderer::description() const {
