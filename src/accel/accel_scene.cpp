@@ -291,14 +291,18 @@ Hit AccelScene::intersect(const Ray& ray) const {
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(embree_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return Hit{};
+  return finishHit(rh.hit.geomID, rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v,
+                   glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+}
+
+Hit AccelScene::finishHit(unsigned geometry, unsigned primitive, float t, float u, float v, glm::vec3 ng) const {
   Hit hit;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
-  hit.object = objectOfGeometry_[rh.hit.geomID];
-  hit.primitive = rh.hit.primID;
-  hit.t = rh.ray.tfar;
-  hit.u = rh.hit.u;
-  hit.v = rh.hit.v;
-  glm::vec3 ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  hit.object = objectOfGeometry_[geometry];
+  hit.primitive = primitive;
+  hit.t = t;
+  hit.u = u;
+  hit.v = v;
   const Shape& shape = shapes_[hit.object];
   if (!shape.isSphere) {
     // The winding normal (p1 - p0) x (p2 - p0): counter-clockwise is the front, as in GL (Embree's
@@ -330,6 +334,67 @@ bool AccelScene::occluded(const Ray& ray) const {
   r.flags = 0;
   rtcOccluded1(embree_->scene, &context, &r);
   return r.tfar < 0.0f;
+}
+
+void AccelScene::intersect8(const Ray* rays, int count, Hit* hits) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(32) int valid[kPacket];
+  alignas(32) RTCRayHit8 rh;
+  for (int i = 0; i < kPacket; ++i) {
+    const Ray& r = rays[std::min(i, count - 1)];
+    valid[i] = i < count ? -1 : 0;
+    rh.ray.org_x[i] = r.origin.x;
+    rh.ray.org_y[i] = r.origin.y;
+    rh.ray.org_z[i] = r.origin.z;
+    rh.ray.dir_x[i] = r.direction.x;
+    rh.ray.dir_y[i] = r.direction.y;
+    rh.ray.dir_z[i] = r.direction.z;
+    rh.ray.tnear[i] = r.tnear;
+    rh.ray.tfar[i] = r.tfar;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = unsigned(i);
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, embree_->scene, &context, &rh);
+  for (int i = 0; i < count; ++i) {
+    hits[i] = Hit{};
+    if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+    hits[i] = finishHit(rh.hit.geomID[i], rh.hit.primID[i], rh.ray.tfar[i], rh.hit.u[i], rh.hit.v[i],
+                        glm::vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]));
+  }
+}
+
+void AccelScene::occluded8(const Ray* rays, const bool* active, int count, bool* blocked) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(32) int valid[kPacket];
+  alignas(32) RTCRay8 r8;
+  bool any = false;
+  for (int i = 0; i < kPacket; ++i) {
+    const Ray& r = rays[std::min(i, count - 1)];
+    valid[i] = i < count && active[i] ? -1 : 0;
+    any = any || valid[i] != 0;
+    r8.org_x[i] = r.origin.x;
+    r8.org_y[i] = r.origin.y;
+    r8.org_z[i] = r.origin.z;
+    r8.dir_x[i] = r.direction.x;
+    r8.dir_y[i] = r.direction.y;
+    r8.dir_z[i] = r.direction.z;
+    r8.tnear[i] = r.tnear;
+    r8.tfar[i] = r.tfar;
+    r8.time[i] = 0.0f;
+    r8.mask[i] = 0xFFFFFFFFu;
+    r8.id[i] = unsigned(i);
+    r8.flags[i] = 0;
+  }
+  if (any) rtcOccluded8(valid, embree_->scene, &context, &r8);
+  for (int i = 0; i < count; ++i) blocked[i] = valid[i] != 0 && r8.tfar[i] < 0.0f;
 }
 
 SurfacePoint AccelScene::surface(const Ray& ray, const Hit& hit) const {

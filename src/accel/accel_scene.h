@@ -75,6 +75,12 @@ public:
 
   Hit intersect(const Ray& ray) const;
   bool occluded(const Ray& ray) const;
+  // Up to 8 rays at once through Embree's 8-wide packet calls (faster for coherent rays such as a
+  // row of camera rays); lanes at or past `count` and lanes with active[i] false are not traced.
+  // The hits are those intersect() gives, lane by lane.
+  static constexpr int kPacket = 8;
+  void intersect8(const Ray* rays, int count, Hit* hits) const;
+  void occluded8(const Ray* rays, const bool* active, int count, bool* blocked) const;
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
 
   // Per-object data for light sampling and radiosity: world-space triangles of mesh objects.
@@ -107,6 +113,7 @@ public:
   void* embreeScene() const;
 
 private:
+  Hit finishHit(unsigned geometry, unsigned primitive, float t, float u, float v, glm::vec3 ng) const;
   const Scene& scene_;
   std::vector<Shape> shapes_;
   std::vector<std::uint32_t> objectOfGeometry_;  // Embree geometry ID -> scene object

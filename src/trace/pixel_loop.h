@@ -13,4 +13,10 @@ namespace glint::trace {
 void renderTiles(Film& film, int width, int y0, int y1, const RenderOptions& options,
                  const std::function<void(int x, int y, int thread, float* rgba)>& pixel);
 
+// The same, a span of up to 8 neighbouring pixels of a row at a time (for packets of rays): span(x,
+// y, count, thread, rgba) writes pixels x .. x + count - 1 of row y, 4 floats each. Spans start at
+// multiples of 8 whatever rows are rendered, so pixels are grouped the same way every time.
+void renderSpans(Film& film, int width, int y0, int y1, const RenderOptions& options,
+                 const std::function<void(int x, int y, int count, int thread, float* rgba)>& span);
+
 }  // namespace glint::trace

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,8 @@ struct Scratch {
   std::vector<glm::vec2> samples, lightSamples;
   std::vector<int> perm;
   std::vector<std::uint32_t> crossed;
+  std::vector<glm::vec3> laneVisibility[8];   // per pixel of a span, per light
+  std::vector<glm::vec2> lanePositions[8];    // per pixel of a span, its sample positions
   RayCounts rays;
 };
 
@@ -188,6 +191,49 @@ struct TraceRenderer::Impl {
     return {};
   }
 
+  // A hit prepared for the lighting equation: the surface, the side lit, and the eye-space point,
+  // normal and view vector.
+  struct Local {
+    accel::SurfacePoint sp;
+    bool back = false;  // lit as a back face (two-sided lighting)
+    std::uint32_t slot = 0;
+    glm::vec3 pEye, nEye, vEye;
+  };
+
+  Local local(const accel::Ray& ray, const accel::Hit& hit, bool primary) const {
+    Local l;
+    l.sp = accel.surface(ray, hit);
+    const ObjectFrame& of = frame.objects[l.sp.object];
+    l.back = !l.sp.frontFacing && scene.lightModel.twoSide;
+    l.slot = of.meshMaterials ? l.sp.materialSlot : 0u;
+    const glm::vec3 n = l.back ? -l.sp.shadingNormal : l.sp.shadingNormal;
+    l.pEye = glm::vec3(camera.eyeFromWorld() * glm::vec4(l.sp.position, 1.0f));
+    l.nEye = glm::normalize(eyeFromWorld3 * n);
+    l.vEye = primary ? viewVector(frame.lighting, l.pEye) : -glm::normalize(eyeFromWorld3 * ray.direction);
+    return l;
+  }
+
+  // A light whose diffuse and specular terms are zero at the point anyway needs no shadow ray.
+  bool needsShadowRay(const Local& p, std::size_t i) const {
+    const EyeLight& l = frame.lighting.lights[i];
+    const glm::vec3 toLight = l.directional ? l.position : glm::normalize(l.position - p.pEye);
+    if (!(glm::dot(p.nEye, toLight) > 0.0f)) return false;
+    return !(l.spot && glm::dot(-toLight, l.spotDirection) < l.cosCutoff);
+  }
+
+  // The hard shadow ray from p to light i (a point or directional light).
+  accel::Ray hardShadowRay(const Local& p, std::size_t i) const {
+    const ShadowLight& l = lights[i];
+    const glm::vec3 towards = l.directional ? l.world : l.world - p.sp.position;
+    accel::Ray ray;
+    ray.origin = accel::offsetRayOrigin(p.sp.position, glm::dot(p.sp.geometricNormal, towards) >= 0.0f
+                                                           ? p.sp.geometricNormal
+                                                           : -p.sp.geometricNormal);
+    ray.direction = l.directional ? l.world : l.world - ray.origin;
+    ray.tfar = l.directional ? kInfinity : 1.0f - 1e-5f;
+    return ray;
+  }
+
   // Light arriving along `ray` (rgb) and, for primary rays, the pixel's alpha.
   glm::vec4 radiance(const accel::Ray& ray, int depth, float weight, trace::Rng& rng, Scratch& s) const {
     if (depth > scene.render.trace.maxDepth) return glm::vec4(0.0f);
@@ -195,29 +241,23 @@ struct TraceRenderer::Impl {
     ++(primary ? s.rays.primary : s.rays.secondary);
     const accel::Hit hit = primary ? primaryHit(ray) : accel.intersect(ray);
     if (!hit.found()) return scene.image.background;
-    const accel::SurfacePoint sp = accel.surface(ray, hit);
-    const ObjectFrame& of = frame.objects[sp.object];
-    const bool back = !sp.frontFacing && scene.lightModel.twoSide;
-    const std::uint32_t slot = of.meshMaterials ? sp.materialSlot : 0u;
-    const PreparedMaterial& pm = back ? of.back[slot] : of.front[slot];
-
-    // The local colour: eq. 2.1 at the hit, each light scaled by what its shadow rays see.
-    const glm::vec3 n = back ? -sp.shadingNormal : sp.shadingNormal;
-    const glm::vec3 pEye = glm::vec3(camera.eyeFromWorld() * glm::vec4(sp.position, 1.0f));
-    const glm::vec3 nEye = glm::normalize(eyeFromWorld3 * n);
-    const glm::vec3 vEye = primary ? viewVector(frame.lighting, pEye) : -glm::normalize(eyeFromWorld3 * ray.direction);
+    const Local l = local(ray, hit, primary);
     s.visibility.assign(lights.size(), glm::vec3(1.0f));
-    if (scene.render.trace.shadows) {
-      for (std::size_t i = 0; i < lights.size(); ++i) {
-        // A light whose diffuse and specular terms are zero anyway needs no shadow ray.
-        const EyeLight& l = frame.lighting.lights[i];
-        const glm::vec3 toLight = l.directional ? l.position : glm::normalize(l.position - pEye);
-        if (!(glm::dot(nEye, toLight) > 0.0f)) continue;
-        if (l.spot && glm::dot(-toLight, l.spotDirection) < l.cosCutoff) continue;
-        s.visibility[i] = visibility(i, sp.position, sp.geometricNormal, rng, s);
-      }
-    }
-    const LightSum sum = shadeUnclamped(frame.lighting, pm, pEye, nEye, vEye, s.visibility);
+    if (scene.render.trace.shadows)
+      for (std::size_t i = 0; i < lights.size(); ++i)
+        if (needsShadowRay(l, i)) s.visibility[i] = visibility(i, l.sp.position, l.sp.geometricNormal, rng, s);
+    return shadeHit(ray, l, s.visibility, depth, weight, rng, s);
+  }
+
+  // Eq. 2.1 at the hit, each light scaled by what its shadow rays saw, then mirror and glass.
+  glm::vec4 shadeHit(const accel::Ray& ray, const Local& l, std::span<const glm::vec3> vis, int depth, float weight,
+                     trace::Rng& rng, Scratch& s) const {
+    const accel::SurfacePoint& sp = l.sp;
+    const ObjectFrame& of = frame.objects[sp.object];
+    const std::uint32_t slot = l.slot;
+    const bool back = l.back;
+    const PreparedMaterial& pm = back ? of.back[slot] : of.front[slot];
+    const LightSum sum = shadeUnclamped(frame.lighting, pm, l.pEye, l.nEye, l.vEye, vis);
     // OpenGL clamps each colour, then their sum (§2.14.1 and §3.9).
     glm::vec3 colour = clamp01(clamp01(sum.primary) + clamp01(sum.secondary));
     const float alpha = std::clamp(sum.alpha, 0.0f, 1.0f);
@@ -259,23 +299,78 @@ struct TraceRenderer::Impl {
     return glm::vec4(colour, alpha);
   }
 
-  void pixel(int x, int y, int thread, float* out) const {
+  // Pixels x0 .. x0 + count - 1 of row y (count <= 8) into out (4 floats each): the camera rays of
+  // each sample as one packet, and the hard shadow rays of their hits as one packet per light.
+  // Every pixel draws from its own generator in the same order as alone, so the film does not
+  // depend on how pixels are grouped or on the thread count.
+  void span(int x0, int y, int count, int thread, float* out) const {
+    constexpr int kP = accel::AccelScene::kPacket;
     Scratch& s = scratch[std::size_t(thread)];
-    trace::Rng rng = trace::pixelRng(x, y, kTracePurpose);
     const int n = scene.render.trace.samples;
-    glm::vec4 sum(0.0f);
-    if (n == 1) {
-      sum = radiance(camera.ray(float(x) + 0.5f, float(y) + 0.5f), 0, 1.0f, rng, s);
-    } else {
-      trace::nRooks(n, rng, s.samples, s.perm);
-      const std::vector<glm::vec2> positions = s.samples;  // the light samples reuse the scratch
-      for (const glm::vec2& u : positions) sum += radiance(camera.ray(float(x) + u.x, float(y) + u.y), 0, 1.0f, rng, s);
-      sum /= float(n);
+    trace::Rng rng[kP] = {trace::pixelRng(x0, y, kTracePurpose), trace::pixelRng(x0 + 1, y, kTracePurpose),
+                          trace::pixelRng(x0 + 2, y, kTracePurpose), trace::pixelRng(x0 + 3, y, kTracePurpose),
+                          trace::pixelRng(x0 + 4, y, kTracePurpose), trace::pixelRng(x0 + 5, y, kTracePurpose),
+                          trace::pixelRng(x0 + 6, y, kTracePurpose), trace::pixelRng(x0 + 7, y, kTracePurpose)};
+    if (n > 1)
+      for (int i = 0; i < count; ++i) {
+        trace::nRooks(n, rng[i], s.samples, s.perm);
+        s.lanePositions[std::size_t(i)] = s.samples;
+      }
+    glm::vec4 sum[kP] = {};
+    accel::Ray rays[kP], shadow[kP];
+    accel::Hit hits[kP];
+    Local locals[kP];
+    bool active[kP], blocked[kP];
+    const bool hardPackets = !anyTransmissive;
+    for (int k = 0; k < n; ++k) {
+      for (int i = 0; i < count; ++i) {
+        const glm::vec2 u = n == 1 ? glm::vec2(0.5f) : s.lanePositions[std::size_t(i)][std::size_t(k)];
+        rays[i] = camera.ray(float(x0 + i) + u.x, float(y) + u.y);
+      }
+      s.rays.primary += std::uint64_t(count);
+      accel.intersect8(rays, count, hits);
+      for (int i = 0; i < count; ++i) {
+        if (hits[i].found() && scene.render.cull != Cull::None) {
+          const bool front = glm::dot(hits[i].geometricNormal, rays[i].direction) < 0.0f;
+          if (!((scene.render.cull == Cull::Back && front) || (scene.render.cull == Cull::Front && !front)))
+            hits[i] = primaryHit(rays[i]);
+        }
+        if (hits[i].found()) locals[i] = local(rays[i], hits[i], true);
+        s.laneVisibility[std::size_t(i)].assign(lights.size(), glm::vec3(1.0f));
+      }
+      if (scene.render.trace.shadows)
+        for (std::size_t j = 0; j < lights.size(); ++j) {
+          const bool hard = hardPackets && lights[j].radius <= 0.0f;
+          for (int i = 0; i < count; ++i) {
+            active[i] = hits[i].found() && needsShadowRay(locals[i], j);
+            if (!active[i]) continue;
+            if (hard) {
+              shadow[i] = hardShadowRay(locals[i], j);
+            } else {
+              s.laneVisibility[std::size_t(i)][j] =
+                  visibility(j, locals[i].sp.position, locals[i].sp.geometricNormal, rng[i], s);
+              active[i] = false;
+            }
+          }
+          if (!hard) continue;
+          accel.occluded8(shadow, active, count, blocked);
+          for (int i = 0; i < count; ++i) {
+            if (!active[i]) continue;
+            ++s.rays.shadow;
+            if (blocked[i]) s.laneVisibility[std::size_t(i)][j] = glm::vec3(0.0f);
+          }
+        }
+      for (int i = 0; i < count; ++i)
+        sum[i] += hits[i].found() ? shadeHit(rays[i], locals[i], s.laneVisibility[std::size_t(i)], 0, 1.0f, rng[i], s)
+                                  : scene.image.background;
     }
-    out[0] = sum.r;
-    out[1] = sum.g;
-    out[2] = sum.b;
-    out[3] = sum.a;
+    for (int i = 0; i < count; ++i) {
+      const glm::vec4 c = n == 1 ? sum[i] : sum[i] / float(n);
+      out[4 * i + 0] = c.r;
+      out[4 * i + 1] = c.g;
+      out[4 * i + 2] = c.b;
+      out[4 * i + 3] = c.a;
+    }
   }
 };
 
@@ -286,8 +381,8 @@ TraceRenderer::~TraceRenderer() = default;
 void TraceRenderer::renderRows(Film& film, int y0, int y1) {
   const Impl& impl = *impl_;
   for (Scratch& s : impl.scratch) s.rays = {};
-  trace::renderTiles(film, impl.view.width, y0, y1, impl.options,
-                     [&impl](int x, int y, int thread, float* rgba) { impl.pixel(x, y, thread, rgba); });
+  trace::renderSpans(film, impl.view.width, y0, y1, impl.options,
+                     [&impl](int x, int y, int count, int thread, float* rgba) { impl.span(x, y, count, thread, rgba); });
 }
 
 void TraceRenderer::render(Film& film) { renderRows(film, 0, impl_->view.height); }
