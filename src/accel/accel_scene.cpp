@@ -182,7 +182,10 @@ struct AccelScene::Embree {
   }
 };
 
-AccelScene::AccelScene(const Scene& scene) : scene_(scene), embree_(std::make_unique<Embree>()) {
+AccelScene::AccelScene(const Scene& scene) : AccelScene(scene, nullptr) {}
+
+AccelScene::AccelScene(const Scene& scene, const std::function<bool(std::size_t)>& include)
+    : scene_(scene), embree_(std::make_unique<Embree>()) {
   embree_->device = rtcNewDevice(nullptr);
   if (!embree_->device)
     throw Error("", "", "Embree could not start (rtcNewDevice failed: " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")",
@@ -198,6 +201,7 @@ AccelScene::AccelScene(const Scene& scene) : scene_(scene), embree_(std::make_un
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& object = scene.objects[i];
     Shape& shape = shapes_[i];
+    if (include && !include(i)) continue;
     if (object.sphere) {
       SphereShape s;
       s.worldFromObject = glm::dmat4(object.worldFromObject);

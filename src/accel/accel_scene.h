@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -69,6 +70,9 @@ public:
   // Builds the Embree scene of every object of `scene` with geometry (the scene must outlive it).
   // Throws glint::Error (ErrorKind::Io) when Embree cannot start.
   explicit AccelScene(const Scene& scene);
+  // Only the objects for which include(object index) is true (the others have no geometry here:
+  // shapes() holds an empty mesh for them), e.g. the opaque occluders of shadow rays.
+  AccelScene(const Scene& scene, const std::function<bool(std::size_t)>& include);
   ~AccelScene();
   AccelScene(const AccelScene&) = delete;
   AccelScene& operator=(const AccelScene&) = delete;

@@ -39,6 +39,7 @@ struct Scratch {
   std::vector<glm::vec2> samples, lightSamples;
   std::vector<int> perm;
   std::vector<std::uint32_t> crossed;
+  std::vector<accel::Ray> lightRays;
   std::vector<glm::vec3> laneVisibility[8];   // per pixel of a span, per light
   std::vector<glm::vec2> lanePositions[8];    // per pixel of a span, its sample positions
   RayCounts rays;
@@ -56,6 +57,9 @@ struct TraceRenderer::Impl {
   Frame frame;
   trace::CameraRays camera;
   accel::AccelScene accel;
+  // Shadow rays ask the opaque objects first (one occlusion query, 8 at a time in packets), then
+  // walk through the transmissive ones only if nothing opaque is in the way.
+  std::unique_ptr<accel::AccelScene> opaque, clear;
   glm::mat3 eyeFromWorld3{1.0f};
   std::vector<ShadowLight> lights;  // one per frame.lighting.lights
   bool anyTransmissive = false;
@@ -76,14 +80,25 @@ struct TraceRenderer::Impl {
       sl.radius = light.radius;
       lights.push_back(sl);
     }
-    for (const Object& o : scene.objects) {
-      anyTransmissive = anyTransmissive || maxOf(o.material.transmissive) > 0.0f ||
-                        (o.backMaterial && maxOf(o.backMaterial->transmissive) > 0.0f);
-      if (o.useMeshMaterials && o.mesh)
-        for (const Material& m : o.mesh->materials) anyTransmissive = anyTransmissive || maxOf(m.transmissive) > 0.0f;
-    }
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) anyTransmissive = anyTransmissive || transmissive(i);
     scratch.resize(std::size_t(resolveThreadCount(options.threads)));
+    if (anyTransmissive) {
+      opaque = std::make_unique<accel::AccelScene>(scene, [this](std::size_t i) { return !transmissive(i); });
+      clear = std::make_unique<accel::AccelScene>(scene, [this](std::size_t i) { return transmissive(i); });
+    }
   }
+
+  // Whether any material of object i lets light through.
+  bool transmissive(std::size_t i) const {
+    const Object& o = scene.objects[i];
+    bool any = maxOf(o.material.transmissive) > 0.0f || (o.backMaterial && maxOf(o.backMaterial->transmissive) > 0.0f);
+    if (o.useMeshMaterials && o.mesh)
+      for (const Material& m : o.mesh->materials) any = any || maxOf(m.transmissive) > 0.0f;
+    return any;
+  }
+
+  // The scene shadow rays are blocked by outright.
+  const accel::AccelScene& occluders() const { return opaque ? *opaque : accel; }
 
   // The material a surface is lit with: the back material only for back faces under two-sided
   // lighting (as OpenGL chooses it), the mesh's own when the object uses them.
@@ -93,8 +108,8 @@ struct TraceRenderer::Impl {
     return back ? o.back() : o.material;
   }
 
-  std::uint32_t slotOf(const accel::Hit& hit) const {
-    const auto& shape = accel.shapes()[hit.object];
+  static std::uint32_t slotOf(const accel::AccelScene& a, const accel::Hit& hit) {
+    const auto& shape = a.shapes()[hit.object];
     return shape.isSphere || shape.mesh.materialSlot.empty() ? 0u : shape.mesh.materialSlot[hit.primitive];
   }
 
@@ -102,14 +117,20 @@ struct TraceRenderer::Impl {
   // transmissive colours of the objects it passes through (each object once), unbent.
   glm::vec3 transmittance(accel::Ray ray, Scratch& s) const {
     ++s.rays.shadow;
-    if (!anyTransmissive) return accel.occluded(ray) ? glm::vec3(0.0f) : glm::vec3(1.0f);
+    if (occluders().occluded(ray)) return glm::vec3(0.0f);
+    return clear ? throughClear(ray, s) : glm::vec3(1.0f);
+  }
+
+  // Along a ray no opaque surface blocks: the product of the transmissive colours of the
+  // transmissive objects it crosses, each object once.
+  glm::vec3 throughClear(accel::Ray ray, Scratch& s) const {
     glm::vec3 t(1.0f);
     s.crossed.clear();
     for (int k = 0; k < kMaxCrossings; ++k) {
-      const accel::Hit hit = accel.intersect(ray);
+      const accel::Hit hit = clear->intersect(ray);
       if (!hit.found()) return t;
-      const glm::vec3 kt = material(hit.object, slotOf(hit), false).transmissive;
-      if (maxOf(kt) <= 0.0f) return glm::vec3(0.0f);
+      const glm::vec3 kt = material(hit.object, slotOf(*clear, hit), false).transmissive;
+      if (maxOf(kt) <= 0.0f) return glm::vec3(0.0f);  // an opaque material of a mesh that has clear ones
       if (std::find(s.crossed.begin(), s.crossed.end(), hit.object) == s.crossed.end()) {
         t *= kt;
         s.crossed.push_back(hit.object);
@@ -150,31 +171,44 @@ struct TraceRenderer::Impl {
     const glm::vec3 origin = from(l.world - p);
     const glm::vec3 toCenter = l.world - origin;
     const float d = glm::length(toCenter);
-    glm::vec3 sum(0.0f);
+    // The sample rays first, then their transmittance: 8 at a time through packets where no
+    // occluder is transmissive (occlusion is then all that matters).
+    s.lightRays.resize(std::size_t(n));
     if (d > l.radius) {
       const glm::vec3 w = toCenter / d;
       glm::vec3 t, b;
       trace::basis(w, t, b);
       const float sinMax2 = (l.radius / d) * (l.radius / d);
       const float cosMax = std::sqrt(std::max(0.0f, 1.0f - sinMax2));
-      for (const glm::vec2& u : s.lightSamples) {
-        const glm::vec3 local = trace::sampleCone(u, cosMax);
-        ray.origin = origin;
-        ray.direction = local.x * t + local.y * b + local.z * w;
-        const double hit = accel::intersectSphere(glm::dvec3(origin), glm::dvec3(ray.direction), glm::dvec3(l.world),
+      for (int k = 0; k < n; ++k) {
+        const glm::vec3 local = trace::sampleCone(s.lightSamples[std::size_t(k)], cosMax);
+        accel::Ray& r = s.lightRays[std::size_t(k)];
+        r.origin = origin;
+        r.direction = local.x * t + local.y * b + local.z * w;
+        const double hit = accel::intersectSphere(glm::dvec3(origin), glm::dvec3(r.direction), glm::dvec3(l.world),
                                                   double(l.radius), 0.0, 1e300);
         // At the rim rounding may miss: the tangent distance.
-        ray.tfar = kShort * (hit > 0.0 ? float(hit) : std::sqrt(std::max(0.0f, d * d - l.radius * l.radius)));
-        sum += transmittance(ray, s);
+        r.tfar = kShort * (hit > 0.0 ? float(hit) : std::sqrt(std::max(0.0f, d * d - l.radius * l.radius)));
       }
     } else {
-      for (const glm::vec2& u : s.lightSamples) {
-        ray.origin = origin;
-        ray.direction = l.world + l.radius * trace::sampleSphere(u) - origin;
-        ray.tfar = kShort;
-        sum += transmittance(ray, s);
+      for (int k = 0; k < n; ++k) {
+        accel::Ray& r = s.lightRays[std::size_t(k)];
+        r.origin = origin;
+        r.direction = l.world + l.radius * trace::sampleSphere(s.lightSamples[std::size_t(k)]) - origin;
+        r.tfar = kShort;
       }
     }
+    glm::vec3 sum(0.0f);
+    constexpr int kP = accel::AccelScene::kPacket;
+    const bool all[kP] = {true, true, true, true, true, true, true, true};
+    bool blocked[kP];
+    for (int k = 0; k < n; k += kP) {
+      const int count = std::min(kP, n - k);
+      occluders().occluded8(&s.lightRays[std::size_t(k)], all, count, blocked);
+      for (int i = 0; i < count; ++i)
+        if (!blocked[i]) sum += clear ? throughClear(s.lightRays[std::size_t(k + i)], s) : glm::vec3(1.0f);
+    }
+    s.rays.shadow += std::uint64_t(n);
     return sum / float(n);
   }
 
@@ -321,7 +355,6 @@ struct TraceRenderer::Impl {
     accel::Hit hits[kP];
     Local locals[kP];
     bool active[kP], blocked[kP];
-    const bool hardPackets = !anyTransmissive;
     for (int k = 0; k < n; ++k) {
       for (int i = 0; i < count; ++i) {
         const glm::vec2 u = n == 1 ? glm::vec2(0.5f) : s.lanePositions[std::size_t(i)][std::size_t(k)];
@@ -340,7 +373,7 @@ struct TraceRenderer::Impl {
       }
       if (scene.render.trace.shadows)
         for (std::size_t j = 0; j < lights.size(); ++j) {
-          const bool hard = hardPackets && lights[j].radius <= 0.0f;
+          const bool hard = lights[j].radius <= 0.0f;
           for (int i = 0; i < count; ++i) {
             active[i] = hits[i].found() && needsShadowRay(locals[i], j);
             if (!active[i]) continue;
@@ -353,11 +386,11 @@ struct TraceRenderer::Impl {
             }
           }
           if (!hard) continue;
-          accel.occluded8(shadow, active, count, blocked);
+          occluders().occluded8(shadow, active, count, blocked);
           for (int i = 0; i < count; ++i) {
             if (!active[i]) continue;
             ++s.rays.shadow;
-            if (blocked[i]) s.laneVisibility[std::size_t(i)][j] = glm::vec3(0.0f);
+            s.laneVisibility[std::size_t(i)][j] = blocked[i] ? glm::vec3(0.0f) : clear ? throughClear(shadow[i], s) : glm::vec3(1.0f);
           }
         }
       for (int i = 0; i < count; ++i)
