@@ -76,6 +76,10 @@ add_library(glint_lib STATIC
   src/io/png.cpp
   src/io/atomic_file.cpp
   src/io/exr.cpp
+  src/io/strip.cpp
+  # The Renderer interface's defaults (renderRows) and stripRows: here, beside the rasterizer that
+  # implements the interface, not in glint_render.
+  src/render/renderer_rows.cpp
   ${GLINT_EMBED_CPP})
 target_include_directories(glint_lib PUBLIC include PRIVATE src)
 target_link_libraries(glint_lib PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json

@@ -100,4 +100,30 @@ void writeExr(const std::filesystem::path& path, const Film& film, const ImageSe
 void writeImage(const std::filesystem::path& path, const Film& film, const ImageSettings& image);
 bool isExrPath(const std::filesystem::path& path);  // .exr in any case: a float output
 
+// Where a strip of a tiled render (`glint render --tile I/N`) belongs: the index-th of count
+// strips, starting at row y of the whole image of width x height. A strip file records it as the
+// text "index=2 count=4 y=128 width=512 height=512" (stripText): in a PNG, a tEXt chunk with the
+// keyword "glint:strip" beside an oFFs chunk (0, y pixels); in an OpenEXR, a string attribute
+// "glint:strip" beside OpenEXR's own placement, a data window of the strip's rows in a display
+// window of the whole image.
+struct StripPlacement {
+  int index = 1, count = 1;
+  int y = 0;
+  int width = 0, height = 0;  // the whole image's
+};
+std::string stripText(const StripPlacement& placement);
+
+// A strip as a PNG (the pixels' encoding as writePng's, plus the two chunks) or an OpenEXR (as
+// writeExr's, placed), written atomically. The strip's width must be placement.width.
+void writePngStrip(const std::filesystem::path& path, const Image& strip, const StripPlacement& placement);
+void writeExrStrip(const std::filesystem::path& path, const Film& strip, const ImageSettings& image,
+                   const StripPlacement& placement);
+
+// `glint merge`: assembles strip files (all PNG or all OpenEXR, as `out`'s extension asks, from one
+// whole image, each row in exactly one, in any order) into `out`, atomically: the same bytes as
+// writePng, or writeExr of the same pixel type, of the whole frame. Nothing is written on error:
+// ErrorKind::Io when a file cannot be read or decoded, ErrorKind::Scene when the strips do not
+// make one image (the message names the file: "b.png: rows 128..255 overlap a.png's rows 0..191").
+void mergeStrips(const std::filesystem::path& out, const std::vector<std::filesystem::path>& parts);
+
 }  // namespace glint

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace glint {
 
@@ -25,9 +26,25 @@ public:
   virtual void render(Film& film) = 0;
   // One frame encoded for 8-bit output: the bytes of encode(film, encoderFor(scene.image)).
   virtual void render(Image& image) = 0;
+  // Rows [y0, y1) of the view (0 <= y0 < y1 <= height, row 0 the top): `film` becomes width x (y1 - y0)
+  // holding exactly the values render(Film&) gives in those rows. Default: renders all and crops;
+  // backends that trace pixels independently override it to render only those rows.
+  virtual void renderRows(Film& film, int y0, int y1);
+  virtual void renderRows(Image& image, int y0, int y1);  // likewise, encoded
   // What renders, for `glint bench`: "backend=raster threads=2".
   virtual std::string description() const = 0;
 };
+
+// The index-th (1-based) of count horizontal strips of a frame, for `glint render --tile I/N`.
+struct Strip {
+  int index, count;
+};
+
+// The rows [y0, y1) of the index-th of count strips of an image `height` rows high:
+// [floor((index - 1) * height / count), floor(index * height / count)), so every row is in exactly
+// one strip and strips differ in height by at most one row. Throws glint::Error ("--tile 5/4: ...")
+// unless 1 <= index <= count <= height.
+std::pair<int, int> stripRows(int height, int index, int count);
 
 // Whether this glint was built with the backend (gl needs EGL and OpenGL at build time).
 bool backendBuiltIn(Backend backend);
