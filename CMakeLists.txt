@@ -130,7 +130,7 @@ if(GLINT_GL)
   target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)
 endif()
 
-add_executable(glint src/app/main.cpp)
+add_executable(glint src/app/main.cpp src/app/progress.cpp)
 target_link_libraries(glint PRIVATE glint_render CLI11::CLI11)
 target_include_directories(glint PRIVATE src)
 if(GLINT_GL)

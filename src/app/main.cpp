@@ -7,6 +7,7 @@
 #include <glint/io.h>
 #include <glint/renderer.h>
 
+#include "app/progress.h"
 #ifdef GLINT_HAVE_GL
 #include "view/viewer.h"
 #endif
@@ -14,17 +15,16 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
-#include <mutex>
 #include <optional>
-#include <thread>
-#include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -65,64 +65,65 @@ Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, Import
   return scene;
 }
 
-// Prints "glint: rendering 37%" on stderr while a render that has run over a second goes on,
-// only when stderr is a terminal.
-class Progress {
-public:
-  Progress() : enabled_(::isatty(2) == 1), start_(Clock::now()) {
-    if (enabled_) thread_ = std::thread([this] { run(); });
-  }
-  ~Progress() { stop(); }
-  // Ends the display (before the output is written, so a write error is not overdrawn).
-  void stop() {
-    if (!enabled_ || stopped_) return;
-    stopped_ = true;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-    if (shown_) std::fprintf(stderr, "\r\033[K");
-  }
-  void update(double fraction) { fraction_.store(fraction, std::memory_order_relaxed); }
+// "I/N" of --tile as typed: two runs of digits around one slash (the range checks need the image
+// height: stripRows).
+Strip parseTile(const std::string& text) {
+  const std::string prefix = "--tile " + text + ": ";
+  const std::size_t slash = text.find('/');
+  const auto digits = [](const std::string& s) {
+    return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (slash == std::string::npos || !digits(text.substr(0, slash)) || !digits(text.substr(slash + 1)))
+    throw Error("", "", prefix + "expected I/N, strip I of N (two positive integers, e.g. --tile 2/8)");
+  const auto number = [&](const std::string& s, const char* name) {
+    int value = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (ec != std::errc() || end != s.data() + s.size())
+      throw Error("", "", prefix + name + " is too large (an image has at most 16384 rows)");
+    return value;
+  };
+  return {number(text.substr(0, slash), "I"), number(text.substr(slash + 1), "N")};
+}
 
-private:
-  void run() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return done_; })) {
-      double secs = std::chrono::duration<double>(Clock::now() - start_).count();
-      if (secs < 1.0) continue;
-      std::fprintf(stderr, "\rglint: rendering %3.0f%% (%.1f s)", 100.0 * fraction_.load(), secs);
-      std::fflush(stderr);
-      shown_ = true;
-    }
-  }
-  bool enabled_;
-  Clock::time_point start_;
-  std::atomic<double> fraction_{0.0};
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool done_ = false, shown_ = false, stopped_ = false;
-  std::thread thread_;
+struct RenderFlags {
+  bool tiled = false;  // --tile given
+  std::string tile;    // its "I/N"
+  bool quiet = false;
+  int threads = 0;
 };
 
-int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, int threads) {
+int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, const RenderFlags& flags) {
+  const std::optional<Strip> strip = flags.tiled ? std::optional<Strip>(parseTile(flags.tile)) : std::nullopt;
   Scene scene = loadWithOverrides(scenePath, o);
+  std::pair<int, int> rows{0, scene.image.height};
+  if (strip) rows = stripRows(scene.image.height, strip->index, strip->count);
+  const StripPlacement placement{strip ? strip->index : 1, strip ? strip->count : 1, rows.first, scene.image.width,
+                                 scene.image.height};
   RenderOptions options;
-  options.threads = threads;
-  Progress progress;
+  options.threads = flags.threads;
+  Progress progress(progressWanted(flags.quiet));
   options.progress = [&progress](double f) { progress.update(f); };
   std::unique_ptr<Renderer> renderer = makeRenderer(scene, options);
   if (isExrPath(out)) {
-    Film film = renderFilm(*renderer);
+    Film film;
+    if (strip) renderer->renderRows(film, rows.first, rows.second);
+    else renderer->render(film);
     progress.stop();
-    writeImage(out, film, scene.image);
+    if (strip) writeExrStrip(out, film, scene.image, placement);
+    else writeExr(out, film, scene.image);
   } else {
-    Image image = renderImage(*renderer);
+    Image image;
+    if (strip) renderer->renderRows(image, rows.first, rows.second);
+    else renderer->render(image);
     progress.stop();
-    writePng(out, image);
+    if (strip) writePngStrip(out, image, placement);
+    else writePng(out, image);
   }
+  return 0;
+}
+
+int cmdMerge(const std::string& out, const std::vector<std::string>& parts) {
+  mergeStrips(out, std::vector<std::filesystem::path>(parts.begin(), parts.end()));
   return 0;
 }
 
@@ -297,12 +298,15 @@ int main(int argc, char** argv) {
 
   std::string scenePath, out = "glint.png";
   SceneOverrides overrides;
-  int threads = 0;
-  auto* render = app.add_subcommand("render", "Render a scene (default: the embedded demo scene) to a PNG");
+  RenderFlags renderFlags;
+  auto* render = app.add_subcommand("render", "Render a scene (default: the embedded demo scene) to a PNG or OpenEXR");
   render->add_option("SCENE", scenePath, "Scene file (JSON); omit for the embedded default scene");
-  render->add_option("-o,--output", out, "Output PNG (default glint.png)");
+  render->add_option("-o,--output", out, "Output PNG, or OpenEXR when it ends in .exr (default glint.png)");
   addOverrides(render, overrides);
-  render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  render->add_option("--threads", renderFlags.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  auto* tileOption = render->add_option("--tile", renderFlags.tile,
+                     "Render only strip I of N horizontal strips (1 <= I <= N <= height) into a strip file for glint merge");
+  render->add_flag("-q,--quiet", renderFlags.quiet, "No progress bar (warnings and errors are still printed)");
   addBackendOption(render, overrides,
                    "raster (the software rasterizer) or gl (OpenGL 3.3 through EGL); default: the scene's render.backend");
 
@@ -335,6 +339,12 @@ int main(int argc, char** argv) {
   addOverrides(viewCmd, viewOverrides);
   viewCmd->add_option("--screenshot-dir", viewShots, "Where s writes glint-view-NNNN.png (default: the current directory)");
 
+  std::string mergeOut;
+  std::vector<std::string> mergeParts;
+  auto* merge = app.add_subcommand("merge", "Assemble the strips of glint render --tile into the whole image");
+  merge->add_option("OUT", mergeOut, "The whole image: .png from PNG strips, .exr from OpenEXR strips")->required();
+  merge->add_option("PARTS", mergeParts, "Every strip, in any order")->required();
+
   std::string cmpA, cmpB;
   int tolerance = 0;
   double maxFraction = 0.0;
@@ -359,8 +369,10 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
+  renderFlags.tiled = tileOption->count() > 0;
   try {
-    if (*render) return cmdRender(scenePath, out, overrides, threads);
+    if (*render) return cmdRender(scenePath, out, overrides, renderFlags);
+    if (*merge) return cmdMerge(mergeOut, mergeParts);
     if (*info) return cmdInfo(infoPath);
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
