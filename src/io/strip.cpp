@@ -70,7 +70,8 @@ std::optional<StripPlacement> parseStripText(const std::string& text) {
     at += std::size_t(next - begin);
   }
   if (at != text.size()) return std::nullopt;
-  if (p.width < 1 || p.height < 1 || p.width > kMaxImageSide || p.height > kMaxImageSide || p.count < 1 || p.index < 1 || p.index > p.count || p.count > p.height ||
+  const auto side = [](int v) { return v >= 1 && v <= kMaxImageSide; };
+  if (!side(p.width) || !side(p.height) || p.count < 1 || p.index < 1 || p.index > p.count || p.count > p.height ||
       p.y >= p.height)
     return std::nullopt;
   return p;
