@@ -29,7 +29,8 @@ public:
   void render(Film& film) override;
   void render(Image& image) override;
   // Rows [y0, y1) only: every pixel is traced alone, so the rows equal those of the whole frame.
-  void renderRows(Film& film, int y0, int y1);
+  void renderRows(Film& film, int y0, int y1) override;
+  void renderRows(Image& image, int y0, int y1) override;
   std::string description() const override;
   RayCounts rayCounts() const;
 

@@ -418,6 +418,12 @@ void TraceRenderer::renderRows(Film& film, int y0, int y1) {
                      [&impl](int x, int y, int count, int thread, float* rgba) { impl.span(x, y, count, thread, rgba); });
 }
 
+void TraceRenderer::renderRows(Image& image, int y0, int y1) {
+  Film film;
+  renderRows(film, y0, y1);
+  image = encode(film, encoderFor(impl_->scene.image));
+}
+
 void TraceRenderer::render(Film& film) { renderRows(film, 0, impl_->view.height); }
 
 void TraceRenderer::render(Image& image) {
