@@ -955,11 +955,39 @@ TEST(SceneJsonModel, BackendAndItsSettings) {
   EXPECT_EQ(d.render.backend, glint::Backend::Raster);
   EXPECT_EQ(d.render.raster.threads, 0);
   EXPECT_EQ(d.render.gl.display, glint::GlDisplay::Best);
-  EXPECT_TRUE(Rejects(R"({"render": {"backend": "trace"}})", "/render/backend: \"trace\" is not one of \"raster\", \"gl\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"backend": "raytrace"}})",
+                      "/render/backend: \"raytrace\" is not one of \"raster\", \"gl\", \"trace\", \"path\""));
   EXPECT_TRUE(Rejects(R"({"render": {"raster": {"tiles": 4}}})", "/render/raster/tiles: unknown key \"tiles\" (expected one of: threads)"));
   EXPECT_TRUE(Rejects(R"({"render": {"gl": {"display": "gpu"}}})", "/render/gl/display: \"gpu\" is not one of \"best\", \"mesa\""));
   EXPECT_TRUE(Rejects(R"({"render": {"gl": []}})", "/render/gl: expected an object, got an array"));
   EXPECT_TRUE(Rejects(R"({"render": {"raster": {"threads": 2000}}})", "/render/raster/threads: 2000 is outside [0, 1024]"));
+}
+
+TEST(SceneJsonModel, TraceAndPathSettings) {
+  Scene s = parse(R"({"render": {"backend": "trace", "trace": {"samples": 9, "max_depth": 2, "light_samples": 4, "shadows": false},
+                                 "path": {"samples": 256, "max_depth": 8}},
+                      "lights": [{"position": [0, 1, 0, 1], "intensity": 40, "radius": 0.5}]})");
+  EXPECT_EQ(s.render.backend, glint::Backend::Trace);
+  EXPECT_EQ(s.render.trace.samples, 9);
+  EXPECT_EQ(s.render.trace.maxDepth, 2);
+  EXPECT_EQ(s.render.trace.lightSamples, 4);
+  EXPECT_FALSE(s.render.trace.shadows);
+  EXPECT_EQ(s.render.path.samples, 256);
+  EXPECT_EQ(s.render.path.maxDepth, 8);
+  EXPECT_EQ(s.lights[0].intensity, 40.0f);
+  EXPECT_EQ(parse(R"({"render": {"backend": "path"}})").render.backend, glint::Backend::Path);
+  Scene d = parse("{}");
+  EXPECT_EQ(d.render.trace.samples, 1);
+  EXPECT_EQ(d.render.trace.maxDepth, 5);
+  EXPECT_EQ(d.render.trace.lightSamples, 16);
+  EXPECT_TRUE(d.render.trace.shadows);
+  EXPECT_EQ(d.render.path.samples, 64);
+  EXPECT_EQ(d.render.path.maxDepth, 32);
+  EXPECT_TRUE(Rejects(R"({"render": {"trace": {"samples": 0}}})", "/render/trace/samples: 0 is outside [1, 65536]"));
+  EXPECT_TRUE(Rejects(R"({"render": {"trace": {"max_depth": -1}}})", "/render/trace/max_depth: -1 is outside [0, 64]"));
+  EXPECT_TRUE(Rejects(R"({"render": {"trace": {"bounces": 3}}})", "/render/trace/bounces: unknown key \"bounces\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"path": {"samples": 1.5}}})", "/render/path/samples:"));
+  EXPECT_TRUE(Rejects(R"({"lights": [{"intensity": -1}]})", "/lights/0/intensity: -1 is outside"));
 }
 
 TEST(SceneJsonModel, EqualShapesWrittenDifferentlyShareOneMesh) {
