@@ -122,8 +122,11 @@ endif()
 # Whitted and path tracers (src/trace/).
 add_library(glint_trace STATIC
   src/accel/accel_scene.cpp
+  src/shading/bsdf.cpp
   src/shading/optics.cpp
   src/trace/camera_rays.cpp
+  src/trace/path.cpp
+  src/trace/path_lights.cpp
   src/trace/pixel_loop.cpp
   src/trace/whitted.cpp)
 target_include_directories(glint_trace PUBLIC include PRIVATE src)

@@ -12,6 +12,10 @@
 
 namespace glint {
 
+namespace trace {
+struct PathTuning;  // src/trace/path.h
+}
+
 class TraceRenderer final : public Renderer {
 public:
   // The scene is copied (its meshes shared); Embree's scene is built here. Throws glint::Error
@@ -29,5 +33,25 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
+class PathRenderer final : public Renderer {
+public:
+  // The scene is copied (its meshes shared); Embree's scene is built here and the materials are
+  // read physically, with one warning on stderr for each one scaled to conserve energy. Throws
+  // glint::Error (ErrorKind::Io) when Embree cannot start.
+  PathRenderer(const Scene& scene, const RenderOptions& options = {});
+  // The same with the estimator's internal switches (tests and benchmarks).
+  PathRenderer(const Scene& scene, const RenderOptions& options, const trace::PathTuning& tuning);
+  ~PathRenderer() override;
+  void render(Film& film) override;
+  void render(Image& image) override;
+  // Rows [y0, y1) only: every pixel is traced alone, so the rows equal those of the whole frame.
+  // Samples that come out non-finite are dropped, with one warning for the call.
+  void renderRows(Film& film, int y0, int y1);
+  std::string description() const override;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace glint

@@ -304,7 +304,8 @@ int main(int argc, char** argv) {
   addOverrides(render, overrides);
   render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   addBackendOption(render, overrides,
-                   "raster (the software rasterizer) or gl (OpenGL 3.3 through EGL); default: the scene's render.backend");
+                   "raster (the software rasterizer), gl (OpenGL 3.3 through EGL), trace (Whitted ray tracing) or path "
+                   "(path tracing); default: the scene's render.backend");
 
   std::string infoPath;
   auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");

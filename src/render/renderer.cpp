@@ -17,7 +17,7 @@ bool backendBuiltIn(Backend backend) {
   switch (backend) {
     case Backend::Raster: return true;
     case Backend::Trace: return true;
-    case Backend::Path: return false;
+    case Backend::Path: return true;
     case Backend::Gl:
 #ifdef GLINT_HAVE_GL
       return true;
@@ -35,7 +35,7 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);
-    case Backend::Path: break;
+    case Backend::Path: return std::make_unique<PathRenderer>(scene, options);
     case Backend::Gl:
 #ifdef GLINT_HAVE_GL
       // llvmpipe's rasterizer threads come from LP_NUM_THREADS, read when the display opens.

@@ -955,7 +955,14 @@ TEST(SceneJsonModel, BackendAndItsSettings) {
   EXPECT_EQ(d.render.backend, glint::Backend::Raster);
   EXPECT_EQ(d.render.raster.threads, 0);
   EXPECT_EQ(d.render.gl.display, glint::GlDisplay::Best);
-  EXPECT_TRUE(Rejects(R"({"render": {"backend": "trace"}})", "/render/backend: \"trace\" is not one of \"raster\", \"gl\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"backend": "radiosity"}})",
+                      "/render/backend: \"radiosity\" is not one of \"raster\", \"gl\", \"trace\", \"path\""));
+  Scene p = parse(R"({"render": {"backend": "path", "path": {"samples": 7, "max_depth": 3}}})");
+  EXPECT_EQ(p.render.backend, glint::Backend::Path);
+  EXPECT_EQ(p.render.path.samples, 7);
+  EXPECT_EQ(p.render.path.maxDepth, 3);
+  EXPECT_EQ(d.render.path.samples, 64);
+  EXPECT_EQ(d.render.path.maxDepth, 32);
   EXPECT_TRUE(Rejects(R"({"render": {"raster": {"tiles": 4}}})", "/render/raster/tiles: unknown key \"tiles\" (expected one of: threads)"));
   EXPECT_TRUE(Rejects(R"({"render": {"gl": {"display": "gpu"}}})", "/render/gl/display: \"gpu\" is not one of \"best\", \"mesa\""));
   EXPECT_TRUE(Rejects(R"({"render": {"gl": []}})", "/render/gl: expected an object, got an array"));
