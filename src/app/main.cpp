@@ -308,7 +308,8 @@ int main(int argc, char** argv) {
                      "Render only strip I of N horizontal strips (1 <= I <= N <= height) into a strip file for glint merge");
   render->add_flag("-q,--quiet", renderFlags.quiet, "No progress bar (warnings and errors are still printed)");
   addBackendOption(render, overrides,
-                   "raster (the software rasterizer) or gl (OpenGL 3.3 through EGL); default: the scene's render.backend");
+                   "raster (the software rasterizer), gl (OpenGL 3.3 through EGL), trace (Whitted ray tracing) or path "
+                   "(path tracing); default: the scene's render.backend");
 
   std::string infoPath;
   auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");
