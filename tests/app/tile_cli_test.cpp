@@ -149,6 +149,24 @@ TEST_F(TileCli, DefaultSceneInThreeStripsMergesToTheWholeExr) {
   EXPECT_EQ(readFile(work_ / "merged.exr"), readFile(work_ / "whole.exr"));  // and the bytes too
 }
 
+// The ray backends render only a strip's rows; the merged strips are still the whole frame's bytes.
+TEST_F(TileCli, TraceAndPathStripsMergeToTheWholeFrame) {
+  const std::string whitted = (std::filesystem::path(GLINT_SOURCE_DIR) / "scenes" / "whitted.json").string();
+  const std::string cornell = (std::filesystem::path(GLINT_SOURCE_DIR) / "scenes" / "cornell-box.json").string();
+  for (const auto& [name, args] : {std::pair<std::string, std::string>{"trace", ::glint::testing::shellQuote(whitted) + " --width 64 --height 48"},
+                                   {"path", ::glint::testing::shellQuote(cornell) + " --width 32 --height 32"}}) {
+    ok("render " + args + " --threads 2 -o " + name + "-whole.png");
+    std::string parts;
+    for (int i = 1; i <= 3; ++i) {
+      const std::string part = name + "-" + std::to_string(i) + ".png";
+      ok("render " + args + " --threads 1 --tile " + std::to_string(i) + "/3 -o " + part);
+      parts += " " + part;
+    }
+    ok("merge " + name + "-merged.png" + parts);
+    EXPECT_EQ(readFile(work_ / (name + "-merged.png")), readFile(work_ / (name + "-whole.png"))) << name;
+  }
+}
+
 TEST_F(TileCli, UnevenStripsOfFloatExrAndOneStripMergeToTheWhole) {
   const std::string s = scene("s.json", kSmallScene);
   ok("render " + s + " -o whole.exr");
