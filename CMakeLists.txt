@@ -136,6 +136,14 @@ add_library(glint_trace STATIC
 target_include_directories(glint_trace PUBLIC include PRIVATE src)
 target_link_libraries(glint_trace PUBLIC glint_lib PRIVATE embree)
 
+# Radiosity over the Embree scene (src/radiosity/): patches, form factors, solvers.
+add_library(glint_radiosity STATIC
+  src/radiosity/form_factors.cpp
+  src/radiosity/patches.cpp
+  src/radiosity/solver.cpp)
+target_include_directories(glint_radiosity PUBLIC include PRIVATE src)
+target_link_libraries(glint_radiosity PUBLIC glint_lib glint_trace)
+
 # Every backend by name (include/glint/renderer.h): the one dispatch of the CLI and the tests.
 add_library(glint_render STATIC src/render/renderer.cpp)
 target_include_directories(glint_render PUBLIC include PRIVATE src)
