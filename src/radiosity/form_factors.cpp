@@ -66,8 +66,36 @@ std::vector<glm::dvec3> clipToHemisphere(const glm::dvec3& p, const glm::dvec3& 
 }
 
 // The estimate from x to j with the generator given, shared by both entry points.
-double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, const Element& j, int samples,
-                     PointRule rule, trace::Rng& rng, std::vector<glm::vec2>& points, std::vector<int>& perm) {
+bool isExactSphere(const accel::AccelScene& accel, std::uint32_t object) {
+  return object < accel.shapes().size() && accel.shapes()[object].isSphere;
+}
+
+// Whether the segment from `from` to `to` is free. The segment loses a relative 1e-4 at each end:
+// the offsets are a few ulps, below the rounding of t near either end, where the segment grazes
+// the planes of the elements beside either point. An element of a sphere lies on its tessellation,
+// inside the exact sphere that Embree intersects; a sphere is convex and cannot hide its own
+// front-facing points, so hits on the spheres the two elements belong to are passed through.
+bool unblocked(const accel::AccelScene& accel, const glm::vec3& from, const glm::vec3& to, std::uint32_t fromObject,
+               std::uint32_t toObject) {
+  accel::Ray ray;
+  ray.origin = from;
+  ray.direction = to - from;
+  ray.tnear = kSegmentEpsilon;
+  ray.tfar = 1.0f - kSegmentEpsilon;
+  const bool fromSphere = isExactSphere(accel, fromObject), toSphere = isExactSphere(accel, toObject);
+  if (!fromSphere && !toSphere) return !accel.occluded(ray);
+  for (int crossing = 0; crossing < 8; ++crossing) {  // at most two per sphere passed through
+    const accel::Hit hit = accel.intersect(ray);
+    if (!hit.found()) return true;
+    if (!((fromSphere && hit.object == fromObject) || (toSphere && hit.object == toObject))) return false;
+    ray.tnear = std::nextafter(hit.t, 2.0f);
+  }
+  return false;
+}
+
+double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, std::uint32_t receiverObject,
+                     const Element& j, int samples, PointRule rule, trace::Rng& rng, std::vector<glm::vec2>& points,
+                     std::vector<int>& perm) {
   trace::nRooks(samples, rng, points, perm);
   const glm::vec3 origin = accel::offsetRayOrigin(x, n);
   double sum = 0.0, visible = 0.0;
@@ -81,23 +109,22 @@ double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const g
     if (cosX <= 0.0 || cosY <= 0.0) continue;  // behind either surface: no exchange
     const double weight = cosX * cosY / (std::numbers::pi * r2);
     sum += weight;
-    // The segment between the two offset points, less a relative 1e-4 at each end: the offsets are
-    // a few ulps, below the rounding of t near either end, where the segment grazes the planes of
-    // the elements beside x and beside y.
-    accel::Ray ray;
-    ray.origin = origin;
-    ray.direction = accel::offsetRayOrigin(y, j.normal) - origin;
-    ray.tnear = kSegmentEpsilon;
-    ray.tfar = 1.0f - kSegmentEpsilon;
-    if (!accel.occluded(ray)) visible += weight;
+    if (unblocked(accel, origin, accel::offsetRayOrigin(y, j.normal), receiverObject, j.object)) visible += weight;
   }
   if (rule == PointRule::RayCast) return visible * j.area / double(samples);
-  if (!(visible > 0.0)) return 0.0;
   // x behind j sees none of it; otherwise the part of j in front of x, exactly.
   if (glm::dot(glm::dvec3(j.normal), glm::dvec3(x) - glm::dvec3(j.centroid)) <= 0.0) return 0.0;
   const std::vector<glm::dvec3> front = clipToHemisphere(glm::dvec3(x), glm::dvec3(n), j);
   if (front.size() < 3) return 0.0;
-  return pointToPolygonFormFactor(glm::dvec3(x), glm::dvec3(n), front) * (visible / sum);
+  const double unoccluded = pointToPolygonFormFactor(glm::dvec3(x), glm::dvec3(n), front);
+  if (sum > 0.0) return unoccluded * (visible / sum);
+  // Every sample fell behind x's plane, on the part of j that the clipping removed: the visible
+  // share of the sliver in front from one ray to its vertex mean.
+  glm::dvec3 mean(0.0);
+  for (const glm::dvec3& v : front) mean += v;
+  mean /= double(front.size());
+  return unblocked(accel, origin, accel::offsetRayOrigin(glm::vec3(mean), j.normal), receiverObject, j.object) ? unoccluded
+                                                                                                             : 0.0;
 }
 
 int receiverGrid(int samples) { return std::max(1, int(std::lround(std::sqrt(double(samples))))); }
@@ -109,12 +136,12 @@ void checkSamples(int samples) {
 }  // namespace
 
 double pointToElementFormFactor(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, const Element& j,
-                                int samples, std::uint64_t seed, PointRule rule) {
+                                int samples, std::uint64_t seed, PointRule rule, std::uint32_t receiverObject) {
   checkSamples(samples);
   trace::Rng rng(seed);
   std::vector<glm::vec2> points;
   std::vector<int> perm;
-  return pointEstimate(accel, x, n, j, samples, rule, rng, points, perm);
+  return pointEstimate(accel, x, n, receiverObject, j, samples, rule, rng, points, perm);
 }
 
 double elementFormFactor(const accel::AccelScene& accel, const Element& ei, const Element& ej, std::uint32_t i,
@@ -137,7 +164,8 @@ double elementFormFactor(const accel::AccelScene& accel, const Element& ei, cons
     }
   double sum = 0.0;
   for (const glm::vec2& u : receivers)
-    sum += pointEstimate(accel, sampleElement(ei, u), ei.normal, ej, options.sourceSamples, options.rule, rng, points, perm);
+    sum += pointEstimate(accel, sampleElement(ei, u), ei.normal, ei.object, ej, options.sourceSamples, options.rule, rng,
+                        points, perm);
   return sum / double(receivers.size());
 }
 

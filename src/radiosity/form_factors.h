@@ -46,8 +46,10 @@ glm::vec3 sampleElement(const Element& e, glm::vec2 u);
 // Haines 1989, "A Ray Tracing Algorithm for Progressive Radiosity"): `samples` stratified points y
 // on j, each adding cos θ_x cos θ_y A_j / (π r² samples) when the segment x–y is unblocked in
 // `accel` (origins moved off both surfaces with offsetRayOrigin). The points come from a generator of `seed`.
+// receiverObject: the scene object x lies on, if any (its exact sphere does not hide x's hemisphere).
 double pointToElementFormFactor(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, const Element& j,
-                                int samples, std::uint64_t seed, PointRule rule = PointRule::RayCast);
+                                int samples, std::uint64_t seed, PointRule rule = PointRule::RayCast,
+                                std::uint32_t receiverObject = accel::kNoHit);
 
 // F_ij: the point estimate averaged over stratified points on element i (a jittered grid, through
 // sampleElement). Deterministic: the samples come from a generator seeded by (i, j) alone.

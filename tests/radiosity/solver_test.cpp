@@ -4,9 +4,15 @@
 
 #include "radiosity/radiosity_scenes.h"
 
+#include <glint/shapes.h>
+
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <numbers>
 
@@ -158,6 +164,53 @@ TEST(RadiosityBox, OnlyTheLampEmits) {
     std::printf("channel %d: power out / (emitted / (1 - rho)) = %.5f\n", c, leaving[c] / (emitted[c] / (1 - rho[c])));
     EXPECT_NEAR(leaving[c] / (emitted[c] / (1 - rho[c])), 1.0, 0.02);
   }
+}
+
+TEST(RadiosityBox, AnExactSphereInside) {
+  // A sphere in the box: its elements lie on its tessellation, inside the exact sphere Embree
+  // intersects, yet each sees the whole box (its rows sum to 1), and the box's rows, now partly
+  // shadowed by the sphere, still sum to 1 with the sphere's elements.
+  Scene s = insideOfABox(boxMaterial());
+  Object ball;
+  Sphere sphere;
+  sphere.radius = 0.25f;
+  sphere.subdivisions = 3;
+  ball.sphere = sphere;
+  ball.mesh = std::make_shared<Mesh>(tessellate(sphere));
+  ball.worldFromObject = glm::translate(glm::mat4(1.0f), {0.5f, 0.5f, 0.5f});
+  s.objects.push_back(ball);
+  const accel::AccelScene accel(s);
+  ASSERT_TRUE(accel.shapes().back().isSphere);
+  const radiosity::PatchMesh patches = radiosity::meshPatches(accel, 1.0);
+  // Raw estimates. A sphere element's row is Lambert's exact value over the box at each point,
+  // plus the ~0.5% by which the tessellation sees itself (recursive subdivision is not quite
+  // convex), less what the jittered points' visibility rays lose.
+  const radiosity::FormFactorMatrix f =
+      radiosity::computeFormFactors(accel, patches.elements, {16, 16, radiosity::PointRule::LambertTimesVisibility, false}, 0);
+  double worstSphere = 0.0, worstBox = 0.0, toSphere = 0.0, boxArea = 0.0;
+  for (std::size_t i = 0; i < f.size; ++i) {
+    double row = 0.0, rowToSphere = 0.0;
+    for (std::size_t j = 0; j < f.size; ++j) {
+      row += f(i, j);
+      if (patches.elements[j].object == 6) rowToSphere += f(i, j);
+    }
+    if (patches.elements[i].object == 6) {
+      worstSphere = std::max(worstSphere, std::fabs(row - 1));
+    } else {
+      worstBox = std::max(worstBox, std::fabs(row - 1));
+      toSphere += patches.elements[i].area * rowToSphere;
+      boxArea += patches.elements[i].area;
+    }
+  }
+  // Reciprocity: the box sends the sphere A_sphere / A_box of its energy (the sphere's rows sum to 1).
+  double sphereArea = 0.0;
+  for (const radiosity::Element& e : patches.elements)
+    if (e.object == 6) sphereArea += e.area;
+  std::printf("sphere in the box: worst row error sphere %.5f, box %.5f; box to sphere %.5f vs %.5f\n", worstSphere,
+              worstBox, toSphere / boxArea, sphereArea / boxArea);
+  EXPECT_LT(worstSphere, 0.02);
+  EXPECT_LT(worstBox, 0.04);  // 4 x 4 receiver points here: the box alone is held to 2% above
+  EXPECT_NEAR(toSphere / sphereArea, 1.0, 0.02);
 }
 
 TEST(RadiosityBox, FormFactorsDoNotDependOnTheThreadCount) {
