@@ -65,7 +65,6 @@ std::vector<glm::dvec3> clipToHemisphere(const glm::dvec3& p, const glm::dvec3& 
   return out;
 }
 
-// The estimate from x to j with the generator given, shared by both entry points.
 bool isExactSphere(const accel::AccelScene& accel, std::uint32_t object) {
   return object < accel.shapes().size() && accel.shapes()[object].isSphere;
 }
@@ -93,6 +92,7 @@ bool unblocked(const accel::AccelScene& accel, const glm::vec3& from, const glm:
   return false;
 }
 
+// The estimate from x to j by `rule`, drawing from rng, shared by both entry points.
 double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, std::uint32_t receiverObject,
                      const Element& j, int samples, PointRule rule, trace::Rng& rng, std::vector<glm::vec2>& points,
                      std::vector<int>& perm) {
