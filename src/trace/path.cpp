@@ -422,11 +422,7 @@ void PathRenderer::renderRows(Image& image, int y0, int y1) {
 
 void PathRenderer::render(Film& film) { renderRows(film, 0, impl_->view.height); }
 
-void PathRenderer::render(Image& image) {
-  Film film;
-  render(film);
-  image = encode(film, encoderFor(impl_->scene.image));
-}
+void PathRenderer::render(Image& image) { renderRows(image, 0, impl_->view.height); }
 
 std::string PathRenderer::description() const {
   return "backend=path threads=" + std::to_string(resolveThreadCount(impl_->options.threads)) +

@@ -62,7 +62,6 @@ struct TraceRenderer::Impl {
   std::unique_ptr<accel::AccelScene> opaque, clear;
   glm::mat3 eyeFromWorld3{1.0f};
   std::vector<ShadowLight> lights;  // one per frame.lighting.lights
-  bool anyTransmissive = false;
   mutable std::vector<Scratch> scratch;  // one per worker thread
 
   Impl(const Scene& s, const RenderOptions& o)
@@ -80,6 +79,7 @@ struct TraceRenderer::Impl {
       sl.radius = light.radius;
       lights.push_back(sl);
     }
+    bool anyTransmissive = false;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) anyTransmissive = anyTransmissive || transmissive(i);
     scratch.resize(std::size_t(resolveThreadCount(options.threads)));
     if (anyTransmissive) {
@@ -144,31 +144,28 @@ struct TraceRenderer::Impl {
     return glm::vec3(0.0f);
   }
 
+  // The hard shadow ray from surface point p (geometric normal ng) to light i, a point or
+  // directional light: from p moved off the surface towards the light, stopping just short of it.
+  accel::Ray hardShadowRay(const glm::vec3& p, const glm::vec3& ng, std::size_t i) const {
+    const ShadowLight& l = lights[i];
+    const glm::vec3 towards = l.directional ? l.world : l.world - p;
+    accel::Ray ray;
+    ray.origin = accel::offsetRayOrigin(p, glm::dot(ng, towards) >= 0.0f ? ng : -ng);
+    ray.direction = l.directional ? l.world : l.world - ray.origin;
+    ray.tfar = l.directional ? kInfinity : 1.0f - 1e-5f;
+    return ray;
+  }
+
   // Shadow rays from surface point p (geometric normal ng) to light i: the visible fraction.
   glm::vec3 visibility(std::size_t i, const glm::vec3& p, const glm::vec3& ng, trace::Rng& rng, Scratch& s) const {
     const ShadowLight& l = lights[i];
-    auto from = [&](const glm::vec3& towards) {
-      return accel::offsetRayOrigin(p, glm::dot(ng, towards) >= 0.0f ? ng : -ng);
-    };
-    accel::Ray ray;
-    if (l.directional) {
-      ray.origin = from(l.world);
-      ray.direction = l.world;
-      ray.tfar = kInfinity;
-      return transmittance(ray, s);
-    }
+    if (l.directional || l.radius <= 0.0f) return transmittance(hardShadowRay(p, ng, i), s);
     constexpr float kShort = 1.0f - 1e-5f;  // stop just short of the light
-    if (l.radius <= 0.0f) {
-      ray.origin = from(l.world - p);
-      ray.direction = l.world - ray.origin;
-      ray.tfar = kShort;
-      return transmittance(ray, s);
-    }
     // A spherical light: stratified points on the part of the sphere facing p (uniform in the
     // solid angle it subtends), or on all of it when p is inside.
     const int n = scene.render.trace.lightSamples;
     trace::nRooks(n, rng, s.lightSamples, s.perm);
-    const glm::vec3 origin = from(l.world - p);
+    const glm::vec3 origin = accel::offsetRayOrigin(p, glm::dot(ng, l.world - p) >= 0.0f ? ng : -ng);
     const glm::vec3 toCenter = l.world - origin;
     const float d = glm::length(toCenter);
     // The sample rays first, then their transmittance: 8 at a time through packets where no
@@ -253,19 +250,6 @@ struct TraceRenderer::Impl {
     const glm::vec3 toLight = l.directional ? l.position : glm::normalize(l.position - p.pEye);
     if (!(glm::dot(p.nEye, toLight) > 0.0f)) return false;
     return !(l.spot && glm::dot(-toLight, l.spotDirection) < l.cosCutoff);
-  }
-
-  // The hard shadow ray from p to light i (a point or directional light).
-  accel::Ray hardShadowRay(const Local& p, std::size_t i) const {
-    const ShadowLight& l = lights[i];
-    const glm::vec3 towards = l.directional ? l.world : l.world - p.sp.position;
-    accel::Ray ray;
-    ray.origin = accel::offsetRayOrigin(p.sp.position, glm::dot(p.sp.geometricNormal, towards) >= 0.0f
-                                                           ? p.sp.geometricNormal
-                                                           : -p.sp.geometricNormal);
-    ray.direction = l.directional ? l.world : l.world - ray.origin;
-    ray.tfar = l.directional ? kInfinity : 1.0f - 1e-5f;
-    return ray;
   }
 
   // Light arriving along `ray` (rgb) and, for primary rays, the pixel's alpha.
@@ -378,7 +362,7 @@ struct TraceRenderer::Impl {
             active[i] = hits[i].found() && needsShadowRay(locals[i], j);
             if (!active[i]) continue;
             if (hard) {
-              shadow[i] = hardShadowRay(locals[i], j);
+              shadow[i] = hardShadowRay(locals[i].sp.position, locals[i].sp.geometricNormal, j);
             } else {
               s.laneVisibility[std::size_t(i)][j] =
                   visibility(j, locals[i].sp.position, locals[i].sp.geometricNormal, rng[i], s);
@@ -426,11 +410,7 @@ void TraceRenderer::renderRows(Image& image, int y0, int y1) {
 
 void TraceRenderer::render(Film& film) { renderRows(film, 0, impl_->view.height); }
 
-void TraceRenderer::render(Image& image) {
-  Film film;
-  render(film);
-  image = encode(film, encoderFor(impl_->scene.image));
-}
+void TraceRenderer::render(Image& image) { renderRows(image, 0, impl_->view.height); }
 
 RayCounts TraceRenderer::rayCounts() const {
   RayCounts sum;
