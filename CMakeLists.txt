@@ -60,6 +60,7 @@ add_library(glint_lib STATIC
   src/scene/teapot.cpp
   src/shading/frame.cpp
   src/shading/lighting_model.cpp
+  src/shading/world_lights.cpp
   src/shading/lighting_batch.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
@@ -122,10 +123,13 @@ if(GLINT_GL)
   target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw)
 endif()
 
-# The ray backends over Embree: the Embree scene (src/accel/, shared with radiosity) and the
-# Whitted and path tracers (src/trace/).
+# The Embree scene (src/accel/), shared by the ray tracers and radiosity.
+add_library(glint_accel STATIC src/accel/accel_scene.cpp)
+target_include_directories(glint_accel PUBLIC include PRIVATE src)
+target_link_libraries(glint_accel PUBLIC glint_lib PRIVATE embree)
+
+# The ray backends over the Embree scene: the Whitted and path tracers (src/trace/).
 add_library(glint_trace STATIC
-  src/accel/accel_scene.cpp
   src/shading/bsdf.cpp
   src/shading/optics.cpp
   src/trace/camera_rays.cpp
@@ -134,20 +138,26 @@ add_library(glint_trace STATIC
   src/trace/pixel_loop.cpp
   src/trace/whitted.cpp)
 target_include_directories(glint_trace PUBLIC include PRIVATE src)
-target_link_libraries(glint_trace PUBLIC glint_lib PRIVATE embree)
+target_link_libraries(glint_trace PUBLIC glint_lib glint_accel PRIVATE embree)
 
 # Radiosity over the Embree scene (src/radiosity/): patches, form factors, solvers.
 add_library(glint_radiosity STATIC
+  src/radiosity/direct_light.cpp
+  src/radiosity/display.cpp
   src/radiosity/form_factors.cpp
   src/radiosity/patches.cpp
+  src/radiosity/radiosity.cpp
+  src/radiosity/radiosity_renderer.cpp
+  src/radiosity/refine.cpp
+  src/radiosity/solution_file.cpp
   src/radiosity/solver.cpp)
 target_include_directories(glint_radiosity PUBLIC include PRIVATE src)
-target_link_libraries(glint_radiosity PUBLIC glint_lib glint_trace)
+target_link_libraries(glint_radiosity PUBLIC glint_lib glint_accel PRIVATE nlohmann_json::nlohmann_json)
 
 # Every backend by name (include/glint/renderer.h): the one dispatch of the CLI and the tests.
 add_library(glint_render STATIC src/render/renderer.cpp)
 target_include_directories(glint_render PUBLIC include PRIVATE src)
-target_link_libraries(glint_render PUBLIC glint_lib glint_trace)
+target_link_libraries(glint_render PUBLIC glint_lib glint_trace glint_radiosity)
 if(GLINT_GL)
   target_link_libraries(glint_render PUBLIC glint_gl)
   target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)

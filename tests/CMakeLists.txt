@@ -20,7 +20,7 @@ file(GLOB_RECURSE GLINT_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
 # progress.cpp: the CLI's progress bar, unit-tested without a terminal (tests/app/progress_test.cpp).
 add_executable(glint_tests ${GLINT_UNIT_TESTS} ${CMAKE_SOURCE_DIR}/src/app/progress.cpp)
-target_link_libraries(glint_tests PRIVATE glint_lib glint_trace glint_radiosity glint_view_state OpenEXR::OpenEXR GTest::gtest_main)  # OpenEXR: reading back .exr
+target_link_libraries(glint_tests PRIVATE glint_lib glint_trace glint_radiosity glint_render glint_view_state OpenEXR::OpenEXR GTest::gtest_main)  # OpenEXR: reading back .exr
 target_include_directories(glint_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(glint_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

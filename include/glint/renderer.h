@@ -17,6 +17,9 @@ struct RenderOptions {
   int threads = 0;  // 0: render.raster.threads, then every hardware thread. Output does not depend on it.
   // Called from worker threads with the fraction done; must be thread-safe. May be empty.
   std::function<void(double)> progress;
+  // Progress lines of long stages that are not pixels (the radiosity solver's iterations and
+  // unshot power), without a newline; may be empty.
+  std::function<void(const std::string&)> status;
 };
 
 class Renderer {
@@ -53,6 +56,11 @@ bool backendBuiltIn(Backend backend);
 // naming the backend when it is not built in, or when it cannot start (no EGL display).
 std::unique_ptr<Renderer> makeRenderer(const Scene& scene, const RenderOptions& options = {});
 std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, const RenderOptions& options = {});
+
+// The radiosity backend drawing a solution solved before (`glint render --solution FILE`), from
+// the scene's camera, with render.radiosity.display's backend.
+struct RadiositySolution;
+std::unique_ptr<Renderer> makeRadiosityRenderer(const Scene& scene, RadiositySolution solution, const RenderOptions& options = {});
 
 // One frame from a renderer.
 inline Film renderFilm(Renderer& renderer) {

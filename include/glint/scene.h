@@ -141,6 +141,9 @@ struct Mesh {
   std::vector<Material> materials;
   std::vector<std::string> materialNames;
   std::vector<std::uint16_t> vertexMaterial;
+  // Per-vertex linear RGBA colours, drawn as they are by an object whose `lighting` is off (the
+  // radiosity backend's display: radiance per vertex). Empty: the object's material diffuse.
+  std::vector<glm::vec4> colors;
   std::size_t droppedTriangles = 0;  // zero-area triangles removed while loading or building
   std::size_t triangleCount() const { return indices.size() / 3; }
   bool hasMaterials() const { return !materials.empty() && vertexMaterial.size() == positions.size(); }
@@ -154,6 +157,11 @@ struct Object {
   std::optional<Material> backMaterial;
   bool useMeshMaterials = false;          // light with the mesh's own materials (front and back)
   std::optional<Shading> shading;         // overrides RenderSettings::shading
+  // Off: as glDisable(GL_LIGHTING), the object shows its colour unlit: Mesh::colors per vertex
+  // (interpolated as Gouraud; flat takes the provoking vertex's), else its material's diffuse.
+  // Unlike GL's fixed-point colours they are not clamped before the film, so radiances above 1
+  // reach image.exposure. Phong shading draws such an object as Gouraud.
+  bool lighting = true;
   glm::mat4 worldFromObject{1.0f};
   const Material& back() const { return backMaterial ? *backMaterial : material; }
 };
@@ -167,8 +175,8 @@ struct ImageSettings {
   ExrPixels exr = ExrPixels::Half;       // pixel type of .exr outputs (linear, exposure applied)
 };
 
-// The backends (renderer.h makes one by name). Later: radiosity.
-enum class Backend { Raster, Gl, Trace, Path };
+// The backends (renderer.h makes one by name).
+enum class Backend { Raster, Gl, Trace, Path, Radiosity };
 
 // render.raster: the software rasterizer's settings.
 struct RasterSettings {
@@ -197,6 +205,28 @@ struct PathSettings {
   int maxDepth = 32;  // path vertices after the camera's
 };
 
+// render.radiosity: the radiosity backend (docs/scene-format.md#radiosity gives the semantics).
+enum class FormFactorMethod { Ray, Hemicube };
+enum class RadiositySolver { Progressive, GaussSeidel, Hierarchical };
+struct RadiositySettings {
+  float patchSize = 0.0f;  // longest patch edge, scene units; 0: a 16th of the scene's largest extent
+  // Adaptive subdivision: an element whose vertex radiances differ by more than refine times the
+  // brightest reflected radiance is split in four, up to refineLevels times; 0: off.
+  float refine = 0.0f;
+  int refineLevels = 3;
+  FormFactorMethod formFactors = FormFactorMethod::Ray;
+  int samples = 16;                 // ray form factors: rays per element pair
+  int hemicubeResolution = 128;     // hemicube: pixels across the top face
+  RadiositySolver solver = RadiositySolver::Progressive;
+  float tolerance = 1e-3f;          // stop when the unshot (or changed) power is below this share of the emitted
+  int maxIterations = 1000000;      // shots (progressive) or sweeps (Gauss-Seidel, hierarchical)
+  float epsilon = 1e-3f;            // hierarchical: link refinement threshold (form factor x radiosity)
+  int maxDepth = 4;                 // hierarchical: quadtree levels below each patch
+  int lightSamples = 16;            // direct light from point, spot and directional lights: points per element
+  bool showMesh = false;            // draw the elements' edges over the solution
+  Backend display = Backend::Raster;  // what draws the solution: raster or gl
+};
+
 struct RenderSettings {
   Backend backend = Backend::Raster;
   Shading shading = Shading::Gouraud;
@@ -206,6 +236,7 @@ struct RenderSettings {
   GlSettings gl;
   TraceSettings trace;
   PathSettings path;
+  RadiositySettings radiosity;
 };
 
 struct Scene {
@@ -239,10 +270,18 @@ inline constexpr NamedValue<Shading> kShadingNames[] = {
 inline constexpr NamedValue<Reflection> kReflectionNames[] = {
     {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}};
 inline constexpr NamedValue<Backend> kBackendNames[] = {
-    {"raster", Backend::Raster}, {"gl", Backend::Gl}, {"trace", Backend::Trace}, {"path", Backend::Path}};
+    {"raster", Backend::Raster}, {"gl", Backend::Gl}, {"trace", Backend::Trace}, {"path", Backend::Path},
+    {"radiosity", Backend::Radiosity}};
+inline constexpr NamedValue<FormFactorMethod> kFormFactorNames[] = {{"ray", FormFactorMethod::Ray},
+                                                                    {"hemicube", FormFactorMethod::Hemicube}};
+inline constexpr NamedValue<RadiositySolver> kRadiositySolverNames[] = {{"progressive", RadiositySolver::Progressive},
+                                                                        {"gauss-seidel", RadiositySolver::GaussSeidel},
+                                                                        {"hierarchical", RadiositySolver::Hierarchical}};
 const char* nameOf(Shading shading);
 const char* nameOf(Reflection reflection);
 const char* nameOf(Backend backend);
+const char* nameOf(FormFactorMethod method);
+const char* nameOf(RadiositySolver solver);
 template <class E, std::size_t N>
 std::optional<E> valueNamed(const NamedValue<E> (&names)[N], std::string_view name) {
   for (const NamedValue<E>& n : names)

@@ -5,6 +5,7 @@
 #include <glint/gl.h>
 #endif
 #include <glint/io.h>
+#include <glint/radiosity.h>
 #include <glint/renderer.h>
 
 #include "app/progress.h"
@@ -90,7 +91,35 @@ struct RenderFlags {
   std::string tile;    // its "I/N"
   bool quiet = false;
   int threads = 0;
+  std::string solution;  // --solution: a radiosity solution to draw instead of solving
 };
+
+// glint radiosity's status lines on stderr, unless --quiet.
+void addStatus(RenderOptions& options, bool quiet) {
+  if (quiet) return;
+  options.status = [](const std::string& line) { std::fprintf(stderr, "glint: %s\n", line.c_str()); };
+}
+
+// Errors that the scene's settings cause after loading (the radiosity backend's) name the scene file.
+template <class Fn>
+auto namingScene(const std::string& scenePath, Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const glint::Error& e) {
+    if (!e.file().empty() || e.where().empty()) throw;
+    throw glint::Error(scenePath.empty() ? "(default scene)" : scenePath, e.where(), e.message(), e.kind());
+  }
+}
+
+int cmdRadiosity(const std::string& scenePath, const std::string& out, int threads, bool quiet) {
+  Scene scene = loadScene(scenePath);
+  RenderOptions options;
+  options.threads = threads;
+  addStatus(options, quiet);
+  const RadiositySolution solution = namingScene(scenePath, [&] { return solveRadiosity(scene, options); });
+  writeRadiositySolution(solution, out);
+  return 0;
+}
 
 int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, const RenderFlags& flags) {
   const std::optional<Strip> strip = flags.tiled ? std::optional<Strip>(parseTile(flags.tile)) : std::nullopt;
@@ -103,7 +132,14 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
   options.threads = flags.threads;
   Progress progress(progressWanted(flags.quiet));
   options.progress = [&progress](double f) { progress.update(f); };
-  std::unique_ptr<Renderer> renderer = makeRenderer(scene, options);
+  // The solver's status lines, like the bar, only on a terminal.
+  options.status = [&progress](const std::string& line) { progress.message("glint: " + line); };
+  std::unique_ptr<Renderer> renderer = namingScene(scenePath, [&] {
+    if (flags.solution.empty()) return makeRenderer(scene, options);
+    if (!o.backend.empty() && scene.render.backend != Backend::Radiosity)
+      throw Error("", "", "--solution draws a radiosity solution: it goes with --backend radiosity or none, not --backend " + o.backend);
+    return makeRadiosityRenderer(scene, readRadiositySolution(flags.solution), options);
+  });
   if (isExrPath(out)) {
     Film film;
     if (strip) renderer->renderRows(film, rows.first, rows.second);
@@ -306,10 +342,21 @@ int main(int argc, char** argv) {
   render->add_option("--threads", renderFlags.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   auto* tileOption = render->add_option("--tile", renderFlags.tile,
                      "Render only strip I of N horizontal strips (1 <= I <= N <= height) into a strip file for glint merge");
-  render->add_flag("-q,--quiet", renderFlags.quiet, "No progress bar (warnings and errors are still printed)");
+  render->add_flag("-q,--quiet", renderFlags.quiet, "No progress bar or progress lines (warnings and errors are still printed)");
+  render->add_option("--solution", renderFlags.solution,
+                     "Draw this radiosity solution (from glint radiosity) with the scene's camera instead of solving");
   addBackendOption(render, overrides,
-                   "raster (the software rasterizer), gl (OpenGL 3.3 through EGL), trace (Whitted ray tracing) or path "
-                   "(path tracing); default: the scene's render.backend");
+                   "raster (the software rasterizer), gl (OpenGL 3.3 through EGL), trace (Whitted ray tracing), path "
+                   "(path tracing) or radiosity; default: the scene's render.backend");
+
+  std::string radiosityPath, radiosityOut;
+  int radiosityThreads = 0;
+  bool radiosityQuiet = false;
+  auto* radiosityCmd = app.add_subcommand("radiosity", "Solve a scene's radiosity (render.radiosity) and save the solution");
+  radiosityCmd->add_option("SCENE", radiosityPath, "Scene file (JSON)")->required();
+  radiosityCmd->add_option("-o,--output", radiosityOut, "Solution file: .json or .bin")->required();
+  radiosityCmd->add_option("--threads", radiosityThreads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  radiosityCmd->add_flag("-q,--quiet", radiosityQuiet, "No progress lines");
 
   std::string infoPath;
   auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");
@@ -374,6 +421,7 @@ int main(int argc, char** argv) {
   try {
     if (*render) return cmdRender(scenePath, out, overrides, renderFlags);
     if (*merge) return cmdMerge(mergeOut, mergeParts);
+    if (*radiosityCmd) return cmdRadiosity(radiosityPath, radiosityOut, radiosityThreads, radiosityQuiet);
     if (*info) return cmdInfo(infoPath);
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);

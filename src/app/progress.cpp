@@ -64,6 +64,13 @@ void Progress::update(double fraction) {
   reported_.store(true, std::memory_order_relaxed);
 }
 
+void Progress::message(const std::string& line) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::fprintf(out_, "\r%s\033[K\n", line.c_str());
+  std::fflush(out_);
+}
+
 void Progress::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!cv_.wait_for(lock, interval_, [this] { return done_; })) {

@@ -35,6 +35,9 @@ public:
   void stop();
   // The fraction done; thread-safe (renderers call it from their workers).
   void update(double fraction);
+  // A line of its own (the radiosity solver's status) above the bar, which is redrawn at its next
+  // tick; thread-safe. Disabled, it prints nothing.
+  void message(const std::string& line);
 
 private:
   void run();

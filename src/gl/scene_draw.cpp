@@ -68,6 +68,11 @@ void SceneDraw::build() {
   if (std::size_t(enabled) > kMaxGlLights)
     fail("the gl backend draws at most " + std::to_string(kMaxGlLights) + " enabled lights (its shaders are specialised per light); this scene has " +
          std::to_string(enabled) + ": use --backend raster");
+  // Unlit objects (vertex colours drawn as they are: the radiosity display) have no generated
+  // program yet.
+  for (const Object& o : scene_.objects)
+    if (!o.lighting)
+      fail("the gl backend does not draw unlit objects (vertex colours, as radiosity's display) yet: use render.radiosity.display \"raster\"");
   shaders_ = generateSceneShaders(scene_, Dialect::Glsl330);
 
   GLint maxBlock = 0, alignment = 1;

@@ -117,7 +117,7 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "raster", "gl", "trace", "path"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
@@ -150,6 +150,35 @@ public:
       allowKeys(t, p, {"samples", "max_depth"});
       if (t.contains("samples")) r.path.samples = integer(t["samples"], p + "/samples", 1, 1 << 20);
       if (t.contains("max_depth")) r.path.maxDepth = integer(t["max_depth"], p + "/max_depth", 1, 1024);
+    }
+    if (j.contains("radiosity")) radiosity(j["radiosity"], path + "/radiosity", r.radiosity);
+  }
+
+  void radiosity(const json& t, const std::string& p, RadiositySettings& r) const {
+    allowKeys(t, p, {"patch_size", "refine", "refine_levels", "form_factors", "samples", "hemicube_resolution", "solver",
+                     "tolerance", "max_iterations", "epsilon", "max_depth", "light_samples", "show_mesh", "display"});
+    if (t.contains("patch_size")) r.patchSize = positive(t["patch_size"], p + "/patch_size");
+    if (t.contains("refine")) {
+      r.refine = finiteFloat(t["refine"], p + "/refine");
+      if (!(r.refine >= 0.0f)) fail(p + "/refine", fmtNumber(r.refine) + " must be 0 (off) or positive");
+    }
+    if (t.contains("refine_levels")) r.refineLevels = integer(t["refine_levels"], p + "/refine_levels", 0, 8);
+    if (t.contains("form_factors")) r.formFactors = choice(t["form_factors"], p + "/form_factors", kFormFactorNames);
+    if (t.contains("samples")) r.samples = integer(t["samples"], p + "/samples", 1, 4096);
+    if (t.contains("hemicube_resolution"))
+      r.hemicubeResolution = integer(t["hemicube_resolution"], p + "/hemicube_resolution", 8, 4096);
+    if (t.contains("solver")) r.solver = choice(t["solver"], p + "/solver", kRadiositySolverNames);
+    if (t.contains("tolerance")) {
+      r.tolerance = positive(t["tolerance"], p + "/tolerance");
+      if (!(r.tolerance < 1.0f)) fail(p + "/tolerance", fmtNumber(r.tolerance) + " must be below 1 (a share of the emitted power)");
+    }
+    if (t.contains("max_iterations")) r.maxIterations = integer(t["max_iterations"], p + "/max_iterations", 1, 100000000);
+    if (t.contains("epsilon")) r.epsilon = positive(t["epsilon"], p + "/epsilon");
+    if (t.contains("max_depth")) r.maxDepth = integer(t["max_depth"], p + "/max_depth", 0, 12);
+    if (t.contains("light_samples")) r.lightSamples = integer(t["light_samples"], p + "/light_samples", 1, 4096);
+    if (t.contains("show_mesh")) r.showMesh = boolean(t["show_mesh"], p + "/show_mesh");
+    if (t.contains("display")) {
+      r.display = choice<Backend>(t["display"], p + "/display", {{"raster", Backend::Raster}, {"gl", Backend::Gl}});
     }
   }
 

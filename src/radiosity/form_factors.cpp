@@ -69,29 +69,6 @@ bool isExactSphere(const accel::AccelScene& accel, std::uint32_t object) {
   return object < accel.shapes().size() && accel.shapes()[object].isSphere;
 }
 
-// Whether the segment from `from` to `to` is free. The segment loses a relative 1e-4 at each end:
-// the offsets are a few ulps, below the rounding of t near either end, where the segment grazes
-// the planes of the elements beside either point. An element of a sphere lies on its tessellation,
-// inside the exact sphere that Embree intersects; a sphere is convex and cannot hide its own
-// front-facing points, so hits on the spheres the two elements belong to are passed through.
-bool unblocked(const accel::AccelScene& accel, const glm::vec3& from, const glm::vec3& to, std::uint32_t fromObject,
-               std::uint32_t toObject) {
-  accel::Ray ray;
-  ray.origin = from;
-  ray.direction = to - from;
-  ray.tnear = kSegmentEpsilon;
-  ray.tfar = 1.0f - kSegmentEpsilon;
-  const bool fromSphere = isExactSphere(accel, fromObject), toSphere = isExactSphere(accel, toObject);
-  if (!fromSphere && !toSphere) return !accel.occluded(ray);
-  for (int crossing = 0; crossing < 8; ++crossing) {  // at most two per sphere passed through
-    const accel::Hit hit = accel.intersect(ray);
-    if (!hit.found()) return true;
-    if (!((fromSphere && hit.object == fromObject) || (toSphere && hit.object == toObject))) return false;
-    ray.tnear = std::nextafter(hit.t, 2.0f);
-  }
-  return false;
-}
-
 // The estimate from x to j by `rule`, drawing from rng, shared by both entry points.
 double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, std::uint32_t receiverObject,
                      const Element& j, int samples, PointRule rule, trace::Rng& rng, std::vector<glm::vec2>& points,
@@ -109,7 +86,7 @@ double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const g
     if (cosX <= 0.0 || cosY <= 0.0) continue;  // behind either surface: no exchange
     const double weight = cosX * cosY / (std::numbers::pi * r2);
     sum += weight;
-    if (unblocked(accel, origin, accel::offsetRayOrigin(y, j.normal), receiverObject, j.object)) visible += weight;
+    if (segmentUnblocked(accel, origin, accel::offsetRayOrigin(y, j.normal), receiverObject, j.object)) visible += weight;
   }
   if (rule == PointRule::RayCast) return visible * j.area / double(samples);
   // x behind j sees none of it; otherwise the part of j in front of x, exactly.
@@ -123,7 +100,7 @@ double pointEstimate(const accel::AccelScene& accel, const glm::vec3& x, const g
   glm::dvec3 mean(0.0);
   for (const glm::dvec3& v : front) mean += v;
   mean /= double(front.size());
-  return unblocked(accel, origin, accel::offsetRayOrigin(glm::vec3(mean), j.normal), receiverObject, j.object) ? unoccluded
+  return segmentUnblocked(accel, origin, accel::offsetRayOrigin(glm::vec3(mean), j.normal), receiverObject, j.object) ? unoccluded
                                                                                                              : 0.0;
 }
 
@@ -134,6 +111,29 @@ void checkSamples(int samples) {
 }
 
 }  // namespace
+
+// Whether the segment from `from` to `to` is free. The segment loses a relative 1e-4 at each end:
+// the offsets are a few ulps, below the rounding of t near either end, where the segment grazes
+// the planes of the elements beside either point. An element of a sphere lies on its tessellation,
+// inside the exact sphere that Embree intersects; a sphere is convex and cannot hide its own
+// front-facing points, so hits on the spheres the two elements belong to are passed through.
+bool segmentUnblocked(const accel::AccelScene& accel, const glm::vec3& from, const glm::vec3& to, std::uint32_t fromObject,
+               std::uint32_t toObject) {
+  accel::Ray ray;
+  ray.origin = from;
+  ray.direction = to - from;
+  ray.tnear = kSegmentEpsilon;
+  ray.tfar = 1.0f - kSegmentEpsilon;
+  const bool fromSphere = isExactSphere(accel, fromObject), toSphere = isExactSphere(accel, toObject);
+  if (!fromSphere && !toSphere) return !accel.occluded(ray);
+  for (int crossing = 0; crossing < 8; ++crossing) {  // at most two per sphere passed through
+    const accel::Hit hit = accel.intersect(ray);
+    if (!hit.found()) return true;
+    if (!((fromSphere && hit.object == fromObject) || (toSphere && hit.object == toObject))) return false;
+    ray.tnear = std::nextafter(hit.t, 2.0f);
+  }
+  return false;
+}
 
 double pointToElementFormFactor(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, const Element& j,
                                 int samples, std::uint64_t seed, PointRule rule, std::uint32_t receiverObject) {

@@ -38,6 +38,13 @@ struct FormFactorOptions {
   bool reciprocal = true;
 };
 
+// Whether the segment from `from` to `to` (origins already moved off their surfaces) is free,
+// its ends shortened by a relative 1e-4. Hits on the exact spheres of fromObject and toObject are
+// passed through: an element of a sphere lies on its tessellation, inside the exact sphere, and a
+// convex sphere cannot hide its own front-facing points. kNoHit: the end is on no object.
+bool segmentUnblocked(const accel::AccelScene& accel, const glm::vec3& from, const glm::vec3& to, std::uint32_t fromObject,
+                      std::uint32_t toObject);
+
 // A point of element e from a point u of the unit square: uniform in area (a triangle by the square
 // root map, a quad as its two triangles, each given the share of u.x its area has).
 glm::vec3 sampleElement(const Element& e, glm::vec2 u);

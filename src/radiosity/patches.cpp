@@ -57,12 +57,11 @@ const Material& materialOf(const Object& object, std::uint32_t slot) {
   return object.material;
 }
 
+int splits(const std::array<glm::vec3, 3>& p, double patchSize);
+
 void meshTriangle(const std::array<std::uint32_t, 3>& vid, const std::array<glm::vec3, 3>& p, const Material& material,
                   std::uint32_t object, double patchSize, ObjectVertices& vertices, std::vector<Element>& out) {
-  const double longest = std::max({glm::distance(glm::dvec3(p[0]), glm::dvec3(p[1])),
-                                   glm::distance(glm::dvec3(p[1]), glm::dvec3(p[2])),
-                                   glm::distance(glm::dvec3(p[2]), glm::dvec3(p[0]))});
-  const int n = std::max(1, int(std::ceil(longest / patchSize)));
+  const int n = splits(p, patchSize);
   // Lattice point (i, j): barycentric weights ((n-i-j)/n, i/n, j/n) of p0, p1, p2.
   const int row = n + 1;
   std::vector<std::uint32_t> index(std::size_t(row * row), 0u);
@@ -111,27 +110,67 @@ void meshTriangle(const std::array<std::uint32_t, 3>& vid, const std::array<glm:
 
 }  // namespace
 
-PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize) {
+namespace {
+
+// The world-space triangles of object o (a sphere's tessellation under its transform).
+void objectTriangles(const accel::AccelScene& accel, std::size_t o, std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& indices,
+                     std::vector<std::uint32_t>& slots) {
+  const accel::AccelScene::Shape& shape = accel.shapes()[o];
+  const Object& object = accel.scene().objects[o];
+  positions.clear();
+  if (shape.isSphere) {
+    // The exact sphere has no triangles of its own: its tessellation, in world space.
+    const Mesh sphere = tessellate(*object.sphere);
+    for (const glm::vec3& p : sphere.positions) positions.push_back(glm::vec3(object.worldFromObject * glm::vec4(p, 1.0f)));
+    indices = sphere.indices;
+    slots.assign(sphere.triangleCount(), 0u);
+  } else {
+    positions = shape.mesh.positions;
+    indices = shape.mesh.indices;
+    slots = shape.mesh.materialSlot;
+  }
+}
+
+int splits(const std::array<glm::vec3, 3>& p, double patchSize) {
+  const double longest = std::max({glm::distance(glm::dvec3(p[0]), glm::dvec3(p[1])), glm::distance(glm::dvec3(p[1]), glm::dvec3(p[2])),
+                                   glm::distance(glm::dvec3(p[2]), glm::dvec3(p[0]))});
+  return std::max(1, int(std::min(1e6, std::ceil(longest / patchSize))));
+}
+
+void checkPatchSize(double patchSize) {
   if (!(patchSize > 0.0) || !std::isfinite(patchSize))
     throw Error("", "", "radiosity patch size must be a positive number, not " + std::to_string(patchSize));
+}
+
+}  // namespace
+
+std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize) {
+  checkPatchSize(patchSize);
+  std::uint64_t count = 0;
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices, slots;
+  for (std::size_t o = 0; o < accel.shapes().size(); ++o) {
+    objectTriangles(accel, o, positions, indices, slots);
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+      const std::array<glm::vec3, 3> p{positions[indices[t]], positions[indices[t + 1]], positions[indices[t + 2]]};
+      const glm::dvec3 cr = glm::cross(glm::dvec3(p[1]) - glm::dvec3(p[0]), glm::dvec3(p[2]) - glm::dvec3(p[0]));
+      if (!(glm::length(cr) > 0.0)) continue;
+      const std::uint64_t n = std::uint64_t(splits(p, patchSize));
+      count += n * n;
+    }
+  }
+  return count;
+}
+
+PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize) {
+  checkPatchSize(patchSize);
   PatchMesh out;
   const Scene& scene = accel.scene();
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices, slots;
   for (std::size_t o = 0; o < accel.shapes().size(); ++o) {
-    const accel::AccelScene::Shape& shape = accel.shapes()[o];
     const Object& object = scene.objects[o];
-    std::vector<glm::vec3> positions;
-    std::vector<std::uint32_t> indices, slots;
-    if (shape.isSphere) {
-      // The exact sphere has no triangles of its own: its tessellation, in world space.
-      const Mesh sphere = tessellate(*object.sphere);
-      for (const glm::vec3& p : sphere.positions) positions.push_back(glm::vec3(object.worldFromObject * glm::vec4(p, 1.0f)));
-      indices = sphere.indices;
-      slots.assign(sphere.triangleCount(), 0u);
-    } else {
-      positions = shape.mesh.positions;
-      indices = shape.mesh.indices;
-      slots = shape.mesh.materialSlot;
-    }
+    objectTriangles(accel, o, positions, indices, slots);
     ObjectVertices vertices{{}, out.positions};
     for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
       const std::array<std::uint32_t, 3> vid{indices[t], indices[t + 1], indices[t + 2]};

@@ -44,4 +44,7 @@ struct PatchMesh {
 // patchSize is not a positive finite number.
 PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize);
 
+// How many elements meshPatches would make, counted without making them (to refuse absurd sizes).
+std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize);
+
 }  // namespace glint::radiosity

@@ -46,6 +46,7 @@ Solution solveGaussSeidel(const std::vector<Element>& elements, const FormFactor
     }
     ++s.iterations;
     s.remainingFraction = changed / emitted;
+    if (options.progress) options.progress(s.iterations, s.remainingFraction);
     if (s.remainingFraction < options.tolerance) {
       s.converged = true;
       break;
@@ -98,6 +99,19 @@ Solution solveProgressive(const std::vector<Element>& elements, const FormFactor
     // Summed afresh, not updated incrementally, so rounding never drifts the stopping test.
     unshotPower = 0.0;
     for (std::size_t i = 0; i < n; ++i) unshotPower += elements[i].area * channelSum(unshot[i]);
+    if (options.progress) options.progress(s.iterations, unshotPower / emitted);
+  }
+  // The ambient correction for what is left unshot.
+  double area = 0.0;
+  glm::dvec3 unshotSum(0.0), rhoSum(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    area += elements[i].area;
+    unshotSum += elements[i].area * unshot[i];
+    rhoSum += elements[i].area * elements[i].reflectance;
+  }
+  if (area > 0.0) {
+    const glm::dvec3 rhoMean = rhoSum / area;
+    s.ambient = (unshotSum / area) / glm::max(glm::dvec3(1.0) - rhoMean, glm::dvec3(1e-6));
   }
   return s;
 }

@@ -6,6 +6,7 @@
 
 #include <glm/glm.hpp>
 
+#include <functional>
 #include <vector>
 
 namespace glint::radiosity {
@@ -16,6 +17,9 @@ struct SolverOptions {
   // tolerance times the emitted power Σ A_i E_i.
   double tolerance = 1e-4;
   int maxIterations = 100000;  // sweeps (Gauss-Seidel) or shots (progressive)
+  // Called after each sweep or shot with the iterations so far and the stopping quantity over the
+  // emitted power (for progress lines); may be empty.
+  std::function<void(int iterations, double remainingFraction)> progress;
 };
 
 struct Solution {
@@ -23,6 +27,11 @@ struct Solution {
   int iterations = 0;
   double remainingFraction = 0.0;  // the stopping quantity over the emitted power, when it stopped
   bool converged = false;
+  // Progressive only: the ambient term of Cohen et al. 1988 for the power not yet shot, the
+  // unshot exitance spread over the area and multiplied out by the mean interreflection
+  // 1 / (1 - ρ_mean). Showing B_i + ρ_i ambient approximates the converged picture before it
+  // converges; it is 0 once nothing is left to shoot.
+  glm::dvec3 ambient{0.0};
 };
 
 // Gauss-Seidel gathering: each sweep updates B_i in place from the latest B_j (Cohen and Greenberg

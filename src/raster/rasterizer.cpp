@@ -386,6 +386,12 @@ struct RasterRenderer::Impl {
         out[kPhongNormal + 2] = n.z;
         continue;
       }
+      if (!st.lit) {
+        // Unlit: the vertex's colour as it is, on both sides.
+        const glm::vec4 c = mesh.colors.size() == mesh.positions.size() ? mesh.colors[v] : st.object->material.diffuse;
+        for (int side = 0; side < (twoSide ? 2 : 1); ++side) std::memcpy(out + 4 * side, &c[0], 4 * sizeof(float));
+        continue;
+      }
       auto store = [&](const LitColor& c, float* dst) {
         // Unclamped sum of the separately clamped colours; the fragment clamps (§3.9 colour sum).
         dst[0] = c.primary.r + c.secondary.r;

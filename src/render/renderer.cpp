@@ -2,6 +2,7 @@
 #include <glint/renderer.h>
 
 #include <glint/error.h>
+#include <glint/radiosity.h>
 #include <glint/raster.h>
 #include <glint/trace.h>
 #ifdef GLINT_HAVE_GL
@@ -18,6 +19,7 @@ bool backendBuiltIn(Backend backend) {
     case Backend::Raster: return true;
     case Backend::Trace: return true;
     case Backend::Path: return true;
+    case Backend::Radiosity: return true;
     case Backend::Gl:
 #ifdef GLINT_HAVE_GL
       return true;
@@ -36,6 +38,7 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);
     case Backend::Path: return std::make_unique<PathRenderer>(scene, options);
+    case Backend::Radiosity: return makeRadiosityRenderer(scene, solveRadiosity(scene, options), options);
     case Backend::Gl:
 #ifdef GLINT_HAVE_GL
       // llvmpipe's rasterizer threads come from LP_NUM_THREADS, read when the display opens.
@@ -47,6 +50,16 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   }
   GLINT_CHECK(false);
   return nullptr;
+}
+
+std::unique_ptr<Renderer> makeRadiosityRenderer(const Scene& scene, RadiositySolution solution, const RenderOptions& options) {
+  const Backend display = scene.render.radiosity.display;
+  if (display != Backend::Raster && display != Backend::Gl)
+    throw Error("", "render/radiosity/display", std::string("radiosity solutions are drawn by raster or gl, not ") + nameOf(display));
+  RenderOptions displayOptions = options;
+  displayOptions.status = {};
+  std::unique_ptr<Renderer> drawer = makeRenderer(display, radiosityDisplayScene(scene, solution), displayOptions);
+  return std::make_unique<RadiosityRenderer>(scene, std::move(solution), std::move(drawer), options);
 }
 
 std::unique_ptr<Renderer> makeRenderer(const Scene& scene, const RenderOptions& options) {

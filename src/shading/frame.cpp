@@ -14,6 +14,8 @@ Frame makeFrame(const Scene& scene, const View& view) {
     of.object = &o;
     of.mesh = o.mesh.get();
     of.shading = o.shading ? *o.shading : scene.render.shading;
+    of.lit = o.lighting;
+    if (!of.lit && of.shading == Shading::Phong) of.shading = Shading::Gouraud;  // nothing to light per fragment
     of.eyeFromObject = f.eyeFromWorld * o.worldFromObject;
     of.clipFromObject = f.clipFromEye * of.eyeFromObject;
     of.normalFromObject = normalMatrix(of.eyeFromObject);

@@ -12,7 +12,8 @@ namespace glint {
 struct ObjectFrame {
   const Object* object = nullptr;
   const Mesh* mesh = nullptr;  // may be null or empty
-  Shading shading = Shading::Gouraud;
+  Shading shading = Shading::Gouraud;  // an unlit object's is Flat or Gouraud
+  bool lit = true;                     // Object::lighting
   glm::mat4 eyeFromObject{1.0f}, clipFromObject{1.0f};
   glm::mat3 normalFromObject{1.0f};
   // Lit with the mesh's own materials (one per Mesh::materials, chosen per vertex by

@@ -144,7 +144,7 @@ struct PathRenderer::Impl {
         camera(view),
         accel(scene),
         materials(readMaterials(scene)),
-        lights(scene, accel, materials, worldLights(scene, camera), tuning.lightSelection) {
+        lights(scene, accel, materials, worldLights(scene, camera.eyeFromWorld(), "path"), tuning.lightSelection) {
     scratch.resize(std::size_t(resolveThreadCount(options.threads)));
   }
 
@@ -177,35 +177,6 @@ struct PathRenderer::Impl {
     for (const std::string& w : warnings)
       if (said.insert(w).second) std::fprintf(stderr, "glint: warning: path: %s\n", w.c_str());
     return pm;
-  }
-
-  // The enabled lights in world space, resolved as the Whitted tracer resolves them: through
-  // the eye-space lighting state, back with worldFromEye.
-  static std::vector<trace::WorldLight> worldLights(const Scene& scene, const trace::CameraRays& camera) {
-    const LightingState lighting = makeLightingState(scene, camera.eyeFromWorld());
-    const glm::mat4& worldFromEye = camera.worldFromEye();
-    const glm::mat3 worldFromEye3(worldFromEye);
-    std::vector<trace::WorldLight> out;
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
-      const Light& light = scene.lights[i];
-      if (!light.enabled) continue;
-      const EyeLight& l = lighting.lights[k++];
-      trace::WorldLight w;
-      w.directional = l.directional;
-      w.position = l.directional ? glm::normalize(worldFromEye3 * l.position) : glm::vec3(worldFromEye * glm::vec4(l.position, 1.0f));
-      w.spot = l.spot;
-      w.spotDirection = glm::normalize(worldFromEye3 * l.spotDirection);
-      w.cosCutoff = l.cosCutoff;
-      w.spotExponent = l.spotExponent;
-      const glm::vec3 diffuse(light.diffuse);
-      if (diffuse.r < 0.0f || diffuse.g < 0.0f || diffuse.b < 0.0f)
-        std::fprintf(stderr, "glint: warning: path: light %zu has a negative diffuse colour; its negative channels are taken as 0\n", i);
-      w.intensity = glm::max(diffuse, glm::vec3(0.0f)) * light.intensity;
-      w.radius = light.radius;
-      out.push_back(w);
-    }
-    return out;
   }
 
   // The first hit along a primary ray that culling keeps (render.cull acts on primary rays only,

@@ -45,14 +45,6 @@ Cone coneTowards(const glm::dvec3& p, const glm::dvec3& c, double r) {
 
 }  // namespace
 
-float spotFactor(const WorldLight& light, const glm::vec3& toLight) {
-  if (!light.spot) return 1.0f;
-  const float cosAngle = glm::dot(-toLight, light.spotDirection);
-  if (!(cosAngle >= light.cosCutoff)) return 0.0f;
-  if (light.spotExponent == 0.0f) return 1.0f;  // x^0 = 1, also for x = 0 (as GL)
-  return cosAngle > 0.0f ? std::pow(cosAngle, light.spotExponent) : 0.0f;
-}
-
 PathLights::PathLights(const Scene& scene, const accel::AccelScene& accel, const PathMaterials& materials,
                        const std::vector<WorldLight>& lights, LightSelection selection) {
   std::vector<double> power;

@@ -5,6 +5,7 @@
 #pragma once
 #include "accel/accel_scene.h"
 #include "shading/bsdf.h"
+#include "shading/world_lights.h"
 
 #include <glint/scene.h>
 
@@ -35,19 +36,9 @@ struct PathMaterials {
   }
 };
 
-// A scene light in world space, read physically (docs/scene-format.md#path).
-struct WorldLight {
-  bool directional = false;
-  glm::vec3 position{0.0f};  // positional: the point; directional: the unit direction towards the light
-  glm::vec3 intensity{0.0f};  // radiant intensity (positional) or irradiance (directional): diffuse.rgb x intensity
-  bool spot = false;
-  glm::vec3 spotDirection{0.0f, 0.0f, -1.0f};  // unit, where the spot points
-  float cosCutoff = -1.0f, spotExponent = 0.0f;
-  float radius = 0.0f;  // > 0: a spherical emitter
-};
-
-// OpenGL's spot factor (OpenGL 2.1 §2.14.1, eq. 2.3) for unit L from the lit point towards the light.
-float spotFactor(const WorldLight& light, const glm::vec3& toLight);
+// The scene's lights in world space (shading/world_lights.h).
+using glint::WorldLight;
+using glint::spotFactor;
 
 enum class LightSelection { Power, Uniform };
 
