@@ -5,7 +5,8 @@
 //   tile stage       per tile, triangles in submission order: top-left fill rule, depth LESS,
 //                    keeping the nearest triangle per pixel; then each visible pixel is shaded
 //                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong)
-//                    straight into the film (linear floats) or the image (bytes, through the Encoder)
+//                    straight into the film (linear floats) or the image (bytes, through the Encoder);
+//                    renderItems() stops after visibility and returns each pixel's source triangle
 // Every stage's work items write disjoint outputs, so the image does not depend on the thread count.
 #include <glint/raster.h>
 
@@ -79,6 +80,7 @@ struct Tri {
   std::uint32_t flatEncoded;  // and that colour encoded for 8-bit output (RGBA8)
   std::uint16_t object;
   std::uint16_t material;  // index into the object's materials (its provoking vertex's)
+  std::uint32_t source;    // the global input triangle it was clipped from (renderItems' id)
   bool back;
   bool small;  // extents under kSmallExtent pixels: 32-bit edge evaluation is exact
 };
@@ -357,6 +359,7 @@ struct RasterRenderer::Impl {
     }
     for (Chunk& c : chunks) c.maxBinEntries = kMaxBinEntries / chunks.size();
     GLINT_CHECK(objects.size() < 65536);
+    GLINT_CHECK(totalTriangles < RasterRenderer::kNoItem);  // every source index fits Tri::source
     scratch.resize(std::size_t(threads));
   }
 
@@ -400,7 +403,7 @@ struct RasterRenderer::Impl {
   }
 
   // Viewport transform and snapping of one clipped triangle; appends its set-up to the chunk.
-  void setupTriangle(Chunk& chunk, const ObjectState& st, const ClipVertex* v0, const ClipVertex* v1,
+  void setupTriangle(Chunk& chunk, const ObjectState& st, std::size_t source, const ClipVertex* v0, const ClipVertex* v1,
                      const ClipVertex* v2, const float* flatFront, const float* flatBack, std::uint16_t material) {
     const ClipVertex* vs[3] = {v0, v1, v2};
     std::int64_t X[3], Y[3];
@@ -483,6 +486,7 @@ struct RasterRenderer::Impl {
     t.back = back;
     t.object = std::uint16_t(&st - objects.data());
     t.material = material;
+    t.source = std::uint32_t(source);
     if (st.shading == Shading::Flat) {
       const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
       std::memcpy(t.flat, c, sizeof t.flat);
@@ -529,13 +533,13 @@ struct RasterRenderer::Impl {
         std::memcpy(in[k].var, &st.var[std::size_t(idx[k]) * std::size_t(nvar)], sizeof(float) * std::size_t(nvar));
       }
       if ((c0 | c1 | c2) == 0) {
-        setupTriangle(chunk, st, &in[0], &in[1], &in[2], flatFront, flatBack, material);
+        setupTriangle(chunk, st, g, &in[0], &in[1], &in[2], flatFront, flatBack, material);
         continue;
       }
       ClipVertex poly[kMaxClipVertices];
       int n = clipPolygon(in, nvar, c0 | c1 | c2, poly);
       for (int k = 1; k + 1 < n; ++k)
-        setupTriangle(chunk, st, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack, material);
+        setupTriangle(chunk, st, g, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack, material);
     }
   }
 
@@ -554,27 +558,39 @@ struct RasterRenderer::Impl {
     }
   }
 
-  // One tile: visibility, then each visible pixel shaded once into `rows(y)`, the destination row
-  // for image row y, starting at the tile's first column.
-  template <class Writer, class Rows>
-  void shadeTile(int tile, Scratch& s, const Writer& w, Rows rows) {
-    const int tx = tile % tilesX, ty = tile / tilesX;
-    const int x0 = tx * kTileSize, y0 = ty * kTileSize;
-    const int x1 = std::min(width, x0 + kTileSize), y1 = std::min(height, y0 + kTileSize);
+  // A tile's pixel rectangle [x0, x1) x [y0, y1).
+  struct TileRect {
+    int x0, y0, x1, y1;
+  };
+  TileRect tileRect(int tile) const {
+    const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+    return {x0, y0, std::min(width, x0 + kTileSize), std::min(height, y0 + kTileSize)};
+  }
+
+  // Visibility of one tile into s.depth and s.id: the nearest triangle's chunk tag per pixel,
+  // depth test LESS, in submission order.
+  void visibility(int tile, const TileRect& r, Scratch& s) const {
     std::fill(s.depth.begin(), s.depth.end(), 1.0f);
     std::fill(s.id.begin(), s.id.end(), kNoTriangle);
-
-    // Visibility: nearest triangle per pixel, depth test LESS, in submission order.
     for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
       const Chunk& chunk = chunks[ci];
       for (std::uint32_t local : chunk.bins[std::size_t(tile)]) {
         const Tri& t = chunk.tris[local];
-        const int bx0 = std::max(t.minX, x0), bx1 = std::min(t.maxX, x1 - 1);
-        const int by0 = std::max(t.minY, y0), by1 = std::min(t.maxY, y1 - 1);
+        const int bx0 = std::max(t.minX, r.x0), bx1 = std::min(t.maxX, r.x1 - 1);
+        const int by0 = std::max(t.minY, r.y0), by1 = std::min(t.maxY, r.y1 - 1);
         const std::uint32_t tag = (std::uint32_t(ci) << kChunkTagShift) | local;
-        (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, x0, y0, s.depth.data(), s.id.data(), tag);
+        (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
       }
     }
+  }
+
+  // One tile: visibility, then each visible pixel shaded once into `rows(y)`, the destination row
+  // for image row y, starting at the tile's first column.
+  template <class Writer, class Rows>
+  void shadeTile(int tile, Scratch& s, const Writer& w, Rows rows) {
+    const TileRect r = tileRect(tile);
+    const int x0 = r.x0, y0 = r.y0, x1 = r.x1, y1 = r.y1;
+    visibility(tile, r, s);
 
     // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
     const glm::vec4& bg = scene.image.background;
@@ -611,18 +627,28 @@ struct RasterRenderer::Impl {
     }
   }
 
+  // The vertex and primitive stages: every chunk's triangles set up and binned.
+  void geometryStages() {
+    parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
+    parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
+  }
+
+  Scratch& scratchFor(int thread) {
+    Scratch& s = scratch[std::size_t(thread)];
+    if (s.depth.empty()) {
+      s.depth.resize(kTileSize * kTileSize);
+      s.id.resize(kTileSize * kTileSize);
+    }
+    return s;
+  }
+
   // Runs the stages; each tile is written through `w` into `rows`.
   template <class Writer, class Rows>
   void run(const Writer& w, Rows rows) {
-    parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
-    parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
+    geometryStages();
     tilesDone = 0;
     parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
-      Scratch& s = scratch[std::size_t(thread)];
-      if (s.depth.empty()) {
-        s.depth.resize(kTileSize * kTileSize);
-        s.id.resize(kTileSize * kTileSize);
-      }
+      Scratch& s = scratchFor(thread);
       const int x0 = (tile % tilesX) * kTileSize;
       shadeTile(tile, s, w, [&](int y) { return rows(x0, y); });
       if (progress) progress(double(tilesDone.fetch_add(1) + 1) / double(tilesX * tilesY));
@@ -640,6 +666,25 @@ struct RasterRenderer::Impl {
       out = Image(width, height);
     run(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
   }
+
+  // The stages up to visibility, then each pixel's tag mapped to its triangle's source index.
+  void renderItems(std::vector<std::uint32_t>& items) {
+    items.assign(std::size_t(width) * std::size_t(height), RasterRenderer::kNoItem);
+    geometryStages();
+    parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
+      Scratch& s = scratchFor(thread);
+      const TileRect r = tileRect(tile);
+      visibility(tile, r, s);
+      for (int y = r.y0; y < r.y1; ++y) {
+        const std::uint32_t* idRow = &s.id[std::size_t(y - r.y0) * kTileSize];
+        std::uint32_t* out = &items[std::size_t(y) * std::size_t(width)];
+        for (int x = r.x0; x < r.x1; ++x) {
+          const std::uint32_t tag = idRow[x - r.x0];
+          if (tag != kNoTriangle) out[x] = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask].source;
+        }
+      }
+    });
+  }
 };
 
 RasterRenderer::RasterRenderer(const Scene& scene, const RasterOptions& options)
@@ -649,6 +694,7 @@ RasterRenderer::RasterRenderer(const Scene& scene, const View& view, const Raste
 RasterRenderer::~RasterRenderer() = default;
 void RasterRenderer::render(Film& film) { impl_->render(film); }
 void RasterRenderer::render(Image& out) { impl_->render(out); }
+void RasterRenderer::renderItems(std::vector<std::uint32_t>& items) { impl_->renderItems(items); }
 std::string RasterRenderer::description() const { return "backend=raster threads=" + std::to_string(impl_->threads); }
 
 Image rasterize(const Scene& scene, const RasterOptions& options) {
