@@ -183,17 +183,20 @@ FormFactorMatrix computeFormFactors(const accel::AccelScene& accel, const std::v
       f.values[i * f.size + j] =
           elementFormFactor(accel, elements[i], elements[j], std::uint32_t(i), std::uint32_t(j), options);
   });
-  if (options.reciprocal)
-    for (std::size_t i = 0; i < f.size; ++i)
-      for (std::size_t j = i + 1; j < f.size; ++j) {
-        const double ai = elements[i].area, aj = elements[j].area;
-        if (!(ai > 0.0) || !(aj > 0.0)) continue;
-        // Reciprocity, A_i F_ij = A_j F_ji: both estimates of the one exchange, averaged.
-        const double exchange = 0.5 * (ai * f.values[i * f.size + j] + aj * f.values[j * f.size + i]);
-        f.values[i * f.size + j] = exchange / ai;
-        f.values[j * f.size + i] = exchange / aj;
-      }
+  if (options.reciprocal) makeReciprocal(f, elements);
   return f;
+}
+
+void makeReciprocal(FormFactorMatrix& f, const std::vector<Element>& elements) {
+  for (std::size_t i = 0; i < f.size; ++i)
+    for (std::size_t j = i + 1; j < f.size; ++j) {
+      const double ai = elements[i].area, aj = elements[j].area;
+      if (!(ai > 0.0) || !(aj > 0.0)) continue;
+      // Reciprocity, A_i F_ij = A_j F_ji: both estimates of the one exchange, averaged.
+      const double exchange = 0.5 * (ai * f.values[i * f.size + j] + aj * f.values[j * f.size + i]);
+      f.values[i * f.size + j] = exchange / ai;
+      f.values[j * f.size + i] = exchange / aj;
+    }
 }
 
 }  // namespace glint::radiosity

@@ -67,4 +67,8 @@ struct FormFactorMatrix {
 FormFactorMatrix computeFormFactors(const accel::AccelScene& accel, const std::vector<Element>& elements,
                                     const FormFactorOptions& options, int threads);
 
+// Replaces A_i F_ij and A_j F_ji by their mean for every pair of elements with positive areas, so
+// that the matrix obeys reciprocity exactly (the `reciprocal` option of both estimators).
+void makeReciprocal(FormFactorMatrix& f, const std::vector<Element>& elements);
+
 }  // namespace glint::radiosity

@@ -23,41 +23,16 @@ using testing::polygonObject;
 using testing::quadObject;
 using testing::regularPolygon;
 using testing::surfaceFormFactor;
+using testing::coaxialDiscs;
+using testing::cornerRectangle;
+using testing::discPair;
+using testing::Pair;
+using testing::parallelPair;
+using testing::parallelRectangles;
+using testing::perpendicularPair;
+using testing::perpendicularRectangles;
 
 constexpr double kPi = std::numbers::pi;
-
-// Differential area to a parallel a × b rectangle at height c, the point under a corner
-// (Howell's catalogue, configuration B-3).
-double cornerRectangle(double a, double b, double c) {
-  const double x = a / c, y = b / c;
-  return (x / std::sqrt(1 + x * x) * std::atan(y / std::sqrt(1 + x * x)) +
-          y / std::sqrt(1 + y * y) * std::atan(x / std::sqrt(1 + y * y))) /
-         (2 * kPi);
-}
-
-// The parallel, opposed rectangles of form-factors.md.
-double parallelRectangles(double a, double b, double c) {
-  const double x = a / c, y = b / c;
-  return 2 / (kPi * x * y) *
-         (std::log(std::sqrt((1 + x * x) * (1 + y * y) / (1 + x * x + y * y))) +
-          x * std::sqrt(1 + y * y) * std::atan(x / std::sqrt(1 + y * y)) +
-          y * std::sqrt(1 + x * x) * std::atan(y / std::sqrt(1 + x * x)) - x * std::atan(x) - y * std::atan(y));
-}
-
-// The perpendicular rectangles sharing an edge of form-factors.md.
-double perpendicularRectangles(double l, double w1, double w2) {
-  const double w = w1 / l, h = w2 / l, s = h * h + w * w;
-  const double logTerm = std::log((1 + w * w) * (1 + h * h) / (1 + s) *
-                                  std::pow(w * w * (1 + s) / ((1 + w * w) * s), w * w) *
-                                  std::pow(h * h * (1 + s) / ((1 + h * h) * s), h * h));
-  return (w * std::atan(1 / w) + h * std::atan(1 / h) - std::sqrt(s) * std::atan(1 / std::sqrt(s)) + 0.25 * logTerm) /
-         (kPi * w);
-}
-
-double coaxialDiscs(double r1, double r2, double h) {
-  const double R1 = r1 / h, R2 = r2 / h, x = 1 + (1 + R2 * R2) / (R1 * R1);
-  return 0.5 * (x - std::sqrt(x * x - 4 * (R2 / R1) * (R2 / R1)));
-}
 
 // (1/A) ∫ F(p → polygon) dA over the parallelogram p0 + s e1 + t e2 (normal along e1 × e2), by
 // the midpoint rule on an n × n grid.
@@ -149,37 +124,6 @@ TEST(FormFactorExact, PerpendicularRectanglesSharingAnEdge) {
 }
 
 // ---- The ray-traced estimator, through meshing and Embree ----
-
-struct Pair {
-  Scene scene;
-  double exact = 0.0;
-  const char* name = "";
-};
-
-Pair parallelPair(double a, double b, double c) {
-  Pair p;
-  p.scene.objects.push_back(quadObject({0, 0, 0}, {a, 0, 0}, {0, b, 0}));            // facing +z
-  p.scene.objects.push_back(quadObject({0, 0, float(c)}, {0, b, 0}, {a, 0, 0}));     // facing -z
-  p.exact = parallelRectangles(a, b, c);
-  return p;
-}
-
-Pair perpendicularPair(double l, double w1, double w2) {
-  Pair p;
-  p.scene.objects.push_back(quadObject({0, 0, 0}, {l, 0, 0}, {0, w1, 0}));   // z = 0, facing +z
-  p.scene.objects.push_back(quadObject({0, 0, 0}, {0, 0, w2}, {l, 0, 0}));   // y = 0, facing +y
-  p.exact = perpendicularRectangles(l, w1, w2);
-  return p;
-}
-
-Pair discPair() {
-  Pair p;
-  p.scene.objects.push_back(polygonObject({0, 0, 0}, 1.0, 64, true));
-  p.scene.objects.push_back(polygonObject({0, 0, 1}, 0.5, 64, false));
-  // The discs' closed form: the 64-gons' area deficit (0.16%) is far inside the tolerance.
-  p.exact = coaxialDiscs(1, 0.5, 1);
-  return p;
-}
 
 double rayEstimate(const Pair& pair, double patchSize, radiosity::FormFactorOptions options) {
   const accel::AccelScene accel(pair.scene);
