@@ -112,7 +112,7 @@ void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<do
   // Near: well inside the element's own size, so nothing a neighbour shows is clipped away, yet
   // not so small that the float depth buffer loses the scene's far end. Far: past every corner of
   // the scene's bounds.
-  const glm::dvec3 lo = context.boundsMin(), hi = context.boundsMax();
+  const glm::dvec3 lo = context.boundsMin_, hi = context.boundsMax_;
   double reach = 0.0;
   for (int c = 0; c < 8; ++c) {
     const glm::dvec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
@@ -128,7 +128,7 @@ void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<do
   for (std::size_t j = 0; j < elements.size(); ++j)
     front[j] = j != i && glm::dot(glm::dvec3(elements[j].normal), eye - glm::dvec3(elements[j].centroid)) > 0.0;
 
-  const std::vector<std::uint32_t>& triangleElement = context.triangleElement();
+  const std::vector<std::uint32_t>& triangleElement = context.triangleElement_;
   std::vector<std::uint32_t> items;
   // Each face: a 90° square view from the eye. A side face is drawn whole, its upper half (the
   // image rows above its horizon, up being the normal) read back; the rasterizer's views are
@@ -144,7 +144,7 @@ void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<do
     view.camera.aspect = 1.0f;
     view.camera.near = float(near);
     view.camera.far = float(far);
-    RasterRenderer renderer(context.itemScene(), view, RasterOptions{1, {}});
+    RasterRenderer renderer(context.scene_, view, RasterOptions{1, {}});
     renderer.renderItems(items);
     for (std::size_t p = 0; p < std::size_t(rows) * std::size_t(n); ++p) {
       if (items[p] == RasterRenderer::kNoItem) continue;

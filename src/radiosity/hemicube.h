@@ -21,7 +21,7 @@ struct HemicubeOptions {
 };
 
 // What every row shares, built once: the elements as one mesh (element k's triangles are items of
-// element k), the delta form factors of the faces, and the far plane's reach. Read-only after
+// element k), the delta form factors of the faces, and the bounds that place the far plane. Read-only after
 // construction, so any number of threads may compute rows from it at once. Throws glint::Error when
 // the resolution is not an even number from 2 to 8192.
 class HemicubeContext {
@@ -37,20 +37,14 @@ public:
   const std::vector<double>& sideWeights() const { return side_; }
   double sumOfWeights() const;
 
-  // Internal to hemicube.cpp: the scene drawn into the item buffer, the element of each of its
-  // triangles, and the scene's bounds.
-  const Scene& itemScene() const { return scene_; }
-  const std::vector<std::uint32_t>& triangleElement() const { return triangleElement_; }
-  glm::dvec3 boundsMin() const { return boundsMin_; }
-  glm::dvec3 boundsMax() const { return boundsMax_; }
-
 private:
+  friend void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<double>& row);
   const std::vector<Element>* elements_;
   int resolution_;
   std::vector<double> top_, side_;
-  Scene scene_;
-  std::vector<std::uint32_t> triangleElement_;
-  glm::dvec3 boundsMin_, boundsMax_;
+  Scene scene_;                                 // the elements as one mesh: what the item buffer draws
+  std::vector<std::uint32_t> triangleElement_;  // the element of each of its triangles
+  glm::dvec3 boundsMin_, boundsMax_;            // the scene's and the elements' bounds
 };
 
 // Row i of the form factor matrix, F_ij for every j, from element i's centroid; row is resized to

@@ -136,6 +136,23 @@ TEST(HemicubePointLike, SmallPatchAgainstLambert) {
   }
 }
 
+TEST(HemicubePointLike, QuadElementsAreTwoTrianglesOfOneElement) {
+  // Elements made directly as quads (not by meshPatches), outside the (empty) scene's bounds.
+  Scene empty;
+  const accel::AccelScene accel(empty);
+  radiosity::PatchMesh mesh;
+  mesh.elements.push_back(radiosity::makeElement({{-0.005f, -0.005f, 0}, {0.005f, -0.005f, 0}, {0.005f, 0.005f, 0}, {-0.005f, 0.005f, 0}}));
+  mesh.elements.push_back(radiosity::makeElement({{-3, -1, 2}, {-3, 3, 2}, {1, 3, 2}, {1, -1, 2}}));  // facing down
+  ASSERT_EQ(mesh.elements[1].vertexCount, 4);
+  const HemicubeContext context(accel, mesh, {512, false});
+  std::vector<double> row;
+  radiosity::hemicubeRow(context, 0, row);
+  const double exact = pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, {{-3, -1, 2}, {-3, 3, 2}, {1, 3, 2}, {1, -1, 2}});
+  std::printf("quad elements, 512: %.6f vs %.6f\n", row[1], exact);
+  EXPECT_EQ(row[0], 0.0);
+  EXPECT_NEAR(row[1] / exact, 1.0, 1e-3);
+}
+
 TEST(HemicubeResolution, ErrorShrinks) {
   // The hemicube's own error (against the centroid rule) and the total (against the closed form)
   // at 32, 128 and 512 pixels.
