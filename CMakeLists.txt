@@ -145,6 +145,7 @@ add_library(glint_radiosity STATIC
   src/radiosity/direct_light.cpp
   src/radiosity/display.cpp
   src/radiosity/form_factors.cpp
+  src/radiosity/hemicube.cpp
   src/radiosity/patches.cpp
   src/radiosity/radiosity.cpp
   src/radiosity/radiosity_renderer.cpp
