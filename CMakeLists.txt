@@ -139,6 +139,7 @@ target_link_libraries(glint_trace PUBLIC glint_lib PRIVATE embree)
 # Radiosity over the Embree scene (src/radiosity/): patches, form factors, solvers.
 add_library(glint_radiosity STATIC
   src/radiosity/form_factors.cpp
+  src/radiosity/hierarchical.cpp
   src/radiosity/patches.cpp
   src/radiosity/solver.cpp)
 target_include_directories(glint_radiosity PUBLIC include PRIVATE src)

@@ -135,6 +135,13 @@ void checkSamples(int samples) {
 
 }  // namespace
 
+double unoccludedFormFactor(const glm::vec3& x, const glm::vec3& n, const Element& j) {
+  if (glm::dot(glm::dvec3(j.normal), glm::dvec3(x) - glm::dvec3(j.centroid)) <= 0.0) return 0.0;
+  const std::vector<glm::dvec3> front = clipToHemisphere(glm::dvec3(x), glm::dvec3(n), j);
+  if (front.size() < 3) return 0.0;
+  return pointToPolygonFormFactor(glm::dvec3(x), glm::dvec3(n), front);
+}
+
 double pointToElementFormFactor(const accel::AccelScene& accel, const glm::vec3& x, const glm::vec3& n, const Element& j,
                                 int samples, std::uint64_t seed, PointRule rule, std::uint32_t receiverObject) {
   checkSamples(samples);

@@ -38,6 +38,11 @@ struct FormFactorOptions {
   bool reciprocal = true;
 };
 
+// Lambert's exact unoccluded form factor from a point x with unit normal n to the part of element j
+// in front of x's plane; 0 when x is on or behind j's plane. Cheap (no rays): the estimate that
+// hierarchical refinement judges links by.
+double unoccludedFormFactor(const glm::vec3& x, const glm::vec3& n, const Element& j);
+
 // A point of element e from a point u of the unit square: uniform in area (a triangle by the square
 // root map, a quad as its two triangles, each given the share of u.x its area has).
 glm::vec3 sampleElement(const Element& e, glm::vec2 u);

@@ -1,0 +1,88 @@
+// Google Benchmark for radiosity on the Cornell box (scenes/cornell-box.json, millimetres): the
+// hierarchical solver (Hanrahan, Salzman and Aupperle 1991) at growing leaf counts, against the
+// dense matrix (computeFormFactors, then Gauss-Seidel or progressive shooting) at ~250, ~1k and
+// ~4k elements. Both estimate each form factor from 16 ray samples (4 receiver x 4 source points).
+// The dense matrix needs n² doubles and n² estimates: 10k elements would be 800 MB and 100M
+// estimates, 100k elements 80 GB; it is not run there. The hierarchical solver's links grow about
+// linearly with its leaves instead.
+// Run: build/bench/glint_bench --benchmark_filter=Radiosity
+#include <glint/io.h>
+
+#include "accel/accel_scene.h"
+#include "radiosity/form_factors.h"
+#include "radiosity/hierarchical.h"
+#include "radiosity/patches.h"
+#include "radiosity/solver.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace glint {
+namespace {
+
+Scene cornellBox() {
+  return loadScene(std::filesystem::path(GLINT_SOURCE_DIR) / "scenes" / "cornell-box.json");
+}
+
+// Patches of at most `patchSize` mm, refined to epsilon = 10^(-range(1) / 2), at most 6 levels.
+void BM_RadiosityHierarchical(benchmark::State& state) {
+  const Scene scene = cornellBox();
+  const accel::AccelScene accel(scene);
+  const radiosity::PatchMesh patches = radiosity::meshPatches(accel, double(state.range(0)));
+  radiosity::HierarchicalOptions options;
+  options.epsilon = std::pow(10.0, -double(state.range(1)) / 2.0);
+  options.maxDepth = 6;
+  radiosity::HierarchicalSolution s;
+  for (auto _ : state) {
+    s = radiosity::solveHierarchical(accel, patches, options);
+    benchmark::DoNotOptimize(s.radiosity.data());
+  }
+  state.counters["roots"] = double(patches.elements.size());
+  state.counters["leaves"] = double(s.leaves.elements.size());
+  state.counters["nodes"] = double(s.elements);
+  state.counters["links"] = double(s.links);
+  state.counters["iterations"] = double(s.iterations);
+}
+BENCHMARK(BM_RadiosityHierarchical)
+    ->Args({200, 4})
+    ->Args({200, 5})
+    ->Args({200, 6})
+    ->Args({200, 7})
+    ->Args({200, 8})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+radiosity::FormFactorOptions denseOptions() {
+  radiosity::FormFactorOptions o;
+  o.receiverSamples = 4;
+  o.sourceSamples = 4;
+  return o;
+}
+
+// The dense matrix of patches of at most `range(0)` mm, then `solve`; elements as a counter.
+template <class Solve>
+void denseBench(benchmark::State& state, Solve solve) {
+  const Scene scene = cornellBox();
+  const accel::AccelScene accel(scene);
+  const radiosity::PatchMesh patches = radiosity::meshPatches(accel, double(state.range(0)));
+  radiosity::Solution s;
+  for (auto _ : state) {
+    const radiosity::FormFactorMatrix f = radiosity::computeFormFactors(accel, patches.elements, denseOptions(), 0);
+    s = solve(patches.elements, f, radiosity::SolverOptions{1e-4, 100000});
+    benchmark::DoNotOptimize(s.radiosity.data());
+  }
+  state.counters["elements"] = double(patches.elements.size());
+  state.counters["iterations"] = double(s.iterations);
+}
+
+void BM_RadiosityGaussSeidel(benchmark::State& state) { denseBench(state, radiosity::solveGaussSeidel); }
+void BM_RadiosityProgressive(benchmark::State& state) { denseBench(state, radiosity::solveProgressive); }
+// Patch sizes (mm) giving about 250, 1k and 4k elements.
+BENCHMARK(BM_RadiosityGaussSeidel)->Arg(140)->Arg(70)->Arg(35)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_RadiosityProgressive)->Arg(140)->Arg(70)->Arg(35)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+}  // namespace glint
