@@ -80,9 +80,9 @@ void denseBench(benchmark::State& state, Solve solve) {
 
 void BM_RadiosityGaussSeidel(benchmark::State& state) { denseBench(state, radiosity::solveGaussSeidel); }
 void BM_RadiosityProgressive(benchmark::State& state) { denseBench(state, radiosity::solveProgressive); }
-// Patch sizes (mm) giving about 250, 1k and 4k elements.
-BENCHMARK(BM_RadiosityGaussSeidel)->Arg(140)->Arg(70)->Arg(35)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_RadiosityProgressive)->Arg(140)->Arg(70)->Arg(35)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+// Patch sizes (mm) giving 242, about 1k and about 4k elements (140 mm: 488, 70 mm: 1938).
+BENCHMARK(BM_RadiosityGaussSeidel)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_RadiosityProgressive)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace glint
