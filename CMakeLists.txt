@@ -146,6 +146,7 @@ add_library(glint_radiosity STATIC
   src/radiosity/display.cpp
   src/radiosity/form_factors.cpp
   src/radiosity/hemicube.cpp
+  src/radiosity/hierarchical.cpp
   src/radiosity/patches.cpp
   src/radiosity/radiosity.cpp
   src/radiosity/radiosity_renderer.cpp

@@ -167,6 +167,8 @@ public:
     if (t.contains("samples")) r.samples = integer(t["samples"], p + "/samples", 1, 4096);
     if (t.contains("hemicube_resolution"))
       r.hemicubeResolution = integer(t["hemicube_resolution"], p + "/hemicube_resolution", 8, 4096);
+    if (r.hemicubeResolution % 2 != 0)
+      fail(p + "/hemicube_resolution", std::to_string(r.hemicubeResolution) + " must be even (the side faces are half as high)");
     if (t.contains("solver")) r.solver = choice(t["solver"], p + "/solver", kRadiositySolverNames);
     if (t.contains("tolerance")) {
       r.tolerance = positive(t["tolerance"], p + "/tolerance");

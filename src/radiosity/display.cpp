@@ -65,14 +65,15 @@ private:
 RadiositySolution displaySolution(const PatchMesh& mesh, const std::vector<glm::dvec3>& radiosity) {
   if (radiosity.size() != mesh.elements.size()) throw Error("", "", "radiosity: one radiosity per element is needed");
   const std::size_t nv = mesh.positions.size(), ne = mesh.elements.size();
-  // Each vertex's object and mean element normal; the finest and longest element edges.
-  std::vector<glm::dvec3> normalSum(nv, glm::dvec3(0.0));
+  // The elements with each vertex as a corner; the finest and longest element edges.
+  std::vector<std::vector<std::uint32_t>> corners(nv);
   std::vector<std::uint32_t> vertexObject(nv, 0xFFFFFFFFu);
   double shortest = INFINITY, longest = 0.0;
-  for (const Element& e : mesh.elements) {
+  for (std::size_t i = 0; i < ne; ++i) {
+    const Element& e = mesh.elements[i];
     for (int k = 0; k < e.vertexCount; ++k) {
       const std::uint32_t v = e.vertexIndex[std::size_t(k)];
-      normalSum[v] += e.area * glm::dvec3(e.normal);
+      corners[v].push_back(std::uint32_t(i));
       vertexObject[v] = e.object;
       const double len = glm::length(glm::dvec3(e.vertices[std::size_t((k + 1) % e.vertexCount)]) - glm::dvec3(e.vertices[std::size_t(k)]));
       if (len > 0.0) shortest = std::min(shortest, len), longest = std::max(longest, len);
@@ -81,6 +82,9 @@ RadiositySolution displaySolution(const PatchMesh& mesh, const std::vector<glm::
   RadiositySolution out;
   out.elements = std::uint32_t(ne);
   if (ne == 0) return out;
+  const auto alike = [&](std::uint32_t a, std::uint32_t b) {
+    return glm::dot(glm::dvec3(mesh.elements[a].normal), glm::dvec3(mesh.elements[b].normal)) >= kCosCrease;
+  };
   // Cells finer than the shortest edge would only cost memory; a sliver's edge does not need them.
   const double finest = std::max(shortest, longest * std::ldexp(1.0, -20));
   int levels = 1;
@@ -89,18 +93,15 @@ RadiositySolution displaySolution(const PatchMesh& mesh, const std::vector<glm::
   for (std::uint32_t v = 0; v < nv; ++v)
     if (vertexObject[v] != 0xFFFFFFFFu) grid.insert(vertexObject[v], v);
 
-  // T-vertices per element edge, in order along the edge.
+  // T-vertices per element edge, in order along the edge: a vertex of the same object on the
+  // edge, corner of an element on the same side of any crease.
   std::vector<std::vector<std::uint32_t>> edgePoints(ne * 4);
-  std::vector<glm::dvec3> sum(nv, glm::dvec3(0.0));
-  std::vector<double> weight(nv, 0.0);
+  std::vector<std::vector<std::uint32_t>> touches = corners;  // corners, then the elements with v on an edge
   std::vector<std::pair<double, std::uint32_t>> found;
   for (std::size_t i = 0; i < ne; ++i) {
     const Element& e = mesh.elements[i];
-    const glm::dvec3 b = radiosity[i] / std::numbers::pi;
     for (int k = 0; k < e.vertexCount; ++k) {
       const std::uint32_t v0 = e.vertexIndex[std::size_t(k)], v1 = e.vertexIndex[std::size_t((k + 1) % e.vertexCount)];
-      sum[v0] += e.area * b;
-      weight[v0] += e.area;
       const glm::dvec3 a(mesh.positions[v0]), c(mesh.positions[v1]);
       const glm::dvec3 d = c - a;
       const double len2 = glm::dot(d, d);
@@ -113,8 +114,7 @@ RadiositySolution displaySolution(const PatchMesh& mesh, const std::vector<glm::
         if (!(t > 1e-6 && t < 1.0 - 1e-6)) return;
         const glm::dvec3 off = p - (a + t * d);
         if (!(glm::dot(off, off) <= 1e-10 * len2)) return;  // within 1e-5 of the edge's length
-        const double nl = glm::length(normalSum[v]);
-        if (!(nl > 0.0) || glm::dot(normalSum[v] / nl, glm::dvec3(e.normal)) < kCosCrease) return;
+        if (std::none_of(corners[v].begin(), corners[v].end(), [&](std::uint32_t f) { return alike(f, std::uint32_t(i)); })) return;
         found.emplace_back(t, v);
       });
       std::sort(found.begin(), found.end());
@@ -123,34 +123,60 @@ RadiositySolution displaySolution(const PatchMesh& mesh, const std::vector<glm::
       auto& points = edgePoints[i * 4 + std::size_t(k)];
       for (const auto& [t, v] : found) {
         points.push_back(v);
-        sum[v] += e.area * b;  // the element touches its T-vertices too
-        weight[v] += e.area;
+        touches[v].push_back(std::uint32_t(i));
       }
     }
   }
-  out.positions = mesh.positions;
-  out.radiance.resize(nv, glm::vec3(0.0f));
-  for (std::size_t v = 0; v < nv; ++v)
-    if (weight[v] > 0.0) out.radiance[v] = glm::vec3(sum[v] / weight[v]);
+
+  // A vertex where a crease meets gets one display vertex per side: its touching elements grouped
+  // by normal (each joins the first group whose first element is within 60°), each group's
+  // radiance the area-weighted mean of its elements' B/π.
+  struct Group {
+    std::uint32_t seed, vertex;
+  };
+  std::vector<std::vector<Group>> groups(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    std::vector<glm::dvec3> sums;
+    std::vector<double> weights;
+    for (std::uint32_t i : touches[v]) {
+      std::size_t g = 0;
+      while (g < groups[v].size() && !alike(groups[v][g].seed, i)) ++g;
+      if (g == groups[v].size()) {
+        groups[v].push_back({i, std::uint32_t(out.positions.size())});
+        out.positions.push_back(mesh.positions[v]);
+        sums.emplace_back(0.0);
+        weights.push_back(0.0);
+      }
+      sums[g] += mesh.elements[i].area * radiosity[i] / std::numbers::pi;
+      weights[g] += mesh.elements[i].area;
+    }
+    for (std::size_t g = 0; g < groups[v].size(); ++g) out.radiance.push_back(glm::vec3(weights[g] > 0.0 ? sums[g] / weights[g] : glm::dvec3(0.0)));
+  }
+  const auto displayVertex = [&](std::uint32_t v, std::uint32_t element) {
+    for (const Group& g : groups[v])
+      if (alike(g.seed, element)) return g.vertex;
+    return groups[v].front().vertex;  // unreachable: the element touches v, so some group is alike
+  };
 
   for (std::size_t i = 0; i < ne; ++i) {
     const Element& e = mesh.elements[i];
+    const std::uint32_t el = std::uint32_t(i);
     std::vector<std::uint32_t> ring;
     for (int k = 0; k < e.vertexCount; ++k) {
-      ring.push_back(e.vertexIndex[std::size_t(k)]);
-      for (std::uint32_t v : edgePoints[i * 4 + std::size_t(k)]) ring.push_back(v);
+      ring.push_back(displayVertex(e.vertexIndex[std::size_t(k)], el));
+      for (std::uint32_t v : edgePoints[i * 4 + std::size_t(k)]) ring.push_back(displayVertex(v, el));
     }
-    const std::uint32_t el = std::uint32_t(i);
     if (int(ring.size()) == e.vertexCount && e.vertexCount == 3) {
       out.indices.insert(out.indices.end(), ring.begin(), ring.end());
       out.element.push_back(el);
       continue;
     }
-    // A fan around the centroid (convex element: every fan triangle keeps the element's winding).
+    // A fan around the centroid (convex element: every fan triangle keeps the element's winding),
+    // the centre's radiance the mean of the corners'.
     glm::dvec3 centre(0.0), value(0.0);
     for (int k = 0; k < e.vertexCount; ++k) {
       centre += glm::dvec3(mesh.positions[e.vertexIndex[std::size_t(k)]]);
-      value += glm::dvec3(out.radiance[e.vertexIndex[std::size_t(k)]]);
+      value += glm::dvec3(out.radiance[displayVertex(e.vertexIndex[std::size_t(k)], el)]);
     }
     const std::uint32_t c = std::uint32_t(out.positions.size());
     out.positions.push_back(glm::vec3(centre / double(e.vertexCount)));

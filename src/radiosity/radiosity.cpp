@@ -12,6 +12,8 @@
 #include "radiosity/direct_light.h"
 #include "radiosity/display.h"
 #include "radiosity/form_factors.h"
+#include "radiosity/hemicube.h"
+#include "radiosity/hierarchical.h"
 #include "radiosity/patches.h"
 #include "radiosity/refine.h"
 #include "radiosity/solver.h"
@@ -102,12 +104,41 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
   std::vector<glm::dvec3> finalB;
   std::string method;
   if (settings.solver == RadiositySolver::Hierarchical) {
-    throw Error("", "render/radiosity/solver", "hierarchical: not built yet");
+    radiosity::HierarchicalOptions ho;
+    ho.epsilon = settings.epsilon;
+    ho.maxDepth = settings.maxDepth;
+    ho.formFactorSamples = settings.samples;
+    ho.tolerance = settings.tolerance;
+    ho.maxIterations = std::min(settings.maxIterations, 10000);
+    ho.threads = threads;
+    radiosity::HierarchicalSolution h = radiosity::solveHierarchical(accel, lit, ho);
+    // The leaves inherit their patch's direct light; each takes its own instead (sharper shadows
+    // of delta lights), its change reflected once but not bounced further.
+    if (!lights.empty()) {
+      const std::vector<glm::dvec3> leafDirect = radiosity::directIrradiance(accel, h.leaves.elements, lights, settings.lightSamples, threads);
+      for (std::size_t k = 0; k < h.leaves.elements.size(); ++k) {
+        radiosity::Element& e = h.leaves.elements[k];
+        const std::uint32_t patch = h.leafPatch[k];
+        h.radiosity[k] = glm::max(glm::dvec3(0.0), h.radiosity[k] + e.reflectance * (leafDirect[k] - direct[patch]));
+        e.emission = patches.elements[patch].emission;
+      }
+    }
+    out.iterations = h.iterations;
+    out.remainingFraction = h.remainingFraction;
+    out.converged = h.converged;
+    say("radiosity: hierarchical: " + std::to_string(h.leaves.elements.size()) + " leaves, " + std::to_string(h.links) + " links", true);
+    if (settings.formFactors == FormFactorMethod::Hemicube)
+      say("radiosity: the hierarchical solver estimates its links by rays; form_factors \"hemicube\" is for the dense solvers", true);
+    method = "hierarchical, ray form factors";
+    finalMesh = std::move(h.leaves);
+    finalB = std::move(h.radiosity);
   } else {
     const Clock::time_point ffStart = Clock::now();
     radiosity::FormFactorMatrix f;
     if (settings.formFactors == FormFactorMethod::Hemicube) {
-      throw Error("", "render/radiosity/form_factors", "hemicube: not built yet");
+      radiosity::HemicubeOptions hc;
+      hc.resolution = settings.hemicubeResolution;
+      f = radiosity::computeHemicubeFormFactors(accel, lit, hc, threads);
     } else {
       f = radiosity::computeFormFactors(accel, lit.elements, formFactorOptions(settings), threads);
     }

@@ -12,6 +12,8 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <numbers>
 
 namespace fs = std::filesystem;
 using namespace glint;
@@ -194,4 +196,60 @@ TEST(RadiosityDisplay, FilmHoldsRadiance) {
   // floor sends back up (floor radiance ~0.5: 0.78 x 0.5 x F(light -> floor) ~ 0.2).
   EXPECT_GE(best, 17.0f);
   EXPECT_LE(best, 17.3f);
+}
+
+// The hierarchical solver and the hemicube form factors through the backend, against the path
+// tracer as above (measured at 512 samples per pixel: hierarchical 6.6% mean block error, 21.7% worst; hemicube at 64 pixels 5.4%, 20.9%; ray 5.1%, 16.3%).
+TEST(RadiosityCornellBox, HierarchicalAndHemicubeAgreeWithThePathTracer) {
+  Scene scene = cornell(64);
+  scene.render.path.samples = 512;
+  const Film path = renderWith(scene, Backend::Path);
+  scene.render.radiosity.patchSize = 150.0f;
+  scene.render.radiosity.solver = RadiositySolver::Hierarchical;
+  scene.render.radiosity.epsilon = 1e-3f;
+  scene.render.radiosity.maxDepth = 3;
+  const Comparison h = compare(renderWith(scene, Backend::Radiosity), path);
+  scene.render.radiosity.patchSize = 80.0f;
+  scene.render.radiosity.solver = RadiositySolver::Progressive;
+  scene.render.radiosity.formFactors = FormFactorMethod::Hemicube;
+  scene.render.radiosity.hemicubeResolution = 64;
+  const Comparison c = compare(renderWith(scene, Backend::Radiosity), path);
+  std::printf("hierarchical: rmse %.4f, blocks mean %.4f max %.4f; hemicube: rmse %.4f, blocks mean %.4f max %.4f\n", h.rmse,
+              h.blockMeanRelative, h.blockMaxRelative, c.rmse, c.blockMeanRelative, c.blockMaxRelative);
+  EXPECT_LT(h.blockMeanRelative, 0.07);
+  EXPECT_LT(h.blockMaxRelative, 0.25);
+  EXPECT_LT(c.blockMeanRelative, 0.07);
+  EXPECT_LT(c.blockMaxRelative, 0.25);
+}
+
+// A point light over a floor: the direct light radiosity reflects is ρ I cos θ / (π d²) at
+// each element (here straight below, cos θ = 1), the path backend's reading of a delta light.
+TEST(RadiosityDirectLight, PointLightOverAFloorIsInverseSquare) {
+  Scene scene = loadScene(fs::path(GLINT_SOURCE_DIR) / "scenes" / "cornell-box.json");  // for the defaults only
+  scene.objects.clear();
+  scene.lights.clear();
+  auto mesh = std::make_shared<Mesh>();
+  mesh->positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
+  mesh->normals.assign(4, glm::vec3(0, 1, 0));
+  mesh->indices = {0, 2, 1, 0, 3, 2};
+  Object floor;
+  floor.mesh = mesh;
+  floor.material.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  scene.objects.push_back(floor);
+  Light light;
+  light.position = glm::vec4(0, 2, 0, 1);
+  light.diffuse = glm::vec4(1, 1, 1, 1);
+  light.intensity = 3.0f;
+  light.frame = LightFrame::World;
+  scene.lights.push_back(light);
+  scene.render.radiosity.patchSize = 0.18f;  // 16 splits of the diagonal: a vertex at its midpoint, the origin
+  scene.render.radiosity.solver = RadiositySolver::GaussSeidel;
+  const RadiositySolution s = solveRadiosity(scene);
+  // The vertex nearest the point below the light.
+  std::size_t best = 0;
+  for (std::size_t v = 0; v < s.positions.size(); ++v)
+    if (glm::length(s.positions[v]) < glm::length(s.positions[best])) best = v;
+  ASSERT_LT(glm::length(s.positions[best]), 1e-5f);
+  const double expected = 0.5 * 3.0 / (std::numbers::pi * 4.0);
+  EXPECT_NEAR(s.radiance[best].r, expected, 0.01 * expected);
 }
