@@ -51,6 +51,17 @@ struct ObjectVertices {
   }
 };
 
+// The vertex of the point with integer weights wa, wb (both > 0) of mesh vertices va, vb: the
+// same vertex for every patch that puts a point there, computed from the lower-index end.
+std::uint32_t edgePoint(ObjectVertices& vertices, std::uint32_t va, std::uint32_t wa, const glm::vec3& pa3, std::uint32_t vb,
+                        std::uint32_t wb, const glm::vec3& pb3) {
+  glm::dvec3 pa(pa3), pb(pb3);
+  if (va > vb) std::swap(va, vb), std::swap(wa, wb), std::swap(pa, pb);
+  const std::uint32_t g = std::gcd(wa, wb);
+  const glm::vec3 pe(pa + (double(wb) / double(wa + wb)) * (pb - pa));
+  return vertices.find({va, wa / g, vb, wb / g}, pe);
+}
+
 const Material& materialOf(const Object& object, std::uint32_t slot) {
   if (object.useMeshMaterials && object.mesh && object.mesh->hasMaterials() && slot < object.mesh->materials.size())
     return object.mesh->materials[slot];
@@ -77,13 +88,8 @@ void meshTriangle(const std::array<std::uint32_t, 3>& vid, const std::array<glm:
         id = vertices.find({vid[std::size_t(k)], 1u, kInterior, 0u}, p[std::size_t(k)]);
       } else if (nonzero == 2) {
         const int a = w[0] ? 0 : 1, b = w[2] ? 2 : 1;
-        std::uint32_t va = vid[std::size_t(a)], vb = vid[std::size_t(b)], wa = w[std::size_t(a)], wb = w[std::size_t(b)];
-        glm::dvec3 pa(p[std::size_t(a)]), pb(p[std::size_t(b)]);
-        if (va > vb) std::swap(va, vb), std::swap(wa, wb), std::swap(pa, pb);
-        const std::uint32_t g = std::gcd(wa, wb);
-        // Computed from the edge's lower-index end, so both triangles of the edge would agree.
-        const glm::vec3 pe(pa + (double(wb) / double(wa + wb)) * (pb - pa));
-        id = vertices.find({va, wa / g, vb, wb / g}, pe);
+        id = edgePoint(vertices, vid[std::size_t(a)], w[std::size_t(a)], p[std::size_t(a)], vid[std::size_t(b)], w[std::size_t(b)],
+                       p[std::size_t(b)]);
       } else {
         id = vertices.add(glm::vec3(pd));
       }
@@ -112,22 +118,147 @@ void meshTriangle(const std::array<std::uint32_t, 3>& vid, const std::array<glm:
 
 namespace {
 
-// The world-space triangles of object o (a sphere's tessellation under its transform).
+// A planar convex quad q0 q1 q2 q3 (counter-clockwise, mesh vertices vid) cut into an ns x nt grid of
+// cells, ns = ⌈max(|q0q1|, |q3q2|) / patchSize⌉ and nt likewise across, each cell two triangles
+// with the diagonal in the same direction: rectangles are meshed as grids, not as two lattices
+// mirrored about their diagonal (whose seam Gouraud shading shows). Points on the quad's edges are
+// shared through the same keys as triangles' edge points.
+void meshQuad(const std::array<std::uint32_t, 4>& vid, const std::array<glm::vec3, 4>& q, const Material& material,
+              std::uint32_t object, double patchSize, ObjectVertices& vertices, std::vector<Element>& out) {
+  const auto dist = [&](int a, int b) { return glm::distance(glm::dvec3(q[std::size_t(a)]), glm::dvec3(q[std::size_t(b)])); };
+  const auto count = [&](double len) { return std::max(1, int(std::min(1e6, std::ceil(len / patchSize)))); };
+  const int ns = count(std::max(dist(0, 1), dist(3, 2))), nt = count(std::max(dist(1, 2), dist(0, 3)));
+  const int row = ns + 1;
+  std::vector<std::uint32_t> index(std::size_t(row * (nt + 1)), 0u);
+  for (int j = 0; j <= nt; ++j)
+    for (int i = 0; i <= ns; ++i) {
+      std::uint32_t id;
+      const bool s0 = i == 0, s1 = i == ns, t0 = j == 0, t1 = j == nt;
+      if ((s0 || s1) && (t0 || t1)) {
+        const int k = t0 ? (s0 ? 0 : 1) : (s1 ? 2 : 3);
+        id = vertices.find({vid[std::size_t(k)], 1u, kInterior, 0u}, q[std::size_t(k)]);
+      } else if (t0) {
+        id = edgePoint(vertices, vid[0], std::uint32_t(ns - i), q[0], vid[1], std::uint32_t(i), q[1]);
+      } else if (t1) {
+        id = edgePoint(vertices, vid[3], std::uint32_t(ns - i), q[3], vid[2], std::uint32_t(i), q[2]);
+      } else if (s0) {
+        id = edgePoint(vertices, vid[0], std::uint32_t(nt - j), q[0], vid[3], std::uint32_t(j), q[3]);
+      } else if (s1) {
+        id = edgePoint(vertices, vid[1], std::uint32_t(nt - j), q[1], vid[2], std::uint32_t(j), q[2]);
+      } else {
+        const double s = double(i) / ns, t = double(j) / nt;
+        const glm::dvec3 p = (1 - s) * (1 - t) * glm::dvec3(q[0]) + s * (1 - t) * glm::dvec3(q[1]) + s * t * glm::dvec3(q[2]) +
+                             (1 - s) * t * glm::dvec3(q[3]);
+        id = vertices.add(glm::vec3(p));
+      }
+      index[std::size_t(j * row + i)] = id;
+    }
+  const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    Element e = makeElement({vertices.positions[a], vertices.positions[b], vertices.positions[c]});
+    e.vertexIndex = {a, b, c, 0u};
+    e.reflectance = glm::dvec3(glm::vec3(material.diffuse));
+    e.emission = glm::dvec3(glm::vec3(material.emission));
+    e.object = object;
+    out.push_back(e);
+  };
+  for (int j = 0; j < nt; ++j)
+    for (int i = 0; i < ns; ++i) {
+      const std::uint32_t a = index[std::size_t(j * row + i)], b = index[std::size_t(j * row + i + 1)],
+                          c = index[std::size_t((j + 1) * row + i + 1)], d = index[std::size_t((j + 1) * row + i)];
+      emit(a, b, c);
+      emit(a, c, d);
+    }
+}
+
+// Pairs of triangles that are one planar convex quad: each triangle with the neighbour across its
+// longest edge, when that edge is the neighbour's longest too (a rectangle's diagonal), the two
+// are coplanar, share the material slot and make a convex quad. pair[t]: the partner or -1, and the
+// quad's corners in winding order.
+struct QuadPairs {
+  std::vector<long> partner;
+  std::vector<std::array<std::uint32_t, 4>> corners;  // for the lower triangle of each pair
+};
+QuadPairs pairQuads(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices, const std::vector<std::uint32_t>& slots) {
+  const std::size_t nt = indices.size() / 3;
+  QuadPairs out;
+  out.partner.assign(nt, -1);
+  out.corners.resize(nt);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> edges;
+  const auto longest = [&](std::size_t t) {  // the index k of the edge (k, k+1) that is longest
+    int best = 0;
+    double len = -1.0;
+    for (int k = 0; k < 3; ++k) {
+      const double l = glm::distance(glm::dvec3(positions[indices[3 * t + std::size_t(k)]]), glm::dvec3(positions[indices[3 * t + std::size_t((k + 1) % 3)]]));
+      if (l > len) len = l, best = k;
+    }
+    return best;
+  };
+  std::vector<int> longestEdge(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    longestEdge[t] = longest(t);
+    const std::uint32_t a = indices[3 * t + std::size_t(longestEdge[t])], b = indices[3 * t + std::size_t((longestEdge[t] + 1) % 3)];
+    edges[std::minmax(a, b)].push_back(t);
+  }
+  const auto normal = [&](std::size_t t) {
+    const glm::dvec3 p0(positions[indices[3 * t]]), p1(positions[indices[3 * t + 1]]), p2(positions[indices[3 * t + 2]]);
+    return glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  };
+  for (const auto& [edge, tris] : edges) {
+    if (tris.size() != 2) continue;
+    const std::size_t t = tris[0], u = tris[1];
+    if (out.partner[t] >= 0 || out.partner[u] >= 0 || slots[t] != slots[u]) continue;
+    const glm::dvec3 nt_ = normal(t), nu = normal(u);
+    if (!(glm::dot(nt_, nu) > 1.0 - 1e-9)) continue;
+    // t = (c, a, b) with its longest edge a -> b; u must run b -> a: u = (b, a, d).
+    const int kt = longestEdge[t], ku = longestEdge[u];
+    const std::uint32_t a = indices[3 * t + std::size_t(kt)], b = indices[3 * t + std::size_t((kt + 1) % 3)],
+                        c = indices[3 * t + std::size_t((kt + 2) % 3)];
+    if (indices[3 * u + std::size_t(ku)] != b || indices[3 * u + std::size_t((ku + 1) % 3)] != a) continue;
+    const std::uint32_t d = indices[3 * u + std::size_t((ku + 2) % 3)];
+    const std::array<std::uint32_t, 4> quad{c, a, d, b};
+    bool convex = true;
+    for (int k = 0; k < 4 && convex; ++k) {
+      const glm::dvec3 p0(positions[quad[std::size_t(k)]]), p1(positions[quad[std::size_t((k + 1) % 4)]]),
+          p2(positions[quad[std::size_t((k + 2) % 4)]]);
+      convex = glm::dot(glm::cross(p1 - p0, p2 - p1), nt_) > 0.0;
+    }
+    if (!convex) continue;
+    out.partner[t] = long(u);
+    out.partner[u] = long(t);
+    out.corners[std::min(t, u)] = quad;
+  }
+  return out;
+}
+
+// The world-space triangles of object o (a sphere's tessellation under its transform), their
+// vertices welded: one vertex per position and material slot, since loaders and the Embree copies
+// may give each triangle vertices of its own, and elements of neighbouring triangles can only
+// share what the triangles share.
 void objectTriangles(const accel::AccelScene& accel, std::size_t o, std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& indices,
                      std::vector<std::uint32_t>& slots) {
   const accel::AccelScene::Shape& shape = accel.shapes()[o];
   const Object& object = accel.scene().objects[o];
-  positions.clear();
+  std::vector<glm::vec3> raw;
   if (shape.isSphere) {
     // The exact sphere has no triangles of its own: its tessellation, in world space.
     const Mesh sphere = tessellate(*object.sphere);
-    for (const glm::vec3& p : sphere.positions) positions.push_back(glm::vec3(object.worldFromObject * glm::vec4(p, 1.0f)));
+    for (const glm::vec3& p : sphere.positions) raw.push_back(glm::vec3(object.worldFromObject * glm::vec4(p, 1.0f)));
     indices = sphere.indices;
     slots.assign(sphere.triangleCount(), 0u);
   } else {
-    positions = shape.mesh.positions;
+    raw = shape.mesh.positions;
     indices = shape.mesh.indices;
     slots = shape.mesh.materialSlot;
+  }
+  positions.clear();
+  std::map<std::tuple<float, float, float, std::uint32_t>, std::uint32_t> weld;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const glm::vec3 p = raw[indices[k]];
+    // -0 and +0 are one position.
+    const auto key = std::make_tuple(p.x + 0.0f, p.y + 0.0f, p.z + 0.0f, slots[k / 3]);
+    const auto [it, inserted] = weld.try_emplace(key, std::uint32_t(positions.size()));
+    if (inserted) positions.push_back(p);
+    indices[k] = it->second;
   }
 }
 
@@ -144,14 +275,24 @@ void checkPatchSize(double patchSize) {
 
 }  // namespace
 
-std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize) {
+std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize, bool quads) {
   checkPatchSize(patchSize);
   std::uint64_t count = 0;
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices, slots;
+  const auto cells = [&](double len) { return std::uint64_t(std::max(1, int(std::min(1e6, std::ceil(len / patchSize))))); };
   for (std::size_t o = 0; o < accel.shapes().size(); ++o) {
     objectTriangles(accel, o, positions, indices, slots);
+    const QuadPairs pairs = quads ? pairQuads(positions, indices, slots) : QuadPairs{std::vector<long>(indices.size() / 3, -1), {}};
     for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+      const long partner = pairs.partner[t / 3];
+      if (partner >= 0) {
+        if (std::size_t(partner) < t / 3) continue;
+        const auto& c = pairs.corners[t / 3];
+        const auto dist = [&](int a, int b) { return glm::distance(glm::dvec3(positions[c[std::size_t(a)]]), glm::dvec3(positions[c[std::size_t(b)]])); };
+        count += 2 * cells(std::max(dist(0, 1), dist(3, 2))) * cells(std::max(dist(1, 2), dist(0, 3)));
+        continue;
+      }
       const std::array<glm::vec3, 3> p{positions[indices[t]], positions[indices[t + 1]], positions[indices[t + 2]]};
       const glm::dvec3 cr = glm::cross(glm::dvec3(p[1]) - glm::dvec3(p[0]), glm::dvec3(p[2]) - glm::dvec3(p[0]));
       if (!(glm::length(cr) > 0.0)) continue;
@@ -162,7 +303,7 @@ std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize) {
   return count;
 }
 
-PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize) {
+PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize, bool quads) {
   checkPatchSize(patchSize);
   PatchMesh out;
   const Scene& scene = accel.scene();
@@ -172,7 +313,16 @@ PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize) {
     const Object& object = scene.objects[o];
     objectTriangles(accel, o, positions, indices, slots);
     ObjectVertices vertices{{}, out.positions};
+    const QuadPairs pairs = quads ? pairQuads(positions, indices, slots) : QuadPairs{std::vector<long>(indices.size() / 3, -1), {}};
     for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+      const long partner = pairs.partner[t / 3];
+      if (partner >= 0) {
+        if (std::size_t(partner) < t / 3) continue;  // meshed with its partner
+        const auto& c = pairs.corners[t / 3];
+        meshQuad(c, {positions[c[0]], positions[c[1]], positions[c[2]], positions[c[3]]}, materialOf(object, slots[t / 3]),
+                 std::uint32_t(o), patchSize, vertices, out.elements);
+        continue;
+      }
       const std::array<std::uint32_t, 3> vid{indices[t], indices[t + 1], indices[t + 2]};
       const std::array<glm::vec3, 3> p{positions[vid[0]], positions[vid[1]], positions[vid[2]]};
       const glm::dvec3 cr = glm::cross(glm::dvec3(p[1]) - glm::dvec3(p[0]), glm::dvec3(p[2]) - glm::dvec3(p[0]));

@@ -42,9 +42,14 @@ struct PatchMesh {
 // Vertices stay shared within an object: the mesh's own vertices, and the points that two
 // triangles' splits put on a shared edge when both give the same point. Throws glint::Error when
 // patchSize is not a positive finite number.
-PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize);
+// quads: two triangles that make one planar convex quad (a rectangle cut along its diagonal, as
+// OBJ quads and glint's planes and cubes are) are meshed together as a grid of ns x nt cells,
+// each cut into two triangles along the same diagonal direction, ns = ⌈longer of two opposite
+// edges / patchSize⌉ (so a rectangle's elements are at most patchSize along each side), instead of
+// two lattices mirrored about the diagonal, whose seam Gouraud shading shows.
+PatchMesh meshPatches(const accel::AccelScene& accel, double patchSize, bool quads = false);
 
 // How many elements meshPatches would make, counted without making them (to refuse absurd sizes).
-std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize);
+std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize, bool quads = false);
 
 }  // namespace glint::radiosity

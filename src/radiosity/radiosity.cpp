@@ -76,7 +76,7 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
     patchSize = double(std::max({extent.x, extent.y, extent.z})) / 16.0;
     if (!(patchSize > 0.0)) patchSize = 1.0;
   }
-  const std::uint64_t count = radiosity::countPatches(accel, patchSize);
+  const std::uint64_t count = radiosity::countPatches(accel, patchSize, true);
   if (count == 0) throw Error("", "render/radiosity", "the scene has no surfaces to solve radiosity on");
   if (count > kMaxElements)
     throw Error("", "render/radiosity/patch_size", fmtNumber(patchSize) + " cuts the scene into " + std::to_string(count) +
@@ -87,7 +87,7 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
                 fmtNumber(patchSize) + " cuts the scene into " + std::to_string(count) + " patches; the " + nameOf(settings.solver) +
                     " solver's dense form-factor matrix holds at most " + std::to_string(kMaxDenseElements) +
                     " (n² values): use a larger patch_size or \"solver\": \"hierarchical\"");
-  radiosity::PatchMesh patches = radiosity::meshPatches(accel, patchSize);
+  radiosity::PatchMesh patches = radiosity::meshPatches(accel, patchSize, true);
 
   // Delta lights: their direct light, reflected, is emitted exitance the solver bounces on.
   const std::vector<WorldLight> lights = worldLights(scene, scene.camera.eyeFromWorld(), "radiosity");

@@ -182,4 +182,59 @@ TEST(RadiosityPatches, RadiometryAndSpheres) {
 }
 
 }  // namespace
+// A rectangle cut along its diagonal is meshed as one grid: ns x nt cells of at most patchSize per
+// side, two triangles each with parallel diagonals, the area kept and the lattice shared.
+TEST(RadiosityPatches, QuadsAreMeshedAsGrids) {
+  Scene s;
+  s.objects.push_back(quadObject({0, 0, 0}, {3, 0, 0}, {0, 1, 0}));
+  accel::AccelScene accel(s);
+  const radiosity::PatchMesh m = meshPatches(accel, 0.5, true);
+  ASSERT_EQ(m.elements.size(), 2u * 6u * 2u);  // 6 x 2 cells
+  EXPECT_EQ(m.positions.size(), 7u * 3u);
+  EXPECT_EQ(radiosity::countPatches(accel, 0.5, true), m.elements.size());
+  EXPECT_EQ(radiosity::countPatches(accel, 0.5, false), meshPatches(accel, 0.5, false).elements.size());
+  double area = 0.0;
+  for (std::size_t k = 0; k < m.elements.size(); ++k) {
+    const radiosity::Element& e = m.elements[k];
+    area += e.area;
+    EXPECT_NEAR(e.area, 0.5 * 0.5 * 0.5, 1e-7);
+    EXPECT_EQ(e.normal, glm::vec3(0, 0, 1));
+    // Each cell's diagonal (its first triangle's first-to-third vertex, its second's first-to-second)
+    // runs the same way in every cell.
+    const glm::vec3 d = glm::normalize((k % 2 == 0 ? e.vertices[2] : e.vertices[1]) - e.vertices[0]);
+    const glm::vec3 first = glm::normalize(m.elements[0].vertices[2] - m.elements[0].vertices[0]);
+    EXPECT_NEAR(glm::dot(d, first), 1.0f, 1e-5f);
+    EXPECT_NEAR(std::fabs(d.x * d.y), 0.5f * 0.5f / (0.5f * 0.5f + 0.5f * 0.5f), 1e-5f);  // a cell's 45° diagonal
+  }
+  EXPECT_NEAR(area, 3.0, 1e-6);
+}
+
+// A loader's triangles with vertices of their own (as OBJ faces and the Embree copies may be) are
+// welded by position, so the elements of neighbouring triangles share their edge's points.
+TEST(RadiosityPatches, TrianglesWithOwnVerticesAreWelded) {
+  auto mesh = std::make_shared<Mesh>();
+  mesh->positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  mesh->indices = {0, 1, 2, 3, 4, 5};
+  Object o;
+  o.mesh = mesh;
+  Scene s;
+  s.objects.push_back(o);
+  accel::AccelScene accel(s);
+  EXPECT_EQ(meshPatches(accel, 0.36, false).positions.size(), 25u);  // as the shared-vertex square above
+  EXPECT_EQ(meshPatches(accel, 0.5, true).elements.size(), 8u);        // and paired into one 2 x 2 grid
+}
+
+// Not a quad: two triangles at an angle, or whose shared edge is not the longest of both.
+TEST(RadiosityPatches, OnlyPlanarConvexPairsAreQuads) {
+  auto mesh = std::make_shared<Mesh>();
+  mesh->positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0.5f}};
+  mesh->indices = {0, 1, 2, 0, 2, 3};
+  Object o;
+  o.mesh = mesh;
+  Scene s;
+  s.objects.push_back(o);
+  accel::AccelScene accel(s);
+  EXPECT_EQ(meshPatches(accel, 0.5, true).elements.size(), meshPatches(accel, 0.5, false).elements.size());
+}
+
 }  // namespace glint

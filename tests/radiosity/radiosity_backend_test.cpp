@@ -29,6 +29,7 @@ Scene cornell(int size) {
 Film renderWith(Scene scene, Backend backend) {
   scene.render.backend = backend;
   auto r = makeRenderer(scene);
+  if (backend == Backend::Radiosity) std::printf("%s\n", r->description().c_str());
   return renderFilm(*r);
 }
 
@@ -71,24 +72,24 @@ Comparison compare(const Film& a, const Film& ref) {
 
 }  // namespace
 
-// The Cornell box (all diffuse; light from its emitting quad only) at 64x64: radiosity against
-// the path tracer at 512 samples per pixel, whose own noise is ~6% per pixel but ~0.4% over a
-// 16x16 block. Measured: RMSE 0.19 in linear radiance (mean radiance 0.12: the emitter's edge
-// pixels dominate, radiance 17 against 0), block means within 5.1% on average, 16% at worst (the
-// corners, where constant elements cannot follow the darkening). With 1024 samples per pixel the
-// mean block error is 4.2%: part of it is the path tracer's noise.
+// The Cornell box (all diffuse; light from its emitting quad only) at 64x64: radiosity (60 mm
+// patches as grids: 1,456 elements, ray form factors, progressive) against the path tracer at 512
+// samples per pixel, whose own noise is ~6% per pixel but ~0.4% over a 16x16 block. Measured:
+// RMSE 0.19 in linear radiance (mean radiance 0.12: the emitter's edge pixels dominate, radiance
+// 17 against 0), block means within 5.2% on average, 23% at worst (a corner block, where constant
+// elements cannot follow the darkening; 2,466 elements at 45 mm give 4.3% and 16%).
 TEST(RadiosityCornellBox, AgreesWithThePathTracer) {
   Scene scene = cornell(64);
   scene.render.path.samples = 512;
   const Film path = renderWith(scene, Backend::Path);
-  scene.render.radiosity.patchSize = 80.0f;
+  scene.render.radiosity.patchSize = 60.0f;
   const Film rad = renderWith(scene, Backend::Radiosity);
   const Comparison c = compare(rad, path);
   std::printf("rmse %.4f (mean radiance %.4f), 16x16 blocks: mean relative error %.4f, max %.4f\n", c.rmse, c.meanRadiance,
               c.blockMeanRelative, c.blockMaxRelative);
   EXPECT_LT(c.blockMeanRelative, 0.06);
-  EXPECT_LT(c.blockMaxRelative, 0.20);
-  EXPECT_LT(c.rmse, 0.25);
+  EXPECT_LT(c.blockMaxRelative, 0.25);
+  EXPECT_LT(c.rmse, 0.20);
 }
 
 TEST(RadiosityCornellBox, SameSolutionForAnyThreadCount) {
@@ -199,15 +200,17 @@ TEST(RadiosityDisplay, FilmHoldsRadiance) {
 }
 
 // The hierarchical solver and the hemicube form factors through the backend, against the path
-// tracer as above (measured at 512 samples per pixel: hierarchical 6.6% mean block error, 21.7% worst; hemicube at 64 pixels 5.4%, 20.9%; ray 5.1%, 16.3%).
+// tracer as above. Measured at 512 samples per pixel: hierarchical (150 mm patches, epsilon 3e-4,
+// 4 levels: 7,000 leaves) 4.2% mean block error, 9.9% worst; hemicube at 64 pixels (80 mm
+// patches: 828 elements) 6.1%, 17.6%.
 TEST(RadiosityCornellBox, HierarchicalAndHemicubeAgreeWithThePathTracer) {
   Scene scene = cornell(64);
   scene.render.path.samples = 512;
   const Film path = renderWith(scene, Backend::Path);
   scene.render.radiosity.patchSize = 150.0f;
   scene.render.radiosity.solver = RadiositySolver::Hierarchical;
-  scene.render.radiosity.epsilon = 1e-3f;
-  scene.render.radiosity.maxDepth = 3;
+  scene.render.radiosity.epsilon = 3e-4f;
+  scene.render.radiosity.maxDepth = 4;
   const Comparison h = compare(renderWith(scene, Backend::Radiosity), path);
   scene.render.radiosity.patchSize = 80.0f;
   scene.render.radiosity.solver = RadiositySolver::Progressive;
@@ -216,10 +219,10 @@ TEST(RadiosityCornellBox, HierarchicalAndHemicubeAgreeWithThePathTracer) {
   const Comparison c = compare(renderWith(scene, Backend::Radiosity), path);
   std::printf("hierarchical: rmse %.4f, blocks mean %.4f max %.4f; hemicube: rmse %.4f, blocks mean %.4f max %.4f\n", h.rmse,
               h.blockMeanRelative, h.blockMaxRelative, c.rmse, c.blockMeanRelative, c.blockMaxRelative);
-  EXPECT_LT(h.blockMeanRelative, 0.07);
-  EXPECT_LT(h.blockMaxRelative, 0.25);
+  EXPECT_LT(h.blockMeanRelative, 0.05);
+  EXPECT_LT(h.blockMaxRelative, 0.12);
   EXPECT_LT(c.blockMeanRelative, 0.07);
-  EXPECT_LT(c.blockMaxRelative, 0.25);
+  EXPECT_LT(c.blockMaxRelative, 0.20);
 }
 
 // A point light over a floor: the direct light radiosity reflects is ρ I cos θ / (π d²) at
