@@ -6,6 +6,7 @@
 #include <glint/error.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -184,11 +185,13 @@ FormFactorMatrix computeFormFactors(const accel::AccelScene& accel, const std::v
   f.size = elements.size();
   f.values.assign(f.size * f.size, 0.0);
   // Every entry draws from its own (i, j) generator, so which thread computes a row does not matter.
+  std::atomic<std::size_t> done{0};
   parallelFor(int(f.size), resolveThreadCount(threads), [&](int row, int) {
     const std::size_t i = std::size_t(row);
     for (std::size_t j = 0; j < f.size; ++j)
       f.values[i * f.size + j] =
           elementFormFactor(accel, elements[i], elements[j], std::uint32_t(i), std::uint32_t(j), options);
+    if (options.progress) options.progress(double(done.fetch_add(1) + 1) / double(f.size));
   });
   if (options.reciprocal) makeReciprocal(f, elements);
   return f;

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace glint::radiosity {
@@ -36,6 +37,8 @@ struct FormFactorOptions {
   // reciprocity exactly (and progressive shooting, which relies on it, solves the same system as
   // gathering).
   bool reciprocal = true;
+  // computeFormFactors only: called from worker threads with the share of rows done; may be empty.
+  std::function<void(double)> progress;
 };
 
 // Whether the segment from `from` to `to` (origins already moved off their surfaces) is free,

@@ -6,6 +6,7 @@
 #include <glint/raster.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -166,10 +167,12 @@ FormFactorMatrix computeHemicubeFormFactors(const accel::AccelScene& accel, cons
   f.size = mesh.elements.size();
   f.values.assign(f.size * f.size, 0.0);
   // A row is a function of its index alone, so which thread computes it does not matter.
+  std::atomic<std::size_t> done{0};
   parallelFor(int(f.size), resolveThreadCount(threads), [&](int i, int) {
     std::vector<double> row;
     hemicubeRow(context, std::uint32_t(i), row);
     std::copy(row.begin(), row.end(), f.values.begin() + std::ptrdiff_t(std::size_t(i) * f.size));
+    if (options.progress) options.progress(double(done.fetch_add(1) + 1) / double(f.size));
   });
   if (options.reciprocal) makeReciprocal(f, mesh.elements);
   return f;

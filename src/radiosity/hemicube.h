@@ -11,6 +11,7 @@
 #include <glint/scene.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace glint::radiosity {
@@ -18,6 +19,7 @@ namespace glint::radiosity {
 struct HemicubeOptions {
   int resolution = 128;    // pixels per side of the full top face; even, the side faces are half as high
   bool reciprocal = true;  // as FormFactorOptions::reciprocal: A_i F_ij and A_j F_ji replaced by their mean
+  std::function<void(double)> progress;  // computeHemicubeFormFactors: the share of rows done (from worker threads)
 };
 
 // What every row shares, built once: the elements as one mesh (element k's triangles are items of

@@ -324,6 +324,7 @@ HierarchicalSolution solveHierarchical(const accel::AccelScene& accel, const Pat
       double total = 0.0;
       for (double c : change) total += c;  // in root order: the same sum for any thread count
       s.remainingFraction = total / emitted;
+      if (options.progress) options.progress(s.iterations, s.remainingFraction);
       if (s.remainingFraction < options.tolerance) {
         s.converged = true;
         break;

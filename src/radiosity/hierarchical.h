@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace glint::radiosity {
@@ -36,6 +37,8 @@ struct HierarchicalOptions {
   double tolerance = 1e-4;
   int maxIterations = 100;
   int threads = 0;  // 0: all; the result does not depend on it
+  // Called after each iteration with the iterations so far and the change over the emitted power.
+  std::function<void(int iterations, double remainingFraction)> progress;
 };
 
 struct HierarchicalSolution {

@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <mutex>
 #include <numbers>
 
 namespace glint {
@@ -49,15 +51,22 @@ radiosity::FormFactorOptions formFactorOptions(const RadiositySettings& r) {
   return o;
 }
 
-// Prints progress lines at most twice a second.
+// Prints progress lines at most once a second (forced lines always); callable from workers.
 struct Throttle {
   const RenderOptions& options;
   Clock::time_point last = Clock::now();
+  std::mutex mutex;
   void operator()(const std::string& line, bool force = false) {
     if (!options.status) return;
-    if (!force && seconds(last) < 0.5) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!force && seconds(last) < 1.0) return;
     last = Clock::now();
     options.status(line);
+  }
+  // A progress callback for a stage that reports the share done.
+  std::function<void(double)> stage(const std::string& name) {
+    if (!options.status) return {};
+    return [this, name](double f) { (*this)("radiosity: " + name + " " + std::to_string(int(100.0 * f)) + "%"); };
   }
 };
 
@@ -111,6 +120,10 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
     ho.tolerance = settings.tolerance;
     ho.maxIterations = std::min(settings.maxIterations, 10000);
     ho.threads = threads;
+    ho.progress = [&](int iterations, double remaining) {
+      say("radiosity: hierarchical iteration " + std::to_string(iterations) + ", the power changed by " + percent(remaining) +
+          " of the emitted");
+    };
     radiosity::HierarchicalSolution h = radiosity::solveHierarchical(accel, lit, ho);
     // The leaves inherit their patch's direct light; each takes its own instead (sharper shadows
     // of delta lights), its change reflected once but not bounced further.
@@ -138,9 +151,12 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
     if (settings.formFactors == FormFactorMethod::Hemicube) {
       radiosity::HemicubeOptions hc;
       hc.resolution = settings.hemicubeResolution;
+      hc.progress = say.stage("hemicube form factors");
       f = radiosity::computeHemicubeFormFactors(accel, lit, hc, threads);
     } else {
-      f = radiosity::computeFormFactors(accel, lit.elements, formFactorOptions(settings), threads);
+      radiosity::FormFactorOptions fo = formFactorOptions(settings);
+      fo.progress = say.stage("form factors");
+      f = radiosity::computeFormFactors(accel, lit.elements, fo, threads);
     }
     say("radiosity: form factors (" + std::string(nameOf(settings.formFactors)) + ") in " + fmtShort(seconds(ffStart)) + " s", true);
     radiosity::SolverOptions so;
