@@ -7,6 +7,7 @@
 // linearly with its leaves instead.
 // Run: build/bench/glint_bench --benchmark_filter=Radiosity
 #include <glint/io.h>
+#include <glint/radiosity.h>
 
 #include "accel/accel_scene.h"
 #include "radiosity/form_factors.h"
@@ -83,6 +84,37 @@ void BM_RadiosityProgressive(benchmark::State& state) { denseBench(state, radios
 // Patch sizes (mm) giving 242, about 1k and about 4k elements (140 mm: 488, 70 mm: 1938).
 BENCHMARK(BM_RadiosityGaussSeidel)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_RadiosityProgressive)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// The radiosity backend as `glint radiosity` runs it (meshing with grids, form factors, solving to
+// tolerance 1e-3, the display mesh), for the growth curve in docs/PERFORMANCE.md: range(0) the
+// solver (0 progressive, 1 Gauss-Seidel, 2 hierarchical), range(1) the patch size (mm), range(2)
+// for hierarchical 10 x -log10(epsilon) (its leaves grow as epsilon falls, depth at most 6).
+void BM_RadiositySolve(benchmark::State& state) {
+  Scene scene = cornellBox();
+  RadiositySettings& r = scene.render.radiosity;
+  r.solver = state.range(0) == 0 ? RadiositySolver::Progressive : state.range(0) == 1 ? RadiositySolver::GaussSeidel : RadiositySolver::Hierarchical;
+  r.patchSize = float(state.range(1));
+  r.tolerance = 1e-3f;
+  r.epsilon = float(std::pow(10.0, -double(state.range(2)) / 10.0));
+  r.maxDepth = 6;
+  RadiositySolution s;
+  for (auto _ : state) {
+    s = solveRadiosity(scene);
+    benchmark::DoNotOptimize(s.radiance.data());
+  }
+  state.counters["elements"] = double(s.elements);
+  state.counters["iterations"] = double(s.iterations);
+}
+BENCHMARK(BM_RadiositySolve)
+    // progressive and Gauss-Seidel: ~1k, ~3k, ~10k elements (the dense matrix: 100k would need 80 GB)
+    ->Args({0, 70, 0})->Args({0, 40, 0})->Args({0, 23, 0})
+    ->Args({1, 70, 0})->Args({1, 40, 0})->Args({1, 23, 0})
+    // hierarchical from 150 mm patches: ~1k to ~100k leaves
+    ->Args({2, 150, 26})->Args({2, 150, 28})->Args({2, 150, 32})->Args({2, 150, 36})->Args({2, 150, 40})->Args({2, 150, 44})
+    ->Args({2, 150, 46})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace glint
