@@ -30,10 +30,14 @@ public:
 
   // One frame into `out` (resized to the image size): clear, draw every object, glFinish,
   // glReadPixels, rows flipped to top-row-first. The shaders encode (linear or sRGB) into the
-  // 8-bit framebuffer; with an image.exposure other than 1 the frame is the film below encoded.
+  // 8-bit framebuffer; with an image.exposure other than 1 the frame is the film below encoded,
+  // except when every object is unlit: the shaders then expose too and the frame is the bytes.
   void render(Image& out) override;
   // The framebuffer's values decoded exactly (decode() in film.h): encoding the film with
   // exposure 1 gives the framebuffer's bytes; exposure scales values already rounded to 8 bits.
+  // When every object is unlit (radiosity's display) the framebuffer holds exposed values (unlit
+  // colours above 1 exposed before the 8-bit clamp) and the film is divided back by the
+  // exposure: encoding it with the exposure gives the bytes; its values reach at most 1 / exposure.
   void render(Film& film) override;
   std::string description() const override;  // backend=gl renderer="..." platform=...
   std::string renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
@@ -47,7 +51,7 @@ private:
 enum class GlslVersion { Glsl330, Essl300, Essl100 };
 
 // `glint shaders`: NAME.vert and NAME.frag for each shading mode the scene's objects use (flat,
-// gouraud, phong) and uniforms.json with every uniform value (see docs/glsl.md). Throws
+// gouraud, phong; unlit_flat, unlit_gouraud for unlit objects) and uniforms.json with every uniform value (see docs/glsl.md). Throws
 // glint::Error (ErrorKind::Scene) for flat shading under GLSL ES 1.00 (no flat interpolation).
 struct ShaderFile {
   std::string name;  // file name, relative to the output directory

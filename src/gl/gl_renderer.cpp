@@ -45,8 +45,8 @@ GlRenderer::GlRenderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)
 GlRenderer::~GlRenderer() = default;
 void GlRenderer::render(Image& out) {
   const ImageSettings& image = impl_->draw->scene().image;
-  if (image.exposure == 1.0f) {
-    impl_->render(out);  // the framebuffer's bytes are the encoded film
+  if (image.exposure == 1.0f || impl_->draw->framebufferExposure() == image.exposure) {
+    impl_->render(out);  // the framebuffer's bytes are the encoded (and exposed) film
     return;
   }
   Film film;
@@ -57,6 +57,11 @@ void GlRenderer::render(Film& film) {
   Image image;
   impl_->render(image);
   film = decode(image, impl_->draw->scene().image.encoding);
+  // A framebuffer of exposed values (every object unlit): the film is divided back, so that the
+  // encoder's exposure gives the framebuffer's bytes again. Its values reach at most 1 / exposure.
+  if (const float e = impl_->draw->framebufferExposure(); e != 1.0f)
+    for (std::size_t i = 0; i < film.rgba.size(); i += 4)
+      for (std::size_t k = 0; k < 3; ++k) film.rgba[i + k] /= e;
 }
 std::string GlRenderer::description() const {
   // A gl frame: clear, draws, glFinish, glReadPixels and the row flip into the image.

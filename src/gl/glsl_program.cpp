@@ -3,7 +3,8 @@
 // for flat and Gouraud, lights the vertex; flat takes the provoking (last) vertex's colours through
 // `flat` outputs; Gouraud interpolates them perspective-correctly; Phong interpolates the eye
 // position and normal and lights each fragment. Two-sided lighting picks the back material and the
-// negated normal with gl_FrontFacing; separate specular is summed per fragment (§3.9).
+// negated normal with gl_FrontFacing; separate specular is summed per fragment (§3.9). Unlit
+// objects get programs of their own (unlit_flat, unlit_gouraud) that pass a colour attribute through.
 #include "gl/glsl_program.h"
 
 #include <glint/error.h>
@@ -53,15 +54,16 @@ std::string describe(const Scene& scene, const LightingShape& shape, Shading sha
   return s;
 }
 
+// One vertex attribute's declaration: a layout location, or in ES 1.00 the location to bind.
+std::string attribute(Dialect d, int loc, const char* type, const char* name, const char* comment) {
+  if (d == Dialect::Essl100)
+    return std::string(words(d).in) + " " + type + " " + name + ";  // location " + std::to_string(loc) + " (glBindAttribLocation); " + comment + "\n";
+  return "layout(location = " + std::to_string(loc) + ") in " + type + " " + name + ";  // " + comment + "\n";
+}
+
 std::string attributes(Dialect d, bool materialIndex) {
-  const Words w = words(d);
   std::string s;
-  auto attr = [&](int loc, const char* type, const char* name, const char* comment) {
-    if (d == Dialect::Essl100)
-      s += std::string(w.in) + " " + type + " " + name + ";  // location " + std::to_string(loc) + " (glBindAttribLocation); " + comment + "\n";
-    else
-      s += "layout(location = " + std::to_string(loc) + ") in " + type + " " + name + ";  // " + comment + "\n";
-  };
+  auto attr = [&](int loc, const char* type, const char* name, const char* comment) { s += attribute(d, loc, type, name, comment); };
   attr(kPositionLocation, "vec3", "position", "object space");
   attr(kNormalLocation, "vec3", "normal", "object space");
   if (materialIndex) attr(kMaterialIndexLocation, "float", "materialIndex", "index into frontMaterial[]");
@@ -201,6 +203,42 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   return p;
 }
 
+// An unlit object (lighting off, as glDisable(GL_LIGHTING)): the vertex colour as it is, the same
+// on both sides, interpolated (Gouraud) or the provoking vertex's (flat) — the rasterizer's
+// `!st.lit` vertex stage. The colours are not clamped before `exposure` scales them, so that a
+// radiance over 1 can be exposed into range before the 8-bit colour buffer clamps it.
+ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading) {
+  ProgramText p;
+  p.shading = shading;
+  p.lit = false;
+  p.name = std::string("unlit_") + nameOf(shading);
+  const bool srgb = scene.image.encoding == Encoding::Srgb;
+  const Words w = words(d);
+  const std::string q = shading == Shading::Flat ? "flat " : "";
+  std::string head = "// glint: unlit (lighting off, as glDisable(GL_LIGHTING)): the vertex colours as they are, ";
+  head += shading == Shading::Flat ? "flat (provoking vertex: the last).\n" : "interpolated (Gouraud shading).\n";
+  head += "// Generated from the scene; uniform values: uniforms.json. ";
+  head += srgb ? "sRGB output.\n" : "Linear output.\n";
+
+  std::string& vs = p.vertex;
+  std::string& fs = p.fragment;
+  vs = glsl::versionHeader(d, false) + head + "\n" + attribute(d, kPositionLocation, "vec3", "position", "object space") +
+       attribute(d, kColorLocation, "vec4", "color", "linear RGBA, unclamped (objects without vertex colours: a constant)") +
+       "\nuniform mat4 clipFromObject;  // projection * modelview\n\n" + q + w.out + " vec4 vColor;\n\n"
+       "void main() {\n"
+       "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
+       "  vColor = color;  // no lighting: the same colour on both sides\n"
+       "}\n";
+  fs = glsl::versionHeader(d, true) + head + "\n" + q + w.fragIn + " vec4 vColor;\n" + fragmentDeclaration(d) +
+       "\nuniform vec4 exposure;  // (e, e, e, 1): image.exposure when every object is unlit, else (1, 1, 1, 1)\n";
+  if (srgb) fs += "\n" + glsl::srgbFunction();
+  fs += "\nvoid main() {\n"
+        "  // Exposed first, then clamped as the 8-bit colour buffer (and glint's encoder) clamps.\n"
+        "  vec4 color = clamp(vColor * exposure, 0.0, 1.0);\n" +
+        fragmentOutput(d, srgb) + "}\n";
+  return p;
+}
+
 std::vector<float> matrixValue(const glm::mat4& m) {
   std::vector<float> v;
   for (int c = 0; c < 4; ++c)
@@ -280,24 +318,48 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   const bool twoSide = scene.lightModel.twoSide;
   out.lights = glsl::lightUniforms(lighting, dialect);
 
-  std::map<Shading, int> materialsPerShading;  // the largest material count among its objects
+  std::map<Shading, int> materialsPerShading;  // lit objects: the largest material count among them
+  std::map<Shading, bool> unlitShadings;       // the shadings of unlit objects (flat, Gouraud)
   for (const ObjectFrame& o : frame.objects) {
+    if (!o.lit) {
+      unlitShadings[o.shading] = true;
+      continue;
+    }
     int& m = materialsPerShading[o.shading];
     m = std::max(m, int(o.front.size()));
   }
-  if (dialect == Dialect::Essl100 && materialsPerShading.count(Shading::Flat))
+  if (dialect == Dialect::Essl100 && (materialsPerShading.count(Shading::Flat) || unlitShadings.count(Shading::Flat)))
     throw Error("", "", "GLSL ES 1.00 has no flat interpolation: flat shading needs --glsl 330 or 300es (or --shading gouraud|phong)");
 
-  std::map<Shading, std::size_t> programIndex;
+  std::map<Shading, std::size_t> programIndex, unlitProgramIndex;
   for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
     auto it = materialsPerShading.find(s);
     if (it == materialsPerShading.end()) continue;
     programIndex[s] = out.programs.size();
     out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second));
   }
+  for (Shading s : {Shading::Flat, Shading::Gouraud}) {
+    if (!unlitShadings.count(s)) continue;
+    unlitProgramIndex[s] = out.programs.size();
+    out.programs.push_back(makeUnlitProgram(scene, dialect, s));
+  }
+  // Without a lit program nothing reads the lights: none are listed (no block to fill).
+  if (materialsPerShading.empty() && !unlitShadings.empty()) out.lights.clear();
+  const bool allUnlit = !frame.objects.empty() && unlitShadings.size() > 0 && materialsPerShading.empty();
+  out.framebufferExposure = allUnlit && scene.image.exposure > 0.0f ? scene.image.exposure : 1.0f;
+  const float e = out.framebufferExposure;
 
   for (const ObjectFrame& o : frame.objects) {
     ObjectUniforms u;
+    if (!o.lit) {
+      u.program = unlitProgramIndex.at(o.shading);
+      u.meshColors = o.mesh && !o.mesh->colors.empty() && o.mesh->colors.size() == o.mesh->positions.size();
+      u.color = o.object->material.diffuse;  // the rasterizer's colour for a mesh without (matching) colours
+      u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
+      u.uniforms.push_back({"exposure", "vec4", {e, e, e, 1.0f}, "", 0});
+      out.objects.push_back(std::move(u));
+      continue;
+    }
     u.program = programIndex.at(o.shading);
     u.meshMaterials = o.meshMaterials;
     u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
@@ -321,7 +383,12 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
   j["image"] = {{"width", scene.image.width}, {"height", scene.image.height}, {"encoding", srgb ? "srgb" : "linear"}};
   const glm::vec4& bg = scene.image.background;
   // The shaders encode their output; the clear colour is encoded here the same way.
-  auto enc = [&](float c) { return srgb ? linearToSrgb(c) : c; };
+  // With every object unlit the framebuffer holds the exposed frame: its clear colour is exposed.
+  const float exposed = shaders.framebufferExposure;
+  auto enc = [&](float c) {
+    if (exposed != 1.0f) c *= exposed;
+    return srgb ? linearToSrgb(c) : c;
+  };
   json state;
   state["viewport"] = {0, 0, scene.image.width, scene.image.height};
   state["clear_color"] = {shortest(enc(bg.r)), shortest(enc(bg.g)), shortest(enc(bg.b)), shortest(bg.a)};
@@ -338,6 +405,9 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
   if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return p.materialIndex; }))
     attributes["materialIndex"] = {{"location", kMaterialIndexLocation}, {"type", "float"},
                                    {"when", "programs with materials > 1; objects without mesh_materials: 0"}};
+  if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return !p.lit; }))
+    attributes["color"] = {{"location", kColorLocation}, {"type", "vec4"},
+                           {"when", "unlit programs; objects without mesh_colors: the constant \"color\" (glVertexAttrib4fv)"}};
   j["attributes"] = attributes;
 
   auto uniformList = [](const std::vector<UniformValue>& list) {
@@ -383,6 +453,10 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
     e["vertices"] = o.mesh ? o.mesh->positions.size() : 0;
     e["triangles"] = o.mesh ? o.mesh->triangleCount() : 0;
     e["mesh_materials"] = u.meshMaterials;
+    if (!shaders.programs[u.program].lit) {
+      e["mesh_colors"] = u.meshColors;
+      if (!u.meshColors) e["color"] = {shortest(u.color.r), shortest(u.color.g), shortest(u.color.b), shortest(u.color.a)};
+    }
     e["uniforms"] = uniformList(u.uniforms);
     objects.push_back(e);
   }

@@ -19,13 +19,16 @@ using glsl::UniformValue;
 constexpr int kPositionLocation = 0;       // vec3, object space
 constexpr int kNormalLocation = 1;         // vec3, object space
 constexpr int kMaterialIndexLocation = 2;  // float, index into frontMaterial[] (mesh materials only)
+constexpr int kColorLocation = 3;          // vec4, linear RGBA, unclamped (unlit programs only)
 // Uniform block bindings (glUniformBlockBinding).
 constexpr int kLightsBinding = 0;
 constexpr int kMaterialsBinding = 1;
 
 struct ProgramText {
   Shading shading = Shading::Gouraud;
-  std::string name;             // "flat", "gouraud", "phong": the file names NAME.vert, NAME.frag
+  bool lit = true;              // false: an unlit program (vertex colours as they are; no blocks)
+  std::string name;             // "flat", "gouraud", "phong", "unlit_flat", "unlit_gouraud":
+                                // the file names NAME.vert, NAME.frag
   int materials = 1;            // size of frontMaterial[] (and backMaterial[])
   bool materialIndex = false;   // reads the materialIndex attribute (materials > 1)
   std::string vertex, fragment;
@@ -36,7 +39,12 @@ struct ProgramText {
 struct ObjectUniforms {
   std::size_t program = 0;     // index into SceneShaders::programs
   bool meshMaterials = false;  // lit with its mesh's own materials, chosen per vertex by materialIndex
-  std::vector<UniformValue> uniforms;  // clipFromObject, eyeFromObject, normalFromObject, materials
+  // Unlit objects: whether the colour attribute reads Mesh::colors (one per position); if not it
+  // is a constant, `color` (the material's diffuse), as glVertexAttrib4fv sets it.
+  bool meshColors = false;
+  glm::vec4 color{0.0f};
+  // Lit: clipFromObject, eyeFromObject, normalFromObject, materials; unlit: clipFromObject, exposure.
+  std::vector<UniformValue> uniforms;
 };
 
 struct SceneShaders {
@@ -44,6 +52,11 @@ struct SceneShaders {
   std::vector<ProgramText> programs;
   std::vector<UniformValue> lights;     // shared by every program
   std::vector<ObjectUniforms> objects;  // one per scene.objects, in order
+  // The image.exposure already applied in the framebuffer: when every object is unlit (radiosity's
+  // display) the unlit programs scale by it, so that radiances over 1 are exposed before the 8-bit
+  // framebuffer clamps them, and the clear colour is exposed too; otherwise 1 (exposure is applied
+  // to the decoded frame, as for lit objects).
+  float framebufferExposure = 1.0f;
 };
 
 // Throws glint::Error (ErrorKind::Scene) for flat shading in GLSL ES 1.00, which has no flat

@@ -68,11 +68,6 @@ void SceneDraw::build() {
   if (std::size_t(enabled) > kMaxGlLights)
     fail("the gl backend draws at most " + std::to_string(kMaxGlLights) + " enabled lights (its shaders are specialised per light); this scene has " +
          std::to_string(enabled) + ": use --backend raster");
-  // Unlit objects (vertex colours drawn as they are: the radiosity display) have no generated
-  // program yet.
-  for (const Object& o : scene_.objects)
-    if (!o.lighting)
-      fail("the gl backend does not draw unlit objects (vertex colours, as radiosity's display) yet: use render.radiosity.display \"raster\"");
   shaders_ = generateSceneShaders(scene_, Dialect::Glsl330);
 
   GLint maxBlock = 0, alignment = 1;
@@ -107,8 +102,11 @@ void SceneDraw::build() {
 
   // The lights: one block shared by every program.
   // (A scene with lights but nothing to draw has no programs, and needs no block.)
-  if (!shaders_.lights.empty() && !shaders_.programs.empty()) {
-    std::vector<std::uint8_t> data(shaders_.programs.front().lightsBlockSize, 0);
+  // (Nor does one whose objects are all unlit: unlit programs read no block.)
+  std::size_t lightsBlockSize = 0;
+  for (const ProgramText& p : shaders_.programs) lightsBlockSize = std::max(lightsBlockSize, p.lightsBlockSize);
+  if (!shaders_.lights.empty() && lightsBlockSize > 0) {
+    std::vector<std::uint8_t> data(lightsBlockSize, 0);
     pack(data, 0, shaders_.lights, "Lights");
     uploadUniformBuffer(lightsUbo_, data);
   }
@@ -123,7 +121,8 @@ void SceneDraw::build() {
     const ObjectUniforms& u = shaders_.objects[i];
     const Mesh* mesh = o.mesh.get();
     if (!mesh || mesh->indices.size() < 3) continue;
-    if (mesh->normals.size() != mesh->positions.size())
+    const bool lit = shaders_.programs[u.program].lit;
+    if (lit && mesh->normals.size() != mesh->positions.size())
       fail("object '" + o.name + "': its mesh has " + std::to_string(mesh->normals.size()) + " normals for " +
            std::to_string(mesh->positions.size()) + " positions");
     ObjectDraw d;
@@ -135,14 +134,18 @@ void SceneDraw::build() {
     d.materialsOffset = long(at);
     for (const glsl::UniformValue& v : u.uniforms)
       if (v.block.empty()) d.uniforms.push_back({glGetUniformLocation(programs_[u.program], v.name.c_str()), &v});
-    const MeshKey key{mesh, u.meshMaterials};
+    d.constantColor = !lit && !u.meshColors;
+    d.color = u.color;
+    const MeshLayout layout = lit ? (u.meshMaterials ? MeshLayout::LitMaterials : MeshLayout::Lit)
+                                  : (u.meshColors ? MeshLayout::UnlitColors : MeshLayout::Unlit);
+    const MeshKey key{mesh, layout};
     auto found = meshes.find(key);
     if (found == meshes.end()) {
       if (auto old = meshes_.find(key); old != meshes_.end()) {
         found = meshes.emplace(key, std::move(old->second)).first;
         meshes_.erase(old);
       } else {
-        found = meshes.emplace(key, upload(o.mesh, u.meshMaterials)).first;
+        found = meshes.emplace(key, upload(o.mesh, layout)).first;
       }
     }
     d.vao = found->second.vao;
@@ -153,16 +156,18 @@ void SceneDraw::build() {
   meshes_ = std::move(meshes);
   uploadUniformBuffer(materialsUbo_, materialData);
 
-  const glm::vec4& bg = scene_.image.background;
+  glm::vec4 bg = scene_.image.background;
   // The shaders encode their output; the clear colour is encoded the same way (the rasterizer's
-  // background), and GL converts it to 8 bits with the same rounding.
+  // background), and GL converts it to 8 bits with the same rounding. A framebuffer of exposed
+  // values (every object unlit) has its background exposed too.
+  if (const float e = shaders_.framebufferExposure; e != 1.0f) bg = glm::vec4(glm::vec3(bg) * e, bg.a);
   const bool srgb = scene_.image.encoding == Encoding::Srgb;
   const glm::vec4 c = srgb ? glm::vec4(linearToSrgb(bg.r), linearToSrgb(bg.g), linearToSrgb(bg.b), bg.a) : bg;
   for (int k = 0; k < 4; ++k) clearColor_[k] = c[k];
   checkGlError("set-up");
 }
 
-SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shared, bool materialIndex) {
+SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shared, MeshLayout layout) {
   const Mesh& mesh = *shared;
   MeshBuffers m;
   m.mesh = shared;
@@ -178,11 +183,14 @@ SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shar
     glEnableVertexAttribArray(location);
   };
   arrayBuffer(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3), kPositionLocation, 3);
-  arrayBuffer(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3), kNormalLocation, 3);
-  if (materialIndex) {
+  if (layout == MeshLayout::Lit || layout == MeshLayout::LitMaterials)
+    arrayBuffer(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3), kNormalLocation, 3);
+  if (layout == MeshLayout::LitMaterials) {
     std::vector<float> index(mesh.vertexMaterial.begin(), mesh.vertexMaterial.end());
     arrayBuffer(index.data(), index.size() * sizeof(float), kMaterialIndexLocation, 1);
   }
+  if (layout == MeshLayout::UnlitColors)
+    arrayBuffer(mesh.colors.data(), mesh.colors.size() * sizeof(glm::vec4), kColorLocation, 4);
   GLuint ebo = 0;
   glGenBuffers(1, &ebo);
   m.buffers.push_back(ebo);
@@ -255,6 +263,8 @@ void SceneDraw::draw(bool wireframe) {
     const std::size_t size = shaders_.programs[d.program].materialsBlockSize;
     if (size)
       glBindBufferRange(GL_UNIFORM_BUFFER, kMaterialsBinding, materialsUbo_, GLintptr(d.materialsOffset), GLsizeiptr(size));
+    // The current value of a disabled attribute is context state, not the VAO's: set per object.
+    if (d.constantColor) glVertexAttrib4fv(kColorLocation, &d.color[0]);
     glBindVertexArray(d.vao);
     glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, nullptr);
   }

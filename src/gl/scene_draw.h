@@ -37,6 +37,9 @@ public:
   void draw(bool wireframe = false);
 
   const Scene& scene() const { return scene_; }
+  // The image.exposure already applied to the framebuffer's values (SceneShaders): not 1 only when
+  // every object is unlit and the exposure is not 1.
+  float framebufferExposure() const { return shaders_.framebufferExposure; }
 
 private:
   struct PlainUniform {
@@ -49,6 +52,8 @@ private:
     int count = 0;
     long materialsOffset = 0;
     std::vector<PlainUniform> uniforms;
+    bool constantColor = false;  // unlit without mesh colours: the colour attribute's constant value
+    glm::vec4 color{0.0f};
   };
   struct MeshBuffers {
     unsigned vao = 0;
@@ -56,10 +61,17 @@ private:
     int count = 0;
     std::shared_ptr<const Mesh> mesh;  // keeps the key's address unique while cached
   };
-  using MeshKey = std::pair<const Mesh*, bool>;  // (mesh, read per-vertex material indices)
+  // The vertex arrays a program reads from a mesh.
+  enum class MeshLayout {
+    Lit,           // position, normal
+    LitMaterials,  // position, normal, materialIndex
+    Unlit,         // position (the colour a constant)
+    UnlitColors,   // position, color
+  };
+  using MeshKey = std::pair<const Mesh*, MeshLayout>;
 
   void build();
-  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, bool materialIndex);
+  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout);
   static void release(MeshBuffers& m);
 
   Scene scene_;

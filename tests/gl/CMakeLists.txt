@@ -1,6 +1,7 @@
 # The gl backend: the generated GLSL against glint::shade (transform feedback), the gl backend
-# against the rasterizer and against Mesa's legacy fixed function, the shader export round trip
-# and the CLI. Needs EGL and an OpenGL 3.3 driver (Mesa llvmpipe: libegl-mesa0 libgl1-mesa-dri).
+# against the rasterizer and against Mesa's legacy fixed function, the shader export round trip,
+# the CLI, and unlit objects (radiosity's display by gl against raster). Needs EGL and an OpenGL
+# 3.3 driver (Mesa llvmpipe: libegl-mesa0 libgl1-mesa-dri).
 include(${CMAKE_CURRENT_SOURCE_DIR}/../mesa/glint_mesa.cmake)
 
 add_executable(glint_gl_tests
@@ -10,10 +11,11 @@ add_executable(glint_gl_tests
   shader_export_test.cpp
   gl_cli_test.cpp
   doc_sample_test.cpp
+  unlit_test.cpp
   exported_program.cpp
   gl_test_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../mesa/mesa_test_util.cpp)
-target_link_libraries(glint_gl_tests PRIVATE glint_gl glint_mesa glint_lib nlohmann_json::nlohmann_json OpenEXR::OpenEXR GTest::gtest_main)
+target_link_libraries(glint_gl_tests PRIVATE glint_render glint_gl glint_mesa glint_lib nlohmann_json::nlohmann_json OpenEXR::OpenEXR GTest::gtest_main)
 target_include_directories(glint_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(glint_gl_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -172,8 +172,8 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   }
 
   // 4. Each object: its program, matrices and materials, then its mesh.
-  GLuint buffers[4];
-  glGenBuffers(4, buffers);
+  GLuint buffers[5];
+  glGenBuffers(5, buffers);
   for (std::size_t i = 0; i < j["objects"].size(); ++i) {
     const json& o = j["objects"][i];
     const Mesh* mesh = scene.objects.at(i).mesh.get();
@@ -214,6 +214,22 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
         glVertexAttrib1f(loc, 0.0f);
       }
     }
+    if (attr.contains("color")) {
+      // Unlit programs: Mesh::colors, or the object's constant colour with the array disabled.
+      const GLuint loc = attr["color"]["location"];
+      if (o.value("mesh_colors", false)) {
+        glBindBuffer(GL_ARRAY_BUFFER, buffers[4]);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->colors.size() * sizeof(glm::vec4)), mesh->colors.data(), GL_STREAM_DRAW);
+        glVertexAttribPointer(loc, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(loc);
+      } else {
+        glDisableVertexAttribArray(loc);
+        if (o.contains("color")) {
+          const std::vector<float> c = o["color"].get<std::vector<float>>();
+          glVertexAttrib4fv(loc, c.data());
+        }
+      }
+    }
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[3]);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)), mesh->indices.data(),
                  GL_STREAM_DRAW);
@@ -222,7 +238,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
   Image out;
   fbo.read(out);
-  glDeleteBuffers(4, buffers);
+  glDeleteBuffers(5, buffers);
   if (vao) glDeleteVertexArrays(1, &vao);
   if (lightsUbo) glDeleteBuffers(1, &lightsUbo);
   if (materialsUbo) glDeleteBuffers(1, &materialsUbo);
