@@ -72,7 +72,10 @@ void denseBench(benchmark::State& state, Solve solve) {
   radiosity::Solution s;
   for (auto _ : state) {
     const radiosity::FormFactorMatrix f = radiosity::computeFormFactors(accel, patches.elements, denseOptions(), 0);
-    s = solve(patches.elements, f, radiosity::SolverOptions{1e-4, 100000});
+    radiosity::SolverOptions so;
+    so.tolerance = 1e-4;
+    so.maxIterations = 100000;
+    s = solve(patches.elements, f, so);
     benchmark::DoNotOptimize(s.radiosity.data());
   }
   state.counters["elements"] = double(patches.elements.size());

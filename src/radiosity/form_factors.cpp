@@ -178,7 +178,7 @@ double elementFormFactor(const accel::AccelScene& accel, const Element& ei, cons
 }
 
 FormFactorMatrix computeFormFactors(const accel::AccelScene& accel, const std::vector<Element>& elements,
-                                    const FormFactorOptions& options, int threads) {
+                                    const FormFactorOptions& options, int threads, const std::function<void(double)>& progress) {
   checkSamples(options.receiverSamples);
   checkSamples(options.sourceSamples);
   FormFactorMatrix f;
@@ -191,7 +191,7 @@ FormFactorMatrix computeFormFactors(const accel::AccelScene& accel, const std::v
     for (std::size_t j = 0; j < f.size; ++j)
       f.values[i * f.size + j] =
           elementFormFactor(accel, elements[i], elements[j], std::uint32_t(i), std::uint32_t(j), options);
-    if (options.progress) options.progress(double(done.fetch_add(1) + 1) / double(f.size));
+    if (progress) progress(double(done.fetch_add(1) + 1) / double(f.size));
   });
   if (options.reciprocal) makeReciprocal(f, elements);
   return f;

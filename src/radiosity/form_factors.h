@@ -37,8 +37,6 @@ struct FormFactorOptions {
   // reciprocity exactly (and progressive shooting, which relies on it, solves the same system as
   // gathering).
   bool reciprocal = true;
-  // computeFormFactors only: called from worker threads with the share of rows done; may be empty.
-  std::function<void(double)> progress;
 };
 
 // Whether the segment from `from` to `to` (origins already moved off their surfaces) is free,
@@ -79,8 +77,10 @@ struct FormFactorMatrix {
   std::vector<double> values;  // row-major, size x size
   double operator()(std::size_t i, std::size_t j) const { return values[i * size + j]; }
 };
+// progress: called from worker threads with the share of rows done; may be empty.
 FormFactorMatrix computeFormFactors(const accel::AccelScene& accel, const std::vector<Element>& elements,
-                                    const FormFactorOptions& options, int threads);
+                                    const FormFactorOptions& options, int threads,
+                                    const std::function<void(double)>& progress = {});
 
 // Replaces A_i F_ij and A_j F_ji by their mean for every pair of elements with positive areas, so
 // that the matrix obeys reciprocity exactly (the `reciprocal` option of both estimators).

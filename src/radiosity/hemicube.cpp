@@ -145,7 +145,9 @@ void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<do
     view.camera.aspect = 1.0f;
     view.camera.near = float(near);
     view.camera.far = float(far);
-    RasterRenderer renderer(context.scene_, view, RasterOptions{1, {}});
+    RasterOptions single;
+    single.threads = 1;
+    RasterRenderer renderer(context.scene_, view, single);
     renderer.renderItems(items);
     for (std::size_t p = 0; p < std::size_t(rows) * std::size_t(n); ++p) {
       if (items[p] == RasterRenderer::kNoItem) continue;
@@ -161,7 +163,7 @@ void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<do
 }
 
 FormFactorMatrix computeHemicubeFormFactors(const accel::AccelScene& accel, const PatchMesh& mesh,
-                                            const HemicubeOptions& options, int threads) {
+                                            const HemicubeOptions& options, int threads, const std::function<void(double)>& progress) {
   const HemicubeContext context(accel, mesh, options);
   FormFactorMatrix f;
   f.size = mesh.elements.size();
@@ -172,7 +174,7 @@ FormFactorMatrix computeHemicubeFormFactors(const accel::AccelScene& accel, cons
     std::vector<double> row;
     hemicubeRow(context, std::uint32_t(i), row);
     std::copy(row.begin(), row.end(), f.values.begin() + std::ptrdiff_t(std::size_t(i) * f.size));
-    if (options.progress) options.progress(double(done.fetch_add(1) + 1) / double(f.size));
+    if (progress) progress(double(done.fetch_add(1) + 1) / double(f.size));
   });
   if (options.reciprocal) makeReciprocal(f, mesh.elements);
   return f;

@@ -19,7 +19,6 @@ namespace glint::radiosity {
 struct HemicubeOptions {
   int resolution = 128;    // pixels per side of the full top face; even, the side faces are half as high
   bool reciprocal = true;  // as FormFactorOptions::reciprocal: A_i F_ij and A_j F_ji replaced by their mean
-  std::function<void(double)> progress;  // computeHemicubeFormFactors: the share of rows done (from worker threads)
 };
 
 // What every row shares, built once: the elements as one mesh (element k's triangles are items of
@@ -56,7 +55,9 @@ void hemicubeRow(const HemicubeContext& context, std::uint32_t i, std::vector<do
 // The dense matrix of every element's hemicube row (the elements of `mesh`; `accel` gives the
 // scene's bounds), rows computed in parallel on `threads` threads (0: all), then made reciprocal
 // if asked, exactly as computeFormFactors; the result does not depend on the thread count.
+// progress: called from worker threads with the share of rows done; may be empty.
 FormFactorMatrix computeHemicubeFormFactors(const accel::AccelScene& accel, const PatchMesh& mesh,
-                                            const HemicubeOptions& options, int threads);
+                                            const HemicubeOptions& options, int threads,
+                                            const std::function<void(double)>& progress = {});
 
 }  // namespace glint::radiosity

@@ -53,6 +53,7 @@ radiosity::FormFactorOptions formFactorOptions(const RadiositySettings& r) {
 
 // Prints progress lines at most once a second (forced lines always); callable from workers.
 struct Throttle {
+  explicit Throttle(const RenderOptions& o) : options(o) {}
   const RenderOptions& options;
   Clock::time_point last = Clock::now();
   std::mutex mutex;
@@ -75,7 +76,7 @@ struct Throttle {
 RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& options) {
   const RadiositySettings& settings = scene.render.radiosity;
   const int threads = resolveThreadCount(options.threads ? options.threads : scene.render.raster.threads);
-  Throttle say{options};
+  Throttle say(options);
   const Clock::time_point start = Clock::now();
   const accel::AccelScene accel(scene);
 
@@ -151,12 +152,9 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
     if (settings.formFactors == FormFactorMethod::Hemicube) {
       radiosity::HemicubeOptions hc;
       hc.resolution = settings.hemicubeResolution;
-      hc.progress = say.stage("hemicube form factors");
-      f = radiosity::computeHemicubeFormFactors(accel, lit, hc, threads);
+      f = radiosity::computeHemicubeFormFactors(accel, lit, hc, threads, say.stage("hemicube form factors"));
     } else {
-      radiosity::FormFactorOptions fo = formFactorOptions(settings);
-      fo.progress = say.stage("form factors");
-      f = radiosity::computeFormFactors(accel, lit.elements, fo, threads);
+      f = radiosity::computeFormFactors(accel, lit.elements, formFactorOptions(settings), threads, say.stage("form factors"));
     }
     say("radiosity: form factors (" + std::string(nameOf(settings.formFactors)) + ") in " + fmtShort(seconds(ffStart)) + " s", true);
     radiosity::SolverOptions so;

@@ -66,7 +66,9 @@ TEST(HemicubeWeights, DeltaFormFactorsSumToOne) {
     const double excess = HemicubeContext(accel, mesh, {n, true}).sumOfWeights() - 1.0;
     std::printf("resolution %d: sum of delta form factors - 1 = %.4e (x n^2: %.4f)\n", n, excess, excess * n * n);
     // Measured: the sum exceeds 1 by 0.542 / n^2 from n = 32 on (0.548 at 8, 0.527 at 2).
-    if (n >= 8) EXPECT_NEAR(excess * n * n, 0.542, 0.01) << n;
+    if (n >= 8) {
+      EXPECT_NEAR(excess * n * n, 0.542, 0.01) << n;
+    }
   }
 }
 
