@@ -38,10 +38,13 @@ def main():
         for e, t, args in sorted(pts):
             print(f"| {solver} | {args} | {int(e):,} | {t:.2f} |")
     print()
-    print("| solver | fitted exponent (time ∝ elements^k) |")
-    print("|---|---:|")
+    print("| solver | fitted exponent k (time ∝ elements^k), all points | from 10,000 elements on | last two points |")
+    print("|---|---:|---:|---:|")
     for solver, pts in series.items():
-        print(f"| {solver} | {slope([(e, t) for e, t, _ in pts]):.2f} |")
+        pts = sorted(pts)
+        big = [(e, t) for e, t, _ in pts if e >= 1e4]
+        k_big = f"{slope(big):.2f}" if len(big) >= 2 else "n/a"
+        print(f"| {solver} | {slope([(e, t) for e, t, _ in pts]):.2f} | {k_big} | {slope([(e, t) for e, t, _ in pts[-2:]]):.2f} |")
     if len(sys.argv) > 2:
         write_svg(series, sys.argv[2])
 
@@ -72,7 +75,9 @@ def write_svg(series, path):
         for e, t, _ in pts:
             out.append(f'<circle cx="{X(e):.1f}" cy="{Y(t):.1f}" r="3" fill="{c}"/>')
         k = slope([(e, t) for e, t, _ in pts])
-        out.append(f'<text x="{m+10}" y="{m+16+16*legend}" fill="{c}">{solver}: k = {k:.2f}</text>')
+        big = [(e, t) for e, t, _ in pts if e >= 1e4]
+        note = f", k = {slope(big):.2f} from 10^4 on" if len(big) >= 2 else ""
+        out.append(f'<text x="{w-m-6}" y="{m+16+16*legend}" text-anchor="end" fill="{c}">{solver}: k = {k:.2f}{note}</text>')
         legend += 1
     out.append("</svg>")
     open(path, "w").write("\n".join(out) + "\n")
