@@ -91,15 +91,16 @@ BENCHMARK(BM_RadiosityProgressive)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark:
 // The radiosity backend as `glint radiosity` runs it (meshing with grids, form factors, solving to
 // tolerance 1e-3, the display mesh), for the growth curve in docs/PERFORMANCE.md: range(0) the
 // solver (0 progressive, 1 Gauss-Seidel, 2 hierarchical), range(1) the patch size (mm), range(2)
-// for hierarchical 10 x -log10(epsilon) (its leaves grow as epsilon falls, depth at most 6).
+// for hierarchical 10 x -log10(epsilon) (its leaves grow as epsilon falls), range(3) its depth
+// limit; solver 3 is hierarchical too, reported apart: epsilon fixed, the depth limit growing.
 void BM_RadiositySolve(benchmark::State& state) {
   Scene scene = cornellBox();
   RadiositySettings& r = scene.render.radiosity;
   r.solver = state.range(0) == 0 ? RadiositySolver::Progressive : state.range(0) == 1 ? RadiositySolver::GaussSeidel : RadiositySolver::Hierarchical;
+  r.maxDepth = int(state.range(3));
   r.patchSize = float(state.range(1));
   r.tolerance = 1e-3f;
   r.epsilon = float(std::pow(10.0, -double(state.range(2)) / 10.0));
-  r.maxDepth = 6;
   RadiositySolution s;
   for (auto _ : state) {
     s = solveRadiosity(scene);
@@ -110,11 +111,14 @@ void BM_RadiositySolve(benchmark::State& state) {
 }
 BENCHMARK(BM_RadiositySolve)
     // progressive and Gauss-Seidel: ~1k, ~3k, ~10k elements (the dense matrix: 100k would need 80 GB)
-    ->Args({0, 70, 0})->Args({0, 40, 0})->Args({0, 23, 0})
-    ->Args({1, 70, 0})->Args({1, 40, 0})->Args({1, 23, 0})
-    // hierarchical from 150 mm patches: ~1k to ~100k leaves
-    ->Args({2, 150, 26})->Args({2, 150, 28})->Args({2, 150, 32})->Args({2, 150, 36})->Args({2, 150, 40})->Args({2, 150, 44})
-    ->Args({2, 150, 46})
+    ->Args({0, 70, 0, 0})->Args({0, 40, 0, 0})->Args({0, 23, 0, 0})
+    ->Args({1, 70, 0, 0})->Args({1, 40, 0, 0})->Args({1, 23, 0, 0})
+    // hierarchical from 150 mm patches, epsilon falling, at most 6 levels: ~400 to ~100k leaves
+    ->Args({2, 150, 26, 6})->Args({2, 150, 28, 6})->Args({2, 150, 32, 6})->Args({2, 150, 36, 6})->Args({2, 150, 40, 6})
+    ->Args({2, 150, 44, 6})->Args({2, 150, 46, 6})
+    // hierarchical, epsilon 2e-4 (10^-3.7), the depth limit 3 to 8: ~5k to ~120k leaves
+    ->Args({3, 150, 37, 3})->Args({3, 150, 37, 4})->Args({3, 150, 37, 5})->Args({3, 150, 37, 6})->Args({3, 150, 37, 7})
+    ->Args({3, 150, 37, 8})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);

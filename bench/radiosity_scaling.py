@@ -10,8 +10,8 @@ import json
 import math
 import sys
 
-NAMES = {"0": "progressive", "1": "Gauss-Seidel", "2": "hierarchical"}
-COLOURS = {"progressive": "#c0392b", "Gauss-Seidel": "#2471a3", "hierarchical": "#229954"}
+NAMES = {"0": "progressive", "1": "Gauss-Seidel", "2": "hierarchical (epsilon falls)", "3": "hierarchical (depth grows)"}
+COLOURS = {"progressive": "#c0392b", "Gauss-Seidel": "#2471a3", "hierarchical (epsilon falls)": "#229954", "hierarchical (depth grows)": "#8e44ad"}
 
 
 def slope(points):
@@ -31,7 +31,7 @@ def main():
             continue
         solver = NAMES[parts[1]]
         seconds = b["real_time"] / 1000.0 if b["time_unit"] == "ms" else b["real_time"]
-        series.setdefault(solver, []).append((b["elements"], seconds, "/".join(parts[1:4])))
+        series.setdefault(solver, []).append((b["elements"], seconds, "/".join(parts[1:5])))
     print("| solver | args | elements | time to converge (s) |")
     print("|---|---|---:|---:|")
     for solver, pts in series.items():
