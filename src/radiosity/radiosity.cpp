@@ -35,6 +35,8 @@ using Clock = std::chrono::steady_clock;
 // Dense solvers hold n² doubles: past this many elements the matrix needs more than 8 GiB.
 constexpr std::size_t kMaxDenseElements = 32768;
 constexpr std::size_t kMaxElements = std::size_t(1) << 24;
+// The hierarchical solver links every pair of patches before it refines: k² links to start with.
+constexpr std::size_t kMaxHierarchicalPatches = 8192;
 
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
@@ -87,16 +89,21 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
     if (!(patchSize > 0.0)) patchSize = 1.0;
   }
   const std::uint64_t count = radiosity::countPatches(accel, patchSize, true);
+  const bool dense = settings.solver != RadiositySolver::Hierarchical;
   if (count == 0) throw Error("", "render/radiosity", "the scene has no surfaces to solve radiosity on");
   if (count > kMaxElements)
-    throw Error("", "render/radiosity/patch_size", fmtNumber(patchSize) + " cuts the scene into " + std::to_string(count) +
+    throw Error("", "render/radiosity/patch_size", fmtShort(patchSize) + " cuts the scene into " + std::to_string(count) +
                                                        " patches, more than " + std::to_string(kMaxElements) + ": use a larger patch_size");
-  const bool dense = settings.solver != RadiositySolver::Hierarchical;
+  if (!dense && count > kMaxHierarchicalPatches)
+    throw Error("", "render/radiosity/patch_size",
+                fmtShort(patchSize) + " gives " + std::to_string(count) + " patches (every triangle is at least one; this scene has " +
+                    std::to_string(scene.triangleCount()) + "); the hierarchical solver links every pair of patches first, so it takes at most " +
+                    std::to_string(kMaxHierarchicalPatches) + ": use a larger patch_size or coarser models");
   if (dense && count > kMaxDenseElements)
     throw Error("", "render/radiosity/patch_size",
-                fmtNumber(patchSize) + " cuts the scene into " + std::to_string(count) + " patches; the " + nameOf(settings.solver) +
-                    " solver's dense form-factor matrix holds at most " + std::to_string(kMaxDenseElements) +
-                    " (n² values): use a larger patch_size or \"solver\": \"hierarchical\"");
+                fmtShort(patchSize) + " cuts the scene into " + std::to_string(count) + " patches; the " + nameOf(settings.solver) +
+                    " solver's dense form-factor matrix holds at most " + std::to_string(kMaxDenseElements) + " (n² values): use a larger patch_size" +
+                    (count <= kMaxHierarchicalPatches ? " or \"solver\": \"hierarchical\"" : std::string(" or coarser models (every triangle is at least one patch)")));
   radiosity::PatchMesh patches = radiosity::meshPatches(accel, patchSize, true);
 
   // Delta lights: their direct light, reflected, is emitted exitance the solver bounces on.
