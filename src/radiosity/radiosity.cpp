@@ -188,7 +188,7 @@ RadiositySolution solveRadiosity(const Scene& scene, const RenderOptions& option
     ro.lightSamples = settings.lightSamples;
     ro.threads = threads;
     ro.status = [&](const std::string& line) { say(line, true); };
-    radiosity::Refined r = radiosity::refineElements(accel, lit, s.radiosity, lights, ro);
+    radiosity::Refined r = radiosity::refineElements(accel, patches, s.radiosity, lights, ro);
     finalMesh = std::move(r.mesh);
     finalB = std::move(r.radiosity);
   }

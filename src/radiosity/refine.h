@@ -24,8 +24,9 @@ struct RefineOptions {
   std::function<void(const std::string&)> status;
 };
 
-// The elements after refinement and their radiosities. `patches` and `patchRadiosity` are the
-// solved patches (exitance B, the reflected direct light included). A child is a parent triangle
+// The elements after refinement and their radiosities. `patches` are the patches with their own
+// emission only (not the direct light the solver was given as emission), `patchRadiosity` their
+// solution (exitance B, the reflected direct light included). A child is a parent triangle
 // cut in four at its edge midpoints (shared between neighbours through one midpoint per edge),
 // whose B = π L_e + ρ (Irr_direct + Σ_j F_cj B_j) over the patches j, its direct irradiance its
 // own (so shadow edges sharpen as elements shrink).

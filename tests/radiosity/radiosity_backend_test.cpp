@@ -255,4 +255,25 @@ TEST(RadiosityDirectLight, PointLightOverAFloorIsInverseSquare) {
   ASSERT_LT(glm::length(s.positions[best]), 1e-5f);
   const double expected = 0.5 * 3.0 / (std::numbers::pi * 4.0);
   EXPECT_NEAR(s.radiance[best].r, expected, 0.01 * expected);
+  // Refined elements take their own direct light, once (not also their parent's): the same value.
+  scene.render.radiosity.refine = 0.01f;
+  scene.render.radiosity.refineLevels = 1;
+  const RadiositySolution r = solveRadiosity(scene);
+  EXPECT_GT(r.elements, s.elements);
+  std::size_t near = 0;
+  for (std::size_t v = 0; v < r.positions.size(); ++v)
+    if (glm::length(r.positions[v]) < glm::length(r.positions[near])) near = v;
+  ASSERT_LT(glm::length(r.positions[near]), 1e-5f);
+  EXPECT_NEAR(r.radiance[near].r, expected, 0.01 * expected);
+  // The hierarchical solver's leaves take their own direct light in place of their patch's.
+  scene.render.radiosity.refine = 0.0f;
+  scene.render.radiosity.solver = RadiositySolver::Hierarchical;
+  scene.render.radiosity.epsilon = 1e-4f;
+  scene.render.radiosity.maxDepth = 2;
+  const RadiositySolution h = solveRadiosity(scene);
+  near = 0;
+  for (std::size_t v = 0; v < h.positions.size(); ++v)
+    if (glm::length(h.positions[v]) < glm::length(h.positions[near])) near = v;
+  ASSERT_LT(glm::length(h.positions[near]), 1e-5f);
+  EXPECT_NEAR(h.radiance[near].r, expected, 0.01 * expected);
 }
