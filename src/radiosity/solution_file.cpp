@@ -84,7 +84,7 @@ RadiositySolution fromJson(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for numbers past a double
     fail(path, "", std::string("not JSON: ") + e.what());
   }
   if (!j.is_object() || !j.contains("glint_radiosity_solution")) fail(path, "", "not a glint radiosity solution (no \"glint_radiosity_solution\")");

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <numbers>
 
@@ -180,6 +181,15 @@ TEST(RadiositySolutionFile, DamagedFilesAreErrorsNamingTheFile) {
     EXPECT_EQ(e.where(), "indices/0");
   }
   EXPECT_THROW(writeRadiositySolution(s, (fs::path(::testing::TempDir()) / "s.txt").string()), Error);
+  // A number past a double (found by fuzz/radiosity_solution_fuzz.cpp): an error naming the file.
+  const fs::path huge = fs::path(::testing::TempDir()) / "huge.json";
+  { std::ofstream(huge) << R"({"glint_radiosity_solution": 1, "elements": 1, "positions": [1e999999]})"; }
+  try {
+    readRadiositySolution(huge.string());
+    FAIL() << "an overflowing number was read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), huge.string());
+  }
 }
 
 // A solution drawn with the rasterizer is the radiance interpolated between vertices: a pixel on
