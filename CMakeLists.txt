@@ -55,6 +55,7 @@ add_library(glint_lib STATIC
   src/core/film.cpp
   src/core/image.cpp
   src/core/parallel.cpp
+  src/scene/bounds.cpp
   src/scene/camera.cpp
   src/scene/shapes.cpp
   src/scene/teapot.cpp
@@ -71,6 +72,7 @@ add_library(glint_lib STATIC
   src/io/json_shapes.cpp
   src/io/obj.cpp
   src/io/gltf.cpp
+  src/io/image_formats.cpp
   src/io/gltf_mapping.cpp
   src/io/gltf_materials.cpp
   src/io/gltf_meshes.cpp

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -95,10 +96,28 @@ Image readPng(const std::filesystem::path& path);
 // image.exr's pixel type; rgb times image.exposure, linear (no transfer function, no clamping),
 // alpha as it is. With Half, NaN stays NaN and magnitudes beyond 65504 become infinite.
 void writeExr(const std::filesystem::path& path, const Film& film, const ImageSettings& image);
-// The film as `path`'s extension asks: .exr (any case) by writeExr, anything else a PNG of
-// encode(film, encoderFor(image)). Throws glint::Error (ErrorKind::Io) naming `path`.
+// The film as `path`'s extension asks (imageFormatOf): EXR and PFM from the film, PNG, JPEG and
+// PPM of encode(film, encoderFor(image)). Throws glint::Error (ErrorKind::Io) naming `path`, also
+// for an extension imageFormatOf does not know.
 void writeImage(const std::filesystem::path& path, const Film& film, const ImageSettings& image);
 bool isExrPath(const std::filesystem::path& path);  // .exr in any case: a float output
+
+// The image formats `glint render -o` writes, by the name's extension (any case): .png, .exr,
+// .jpg or .jpeg, .ppm, .pfm; a name without an extension (-o out, /dev/null) is a PNG. Another
+// extension: nullopt. Float formats (EXR, PFM) are written from the film, the others from the
+// 8-bit image (whose alpha JPEG and PPM drop).
+enum class ImageFormat { Png, Exr, Jpeg, Ppm, Pfm };
+std::optional<ImageFormat> imageFormatOf(const std::filesystem::path& path);
+bool isFloatFormat(ImageFormat format);
+constexpr int kJpegQuality = 95;  // stb_image_write's quality scale, 1..100
+// Each written atomically, like writePng; errors are glint::Error (ErrorKind::Io) naming `path`.
+// JPEG: baseline, 8-bit RGB, kJpegQuality, via stb_image_write.
+void writeJpeg(const std::filesystem::path& path, const Image& image);
+// PPM: binary "P6", "P6\nW H\n255\n" then 8-bit RGB, top row first.
+void writePpm(const std::filesystem::path& path, const Image& image);
+// PFM: "PF\nW H\n-1\n" then 32-bit little-endian float RGB, bottom row first (the format's order);
+// rgb times image.exposure, linear, unclamped (as writeExr).
+void writePfm(const std::filesystem::path& path, const Film& film, const ImageSettings& image);
 
 // Where a strip of a tiled render (`glint render --tile I/N`) belongs: the index-th of count
 // strips, starting at row y of the whole image of width x height. A strip file records it as the

@@ -2,6 +2,7 @@
 #pragma once
 #include <glm/glm.hpp>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -100,6 +101,9 @@ struct Camera {
   std::optional<float> aspect;      // default width / height
   float left = -1.0f, right = 1.0f, bottom = -1.0f, top = 1.0f;  // orthographic
   float near = 0.1f, far = 100.0f;
+  // "fit": true in the scene file (or --fit): fitCamera places it. Loaders apply it for the file's
+  // image size; whoever changes the size afterwards (--width, --height) applies it again.
+  bool fit = false;
 
   // gluLookAt.
   glm::mat4 eyeFromWorld() const;
@@ -258,6 +262,40 @@ struct View {
   int width = 512, height = 512;
 };
 View sceneView(const Scene& scene);
+
+// An axis-aligned box in world space; empty (lo > hi) until a point is added.
+struct Bounds {
+  glm::vec3 lo{std::numeric_limits<float>::infinity()};
+  glm::vec3 hi{-std::numeric_limits<float>::infinity()};
+  bool empty() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
+  void add(const glm::vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+  void add(const Bounds& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
+};
+struct BoundingSphere {
+  glm::vec3 center{0.0f};
+  float radius = 0.0f;
+};
+
+// An object's world-space bounds: the box of the vertices its triangles use, placed by
+// worldFromObject; an exact sphere's is the exact box of the transformed sphere (not of its
+// tessellation). Empty for an object without triangles.
+Bounds objectBounds(const Object& object);
+Bounds sceneBounds(const Scene& scene);  // the union over the objects
+// A sphere around every object: centred on sceneBounds, reaching the farthest vertex (an exact
+// sphere: its centre's distance plus its radius times the transform's largest stretch).
+// Radius 0 for a scene without triangles.
+BoundingSphere sceneBoundingSphere(const Scene& scene);
+
+// camera "fit": the bounding sphere seen at kFitMargin of the smaller half field of view.
+constexpr float kFitMargin = 0.95f;
+// The camera moved to show the scene whole: its direction (center - eye), up, fovy and aspect
+// kept, it looks at the bounding sphere's centre from d = r / sin(kFitMargin * theta), theta the
+// smaller of the vertical and horizontal half-angles (for an image of width x height); near and
+// far enclose the sphere with 5% to spare (near at least r / 1000). Orthographic: the eye at 2r,
+// the box centred, keeping its width-to-height ratio, its smaller half-extent r / kFitMargin.
+// Throws glint::Error (ErrorKind::Scene, no file) for a scene without triangles.
+Camera fitCamera(const Camera& camera, const BoundingSphere& sphere, int width, int height);
+void fitSceneCamera(Scene& scene);  // scene.camera = fitCamera(..., scene.image's size), fit set
 
 // The one spelling of each setting's names, for the scene format, the CLI and the viewer.
 template <class E>

@@ -9,6 +9,7 @@
 #include <glint/renderer.h>
 
 #include "app/progress.h"
+#include "core/parallel.h"
 #ifdef GLINT_HAVE_GL
 #include "view/viewer.h"
 #endif
@@ -38,6 +39,7 @@ constexpr int kExitUsage = 2;    // usage or scene errors
 struct SceneOverrides {
   std::string shading, backend;
   int width = 0, height = 0;
+  bool fit = false;
 };
 
 void addShadingOption(CLI::App* cmd, std::string& shading) {
@@ -52,6 +54,9 @@ void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   addShadingOption(cmd, o.shading);
   cmd->add_option("--width", o.width, "Image width in pixels (1..16384)")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Image height in pixels (1..16384)")->check(CLI::Range(1, 16384));
+  cmd->add_flag("--fit", o.fit,
+                "Move the camera along its view direction until the scene's bounding sphere fills 95% of the "
+                "view (as \"camera\": {\"fit\": true}); keeps direction, up, fovy and aspect, sets near and far");
 }
 
 Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, ImportReport* imports = nullptr) {
@@ -63,6 +68,14 @@ Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, Import
   if (!o.backend.empty()) scene.render.backend = *valueNamed(kBackendNames, o.backend);
   if (o.width) scene.image.width = o.width;
   if (o.height) scene.image.height = o.height;
+  // A fitted camera depends on the image's aspect: fit again for the final size.
+  if (o.fit || (scene.camera.fit && (o.width || o.height))) {
+    try {
+      fitSceneCamera(scene);
+    } catch (const Error& e) {
+      throw Error(path.empty() ? "(default scene)" : path, "", (o.fit ? "--fit: " : "/camera/fit: ") + e.message());
+    }
+  }
   return scene;
 }
 
@@ -123,6 +136,14 @@ int cmdRadiosity(const std::string& scenePath, const std::string& out, int threa
 
 int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, const RenderFlags& flags) {
   const std::optional<Strip> strip = flags.tiled ? std::optional<Strip>(parseTile(flags.tile)) : std::nullopt;
+  // The output's format, refused before anything is loaded or rendered.
+  const std::optional<ImageFormat> format = imageFormatOf(out);
+  if (!format)
+    throw Error(out, "", "unknown image format \"" + std::filesystem::path(out).extension().string() +
+                             "\": -o writes .png, .exr, .jpg or .jpeg, .ppm or .pfm (a name without an extension is a PNG)");
+  if (strip && *format != ImageFormat::Png && *format != ImageFormat::Exr)
+    throw Error(out, "", "--tile writes PNG or OpenEXR strips (for glint merge), not " +
+                             std::filesystem::path(out).extension().string());
   Scene scene = loadWithOverrides(scenePath, o);
   std::pair<int, int> rows{0, scene.image.height};
   if (strip) rows = stripRows(scene.image.height, strip->index, strip->count);
@@ -140,12 +161,13 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
       throw Error("", "", "--solution draws a radiosity solution: it goes with --backend radiosity or none, not --backend " + o.backend);
     return makeRadiosityRenderer(scene, readRadiositySolution(flags.solution), options);
   });
-  if (isExrPath(out)) {
+  if (isFloatFormat(*format)) {
     Film film;
     if (strip) renderer->renderRows(film, rows.first, rows.second);
     else renderer->render(film);
     progress.stop();
     if (strip) writeExrStrip(out, film, scene.image, placement);
+    else if (*format == ImageFormat::Pfm) writePfm(out, film, scene.image);
     else writeExr(out, film, scene.image);
   } else {
     Image image;
@@ -153,6 +175,8 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
     else renderer->render(image);
     progress.stop();
     if (strip) writePngStrip(out, image, placement);
+    else if (*format == ImageFormat::Jpeg) writeJpeg(out, image);
+    else if (*format == ImageFormat::Ppm) writePpm(out, image);
     else writePng(out, image);
   }
   return 0;
@@ -163,6 +187,14 @@ int cmdMerge(const std::string& out, const std::vector<std::string>& parts) {
   return 0;
 }
 
+// "[-1, 0, 1] .. [3, 4, 5]" (world space, %g), or "empty".
+std::string boundsText(const Bounds& b) {
+  if (b.empty()) return "empty";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "[%g, %g, %g] .. [%g, %g, %g]", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
+  return buf;
+}
+
 int cmdInfo(const std::string& scenePath) {
   ImportReport imports;
   Scene scene = loadScene(scenePath, &imports);
@@ -170,10 +202,13 @@ int cmdInfo(const std::string& scenePath) {
   std::printf("image: %dx%d, %s\n", scene.image.width, scene.image.height,
               scene.image.encoding == Encoding::Srgb ? "srgb" : "linear");
   std::printf("objects: %zu\n", scene.objects.size());
-  for (const auto& obj : scene.objects)
+  for (const auto& obj : scene.objects) {
     std::printf("  %s: %zu triangles (%zu zero-area dropped), %zu vertices, %s shading\n", obj.name.c_str(),
                 obj.mesh->triangleCount(), obj.mesh->droppedTriangles, obj.mesh->positions.size(),
                 nameOf(obj.shading ? *obj.shading : scene.render.shading));
+    std::printf("    bounds: %s\n", boundsText(objectBounds(obj)).c_str());
+  }
+  std::printf("bounds: %s\n", boundsText(sceneBounds(scene)).c_str());
   std::printf("triangles: %zu\n", scene.triangleCount());
   std::size_t enabled = std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; });
   std::printf("lights: %zu (%zu enabled)\n", scene.lights.size(), enabled);
@@ -220,9 +255,15 @@ int cmdBench(const std::string& scenePath, int frames, int threads, const SceneO
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   double median = sorted.size() % 2 ? sorted[sorted.size() / 2] : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+  // The threads that worked: --threads, else render.raster.threads (raster), else every core; the gl
+  // backend issues its calls from one.
+  const Backend backend = scene.render.backend;
+  const int used = backend == Backend::Gl
+                       ? 1
+                       : resolveThreadCount(threads ? threads : backend == Backend::Raster ? scene.render.raster.threads : 0);
   std::printf("scene=%s size=%dx%d triangles=%zu threads=%d frames=%d min_ms=%.3f max_ms=%.3f\n",
               scenePath.empty() ? "<default>" : scenePath.c_str(), scene.image.width, scene.image.height,
-              scene.triangleCount(), threads, frames, sorted.front(), sorted.back());
+              scene.triangleCount(), used, frames, sorted.front(), sorted.back());
   std::printf("ms_per_frame=%.3f fps=%.2f\n", median, 1000.0 / median);
   return 0;
 }
@@ -258,17 +299,32 @@ int cmdView(const std::string& scenePath, const SceneOverrides& o, const std::st
 #endif
 }
 
-int cmdCompare(const std::string& a, const std::string& b, int tolerance, double maxFraction) {
+// glint compare's limits: the image pair matches when at most maxFraction of the pixels have a
+// channel off by more than tolerance levels and (when given) the mean |difference| is at most maxMean.
+struct CompareLimits {
+  int tolerance = 0;
+  double maxFraction = 0.0;
+  std::optional<double> maxMean;
+};
+// --preset mesa: the Mesa differential suite's limits (tests/mesa/differential_test.cpp, also what
+// tests/gl holds the gl backend to against raster): 3/255, 1% of pixels, mean 0.5/255.
+constexpr CompareLimits kMesaLimits{3, 0.01, 0.5};
+
+int cmdCompare(const std::string& a, const std::string& b, const CompareLimits& limits) {
   Image ia = readPng(a), ib = readPng(b);
   if (ia.width != ib.width || ia.height != ib.height) {
     std::fprintf(stderr, "glint: error: %s is %dx%d but %s is %dx%d\n", a.c_str(), ia.width, ia.height, b.c_str(),
                  ib.width, ib.height);
     return kExitFailure;
   }
-  ImageDiff d = compareImages(ia, ib, tolerance);
-  std::printf("mean_abs=%.4f max_abs=%d psnr=%s fraction_over=%.6f pixels_over=%ld tolerance=%d\n", d.meanAbs, d.maxAbs,
-              std::isinf(d.psnr) ? "inf" : std::to_string(d.psnr).c_str(), d.fractionOver, d.pixelsOver, tolerance);
-  if (d.fractionOver > maxFraction) {
+  ImageDiff d = compareImages(ia, ib, limits.tolerance);
+  char mean[32] = "none";
+  if (limits.maxMean) std::snprintf(mean, sizeof mean, "%g", *limits.maxMean);
+  std::printf("mean_abs=%.4f max_abs=%d psnr=%s fraction_over=%.6f pixels_over=%ld tolerance=%d max_fraction=%g max_mean=%s\n",
+              d.meanAbs, d.maxAbs, std::isinf(d.psnr) ? "inf" : std::to_string(d.psnr).c_str(), d.fractionOver,
+              d.pixelsOver, limits.tolerance, limits.maxFraction,
+              mean);
+  if (d.fractionOver > limits.maxFraction || (limits.maxMean && d.meanAbs > *limits.maxMean)) {
     std::printf("images differ\n");
     return kExitFailure;
   }
@@ -337,7 +393,9 @@ int main(int argc, char** argv) {
   RenderFlags renderFlags;
   auto* render = app.add_subcommand("render", "Render a scene (default: the embedded demo scene) to a PNG or OpenEXR");
   render->add_option("SCENE", scenePath, "Scene file (JSON); omit for the embedded default scene");
-  render->add_option("-o,--output", out, "Output PNG, or OpenEXR when it ends in .exr (default glint.png)");
+  render->add_option("-o,--output", out,
+                     "Output image, its format by extension: .png, .exr (float), .jpg/.jpeg (quality 95), .ppm (P6), .pfm "
+                     "(float); no extension: PNG (default glint.png)");
   addOverrides(render, overrides);
   render->add_option("--threads", renderFlags.threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   auto* tileOption = render->add_option("--tile", renderFlags.tile,
@@ -374,7 +432,7 @@ int main(int argc, char** argv) {
 
   std::string shadersPath, shadersShading, shadersGlsl = "330", shadersDir = ".";
   auto* shaders = app.add_subcommand("shaders", "Write GLSL shaders and uniforms.json reproducing the scene's lighting");
-  shaders->add_option("SCENE", shadersPath, "Scene file (JSON)")->required();
+  shaders->add_option("SCENE", shadersPath, "Scene file (JSON); omit for the embedded default scene");
   addShadingOption(shaders, shadersShading);
   shaders->add_option("--glsl", shadersGlsl, "GLSL version: 330 (default), 300es or 100")
       ->check(CLI::IsMember({"330", "300es", "100"}));
@@ -393,16 +451,25 @@ int main(int argc, char** argv) {
   merge->add_option("OUT", mergeOut, "The whole image: .png from PNG strips, .exr from OpenEXR strips")->required();
   merge->add_option("PARTS", mergeParts, "Every strip, in any order")->required();
 
-  std::string cmpA, cmpB;
-  int tolerance = 0;
-  double maxFraction = 0.0;
-  auto* compare = app.add_subcommand("compare", "Compare two PNGs; exit 1 when they differ beyond the tolerance");
+  std::string cmpA, cmpB, cmpPreset;
+  CompareLimits limits;
+  auto* compare = app.add_subcommand("compare", "Compare two PNGs; exit 1 when they differ beyond the limits");
   compare->add_option("A", cmpA, "First image")->required();
   compare->add_option("B", cmpB, "Second image")->required();
-  compare->add_option("--tolerance", tolerance, "Largest channel difference (0..255 levels) that still counts as equal")
-      ->check(CLI::Range(0, 255));
-  compare->add_option("--max-fraction", maxFraction, "Fraction of pixels allowed over the tolerance (default 0)")
-      ->check(CLI::Range(0.0, 1.0));
+  auto* toleranceOption =
+      compare->add_option("--tolerance", limits.tolerance, "Largest channel difference (0..255 levels) that still counts as equal (default 0)")
+          ->check(CLI::Range(0, 255));
+  auto* fractionOption =
+      compare->add_option("--max-fraction", limits.maxFraction, "Fraction of pixels allowed over the tolerance (default 0)")
+          ->check(CLI::Range(0.0, 1.0));
+  double maxMean = 0.0;
+  auto* meanOption =
+      compare->add_option("--max-mean", maxMean, "Largest mean |difference| over all channels, in levels (default: no limit)")
+          ->check(CLI::Range(0.0, 255.0));
+  compare->add_option("--preset", cmpPreset,
+                      "mesa: the Mesa differential suite's limits, --tolerance 3 --max-fraction 0.01 --max-mean 0.5 "
+                      "(options given beside it win)")
+      ->check(CLI::IsMember({"mesa"}));
 
   try {
     app.parse(argc, argv);
@@ -426,7 +493,13 @@ int main(int argc, char** argv) {
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
-    if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
+    if (*compare) {
+      CompareLimits l = cmpPreset == "mesa" ? kMesaLimits : CompareLimits{};
+      if (toleranceOption->count()) l.tolerance = limits.tolerance;
+      if (fractionOption->count()) l.maxFraction = limits.maxFraction;
+      if (meanOption->count()) l.maxMean = maxMean;
+      return cmdCompare(cmpA, cmpB, l);
+    }
   } catch (const glint::Error& e) {
     printError(e.text());
     return e.kind() == ErrorKind::Io ? kExitFailure : kExitUsage;

@@ -210,11 +210,6 @@ bool isExrPath(const std::filesystem::path& path) {
   return ext == ".exr";
 }
 
-void writeImage(const std::filesystem::path& path, const Film& film, const ImageSettings& image) {
-  if (isExrPath(path))
-    writeExr(path, film, image);
-  else
-    writePng(path, encode(film, encoderFor(image)));
-}
+
 
 }  // namespace glint

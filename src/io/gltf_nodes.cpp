@@ -69,6 +69,10 @@ ImportedModel GltfReader::read() {
       if (parentOf[n] == -2)
         fail(gltfPath("nodes", n) + "/children", "node " + std::to_string(n) +
                                                      " is in a cycle of children (the node hierarchy must be a set of disjoint trees)");
+  // Like an OBJ without faces: a model that brings nothing (no mesh drawn, no light, no camera) is
+  // a mistake, not an empty object. A file of lights or cameras alone is fine.
+  if (out_.objects.empty() && out_.lights.empty() && out_.cameras.empty())
+    fail("", g_.meshes.empty() ? "contains no meshes" : "no node of its scene holds a mesh (nothing to draw)");
   return std::move(out_);
 }
 

@@ -11,6 +11,15 @@ bool isModelShape(const json& j) {
   return j.is_object() && j.contains("type") && j["type"].is_string() && j["type"].get<std::string>() == "mesh";
 }
 
+glm::mat4 yUpFromZUp() {
+  glm::mat4 m(0.0f);  // columns: the images of x, y, z and the origin
+  m[0] = {1, 0, 0, 0};
+  m[1] = {0, 0, -1, 0};
+  m[2] = {0, 1, 0, 0};
+  m[3] = {0, 0, 0, 1};
+  return m;
+}
+
 void spend(const JsonReader& in, std::uint64_t triangles, const std::string& path, std::uint64_t& budget) {
   if (triangles > budget)
     in.fail(path, "the scene would exceed " + std::to_string(kMaxTriangles) + " triangles in all (this shape has " +
@@ -26,7 +35,7 @@ bool useMeshMaterials(const JsonReader& in, const json& oj, const std::string& p
 }
 
 ModelRef ModelImporter::read(const json& j, const std::string& path) const {
-  in_.allowKeys(j, path, {"type", "path", "normals", "crease_angle", "confine_uris"});
+  in_.allowKeys(j, path, {"type", "path", "normals", "crease_angle", "confine_uris", "up_axis"});
   if (!j.contains("path")) in_.fail(path + "/path", "missing: the model file to load");
   std::filesystem::path rel = in_.string(j["path"], path + "/path");
   ModelRef r;
@@ -37,6 +46,7 @@ ModelRef ModelImporter::read(const json& j, const std::string& path) const {
     if (r.options.normals != ObjNormals::Averaged) in_.fail(path + "/crease_angle", "applies only with \"normals\": \"averaged\"");
     r.options.creaseAngle = in_.numberIn(j["crease_angle"], path + "/crease_angle", 0, 180);
   }
+  if (j.contains("up_axis")) r.zUp = in_.choice<bool>(j["up_axis"], path + "/up_axis", {{"y", false}, {"z", true}});
   if (j.contains("confine_uris")) r.options.confineUris = in_.boolean(j["confine_uris"], path + "/confine_uris");
   r.full = rel.is_absolute() ? rel : baseDir_ / rel;
   std::string ext = r.full.extension().string();

@@ -21,10 +21,15 @@ struct ModelRef {
   std::filesystem::path full;
   bool gltf = false;
   ModelOptions options;
+  // "up_axis": "z": the file is z-up; the object's transform gets yUpFromZUp first.
+  bool zUp = false;
   std::string key;  // for the caches: the file and how its normals are made
 };
 
 bool isModelShape(const json& j);
+
+// A z-up model turned y-up: the rotation of -90 degrees about x, (x, y, z) -> (x, z, -y), exactly.
+glm::mat4 yUpFromZUp();
 
 class ModelImporter {
 public:

@@ -49,9 +49,14 @@ public:
       c.projection = choice<Projection>(j["projection"], path + "/projection",
                                         {{"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}});
     if (c.projection == Projection::Perspective)
-      allowKeys(j, path, {"eye", "center", "up", "projection", "fovy", "aspect", "near", "far"});
+      allowKeys(j, path, {"eye", "center", "up", "projection", "fovy", "aspect", "near", "far", "fit"});
     else
-      allowKeys(j, path, {"eye", "center", "up", "projection", "left", "right", "bottom", "top", "near", "far"});
+      allowKeys(j, path, {"eye", "center", "up", "projection", "left", "right", "bottom", "top", "near", "far", "fit"});
+    if (j.contains("fit")) c.fit = boolean(j["fit"], path + "/fit");
+    if (c.fit)
+      for (const char* key : {"near", "far"})
+        if (j.contains(key))
+          fail(path + "/" + key, std::string("\"fit\": true sets ") + key + " from the scene's bounds; remove one of them");
     if (j.contains("eye")) c.eye = point(j["eye"], path + "/eye");
     if (j.contains("center")) c.center = point(j["center"], path + "/center");
     if (j.contains("up")) c.up = vec3(j["up"], path + "/up");
@@ -335,6 +340,7 @@ public:
       const json& oj = o[i];
       Object& obj = spec.object;
       const std::string shapePath = spec.path + "/shape";
+      if (spec.model && spec.model->zUp) obj.worldFromObject = obj.worldFromObject * yUpFromZUp();
       if (spec.model && spec.model->gltf) {
         models_.addGltf(s, obj, oj.contains("material"), *spec.model, shapePath, budget);
         continue;
@@ -376,6 +382,13 @@ public:
     if (!root.contains("camera") && models_.camera()) {
       s.camera = *models_.camera();
       if (report_) report_->camera = models_.cameraSource();
+    }
+    if (s.camera.fit) {
+      try {
+        fitSceneCamera(s);
+      } catch (const Error& e) {
+        fail("/camera/fit", e.message());
+      }
     }
     return s;
   }

@@ -511,6 +511,11 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
     }
   if (!m.materials.empty()) m.vertexMaterial = std::move(vertexMaterial);
   if (options.normals == ObjNormals::Averaged) m = smoothNormals(m, options.creaseAngle);
+  // Without vn every triangle gets its face normal: say so, since it looks like a shading bug.
+  if (options.normals == ObjNormals::File && attrib.normals.empty())
+    detail::warn(options, file,
+                 "has no vertex normals (vn): it is drawn faceted; give its mesh shape \"normals\": \"averaged\" to "
+                 "shade it smooth (or \"face\" to keep it faceted without this warning)");
   return m;
 }
 

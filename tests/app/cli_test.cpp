@@ -11,6 +11,7 @@
 #include "../test_util.h"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -18,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -148,6 +150,68 @@ TEST_F(Cli, RenderToExrWritesTheFilmThePngEncodes) {
   }
   EXPECT_GT(lit, 30u);  // the sphere (about 8 pixels across) is there, not only the background
   EXPECT_FLOAT_EQ(a[0], 0.1f);  // the background's corner pixel, unquantized
+}
+
+// -o's extension picks the format: JPEG (stb, quality 95), PPM (P6) and PFM (the film, bottom row
+// first) beside PNG and OpenEXR; any other extension is refused before the scene is even read.
+TEST_F(Cli, RenderWritesJpegPpmAndPfmByExtension) {
+  std::string s = scene("f.json", R"({"image": {"width": 24, "height": 16, "background": [0.1, 0.2, 0.3, 1], "exr": "float",
+      "exposure": 0.5}, "lights": [{"position": [1, 1, 1, 0]}],
+      "objects": [{"shape": {"type": "sphere", "subdivisions": 2}, "material": {"diffuse": [0.2, 0.6, 0.9]}}]})");
+  for (const std::string out : {"a.png", "a.exr", "a.jpg", "b.JPEG", "a.ppm", "a.pfm"}) {
+    Result r = glint("render " + s + " -q -o " + out);
+    ASSERT_EQ(r.code, 0) << out << ": " << r.err;
+  }
+  const glint::Image png = glint::readPng(work_ / "a.png");
+
+  // PPM: the header, then the PNG's RGB bytes without alpha, top row first.
+  const std::string ppm = readFile(work_ / "a.ppm");
+  const std::string ppmHeader = "P6\n24 16\n255\n";
+  ASSERT_EQ(ppm.size(), ppmHeader.size() + 24 * 16 * 3);
+  EXPECT_EQ(ppm.substr(0, ppmHeader.size()), ppmHeader);
+  for (std::size_t p = 0; p < 24 * 16; ++p)
+    for (std::size_t c = 0; c < 3; ++c)
+      ASSERT_EQ(std::uint8_t(ppm[ppmHeader.size() + 3 * p + c]), png.rgba[4 * p + c]) << "pixel " << p;
+
+  // PFM: the header (scale -1: little-endian), then the EXR's floats (exposure applied), rows flipped.
+  const std::string pfm = readFile(work_ / "a.pfm");
+  const std::string pfmHeader = "PF\n24 16\n-1\n";
+  ASSERT_EQ(pfm.size(), pfmHeader.size() + 24 * 16 * 12);
+  EXPECT_EQ(pfm.substr(0, pfmHeader.size()), pfmHeader);
+  const glint::testing::ExrRgba exr = glint::testing::readExrRgba(work_ / "a.exr");
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 24; ++x)
+      for (int c = 0; c < 3; ++c) {
+        float v;
+        std::memcpy(&v, pfm.data() + pfmHeader.size() + 12 * std::size_t((15 - y) * 24 + x) + 4 * std::size_t(c), 4);
+        ASSERT_EQ(v, exr.rgba[4 * std::size_t(y * 24 + x) + std::size_t(c)]) << x << "," << y;
+      }
+  float corner;  // the top-left pixel is the last row's first: background 0.1 * exposure 0.5
+  std::memcpy(&corner, pfm.data() + pfmHeader.size() + 12 * 15 * 24, 4);
+  EXPECT_EQ(corner, 0.05f);
+
+  // JPEG: SOI, a baseline frame (SOF0) of 8-bit precision, 16 rows, 24 columns, 3 components; EOI.
+  for (const char* name : {"a.jpg", "b.JPEG"}) {
+    const std::string jpg = readFile(work_ / name);
+    ASSERT_GT(jpg.size(), 4u) << name;
+    EXPECT_EQ(jpg.substr(0, 3), std::string("\xFF\xD8\xFF")) << name;
+    EXPECT_EQ(jpg.substr(jpg.size() - 2), std::string("\xFF\xD9")) << name;
+    const std::size_t sof = jpg.find("\xFF\xC0");
+    ASSERT_NE(sof, std::string::npos) << name;
+    EXPECT_EQ(jpg.substr(sof + 4, 6), std::string("\x08\x00\x10\x00\x18\x03", 6)) << name;
+  }
+
+  // Unknown: exit 2, one line naming the file, before the (missing) scene is read; nothing written.
+  const std::set<std::string> before = listDir(work_);
+  Result bad = glint("render missing.json -o out.gif");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(OneErrorLine(bad));
+  EXPECT_EQ(bad.err, "glint: error: out.gif: unknown image format \".gif\": -o writes .png, .exr, .jpg or .jpeg, .ppm or "
+                     ".pfm (a name without an extension is a PNG)\n");
+  Result tile = glint("render " + s + " --tile 1/2 -o strip.ppm");
+  EXPECT_EQ(tile.code, 2);
+  EXPECT_TRUE(OneErrorLine(tile));
+  EXPECT_EQ(listDir(work_), before);
 }
 
 TEST_F(Cli, RenderSizeOverrides) {
@@ -359,7 +423,7 @@ TEST_F(Cli, InfoPrintsCounts) {
       {"name": "ball", "shape": {"type": "sphere", "subdivisions": 1}, "material": "red"},
       {"name": "floor", "shape": {"type": "plane", "segments": 2}, "material": "blue", "shading": "phong"},
       {"name": "ico", "shape": {"type": "sphere", "subdivisions": 0, "base": "icosahedron"}},
-      {"name": "quad", "shape": {"type": "mesh", "path": "quad.obj"}}]})");
+      {"name": "quad", "shape": {"type": "mesh", "path": "quad.obj", "normals": "face"}}]})");
   Result r = glint("info " + s);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
@@ -382,7 +446,80 @@ TEST_F(Cli, InfoPrintsCounts) {
   EXPECT_EQ(listDir(work_), (std::set<std::string>{"info.json", "quad.obj"}));  // info writes nothing
 }
 
+TEST_F(Cli, InfoPrintsWorldBounds) {
+  writeFile(work_ / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  std::string s = scene("bounds.json", R"({"objects": [
+      {"name": "ball", "shape": {"type": "sphere"}, "transform": [{"translate": [0, 1, 0]}]},
+      {"name": "quad", "shape": {"type": "mesh", "path": "quad.obj"}, "transform": [{"translate": [2, 0, 0]}]}]})");
+  Result r = glint("info " + s);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The exact sphere's box, not its tessellation's; the quad moved by (2, 0, 0); their union.
+  std::vector<std::string> lines;
+  std::istringstream in(r.out);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  const auto ball = std::find_if(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("  ball: ", 0) == 0; });
+  ASSERT_TRUE(ball != lines.end() && ball + 4 < lines.end()) << r.out;
+  EXPECT_EQ(ball[1], "    bounds: [-1, 0, -1] .. [1, 2, 1]");
+  EXPECT_EQ(ball[2].rfind("  quad: 2 triangles", 0), 0u) << ball[2];
+  EXPECT_EQ(ball[3], "    bounds: [2, 0, 0] .. [3, 1, 0]");
+  EXPECT_EQ(ball[4], "bounds: [-1, 0, -1] .. [3, 2, 1]");
+}
+
+// --fit: a sphere seen from far away fills 95% of the smaller half-angle. 64x32, fovy 60: the
+// silhouette's top is at NDC y = tan(0.95 * 30) / tan(30) = 0.9404, so in the middle column rows 1..30
+// (pixel centres at |NDC y| <= 0.906) are the sphere and rows 0 and 31 (0.969) the background.
+TEST_F(Cli, RenderFitFramesTheScene) {
+  std::string s = scene("far.json", R"({"image": {"width": 64, "height": 32},
+      "camera": {"eye": [0, 0, 500], "fovy": 60},
+      "objects": [{"shape": {"type": "sphere", "center": [3, 0, 0], "radius": 0.25, "subdivisions": 6},
+                   "material": {"emission": [1, 1, 1], "diffuse": [0, 0, 0], "ambient": [0, 0, 0]}}]})");
+  Result r = glint("render " + s + " --fit -q -o fit.png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const glint::Image im = glint::readPng(work_ / "fit.png");
+  ASSERT_EQ(im.width, 64);
+  auto lit = [&](int x, int y) { return im.pixel(x, y)[0] > 0; };
+  for (int y = 0; y < 32; ++y) EXPECT_EQ(lit(32, y), y >= 1 && y <= 30) << "row " << y;
+  for (int y = 0; y < 32; ++y) EXPECT_FALSE(lit(0, y) || lit(63, y)) << "row " << y;  // inside the image
+
+  // Without --fit the far-away sphere is a dot off to the side; the same scene with "fit": true
+  // renders as --fit does, also after --width/--height change the aspect.
+  std::string f = scene("fit.json", R"({"image": {"width": 64, "height": 32},
+      "camera": {"eye": [0, 0, 500], "fovy": 60, "fit": true},
+      "objects": [{"shape": {"type": "sphere", "center": [3, 0, 0], "radius": 0.25, "subdivisions": 6},
+                   "material": {"emission": [1, 1, 1], "diffuse": [0, 0, 0], "ambient": [0, 0, 0]}}]})");
+  ASSERT_EQ(glint("render " + f + " -q -o file.png").code, 0);
+  EXPECT_EQ(readFile(work_ / "file.png"), readFile(work_ / "fit.png"));
+  ASSERT_EQ(glint("render " + f + " -q --width 32 --height 64 -o tall.png").code, 0);
+  ASSERT_EQ(glint("render " + s + " -q --fit --width 32 --height 64 -o tallfit.png").code, 0);
+  EXPECT_EQ(readFile(work_ / "tall.png"), readFile(work_ / "tallfit.png"));
+
+  std::string e = scene("empty.json", "{}");
+  Result bad = glint("render " + e + " --fit -o x.png");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(OneErrorLine(bad));
+  EXPECT_NE(bad.err.find("empty.json: --fit: the scene has no triangles to fit the camera to"), std::string::npos) << bad.err;
+}
+
 // --- bench ----------------------------------------------------------------------------------------
+
+// threads= is the number that worked: every core by default (never "threads=0"), else
+// render.raster.threads, else --threads; the description line agrees.
+TEST_F(Cli, BenchPrintsTheThreadsItUsed) {
+  const unsigned hw = std::thread::hardware_concurrency();
+  const std::string all = "threads=" + std::to_string(hw == 0 ? 1u : hw) + " ";
+  Result r = glint("bench --frames 1 --width 8 --height 8");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("threads=0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("size=8x8 triangles="), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(all + "frames=1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.rfind("backend=raster " + all.substr(0, all.size() - 1) + "\n", 0), 0u) << r.out;
+  std::string s = scene("three.json", R"({"image": {"width": 8, "height": 8}, "render": {"raster": {"threads": 3}}})");
+  Result three = glint("bench " + s + " --frames 1");
+  ASSERT_EQ(three.code, 0) << three.err;
+  EXPECT_NE(three.out.find(" threads=3 frames=1"), std::string::npos) << three.out;
+  Result two = glint("bench " + s + " --frames 1 --threads 2");
+  EXPECT_NE(two.out.find(" threads=2 frames=1"), std::string::npos) << two.out;
+}
 
 TEST_F(Cli, BenchEndsWithMsPerFrameLine) {
   const std::regex last(R"(ms_per_frame=[0-9]+(\.[0-9]+)? fps=[0-9]+(\.[0-9]+)?)");
@@ -446,6 +583,48 @@ TEST_F(CliCompare, ToleranceAdmitsSmallDifferences) {
   // Or a fraction of pixels over the tolerance.
   EXPECT_EQ(glint("compare a.png b.png --max-fraction 0.0625").code, 0);
   EXPECT_EQ(glint("compare a.png b.png --max-fraction 0.06").code, 1);
+}
+
+// --preset mesa: 3/255, 1% of pixels, mean 0.5/255 (tests/mesa/differential_test.cpp).
+TEST_F(CliCompare, MesaPresetIsTheDifferentialSuitesLimits) {
+  glint::Image a(20, 20);
+  for (std::uint8_t& v : a.rgba) v = 100;
+  glint::Image oneOff = a, oneChannel = a, allOff = a;
+  oneOff.pixel(3, 4)[1] = 105;  // 1 pixel of 400 (0.25%) off by 5: mean 5 / 1600
+  for (int i = 0; i < 4; ++i) oneChannel.pixel(i, 0)[0] = 110;  // 4 of 400 = 1%: at the limit
+  oneChannel.pixel(4, 0)[0] = 110;                              // 5 of 400 = 1.25%: over it
+  for (std::size_t i = 0; i < allOff.rgba.size(); i += 4)       // every pixel off by 1 in r, g, b: within
+    for (int c = 0; c < 3; ++c) allOff.rgba[i + std::size_t(c)] = 101;  // 3 levels, but mean 0.75 > 0.5
+  glint::writePng(work_ / "big.png", a);
+  glint::writePng(work_ / "one.png", oneOff);
+  glint::writePng(work_ / "five.png", oneChannel);
+  glint::writePng(work_ / "all.png", allOff);
+
+  Result r = glint("compare big.png one.png --preset mesa");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("tolerance=3 max_fraction=0.01 max_mean=0.5\nimages match"), std::string::npos) << r.out;
+  EXPECT_EQ(glint("compare big.png one.png").code, 1);  // the defaults: exact
+  EXPECT_EQ(glint("compare big.png five.png --preset mesa").code, 1);
+  Result all = glint("compare big.png all.png --preset mesa");
+  EXPECT_EQ(all.code, 1);
+  EXPECT_NE(all.out.find("mean_abs=0.7500 max_abs=1"), std::string::npos) << all.out;
+  EXPECT_NE(all.out.find("pixels_over=0 "), std::string::npos) << all.out;
+  EXPECT_EQ(glint("compare big.png all.png --tolerance 3").code, 0);  // no mean limit without the preset
+  // An option beside the preset wins.
+  EXPECT_EQ(glint("compare big.png all.png --preset mesa --max-mean 0.75").code, 0);
+  EXPECT_EQ(glint("compare big.png five.png --preset mesa --max-fraction 0.0125").code, 0);
+  Result bad = glint("compare big.png one.png --preset strict");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(OneErrorLine(bad));
+}
+
+TEST_F(CliCompare, HelpShowsEveryDefault) {
+  Result r = glint("compare --help");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("(0..255 levels) that still counts as equal (default 0)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("over the tolerance (default 0)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(default: no limit)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--tolerance 3 --max-fraction 0.01 --max-mean 0.5"), std::string::npos) << r.out;
 }
 
 TEST_F(CliCompare, SizeMismatchAndUnreadableFilesExit1) {

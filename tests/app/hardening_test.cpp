@@ -147,8 +147,8 @@ TEST_F(Hostile, OutputsToDevicesAndLinks) {
   ASSERT_EQ(glint("render --width 8 --height 8 -o link.png").code, 0);
   EXPECT_TRUE(fs::is_symlink(work_ / "link.png"));
   EXPECT_EQ(glint::readPng(work_ / "target.png").width, 8);
-  ASSERT_EQ(::mkfifo((work_ / "out.fifo").c_str(), 0644), 0);
-  EXPECT_TRUE(FailsWith(glint("render --width 8 --height 8 -o out.fifo"), 1, "out.fifo: is a FIFO"));
+  ASSERT_EQ(::mkfifo((work_ / "fifo.png").c_str(), 0644), 0);
+  EXPECT_TRUE(FailsWith(glint("render --width 8 --height 8 -o fifo.png"), 1, "fifo.png: is a FIFO"));
 }
 
 // Class 13 and the smaller ones: what a message quotes is printed whole (NUL bytes), escaped

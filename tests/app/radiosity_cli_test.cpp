@@ -33,7 +33,7 @@ protected:
   "image": {"width": 40, "height": 40},
   "camera": {"eye": [278, 273, -800], "center": [278, 273, 0], "fovy": 39.3, "near": 10, "far": 3000},
   "render": {"backend": "radiosity", "radiosity": )" + radiosity + R"(},
-  "objects": [{"shape": {"type": "mesh", "path": "cornell-box.obj"}}]
+  "objects": [{"shape": {"type": "mesh", "path": "cornell-box.obj", "normals": "face"}}]
 })");
     return name;
   }

@@ -114,13 +114,25 @@ TEST_F(GlCli, ShadersWritesProgramsAndUniforms) {
   EXPECT_TRUE(fs::exists(work_ / "uniforms.json"));
 }
 
+// Like render, bench and view, shaders without SCENE takes the embedded default scene
+// (scenes/default.json): the same files as naming that file.
+TEST_F(GlCli, ShadersWithoutSceneExportsTheDefaultScene) {
+  Result r = glint("shaders -o def");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(glint("shaders " + source("scenes/default.json") + " -o ref").code, 0);
+  for (const char* f : {"flat.vert", "flat.frag", "gouraud.vert", "gouraud.frag", "phong.vert", "phong.frag", "uniforms.json"}) {
+    ASSERT_TRUE(fs::exists(work_ / "def" / f)) << f;
+    EXPECT_EQ(readFile(work_ / "def" / f), readFile(work_ / "ref" / f)) << f;
+  }
+}
+
 TEST_F(GlCli, ShadersUsageAndSceneErrorsExit2) {
   Result r = glint("shaders " + source("scenes/default.json") + " --glsl 100 -o x");  // has a flat object
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(oneErrorLine(r)) << r.err;
   EXPECT_NE(r.err.find("flat"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(work_ / "x"));
-  for (const char* args : {"shaders", "shaders s.json --glsl 450", "shaders s.json --shading toon", "render --backend vulkan",
+  for (const char* args : {"shaders s.json --glsl 450", "shaders s.json --shading toon", "render --backend vulkan",
                            "bench --backend"}) {
     r = glint(args);
     EXPECT_EQ(r.code, 2) << args;

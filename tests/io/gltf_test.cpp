@@ -931,3 +931,23 @@ TEST(GltfHardening, CycleWithoutScenesIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+// A file that brings nothing is an error naming it, like an OBJ without faces: no meshes at all, or
+// meshes that no node of the scene holds (and no light or camera either).
+TEST(GltfErrors, NoNodeWithAMesh) {
+  const fs::path dir = freshDir();
+  Gltf empty;
+  empty.scene({empty.node({{"name", "lonely"}})});
+  const fs::path a = empty.write(dir, "empty.gltf");
+  EXPECT_EQ(errorOf(a), a.string() + ": contains no meshes");
+
+  Gltf unused;
+  unused.mesh(unused.vec3s(kTriangle));
+  unused.scene({unused.node({{"name", "empty"}})});
+  const fs::path b = unused.write(dir, "unused.gltf");
+  EXPECT_EQ(errorOf(b), b.string() + ": no node of its scene holds a mesh (nothing to draw)");
+}
+
+}  // namespace

@@ -454,8 +454,8 @@ TEST(ObjMtl, TransparencyFromDOrTr) {
 
 TEST(ObjMtl, ShininessAbove128IsClampedWithOneWarningPerFile) {
   fs::path p = writeFiles({{"m.obj",
-                            "mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 2 0\nv 3 2 0\n"
-                            "usemtl a1\nf 1 2 3\nusemtl a2\nf 2 4 3\nusemtl b1\nf 4 5 6\n"},
+                            "mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 2 0\nv 3 2 0\nvn 0 0 1\n"
+                            "usemtl a1\nf 1//1 2//1 3//1\nusemtl a2\nf 2//1 4//1 3//1\nusemtl b1\nf 4//1 5//1 6//1\n"},
                            {"a.mtl", "newmtl a1\nNs 200\nnewmtl a2\nNs 1000\nnewmtl a3\nNs 129\n"},
                            {"b.mtl", "newmtl b1\nKs 1 1 1\nNs 128.5\n"}});
   std::vector<std::string> warnings;
@@ -472,7 +472,7 @@ TEST(ObjMtl, ShininessAbove128IsClampedWithOneWarningPerFile) {
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(err, "glint: warning: " + warnings[0] + "\nglint: warning: " + warnings[1] + "\n");
   // Exactly 128 is fine.
-  p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n"}, {"m.mtl", "newmtl a\nNs 128\n"}});
+  p = writeFiles({{"m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nusemtl a\nf 1//1 2//1 3//1\n"}, {"m.mtl", "newmtl a\nNs 128\n"}});
   warnings.clear();
   EXPECT_EQ(loadWithWarnings(p, warnings).materials.at(0).shininess, 128.0f);
   EXPECT_TRUE(warnings.empty());
@@ -746,6 +746,62 @@ TEST(ObjScene, CreaseAngle) {
     ADD_FAILURE() << "no error";
   } catch (const glint::Error& e) {
     EXPECT_EQ(std::string(e.what()), "s.json: /objects/0/shape/crease_angle: applies only with \"normals\": \"averaged\"");
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// An OBJ without vn is drawn faceted: one warning naming the file and the fix, unless the scene asks
+// for normals itself ("face" or "averaged").
+TEST(ObjNormalsWarning, NoVnWarnsOnceWithTheFix) {
+  const fs::path path = writeObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "flat.obj");
+  std::vector<std::string> warnings;
+  glint::ModelOptions options;
+  options.warnings = &warnings;
+  glint::loadObj(path, options);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], path.string() +
+                             ": has no vertex normals (vn): it is drawn faceted; give its mesh shape \"normals\": "
+                             "\"averaged\" to shade it smooth (or \"face\" to keep it faceted without this warning)");
+  for (ObjNormals asked : {ObjNormals::Face, ObjNormals::Averaged}) {
+    warnings.clear();
+    options.normals = asked;
+    glint::loadObj(path, options);
+    EXPECT_TRUE(warnings.empty()) << int(asked);
+  }
+  // With vn, nothing to say.
+  warnings.clear();
+  options.normals = ObjNormals::File;
+  glint::loadObj(writeObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n", "smooth.obj"), options);
+  EXPECT_TRUE(warnings.empty());
+}
+
+// "up_axis": "z" turns a z-up model y-up before the object's transform: (x, y, z) -> (x, z, -y).
+TEST(ObjUpAxis, ZUpIsMinusNinetyDegreesAboutX) {
+  const fs::path path = writeObj("v 1 2 3\nv 2 2 3\nv 1 3 3\nvn 0 0 1\nf 1//1 2//1 3//1\n", "zup.obj");
+  const fs::path dir = path.parent_path();
+  const auto sceneWith = [](const std::string& shapeExtra, const std::string& transform) {
+    return R"({"objects": [{"shape": {"type": "mesh", "path": "zup.obj")" + shapeExtra + "}" + transform + "}]}";
+  };
+  const auto world = [&](const glint::Scene& s, glm::vec3 p) { return glm::vec3(s.objects.at(0).worldFromObject * glm::vec4(p, 1.0f)); };
+  const glint::Scene yUp = glint::parseScene(sceneWith("", ""), "s.json", dir);
+  expectVec(world(yUp, {1, 2, 3}), {1, 2, 3});
+  const glint::Scene zUp = glint::parseScene(sceneWith(R"(, "up_axis": "z")", ""), "s.json", dir);
+  expectVec(world(zUp, {1, 2, 3}), {1, 3, -2});
+  // The normal +z (up in the file) becomes +y.
+  const glm::vec3 n = glm::transpose(glm::inverse(glm::mat3(zUp.objects[0].worldFromObject))) * glm::vec3(0, 0, 1);
+  expectVec(n, {0, 1, 0});
+  // The object's own transform comes after: translate (10, 0, 0) moves the turned vertex.
+  const glint::Scene moved =
+      glint::parseScene(sceneWith(R"(, "up_axis": "z")", R"(, "transform": [{"translate": [10, 0, 0]}])"), "s.json", dir);
+  expectVec(world(moved, {1, 2, 3}), {11, 3, -2});
+  try {
+    glint::parseScene(sceneWith(R"(, "up_axis": "x")", ""), "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("s.json: /objects/0/shape/up_axis: ", 0), 0u) << e.what();
   }
 }
 
