@@ -91,6 +91,17 @@ struct LightModel {
   ColorControl colorControl = ColorControl::Single;
 };
 
+// glFog state (OpenGL 2.1 §3.10; defaults of Table 6.13). Scene::fog absent: GL_FOG disabled.
+// The fog coordinate is the eye-plane distance |z_eye| (Mesa's legacy-GL default), the factor f
+// is evaluated per fragment and clamped to [0, 1]; rgb = f * C + (1 - f) * color, alpha kept.
+enum class FogMode { Linear, Exp, Exp2 };
+struct Fog {
+  FogMode mode = FogMode::Exp;
+  float start = 0.0f, end = 1.0f;  // linear
+  float density = 1.0f;            // exp, exp2; >= 0
+  glm::vec4 color{0.0f};           // [0, 1]; alpha unused
+};
+
 struct Camera {
   glm::vec3 eye{0.0f, 0.0f, 5.0f};
   glm::vec3 center{0.0f, 0.0f, 0.0f};
@@ -244,6 +255,7 @@ struct Scene {
   Camera camera;
   RenderSettings render;
   LightModel lightModel;
+  std::optional<Fog> fog;  // absent: no fog
   std::map<std::string, Material> materials;
   std::vector<Light> lights;
   std::vector<Object> objects;
@@ -277,6 +289,8 @@ inline constexpr NamedValue<FormFactorMethod> kFormFactorNames[] = {{"ray", Form
 inline constexpr NamedValue<RadiositySolver> kRadiositySolverNames[] = {{"progressive", RadiositySolver::Progressive},
                                                                         {"gauss-seidel", RadiositySolver::GaussSeidel},
                                                                         {"hierarchical", RadiositySolver::Hierarchical}};
+inline constexpr NamedValue<FogMode> kFogModeNames[] = {
+    {"linear", FogMode::Linear}, {"exp", FogMode::Exp}, {"exp2", FogMode::Exp2}};
 const char* nameOf(Shading shading);
 const char* nameOf(Reflection reflection);
 const char* nameOf(Backend backend);

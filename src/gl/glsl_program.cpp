@@ -11,6 +11,7 @@
 #include <glint/image.h>
 #include <glint/lighting.h>
 
+#include "shading/fog.h"
 #include "shading/frame.h"
 #include "shading/lighting_glsl.h"
 
@@ -39,6 +40,17 @@ Words words(Dialect d) {
   return {"in", "out", "in", true};
 }
 
+const char* fogModeName(FogMode m) {
+  for (const auto& n : kFogModeNames)
+    if (n.value == m) return n.name;
+  return "";
+}
+
+// Fog (§3.10), after the colour sum and before the output encoding: the rasterizer's foggedSpan().
+std::string fogStatement(const char* coordinate) {
+  return std::string("  color.rgb = applyFog(fogFactor(") + coordinate + "), color.rgb);  // fog, §3.10\n";
+}
+
 std::string describe(const Scene& scene, const LightingShape& shape, Shading shading) {
   std::string s = "// glint: OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1), ";
   s += shading == Shading::Phong ? "lit per fragment (Phong shading)" : shading == Shading::Flat
@@ -50,7 +62,8 @@ std::string describe(const Scene& scene, const LightingShape& shape, Shading sha
        (shape.reflection == Reflection::BlinnPhong ? "Blinn-Phong" : "Phong") + " reflection; " +
        (shape.localViewer ? "local" : "infinite") + " viewer; " + (scene.lightModel.twoSide ? "two-sided" : "one-sided") +
        "; " + (shape.separateSpecular ? "separate specular" : "single colour") + "; " +
-       (scene.image.encoding == Encoding::Srgb ? "sRGB" : "linear") + " output.\n";
+       (scene.image.encoding == Encoding::Srgb ? "sRGB" : "linear") + " output" +
+       (scene.fog ? std::string("; ") + fogModeName(scene.fog->mode) + " fog" : std::string()) + ".\n";
   return s;
 }
 
@@ -137,6 +150,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     fs += std::string(w.fragIn) + " vec3 vPosEye;\n" + w.fragIn + " vec3 vNormalEye;\n";
     if (p.materialIndex) fs += std::string(flatInt) + w.fragIn + " float vMaterial;\n";
     fs += fragmentDeclaration(d) + "\n" + lighting + "\n" + glsl::combineFunction();
+    if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
     if (srgb) fs += "\n" + glsl::srgbFunction();
     std::string shadeFront = "shade(frontMaterial[0], vPosEye, ", shadeBack = "shade(backMaterial[0], vPosEye, ";
     if (p.materialIndex) {
@@ -160,7 +174,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
             "  LitColor lit = gl_FrontFacing ? " + shadeFront + "n) : " + shadeBack + "-n);\n";
     else
       fs += "  LitColor lit = " + shadeFront + "n);\n";
-    fs += "  vec4 color = combine(lit);\n" + fragmentOutput(d, srgb) + "}\n";
+    fs += "  vec4 color = combine(lit);\n";
+    if (scene.fog) fs += fogStatement("abs(vPosEye.z)");  // the fog coordinate |z_eye|
+    fs += fragmentOutput(d, srgb) + "}\n";
     return p;
   }
 
@@ -175,7 +191,10 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   }
   vs += lighting + "\n";
   for (const std::string& o : outs) vs += q + w.out + " vec4 " + o + ";\n";
+  // The fog coordinate is interpolated (never flat: every fragment gets its own), §3.10.
+  if (scene.fog) vs += std::string(w.out) + " float vFogCoord;  // |z_eye|\n";
   vs += "\nvoid main() {\n" + vertexPrologue();
+  if (scene.fog) vs += "  vFogCoord = abs(pEye.z);\n";
   const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
   vs += "  LitColor front = shade(frontMaterial[" + k + "], pEye, n);\n  vFrontPrimary = front.primary;\n";
   if (separate) vs += "  vFrontSecondary = front.secondary;\n";
@@ -187,7 +206,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   vs += "}\n";
 
   for (const std::string& o : outs) fs += q + w.fragIn + " vec4 " + o + ";\n";
+  if (scene.fog) fs += std::string(w.fragIn) + " float vFogCoord;\n";
   fs += fragmentDeclaration(d) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
+  if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
   fs += "\nvoid main() {\n";
   const std::string frontSecondary = separate ? "vFrontSecondary" : "vec4(0.0)";
@@ -199,7 +220,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   else
     fs += "  LitColor lit = LitColor(vFrontPrimary, " + frontSecondary + ");\n";
   fs += std::string("  vec4 color = combine(lit);") + (separate ? "  // separate specular: summed per fragment (§3.9)" : "") +
-        "\n" + fragmentOutput(d, srgb) + "}\n";
+        "\n";
+  if (scene.fog) fs += fogStatement("vFogCoord");
+  fs += fragmentOutput(d, srgb) + "}\n";
   return p;
 }
 
@@ -224,18 +247,27 @@ ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading) {
   std::string& fs = p.fragment;
   vs = glsl::versionHeader(d, false) + head + "\n" + attribute(d, kPositionLocation, "vec3", "position", "object space") +
        attribute(d, kColorLocation, "vec4", "color", "linear RGBA, unclamped (objects without vertex colours: a constant)") +
-       "\nuniform mat4 clipFromObject;  // projection * modelview\n\n" + q + w.out + " vec4 vColor;\n\n"
-       "void main() {\n"
+       "\nuniform mat4 clipFromObject;  // projection * modelview\n" +
+       (scene.fog ? "uniform mat4 eyeFromObject;   // modelview (for the fog coordinate)\n" : "") + "\n" + q + w.out +
+       " vec4 vColor;\n" + (scene.fog ? std::string(w.out) + " float vFogCoord;  // |z_eye|\n" : std::string()) +
+       "\nvoid main() {\n"
        "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
-       "  vColor = color;  // no lighting: the same colour on both sides\n"
-       "}\n";
-  fs = glsl::versionHeader(d, true) + head + "\n" + q + w.fragIn + " vec4 vColor;\n" + fragmentDeclaration(d) +
+       "  vColor = color;  // no lighting: the same colour on both sides\n" +
+       (scene.fog ? "  vFogCoord = abs((eyeFromObject * vec4(position, 1.0)).z);\n" : "") + "}\n";
+  fs = glsl::versionHeader(d, true) + head + "\n" + q + w.fragIn + " vec4 vColor;\n" +
+       (scene.fog ? std::string(w.fragIn) + " float vFogCoord;\n" : std::string()) + fragmentDeclaration(d) +
        "\nuniform vec4 exposure;  // (e, e, e, 1): image.exposure when every object is unlit, else (1, 1, 1, 1)\n";
+  if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
-  fs += "\nvoid main() {\n"
-        "  // Exposed first, then clamped as the 8-bit colour buffer (and glint's encoder) clamps.\n"
-        "  vec4 color = clamp(vColor * exposure, 0.0, 1.0);\n" +
-        fragmentOutput(d, srgb) + "}\n";
+  fs += "\nvoid main() {\n";
+  if (scene.fog)
+    fs += "  // Fog on the unclamped colour (the rasterizer's), then exposed and clamped.\n"
+          "  vec4 color = vec4(applyFog(fogFactor(vFogCoord), vColor.rgb), vColor.a);\n"
+          "  color = clamp(color * exposure, 0.0, 1.0);\n";
+  else
+    fs += "  // Exposed first, then clamped as the 8-bit colour buffer (and glint's encoder) clamps.\n"
+          "  vec4 color = clamp(vColor * exposure, 0.0, 1.0);\n";
+  fs += fragmentOutput(d, srgb) + "}\n";
   return p;
 }
 
@@ -356,6 +388,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       u.meshColors = o.mesh && !o.mesh->colors.empty() && o.mesh->colors.size() == o.mesh->positions.size();
       u.color = o.object->material.diffuse;  // the rasterizer's colour for a mesh without (matching) colours
       u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
+      if (scene.fog) u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(o.eyeFromObject), "", 0});
       u.uniforms.push_back({"exposure", "vec4", {e, e, e, 1.0f}, "", 0});
       out.objects.push_back(std::move(u));
       continue;

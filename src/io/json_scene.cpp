@@ -198,6 +198,30 @@ public:
                                             {{"single", ColorControl::Single}, {"separate_specular", ColorControl::SeparateSpecular}});
   }
 
+  // glFog (OpenGL 2.1 §3.10): present, even empty, enables fog with GL's defaults.
+  Fog fog(const json& j, const std::string& path) const {
+    allowKeys(j, path, {"mode", "start", "end", "density", "color"});
+    Fog f;
+    if (j.contains("mode")) f.mode = choice(j["mode"], path + "/mode", kFogModeNames);
+    if (j.contains("start")) f.start = finiteFloat(j["start"], path + "/start");
+    if (j.contains("end")) f.end = finiteFloat(j["end"], path + "/end");
+    if (j.contains("density")) {
+      f.density = finiteFloat(j["density"], path + "/density");
+      if (!(f.density >= 0.0f)) fail(path + "/density", fmtNumber(f.density) + " must be at least 0 (glFog: GL_INVALID_VALUE)");
+    }
+    if (j.contains("color")) {
+      f.color = color(j["color"], path + "/color");
+      for (int k = 0; k < 4; ++k)
+        if (!(f.color[k] >= 0.0f && f.color[k] <= 1.0f))
+          fail(path + "/color", "component " + std::to_string(k) + " is " + fmtNumber(f.color[k]) +
+                                    ": fog colour components must be in [0, 1] (glFog would clamp it)");
+    }
+    if (f.mode == FogMode::Linear && f.start == f.end)
+      fail(path + "/end", "linear fog needs end different from start (both are " + fmtNumber(f.start) +
+                              "): the factor (end - c) / (end - start) divides by zero");
+    return f;
+  }
+
   Material material(const json& j, const std::string& path) const {
     allowKeys(j, path, {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr"});
     Material m;
@@ -355,12 +379,13 @@ public:
   }
 
   Scene scene(const json& root) {
-    allowKeys(root, "", {"image", "camera", "render", "light_model", "materials", "lights", "objects"});
+    allowKeys(root, "", {"image", "camera", "render", "light_model", "fog", "materials", "lights", "objects"});
     Scene s;
     if (root.contains("image")) image(root["image"], "/image", s.image);
     if (root.contains("camera")) camera(root["camera"], "/camera", s.camera);
     if (root.contains("render")) render(root["render"], "/render", s.render);
     if (root.contains("light_model")) lightModel(root["light_model"], "/light_model", s.lightModel);
+    if (root.contains("fog")) s.fog = fog(root["fog"], "/fog");
     if (root.contains("materials")) {
       const json& m = root["materials"];
       requireObject(m, "/materials");

@@ -15,6 +15,7 @@
 
 #include "core/parallel.h"
 #include "raster/clip.h"
+#include "shading/fog.h"
 #include "shading/frame.h"
 #include "shading/lighting_batch.h"
 
@@ -47,8 +48,9 @@ constexpr int kChunkVertices = 4096;
 // outcome does not depend on the thread count.
 constexpr std::uint64_t kMaxBinEntries = std::uint64_t(1) << 28;
 
-// Varying layouts. Flat and Gouraud: front colour RGBA in 0..3, back colour in 4..7 (two-sided).
-// Phong: eye position in 0..2, eye normal in 3..5.
+// Varying layouts. Flat and Gouraud: front colour RGBA in 0..3, back colour in 4..7 (two-sided),
+// then with fog the fog coordinate |z_eye| (ObjectState::fogVar). Phong: eye position in 0..2, eye
+// normal in 3..5 (its fog coordinate is the interpolated position's |z|).
 constexpr int kPhongPos = 0, kPhongNormal = 3;
 
 // The frame's object set-up (front, back: one prepared material per mesh material, or the
@@ -56,6 +58,7 @@ constexpr int kPhongPos = 0, kPhongNormal = 3;
 struct ObjectState : ObjectFrame {
   const std::uint16_t* vertexMaterial = nullptr;  // per vertex, when the mesh has its own materials
   int varyings = 0;
+  int fogVar = -1;  // flat and Gouraud with fog: the fog coordinate's varying
   // Vertex stage output.
   std::vector<glm::vec4> clip;
   std::vector<unsigned> outcodes;
@@ -338,6 +341,7 @@ struct RasterRenderer::Impl {
       static_cast<ObjectFrame&>(st) = std::move(frame.objects[i]);
       if (st.meshMaterials) st.vertexMaterial = st.mesh->vertexMaterial.data();
       st.varyings = st.shading == Shading::Phong ? 6 : (twoSide ? 8 : 4);
+      if (scene.fog && st.shading != Shading::Phong) st.fogVar = st.varyings++;
       std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
       st.clip.resize(nv);
       st.outcodes.resize(nv);
@@ -380,6 +384,7 @@ struct RasterRenderer::Impl {
       float len = glm::length(n);
       n = len > 0.0f ? n / len : glm::vec3(0.0f);
       float* out = &st.var[v * std::size_t(nvar)];
+      if (st.fogVar >= 0) out[st.fogVar] = fogCoordinate(pEye);  // per vertex, interpolated (§3.10)
       if (st.shading == Shading::Phong) {
         out[kPhongPos + 0] = pEye.x;
         out[kPhongPos + 1] = pEye.y;
@@ -564,6 +569,35 @@ struct RasterRenderer::Impl {
     }
   }
 
+  // Fog (§3.10) over n pixels of a row: the fragment colours as the unfogged paths compute them,
+  // clamped as GL's colour sum is (lit objects; unlit colours stay unclamped, as without fog), then
+  // the factor from each fragment's perspective-correct fog coordinate.
+  template <class Writer>
+  void foggedSpan(const Writer& w, const Tri& t, const ObjectState& st, int x, int n, float xOff, float fy,
+                  typename Writer::Pixel* dst) const {
+    const Fog& fog = *scene.fog;
+    const bool useBack = t.back && scene.lightModel.twoSide;
+    float rgba[4 * kTileSize];
+    if (st.shading == Shading::Flat) {
+      fillSpan(rgba, n, t.flat);
+    } else if (st.shading == Shading::Gouraud) {
+      gouraudSpan(t.invW, &t.var[useBack ? 4 : 0], x, n, xOff, fy, rgba);
+    } else {
+      const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
+      phongSpan(FilmWriter{}, t, material, useBack, x, n, xOff, fy, rgba);
+    }
+    const Tri::Plane& coord = st.fogVar >= 0 ? t.var[st.fogVar] : t.var[kPhongPos + 2];
+    for (int i = 0; i < n; ++i) {
+      float* c = rgba + 4 * i;
+      if (st.lit)
+        for (int k = 0; k < 4; ++k) c[k] = std::clamp(c[k], 0.0f, 1.0f);
+      const float fx = float(x + i) + xOff;
+      const float z = coord.at(fx, fy) / t.invW.at(fx, fy);
+      applyFog(fog, fogFactor(fog, std::fabs(z)), c);
+      w.put(dst + 4 * i, c[0], c[1], c[2], c[3]);
+    }
+  }
+
   // A tile's pixel rectangle [x0, x1) x [y0, y1).
   struct TileRect {
     int x0, y0, x1, y1;
@@ -618,7 +652,9 @@ struct RasterRenderer::Impl {
           const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
-          if (st.shading == Shading::Flat) {
+          if (scene.fog) {
+            foggedSpan(w, t, st, x, n, xOff, fy, dst);
+          } else if (st.shading == Shading::Flat) {
             w.fillFlat(dst, n, t);
           } else if (st.shading == Shading::Gouraud) {
             w.gouraud(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);

@@ -9,6 +9,7 @@
 #include <glint/gl.h>
 #endif
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -34,6 +35,9 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   if (!backendBuiltIn(backend))
     throw Error("", "", std::string("the ") + nameOf(backend) + " backend is not built into this glint" +
                             (backend == Backend::Gl ? " (it was configured with -DGLINT_GL=OFF)" : ""), ErrorKind::Io);
+  // Fog (§3.10) is fixed-function GL state: the ray and radiosity backends draw without it.
+  if (scene.fog && (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity))
+    std::fprintf(stderr, "glint: warning: the %s backend ignores fog (only raster and gl apply it)\n", nameOf(backend));
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);

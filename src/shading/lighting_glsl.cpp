@@ -5,6 +5,10 @@
 // specialisation. Change a formula in lighting_model.cpp, change it here.
 #include "shading/lighting_glsl.h"
 
+#include "shading/fog.h"
+
+#include <charconv>
+
 #include <string>
 
 namespace glint::glsl {
@@ -140,6 +144,40 @@ std::string shadeFunction(const LightingShape& shape) {
   s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n"
                 : "                  vec4(0.0));\n";
   s += "}\n";
+  return s;
+}
+
+namespace {
+
+// A float as a GLSL float literal that reads back to the same float (shortest round trip).
+std::string literal(float f) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, f);
+  std::string t(buf, r.ptr);
+  if (t.find_first_of(".e") == std::string::npos) t += ".0";
+  return t;
+}
+
+}  // namespace
+
+std::string fogFunctions(const Fog& fog) {
+  // Mirrors fogFactor() and applyFog() in src/shading/fog.h.
+  std::string s = "// glint::fogFactor() (src/shading/fog.h): OpenGL 2.1 §3.10, fog coordinate c = |z_eye|.\n";
+  s += "const vec3 fogColor = vec3(" + literal(fog.color.r) + ", " + literal(fog.color.g) + ", " + literal(fog.color.b) + ");\n";
+  s += "float fogFactor(float c) {\n";
+  switch (fog.mode) {
+    case FogMode::Linear:
+      s += "  float f = (" + literal(fog.end) + " - c) / (" + literal(fog.end) + " - " + literal(fog.start) +
+           ");  // linear: (end - c) / (end - start)\n";
+      break;
+    case FogMode::Exp: s += "  float f = exp(-(" + literal(fog.density) + " * c));  // exp: e^(-density c)\n"; break;
+    case FogMode::Exp2:
+      s += "  float dc = " + literal(fog.density) + " * c;\n  float f = exp(-(dc * dc));  // exp2: e^(-(density c)^2)\n";
+      break;
+  }
+  s += "  return clamp(f, 0.0, 1.0);\n}\n";
+  s += "// glint::applyFog(): rgb = f C + (1 - f) C_fog; alpha unchanged.\n"
+       "vec3 applyFog(float f, vec3 c) {\n  return f * c + (1.0 - f) * fogColor;\n}\n";
   return s;
 }
 

@@ -999,3 +999,37 @@ TEST(SceneJsonModel, EqualShapesWrittenDifferentlyShareOneMesh) {
 }
 
 }  // namespace
+
+// --- fog (glFog, OpenGL 2.1 §3.10) -----------------------------------------------------------
+
+TEST(SceneJsonFog, AbsentIsDisabledEmptyHasGlDefaults) {
+  EXPECT_FALSE(parse("{}").fog.has_value());
+  const Scene s = parse(R"({"fog": {}})");
+  ASSERT_TRUE(s.fog.has_value());
+  EXPECT_EQ(s.fog->mode, glint::FogMode::Exp);
+  EXPECT_EQ(s.fog->start, 0.0f);
+  EXPECT_EQ(s.fog->end, 1.0f);
+  EXPECT_EQ(s.fog->density, 1.0f);
+  expectVec(s.fog->color, glm::vec4(0.0f));
+}
+
+TEST(SceneJsonFog, EveryFieldIsRead) {
+  const Scene s = parse(R"({"fog": {"mode": "linear", "start": 2, "end": 9.5, "density": 0.25, "color": [0.1, 0.2, 0.3, 0.4]}})");
+  ASSERT_TRUE(s.fog.has_value());
+  EXPECT_EQ(s.fog->mode, glint::FogMode::Linear);
+  EXPECT_EQ(s.fog->start, 2.0f);
+  EXPECT_EQ(s.fog->end, 9.5f);
+  EXPECT_EQ(s.fog->density, 0.25f);
+  expectVec(s.fog->color, glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
+  EXPECT_EQ(parse(R"({"fog": {"mode": "exp2"}})").fog->mode, glint::FogMode::Exp2);
+}
+
+TEST(SceneJsonFog, Errors) {
+  EXPECT_TRUE(Rejects(R"({"fog": {"mode": "exp3"}})", "/fog/mode:"));
+  EXPECT_TRUE(Rejects(R"({"fog": {"densty": 1}})", "/fog"));
+  EXPECT_TRUE(Rejects(R"({"fog": {"density": -0.5}})", "/fog/density: -0.5 must be at least 0"));
+  EXPECT_TRUE(Rejects(R"({"fog": {"color": [0, 1.5, 0]}})", "/fog/color: component 1 is 1.5"));
+  EXPECT_TRUE(Rejects(R"({"fog": {"mode": "linear", "start": 3, "end": 3}})", "/fog/end: linear fog needs end different from start"));
+  EXPECT_TRUE(Rejects(R"({"fog": [1]})", "/fog"));
+  EXPECT_EQ(errorOf(R"({"fog": {"start": 3, "end": 3}})"), "<no error>");  // exp ignores start and end
+}

@@ -79,6 +79,9 @@ TEST(MesaScenes, CoverEveryParameter) {
     note(s.render.cull == Cull::Back, "cull back");
     note(s.render.cull == Cull::Front, "cull front");
     note(s.render.cull == Cull::None, "cull none");
+    note(s.fog && s.fog->mode == FogMode::Linear, "linear fog");
+    note(s.fog && s.fog->mode == FogMode::Exp, "exp fog");
+    note(s.fog && s.fog->mode == FogMode::Exp2, "exp2 fog");
     int enabled = 0;
     for (const Light& l : s.lights) {
       note(!l.enabled, "disabled light");
@@ -144,7 +147,8 @@ TEST(MesaScenes, CoverEveryParameter) {
         "light specular", "eye-frame light", "world-frame light", "light transform", "eight lights", "flat", "gouraud",
         "per-object shading", "back material", "material ambient", "material diffuse", "diffuse alpha",
         "material specular", "material emission", "shininess", "shininess 0 with specular", "shininess 128",
-        "non-uniform scale", "sheared transform", "triangle crossing the near plane"})
+        "non-uniform scale", "sheared transform", "triangle crossing the near plane", "linear fog", "exp fog",
+        "exp2 fog"})
     EXPECT_TRUE(seen.count(want)) << "no scene in " << sceneDir().string() << " covers: " << want;
 }
 

@@ -149,7 +149,21 @@ void applySceneState(const Scene& scene, int maxLights) {
   glDisable(GL_ALPHA_TEST);
   glDisable(GL_COLOR_MATERIAL);
   glDisable(GL_TEXTURE_2D);
-  glDisable(GL_FOG);
+  // glFog (§3.10): GL's initial state (disabled, mode EXP, start 0, end 1, density 1, colour 0)
+  // unless the scene has fog. The fog coordinate is left to Mesa's default (its fragment depth
+  // source, GL_FRAGMENT_DEPTH, and distance mode): that default is what glint is held to.
+  const Fog fog = scene.fog ? *scene.fog : Fog{};
+  glFogi(GL_FOG_MODE, fog.mode == FogMode::Linear ? GL_LINEAR : fog.mode == FogMode::Exp ? GL_EXP : GL_EXP2);
+  glFogf(GL_FOG_START, fog.start);
+  glFogf(GL_FOG_END, fog.end);
+  glFogf(GL_FOG_DENSITY, fog.density);
+  glFogfv(GL_FOG_COLOR, glm::value_ptr(fog.color));
+  glFogi(GL_FOG_COORDINATE_SOURCE, GL_FRAGMENT_DEPTH);
+  glHint(GL_FOG_HINT, GL_DONT_CARE);
+  if (scene.fog)
+    glEnable(GL_FOG);
+  else
+    glDisable(GL_FOG);
   glDisable(GL_MULTISAMPLE);
   glDisable(GL_POLYGON_SMOOTH);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);

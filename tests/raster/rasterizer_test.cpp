@@ -591,5 +591,56 @@ TEST(RasterGuard, NonFiniteVerticesDropTheirTrianglesOnly) {
   }
 }
 
+// Fog (§3.10): a square facing the eye at eye depth 5, lit the same at every point (a directional
+// light, infinite viewer), so every shading gives the same fragment colour C and the fogged pixel is
+// f*C + (1 - f)*C_fog with f from |z_eye| = 5; alpha stays the material's.
+namespace fogtest {
+Scene fogScene(FogMode mode, Shading shading) {
+  Scene s = parseScene(R"({
+    "image": {"width": 32, "height": 32, "background": [0, 0, 0, 1]},
+    "camera": {"eye": [0, 0, 5], "fovy": 30},
+    "light_model": {"ambient": [0, 0, 0]},
+    "lights": [{"position": [0, 0, 1, 0]}],
+    "objects": [{"shape": {"type": "plane", "size": [4, 4], "segments": 3},
+                 "material": {"ambient": [0, 0, 0], "diffuse": [0.8, 0.4, 0.2, 0.6]}}]})", "fog.json", ".");
+  Fog fog;
+  fog.mode = mode;
+  fog.start = 1.0f;
+  fog.end = 11.0f;
+  fog.density = 0.15f;
+  fog.color = {0.2f, 0.6f, 1.0f, 0.0f};
+  s.fog = fog;
+  s.render.shading = shading;
+  return s;
+}
+}  // namespace fogtest
+
+TEST(RasterFog, EveryShadingFogsByTheEyePlaneDistance) {
+  for (FogMode mode : {FogMode::Linear, FogMode::Exp, FogMode::Exp2}) {
+    const float c = 5.0f;
+    const float f = mode == FogMode::Linear ? (11.0f - c) / 10.0f
+                    : mode == FogMode::Exp  ? std::exp(-0.15f * c)
+                                            : std::exp(-(0.15f * c) * (0.15f * c));
+    const float want[3] = {f * 0.8f + (1 - f) * 0.2f, f * 0.4f + (1 - f) * 0.6f, f * 0.2f + (1 - f) * 1.0f};
+    for (Shading sh : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+      const Image im = rasterize(fogtest::fogScene(mode, sh));
+      for (int y = 4; y < 28; y += 5)
+        for (int x = 4; x < 28; x += 5) {
+          const std::uint8_t* p = im.pixel(x, y);
+          for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], want[k] * 255.0f, 1.0f) << "mode " << int(mode) << " shading " << int(sh);
+          EXPECT_EQ(p[3], 153);  // alpha 0.6, not fogged
+        }
+    }
+  }
+}
+
+TEST(RasterFog, AbsentFogLeavesTheImageAsItWasAndDensityZeroIsNoFog) {
+  Scene s = fogtest::fogScene(FogMode::Exp, Shading::Gouraud);
+  s.fog->density = 0.0f;
+  Scene plain = s;
+  plain.fog.reset();
+  EXPECT_EQ(rasterize(s).rgba, rasterize(plain).rgba);
+}
+
 }  // namespace
 }  // namespace glint
