@@ -388,7 +388,7 @@ TEST(SceneJsonTransform, Errors) {
 TEST(SceneJsonKeys, UnknownKeyAtTopLevel) {
   std::string e = errorOf(R"({"imagee": {}})");
   EXPECT_TRUE(Contains(e, "scene.json: /imagee: unknown key \"imagee\" (expected one of: image, camera, render, "
-                          "light_model, materials, lights, objects)"));
+                          "light_model, fog, materials, lights, objects)"));
 }
 
 TEST(SceneJsonKeys, UnknownKeyNested) {
