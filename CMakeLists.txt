@@ -111,7 +111,9 @@ if(GLINT_GL)
     src/gl/gl_program.cpp
     src/gl/scene_draw.cpp
     src/gl/gl_renderer.cpp
-    src/gl/shader_export.cpp)
+    src/gl/shader_export.cpp
+    src/gl/web_export.cpp
+    src/gl/web_page.cpp)
   target_include_directories(glint_gl PUBLIC include PRIVATE src)
   target_link_libraries(glint_gl PUBLIC glint_lib OpenGL::OpenGL OpenGL::EGL PRIVATE nlohmann_json::nlohmann_json)
 

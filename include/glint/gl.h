@@ -64,4 +64,13 @@ std::vector<ShaderFile> exportShaders(const Scene& scene, GlslVersion version);
 std::vector<std::filesystem::path> writeShaderFiles(const std::vector<ShaderFile>& files,
                                                     const std::filesystem::path& dir);
 
+// `glint export-web`: one self-contained index.html drawing the scene with WebGL 2 through the
+// GLSL ES 3.00 programs of `glint shaders --glsl 300es`, the uniform values of its uniforms.json
+// and the meshes (base64-inlined), with orbit controls; at load it shows the scene's camera and
+// image size (see docs/glsl.md). Throws glint::Error (Scene) for a mesh the gl backend refuses.
+std::string exportWebPage(const Scene& scene);
+// Writes exportWebPage(scene) atomically to dir/index.html (dir created if missing); returns the
+// path. Throws glint::Error (ErrorKind::Io) on failure.
+std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::path& dir);
+
 }  // namespace glint

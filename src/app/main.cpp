@@ -242,6 +242,18 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
 #endif
 }
 
+// glint export-web: the scene as one WebGL 2 page (src/gl/web_export.cpp).
+int cmdExportWeb(const std::string& scenePath, const std::string& dir) {
+  Scene scene = loadWithOverrides(scenePath, SceneOverrides{});
+#ifndef GLINT_HAVE_GL
+  (void)dir;
+  throw Error("", "", "glint export-web is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
+#else
+  std::printf("%s\n", writeWebPage(scene, dir).string().c_str());
+  return 0;
+#endif
+}
+
 int cmdView(const std::string& scenePath, const SceneOverrides& o, const std::string& screenshotDir) {
 #ifndef GLINT_HAVE_GL
   (void)scenePath;
@@ -380,6 +392,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"330", "300es", "100"}));
   shaders->add_option("-o,--output", shadersDir, "Output directory (default: the current one)");
 
+  // export-web: a WebGL 2 page of the scene.
+  std::string webPath, webDir;
+  auto* exportWeb = app.add_subcommand("export-web", "Write DIR/index.html: the scene drawn with WebGL 2 by the gl backend's GLSL ES programs, with orbit controls");
+  exportWeb->add_option("SCENE", webPath, "Scene file (JSON)")->required();
+  exportWeb->add_option("-o,--output", webDir, "Output directory")->required();
+
   std::string viewPath, viewShots = ".";
   SceneOverrides viewOverrides;
   auto* viewCmd = app.add_subcommand("view", "Open a window on the scene (OpenGL); h in the window lists the keys");
@@ -425,6 +443,7 @@ int main(int argc, char** argv) {
     if (*info) return cmdInfo(infoPath);
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
+    if (*exportWeb) return cmdExportWeb(webPath, webDir);
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
     if (*compare) return cmdCompare(cmpA, cmpB, tolerance, maxFraction);
   } catch (const glint::Error& e) {

@@ -156,8 +156,11 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
           "  float len = length(n);\n"
           "  n = len > 0.0 ? n / len : vec3(0.0);\n";
     if (twoSide)
+      // if/else, not ?: : WebGL (and GLSL ES 1.00 strictly read) allow no ternary on structs.
       fs += "  // Two-sided lighting: back faces take the back material and the negated normal.\n"
-            "  LitColor lit = gl_FrontFacing ? " + shadeFront + "n) : " + shadeBack + "-n);\n";
+            "  LitColor lit;\n"
+            "  if (gl_FrontFacing) lit = " + shadeFront + "n);\n"
+            "  else lit = " + shadeBack + "-n);\n";
     else
       fs += "  LitColor lit = " + shadeFront + "n);\n";
     fs += "  vec4 color = combine(lit);\n" + fragmentOutput(d, srgb) + "}\n";
@@ -194,8 +197,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   const std::string backSecondary = separate ? "vBackSecondary" : "vec4(0.0)";
   if (twoSide)
     fs += "  // Two-sided lighting: the colours lit for the polygon's facing.\n"
-          "  LitColor lit = gl_FrontFacing ? LitColor(vFrontPrimary, " + frontSecondary + ") : LitColor(vBackPrimary, " +
-          backSecondary + ");\n";
+          "  LitColor lit;\n"
+          "  if (gl_FrontFacing) lit = LitColor(vFrontPrimary, " + frontSecondary + ");\n"
+          "  else lit = LitColor(vBackPrimary, " + backSecondary + ");\n";
   else
     fs += "  LitColor lit = LitColor(vFrontPrimary, " + frontSecondary + ");\n";
   fs += std::string("  vec4 color = combine(lit);") + (separate ? "  // separate specular: summed per fragment (§3.9)" : "") +

@@ -1,0 +1,164 @@
+// `glint export-web`: the scene as one self-contained web page drawn with WebGL 2 by the gl
+// backend's own GLSL ES 3.00 programs and uniform values (uniforms.json, verbatim), with the
+// geometry base64-inlined, so that the page needs no server and no second file.
+#include <glint/gl.h>
+
+#include <glint/error.h>
+
+#include "gl/glsl_program.h"
+#include "gl/web_page.h"
+#include "io/atomic_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <system_error>
+
+namespace glint {
+
+namespace {
+
+// RFC 4648 base64 with padding.
+std::string base64(const std::vector<unsigned char>& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    const unsigned v = unsigned(bytes[i]) << 16 | (n > 1 ? unsigned(bytes[i + 1]) << 8 : 0u) | (n > 2 ? unsigned(bytes[i + 2]) : 0u);
+    out += kAlphabet[v >> 18 & 63];
+    out += kAlphabet[v >> 12 & 63];
+    out += n > 1 ? kAlphabet[v >> 6 & 63] : '=';
+    out += n > 2 ? kAlphabet[v & 63] : '=';
+  }
+  return out;
+}
+
+// Appends an array's bytes (little-endian floats and uint32, as WebGL reads them on every
+// platform glint builds on) and returns its byte offset; sections stay 4-byte aligned.
+template <class T>
+long append(std::vector<unsigned char>& buffer, const std::vector<T>& data) {
+  const long at = long(buffer.size());
+  const std::size_t bytes = data.size() * sizeof(T);
+  buffer.resize(buffer.size() + (bytes + 3) / 4 * 4, 0);
+  if (bytes) std::memcpy(&buffer[std::size_t(at)], data.data(), bytes);
+  return at;
+}
+
+std::vector<double> columnMajor(const glm::mat4& m) {
+  std::vector<double> v;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) v.push_back(double(m[c][r]));
+  return v;
+}
+
+// Inside <script> the text "</" could end the element: JSON allows "\/" for "/".
+std::string scriptSafe(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    out += text[i];
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  }
+  return out;
+}
+
+std::string replaceOnce(std::string text, const std::string& key, const std::string& value) {
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) throw Error("", "", "internal: web page template lacks " + key, ErrorKind::Io);
+  return text.replace(at, key.size(), value);
+}
+
+}  // namespace
+
+std::string exportWebPage(const Scene& scene) {
+  using json = nlohmann::ordered_json;
+  const gl::SceneShaders shaders = gl::generateSceneShaders(scene, gl::Dialect::Essl300);
+  const View view = sceneView(scene);
+
+  json page;
+  json programs = json::array();
+  for (const gl::ProgramText& p : shaders.programs)
+    programs.push_back({{"name", p.name}, {"vertex", p.vertex}, {"fragment", p.fragment}});
+  page["shaders"] = programs;
+
+  // Meshes once each (objects may share one), in the layouts their objects' programs read.
+  std::vector<unsigned char> buffer;
+  std::map<const Mesh*, std::size_t> meshIndex;
+  json meshes = json::array(), objectMesh = json::array();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    const gl::ObjectUniforms& u = shaders.objects[i];
+    const Mesh* mesh = o.mesh.get();
+    if (!mesh || mesh->indices.size() < 3) {  // as the gl backend: nothing to draw
+      objectMesh.push_back(-1);
+      continue;
+    }
+    const bool lit = shaders.programs[u.program].lit;
+    if (lit && mesh->normals.size() != mesh->positions.size())
+      throw Error("", "", "object '" + o.name + "': its mesh has " + std::to_string(mesh->normals.size()) + " normals for " +
+                              std::to_string(mesh->positions.size()) + " positions");
+    auto found = meshIndex.find(mesh);
+    if (found == meshIndex.end()) {
+      json m;
+      m["vertices"] = mesh->positions.size();
+      m["count"] = mesh->indices.size() / 3 * 3;
+      m["positions"] = append(buffer, mesh->positions);
+      m["normals"] = mesh->normals.size() == mesh->positions.size() ? append(buffer, mesh->normals) : -1;
+      if (mesh->vertexMaterial.size() == mesh->positions.size()) {
+        const std::vector<float> index(mesh->vertexMaterial.begin(), mesh->vertexMaterial.end());
+        m["materialIndex"] = append(buffer, index);
+      } else {
+        m["materialIndex"] = -1;
+      }
+      m["colors"] = mesh->colors.size() == mesh->positions.size() ? append(buffer, mesh->colors) : -1;
+      m["indices"] = append(buffer, mesh->indices);
+      found = meshIndex.emplace(mesh, meshes.size()).first;
+      meshes.push_back(m);
+    }
+    objectMesh.push_back(found->second);
+  }
+  page["meshes"] = meshes;
+  page["objectMesh"] = objectMesh;
+
+  // What the orbit controls need: the projection, the orbit centre and up axis in eye space, and
+  // which lights are fixed in the world (they turn with the scene) or in the eye (they stay).
+  const Camera& camera = view.camera;
+  const glm::mat4 eyeFromWorld = camera.eyeFromWorld();
+  const glm::dvec3 toCenter = glm::dvec3(camera.center) - glm::dvec3(camera.eye);
+  const glm::vec3 upEye = glm::normalize(glm::vec3(eyeFromWorld * glm::vec4(camera.up, 0.0f)));
+  json cam;
+  cam["projection"] = camera.projection == Projection::Perspective ? "perspective" : "orthographic";
+  cam["clipFromEye"] = columnMajor(camera.clipFromEye(view.width, view.height));
+  cam["distance"] = glm::length(toCenter);
+  cam["up"] = {upEye.x, upEye.y, upEye.z};
+  page["camera"] = cam;
+  json worldLights = json::array();
+  for (const Light& l : scene.lights)
+    if (l.enabled) worldLights.push_back(l.frame == LightFrame::World);
+  page["worldLights"] = worldLights;
+  // The gl backend applies an exposure other than 1 to lit objects after read-back; the page
+  // draws the framebuffer as it is, and says so.
+  page["exposureNotApplied"] = scene.image.exposure != 1.0f && shaders.framebufferExposure != scene.image.exposure;
+
+  const std::string data = "{\"uniforms\": " + gl::uniformsJson(shaders, scene) + ", \"page\": " + page.dump() + "}";
+  std::string html = gl::kWebPageTemplate;
+  html = replaceOnce(html, "@TITLE@", "glint: " + std::to_string(view.width) + "x" + std::to_string(view.height));
+  html = replaceOnce(html, "@DATA@", scriptSafe(data));
+  html = replaceOnce(html, "@BUFFER@", base64(buffer));
+  return html;
+}
+
+std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::path& dir) {
+  const std::string html = exportWebPage(scene);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir.string(), "", "cannot create the directory: " + ec.message(), ErrorKind::Io);
+  const std::filesystem::path path = dir / "index.html";
+  writeFileAtomically(path, std::vector<unsigned char>(html.begin(), html.end()));
+  return path;
+}
+
+}  // namespace glint
