@@ -54,13 +54,14 @@ std::vector<double> columnMajor(const glm::mat4& m) {
   return v;
 }
 
-// Inside <script> the text "</" could end the element: JSON allows "\/" for "/".
+// Inside <script> the text "</script" would end the element and "<!--" change how it is read;
+// '<' occurs in the JSON only inside strings, where "\u003c" is the same character.
 std::string scriptSafe(const std::string& text) {
   std::string out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    out += text[i];
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  for (char c : text) {
+    if (c == '<') out += "\\u003c";
+    else out += c;
   }
   return out;
 }

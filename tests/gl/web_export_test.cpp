@@ -140,7 +140,7 @@ TEST(WebExport, PageHoldsTheEs300ProgramsAndUniformsJson) {
   const std::string html = readFile(work / "web" / "index.html");
   EXPECT_NE(html.find("\"glsl\": \"300es\""), std::string::npos);
   EXPECT_NE(html.find("#version 300 es"), std::string::npos);
-  // uniforms.json verbatim (with "</" escaped, which it has none of).
+  // uniforms.json verbatim (with '<' escaped, which it has none of).
   const std::string uniforms = readFile(work / "glsl" / "uniforms.json");
   EXPECT_NE(html.find(uniforms.substr(0, uniforms.size() - 1)), std::string::npos);
   fs::remove_all(work);
