@@ -68,7 +68,32 @@ const Material& materialOf(const Object& object, std::uint32_t slot) {
   return object.material;
 }
 
-int splits(const std::array<glm::vec3, 3>& p, double patchSize);
+// How many cells of at most patchSize cover a length (at least one; capped so counts stay finite).
+int cellsAlong(double length, double patchSize) { return std::max(1, int(std::min(1e6, std::ceil(length / patchSize)))); }
+
+// A triangle's split count n: its longest edge in cells.
+int splits(const std::array<glm::vec3, 3>& p, double patchSize) {
+  const double longest = std::max({glm::distance(glm::dvec3(p[0]), glm::dvec3(p[1])), glm::distance(glm::dvec3(p[1]), glm::dvec3(p[2])),
+                                   glm::distance(glm::dvec3(p[2]), glm::dvec3(p[0]))});
+  return cellsAlong(longest, patchSize);
+}
+
+// A quad q0 q1 q2 q3's grid, ns x nt: the longer of each pair of opposite edges in cells.
+std::array<int, 2> quadCells(const std::array<glm::vec3, 4>& q, double patchSize) {
+  const auto dist = [&](int a, int b) { return glm::distance(glm::dvec3(q[std::size_t(a)]), glm::dvec3(q[std::size_t(b)])); };
+  return {cellsAlong(std::max(dist(0, 1), dist(3, 2)), patchSize), cellsAlong(std::max(dist(1, 2), dist(0, 3)), patchSize)};
+}
+
+// The element of mesh vertices a, b, c (wound as given), with the material's radiometry.
+void emitElement(const ObjectVertices& vertices, std::uint32_t a, std::uint32_t b, std::uint32_t c, const Material& material,
+                 std::uint32_t object, std::vector<Element>& out) {
+  Element e = makeElement({vertices.positions[a], vertices.positions[b], vertices.positions[c]});
+  e.vertexIndex = {a, b, c, 0u};
+  e.reflectance = glm::dvec3(glm::vec3(material.diffuse));
+  e.emission = glm::dvec3(glm::vec3(material.emission));
+  e.object = object;
+  out.push_back(e);
+}
 
 void meshTriangle(const std::array<std::uint32_t, 3>& vid, const std::array<glm::vec3, 3>& p, const Material& material,
                   std::uint32_t object, double patchSize, ObjectVertices& vertices, std::vector<Element>& out) {
@@ -96,14 +121,8 @@ void meshTriangle(const std::array<std::uint32_t, 3>& vid, const std::array<glm:
       index[std::size_t(i * row + j)] = id;
     }
   const auto emit = [&](int i0, int j0, int i1, int j1, int i2, int j2) {
-    const std::uint32_t a = index[std::size_t(i0 * row + j0)], b = index[std::size_t(i1 * row + j1)],
-                        c = index[std::size_t(i2 * row + j2)];
-    Element e = makeElement({vertices.positions[a], vertices.positions[b], vertices.positions[c]});
-    e.vertexIndex = {a, b, c, 0u};
-    e.reflectance = glm::dvec3(glm::vec3(material.diffuse));
-    e.emission = glm::dvec3(glm::vec3(material.emission));
-    e.object = object;
-    out.push_back(e);
+    emitElement(vertices, index[std::size_t(i0 * row + j0)], index[std::size_t(i1 * row + j1)], index[std::size_t(i2 * row + j2)],
+                material, object, out);
   };
   // Each lattice cell: an upright sub-triangle, and (but in the last row) an inverted one, wound
   // as the parent triangle.
@@ -125,9 +144,7 @@ namespace {
 // shared through the same keys as triangles' edge points.
 void meshQuad(const std::array<std::uint32_t, 4>& vid, const std::array<glm::vec3, 4>& q, const Material& material,
               std::uint32_t object, double patchSize, ObjectVertices& vertices, std::vector<Element>& out) {
-  const auto dist = [&](int a, int b) { return glm::distance(glm::dvec3(q[std::size_t(a)]), glm::dvec3(q[std::size_t(b)])); };
-  const auto count = [&](double len) { return std::max(1, int(std::min(1e6, std::ceil(len / patchSize)))); };
-  const int ns = count(std::max(dist(0, 1), dist(3, 2))), nt = count(std::max(dist(1, 2), dist(0, 3)));
+  const auto [ns, nt] = quadCells(q, patchSize);
   const int row = ns + 1;
   std::vector<std::uint32_t> index(std::size_t(row * (nt + 1)), 0u);
   for (int j = 0; j <= nt; ++j)
@@ -153,14 +170,7 @@ void meshQuad(const std::array<std::uint32_t, 4>& vid, const std::array<glm::vec
       }
       index[std::size_t(j * row + i)] = id;
     }
-  const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-    Element e = makeElement({vertices.positions[a], vertices.positions[b], vertices.positions[c]});
-    e.vertexIndex = {a, b, c, 0u};
-    e.reflectance = glm::dvec3(glm::vec3(material.diffuse));
-    e.emission = glm::dvec3(glm::vec3(material.emission));
-    e.object = object;
-    out.push_back(e);
-  };
+  const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) { emitElement(vertices, a, b, c, material, object, out); };
   for (int j = 0; j < nt; ++j)
     for (int i = 0; i < ns; ++i) {
       const std::uint32_t a = index[std::size_t(j * row + i)], b = index[std::size_t(j * row + i + 1)],
@@ -262,11 +272,6 @@ void objectTriangles(const accel::AccelScene& accel, std::size_t o, std::vector<
   }
 }
 
-int splits(const std::array<glm::vec3, 3>& p, double patchSize) {
-  const double longest = std::max({glm::distance(glm::dvec3(p[0]), glm::dvec3(p[1])), glm::distance(glm::dvec3(p[1]), glm::dvec3(p[2])),
-                                   glm::distance(glm::dvec3(p[2]), glm::dvec3(p[0]))});
-  return std::max(1, int(std::min(1e6, std::ceil(longest / patchSize))));
-}
 
 void checkPatchSize(double patchSize) {
   if (!(patchSize > 0.0) || !std::isfinite(patchSize))
@@ -280,7 +285,6 @@ std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize, boo
   std::uint64_t count = 0;
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices, slots;
-  const auto cells = [&](double len) { return std::uint64_t(std::max(1, int(std::min(1e6, std::ceil(len / patchSize))))); };
   for (std::size_t o = 0; o < accel.shapes().size(); ++o) {
     objectTriangles(accel, o, positions, indices, slots);
     const QuadPairs pairs = quads ? pairQuads(positions, indices, slots) : QuadPairs{std::vector<long>(indices.size() / 3, -1), {}};
@@ -289,8 +293,8 @@ std::uint64_t countPatches(const accel::AccelScene& accel, double patchSize, boo
       if (partner >= 0) {
         if (std::size_t(partner) < t / 3) continue;
         const auto& c = pairs.corners[t / 3];
-        const auto dist = [&](int a, int b) { return glm::distance(glm::dvec3(positions[c[std::size_t(a)]]), glm::dvec3(positions[c[std::size_t(b)]])); };
-        count += 2 * cells(std::max(dist(0, 1), dist(3, 2))) * cells(std::max(dist(1, 2), dist(0, 3)));
+        const auto [ns, nt] = quadCells({positions[c[0]], positions[c[1]], positions[c[2]], positions[c[3]]}, patchSize);
+        count += 2 * std::uint64_t(ns) * std::uint64_t(nt);
         continue;
       }
       const std::array<glm::vec3, 3> p{positions[indices[t]], positions[indices[t + 1]], positions[indices[t + 2]]};
