@@ -1,5 +1,6 @@
 // User-facing errors: bad input carries where it came from (file, JSON path or line).
 #pragma once
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,15 @@ private:
   std::string file_, where_, message_;
   ErrorKind kind_;
 };
+
+// Warnings: "glint: warning: MESSAGE" as a line of its own on stderr, or handed to the sink a
+// command installed (its progress line prints them above itself, so neither garbles the other).
+// Thread-safe.
+void printWarning(const std::string& message);
+// The sink receives the whole line, "glint: warning: MESSAGE"; an empty sink restores stderr.
+// Returns the sink it replaces.
+using WarningSink = std::function<void(const std::string& line)>;
+WarningSink setWarningSink(WarningSink sink);
 
 // Invariants inside glint (not user errors): abort with a message naming the failed condition.
 [[noreturn]] void checkFailed(const char* condition, const char* file, int line);

@@ -5,6 +5,7 @@
 #include <glint/scene.h>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -87,6 +88,14 @@ struct ImportReport {
 Scene loadScene(const std::filesystem::path& path, ImportReport* report);
 Scene parseScene(std::string_view json, const std::string& file, const std::filesystem::path& baseDir,
                  ImportReport* report);
+
+// Called as a scene's objects are built, before object `index` (0-based) of `count`, with what it
+// is made of: its model file's name, or for a procedural shape the object's name. For progress
+// lines: a scene of large models can take seconds to load.
+using LoadProgress = std::function<void(std::size_t index, std::size_t count, const std::string& what)>;
+Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress);
+Scene parseScene(std::string_view json, const std::string& file, const std::filesystem::path& baseDir,
+                 ImportReport* report, const LoadProgress& progress);
 
 // Writes a PNG atomically: to a temporary file beside `path`, then renamed over it.
 void writePng(const std::filesystem::path& path, const Image& image);

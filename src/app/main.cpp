@@ -59,8 +59,28 @@ void addOverrides(CLI::App* cmd, SceneOverrides& o) {
                 "view (as \"camera\": {\"fit\": true}); keeps direction, up, fovy and aspect, sets near and far");
 }
 
-Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, ImportReport* imports = nullptr) {
-  Scene scene = path.empty() ? defaultScene() : loadScene(path, imports);
+// The progress line's task while a scene loads: "loading scene.json: object 3 of 12 (bunny.obj)".
+LoadProgress loadingTask(Progress* progress, const std::string& path) {
+  if (!progress) return {};
+  const std::string name = path.empty() ? "the default scene" : std::filesystem::path(path).filename().string();
+  progress->task("loading " + name);
+  return [progress, name](std::size_t index, std::size_t count, const std::string& what) {
+    progress->task("loading " + name + ": object " + std::to_string(index + 1) + " of " + std::to_string(count) + " (" +
+                   what + ")");
+  };
+}
+
+// The task while a renderer is made: the ray backends build their BVH, radiosity solves.
+std::string preparingTask(Backend backend) {
+  if (backend == Backend::Radiosity) return "solving radiosity";
+  if (backend == Backend::Trace || backend == Backend::Path) return "building the BVH";
+  return std::string("preparing the ") + nameOf(backend) + " backend";
+}
+
+Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, ImportReport* imports = nullptr,
+                        Progress* progress = nullptr) {
+  const LoadProgress loading = loadingTask(progress, path);
+  Scene scene = path.empty() ? defaultScene() : loadScene(path, imports, loading);
   if (!o.shading.empty()) {
     scene.render.shading = *valueNamed(kShadingNames, o.shading);
     for (auto& obj : scene.objects) obj.shading.reset();
@@ -125,11 +145,19 @@ auto namingScene(const std::string& scenePath, Fn&& fn) -> decltype(fn()) {
 }
 
 int cmdRadiosity(const std::string& scenePath, const std::string& out, int threads, bool quiet) {
-  Scene scene = loadScene(scenePath);
+  // On a terminal the status lines go above a progress line; elsewhere they are plain lines.
+  Progress progress(progressWanted(quiet));
+  Scene scene = loadScene(scenePath, nullptr, loadingTask(&progress, scenePath));
   RenderOptions options;
   options.threads = threads;
-  addStatus(options, quiet);
+  if (progressWanted(quiet)) {
+    progress.task("solving");
+    options.status = [&progress](const std::string& line) { progress.message("glint: " + line); };
+  } else {
+    addStatus(options, quiet);
+  }
   const RadiositySolution solution = namingScene(scenePath, [&] { return solveRadiosity(scene, options); });
+  progress.task("writing " + std::filesystem::path(out).filename().string());
   writeRadiositySolution(solution, out);
   return 0;
 }
@@ -144,23 +172,25 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
   if (strip && *format != ImageFormat::Png && *format != ImageFormat::Exr)
     throw Error(out, "", "--tile writes PNG or OpenEXR strips (for glint merge), not " +
                              std::filesystem::path(out).extension().string());
-  Scene scene = loadWithOverrides(scenePath, o);
+  Progress progress(progressWanted(flags.quiet));
+  Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
   std::pair<int, int> rows{0, scene.image.height};
   if (strip) rows = stripRows(scene.image.height, strip->index, strip->count);
   const StripPlacement placement{strip ? strip->index : 1, strip ? strip->count : 1, rows.first, scene.image.width,
                                  scene.image.height};
   RenderOptions options;
   options.threads = flags.threads;
-  Progress progress(progressWanted(flags.quiet));
   options.progress = [&progress](double f) { progress.update(f); };
   // The solver's status lines, like the bar, only on a terminal.
   options.status = [&progress](const std::string& line) { progress.message("glint: " + line); };
+  progress.task(flags.solution.empty() ? preparingTask(scene.render.backend) : "reading " + flags.solution);
   std::unique_ptr<Renderer> renderer = namingScene(scenePath, [&] {
     if (flags.solution.empty()) return makeRenderer(scene, options);
     if (!o.backend.empty() && scene.render.backend != Backend::Radiosity)
       throw Error("", "", "--solution draws a radiosity solution: it goes with --backend radiosity or none, not --backend " + o.backend);
     return makeRadiosityRenderer(scene, readRadiositySolution(flags.solution), options);
   });
+  progress.task("rendering");
   if (isFloatFormat(*format)) {
     Film film;
     if (strip) renderer->renderRows(film, rows.first, rows.second);
@@ -182,7 +212,9 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
   return 0;
 }
 
-int cmdMerge(const std::string& out, const std::vector<std::string>& parts) {
+int cmdMerge(const std::string& out, const std::vector<std::string>& parts, bool quiet) {
+  Progress progress(progressWanted(quiet));
+  progress.task("merging " + std::to_string(parts.size()) + " strips into " + std::filesystem::path(out).filename().string());
   mergeStrips(out, std::vector<std::filesystem::path>(parts.begin(), parts.end()));
   return 0;
 }
@@ -195,9 +227,11 @@ std::string boundsText(const Bounds& b) {
   return buf;
 }
 
-int cmdInfo(const std::string& scenePath) {
+int cmdInfo(const std::string& scenePath, bool quiet) {
   ImportReport imports;
-  Scene scene = loadScene(scenePath, &imports);
+  Progress progress(progressWanted(quiet));
+  Scene scene = loadScene(scenePath, &imports, loadingTask(&progress, scenePath));
+  progress.stop();
   std::printf("scene: %s\n", scenePath.c_str());
   std::printf("image: %dx%d, %s\n", scene.image.width, scene.image.height,
               scene.image.encoding == Encoding::Srgb ? "srgb" : "linear");
@@ -237,21 +271,28 @@ int cmdInfo(const std::string& scenePath) {
   return 0;
 }
 
-int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o) {
-  Scene scene = loadWithOverrides(scenePath, o);
+int cmdBench(const std::string& scenePath, int frames, int threads, const SceneOverrides& o, bool quiet) {
+  Progress progress(progressWanted(quiet));
+  Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
   RenderOptions options;
   options.threads = threads;
+  progress.task(preparingTask(scene.render.backend));
   std::unique_ptr<Renderer> renderer = makeRenderer(scene, options);
-  std::printf("%s\n", renderer->description().c_str());
   auto renderFrame = [&](Image& img) { renderer->render(img); };
   Image image;
+  progress.task("warming up");
   renderFrame(image);  // warm-up: allocates the buffers
+  // The frames are counted, not followed: the renderers' own progress stays off while timing.
+  progress.task("timing " + std::to_string(frames) + " frames");
   std::vector<double> ms;
   for (int f = 0; f < frames; ++f) {
     auto t0 = Clock::now();
     renderFrame(image);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    progress.update(double(f + 1) / double(frames));
   }
+  progress.stop();
+  std::printf("%s\n", renderer->description().c_str());
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   double median = sorted.size() % 2 ? sorted[sorted.size() / 2] : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
@@ -268,10 +309,13 @@ int cmdBench(const std::string& scenePath, int frames, int threads, const SceneO
   return 0;
 }
 
-int cmdShaders(const std::string& scenePath, const std::string& shading, const std::string& glsl, const std::string& dir) {
+int cmdShaders(const std::string& scenePath, const std::string& shading, const std::string& glsl, const std::string& dir,
+               bool quiet) {
   SceneOverrides o;
   o.shading = shading;
-  Scene scene = loadWithOverrides(scenePath, o);
+  Progress progress(progressWanted(quiet));
+  Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
+  progress.stop();
 #ifndef GLINT_HAVE_GL
   (void)glsl;
   (void)dir;
@@ -284,13 +328,17 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
 }
 
 // glint export-web: the scene as one WebGL 2 page (src/gl/web_export.cpp).
-int cmdExportWeb(const std::string& scenePath, const std::string& dir) {
-  Scene scene = loadWithOverrides(scenePath, SceneOverrides{});
+int cmdExportWeb(const std::string& scenePath, const std::string& dir, bool quiet) {
+  Progress progress(progressWanted(quiet));
+  Scene scene = loadWithOverrides(scenePath, SceneOverrides{}, nullptr, &progress);
 #ifndef GLINT_HAVE_GL
   (void)dir;
   throw Error("", "", "glint export-web is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
 #else
-  std::printf("%s\n", writeWebPage(scene, dir).string().c_str());
+  progress.task("writing " + (std::filesystem::path(dir) / "index.html").string());
+  const std::filesystem::path page = writeWebPage(scene, dir);
+  progress.stop();
+  std::printf("%s\n", page.string().c_str());
   return 0;
 #endif
 }
@@ -322,14 +370,21 @@ struct CompareLimits {
 // tests/gl holds the gl backend to against raster): 3/255, 1% of pixels, mean 0.5/255.
 constexpr CompareLimits kMesaLimits{3, 0.01, 0.5};
 
-int cmdCompare(const std::string& a, const std::string& b, const CompareLimits& limits) {
-  Image ia = readPng(a), ib = readPng(b);
+int cmdCompare(const std::string& a, const std::string& b, const CompareLimits& limits, bool quiet) {
+  Progress progress(progressWanted(quiet));
+  progress.task("reading " + std::filesystem::path(a).filename().string());
+  Image ia = readPng(a);
+  progress.task("reading " + std::filesystem::path(b).filename().string());
+  Image ib = readPng(b);
+  progress.task("comparing");
   if (ia.width != ib.width || ia.height != ib.height) {
+    progress.stop();
     std::fprintf(stderr, "glint: error: %s is %dx%d but %s is %dx%d\n", a.c_str(), ia.width, ia.height, b.c_str(),
                  ib.width, ib.height);
     return kExitFailure;
   }
   ImageDiff d = compareImages(ia, ib, limits.tolerance);
+  progress.stop();
   char mean[32] = "none";
   if (limits.maxMean) std::snprintf(mean, sizeof mean, "%g", *limits.maxMean);
   std::printf("mean_abs=%.4f max_abs=%d psnr=%s fraction_over=%.6f pixels_over=%ld tolerance=%d max_fraction=%g max_mean=%s\n",
@@ -428,9 +483,13 @@ int main(int argc, char** argv) {
   radiosityCmd->add_option("--threads", radiosityThreads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   radiosityCmd->add_flag("-q,--quiet", radiosityQuiet, "No progress lines");
 
+  // -q for the commands below: their progress line (on a terminal, past a second) stays off.
+  bool quiet = false;
+  const auto addQuiet = [&quiet](CLI::App* cmd) { cmd->add_flag("-q,--quiet", quiet, "No progress line (warnings and errors are still printed)"); };
   std::string infoPath;
   auto* info = app.add_subcommand("info", "Validate a scene and list its objects, triangles, lights and materials");
   info->add_option("SCENE", infoPath, "Scene file (JSON)")->required();
+  addQuiet(info);
 
   std::string benchPath;
   int frames = 20, benchThreads = 0;
@@ -441,6 +500,7 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", benchThreads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   addOverrides(bench, benchOverrides);
   addBackendOption(bench, benchOverrides, "raster or gl (a gl frame is draws + glFinish + glReadPixels)");
+  addQuiet(bench);
 
   std::string shadersPath, shadersShading, shadersGlsl = "330", shadersDir = ".";
   auto* shaders = app.add_subcommand("shaders", "Write GLSL shaders and uniforms.json reproducing the scene's lighting");
@@ -449,12 +509,14 @@ int main(int argc, char** argv) {
   shaders->add_option("--glsl", shadersGlsl, "GLSL version: 330 (default), 300es or 100")
       ->check(CLI::IsMember({"330", "300es", "100"}));
   shaders->add_option("-o,--output", shadersDir, "Output directory (default: the current one)");
+  addQuiet(shaders);
 
   // export-web: a WebGL 2 page of the scene.
   std::string webPath, webDir;
   auto* exportWeb = app.add_subcommand("export-web", "Write DIR/index.html: the scene drawn with WebGL 2 by the gl backend's GLSL ES programs, with orbit controls");
   exportWeb->add_option("SCENE", webPath, "Scene file (JSON)")->required();
   exportWeb->add_option("-o,--output", webDir, "Output directory")->required();
+  addQuiet(exportWeb);
 
   std::string viewPath, viewShots = ".";
   SceneOverrides viewOverrides;
@@ -468,6 +530,7 @@ int main(int argc, char** argv) {
   auto* merge = app.add_subcommand("merge", "Assemble the strips of glint render --tile into the whole image");
   merge->add_option("OUT", mergeOut, "The whole image: .png from PNG strips, .exr from OpenEXR strips")->required();
   merge->add_option("PARTS", mergeParts, "Every strip, in any order")->required();
+  addQuiet(merge);
 
   std::string cmpA, cmpB, cmpPreset;
   CompareLimits limits;
@@ -488,6 +551,7 @@ int main(int argc, char** argv) {
                       "mesa: the Mesa differential suite's limits, --tolerance 3 --max-fraction 0.01 --max-mean 0.5 "
                       "(options given beside it win)")
       ->check(CLI::IsMember({"mesa"}));
+  addQuiet(compare);
 
   try {
     app.parse(argc, argv);
@@ -505,19 +569,19 @@ int main(int argc, char** argv) {
   renderFlags.tiled = tileOption->count() > 0;
   try {
     if (*render) return cmdRender(scenePath, out, overrides, renderFlags);
-    if (*merge) return cmdMerge(mergeOut, mergeParts);
+    if (*merge) return cmdMerge(mergeOut, mergeParts, quiet);
     if (*radiosityCmd) return cmdRadiosity(radiosityPath, radiosityOut, radiosityThreads, radiosityQuiet);
-    if (*info) return cmdInfo(infoPath);
-    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides);
-    if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir);
-    if (*exportWeb) return cmdExportWeb(webPath, webDir);
+    if (*info) return cmdInfo(infoPath, quiet);
+    if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides, quiet);
+    if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir, quiet);
+    if (*exportWeb) return cmdExportWeb(webPath, webDir, quiet);
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
     if (*compare) {
       CompareLimits l = cmpPreset == "mesa" ? kMesaLimits : CompareLimits{};
       if (toleranceOption->count()) l.tolerance = limits.tolerance;
       if (fractionOption->count()) l.maxFraction = limits.maxFraction;
       if (meanOption->count()) l.maxMean = maxMean;
-      return cmdCompare(cmpA, cmpB, l);
+      return cmdCompare(cmpA, cmpB, l, quiet);
     }
   } catch (const glint::Error& e) {
     printError(e.text());

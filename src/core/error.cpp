@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
+#include <utility>
 
 namespace glint {
 
@@ -24,6 +26,23 @@ Error::Error(std::string file, std::string where, std::string message, ErrorKind
       kind_(kind) {}
 
 std::string Error::text() const { return joinWhat(file_, where_, message_); }
+
+namespace {
+std::mutex warningMutex;
+WarningSink warningSink;
+}  // namespace
+
+void printWarning(const std::string& message) {
+  const std::string line = "glint: warning: " + message;
+  std::lock_guard<std::mutex> lock(warningMutex);
+  if (warningSink) warningSink(line);
+  else std::fprintf(stderr, "%s\n", line.c_str());
+}
+
+WarningSink setWarningSink(WarningSink sink) {
+  std::lock_guard<std::mutex> lock(warningMutex);
+  return std::exchange(warningSink, std::move(sink));
+}
 
 void checkFailed(const char* condition, const char* file, int line) {
   std::fprintf(stderr, "glint: internal error: %s:%d: check failed: %s\n", file, line, condition);

@@ -70,9 +70,16 @@ ImportedModel GltfReader::read() {
         fail(gltfPath("nodes", n) + "/children", "node " + std::to_string(n) +
                                                      " is in a cycle of children (the node hierarchy must be a set of disjoint trees)");
   // Like an OBJ without faces: a model that brings nothing (no mesh drawn, no light, no camera) is
-  // a mistake, not an empty object. A file of lights or cameras alone is fine.
+  // a mistake, not an empty object. A file of lights or cameras alone is a lighting rig or a camera
+  // imported on purpose, so it loads, but with a warning: the same file exported by mistake without
+  // its meshes (a Blender export of metaballs keeps the camera and the lamp) would else draw
+  // nothing in silence.
+  const std::string nothing = g_.meshes.empty() ? "contains no meshes" : "no node of its scene holds a mesh";
   if (out_.objects.empty() && out_.lights.empty() && out_.cameras.empty())
-    fail("", g_.meshes.empty() ? "contains no meshes" : "no node of its scene holds a mesh (nothing to draw)");
+    fail("", g_.meshes.empty() ? nothing : nothing + " (nothing to draw)");
+  if (out_.objects.empty())
+    warnOnce(nothing + ": only its " + std::to_string(out_.lights.size()) + " light(s) and " +
+             std::to_string(out_.cameras.size()) + " camera(s) are imported, nothing is drawn from it");
   return std::move(out_);
 }
 

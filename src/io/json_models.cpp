@@ -1,5 +1,7 @@
 #include "io/json_models.h"
 
+#include <glint/error.h>
+
 #include "core/text.h"
 
 #include <cmath>
@@ -70,7 +72,7 @@ auto ModelImporter::load(const ModelRef& ref, const std::string& path, std::uint
   try {
     auto result = load(ref.full, options);
     for (const std::string& w : warnings)
-      if (warned_.insert(w).second) std::fprintf(stderr, "glint: warning: %s\n", w.c_str());
+      if (warned_.insert(w).second) printWarning(w);
     return result;
   } catch (const Error& e) {
     throw Error(e.file(), e.where(), e.message() + " (loaded by " + in_.file() + " at " + path + "/path)", e.kind());

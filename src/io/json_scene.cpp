@@ -28,8 +28,9 @@ constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
 
 class SceneReader : public JsonReader {
 public:
-  SceneReader(std::string file, std::filesystem::path baseDir, ImportReport* report)
-      : JsonReader(std::move(file)), models_(*this, std::move(baseDir), report), report_(report) {}
+  SceneReader(std::string file, std::filesystem::path baseDir, ImportReport* report, LoadProgress progress)
+      : JsonReader(std::move(file)), models_(*this, std::move(baseDir), report), report_(report),
+        progress_(std::move(progress)) {}
 
   // --- sections -----------------------------------------------------------------------------
   void image(const json& j, const std::string& path, ImageSettings& im) const {
@@ -118,7 +119,7 @@ public:
 
   // Once per scene, on stderr: "glint: warning: FILE: PATH: MESSAGE".
   void warn(const std::string& path, const std::string& message) const {
-    std::fprintf(stderr, "glint: warning: %s: %s: %s\n", file().c_str(), path.c_str(), message.c_str());
+    printWarning(file() + ": " + path + ": " + message);
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
@@ -361,6 +362,7 @@ public:
     std::map<std::string, BuiltShape> built;  // identical procedural shapes are built once and shared
     for (std::size_t i = 0; i < specs.size(); ++i) {
       ObjectSpec& spec = specs[i];
+      if (progress_) progress_(i, specs.size(), spec.model ? spec.model->full.filename().string() : spec.object.name);
       const json& oj = o[i];
       Object& obj = spec.object;
       const std::string shapePath = spec.path + "/shape";
@@ -421,15 +423,21 @@ public:
 private:
   ModelImporter models_;
   ImportReport* report_;
+  LoadProgress progress_;
 };
 
 }  // namespace
 
 Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir,
-                 ImportReport* report) {
+                 ImportReport* report, const LoadProgress& progress) {
   json root = parseStrict(text, file);
-  SceneReader reader(file, baseDir, report);
+  SceneReader reader(file, baseDir, report, progress);
   return reader.scene(root);
+}
+
+Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir,
+                 ImportReport* report) {
+  return parseScene(text, file, baseDir, report, {});
 }
 
 Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
@@ -438,12 +446,14 @@ Scene parseScene(std::string_view text, const std::string& file, const std::file
 
 Scene loadScene(const std::filesystem::path& path) { return loadScene(path, nullptr); }
 
-Scene loadScene(const std::filesystem::path& path, ImportReport* report) {
+Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress) {
   const std::string name = path.string();
   const std::string text = readInputFile(path, name, {kMaxSceneFileBytes, "scene file", ErrorKind::Scene});
   std::filesystem::path dir = path.parent_path();
-  return parseScene(text, name, dir.empty() ? std::filesystem::path(".") : dir, report);
+  return parseScene(text, name, dir.empty() ? std::filesystem::path(".") : dir, report, progress);
 }
+
+Scene loadScene(const std::filesystem::path& path, ImportReport* report) { return loadScene(path, report, {}); }
 
 Scene defaultScene() { return parseScene(defaultSceneJson(), "<default scene>", "."); }
 

@@ -37,7 +37,7 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
                             (backend == Backend::Gl ? " (it was configured with -DGLINT_GL=OFF)" : ""), ErrorKind::Io);
   // Fog (§3.10) is fixed-function GL state: the ray and radiosity backends draw without it.
   if (scene.fog && (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity))
-    std::fprintf(stderr, "glint: warning: the %s backend ignores fog (only raster and gl apply it)\n", nameOf(backend));
+    printWarning(std::string("the ") + nameOf(backend) + " backend ignores fog (only raster and gl apply it)");
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);

@@ -1,5 +1,6 @@
 #include "shading/world_lights.h"
 
+#include <glint/error.h>
 #include <glint/lighting.h>
 
 #include <cmath>
@@ -34,7 +35,7 @@ std::vector<WorldLight> worldLights(const Scene& scene, const glm::mat4& eyeFrom
     w.spotExponent = l.spotExponent;
     const glm::vec3 diffuse(light.diffuse);
     if (diffuse.r < 0.0f || diffuse.g < 0.0f || diffuse.b < 0.0f)
-      std::fprintf(stderr, "glint: warning: %s: light %zu has a negative diffuse colour; its negative channels are taken as 0\n", backend, i);
+      printWarning(std::string(backend) + ": light " + std::to_string(i) + " has a negative diffuse colour; its negative channels are taken as 0");
     w.intensity = glm::max(diffuse, glm::vec3(0.0f)) * light.intensity;
     w.radius = light.radius;
     out.push_back(w);

@@ -3,6 +3,7 @@
 // "Robust Monte Carlo Methods for Light Transport Simulation", ch. 9: the power heuristic, beta = 2)
 // and Russian roulette. docs/scene-format.md#path states the physical reading of the scene that
 // this file implements.
+#include <glint/error.h>
 #include <glint/trace.h>
 
 #include "accel/accel_scene.h"
@@ -175,7 +176,7 @@ struct PathRenderer::Impl {
     }
     std::set<std::string> said;
     for (const std::string& w : warnings)
-      if (said.insert(w).second) std::fprintf(stderr, "glint: warning: path: %s\n", w.c_str());
+      if (said.insert(w).second) printWarning("path: " + w);
     return pm;
   }
 
@@ -381,8 +382,7 @@ void PathRenderer::renderRows(Film& film, int y0, int y1) {
     if (const int n = impl.pixel(x, y, thread, rgba)) dropped.fetch_add(std::uint64_t(n), std::memory_order_relaxed);
   });
   if (const std::uint64_t n = dropped.load())
-    std::fprintf(stderr, "glint: warning: path: %llu samples came out non-finite (NaN or infinite) and were dropped\n",
-                 static_cast<unsigned long long>(n));
+    printWarning("path: " + std::to_string(n) + " samples came out non-finite (NaN or infinite) and were dropped");
 }
 
 void PathRenderer::renderRows(Image& image, int y0, int y1) {

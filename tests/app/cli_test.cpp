@@ -10,7 +10,13 @@
 #include "../exr_read.h"
 #include "../test_util.h"
 
+#include <fcntl.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -62,6 +68,47 @@ protected:
     return ::glint::testing::runShell(cmd, root_ / "stdout.txt", root_ / "stderr.txt");
   }
 
+  // Runs glint with stderr on a pseudo-terminal, as at an interactive shell (stdout to a file, stdin
+  // /dev/null); `err` is what the terminal received (its line discipline turns "\n" into "\r\n").
+  Result glintOnTerminal(const std::vector<std::string>& args) const {
+    Result r;
+    const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) return r;
+    const std::string terminal = ::ptsname(master);
+    const std::string outPath = (root_ / "stdout.txt").string(), dir = work_.string();
+    std::vector<std::string> words{GLINT_BINARY};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const int in = ::open("/dev/null", O_RDONLY), out = ::open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+                err = ::open(terminal.c_str(), O_RDWR | O_NOCTTY);
+      if (in < 0 || out < 0 || err < 0 || ::chdir(dir.c_str()) != 0) ::_exit(126);
+      ::dup2(in, 0);
+      ::dup2(out, 1);
+      ::dup2(err, 2);
+      ::close(master);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    // Read until every writer has closed the terminal (EIO), then reap.
+    char buf[4096];
+    for (;;) {
+      const ssize_t n = ::read(master, buf, sizeof buf);
+      if (n > 0) r.err.append(buf, std::size_t(n));
+      else if (n < 0 && errno == EINTR) continue;
+      else break;
+    }
+    ::close(master);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(root_ / "stdout.txt");
+    return r;
+  }
+
   // A scene file in the work directory; returns its name (relative to the work directory).
   std::string scene(const std::string& name, std::string_view json) const {
     writeFile(work_ / name, json);
@@ -93,6 +140,45 @@ constexpr std::string_view kSmallScene = R"({
 constexpr std::string_view kBadScene = R"({"lights": [{"spot_cutoff": 95}]})";
 
 // --- render ---------------------------------------------------------------------------------------
+
+// --- progress on a terminal ---------------------------------------------------------------------
+
+// Long enough on any machine to pass the one-second delay: the default scene's 52k triangles at
+// 960x540, 400 times (about 5 s here, 2 cores).
+TEST_F(Cli, BenchShowsItsTasksOnATerminalAndNothingWithQuiet) {
+  Result r = glintOnTerminal({"bench", "--frames", "400"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("\rglint: timing 400 frames ["), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("%  "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", ETA "), std::string::npos) << r.err;
+  // The line is erased before the report, which goes to stdout whole.
+  EXPECT_EQ(r.err.substr(r.err.size() - 4), "\r\033[K") << r.err;
+  EXPECT_NE(r.out.find("ms_per_frame="), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("glint: "), std::string::npos) << r.out;
+
+  Result quiet = glintOnTerminal({"bench", "--frames", "400", "-q"});
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_NE(quiet.out.find("ms_per_frame="), std::string::npos) << quiet.out;
+}
+
+// A warning made while the progress line runs is a line of its own above it; the render's tasks
+// are named.
+TEST_F(Cli, RenderOnATerminalNamesItsTasksAndKeepsWarningsOnTheirOwnLines) {
+  // 32768 traced samples per pixel at 64x48: about 4 s on 2 cores, well past the delay.
+  const std::string file = scene("slow.json", R"({"image": {"width": 64, "height": 48},
+    "render": {"backend": "trace", "trace": {"samples": 32768}}, "fog": {"mode": "linear", "start": 1, "end": 20},
+    "lights": [{"position": [1, 1, 1, 0]}], "objects": [{"shape": {"type": "sphere"}}]})");
+  Result r = glintOnTerminal({"render", file, "-o", "out.png"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The warning starts a line of its own and ends it, erasing what a bar left.
+  EXPECT_NE(r.err.find("\rglint: warning: the trace backend ignores fog (only raster and gl apply it)\033[K\r\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("\rglint: rendering ["), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.substr(r.err.size() - 4), "\r\033[K") << r.err;
+  EXPECT_TRUE(isPng(readFile(work_ / "out.png")));
+}
 
 TEST_F(Cli, RenderWithoutSceneWritesGlintPngInTheCurrentDirectory) {
   Result r = glint("render");

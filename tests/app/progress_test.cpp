@@ -20,23 +20,25 @@ using namespace std::chrono_literals;
 
 TEST(Progress, LineIsABarPercentageElapsedAndEta) {
   // 37% after 1.2 s: 1.2 * 0.63 / 0.37 = 2.04 s to go.
-  EXPECT_EQ(glint::progressLine(0.37, 1.2), "glint: [#######.............]  37%  1.2 s, ETA 2.0 s");
-  EXPECT_EQ(glint::progressLine(0.05, 1.0), "glint: [#...................]   5%  1.0 s, ETA 19.0 s");
-  EXPECT_EQ(glint::progressLine(1.0, 3.25), "glint: [####################] 100%  3.2 s, ETA 0.0 s");
+  EXPECT_EQ(glint::progressLine("rendering", 0.37, 1.2), "glint: rendering [#######.............]  37%  1.2 s, ETA 2.0 s");
+  EXPECT_EQ(glint::progressLine("rendering", 0.05, 1.0), "glint: rendering [#...................]   5%  1.0 s, ETA 19.0 s");
+  EXPECT_EQ(glint::progressLine("rendering", 1.0, 3.25), "glint: rendering [####################] 100%  3.2 s, ETA 0.0 s");
   // Nothing done yet: no rate to extrapolate.
-  EXPECT_EQ(glint::progressLine(0.0, 1.0), "glint: [....................]   0%  1.0 s, ETA --");
+  EXPECT_EQ(glint::progressLine("rendering", 0.0, 1.0), "glint: rendering [....................]   0%  1.0 s, ETA --");
   // The bar and the percentage floor: full only when done.
-  EXPECT_EQ(glint::progressLine(0.999, 10.0).substr(0, 34), "glint: [###################.]  99%");
+  EXPECT_EQ(glint::progressLine("rendering", 0.999, 10.0).substr(0, 44), "glint: rendering [###################.]  99%");
 }
 
 TEST(Progress, OutOfRangeFractionsAreClamped) {
-  EXPECT_EQ(glint::progressLine(-0.5, 1.0), glint::progressLine(0.0, 1.0));
-  EXPECT_EQ(glint::progressLine(1.5, 1.0), glint::progressLine(1.0, 1.0));
-  EXPECT_EQ(glint::progressLine(std::nan(""), 1.0), glint::progressLine(0.0, 1.0));
+  EXPECT_EQ(glint::progressLine("t", -0.5, 1.0), glint::progressLine("t", 0.0, 1.0));
+  EXPECT_EQ(glint::progressLine("t", 1.5, 1.0), glint::progressLine("t", 1.0, 1.0));
+  EXPECT_EQ(glint::progressLine("t", std::nan(""), 1.0), glint::progressLine("t", 0.0, 1.0));
 }
 
 TEST(Progress, BackendThatReportsNothingShowsOnlyTheTime) {
-  EXPECT_EQ(glint::progressLine(0.0, 1.25, false), "glint: rendering, 1.2 s");
+  EXPECT_EQ(glint::progressLine("rendering", 0.0, 1.25, false), "glint: rendering, 1.2 s");
+  EXPECT_EQ(glint::progressLine("loading a.json: object 2 of 5 (bunny.obj)", 0.7, 3.0, false),
+            "glint: loading a.json: object 2 of 5 (bunny.obj), 3.0 s");
 }
 
 TEST(Progress, DurationsReadAsSecondsMinutesOrHours) {
@@ -70,9 +72,45 @@ TEST(Progress, DrawsAfterTheDelayAndErasesItselfWhenStopped) {
   }
   const std::string s = contents(out);
   std::fclose(out);
-  EXPECT_NE(s.find("\rglint: [##########..........]  50%  "), std::string::npos) << s;
+  EXPECT_NE(s.find("\rglint: rendering [##########..........]  50%  "), std::string::npos) << s;
   EXPECT_NE(s.find(", ETA "), std::string::npos) << s;
   EXPECT_EQ(s.substr(s.size() - 4), "\r\033[K") << s;  // erased, so the next line starts clean
+}
+
+TEST(Progress, ATaskHasItsLabelAndStartsWithNothingReported) {
+  std::FILE* out = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  {
+    glint::Progress progress(true, out, 0s, 5ms);
+    progress.update(0.5);
+    progress.task("loading a.json: object 1 of 2 (bunny.obj)");
+    std::this_thread::sleep_for(60ms);
+    progress.task("timing 20 frames");
+    progress.update(0.25);
+    std::this_thread::sleep_for(60ms);
+  }
+  const std::string s = contents(out);
+  std::fclose(out);
+  // The earlier 50% does not leak into the new task: only its time is shown until it reports.
+  EXPECT_NE(s.find("\rglint: loading a.json: object 1 of 2 (bunny.obj), 0."), std::string::npos) << s;
+  EXPECT_EQ(s.find("(bunny.obj) ["), std::string::npos) << s;
+  EXPECT_NE(s.find("\rglint: timing 20 frames [#####...............]  25%  "), std::string::npos) << s;
+}
+
+TEST(Progress, WarningsAreLinesAboveTheBarWhileItRuns) {
+  std::FILE* out = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  {
+    glint::Progress progress(true, out, 0s, 5ms);
+    glint::printWarning("a.obj: no normals");
+    progress.stop();
+    // Stopped, warnings go back to stderr: the sink the progress installed is gone.
+    const glint::WarningSink after = glint::setWarningSink({});
+    EXPECT_FALSE(after);
+  }
+  const std::string s = contents(out);
+  std::fclose(out);
+  EXPECT_NE(s.find("\rglint: warning: a.obj: no normals\033[K\n"), std::string::npos) << s;
 }
 
 TEST(Progress, DrawsNothingBeforeTheDelay) {

@@ -588,8 +588,12 @@ TEST(GltfLights, EachPunctualType) {
   EXPECT_EQ(m.lights[3].name, "light 3");
   EXPECT_EQ(hard.spotExponent, 0.0f);
   EXPECT_NEAR(hard.spotCutoff, 0.5 * 180.0 / kPi, 1e-4);
-  ASSERT_EQ(warnings.size(), 1u);  // the range
+  // The range, and that a file of lights alone draws nothing (its lights are still imported).
+  ASSERT_EQ(warnings.size(), 2u);
   EXPECT_NE(warnings[0].find("range is ignored"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("no meshes: only its 4 light(s) and 0 camera(s) are imported, nothing is drawn from it"),
+            std::string::npos)
+      << warnings[1];
 }
 
 TEST(GltfCameras, PerspectiveAndOrthographic) {

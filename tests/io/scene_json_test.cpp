@@ -1033,3 +1033,26 @@ TEST(SceneJsonFog, Errors) {
   EXPECT_TRUE(Rejects(R"({"fog": [1]})", "/fog"));
   EXPECT_EQ(errorOf(R"({"fog": {"start": 3, "end": 3}})"), "<no error>");  // exp ignores start and end
 }
+
+namespace {
+
+// --- load progress ------------------------------------------------------------------------------
+
+TEST(SceneJsonProgress, EachObjectIsAnnouncedBeforeItLoadsWithItsFileOrName) {
+  const fs::path dir = freshDir();
+  writeFile(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  writeFile(dir / "scene.json", R"({"objects": [
+    {"name": "ball", "shape": {"type": "sphere"}},
+    {"shape": {"type": "mesh", "path": "tri.obj", "normals": "face"}},
+    {"name": "box", "shape": {"type": "cube"}}]})");
+  std::vector<std::string> calls;
+  const glint::Scene s = glint::loadScene(dir / "scene.json", nullptr, [&](std::size_t i, std::size_t n, const std::string& what) {
+    calls.push_back(std::to_string(i) + "/" + std::to_string(n) + " " + what);
+  });
+  EXPECT_EQ(calls, (std::vector<std::string>{"0/3 ball", "1/3 tri.obj", "2/3 box"}));
+  EXPECT_EQ(s.objects.size(), 3u);
+  // No callback is fine, and gives the same scene.
+  EXPECT_EQ(glint::loadScene(dir / "scene.json", nullptr, {}).objects.size(), 3u);
+}
+
+}  // namespace
