@@ -1,5 +1,7 @@
 // Helpers shared by the unit tests.
 #pragma once
+#include <glint/renderer.h>
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -13,6 +15,13 @@
 #include <string_view>
 
 namespace glint::testing {
+
+// Render options with only the thread count set.
+inline RenderOptions withThreads(int threads) {
+  RenderOptions o;
+  o.threads = threads;
+  return o;
+}
 
 // A fresh, empty directory under GoogleTest's temp dir, named after the running test, so tests run
 // in parallel (ctest -j) never share files.

@@ -21,34 +21,14 @@
 namespace glint {
 namespace {
 
+using testing::boxMaterial;
+using testing::insideOfABox;
 using testing::quadObject;
-
-// The unit cube's six faces, each facing inwards, all of one material.
-Scene closedBox(const Material& material) {
-  Scene s;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      glm::vec3 p0(0.0f), e1(0.0f), e2(0.0f), inward(0.0f);
-      p0[axis] = float(side);
-      e1[(axis + 1) % 3] = 1.0f;
-      e2[(axis + 2) % 3] = 1.0f;
-      inward[axis] = side == 0 ? 1.0f : -1.0f;
-      if (glm::dot(glm::cross(e1, e2), inward) < 0.0f) std::swap(e1, e2);
-      s.objects.push_back(quadObject(p0, e1, e2, material));
-    }
-  return s;
-}
-
-Material boxMaterial() {
-  Material m;
-  m.diffuse = {0.3f, 0.5f, 0.6f, 1.0f};
-  m.emission = {0.5f, 1.0f, 2.0f, 1.0f};  // radiance; exitance π times
-  return m;
-}
+using testing::stopAt;
 
 // The closed box with only its first face emitting.
 Scene boxWithALamp() {
-  Scene s = closedBox(boxMaterial());
+  Scene s = insideOfABox(boxMaterial());
   for (std::size_t o = 1; o < s.objects.size(); ++o) s.objects[o].material.emission = {0.0f, 0.0f, 0.0f, 1.0f};
   return s;
 }
@@ -60,7 +40,7 @@ double totalArea(const radiosity::PatchMesh& m) {
 }
 
 TEST(HierarchicalRadiosity, ClosedBoxGivesEOverOneMinusRho) {
-  const Scene scene = closedBox(boxMaterial());
+  const Scene scene = insideOfABox(boxMaterial());
   const accel::AccelScene accel(scene);
   const radiosity::PatchMesh patches = radiosity::meshPatches(accel, 0.5);
   radiosity::HierarchicalOptions options;
@@ -112,7 +92,7 @@ TEST(HierarchicalRadiosity, AgreesWithTheDenseSolverPerPatch) {
   const accel::AccelScene accel(scene);
   const radiosity::PatchMesh patches = radiosity::meshPatches(accel, 0.5);
   const radiosity::FormFactorMatrix f = radiosity::computeFormFactors(accel, patches.elements, {}, 0);
-  const radiosity::Solution dense = radiosity::solveGaussSeidel(patches.elements, f, {1e-7, 10000});
+  const radiosity::Solution dense = radiosity::solveGaussSeidel(patches.elements, f, stopAt(1e-7, 10000));
   ASSERT_TRUE(dense.converged);
   radiosity::HierarchicalOptions options;
   options.epsilon = 2e-4;

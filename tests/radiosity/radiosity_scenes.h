@@ -2,6 +2,7 @@
 #pragma once
 #include "radiosity/form_factors.h"
 #include "radiosity/patches.h"
+#include "radiosity/solver.h"
 
 #include <glint/scene.h>
 
@@ -25,6 +26,39 @@ inline Object quadObject(glm::vec3 p0, glm::vec3 e1, glm::vec3 e2, const Materia
   o.material = material;
   return o;
 }
+
+// The unit cube's six faces as quads facing inward, each of `material`: a closed enclosure.
+inline Scene insideOfABox(const Material& material) {
+  Scene s;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      glm::vec3 p0(0.0f), e1(0.0f), e2(0.0f), inward(0.0f);
+      p0[axis] = float(side);
+      e1[(axis + 1) % 3] = 1.0f;
+      e2[(axis + 2) % 3] = 1.0f;
+      inward[axis] = side == 0 ? 1.0f : -1.0f;
+      if (glm::dot(glm::cross(e1, e2), inward) < 0.0f) std::swap(e1, e2);
+      s.objects.push_back(quadObject(p0, e1, e2, material));
+    }
+  return s;
+}
+
+// The box's material in the enclosure tests: E/(1 - rho) per channel is known.
+inline Material boxMaterial() {
+  Material m;
+  m.diffuse = {0.3f, 0.5f, 0.6f, 1.0f};
+  m.emission = {0.5f, 1.0f, 2.0f, 1.0f};  // radiance; exitance π times
+  return m;
+}
+
+// Solver options by name (no progress callback).
+inline radiosity::SolverOptions stopAt(double tolerance, int maxIterations) {
+  radiosity::SolverOptions o;
+  o.tolerance = tolerance;
+  o.maxIterations = maxIterations;
+  return o;
+}
+
 
 // The regular k-gon inscribed in the circle of radius r around c in the plane z = c.z, its
 // vertices counter-clockwise seen from +z.

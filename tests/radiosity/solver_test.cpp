@@ -19,30 +19,10 @@
 namespace glint {
 namespace {
 
+using testing::boxMaterial;
+using testing::insideOfABox;
 using testing::quadObject;
-
-// The unit cube's six faces, each facing inwards, all of one material.
-Scene insideOfABox(const Material& material) {
-  Scene s;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      glm::vec3 p0(0.0f), e1(0.0f), e2(0.0f), inward(0.0f);
-      p0[axis] = float(side);
-      e1[(axis + 1) % 3] = 1.0f;
-      e2[(axis + 2) % 3] = 1.0f;
-      inward[axis] = side == 0 ? 1.0f : -1.0f;
-      if (glm::dot(glm::cross(e1, e2), inward) < 0.0f) std::swap(e1, e2);
-      s.objects.push_back(quadObject(p0, e1, e2, material));
-    }
-  return s;
-}
-
-Material boxMaterial() {
-  Material m;
-  m.diffuse = {0.3f, 0.5f, 0.6f, 1.0f};
-  m.emission = {0.5f, 1.0f, 2.0f, 1.0f};  // radiance; exitance π times
-  return m;
-}
+using testing::stopAt;
 
 struct Box {
   Scene scene = insideOfABox(boxMaterial());
@@ -100,7 +80,7 @@ TEST(RadiosityBox, RowsOfTheEnclosureSumToOne) {
 TEST(RadiosityBox, BothSolversGiveEOverOneMinusRho) {
   const Box& box = sharedBox();
   const radiosity::FormFactorMatrix& f = box.f;
-  const radiosity::SolverOptions options{1e-6, 10000};
+  const radiosity::SolverOptions options = stopAt(1e-6, 10000);
   const radiosity::Solution gs = radiosity::solveGaussSeidel(box.patches.elements, f, options);
   const radiosity::Solution pr = radiosity::solveProgressive(box.patches.elements, f, options);
   ASSERT_TRUE(gs.converged);
@@ -126,12 +106,12 @@ TEST(RadiosityBox, BothSolversGiveEOverOneMinusRho) {
   EXPECT_LT(worstApart, 1e-4);
 
   // A looser tolerance stops earlier, with the unshot fraction it reports under it.
-  const radiosity::Solution loose = radiosity::solveProgressive(box.patches.elements, f, {1e-2, 10000});
+  const radiosity::Solution loose = radiosity::solveProgressive(box.patches.elements, f, stopAt(1e-2, 10000));
   EXPECT_TRUE(loose.converged);
   EXPECT_LT(loose.remainingFraction, 1e-2);
   EXPECT_LT(loose.iterations, pr.iterations);
   // Too few shots: not converged, and it says so.
-  const radiosity::Solution cut = radiosity::solveProgressive(box.patches.elements, f, {1e-6, 3});
+  const radiosity::Solution cut = radiosity::solveProgressive(box.patches.elements, f, stopAt(1e-6, 3));
   EXPECT_FALSE(cut.converged);
   EXPECT_EQ(cut.iterations, 3);
   EXPECT_GT(cut.remainingFraction, 1e-6);
@@ -146,8 +126,8 @@ TEST(RadiosityBox, OnlyTheLampEmits) {
   radiosity::PatchMesh patches = box.patches;
   for (radiosity::Element& e : patches.elements)
     if (e.object != 0) e.emission = glm::dvec3(0.0);
-  const radiosity::Solution gs = radiosity::solveGaussSeidel(patches.elements, f, {1e-7, 10000});
-  const radiosity::Solution pr = radiosity::solveProgressive(patches.elements, f, {1e-7, 100000});
+  const radiosity::Solution gs = radiosity::solveGaussSeidel(patches.elements, f, stopAt(1e-7, 10000));
+  const radiosity::Solution pr = radiosity::solveProgressive(patches.elements, f, stopAt(1e-7, 100000));
   ASSERT_TRUE(gs.converged);
   ASSERT_TRUE(pr.converged);
   glm::dvec3 emitted(0.0), leaving(0.0);
@@ -220,8 +200,8 @@ TEST(RadiosityBox, FormFactorsDoNotDependOnTheThreadCount) {
   const radiosity::FormFactorMatrix three = radiosity::computeFormFactors(box.accel, box.patches.elements, {4, 4, radiosity::PointRule::RayCast}, 3);
   EXPECT_EQ(one.values, two.values);
   EXPECT_EQ(one.values, three.values);
-  const radiosity::Solution a = radiosity::solveProgressive(box.patches.elements, one, {1e-5, 10000});
-  const radiosity::Solution b = radiosity::solveProgressive(box.patches.elements, two, {1e-5, 10000});
+  const radiosity::Solution a = radiosity::solveProgressive(box.patches.elements, one, stopAt(1e-5, 10000));
+  const radiosity::Solution b = radiosity::solveProgressive(box.patches.elements, two, stopAt(1e-5, 10000));
   EXPECT_EQ(a.radiosity, b.radiosity);
   EXPECT_EQ(a.iterations, b.iterations);
 }

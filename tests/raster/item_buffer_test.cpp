@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -119,10 +121,10 @@ TEST(RasterItems, EachPixelNamesTheTriangleTheImageShows) {
 TEST(RasterItems, SameForAnyThreadCountAndRenderer) {
   const Scene scene = overlappingScene(173, 97);
   std::vector<std::uint32_t> reference;
-  RasterRenderer(scene, RasterOptions{1, {}}).renderItems(reference);
+  RasterRenderer(scene, testing::withThreads(1)).renderItems(reference);
   for (int threads : {2, 3, 8}) {
     std::vector<std::uint32_t> items;
-    RasterRenderer renderer(scene, RasterOptions{threads, {}});
+    RasterRenderer renderer(scene, testing::withThreads(threads));
     renderer.renderItems(items);
     EXPECT_EQ(items, reference) << threads;
     renderer.renderItems(items);  // and again from the same renderer

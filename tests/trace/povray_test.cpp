@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
+
 #include <filesystem>
 
 namespace glint {
@@ -15,7 +17,7 @@ const std::filesystem::path kData = std::filesystem::path(GLINT_SOURCE_DIR) / "t
 
 void expectMatchesPovray(const char* name) {
   const Scene scene = loadScene(kData / (std::string(name) + ".json"));
-  TraceRenderer renderer(scene, RenderOptions{2, {}});
+  TraceRenderer renderer(scene, testing::withThreads(2));
   const Image traced = renderImage(renderer);
   const Image povray = readPng(kData / (std::string(name) + "_povray.png"));
   ASSERT_EQ(traced.width, povray.width);

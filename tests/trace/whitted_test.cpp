@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_util.h"
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -19,7 +21,7 @@ const std::filesystem::path kSource = GLINT_SOURCE_DIR;
 Scene sceneFrom(const std::string& json) { return parseScene(json, "test.json", kSource); }
 
 Film trace(const Scene& scene, int threads = 2) {
-  TraceRenderer r(scene, RenderOptions{threads, {}});
+  TraceRenderer r(scene, testing::withThreads(threads));
   Film film;
   r.render(film);
   return film;
@@ -38,8 +40,8 @@ TEST(Trace, WithoutShadowsEqualsTheRasterizersPhongImage) {
     s.render.trace.shadows = false;
     s.render.shading = Shading::Phong;
     for (Object& o : s.objects) o.shading.reset();
-    TraceRenderer t(s, RenderOptions{2, {}});
-    RasterRenderer r(s, RenderOptions{2, {}});
+    TraceRenderer t(s, testing::withThreads(2));
+    RasterRenderer r(s, testing::withThreads(2));
     const Image traced = renderImage(t), rasterized = renderImage(r);
     const ImageDiff d = compareImages(traced, rasterized, 3);
     EXPECT_LE(d.fractionOver, 0.01) << name << ": " << d.pixelsOver << " pixels over 3/255, max " << d.maxAbs;
@@ -250,7 +252,7 @@ TEST(Trace, RowsEqualTheWholeFrame) {
   Scene s = loadScene(kSource / "scenes" / "default.json");
   s.image.width = 64;
   s.image.height = 36;
-  TraceRenderer r(s, RenderOptions{2, {}});
+  TraceRenderer r(s, testing::withThreads(2));
   Film whole, rows;
   r.render(whole);
   r.renderRows(rows, 10, 23);
