@@ -242,11 +242,17 @@ struct RadiositySettings {
   Backend display = Backend::Raster;  // what draws the solution: raster or gl
 };
 
+// render.normalize: what happens to a normal after the normal matrix (OpenGL 2.1 §2.11.3).
+// Always: GL_NORMALIZE (renormalized to unit length); Rescale: GL_RESCALE_NORMAL (scaled by
+// f = 1 / |third row of the modelview's inverse upper 3x3|, exact for uniform scales); Off: neither.
+enum class NormalizeMode { Always, Rescale, Off };
+
 struct RenderSettings {
   Backend backend = Backend::Raster;
   Shading shading = Shading::Gouraud;
   Reflection reflection = Reflection::BlinnPhong;
   Cull cull = Cull::None;
+  NormalizeMode normalize = NormalizeMode::Always;
   RasterSettings raster;
   GlSettings gl;
   TraceSettings trace;
@@ -327,6 +333,8 @@ inline constexpr NamedValue<FormFactorMethod> kFormFactorNames[] = {{"ray", Form
 inline constexpr NamedValue<RadiositySolver> kRadiositySolverNames[] = {{"progressive", RadiositySolver::Progressive},
                                                                         {"gauss-seidel", RadiositySolver::GaussSeidel},
                                                                         {"hierarchical", RadiositySolver::Hierarchical}};
+inline constexpr NamedValue<NormalizeMode> kNormalizeNames[] = {
+    {"always", NormalizeMode::Always}, {"rescale", NormalizeMode::Rescale}, {"off", NormalizeMode::Off}};
 inline constexpr NamedValue<FogMode> kFogModeNames[] = {
     {"linear", FogMode::Linear}, {"exp", FogMode::Exp}, {"exp2", FogMode::Exp2}};
 const char* nameOf(Shading shading);

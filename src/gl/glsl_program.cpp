@@ -87,13 +87,19 @@ std::string attributes(Dialect d, bool materialIndex) {
 }
 
 // The vertex stage's common part: rasterizer.cpp vertexStage().
-std::string vertexPrologue() {
-  return "  vec3 pEye = (eyeFromObject * vec4(position, 1.0)).xyz;\n"
-         "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
-         "  // §2.11.3: normals by the inverse transpose, renormalized (GL_NORMALIZE).\n"
-         "  vec3 n = normalFromObject * normal;\n"
-         "  float len = length(n);\n"
-         "  n = len > 0.0 ? n / len : vec3(0.0);\n";
+std::string vertexPrologue(NormalizeMode normalize) {
+  std::string s = "  vec3 pEye = (eyeFromObject * vec4(position, 1.0)).xyz;\n"
+                  "  gl_Position = clipFromObject * vec4(position, 1.0);\n";
+  if (normalize == NormalizeMode::Always)
+    return s + "  // §2.11.3: normals by the inverse transpose, renormalized (GL_NORMALIZE).\n"
+               "  vec3 n = normalFromObject * normal;\n"
+               "  float len = length(n);\n"
+               "  n = len > 0.0 ? n / len : vec3(0.0);\n";
+  if (normalize == NormalizeMode::Rescale)
+    return s + "  // §2.11.3: normals by the inverse transpose, its GL_RESCALE_NORMAL factor folded in; not renormalized.\n"
+               "  vec3 n = normalFromObject * normal;\n";
+  return s + "  // §2.11.3: normals by the inverse transpose, not renormalized (render.normalize \"off\").\n"
+             "  vec3 n = normalFromObject * normal;\n";
 }
 
 std::string fragmentOutput(Dialect d, bool srgb) {
@@ -143,7 +149,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     const char* flatInt = d == Dialect::Essl100 ? "" : "flat ";
     vs += std::string(w.out) + " vec3 vPosEye;     // eye space\n" + w.out + " vec3 vNormalEye;  // eye space, unit at the vertices\n";
     if (p.materialIndex) vs += std::string(flatInt) + w.out + " float vMaterial;  // the provoking vertex's material\n";
-    vs += "\nvoid main() {\n" + vertexPrologue() + "  vPosEye = pEye;\n  vNormalEye = n;\n";
+    vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize) + "  vPosEye = pEye;\n  vNormalEye = n;\n";
     if (p.materialIndex) vs += "  vMaterial = materialIndex;\n";
     vs += "}\n";
 
@@ -196,7 +202,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   for (const std::string& o : outs) vs += q + w.out + " vec4 " + o + ";\n";
   // The fog coordinate is interpolated (never flat: every fragment gets its own), §3.10.
   if (scene.fog) vs += std::string(w.out) + " float vFogCoord;  // |z_eye|\n";
-  vs += "\nvoid main() {\n" + vertexPrologue();
+  vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize);
   if (scene.fog) vs += "  vFogCoord = abs(pEye.z);\n";
   const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
   vs += "  LitColor front = shade(frontMaterial[" + k + "], pEye, n);\n  vFrontPrimary = front.primary;\n";

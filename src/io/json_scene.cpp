@@ -122,12 +122,13 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "raster", "gl", "trace", "path", "radiosity"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
     if (j.contains("cull"))
       r.cull = choice<Cull>(j["cull"], path + "/cull", {{"none", Cull::None}, {"back", Cull::Back}, {"front", Cull::Front}});
+    if (j.contains("normalize")) r.normalize = choice(j["normalize"], path + "/normalize", kNormalizeNames);
     // Each backend's own section.
     if (j.contains("raster")) {
       const std::string p = path + "/raster";

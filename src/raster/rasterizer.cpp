@@ -379,10 +379,13 @@ struct RasterRenderer::Impl {
       const glm::vec4 clip = st.clipFromObject * pObj;
       st.clip[v] = clip;
       st.outcodes[v] = outcode(clip);
-      // §2.11.3: normals by the inverse transpose, renormalized (GL_NORMALIZE).
+      // §2.11.3: normals by the inverse transpose (rescaled, render.normalize "rescale"), then
+      // renormalized unless render.normalize is "off" or "rescale" (GL_NORMALIZE).
       glm::vec3 n = st.normalFromObject * mesh.normals[v];
-      float len = glm::length(n);
-      n = len > 0.0f ? n / len : glm::vec3(0.0f);
+      if (st.renormalize) {
+        float len = glm::length(n);
+        n = len > 0.0f ? n / len : glm::vec3(0.0f);
+      }
       float* out = &st.var[v * std::size_t(nvar)];
       if (st.fogVar >= 0) out[st.fogVar] = fogCoordinate(pEye);  // per vertex, interpolated (§3.10)
       if (st.shading == Shading::Phong) {

@@ -19,6 +19,13 @@ Frame makeFrame(const Scene& scene, const View& view) {
     of.eyeFromObject = f.eyeFromWorld * o.worldFromObject;
     of.clipFromObject = f.clipFromEye * of.eyeFromObject;
     of.normalFromObject = normalMatrix(of.eyeFromObject);
+    of.renormalize = scene.render.normalize == NormalizeMode::Always;
+    if (scene.render.normalize == NormalizeMode::Rescale) {
+      // §2.11.3: f = 1 / sqrt(m31^2 + m32^2 + m33^2), m the inverse of the modelview's upper 3x3:
+      // its third row is the normal matrix's third column.
+      const float len = glm::length(of.normalFromObject[2]);
+      if (len > 0.0f) of.normalFromObject *= 1.0f / len;
+    }
     of.meshMaterials = o.useMeshMaterials && of.mesh && of.mesh->hasMaterials();
     if (of.meshMaterials) {
       for (const Material& m : of.mesh->materials) of.front.push_back(prepareMaterial(f.lighting, m));

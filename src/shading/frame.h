@@ -15,7 +15,10 @@ struct ObjectFrame {
   Shading shading = Shading::Gouraud;  // an unlit object's is Flat or Gouraud
   bool lit = true;                     // Object::lighting
   glm::mat4 eyeFromObject{1.0f}, clipFromObject{1.0f};
+  // The normal matrix (§2.11.3), with GL_RESCALE_NORMAL's factor folded in for render.normalize
+  // "rescale"; renormalize: GL_NORMALIZE ("always"), the transformed normal made unit length.
   glm::mat3 normalFromObject{1.0f};
+  bool renormalize = true;
   // Lit with the mesh's own materials (one per Mesh::materials, chosen per vertex by
   // vertexMaterial) or with the object's (one material, front and back).
   bool meshMaterials = false;

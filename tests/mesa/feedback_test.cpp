@@ -22,6 +22,15 @@
 namespace glint::mesa::test {
 namespace {
 
+// The eye-space normal as render.normalize defines it (§2.11.3): renormalized (GL_NORMALIZE),
+// rescaled by GL_RESCALE_NORMAL's factor, or as the normal matrix leaves it.
+glm::vec3 eyeNormal(NormalizeMode mode, const glm::mat3& normalFromObject, const glm::vec3& n) {
+  const glm::vec3 e = normalFromObject * n;
+  if (mode == NormalizeMode::Always) return glm::normalize(e);
+  if (mode == NormalizeMode::Rescale) return e / glm::length(normalFromObject[2]);
+  return e;
+}
+
 constexpr float kColorTolerance = 1.0f / 255.0f;
 constexpr float kPositionTolerance = 0.01f;  // window pixels
 // Triangles this close to edge-on may be culled or face either way by rounding alone.
@@ -67,7 +76,7 @@ VertexResult compareFeedback(const Scene& scene, const std::string& label) {
         // Viewport (0, 0, w, h) and depth range (0, 1), OpenGL 2.1 §2.11.1; y up.
         win[k] = {(ndc.x + 1.0f) * 0.5f * float(w), (ndc.y + 1.0f) * 0.5f * float(h), (ndc.z + 1.0f) * 0.5f};
         pEye[k] = glm::vec3(pe);
-        nEye[k] = glm::normalize(normalFromObject * mesh.normals[i]);
+        nEye[k] = eyeNormal(scene.render.normalize, normalFromObject, mesh.normals[i]);
       }
       // §2.14.1 / §3.5.1: facing from the signed area in window coordinates, counter-clockwise front.
       const float area = (win[1].x - win[0].x) * (win[2].y - win[0].y) - (win[2].x - win[0].x) * (win[1].y - win[0].y);

@@ -205,7 +205,15 @@ void applySceneState(const Scene& scene, int maxLights) {
                                                   ? GL_SEPARATE_SPECULAR_COLOR
                                                   : GL_SINGLE_COLOR);
   glEnable(GL_LIGHTING);
-  glEnable(GL_NORMALIZE);  // glint renormalizes every transformed normal
+  // render.normalize: GL_NORMALIZE (always), GL_RESCALE_NORMAL (rescale) or neither (off).
+  if (scene.render.normalize == NormalizeMode::Always)
+    glEnable(GL_NORMALIZE);
+  else
+    glDisable(GL_NORMALIZE);
+  if (scene.render.normalize == NormalizeMode::Rescale)
+    glEnable(GL_RESCALE_NORMAL);
+  else
+    glDisable(GL_RESCALE_NORMAL);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   const glm::vec4& bg = scene.image.background;
