@@ -342,6 +342,7 @@ const char* nameOf(Reflection reflection);
 const char* nameOf(Backend backend);
 const char* nameOf(FormFactorMethod method);
 const char* nameOf(RadiositySolver solver);
+const char* nameOf(NormalizeMode mode);
 template <class E, std::size_t N>
 std::optional<E> valueNamed(const NamedValue<E> (&names)[N], std::string_view name) {
   for (const NamedValue<E>& n : names)

@@ -64,6 +64,13 @@ std::string describe(const Scene& scene, const LightingShape& shape, Shading sha
        "; " + (shape.separateSpecular ? "separate specular" : "single colour") + "; " +
        (scene.image.encoding == Encoding::Srgb ? "sRGB" : "linear") + " output" +
        (scene.fog ? std::string("; ") + fogModeName(scene.fog->mode) + " fog" : std::string()) + ".\n";
+  // render.normalize other than the default "always" (GL_NORMALIZE), §2.11.3.
+  if (scene.render.normalize == NormalizeMode::Rescale)
+    s += "// Normals: GL_RESCALE_NORMAL (render.normalize \"rescale\"): normalFromObject carries the factor\n"
+         "// f = 1 / sqrt(m31^2 + m32^2 + m33^2) of the modelview's inverse; the normal is not renormalized.\n";
+  if (scene.render.normalize == NormalizeMode::Off)
+    s += "// Normals: neither GL_NORMALIZE nor GL_RESCALE_NORMAL (render.normalize \"off\"): the normal matrix's\n"
+         "// result is used as it is, so a scaled object's lighting scales with it.\n";
   return s;
 }
 
@@ -96,7 +103,7 @@ std::string vertexPrologue(NormalizeMode normalize) {
                "  float len = length(n);\n"
                "  n = len > 0.0 ? n / len : vec3(0.0);\n";
   if (normalize == NormalizeMode::Rescale)
-    return s + "  // §2.11.3: normals by the inverse transpose, its GL_RESCALE_NORMAL factor folded in; not renormalized.\n"
+    return s + "  // §2.11.3: normals by the inverse transpose with GL_RESCALE_NORMAL's factor folded in, not renormalized.\n"
                "  vec3 n = normalFromObject * normal;\n";
   return s + "  // §2.11.3: normals by the inverse transpose, not renormalized (render.normalize \"off\").\n"
              "  vec3 n = normalFromObject * normal;\n";
@@ -147,7 +154,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
 
   if (shading == Shading::Phong) {
     const char* flatInt = d == Dialect::Essl100 ? "" : "flat ";
-    vs += std::string(w.out) + " vec3 vPosEye;     // eye space\n" + w.out + " vec3 vNormalEye;  // eye space, unit at the vertices\n";
+    const bool renormalize = scene.render.normalize == NormalizeMode::Always;
+    vs += std::string(w.out) + " vec3 vPosEye;     // eye space\n" + w.out + " vec3 vNormalEye;  // eye space" +
+          (renormalize ? ", unit at the vertices\n" : ", as the normal matrix leaves it\n");
     if (p.materialIndex) vs += std::string(flatInt) + w.out + " float vMaterial;  // the provoking vertex's material\n";
     vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize) + "  vPosEye = pEye;\n  vNormalEye = n;\n";
     if (p.materialIndex) vs += "  vMaterial = materialIndex;\n";
@@ -170,11 +179,16 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
         shadeBack = "shade(backMaterial[int(vMaterial)], vPosEye, ";
       }
     }
-    fs += "\nvoid main() {\n"
-          "  // Phong: light the fragment with the interpolated, renormalized normal.\n"
-          "  vec3 n = vNormalEye;\n"
-          "  float len = length(n);\n"
-          "  n = len > 0.0 ? n / len : vec3(0.0);\n";
+    fs += "\nvoid main() {\n";
+    if (renormalize)
+      fs += "  // Phong: light the fragment with the interpolated, renormalized normal.\n"
+            "  vec3 n = vNormalEye;\n"
+            "  float len = length(n);\n"
+            "  n = len > 0.0 ? n / len : vec3(0.0);\n";
+    else
+      fs += "  // Phong: light the fragment with the interpolated normal as it is (render.normalize \"" +
+            std::string(nameOf(scene.render.normalize)) + "\": no renormalization).\n"
+            "  vec3 n = vNormalEye;\n";
     if (twoSide)
       // if/else, not ?: : WebGL (and GLSL ES 1.00 strictly read) allow no ternary on structs.
       fs += "  // Two-sided lighting: back faces take the back material and the negated normal.\n"

@@ -268,10 +268,12 @@ struct ImageWriter {
   }
 };
 
-// Phong's inputs for `lanes` (1..8) pixels of a row from x on: eye position and renormalized
-// eye normal (negated for a back face), perspective-correct; unused lanes repeat the last pixel.
+// Phong's inputs for `lanes` (1..8) pixels of a row from x on: eye position and eye normal (negated
+// for a back face), perspective-correct; unused lanes repeat the last pixel. The interpolated normal
+// is renormalized for render.normalize "always" and used as it is for "rescale" and "off" (no
+// normalization anywhere, as a per-fragment shader without normalize() does).
 __attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy,
-                                                                  bool negate, SurfaceBatch& in) {
+                                                                  bool negate, bool renormalize, SurfaceBatch& in) {
   float fx[kBatch], w[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
   for (int j = 0; j < kBatch; ++j) fx[j] = float(x + std::min(j, lanes - 1)) + xOff;
   for (int j = 0; j < kBatch; ++j) w[j] = 1.0f / t.invW.at(fx[j], fy);
@@ -286,6 +288,14 @@ __attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t,
     nz[j] = nrm[2].at(fx[j], fy) * w[j];
   }
   const float sign = negate ? -1.0f : 1.0f;
+  if (!renormalize) {
+    for (int j = 0; j < kBatch; ++j) {
+      in.nx[j] = nx[j] * sign;
+      in.ny[j] = ny[j] * sign;
+      in.nz[j] = nz[j] * sign;
+    }
+    return;
+  }
   for (int j = 0; j < kBatch; ++j) {
     const float len = std::sqrt((nx[j] * nx[j] + ny[j] * ny[j]) + nz[j] * nz[j]);  // glm::length
     const bool ok = len > 0.0f;
@@ -557,16 +567,17 @@ struct RasterRenderer::Impl {
     }
   }
 
-  // Phong: each fragment lit with its interpolated position and renormalized normal, eight at a
-  // time (lighting_batch.h; a span's last batch has unused lanes).
+  // Phong: each fragment lit with its interpolated position and normal (renormalized unless
+  // render.normalize says otherwise), eight at a time (lighting_batch.h; a span's last batch has
+  // unused lanes).
   template <class Writer>
-  void phongSpan(const Writer& w, const Tri& t, const PreparedMaterial& material, bool useBack, int x, int n, float xOff,
-                 float fy, typename Writer::Pixel* dst) const {
+  void phongSpan(const Writer& w, const Tri& t, const PreparedMaterial& material, bool useBack, bool renormalize, int x,
+                 int n, float xOff, float fy, typename Writer::Pixel* dst) const {
     SurfaceBatch in;
     ColorBatch c;
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
-      phongInputs(t, x + i0, lanes, xOff, fy, useBack, in);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, renormalize, in);
       shadeBatch(lighting, material, in, c);
       for (int j = 0; j < lanes; ++j, dst += 4) w.put(dst, c.r[j], c.g[j], c.b[j], c.a[j]);
     }
@@ -587,7 +598,7 @@ struct RasterRenderer::Impl {
       gouraudSpan(t.invW, &t.var[useBack ? 4 : 0], x, n, xOff, fy, rgba);
     } else {
       const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-      phongSpan(FilmWriter{}, t, material, useBack, x, n, xOff, fy, rgba);
+      phongSpan(FilmWriter{}, t, material, useBack, st.renormalize, x, n, xOff, fy, rgba);
     }
     const Tri::Plane& coord = st.fogVar >= 0 ? t.var[st.fogVar] : t.var[kPhongPos + 2];
     for (int i = 0; i < n; ++i) {
@@ -664,7 +675,7 @@ struct RasterRenderer::Impl {
           } else {
             const bool useBack = t.back && twoSide;
             const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-            phongSpan(w, t, material, useBack, x, n, xOff, fy, dst);
+            phongSpan(w, t, material, useBack, st.renormalize, x, n, xOff, fy, dst);
           }
         }
         x = end;

@@ -39,5 +39,6 @@ const char* nameOf(Reflection reflection) { return nameIn(kReflectionNames, refl
 const char* nameOf(Backend backend) { return nameIn(kBackendNames, backend); }
 const char* nameOf(FormFactorMethod method) { return nameIn(kFormFactorNames, method); }
 const char* nameOf(RadiositySolver solver) { return nameIn(kRadiositySolverNames, solver); }
+const char* nameOf(NormalizeMode mode) { return nameIn(kNormalizeNames, mode); }
 
 }  // namespace glint

@@ -6,6 +6,7 @@
 #include <glint/error.h>
 
 #include <glm/gtc/constants.hpp>
+#include <algorithm>
 #include <cmath>
 
 namespace glint {
@@ -65,10 +66,13 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
 
 // x^y for x in [0, 1] and y in [0, 128] (specular and spot exponents): exp2(y log2 x) is within a
 // few units in the 6th digit of std::pow here and several times faster. x^0 = 1, also for x = 0.
+// x exceeds 1 only for n·h with a normal longer than 1 (render.normalize "off" or "rescale" under a
+// shrinking scale): the exponent is capped at 2^126, as lighting_batch.cpp's exp2Clamped, so that
+// the power stays finite and a zero specular colour times it stays 0 rather than NaN.
 static inline float powUnit(float x, float y) {
   if (y == 0.0f) return 1.0f;
   if (!(x > 0.0f)) return 0.0f;
-  return std::exp2(y * std::log2(x));
+  return std::exp2(std::min(y * std::log2(x), 126.0f));
 }
 
 static glm::vec3 clamp01(const glm::vec3& c) { return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f)); }

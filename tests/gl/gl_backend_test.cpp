@@ -87,6 +87,24 @@ TEST(GlVsMesaFixedFunctionCoverage, MesaScenesAreRepresentable) {
   }
 }
 
+// render.normalize in the generated GLSL: scenes 18 and 19 in each of the three modes (the files
+// set one each), against the rasterizer in every shading and against Mesa's GL_NORMALIZE /
+// GL_RESCALE_NORMAL in the fixed-function ones.
+TEST(GlBackend, EveryNormalizeModeAgreesWithRasterAndMesa) {
+  for (const char* file : {"18_normalize_off.json", "19_normalize_rescale.json"})
+    for (NormalizeMode mode : {NormalizeMode::Always, NormalizeMode::Rescale, NormalizeMode::Off}) {
+      Scene base = loadScene(fs::path(GLINT_SOURCE_DIR) / "tests" / "mesa" / "scenes" / file);
+      base.render.normalize = mode;
+      const std::string label = std::string(file).substr(0, 2) + "_" + nameOf(mode);
+      for (Shading sh : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        const Scene s = withShading(base, sh);
+        const Image gl = renderGl(s);
+        expectAgree(gl, rasterize(s), label + "_" + nameOf(sh), "gl", "raster");
+        if (sh != Shading::Phong) expectAgree(gl, mesa::renderWithMesa(s), label + "_" + nameOf(sh), "gl", "mesa_ff");
+      }
+    }
+}
+
 TEST(GlBackend, ReportsRendererAndPlatform) {
   Scene scene = defaultScene();
   scene.image.width = scene.image.height = 8;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace glint::gltest {
@@ -173,6 +174,37 @@ TEST(GlslProgram, UniformValuesAreTheShadingModulesInEyeSpace) {
   EXPECT_EQ(find("backMaterial[0].sceneColor").offset, stride);  // after frontMaterial[1]
   EXPECT_EQ(find("backMaterial[0].products[0].specular").value[0], back.products[0].specular.r);
   EXPECT_EQ(shaders.programs[shaders.objects[0].program].materialsBlockSize, 2 * stride);
+}
+
+// render.normalize: GL_NORMALIZE's division appears in "always" only (vertex stage, and the
+// fragment stage for Phong); "rescale" folds GL_RESCALE_NORMAL's factor into normalFromObject.
+TEST(GlslProgram, NormalizeModeDecidesWhereTheNormalIsRenormalized) {
+  Scene s = loadScene(fs::path(GLINT_SOURCE_DIR) / "tests" / "mesa" / "scenes" / "19_normalize_rescale.json");
+  for (Object& o : s.objects) o.shading.reset();
+  for (NormalizeMode mode : {NormalizeMode::Always, NormalizeMode::Rescale, NormalizeMode::Off})
+    for (Shading sh : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+      s.render.normalize = mode;
+      s.render.shading = sh;
+      const gl::SceneShaders shaders = gl::generateSceneShaders(s, Dialect::Glsl330);
+      const gl::ProgramText& p = only(shaders);
+      const bool always = mode == NormalizeMode::Always;
+      EXPECT_EQ(count(p.vertex, "n = len > 0.0 ? n / len"), always ? 1u : 0u) << nameOf(mode) << " " << nameOf(sh);
+      EXPECT_EQ(count(p.fragment, "n = len > 0.0 ? n / len"), always && sh == Shading::Phong ? 1u : 0u)
+          << nameOf(mode) << " " << nameOf(sh);
+      EXPECT_EQ(count(p.vertex, "GL_RESCALE_NORMAL's factor folded in"), mode == NormalizeMode::Rescale ? 1u : 0u) << p.vertex;
+      EXPECT_EQ(count(p.vertex, "(render.normalize \"off\")"), mode == NormalizeMode::Off ? 2u : 0u) << p.vertex;
+      // The uniform: the normal matrix, times f = 1 / |row 3 of M^-1| = 1 / |its column 3| for "rescale".
+      for (std::size_t i = 0; i < s.objects.size(); ++i) {
+        const glm::mat4 eyeFromObject = s.camera.eyeFromWorld() * s.objects[i].worldFromObject;
+        glm::mat3 nm = normalMatrix(eyeFromObject);
+        const glm::mat3 inv = glm::inverse(glm::mat3(eyeFromObject));
+        const float f = 1.0f / std::sqrt(inv[0][2] * inv[0][2] + inv[1][2] * inv[1][2] + inv[2][2] * inv[2][2]);
+        if (mode == NormalizeMode::Rescale) nm *= f;
+        const auto& u = shaders.objects[i].uniforms;
+        ASSERT_EQ(u[2].name, "normalFromObject");
+        for (int k = 0; k < 9; ++k) EXPECT_NEAR(u[2].value[std::size_t(k)], nm[k / 3][k % 3], 1e-6f) << nameOf(mode);
+      }
+    }
 }
 
 TEST(GlslProgram, UniformsJsonDescribesEverythingAProgramNeeds) {

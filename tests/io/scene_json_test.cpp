@@ -80,6 +80,7 @@ TEST(SceneJsonDefaults, EmptySceneHasOpenGlDefaults) {
   EXPECT_EQ(s.render.shading, glint::Shading::Gouraud);
   EXPECT_EQ(s.render.reflection, glint::Reflection::BlinnPhong);
   EXPECT_EQ(s.render.cull, glint::Cull::None);
+  EXPECT_EQ(s.render.normalize, glint::NormalizeMode::Always);  // glint's behaviour before the key existed
 
   expectVec(s.lightModel.ambient, {0.2f, 0.2f, 0.2f, 1});
   EXPECT_FALSE(s.lightModel.localViewer);
@@ -173,7 +174,7 @@ TEST(SceneJsonFields, EveryFieldIsRead) {
     "image": {"width": 320, "height": 200, "background": [0.1, 0.2, 0.3, 0.5], "encoding": "srgb"},
     "camera": {"eye": [1, 2, 3], "center": [0, 1, 0], "up": [0, 0, 1], "projection": "perspective",
                "fovy": 60, "aspect": 2, "near": 0.5, "far": 50},
-    "render": {"shading": "phong", "reflection": "phong", "cull": "front"},
+    "render": {"shading": "phong", "reflection": "phong", "cull": "front", "normalize": "rescale"},
     "light_model": {"ambient": [0.3, 0.3, 0.3], "local_viewer": true, "two_side": true,
                     "color_control": "separate_specular"},
     "materials": {"gold": {"ambient": [0.25, 0.2, 0.07], "diffuse": [0.75, 0.6, 0.23], "specular": [0.63, 0.56, 0.37],
@@ -198,6 +199,7 @@ TEST(SceneJsonFields, EveryFieldIsRead) {
   EXPECT_EQ(s.camera.near, 0.5f);
   EXPECT_EQ(s.camera.far, 50.0f);
   EXPECT_EQ(s.render.shading, glint::Shading::Phong);
+  EXPECT_EQ(s.render.normalize, glint::NormalizeMode::Rescale);
   EXPECT_EQ(s.render.reflection, glint::Reflection::Phong);
   EXPECT_EQ(s.render.cull, glint::Cull::Front);
   expectVec(s.lightModel.ambient, {0.3f, 0.3f, 0.3f, 1});
@@ -234,6 +236,23 @@ TEST(SceneJsonFields, EveryFieldIsRead) {
   EXPECT_EQ(*o.shading, glint::Shading::Flat);
   EXPECT_EQ(o.mesh->triangleCount(), 80u);  // icosahedron, one subdivision
   for (const glm::vec3& p : o.mesh->positions) EXPECT_NEAR(glm::length(p), 2.0f, 1e-5f);
+}
+
+TEST(SceneJsonFields, RenderNormalize) {
+  EXPECT_EQ(parse(R"({"render": {}})").render.normalize, glint::NormalizeMode::Always);
+  EXPECT_EQ(parse(R"({"render": {"normalize": "always"}})").render.normalize, glint::NormalizeMode::Always);
+  EXPECT_EQ(parse(R"({"render": {"normalize": "rescale"}})").render.normalize, glint::NormalizeMode::Rescale);
+  EXPECT_EQ(parse(R"({"render": {"normalize": "off"}})").render.normalize, glint::NormalizeMode::Off);
+  EXPECT_TRUE(Rejects(R"({"render": {"normalize": "on"}})",
+                      "/render/normalize: \"on\" is not one of \"always\", \"rescale\", \"off\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"normalize": "Always"}})", "/render/normalize: \"Always\" is not one of"));
+  EXPECT_TRUE(Rejects(R"({"render": {"normalize": true}})", "/render/normalize: expected a string, got a boolean"));
+  EXPECT_TRUE(Rejects(R"({"render": {"normalise": "off"}})", "/render/normalise: unknown key \"normalise\""));
+  // One line, naming the file and the key.
+  const std::string e = errorOf(R"({"render": {"normalize": 1}})");
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  EXPECT_TRUE(Contains(e, "scene.json")) << e;
+  EXPECT_TRUE(Contains(e, "/render/normalize")) << e;
 }
 
 TEST(SceneJsonFields, OrthographicCamera) {

@@ -82,6 +82,9 @@ TEST(MesaScenes, CoverEveryParameter) {
     note(s.fog && s.fog->mode == FogMode::Linear, "linear fog");
     note(s.fog && s.fog->mode == FogMode::Exp, "exp fog");
     note(s.fog && s.fog->mode == FogMode::Exp2, "exp2 fog");
+    note(s.render.normalize == NormalizeMode::Always, "normalize always");
+    note(s.render.normalize == NormalizeMode::Rescale, "normalize rescale");
+    note(s.render.normalize == NormalizeMode::Off, "normalize off");
     int enabled = 0;
     for (const Light& l : s.lights) {
       note(!l.enabled, "disabled light");
@@ -124,6 +127,11 @@ TEST(MesaScenes, CoverEveryParameter) {
       const glm::mat3 l(o.worldFromObject);
       const float sx = glm::length(l[0]), sy = glm::length(l[1]), sz = glm::length(l[2]);
       note(std::abs(sx - sy) > 1e-3f || std::abs(sy - sz) > 1e-3f, "non-uniform scale");
+      // render.normalize matters only where the modelview changes normal lengths.
+      const bool scaled = std::abs(sx - 1.0f) > 0.1f || std::abs(sy - 1.0f) > 0.1f || std::abs(sz - 1.0f) > 0.1f;
+      note(scaled && s.render.normalize == NormalizeMode::Off, "scaled object, normalize off");
+      note((std::abs(sx - sy) > 0.1f || std::abs(sy - sz) > 0.1f) && s.render.normalize == NormalizeMode::Rescale,
+           "non-uniform scale, normalize rescale");
       note(std::abs(glm::dot(l[0], l[1])) + std::abs(glm::dot(l[0], l[2])) + std::abs(glm::dot(l[1], l[2])) > 1e-3f,
            "sheared transform");
       // A triangle with vertices on both sides of the near plane (eye z = -near).
@@ -148,7 +156,8 @@ TEST(MesaScenes, CoverEveryParameter) {
         "per-object shading", "back material", "material ambient", "material diffuse", "diffuse alpha",
         "material specular", "material emission", "shininess", "shininess 0 with specular", "shininess 128",
         "non-uniform scale", "sheared transform", "triangle crossing the near plane", "linear fog", "exp fog",
-        "exp2 fog"})
+        "exp2 fog", "normalize always", "normalize rescale", "normalize off", "scaled object, normalize off",
+        "non-uniform scale, normalize rescale"})
     EXPECT_TRUE(seen.count(want)) << "no scene in " << sceneDir().string() << " covers: " << want;
 }
 
