@@ -15,6 +15,13 @@ namespace glint {
 enum class Shading { Flat, Gouraud, Phong };
 enum class Reflection { BlinnPhong, Phong };
 enum class Cull { None, Back, Front };
+// glPolygonMode (OpenGL 2.1 §3.5.4): how a polygon of each facing is rasterized.
+enum class PolygonMode { Fill, Line, Point };
+struct PolygonModes {
+  PolygonMode front = PolygonMode::Fill, back = PolygonMode::Fill;
+  bool fill() const { return front == PolygonMode::Fill && back == PolygonMode::Fill; }
+  bool operator==(const PolygonModes&) const = default;
+};
 enum class ColorControl { Single, SeparateSpecular };
 enum class Encoding { Linear, Srgb };
 enum class ExrPixels { Half, Float };
@@ -247,6 +254,9 @@ struct RenderSettings {
   Shading shading = Shading::Gouraud;
   Reflection reflection = Reflection::BlinnPhong;
   Cull cull = Cull::None;
+  // render.polygon_mode: fill, or the edges of each polygon as width-1 lines (§3.4.1), or its
+  // vertices as size-1 points (§3.3); culling first, facing per polygon (§3.5.1).
+  PolygonModes polygonMode;
   RasterSettings raster;
   GlSettings gl;
   TraceSettings trace;
@@ -327,11 +337,14 @@ inline constexpr NamedValue<FormFactorMethod> kFormFactorNames[] = {{"ray", Form
 inline constexpr NamedValue<RadiositySolver> kRadiositySolverNames[] = {{"progressive", RadiositySolver::Progressive},
                                                                         {"gauss-seidel", RadiositySolver::GaussSeidel},
                                                                         {"hierarchical", RadiositySolver::Hierarchical}};
+inline constexpr NamedValue<PolygonMode> kPolygonModeNames[] = {
+    {"fill", PolygonMode::Fill}, {"line", PolygonMode::Line}, {"point", PolygonMode::Point}};
 inline constexpr NamedValue<FogMode> kFogModeNames[] = {
     {"linear", FogMode::Linear}, {"exp", FogMode::Exp}, {"exp2", FogMode::Exp2}};
 const char* nameOf(Shading shading);
 const char* nameOf(Reflection reflection);
 const char* nameOf(Backend backend);
+const char* nameOf(PolygonMode mode);
 const char* nameOf(FormFactorMethod method);
 const char* nameOf(RadiositySolver solver);
 template <class E, std::size_t N>

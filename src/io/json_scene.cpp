@@ -122,12 +122,13 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "raster", "gl", "trace", "path", "radiosity"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "polygon_mode", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
     if (j.contains("cull"))
       r.cull = choice<Cull>(j["cull"], path + "/cull", {{"none", Cull::None}, {"back", Cull::Back}, {"front", Cull::Front}});
+    if (j.contains("polygon_mode")) r.polygonMode = polygonModes(j["polygon_mode"], path + "/polygon_mode");
     // Each backend's own section.
     if (j.contains("raster")) {
       const std::string p = path + "/raster";
@@ -157,6 +158,22 @@ public:
       if (t.contains("max_depth")) r.path.maxDepth = integer(t["max_depth"], p + "/max_depth", 1, 1024);
     }
     if (j.contains("radiosity")) radiosity(j["radiosity"], path + "/radiosity", r.radiosity);
+  }
+
+  // glPolygonMode: one mode for both faces ("line"), or {"front": ..., "back": ...}, each fill by default.
+  PolygonModes polygonModes(const json& j, const std::string& path) const {
+    PolygonModes m;
+    if (j.is_string()) {
+      m.front = m.back = choice(j, path, kPolygonModeNames);
+      return m;
+    }
+    if (!j.is_object())
+      fail(path, std::string("expected a string (\"fill\", \"line\" or \"point\") or an object with front and back, got ") +
+                     typeName(j));
+    allowKeys(j, path, {"front", "back"});
+    if (j.contains("front")) m.front = choice(j["front"], path + "/front", kPolygonModeNames);
+    if (j.contains("back")) m.back = choice(j["back"], path + "/back", kPolygonModeNames);
+    return m;
   }
 
   void radiosity(const json& t, const std::string& p, RadiositySettings& r) const {

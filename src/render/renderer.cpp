@@ -38,6 +38,10 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   // Fog (§3.10) is fixed-function GL state: the ray and radiosity backends draw without it.
   if (scene.fog && (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity))
     std::fprintf(stderr, "glint: warning: the %s backend ignores fog (only raster and gl apply it)\n", nameOf(backend));
+  // glPolygonMode (§3.5.4) is rasterization state: the ray and radiosity backends draw filled surfaces.
+  if (!scene.render.polygonMode.fill() && (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity))
+    std::fprintf(stderr, "glint: warning: the %s backend ignores render.polygon_mode (only raster and gl apply it)\n",
+                 nameOf(backend));
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);

@@ -37,6 +37,7 @@ static const char* nameIn(const NamedValue<E> (&names)[N], E value) {
 const char* nameOf(Shading shading) { return nameIn(kShadingNames, shading); }
 const char* nameOf(Reflection reflection) { return nameIn(kReflectionNames, reflection); }
 const char* nameOf(Backend backend) { return nameIn(kBackendNames, backend); }
+const char* nameOf(PolygonMode mode) { return nameIn(kPolygonModeNames, mode); }
 const char* nameOf(FormFactorMethod method) { return nameIn(kFormFactorNames, method); }
 const char* nameOf(RadiositySolver solver) { return nameIn(kRadiositySolverNames, solver); }
 

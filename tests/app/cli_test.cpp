@@ -696,6 +696,24 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheImage) {
   }
 }
 
+// render.polygon_mode is the rasterizer's: the ray and radiosity backends warn once and draw the
+// surfaces filled; raster draws it without a word; a bad value is one error line naming the key.
+TEST_F(Cli, PolygonModeWarnsOnceOnTheRayBackends) {
+  const std::string s = scene("pm.json", R"({"image": {"width": 16, "height": 12}, "render": {"polygon_mode": "line"},
+    "lights": [{"position": [0, 0, 1, 0]}], "objects": [{"shape": {"type": "sphere", "subdivisions": 1}}]})");
+  Result raster = glint("render " + s + " -o pm.png");
+  EXPECT_EQ(raster.code, 0) << raster.err;
+  EXPECT_EQ(raster.err, "");
+  Result trace = glint("render " + s + " --backend trace -o pm.png");
+  EXPECT_EQ(trace.code, 0) << trace.err;
+  EXPECT_EQ(trace.err, "glint: warning: the trace backend ignores render.polygon_mode (only raster and gl apply it)\n");
+  const std::string bad = scene("bad.json", R"({"render": {"polygon_mode": {"front": "wire"}}})");
+  Result r = glint("render " + bad + " -o pm.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(OneErrorLine(r));
+  EXPECT_NE(r.err.find("bad.json: /render/polygon_mode/front: \"wire\" is not one of"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, EveryExampleSceneRenders) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kSourceDir / "scenes")) {

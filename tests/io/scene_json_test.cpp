@@ -80,6 +80,8 @@ TEST(SceneJsonDefaults, EmptySceneHasOpenGlDefaults) {
   EXPECT_EQ(s.render.shading, glint::Shading::Gouraud);
   EXPECT_EQ(s.render.reflection, glint::Reflection::BlinnPhong);
   EXPECT_EQ(s.render.cull, glint::Cull::None);
+  EXPECT_EQ(s.render.polygonMode.front, glint::PolygonMode::Fill);
+  EXPECT_EQ(s.render.polygonMode.back, glint::PolygonMode::Fill);
 
   expectVec(s.lightModel.ambient, {0.2f, 0.2f, 0.2f, 1});
   EXPECT_FALSE(s.lightModel.localViewer);
@@ -421,6 +423,30 @@ TEST(SceneJsonKeys, DuplicateKey) {
 }
 
 // --- types and lengths --------------------------------------------------------------------------
+
+// render.polygon_mode: one mode for both faces, or each face apart (an omitted face keeps fill).
+TEST(SceneJson, PolygonMode) {
+  using glint::PolygonMode;
+  auto modes = [](std::string_view text) { return parse(text).render.polygonMode; };
+  EXPECT_EQ(modes(R"({"render": {"polygon_mode": "line"}})"), (glint::PolygonModes{PolygonMode::Line, PolygonMode::Line}));
+  EXPECT_EQ(modes(R"({"render": {"polygon_mode": "point"}})"), (glint::PolygonModes{PolygonMode::Point, PolygonMode::Point}));
+  EXPECT_EQ(modes(R"({"render": {"polygon_mode": "fill"}})"), glint::PolygonModes{});
+  EXPECT_EQ(modes(R"({"render": {"polygon_mode": {"front": "line", "back": "point"}}})"),
+            (glint::PolygonModes{PolygonMode::Line, PolygonMode::Point}));
+  EXPECT_EQ(modes(R"({"render": {"polygon_mode": {"back": "line"}}})"), (glint::PolygonModes{PolygonMode::Fill, PolygonMode::Line}));
+  EXPECT_EQ(modes(R"({"render": {"polygon_mode": {}}})"), glint::PolygonModes{});
+  EXPECT_TRUE(Rejects(R"({"render": {"polygon_mode": "wire"}})",
+                      "/render/polygon_mode: \"wire\" is not one of \"fill\", \"line\", \"point\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"polygon_mode": {"front": "lines"}}})",
+                      "/render/polygon_mode/front: \"lines\" is not one of \"fill\", \"line\", \"point\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"polygon_mode": {"front": "line", "side": "back"}}})",
+                      "/render/polygon_mode/side: unknown key \"side\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"polygon_mode": 1}})",
+                      "/render/polygon_mode: expected a string (\"fill\", \"line\" or \"point\") or an object with front and back, got a number"));
+  EXPECT_TRUE(Rejects(R"({"render": {"polygon_mode": {"back": true}}})", "/render/polygon_mode/back: expected a string, got a boolean"));
+  // The message is one line.
+  EXPECT_EQ(errorOf(R"({"render": {"polygon_mode": "wire"}})").find('\n'), std::string::npos);
+}
 
 TEST(SceneJsonTypes, WrongTypes) {
   EXPECT_TRUE(Rejects("[]", "/: expected an object, got an array"));
