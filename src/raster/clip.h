@@ -20,4 +20,12 @@ unsigned outcode(const glm::vec4& p);
 // clipped convex polygon (0 when nothing is left); the polygon keeps the input's winding.
 int clipPolygon(const ClipVertex in[3], int varyings, unsigned planes, ClipVertex out[kMaxClipVertices]);
 
+// The same polygon (the same vertices, bit for bit), with per output vertex k the flags of
+// polygon mode: kEdgeOriginal when the edge from vertex k to k + 1 is (a piece of) an input edge,
+// not one along a clip plane; kVertexOriginal when vertex k is an input vertex; kVertexOnSide when
+// clipping made it on one of the four side planes (x = +-w, y = +-w), not the near or far one.
+constexpr unsigned char kEdgeOriginal = 1, kVertexOriginal = 2, kVertexOnSide = 4;
+int clipPolygonFlags(const ClipVertex in[3], int varyings, unsigned planes, ClipVertex out[kMaxClipVertices],
+                     unsigned char flags[kMaxClipVertices]);
+
 }  // namespace glint

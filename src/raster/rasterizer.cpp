@@ -1,7 +1,9 @@
 // The software rasterizer. The pipeline, in the order a frame runs it:
 //   vertex stage     eye/clip transform, normal matrix, per-vertex lighting (flat, Gouraud)
 //   primitive stage  clip (§2.12), viewport, snap to 1/256 pixel, facing and culling (§3.5.1),
-//                    edge and depth set-up, binning into 64x64 tiles, in chunks of triangles
+//                    edge and depth set-up, binning into 64x64 tiles, in chunks of triangles; with
+//                    render.polygon_mode (§3.5.4) a polygon's edges become width-1 lines (§3.4.1,
+//                    the diamond-exit rule) or its vertices size-1 points (§3.3)
 //   tile stage       per tile, triangles in submission order: top-left fill rule, depth LESS,
 //                    keeping the nearest triangle per pixel; then each visible pixel is shaded
 //                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong)
@@ -24,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace glint {
 
@@ -84,6 +87,17 @@ struct Tri {
   std::uint16_t object;
   std::uint16_t material;  // index into the object's materials (its provoking vertex's)
   std::uint32_t source;    // the global input triangle it was clipped from (renderItems' id)
+  // What covers pixels: the triangle's edge functions, or (polygon mode) one edge of a polygon as a
+  // line, or one vertex as a point (the pixel minX, minY). Its planes interpolate along the line.
+  enum Kind : std::uint8_t { kFill, kLine, kPoint };
+  std::uint8_t kind = kFill;
+  // kLine: the endpoints in OpenGL window space (y up), 1/256 px; the pixels (OpenGL column and
+  // row) whose diamonds hold the perturbed start and end points, or -1 (§3.4.1).
+  struct Line {
+    std::int64_t xa, ya, xb, yb;
+    int startI, startJ, endI, endJ;
+    bool xMajor;
+  } line;
   bool back;
   bool small;  // extents under kSmallExtent pixels: 32-bit edge evaluation is exact
 };
@@ -166,6 +180,59 @@ __attribute__((target_clones("avx2", "default"))) void coverSmall(const Tri& t, 
       ids[i] = pass ? tag : ids[i];
     }
   }
+}
+
+// Width-1 lines by the diamond-exit rule (OpenGL 2.1 §3.4.1), exactly, in OpenGL window space
+// (y up) on the snapped 1/256-pixel endpoints. Fragment f (centre c) has the open diamond
+// R_f = {p : |p.x - c.x| + |p.y - c.y| < 1/2}; the segment from pa to pb produces the fragments
+// whose diamonds it meets, except the one holding pb, both endpoints first perturbed by -(e, e^2)
+// for an infinitesimal e. For an x-major segment (|slope| <= 1) the distance |p.x - c.x| +
+// |p.y - c.y| along the line is smallest at p.x = c.x, so the segment meets R_f when
+//   - c.x lies within the perturbed x range, [min(xa, xb), max(xa, xb)), and the line passes
+//     within 1/2 of c there: one row per such column, or
+//   - the perturbed start (or end) point lies in R_f.
+// So the fragments are those interior pixels plus pa's diamond's, less pb's diamond's. Ties: the
+// perturbed line's y at a column is y + slope*e - e^2, so a line through a row boundary takes the
+// upper row when the slope is positive and the lower otherwise; y-major lines (x - e + O(e^2))
+// always take the left column. A point on a diamond's boundary is inside after the perturbation
+// exactly when it lies right of the centre (|u - e| + |v - e^2| = 1/2 - sign(u) e + ...).
+
+// The fragment of the line at major coordinate m (column for x-major, row for y-major; OpenGL
+// pixel indices): its minor index, or false when m is outside the line's interior range.
+inline bool lineInterior(const Tri::Line& l, std::int64_t m, std::int64_t& minor) {
+  const std::int64_t c = m * kSubPixel + kHalfPixel;
+  const std::int64_t a0 = l.xMajor ? l.xa : l.ya, b0 = l.xMajor ? l.xb : l.yb;  // major axis
+  const std::int64_t a1 = l.xMajor ? l.ya : l.xa, b1 = l.xMajor ? l.yb : l.xb;  // minor axis
+  if (!(std::min(a0, b0) <= c && c < std::max(a0, b0))) return false;
+  std::int64_t d0 = b0 - a0, d1 = b1 - a1;
+  std::int64_t num = a1 * d0 + (c - a0) * d1, den = d0;  // the minor coordinate at c is num / den
+  if (den < 0) {
+    num = -num;
+    den = -den;
+  }
+  const std::int64_t span = den * kSubPixel;
+  minor = floorDiv(num, span);
+  if (num == minor * span) {  // exactly on a pixel boundary: the perturbation decides
+    const bool positiveSlope = (d0 > 0) == (d1 > 0) && d1 != 0;
+    if (!(l.xMajor && positiveSlope)) minor -= 1;
+  }
+  return true;
+}
+
+// The pixel (OpenGL indices) whose diamond holds the perturbed point (x, y) (1/256 px), if any.
+inline bool diamondOf(std::int64_t x, std::int64_t y, int& i, int& j) {
+  const std::int64_t i0 = floorDiv(x, kSubPixel), j0 = floorDiv(y, kSubPixel);
+  for (std::int64_t ci = i0 - 1; ci <= i0 + 1; ++ci)
+    for (std::int64_t cj = j0 - 1; cj <= j0 + 1; ++cj) {
+      const std::int64_t u = x - (ci * kSubPixel + kHalfPixel), v = y - (cj * kSubPixel + kHalfPixel);
+      const std::int64_t d = (u < 0 ? -u : u) + (v < 0 ? -v : v);
+      if (d < kHalfPixel || (d == kHalfPixel && u > 0)) {
+        i = int(ci);
+        j = int(cj);
+        return true;
+      }
+    }
+  return false;
 }
 
 void fillSpan(float* dst, int n, const float* rgba) {
@@ -503,6 +570,11 @@ struct RasterRenderer::Impl {
       std::memcpy(t.flat, c, sizeof t.flat);
       t.flatEncoded = ImageWriter{encoder}.prepare(c);
     }
+    bin(chunk, t);
+  }
+
+  // Appends a set-up primitive to the chunk and to the lists of the tiles its pixel bounds touch.
+  void bin(Chunk& chunk, const Tri& t) const {
     const std::uint32_t local = std::uint32_t(chunk.tris.size());
     chunk.tris.push_back(t);
     const int tx0 = t.minX / kTileSize, tx1 = t.maxX / kTileSize;
@@ -515,6 +587,176 @@ struct RasterRenderer::Impl {
                   ErrorKind::Io);
     for (int ty_ = ty0; ty_ <= ty1; ++ty_)
       for (int tx_ = tx0; tx_ <= tx1; ++tx_) chunk.bins[std::size_t(ty_) * std::size_t(tilesX) + std::size_t(tx_)].push_back(local);
+  }
+
+  // Polygon mode (§3.5.4): a clipped polygon's vertices after the viewport transform and snapping.
+  struct Snapped {
+    std::int64_t X, Y;  // image space, 1/256 px
+    float zw, invW;
+  };
+  bool snap(const glm::vec4& p, Snapped& out) const {  // as setupTriangle; false outside the guard band
+    const float sx = float(width) * 0.5f, sy = -float(height) * 0.5f;
+    const float tx = float(width) * 0.5f, ty = float(height) * 0.5f;
+    const float iw = 1.0f / p.w;
+    const float xw = p.x * iw * sx + tx, yw = p.y * iw * sy + ty;
+    if (!(std::fabs(xw) <= kGuardBand && std::fabs(yw) <= kGuardBand)) return false;
+    out.X = std::llrint(double(xw) * double(kSubPixel));
+    out.Y = std::llrint(double(yw) * double(kSubPixel));
+    out.zw = p.z * iw * 0.5f + 0.5f;
+    out.invW = iw;
+    return true;
+  }
+
+  // A clipped polygon under render.polygon_mode: facing from its whole signed area (§3.5.1), then
+  // culling, then the mode of its facing: filled (its fan, as without polygon mode), its edges as
+  // lines, or its vertices as points. Glint's meshes are triangles, so every triangle edge is an
+  // edge: a quad split in two shows its diagonal, as GL_TRIANGLES does. `flags` (clipPolygonFlags,
+  // null: none clipped): edges along a clip plane and vertices made by clipping are not drawn, as
+  // Mesa's clipper (and NVIDIA's, which it follows) treats the view volume's planes, although
+  // §2.14.8 flags such edges as boundary edges: a clipped triangle shows no line along the
+  // viewport's sides or the near plane. Where a side plane cut an edge, its piece is drawn as the
+  // whole edge shows on screen (a guard band, as Mesa's): the endpoint made on the viewport's
+  // side neither adds its pixel (a start) nor removes it (an end).
+  void setupPolygon(Chunk& chunk, const ObjectState& st, std::size_t source, const ClipVertex* v, int n,
+                    const unsigned char* flags, const float* flatFront, const float* flatBack, std::uint16_t material) {
+    Snapped sv[kMaxClipVertices];
+    for (int k = 0; k < n; ++k)
+      if (!snap(v[k].pos, sv[k])) return;
+    __int128 area = 0;  // doubled, image space (y down): counter-clockwise in GL is negative here
+    for (int k = 1; k + 1 < n; ++k)
+      area += __int128(sv[k].X - sv[0].X) * (sv[k + 1].Y - sv[0].Y) - __int128(sv[k + 1].X - sv[0].X) * (sv[k].Y - sv[0].Y);
+    // A polygon of no area is back-facing (front needs a > 0, §3.5.1): filled it covers nothing
+    // (setupTriangle drops it), but its edges and vertices are drawn, as in GL.
+    const bool back = area >= 0;
+    const Cull cull = scene.render.cull;
+    if ((cull == Cull::Back && back) || (cull == Cull::Front && !back)) return;
+    const PolygonMode mode = back ? scene.render.polygonMode.back : scene.render.polygonMode.front;
+    if (mode == PolygonMode::Fill) {
+      for (int k = 1; k + 1 < n; ++k) setupTriangle(chunk, st, source, &v[0], &v[k], &v[k + 1], flatFront, flatBack, material);
+      return;
+    }
+    Tri t;
+    t.back = back;
+    t.object = std::uint16_t(&st - objects.data());
+    t.material = material;
+    t.source = std::uint32_t(source);
+    t.small = false;
+    if (st.shading == Shading::Flat) {  // the polygon's provoking vertex, for each of its lines or points
+      const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
+      std::memcpy(t.flat, c, sizeof t.flat);
+      t.flatEncoded = ImageWriter{encoder}.prepare(c);
+    }
+    if (mode == PolygonMode::Point) {
+      for (int k = 0; k < n; ++k)
+        if (!flags || (flags[k] & kVertexOriginal)) setupPoint(chunk, st, t, v[k], sv[k]);
+      return;
+    }
+    for (int k = 0; k < n; ++k) {
+      const int next = (k + 1) % n;
+      if (!flags) {
+        setupLine(chunk, st, t, v[k], sv[k], v[next], sv[next], true, true);
+      } else if (flags[k] & kEdgeOriginal) {
+        setupLine(chunk, st, t, v[k], sv[k], v[next], sv[next], !(flags[k] & kVertexOnSide), !(flags[next] & kVertexOnSide));
+      }
+    }
+  }
+
+  // A point of size 1 (§3.3): the fragment whose pixel holds (x_w, y_w), floor(x_w), floor(y_w)
+  // in window space; every attribute is the vertex's.
+  void setupPoint(Chunk& chunk, const ObjectState& st, Tri t, const ClipVertex& v, const Snapped& s) const {
+    const std::int64_t i = floorDiv(s.X, kSubPixel);
+    const std::int64_t j = floorDiv(std::int64_t(height) * kSubPixel - s.Y, kSubPixel);  // OpenGL row (y up)
+    if (i < 0 || i >= width || j < 0 || j >= height) return;
+    t.kind = Tri::kPoint;
+    t.minX = t.maxX = int(i);
+    t.minY = t.maxY = height - 1 - int(j);
+    t.xRef = float(i) + 0.5f;
+    t.yRef = float(t.minY) + 0.5f;
+    t.z = {s.zw, 0.0f, 0.0f};
+    t.invW = {s.invW, 0.0f, 0.0f};
+    for (int k = 0; k < st.varyings; ++k) t.var[k] = {v.var[k] * s.invW, 0.0f, 0.0f};
+    bin(chunk, t);
+  }
+
+  // A line of width 1 from a to b: its pixels by the diamond-exit rule (lineInterior, diamondOf),
+  // its attributes at each fragment centre p_r by t = (p_r - p_a).(p_b - p_a) / |p_b - p_a|^2
+  // (§3.4.1 eq. 3.6): depth linearly in t, the varyings perspective-correct (eq. 3.7), which is
+  // linear in t for v/w and 1/w, so the triangle's planes serve.
+  // startRule, endRule: whether a's diamond adds its pixel and b's removes its own.
+  void setupLine(Chunk& chunk, const ObjectState& st, Tri t, const ClipVertex& va, const Snapped& a, const ClipVertex& vb,
+                 const Snapped& b, bool startRule, bool endRule) const {
+    const std::int64_t glH = std::int64_t(height) * kSubPixel;
+    Tri::Line& l = t.line;
+    l.xa = a.X;
+    l.ya = glH - a.Y;
+    l.xb = b.X;
+    l.yb = glH - b.Y;
+    const std::int64_t dX = l.xb - l.xa, dY = l.yb - l.ya;
+    if (dX == 0 && dY == 0) return;  // both ends in one diamond or none: no fragment
+    l.xMajor = (dX < 0 ? -dX : dX) >= (dY < 0 ? -dY : dY);  // slope in [-1, 1]
+    if (!startRule || !diamondOf(l.xa, l.ya, l.startI, l.startJ)) l.startI = l.startJ = -1;  // none
+    if (!endRule || !diamondOf(l.xb, l.yb, l.endI, l.endJ)) l.endI = l.endJ = -1;  // (-1, -1) is never drawn
+    // Pixel bounds (image space): the endpoints' pixels and one more each way.
+    const std::int64_t i0 = floorDiv(std::min(l.xa, l.xb), kSubPixel) - 1, i1 = floorDiv(std::max(l.xa, l.xb), kSubPixel) + 1;
+    const std::int64_t j0 = floorDiv(std::min(l.ya, l.yb), kSubPixel) - 1, j1 = floorDiv(std::max(l.ya, l.yb), kSubPixel) + 1;
+    t.kind = Tri::kLine;
+    t.minX = int(std::max<std::int64_t>(0, i0));
+    t.maxX = int(std::min<std::int64_t>(width - 1, i1));
+    t.minY = int(std::max<std::int64_t>(0, height - 1 - j1));
+    t.maxY = int(std::min<std::int64_t>(height - 1, height - 1 - j0));
+    if (t.minX > t.maxX || t.minY > t.maxY) return;
+    // The planes from the endpoint first in (X, Y) order, so that an edge two triangles share gets
+    // the same depth at each pixel from both (then the first drawn keeps it, as in Mesa).
+    const bool swapped = std::pair(b.X, b.Y) < std::pair(a.X, a.Y);
+    const Snapped& p = swapped ? b : a;
+    const Snapped& q = swapped ? a : b;
+    const ClipVertex& vp = swapped ? vb : va;
+    const ClipVertex& vq = swapped ? va : vb;
+    const double xp = double(p.X) / kSubPixel, yp = double(p.Y) / kSubPixel;
+    const double ddx = double(q.X - p.X) / kSubPixel, ddy = double(q.Y - p.Y) / kSubPixel;
+    const double len2 = ddx * ddx + ddy * ddy;
+    auto plane = [&](double qp, double qq) {
+      const double d = (qq - qp) / len2;
+      return Tri::Plane{float(qp), float(d * ddx), float(d * ddy)};
+    };
+    t.xRef = float(xp);
+    t.yRef = float(yp);
+    t.z = plane(p.zw, q.zw);
+    t.invW = plane(p.invW, q.invW);
+    for (int k = 0; k < st.varyings; ++k) t.var[k] = plane(double(vp.var[k]) * p.invW, double(vq.var[k]) * q.invW);
+    bin(chunk, t);
+  }
+
+  // Depth test (LESS) and visibility write for a line's or a point's pixels within a rectangle.
+  void coverLineOrPoint(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
+                        std::uint32_t* id, std::uint32_t tag) const {
+    auto plot = [&](int x, int y) {
+      if (x < bx0 || x > bx1 || y < by0 || y > by1) return;
+      const float z = t.z.at(float(x) + 0.5f - t.xRef, float(y) + 0.5f - t.yRef);
+      const std::size_t k = std::size_t(y - tileY0) * kTileSize + std::size_t(x - tileX0);
+      if (z < depth[k]) {
+        depth[k] = z;
+        id[k] = tag;
+      }
+    };
+    if (t.kind == Tri::kPoint) {
+      plot(t.minX, t.minY);
+      return;
+    }
+    const Tri::Line& l = t.line;
+    auto fragment = [&](std::int64_t i, std::int64_t j) {  // OpenGL indices
+      if (i == l.endI && j == l.endJ) return;            // the end point's diamond: not drawn
+      plot(int(i), height - 1 - int(j));
+    };
+    std::int64_t minor;
+    if (l.xMajor) {
+      for (int x = bx0; x <= bx1; ++x)
+        if (lineInterior(l, x, minor)) fragment(x, minor);
+    } else {
+      for (int y = by0; y <= by1; ++y)
+        if (lineInterior(l, height - 1 - y, minor)) fragment(minor, height - 1 - y);
+    }
+    if (l.startI >= 0) fragment(l.startI, l.startJ);
   }
 
   void primitiveStage(Chunk& chunk) {
@@ -543,11 +785,22 @@ struct RasterRenderer::Impl {
         in[k].pos = st.clip[idx[k]];
         std::memcpy(in[k].var, &st.var[std::size_t(idx[k]) * std::size_t(nvar)], sizeof(float) * std::size_t(nvar));
       }
+      const bool polygonMode = !scene.render.polygonMode.fill();
       if ((c0 | c1 | c2) == 0) {
+        if (polygonMode) {
+          setupPolygon(chunk, st, g, in, 3, nullptr, flatFront, flatBack, material);
+          continue;
+        }
         setupTriangle(chunk, st, g, &in[0], &in[1], &in[2], flatFront, flatBack, material);
         continue;
       }
       ClipVertex poly[kMaxClipVertices];
+      if (polygonMode) {
+        unsigned char flags[kMaxClipVertices];
+        const int n = clipPolygonFlags(in, nvar, c0 | c1 | c2, poly, flags);
+        if (n >= 3) setupPolygon(chunk, st, g, poly, n, flags, flatFront, flatBack, material);
+        continue;
+      }
       int n = clipPolygon(in, nvar, c0 | c1 | c2, poly);
       for (int k = 1; k + 1 < n; ++k)
         setupTriangle(chunk, st, g, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack, material);
@@ -619,6 +872,10 @@ struct RasterRenderer::Impl {
         const int bx0 = std::max(t.minX, r.x0), bx1 = std::min(t.maxX, r.x1 - 1);
         const int by0 = std::max(t.minY, r.y0), by1 = std::min(t.maxY, r.y1 - 1);
         const std::uint32_t tag = (std::uint32_t(ci) << kChunkTagShift) | local;
+        if (t.kind != Tri::kFill) {
+          coverLineOrPoint(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
+          continue;
+        }
         (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
       }
     }
