@@ -7,6 +7,7 @@ add_executable(glint_mesa_tests
   conversion_test.cpp
   fill_rule_test.cpp
   fog_test.cpp
+  polygon_mode_test.cpp
   mesa_test_util.cpp)
 target_link_libraries(glint_mesa_tests PRIVATE glint_mesa glint_lib OpenGL::OpenGL OpenGL::EGL GTest::gtest_main)
 target_compile_definitions(glint_mesa_tests PRIVATE GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

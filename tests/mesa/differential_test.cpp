@@ -82,6 +82,14 @@ TEST(MesaScenes, CoverEveryParameter) {
     note(s.fog && s.fog->mode == FogMode::Linear, "linear fog");
     note(s.fog && s.fog->mode == FogMode::Exp, "exp fog");
     note(s.fog && s.fog->mode == FogMode::Exp2, "exp2 fog");
+    const PolygonModes& pm = s.render.polygonMode;
+    for (PolygonMode m : {pm.front, pm.back}) {
+      note(m == PolygonMode::Line, "polygon mode line");
+      note(m == PolygonMode::Point, "polygon mode point");
+    }
+    note(pm.front != pm.back, "front and back polygon modes apart");
+    note(!pm.fill() && s.render.cull != Cull::None, "polygon mode with culling");
+    note(!pm.fill() && s.fog.has_value(), "polygon mode with fog");
     int enabled = 0;
     for (const Light& l : s.lights) {
       note(!l.enabled, "disabled light");
@@ -148,7 +156,8 @@ TEST(MesaScenes, CoverEveryParameter) {
         "per-object shading", "back material", "material ambient", "material diffuse", "diffuse alpha",
         "material specular", "material emission", "shininess", "shininess 0 with specular", "shininess 128",
         "non-uniform scale", "sheared transform", "triangle crossing the near plane", "linear fog", "exp fog",
-        "exp2 fog"})
+        "exp2 fog", "polygon mode line", "polygon mode point", "front and back polygon modes apart",
+        "polygon mode with culling", "polygon mode with fog"})
     EXPECT_TRUE(seen.count(want)) << "no scene in " << sceneDir().string() << " covers: " << want;
 }
 

@@ -226,6 +226,16 @@ void applySceneState(const Scene& scene, int maxLights) {
   }
   // Flat shading takes the last vertex of each triangle (the GL default provoking vertex).
   glProvokingVertex(GL_LAST_VERTEX_CONVENTION);
+  // render.polygon_mode, per face (the compatibility profile takes GL_FRONT and GL_BACK apart);
+  // lines and points keep GL's defaults: width and size 1, no smoothing, no stipple.
+  auto polygonMode = [](PolygonMode m) { return m == PolygonMode::Line ? GL_LINE : m == PolygonMode::Point ? GL_POINT : GL_FILL; };
+  glPolygonMode(GL_FRONT, polygonMode(scene.render.polygonMode.front));
+  glPolygonMode(GL_BACK, polygonMode(scene.render.polygonMode.back));
+  glLineWidth(1.0f);
+  glPointSize(1.0f);
+  glDisable(GL_LINE_SMOOTH);
+  glDisable(GL_POINT_SMOOTH);
+  glDisable(GL_LINE_STIPPLE);
   checkGl("scene state");
 }
 
@@ -357,6 +367,9 @@ std::vector<FeedbackPolygon> feedbackPolygons(const Scene& scene) {
   checkRepresentable(scene, maxLights);
   ctx.bindFramebuffer(scene.image.width, scene.image.height);
   applySceneState(scene, maxLights);
+  // Polygons, whatever render.polygon_mode says: feedback then returns each as GL_POLYGON_TOKEN
+  // (the lit vertex colours do not depend on the polygon mode).
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   SceneBuffers buffers(scene);
 
   // GL_3D_COLOR in RGBA mode: x, y, z then 4 colour values per vertex (OpenGL 2.1 §5.3, Table 5.2).
