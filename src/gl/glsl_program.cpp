@@ -433,6 +433,10 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
   state["depth_func"] = "GL_LESS";
   state["cull_face"] = scene.render.cull == Cull::None ? "none" : scene.render.cull == Cull::Back ? "GL_BACK" : "GL_FRONT";
   state["front_face"] = "GL_CCW";
+  // glPolygonMode per face, only when not GL_FILL (a core profile takes one mode for both faces:
+  // the gl backend draws different ones as two passes, each culling the other face).
+  if (!scene.render.polygonMode.fill())
+    state["polygon_mode"] = {{"front", nameOf(scene.render.polygonMode.front)}, {"back", nameOf(scene.render.polygonMode.back)}};
   state["provoking_vertex"] = "GL_LAST_VERTEX_CONVENTION";
   state["color_buffer"] = "GL_RGBA8 (linear; the shaders apply the scene's encoding)";
   j["state"] = state;

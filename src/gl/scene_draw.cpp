@@ -226,8 +226,43 @@ void SceneDraw::draw(bool wireframe) {
   glDisable(GL_MULTISAMPLE);
   glFrontFace(GL_CCW);
   glProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // flat: the last vertex of each triangle (§2.14.7)
-  glPolygonMode(GL_FRONT_AND_BACK, wireframe ? GL_LINE : GL_FILL);
-  switch (scene_.render.cull) {
+  glVertexAttrib1f(kMaterialIndexLocation, 0.0f);  // objects without mesh materials: material 0
+
+  glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (lightsUbo_) glBindBufferBase(GL_UNIFORM_BUFFER, kLightsBinding, lightsUbo_);
+
+  // render.polygon_mode (§3.5.4), or the viewer's wireframe (lines on both faces). The core
+  // profile's glPolygonMode takes GL_FRONT_AND_BACK only, so different modes for the two faces
+  // are two passes, each culling the other face: the same fragments as one compatibility-profile
+  // pass, except that where a front and a back primitive reach a pixel at exactly equal depth the
+  // front one wins (in one pass, the one drawn first).
+  const PolygonModes modes = wireframe ? PolygonModes{PolygonMode::Line, PolygonMode::Line} : scene_.render.polygonMode;
+  auto glMode = [](PolygonMode m) { return m == PolygonMode::Line ? GL_LINE : m == PolygonMode::Point ? GL_POINT : GL_FILL; };
+  const Cull cull = scene_.render.cull;
+  if (modes.front == modes.back) {
+    glPolygonMode(GL_FRONT_AND_BACK, glMode(modes.front));
+    setCull(cull);
+    drawObjects();
+  } else {
+    if (cull != Cull::Front) {
+      glPolygonMode(GL_FRONT_AND_BACK, glMode(modes.front));
+      setCull(Cull::Back);
+      drawObjects();
+    }
+    if (cull != Cull::Back) {
+      glPolygonMode(GL_FRONT_AND_BACK, glMode(modes.back));
+      setCull(Cull::Front);
+      drawObjects();
+    }
+  }
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  checkGlError("draw");
+}
+
+void SceneDraw::setCull(Cull cull) {
+  switch (cull) {
     case Cull::None: glDisable(GL_CULL_FACE); break;
     case Cull::Back:
       glEnable(GL_CULL_FACE);
@@ -238,12 +273,9 @@ void SceneDraw::draw(bool wireframe) {
       glCullFace(GL_FRONT);
       break;
   }
-  glVertexAttrib1f(kMaterialIndexLocation, 0.0f);  // objects without mesh materials: material 0
+}
 
-  glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (lightsUbo_) glBindBufferBase(GL_UNIFORM_BUFFER, kLightsBinding, lightsUbo_);
+void SceneDraw::drawObjects() {
   std::size_t current = SIZE_MAX;
   for (const ObjectDraw& d : draws_) {
     if (d.program != current) {
@@ -270,8 +302,6 @@ void SceneDraw::draw(bool wireframe) {
   }
   glBindVertexArray(0);
   glUseProgram(0);
-  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-  checkGlError("draw");
 }
 
 }  // namespace glint::gl

@@ -32,8 +32,8 @@ public:
 
   // Sets the fixed state the rasterizer defines (depth test, culling, last-vertex provoking, no
   // blending, dithering or sRGB conversion) and the viewport to the image size, clears and draws
-  // every object into the bound draw framebuffer. `wireframe` draws triangle edges only
-  // (glPolygonMode GL_LINE), a viewer aid outside OpenGL's lighting.
+  // every object into the bound draw framebuffer with the scene's render.polygon_mode.
+  // `wireframe` (the viewer's) draws triangle edges only (glPolygonMode GL_LINE on both faces).
   void draw(bool wireframe = false);
 
   const Scene& scene() const { return scene_; }
@@ -71,6 +71,8 @@ private:
   using MeshKey = std::pair<const Mesh*, MeshLayout>;
 
   void build();
+  static void setCull(Cull cull);
+  void drawObjects();  // one glDrawElements per object, under the current polygon mode and culling
   MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout);
   static void release(MeshBuffers& m);
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <system_error>
@@ -153,6 +154,9 @@ std::string exportWebPage(const Scene& scene) {
 }
 
 std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::path& dir) {
+  // WebGL 2 has no glPolygonMode: the page draws every polygon filled.
+  if (!scene.render.polygonMode.fill())
+    std::fprintf(stderr, "glint: warning: the web page ignores render.polygon_mode (WebGL has no glPolygonMode)\n");
   const std::string html = exportWebPage(scene);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -174,6 +174,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   // 4. Each object: its program, matrices and materials, then its mesh.
   GLuint buffers[5];
   glGenBuffers(5, buffers);
+  auto drawObjects = [&] {
   for (std::size_t i = 0; i < j["objects"].size(); ++i) {
     const json& o = j["objects"][i];
     const Mesh* mesh = scene.objects.at(i).mesh.get();
@@ -234,6 +235,31 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)), mesh->indices.data(),
                  GL_STREAM_DRAW);
     glDrawElements(GL_TRIANGLES, GLsizei(mesh->indices.size() / 3 * 3), GL_UNSIGNED_INT, nullptr);
+  }
+  };
+  // state.polygon_mode (present when not fill): glPolygonMode on desktop GL, one pass when both
+  // faces share a mode, else a pass per face culling the other, as the gl backend draws it (a
+  // core profile takes GL_FRONT_AND_BACK only). OpenGL ES has no glPolygonMode: filled.
+  if (st.contains("polygon_mode") && api == gl::Api::GlCore33) {
+    auto mode = [](const json& m) { return m == "line" ? GL_LINE : m == "point" ? GL_POINT : GL_FILL; };
+    const json& pm = st["polygon_mode"];
+    const std::string cull = st["cull_face"];
+    auto pass = [&](const json& m, GLenum culled) {
+      glPolygonMode(GL_FRONT_AND_BACK, mode(m));
+      glEnable(GL_CULL_FACE);
+      glCullFace(culled);
+      drawObjects();
+    };
+    if (pm["front"] == pm["back"]) {
+      glPolygonMode(GL_FRONT_AND_BACK, mode(pm["front"]));
+      drawObjects();
+    } else {
+      if (cull != "GL_FRONT") pass(pm["front"], GL_BACK);
+      if (cull != "GL_BACK") pass(pm["back"], GL_FRONT);
+    }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  } else {
+    drawObjects();
   }
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
   Image out;

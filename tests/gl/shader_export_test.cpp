@@ -59,7 +59,10 @@ TEST_P(ShaderExport, RoundTripRendersTheGlBackendsImage) {
   const Scene scene = withShading(loadScene(c.file), c.shading);
   const fs::path dir = glint::testing::freshDir();
   writeShaderFiles(exportShaders(scene, c.version), dir);
-  const Image backend = renderGl(scene);
+  // OpenGL ES has no glPolygonMode: its programs are held against the gl backend drawing filled.
+  Scene drawn = scene;
+  if (c.version != GlslVersion::Glsl330) drawn.render.polygonMode = {};
+  const Image backend = renderGl(drawn);
   gl::EglContext context(apiFor(c.version));
   const Image exported = renderExported(dir, scene, apiFor(c.version), /*checkOffsets=*/true);
   const std::string label = caseName({c, 0});
