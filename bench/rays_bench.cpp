@@ -31,8 +31,14 @@ const Scene& raysScene() {
 
 int benchThreads(const benchmark::State& state) { return int(state.range(0)); }
 
+RenderOptions benchOptions(const benchmark::State& state) {
+  RenderOptions o;
+  o.threads = benchThreads(state);
+  return o;
+}
+
 void BM_RaysTrace(benchmark::State& state) {
-  TraceRenderer renderer(raysScene(), RenderOptions{benchThreads(state), {}});
+  TraceRenderer renderer(raysScene(), benchOptions(state));
   Film film;
   std::uint64_t rays = 0;
   for (auto _ : state) {

@@ -40,7 +40,7 @@ public:
 
 // The index-th (1-based) of count horizontal strips of a frame, for `glint render --tile I/N`.
 struct Strip {
-  int index, count;
+  int index = 1, count = 1;
 };
 
 // The rows [y0, y1) of the index-th of count strips of an image `height` rows high:

@@ -163,20 +163,22 @@ int cmdRadiosity(const std::string& scenePath, const std::string& out, int threa
 }
 
 int cmdRender(const std::string& scenePath, const std::string& out, const SceneOverrides& o, const RenderFlags& flags) {
-  const std::optional<Strip> strip = flags.tiled ? std::optional<Strip>(parseTile(flags.tile)) : std::nullopt;
+  // The whole image is strip 1 of 1.
+  const bool tiled = flags.tiled;
+  const Strip strip = tiled ? parseTile(flags.tile) : Strip{1, 1};
   // The output's format, refused before anything is loaded or rendered.
   const std::optional<ImageFormat> format = imageFormatOf(out);
   if (!format)
     throw Error(out, "", "unknown image format \"" + std::filesystem::path(out).extension().string() +
                              "\": -o writes .png, .exr, .jpg or .jpeg, .ppm or .pfm (a name without an extension is a PNG)");
-  if (strip && *format != ImageFormat::Png && *format != ImageFormat::Exr)
+  if (tiled && *format != ImageFormat::Png && *format != ImageFormat::Exr)
     throw Error(out, "", "--tile writes PNG or OpenEXR strips (for glint merge), not " +
                              std::filesystem::path(out).extension().string());
   Progress progress(progressWanted(flags.quiet));
   Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
   std::pair<int, int> rows{0, scene.image.height};
-  if (strip) rows = stripRows(scene.image.height, strip->index, strip->count);
-  const StripPlacement placement{strip ? strip->index : 1, strip ? strip->count : 1, rows.first, scene.image.width,
+  if (tiled) rows = stripRows(scene.image.height, strip.index, strip.count);
+  const StripPlacement placement{strip.index, strip.count, rows.first, scene.image.width,
                                  scene.image.height};
   RenderOptions options;
   options.threads = flags.threads;
@@ -193,18 +195,18 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
   progress.task("rendering");
   if (isFloatFormat(*format)) {
     Film film;
-    if (strip) renderer->renderRows(film, rows.first, rows.second);
+    if (tiled) renderer->renderRows(film, rows.first, rows.second);
     else renderer->render(film);
     progress.stop();
-    if (strip) writeExrStrip(out, film, scene.image, placement);
+    if (tiled) writeExrStrip(out, film, scene.image, placement);
     else if (*format == ImageFormat::Pfm) writePfm(out, film, scene.image);
     else writeExr(out, film, scene.image);
   } else {
     Image image;
-    if (strip) renderer->renderRows(image, rows.first, rows.second);
+    if (tiled) renderer->renderRows(image, rows.first, rows.second);
     else renderer->render(image);
     progress.stop();
-    if (strip) writePngStrip(out, image, placement);
+    if (tiled) writePngStrip(out, image, placement);
     else if (*format == ImageFormat::Jpeg) writeJpeg(out, image);
     else if (*format == ImageFormat::Ppm) writePpm(out, image);
     else writePng(out, image);

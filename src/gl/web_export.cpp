@@ -156,7 +156,7 @@ std::string exportWebPage(const Scene& scene) {
 std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::path& dir) {
   // WebGL 2 has no glPolygonMode: the page draws every polygon filled.
   if (!scene.render.polygonMode.fill())
-    std::fprintf(stderr, "glint: warning: the web page ignores render.polygon_mode (WebGL has no glPolygonMode)\n");
+    printWarning("the web page ignores render.polygon_mode (WebGL has no glPolygonMode)");
   const std::string html = exportWebPage(scene);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

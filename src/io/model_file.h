@@ -22,7 +22,7 @@ inline std::string readModelFile(const std::filesystem::path& path, const std::s
 inline void warn(const ModelOptions& options, const std::string& file, const std::string& message) {
   std::string line = file + ": " + message;
   if (options.warnings) options.warnings->push_back(line);
-  else std::fprintf(stderr, "glint: warning: %s\n", line.c_str());
+  else printWarning(line);
 }
 
 }  // namespace glint::detail
