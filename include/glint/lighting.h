@@ -58,6 +58,18 @@ struct PreparedMaterial {
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);
 
+// Colour material (OpenGL 2.1 §2.14.3) as two prepared materials: every prepared value is linear in
+// each material property, so the material whose tracked property is the colour c prepares to
+// base + c * unit, where `base` is the material with the tracked property zero and `unit` the
+// prepared value of that property at 1 with everything else zero (alpha: base 0 and unit 1 when
+// the diffuse is tracked, else the material's and 0). Exact: 0 + c * x and x * 1 round to c * x.
+struct ColorMaterialTerms {
+  PreparedMaterial base, unit;
+};
+ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Material& material, ColorMaterialMode mode);
+// base + c * unit into `out` (whose storage is reused): the material lit with current colour c.
+void applyColor(const ColorMaterialTerms& terms, const glm::vec4& c, PreparedMaterial& out);
+
 // The unclamped sums of eq. 2.1 at one surface point, before any clamping: `primary` is
 // emission + scene ambient + each light's att*spot*(ambient + diffuse [+ specular]); `secondary`
 // each light's att*spot*specular when the colour control is separate specular, else zero.

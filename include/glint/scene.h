@@ -23,6 +23,17 @@ struct PolygonModes {
   bool operator==(const PolygonModes&) const = default;
 };
 enum class ColorControl { Single, SeparateSpecular };
+// glColorMaterial (OpenGL 2.1 §2.14.3): with GL_COLOR_MATERIAL enabled, the current colour (per
+// vertex: the mesh's colours, else the object's constant colour) replaces the chosen material
+// property, or ambient and diffuse both, of the chosen face(s). None: GL_COLOR_MATERIAL disabled.
+enum class ColorMaterialMode { None, Ambient, Diffuse, AmbientAndDiffuse, Specular, Emission };
+enum class Face { Front, Back, FrontAndBack };
+struct ColorMaterial {
+  ColorMaterialMode mode = ColorMaterialMode::None;
+  Face face = Face::FrontAndBack;  // GL's default
+  bool enabled() const { return mode != ColorMaterialMode::None; }
+  bool operator==(const ColorMaterial&) const = default;
+};
 enum class Encoding { Linear, Srgb };
 enum class ExrPixels { Half, Float };
 enum class Projection { Perspective, Orthographic };
@@ -97,6 +108,9 @@ struct LightModel {
   bool localViewer = false;
   bool twoSide = false;
   ColorControl colorControl = ColorControl::Single;
+  // light_model.color_material: the scene's default for objects that set none (and whose mesh's
+  // file says nothing, Mesh::colorMaterial).
+  ColorMaterial colorMaterial;
 };
 
 // glFog state (OpenGL 2.1 §3.10; defaults of Table 6.13). Scene::fog absent: GL_FOG disabled.
@@ -163,12 +177,18 @@ struct Mesh {
   std::vector<Material> materials;
   std::vector<std::string> materialNames;
   std::vector<std::uint16_t> vertexMaterial;
-  // Per-vertex linear RGBA colours, drawn as they are by an object whose `lighting` is off (the
-  // radiosity backend's display: radiance per vertex). Empty: the object's material diffuse.
+  // Per-vertex linear RGBA colours (one per position, or none): drawn as they are by an object
+  // whose `lighting` is off (the radiosity backend's display: radiance per vertex), and the current
+  // colour of colour material (ColorMaterial) for a lit one. Loaders fill them from OBJ `v x y z r
+  // g b` and glTF COLOR_0. Empty: the object's constant colour.
   std::vector<glm::vec4> colors;
+  // What the file's colours mean, when the format says (glTF: COLOR_0 multiplies the base colour,
+  // read as ambient_and_diffuse): the colour material of objects that set none.
+  std::optional<ColorMaterial> colorMaterial;
   std::size_t droppedTriangles = 0;  // zero-area triangles removed while loading or building
   std::size_t triangleCount() const { return indices.size() / 3; }
   bool hasMaterials() const { return !materials.empty() && vertexMaterial.size() == positions.size(); }
+  bool hasColors() const { return !colors.empty() && colors.size() == positions.size(); }
 };
 
 struct Object {
@@ -184,9 +204,17 @@ struct Object {
   // Unlike GL's fixed-point colours they are not clamped before the film, so radiances above 1
   // reach image.exposure. Phong shading draws such an object as Gouraud.
   bool lighting = true;
+  // Colour material (glColorMaterial): the object's, else its mesh's (Mesh::colorMaterial), else
+  // the scene's (LightModel::colorMaterial). `color` is the current colour for a mesh without
+  // vertex colours (glColor; GL's default white).
+  std::optional<ColorMaterial> colorMaterial;
+  glm::vec4 color{1.0f};
   glm::mat4 worldFromObject{1.0f};
   const Material& back() const { return backMaterial ? *backMaterial : material; }
 };
+
+// The colour material an object is lit with: its own, else its mesh's, else the scene's.
+ColorMaterial colorMaterialOf(const Object& object, const LightModel& model);
 
 struct ImageSettings {
   int width = 512;
@@ -347,6 +375,12 @@ inline constexpr NamedValue<NormalizeMode> kNormalizeNames[] = {
     {"always", NormalizeMode::Always}, {"rescale", NormalizeMode::Rescale}, {"off", NormalizeMode::Off}};
 inline constexpr NamedValue<PolygonMode> kPolygonModeNames[] = {
     {"fill", PolygonMode::Fill}, {"line", PolygonMode::Line}, {"point", PolygonMode::Point}};
+inline constexpr NamedValue<ColorMaterialMode> kColorMaterialNames[] = {
+    {"none", ColorMaterialMode::None},         {"ambient", ColorMaterialMode::Ambient},
+    {"diffuse", ColorMaterialMode::Diffuse},   {"ambient_and_diffuse", ColorMaterialMode::AmbientAndDiffuse},
+    {"specular", ColorMaterialMode::Specular}, {"emission", ColorMaterialMode::Emission}};
+inline constexpr NamedValue<Face> kFaceNames[] = {
+    {"front", Face::Front}, {"back", Face::Back}, {"front_and_back", Face::FrontAndBack}};
 inline constexpr NamedValue<FogMode> kFogModeNames[] = {
     {"linear", FogMode::Linear}, {"exp", FogMode::Exp}, {"exp2", FogMode::Exp2}};
 const char* nameOf(Shading shading);
@@ -356,6 +390,8 @@ const char* nameOf(PolygonMode mode);
 const char* nameOf(FormFactorMethod method);
 const char* nameOf(RadiositySolver solver);
 const char* nameOf(NormalizeMode mode);
+const char* nameOf(ColorMaterialMode mode);
+const char* nameOf(Face face);
 template <class E, std::size_t N>
 std::optional<E> valueNamed(const NamedValue<E> (&names)[N], std::string_view name) {
   for (const NamedValue<E>& n : names)

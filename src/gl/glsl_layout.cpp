@@ -58,11 +58,12 @@ bool hasUniformBlocks(Dialect dialect) { return dialect != Dialect::Essl100; }
 
 std::size_t lightStride() { return kLightRowCount * kVec4; }
 std::size_t materialStride(std::size_t lightCount) { return (kMaterialHeadRows + kProductRows * lightCount) * kVec4; }
-std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide) {
-  return std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1);
+std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide, bool colorMaterial) {
+  return std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1) * (colorMaterial ? 2 : 1);
 }
 
-std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide) {
+std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide,
+                                 bool colorMaterial) {
   const std::size_t n = shape.lights.size();
   const bool blocks = hasUniformBlocks(dialect);
   std::string s;
@@ -88,13 +89,32 @@ std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, in
   if (n > 0) s += "  LightProducts products[" + num(n) + "];\n";
   s += "};\n";
   const std::string m = num(std::size_t(materials));
+  std::vector<std::string> arrays = {"frontMaterial"};
+  if (twoSide) arrays.push_back("backMaterial");
+  if (colorMaterial) {
+    arrays.push_back("frontColorMaterial");
+    if (twoSide) arrays.push_back("backColorMaterial");
+  }
+  if (colorMaterial)
+    s += "// Colour material (§2.14.3): the material lit with current colour c is base + c * unit\n"
+         "// (glint::applyColor), base in frontMaterial[], unit in frontColorMaterial[].\n";
   if (blocks) {
-    s += "layout(std140) uniform Materials {\n  Material frontMaterial[" + m + "];\n";
-    if (twoSide) s += "  Material backMaterial[" + m + "];\n";
+    s += "layout(std140) uniform Materials {\n";
+    for (const std::string& a : arrays) s += "  Material " + a + "[" + m + "];\n";
     s += "};\n";
   } else {
-    s += "uniform Material frontMaterial[" + m + "];\n";
-    if (twoSide) s += "uniform Material backMaterial[" + m + "];\n";
+    for (const std::string& a : arrays) s += "uniform Material " + a + "[" + m + "];\n";
+  }
+  if (colorMaterial) {
+    s += "\n// glint::applyColor(): the base material plus c times the unit terms.\n"
+         "void applyColor(inout Material m, Material u, vec4 c) {\n"
+         "  m.sceneColor = m.sceneColor + c * u.sceneColor;  // rgb: scene colour; a: diffuse alpha\n";
+    for (std::size_t i = 0; i < n; ++i)
+      for (const char* t : {"ambient", "diffuse", "specular"}) {
+        const std::string f = "m.products[" + num(i) + "]." + t;
+        s += "  " + f + " = " + f + " + vec4(c.rgb, 0.0) * u.products[" + num(i) + "]." + t + ";\n";
+      }
+    s += "}\n";
   }
   s += "\n" + litColorDeclaration();
   return s;
@@ -134,6 +154,21 @@ std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& 
   };
   emit(front, "frontMaterial", 0);
   emit(back, "backMaterial", std::size_t(materials) * stride);
+  return out;
+}
+
+std::vector<UniformValue> colorMaterialUniforms(const std::vector<PreparedMaterial>& front,
+                                                const std::vector<PreparedMaterial>& back, int materials,
+                                                std::size_t lightCount, bool twoSide, Dialect dialect) {
+  // The unit terms are laid out as materials are, after the front (and back) base arrays.
+  std::vector<UniformValue> out = materialUniforms(front, twoSide ? back : std::vector<PreparedMaterial>{}, materials,
+                                                   lightCount, dialect);
+  const std::size_t shift = std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1);
+  for (UniformValue& v : out) {
+    v.offset += shift;
+    if (v.name.rfind("frontMaterial", 0) == 0) v.name = "frontColorMaterial" + v.name.substr(13);
+    else if (v.name.rfind("backMaterial", 0) == 0) v.name = "backColorMaterial" + v.name.substr(12);
+  }
   return out;
 }
 

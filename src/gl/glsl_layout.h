@@ -31,12 +31,16 @@ struct UniformValue {
 // The std140 layout of the lighting data (every member is a vec4, so sizes are plain sums).
 std::size_t lightStride();                          // bytes per Light
 std::size_t materialStride(std::size_t lightCount);  // bytes per Material
-std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide);
+// colorMaterial: the block also holds frontColorMaterial[] (and backColorMaterial[]) after them.
+std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide, bool colorMaterial = false);
 
 // Declarations every stage that lights needs: struct Light, LightProducts, Material, LitColor, the
 // light uniforms (block `Lights` or array `lights`) and the material uniforms `frontMaterial[M]`
 // (and `backMaterial[M]` when twoSide), in block `Materials` or as plain arrays.
-std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide);
+// colorMaterial: also `frontColorMaterial[M]` (and `backColorMaterial[M]`), the unit terms of
+// glint::ColorMaterialTerms after the base materials in frontMaterial[], and applyColor().
+std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide,
+                                 bool colorMaterial = false);
 
 // Uniform values: the scene's lights (EyeLight) and one object's prepared materials.
 std::vector<UniformValue> lightUniforms(const LightingState& state, Dialect dialect);
@@ -45,5 +49,10 @@ std::vector<UniformValue> lightUniforms(const LightingState& state, Dialect dial
 std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& front,
                                            const std::vector<PreparedMaterial>& back, int materials,
                                            std::size_t lightCount, Dialect dialect);
+// Colour material's unit terms: frontColorMaterial[k] and backColorMaterial[k] (block offsets after
+// the base materials of materialUniforms).
+std::vector<UniformValue> colorMaterialUniforms(const std::vector<PreparedMaterial>& front,
+                                                const std::vector<PreparedMaterial>& back, int materials,
+                                                std::size_t lightCount, bool twoSide, Dialect dialect);
 
 }  // namespace glint::glsl

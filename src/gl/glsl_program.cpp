@@ -81,12 +81,14 @@ std::string attribute(Dialect d, int loc, const char* type, const char* name, co
   return "layout(location = " + std::to_string(loc) + ") in " + type + " " + name + ";  // " + comment + "\n";
 }
 
-std::string attributes(Dialect d, bool materialIndex) {
+std::string attributes(Dialect d, bool materialIndex, bool colorMaterial) {
   std::string s;
   auto attr = [&](int loc, const char* type, const char* name, const char* comment) { s += attribute(d, loc, type, name, comment); };
   attr(kPositionLocation, "vec3", "position", "object space");
   attr(kNormalLocation, "vec3", "normal", "object space");
   if (materialIndex) attr(kMaterialIndexLocation, "float", "materialIndex", "index into frontMaterial[]");
+  if (colorMaterial)
+    attr(kColorLocation, "vec4", "color", "the current colour of colour material (objects without vertex colours: a constant)");
   s += "\nuniform mat4 clipFromObject;    // projection * modelview\n"
        "uniform mat4 eyeFromObject;     // modelview\n"
        "uniform mat3 normalFromObject;  // inverse transpose of the modelview's upper 3x3 (§2.11.3)\n\n";
@@ -121,7 +123,19 @@ std::string fragmentDeclaration(Dialect d) {
 
 // GLSL ES 1.00 fragment shaders may index uniform arrays by constants only, and functions may not
 // return structs holding arrays: shade() is called once per material index.
-std::string materialSelector(const char* array, int materials) {
+std::string materialSelector(const char* array, int materials, bool colorMaterial) {
+  if (colorMaterial) {  // the material with the colour applied (colorArray: the unit terms)
+    const std::string side = std::string(array).substr(0, std::string(array).find("Material"));
+    const std::string unit = side + "ColorMaterial";
+    std::string s = std::string("LitColor shade_") + array + "(float k, vec3 pEye, vec3 nEye, vec4 c) {\n  Material m;\n";
+    for (int i = 0; i < materials; ++i) {
+      const std::string k = std::to_string(i);
+      const std::string body = "{ m = " + std::string(array) + "[" + k + "]; applyColor(m, " + unit + "[" + k + "], c); }";
+      s += i + 1 < materials ? "  if (k < " + k + ".5) " + body + "\n  else " : "  " + body + "\n";
+    }
+    s += "  return shade(m, pEye, nEye);\n}\n";
+    return s;
+  }
   std::string s = std::string("LitColor shade_") + array + "(float k, vec3 pEye, vec3 nEye) {\n";
   for (int i = 0; i + 1 < materials; ++i)
     s += "  if (k < " + std::to_string(i) + ".5) return shade(" + array + "[" + std::to_string(i) + "], pEye, nEye);\n";
@@ -129,27 +143,45 @@ std::string materialSelector(const char* array, int materials) {
   return s;
 }
 
-ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials) {
+// A lit material as a GLSL expression context: without colour material, shade(ARRAY[K], ...)
+// directly; with it, a local copy with the colour applied first (statements `prep`, name `var`).
+struct MaterialUse {
+  std::string prep, expr;
+};
+MaterialUse materialUse(const char* array, const std::string& k, bool colorMaterial, const std::string& color,
+                        const std::string& var) {
+  const std::string a(array);
+  if (!colorMaterial) return {"", a + "[" + k + "]"};
+  const std::string unit = a.substr(0, a.find("Material")) + "ColorMaterial";
+  return {"  Material " + var + " = " + a + "[" + k + "];\n  applyColor(" + var + ", " + unit + "[" + k + "], " + color +
+              ");  // colour material, §2.14.3\n",
+          var};
+}
+
+ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials,
+                        bool colorMaterial) {
   ProgramText p;
   p.shading = shading;
-  p.name = nameOf(shading);
+  p.name = std::string(nameOf(shading)) + (colorMaterial ? "_color_material" : "");
   p.materials = materials;
   p.materialIndex = materials > 1;
+  p.colorMaterial = colorMaterial;
+  const bool cm = colorMaterial;
   const bool twoSide = scene.lightModel.twoSide;
   const bool separate = shape.separateSpecular;
   const bool srgb = scene.image.encoding == Encoding::Srgb;
   const bool blocks = glsl::hasUniformBlocks(d);
   if (blocks) {
     p.lightsBlockSize = shape.lights.size() * glsl::lightStride();
-    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide);
+    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide, cm);
   }
   const Words w = words(d);
   const std::string head = describe(scene, shape, shading);
-  const std::string lighting = glsl::lightingDeclarations(shape, d, materials, twoSide) + "\n" + glsl::shadeFunction(shape);
+  const std::string lighting = glsl::lightingDeclarations(shape, d, materials, twoSide, cm) + "\n" + glsl::shadeFunction(shape);
 
   std::string& vs = p.vertex;
   std::string& fs = p.fragment;
-  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex);
+  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex, cm);
   fs = glsl::versionHeader(d, true) + head + "\n";
 
   if (shading == Shading::Phong) {
@@ -158,28 +190,38 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     vs += std::string(w.out) + " vec3 vPosEye;     // eye space\n" + w.out + " vec3 vNormalEye;  // eye space" +
           (renormalize ? ", unit at the vertices\n" : ", as the normal matrix leaves it\n");
     if (p.materialIndex) vs += std::string(flatInt) + w.out + " float vMaterial;  // the provoking vertex's material\n";
+    if (cm) vs += std::string(w.out) + " vec4 vColor;  // colour material: interpolated, applied per fragment\n";
     vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize) + "  vPosEye = pEye;\n  vNormalEye = n;\n";
     if (p.materialIndex) vs += "  vMaterial = materialIndex;\n";
+    if (cm) vs += "  vColor = color;\n";
     vs += "}\n";
 
     fs += std::string(w.fragIn) + " vec3 vPosEye;\n" + w.fragIn + " vec3 vNormalEye;\n";
     if (p.materialIndex) fs += std::string(flatInt) + w.fragIn + " float vMaterial;\n";
+    if (cm) fs += std::string(w.fragIn) + " vec4 vColor;\n";
     fs += fragmentDeclaration(d) + "\n" + lighting + "\n" + glsl::combineFunction();
     if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
     if (srgb) fs += "\n" + glsl::srgbFunction();
     std::string shadeFront = "shade(frontMaterial[0], vPosEye, ", shadeBack = "shade(backMaterial[0], vPosEye, ";
-    if (p.materialIndex) {
-      if (d == Dialect::Essl100) {
-        fs += "\n" + materialSelector("frontMaterial", materials);
-        if (twoSide) fs += materialSelector("backMaterial", materials);
-        shadeFront = "shade_frontMaterial(vMaterial, vPosEye, ";
-        shadeBack = "shade_backMaterial(vMaterial, vPosEye, ";
-      } else {
-        shadeFront = "shade(frontMaterial[int(vMaterial)], vPosEye, ";
-        shadeBack = "shade(backMaterial[int(vMaterial)], vPosEye, ";
+    std::string prep;  // colour material: the fragment's materials with its colour applied
+    if (p.materialIndex && d == Dialect::Essl100) {
+      fs += "\n" + materialSelector("frontMaterial", materials, cm);
+      if (twoSide) fs += materialSelector("backMaterial", materials, cm);
+      shadeFront = "shade_frontMaterial(vMaterial, vPosEye, ";  // colour material: the colour after the normal
+      shadeBack = "shade_backMaterial(vMaterial, vPosEye, ";
+    } else {
+      const std::string k = p.materialIndex ? "int(vMaterial)" : "0";
+      const MaterialUse f = materialUse("frontMaterial", k, cm, "vColor", "front");
+      shadeFront = "shade(" + f.expr + ", vPosEye, ";
+      prep += f.prep;
+      if (twoSide) {
+        const MaterialUse b = materialUse("backMaterial", k, cm, "vColor", "back");
+        shadeBack = "shade(" + b.expr + ", vPosEye, ";
+        prep += b.prep;
       }
     }
-    fs += "\nvoid main() {\n";
+    const std::string tail = cm && p.materialIndex && d == Dialect::Essl100 ? ", vColor)" : ")";
+    fs += "\nvoid main() {\n" + prep;
     if (renormalize)
       fs += "  // Phong: light the fragment with the interpolated, renormalized normal.\n"
             "  vec3 n = vNormalEye;\n"
@@ -193,10 +235,10 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
       // if/else, not ?: : WebGL (and GLSL ES 1.00 strictly read) allow no ternary on structs.
       fs += "  // Two-sided lighting: back faces take the back material and the negated normal.\n"
             "  LitColor lit;\n"
-            "  if (gl_FrontFacing) lit = " + shadeFront + "n);\n"
-            "  else lit = " + shadeBack + "-n);\n";
+            "  if (gl_FrontFacing) lit = " + shadeFront + "n" + tail + ";\n"
+            "  else lit = " + shadeBack + "-n" + tail + ";\n";
     else
-      fs += "  LitColor lit = " + shadeFront + "n);\n";
+      fs += "  LitColor lit = " + shadeFront + "n" + tail + ";\n";
     fs += "  vec4 color = combine(lit);\n";
     if (scene.fog) fs += fogStatement("abs(vPosEye.z)");  // the fog coordinate |z_eye|
     fs += fragmentOutput(d, srgb) + "}\n";
@@ -219,10 +261,12 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize);
   if (scene.fog) vs += "  vFogCoord = abs(pEye.z);\n";
   const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
-  vs += "  LitColor front = shade(frontMaterial[" + k + "], pEye, n);\n  vFrontPrimary = front.primary;\n";
+  const MaterialUse fm = materialUse("frontMaterial", k, cm, "color", "frontM");
+  vs += fm.prep + "  LitColor front = shade(" + fm.expr + ", pEye, n);\n  vFrontPrimary = front.primary;\n";
   if (separate) vs += "  vFrontSecondary = front.secondary;\n";
   if (twoSide) {
-    vs += "  LitColor back = shade(backMaterial[" + k + "], pEye, -n);  // two-sided: negated normal\n"
+    const MaterialUse bm = materialUse("backMaterial", k, cm, "color", "backM");
+    vs += bm.prep + "  LitColor back = shade(" + bm.expr + ", pEye, -n);  // two-sided: negated normal\n"
           "  vBackPrimary = back.primary;\n";
     if (separate) vs += "  vBackSecondary = back.secondary;\n";
   }
@@ -374,26 +418,32 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   const bool twoSide = scene.lightModel.twoSide;
   out.lights = glsl::lightUniforms(lighting, dialect);
 
-  std::map<Shading, int> materialsPerShading;  // lit objects: the largest material count among them
+  // Lit programs per shading and colour material: the largest material count among their objects.
+  using LitKey = std::pair<Shading, bool>;
+  std::map<LitKey, int> materialsPerShading;
   std::map<Shading, bool> unlitShadings;       // the shadings of unlit objects (flat, Gouraud)
+  bool litFlat = false;
   for (const ObjectFrame& o : frame.objects) {
     if (!o.lit) {
       unlitShadings[o.shading] = true;
       continue;
     }
-    int& m = materialsPerShading[o.shading];
+    int& m = materialsPerShading[{o.shading, o.colorMaterial}];
     m = std::max(m, int(o.front.size()));
+    litFlat = litFlat || o.shading == Shading::Flat;
   }
-  if (dialect == Dialect::Essl100 && (materialsPerShading.count(Shading::Flat) || unlitShadings.count(Shading::Flat)))
+  if (dialect == Dialect::Essl100 && (litFlat || unlitShadings.count(Shading::Flat)))
     throw Error("", "", "GLSL ES 1.00 has no flat interpolation: flat shading needs --glsl 330 or 300es (or --shading gouraud|phong)");
 
-  std::map<Shading, std::size_t> programIndex, unlitProgramIndex;
-  for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-    auto it = materialsPerShading.find(s);
-    if (it == materialsPerShading.end()) continue;
-    programIndex[s] = out.programs.size();
-    out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second));
-  }
+  std::map<LitKey, std::size_t> programIndex;
+  std::map<Shading, std::size_t> unlitProgramIndex;
+  for (bool cm : {false, true})
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+      auto it = materialsPerShading.find({s, cm});
+      if (it == materialsPerShading.end()) continue;
+      programIndex[{s, cm}] = out.programs.size();
+      out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second, cm));
+    }
   for (Shading s : {Shading::Flat, Shading::Gouraud}) {
     if (!unlitShadings.count(s)) continue;
     unlitProgramIndex[s] = out.programs.size();
@@ -417,15 +467,29 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       out.objects.push_back(std::move(u));
       continue;
     }
-    u.program = programIndex.at(o.shading);
+    u.program = programIndex.at({o.shading, o.colorMaterial});
     u.meshMaterials = o.meshMaterials;
+    if (o.colorMaterial) {
+      u.meshColors = o.colors != nullptr;
+      u.color = o.color;
+    }
     u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
     u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(o.eyeFromObject), "", 0});
     u.uniforms.push_back({"normalFromObject", "mat3", matrixValue(o.normalFromObject), "", 0});
     const int materials = out.programs[u.program].materials;
     const std::vector<PreparedMaterial> none;
-    for (UniformValue& v : glsl::materialUniforms(o.front, twoSide ? o.back : none, materials, lighting.lights.size(), dialect))
-      u.uniforms.push_back(std::move(v));
+    if (o.colorMaterial) {  // base terms where the materials go, unit terms after them
+      std::vector<PreparedMaterial> frontBase, backBase, frontUnit, backUnit;
+      for (const ColorMaterialTerms& t : o.frontTerms) frontBase.push_back(t.base), frontUnit.push_back(t.unit);
+      for (const ColorMaterialTerms& t : o.backTerms) backBase.push_back(t.base), backUnit.push_back(t.unit);
+      for (UniformValue& v : glsl::materialUniforms(frontBase, twoSide ? backBase : none, materials, lighting.lights.size(), dialect))
+        u.uniforms.push_back(std::move(v));
+      for (UniformValue& v : glsl::colorMaterialUniforms(frontUnit, backUnit, materials, lighting.lights.size(), twoSide, dialect))
+        u.uniforms.push_back(std::move(v));
+    } else {
+      for (UniformValue& v : glsl::materialUniforms(o.front, twoSide ? o.back : none, materials, lighting.lights.size(), dialect))
+        u.uniforms.push_back(std::move(v));
+    }
     out.objects.push_back(std::move(u));
   }
   return out;
@@ -466,9 +530,9 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
   if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return p.materialIndex; }))
     attributes["materialIndex"] = {{"location", kMaterialIndexLocation}, {"type", "float"},
                                    {"when", "programs with materials > 1; objects without mesh_materials: 0"}};
-  if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return !p.lit; }))
+  if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return !p.lit || p.colorMaterial; }))
     attributes["color"] = {{"location", kColorLocation}, {"type", "vec4"},
-                           {"when", "unlit programs; objects without mesh_colors: the constant \"color\" (glVertexAttrib4fv)"}};
+                           {"when", "unlit and colour-material programs; objects without mesh_colors: the constant \"color\" (glVertexAttrib4fv)"}};
   j["attributes"] = attributes;
 
   auto uniformList = [](const std::vector<UniformValue>& list) {
@@ -514,7 +578,7 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
     e["vertices"] = o.mesh ? o.mesh->positions.size() : 0;
     e["triangles"] = o.mesh ? o.mesh->triangleCount() : 0;
     e["mesh_materials"] = u.meshMaterials;
-    if (!shaders.programs[u.program].lit) {
+    if (!shaders.programs[u.program].lit || shaders.programs[u.program].colorMaterial) {
       e["mesh_colors"] = u.meshColors;
       if (!u.meshColors) e["color"] = {shortest(u.color.r), shortest(u.color.g), shortest(u.color.b), shortest(u.color.a)};
     }

@@ -19,7 +19,7 @@ using glsl::UniformValue;
 constexpr int kPositionLocation = 0;       // vec3, object space
 constexpr int kNormalLocation = 1;         // vec3, object space
 constexpr int kMaterialIndexLocation = 2;  // float, index into frontMaterial[] (mesh materials only)
-constexpr int kColorLocation = 3;          // vec4, linear RGBA, unclamped (unlit programs only)
+constexpr int kColorLocation = 3;          // vec4, linear RGBA, unclamped (unlit and colour-material programs)
 // Uniform block bindings (glUniformBlockBinding).
 constexpr int kLightsBinding = 0;
 constexpr int kMaterialsBinding = 1;
@@ -31,6 +31,7 @@ struct ProgramText {
                                 // the file names NAME.vert, NAME.frag
   int materials = 1;            // size of frontMaterial[] (and backMaterial[])
   bool materialIndex = false;   // reads the materialIndex attribute (materials > 1)
+  bool colorMaterial = false;   // lit with colour material: reads the color attribute
   std::string vertex, fragment;
   std::size_t lightsBlockSize = 0;     // std140 bytes of block Lights (0: no block)
   std::size_t materialsBlockSize = 0;  // std140 bytes of block Materials (0: no block)
@@ -39,8 +40,9 @@ struct ProgramText {
 struct ObjectUniforms {
   std::size_t program = 0;     // index into SceneShaders::programs
   bool meshMaterials = false;  // lit with its mesh's own materials, chosen per vertex by materialIndex
-  // Unlit objects: whether the colour attribute reads Mesh::colors (one per position); if not it
-  // is a constant, `color` (the material's diffuse), as glVertexAttrib4fv sets it.
+  // Unlit and colour-material objects: whether the colour attribute reads Mesh::colors (one per
+  // position); if not it is a constant, `color` (unlit: the material's diffuse; colour material:
+  // the object's colour), as glVertexAttrib4fv sets it.
   bool meshColors = false;
   glm::vec4 color{0.0f};
   // Lit: clipFromObject, eyeFromObject, normalFromObject, materials; unlit: clipFromObject, exposure.

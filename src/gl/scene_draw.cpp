@@ -134,9 +134,12 @@ void SceneDraw::build() {
     d.materialsOffset = long(at);
     for (const glsl::UniformValue& v : u.uniforms)
       if (v.block.empty()) d.uniforms.push_back({glGetUniformLocation(programs_[u.program], v.name.c_str()), &v});
-    d.constantColor = !lit && !u.meshColors;
+    const bool colorMaterial = shaders_.programs[u.program].colorMaterial;
+    d.constantColor = (!lit || colorMaterial) && !u.meshColors;
     d.color = u.color;
-    const MeshLayout layout = lit ? (u.meshMaterials ? MeshLayout::LitMaterials : MeshLayout::Lit)
+    const bool colors = colorMaterial && u.meshColors;
+    const MeshLayout layout = lit ? (u.meshMaterials ? (colors ? MeshLayout::LitMaterialsColors : MeshLayout::LitMaterials)
+                                                     : (colors ? MeshLayout::LitColors : MeshLayout::Lit))
                                   : (u.meshColors ? MeshLayout::UnlitColors : MeshLayout::Unlit);
     const MeshKey key{mesh, layout};
     auto found = meshes.find(key);
@@ -183,13 +186,14 @@ SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shar
     glEnableVertexAttribArray(location);
   };
   arrayBuffer(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3), kPositionLocation, 3);
-  if (layout == MeshLayout::Lit || layout == MeshLayout::LitMaterials)
-    arrayBuffer(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3), kNormalLocation, 3);
-  if (layout == MeshLayout::LitMaterials) {
+  const bool litLayout = layout != MeshLayout::Unlit && layout != MeshLayout::UnlitColors;
+  const bool materialLayout = layout == MeshLayout::LitMaterials || layout == MeshLayout::LitMaterialsColors;
+  if (litLayout) arrayBuffer(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3), kNormalLocation, 3);
+  if (materialLayout) {
     std::vector<float> index(mesh.vertexMaterial.begin(), mesh.vertexMaterial.end());
     arrayBuffer(index.data(), index.size() * sizeof(float), kMaterialIndexLocation, 1);
   }
-  if (layout == MeshLayout::UnlitColors)
+  if (layout == MeshLayout::UnlitColors || layout == MeshLayout::LitColors || layout == MeshLayout::LitMaterialsColors)
     arrayBuffer(mesh.colors.data(), mesh.colors.size() * sizeof(glm::vec4), kColorLocation, 4);
   GLuint ebo = 0;
   glGenBuffers(1, &ebo);

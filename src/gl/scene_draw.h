@@ -52,7 +52,7 @@ private:
     int count = 0;
     long materialsOffset = 0;
     std::vector<PlainUniform> uniforms;
-    bool constantColor = false;  // unlit without mesh colours: the colour attribute's constant value
+    bool constantColor = false;  // unlit or colour material without mesh colours: the colour attribute's constant value
     glm::vec4 color{0.0f};
   };
   struct MeshBuffers {
@@ -67,6 +67,8 @@ private:
     LitMaterials,  // position, normal, materialIndex
     Unlit,         // position (the colour a constant)
     UnlitColors,   // position, color
+    LitColors,           // position, normal, color (colour material)
+    LitMaterialsColors,  // position, normal, materialIndex, color
   };
   using MeshKey = std::pair<const Mesh*, MeshLayout>;
 

@@ -115,6 +115,7 @@ pre { color: #f66; margin: 8px; }
     const pi = U.programs.findIndex(function (p) { return p.name === o.program; });
     const prog = programs[pi];
     const lit = !o.program.startsWith("unlit");
+    const colored = !lit || o.program.endsWith("_color_material");  // reads the color attribute
     const vao = gl.createVertexArray();
     gl.bindVertexArray(vao);
     function attribute(b, location, components) {
@@ -125,7 +126,7 @@ pre { color: #f66; margin: 8px; }
     attribute(m.positions, 0, 3);
     if (lit) attribute(m.normals, 1, 3);
     if (lit && o.mesh_materials) attribute(m.materialIndex, 2, 1);
-    if (!lit && o.mesh_colors) attribute(m.colors, 3, 4);
+    if (colored && o.mesh_colors) attribute(m.colors, 3, 4);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, m.indices);
     gl.bindVertexArray(null);
     const size = prog.sizes.Materials || 0;
@@ -134,7 +135,7 @@ pre { color: #f66; margin: 8px; }
     });
     draws.push({program: pi, vao: vao, count: m.count, uniforms: plain,
                 materialsUbo: size > 0 ? uniformBuffer(blockImage(size, o.uniforms, "Materials")) : null,
-                color: !lit && !o.mesh_colors ? new Float32Array(o.color) : null});
+                color: colored && !o.mesh_colors ? new Float32Array(o.color) : null});
   });
 
   // Matrices (column-major, in doubles until they are uploaded).

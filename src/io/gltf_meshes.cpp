@@ -94,6 +94,29 @@ std::uint32_t GltfReader::indexAt(const Data& d, std::size_t i) {
   }
 }
 
+// A COLOR_0 element as linear RGBA (alpha 1 for VEC3); integers are normalized (c / 255, c / 65535).
+glm::vec4 GltfReader::colorAt(const Data& d, std::size_t i, int components) {
+  glm::vec4 c(0.0f, 0.0f, 0.0f, 1.0f);
+  if (!d.bytes) {
+    if (components == 4) c.a = 0.0f;
+    return c;
+  }
+  const unsigned char* p = d.bytes + i * d.stride;
+  for (int k = 0; k < components; ++k) {
+    switch (d.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: c[k] = float(p[k]) / 255.0f; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        std::uint16_t v;
+        std::memcpy(&v, p + 2 * k, 2);
+        c[k] = float(v) / 65535.0f;
+        break;
+      }
+      default: std::memcpy(&c[k], p + 4 * k, 4);
+    }
+  }
+  return c;
+}
+
 // The drawable primitives of a mesh, checked; points and lines are skipped.
 std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
   std::vector<Primitive> out;
@@ -121,6 +144,22 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
         fail(prim.where + "/attributes/NORMAL", std::to_string(prim.normals.count) + " normals for " +
                                                     std::to_string(prim.positions.count) + " positions");
       prim.hasNormals = true;
+    }
+    // COLOR_0 (glTF 2.0 §3.7.2.1): VEC3 or VEC4 of float, or of normalized unsigned byte or short.
+    if (auto col = gp.attributes.find("COLOR_0"); col != gp.attributes.end()) {
+      int type = TINYGLTF_TYPE_VEC4;
+      if (col->second >= 0 && std::size_t(col->second) < g_.accessors.size() &&
+          g_.accessors[std::size_t(col->second)].type == TINYGLTF_TYPE_VEC3)
+        type = TINYGLTF_TYPE_VEC3;
+      prim.colors = accessor(col->second, prim.where + "/attributes/COLOR_0", type,
+                             {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                             "COLOR_0 (VEC3 or VEC4 of float, or of normalized unsigned byte or short)");
+      if (prim.colors.count != prim.positions.count)
+        fail(prim.where + "/attributes/COLOR_0", std::to_string(prim.colors.count) + " colours for " +
+                                                     std::to_string(prim.positions.count) + " positions");
+      prim.colorComponents = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+      prim.hasColors = true;
     }
     if (gp.indices >= 0) {
       prim.indices = accessor(gp.indices, prim.where + "/indices", TINYGLTF_TYPE_SCALAR,
@@ -190,6 +229,10 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
   for (const Primitive& p : prims) anyMaterial = anyMaterial || p.material >= 0;
   std::map<int, std::uint16_t> slots;
   std::vector<std::uint16_t> vertexMaterial;
+  // COLOR_0 in any primitive: every vertex gets a colour, COLOR_0 (white without) times its
+  // material's baseColorFactor, drawn as colour material ambient_and_diffuse (docs/scene-format.md#gltf).
+  bool anyColors = false;
+  for (const Primitive& p : prims) anyColors = anyColors || p.hasColors;
 
   for (const Primitive& prim : prims) {
     const int matIndex = prim.material;
@@ -224,6 +267,23 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
             fail(prim.where + "/attributes/NORMAL", "element " + std::to_string(i) + " is not a finite number within 1e18");
       }
     }
+    std::vector<glm::vec4> col;
+    if (anyColors) {
+      glm::vec4 base(1.0f);
+      if (matIndex >= 0) {
+        const std::vector<double>& f = g_.materials[std::size_t(matIndex)].pbrMetallicRoughness.baseColorFactor;
+        if (f.size() == 4) base = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
+      }
+      col.assign(nv, base);
+      if (prim.hasColors)
+        for (std::size_t i = 0; i < nv; ++i) {
+          const glm::vec4 c = colorAt(prim.colors, i, prim.colorComponents);
+          for (int k = 0; k < 4; ++k)
+            if (!(c[k] >= 0.0f && c[k] <= 1.0f))
+              fail(prim.where + "/attributes/COLOR_0", "element " + std::to_string(i) + " is not a colour in [0, 1]");
+          col[i] = c * base;
+        }
+    }
     // The corners, in order, as vertex numbers of this primitive.
     const std::size_t nc = prim.corners();
     std::vector<std::uint32_t> corner(nc);
@@ -239,6 +299,7 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
     if (shareVertices) {
       out.positions.insert(out.positions.end(), pos.begin(), pos.end());
       out.normals.insert(out.normals.end(), nrm.begin(), nrm.end());
+      out.colors.insert(out.colors.end(), col.begin(), col.end());
       vertexMaterial.resize(out.positions.size(), slot);
     }
     const std::uint64_t nt = prim.triangles();
@@ -265,6 +326,7 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
           out.indices.push_back(std::uint32_t(out.positions.size()));
           out.positions.push_back(pos[v]);
           out.normals.push_back(n);
+          if (anyColors) out.colors.push_back(col[v]);
           vertexMaterial.push_back(slot);
         }
       }
@@ -281,6 +343,7 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
         n = faceNormal(out.positions[out.indices[t]], out.positions[out.indices[t + 1]], out.positions[out.indices[t + 2]]);
     }
   if (!out.materials.empty()) out.vertexMaterial = std::move(vertexMaterial);
+  if (anyColors) out.colorMaterial = ColorMaterial{ColorMaterialMode::AmbientAndDiffuse, Face::FrontAndBack};
   if (options_.normals == ObjNormals::Averaged) out = smoothNormals(out, options_.creaseAngle);
   return mesh;
 }

@@ -73,8 +73,9 @@ private:
     std::string where;
     int mode;
     int material;
-    Data positions, normals, indices;
-    bool hasNormals = false, hasIndices = false;
+    Data positions, normals, indices, colors;
+    bool hasNormals = false, hasIndices = false, hasColors = false;
+    int colorComponents = 4;  // COLOR_0: VEC3 or VEC4
     std::size_t corners() const { return hasIndices ? indices.count : positions.count; }
     std::uint64_t triangles() const {
       const std::size_t n = corners();
@@ -85,6 +86,7 @@ private:
   Data accessor(int index, const std::string& where, int type, std::initializer_list<int> componentTypes, const char* what) const;
   static glm::vec3 vec3At(const Data& d, std::size_t i);
   static std::uint32_t indexAt(const Data& d, std::size_t i);
+  static glm::vec4 colorAt(const Data& d, std::size_t i, int components);
   std::vector<Primitive> primitives(std::size_t m);
   void countTriangles(const std::vector<int>& roots);
   std::shared_ptr<const Mesh> meshOf(std::size_t m);

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace glint {
@@ -213,13 +214,30 @@ public:
   }
 
   void lightModel(const json& j, const std::string& path, LightModel& m) const {
-    allowKeys(j, path, {"ambient", "local_viewer", "two_side", "color_control"});
+    allowKeys(j, path, {"ambient", "local_viewer", "two_side", "color_control", "color_material"});
+    if (j.contains("color_material")) m.colorMaterial = colorMaterial(j["color_material"], path + "/color_material");
     if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
     if (j.contains("local_viewer")) m.localViewer = boolean(j["local_viewer"], path + "/local_viewer");
     if (j.contains("two_side")) m.twoSide = boolean(j["two_side"], path + "/two_side");
     if (j.contains("color_control"))
       m.colorControl = choice<ColorControl>(j["color_control"], path + "/color_control",
                                             {{"single", ColorControl::Single}, {"separate_specular", ColorControl::SeparateSpecular}});
+  }
+
+  // glColorMaterial (§2.14.3): a mode name (face front_and_back, GL's default), or
+  // {"mode": NAME, "face": "front" | "back" | "front_and_back"}; "none" disables it.
+  ColorMaterial colorMaterial(const json& j, const std::string& path) const {
+    ColorMaterial cm;
+    if (j.is_string()) {
+      cm.mode = choice(j, path, kColorMaterialNames);
+      return cm;
+    }
+    if (!j.is_object()) fail(path, std::string("expected a mode name or an object {\"mode\", \"face\"}, got ") + typeName(j));
+    allowKeys(j, path, {"mode", "face"});
+    if (!j.contains("mode")) fail(path + "/mode", "missing: the colour material's mode");
+    cm.mode = choice(j["mode"], path + "/mode", kColorMaterialNames);
+    if (j.contains("face")) cm.face = choice(j["face"], path + "/face", kFaceNames);
+    return cm;
   }
 
   // glFog (OpenGL 2.1 §3.10): present, even empty, enables fog with GL's defaults.
@@ -345,7 +363,7 @@ public:
   };
 
   ObjectSpec objectSpec(const json& oj, const std::string& p, std::size_t i, const Scene& s) const {
-    allowKeys(oj, p, {"name", "shape", "material", "back_material", "shading", "transform"});
+    allowKeys(oj, p, {"name", "shape", "material", "back_material", "shading", "color_material", "color", "transform"});
     ObjectSpec spec;
     spec.path = p;
     Object& obj = spec.object;
@@ -354,6 +372,8 @@ public:
     if (oj.contains("material")) obj.material = materialRef(oj["material"], p + "/material", s.materials);
     if (oj.contains("back_material")) obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
     if (oj.contains("shading")) obj.shading = shading(oj["shading"], p + "/shading");
+    if (oj.contains("color_material")) obj.colorMaterial = colorMaterial(oj["color_material"], p + "/color_material");
+    if (oj.contains("color")) obj.color = color(oj["color"], p + "/color");
     if (oj.contains("transform")) obj.worldFromObject = transform(oj["transform"], p + "/transform");
     if (isModelShape(oj["shape"]))
       spec.model = models_.read(oj["shape"], p + "/shape");
@@ -404,6 +424,20 @@ public:
     }
   }
 
+  // Vertex colours light nothing without colour material: said once per mesh (a model's objects
+  // share theirs), naming the first object that draws it, unless the object chose "none" itself.
+  void colorsUnused(const Scene& s) const {
+    std::set<const Mesh*> told;
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      const Object& o = s.objects[i];
+      // An object's own "color_material", "none" included, says it knows.
+      if (!o.lighting || !o.mesh || !o.mesh->hasColors() || o.colorMaterial || colorMaterialOf(o, s.lightModel).enabled()) continue;
+      if (!told.insert(o.mesh.get()).second) continue;
+      warn("/objects", "object \"" + o.name + "\": its mesh has vertex colours, which are not drawn "
+           "without colour material (give the object or light_model \"color_material\", e.g. \"ambient_and_diffuse\")");
+    }
+  }
+
   Scene scene(const json& root) {
     allowKeys(root, "", {"image", "camera", "render", "light_model", "fog", "materials", "lights", "objects"});
     Scene s;
@@ -424,6 +458,7 @@ public:
       for (std::size_t i = 0; i < l.size(); ++i) s.lights.push_back(light(l[i], "/lights/" + std::to_string(i)));
     }
     if (root.contains("objects")) objects(root["objects"], s);
+    colorsUnused(s);
     if (!root.contains("camera") && models_.camera()) {
       s.camera = *models_.camera();
       if (report_) report_->camera = models_.cameraSource();

@@ -197,6 +197,8 @@ struct Face {
 // The result of checking an OBJ file.
 struct Checked {
   std::vector<float> w;              // per vertex
+  std::vector<glm::vec4> colors;     // per vertex: its r g b, or white without
+  bool hasColors = false;            // some vertex had a colour
   std::vector<Face> faces;           // in file order
   std::vector<MtlFile> mtlFiles;     // in order of first mtllib
   std::vector<MtlInfo> materials;    // in the order tinyobjloader will list them
@@ -219,9 +221,20 @@ public:
       if (tok.empty() || tok[0][0] == '#') continue;
       const std::string_view key = tok[0];
       if (key == "v") {
-        if (tok.size() < 4 || tok.size() > 5) at.fail("a vertex needs 3 coordinates (and an optional w)");
+        // v x y z [w], or v x y z r g b: a vertex colour (the extension tinyobjloader reads).
+        if (tok.size() != 4 && tok.size() != 5 && tok.size() != 7)
+          at.fail("a vertex needs 3 coordinates (and an optional w, or a colour r g b)");
         float xyz[3];
         for (int i = 1; i <= 3; ++i) xyz[i - 1] = number(tok[std::size_t(i)], at);
+        glm::vec4 rgb(1.0f);  // GL's current colour for a vertex without one
+        if (tok.size() == 7) {
+          for (int i = 0; i < 3; ++i) {
+            rgb[i] = number(tok[std::size_t(4 + i)], at);
+            if (!(rgb[i] >= 0.0f && rgb[i] <= 1.0f)) at.fail("a vertex colour's r, g and b must lie in [0, 1]");
+          }
+          out_.hasColors = true;
+        }
+        out_.colors.push_back(rgb);
         float w = tok.size() == 5 ? number(tok[4], at) : 1.0f;
         if (w == 0.0f) at.fail("a vertex's w must not be 0");
         for (float x : xyz)  // the position is (x, y, z) / w
@@ -471,6 +484,7 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
     m.indices.push_back(std::uint32_t(m.positions.size()));
     m.positions.push_back(p);
     m.normals.push_back(n);
+    if (c.hasColors) m.colors.push_back(c.colors[std::size_t(key.v)]);
     vertexMaterial.push_back(std::uint16_t(key.material));
   };
 

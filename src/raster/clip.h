@@ -4,7 +4,7 @@
 
 namespace glint {
 
-constexpr int kMaxVaryings = 9;  // two-sided colours (8) and the fog coordinate
+constexpr int kMaxVaryings = 10;  // two-sided colours (8) and the fog coordinate; Phong: position, normal, colour
 // A triangle clipped by 6 planes has at most 3 + 6 vertices.
 constexpr int kMaxClipVertices = 9;
 

@@ -55,6 +55,7 @@ constexpr std::uint64_t kMaxBinEntries = std::uint64_t(1) << 28;
 // then with fog the fog coordinate |z_eye| (ObjectState::fogVar). Phong: eye position in 0..2, eye
 // normal in 3..5 (its fog coordinate is the interpolated position's |z|).
 constexpr int kPhongPos = 0, kPhongNormal = 3;
+constexpr int kPhongColor = 6;  // colour material: the vertex colour RGBA in 6..9, lit per fragment
 
 // The frame's object set-up (front, back: one prepared material per mesh material, or the
 // object's) and the vertex stage's buffers.
@@ -373,6 +374,17 @@ __attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t,
   }
 }
 
+// Colour material under Phong: the vertex colours interpolated perspective-correctly to `lanes`
+// pixels (unused lanes repeat the last), as phongInputs does the position and normal.
+void phongColors(const Tri& t, int x, int lanes, float xOff, float fy, ColorBatch& out) {
+  float* dst[4] = {out.r, out.g, out.b, out.a};
+  for (int j = 0; j < kBatch; ++j) {
+    const float fx = float(x + std::min(j, lanes - 1)) + xOff;
+    const float w = 1.0f / t.invW.at(fx, fy);
+    for (int k = 0; k < 4; ++k) dst[k][j] = t.var[kPhongColor + k].at(fx, fy) * w;
+  }
+}
+
 }  // namespace
 
 struct RasterRenderer::Impl {
@@ -417,7 +429,7 @@ struct RasterRenderer::Impl {
       ObjectState& st = objects[i];
       static_cast<ObjectFrame&>(st) = std::move(frame.objects[i]);
       if (st.meshMaterials) st.vertexMaterial = st.mesh->vertexMaterial.data();
-      st.varyings = st.shading == Shading::Phong ? 6 : (twoSide ? 8 : 4);
+      st.varyings = st.shading == Shading::Phong ? (st.colorMaterial ? 10 : 6) : (twoSide ? 8 : 4);
       if (scene.fog && st.shading != Shading::Phong) st.fogVar = st.varyings++;
       std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
       st.clip.resize(nv);
@@ -449,6 +461,7 @@ struct RasterRenderer::Impl {
     const Mesh& mesh = *st.mesh;
     const int nvar = st.varyings;
     const bool twoSide = scene.lightModel.twoSide;
+    PreparedMaterial colored[2];  // colour material: the vertex's front and back materials
     for (std::size_t v = item.begin; v < item.end; ++v) {
       const glm::vec4 pObj(mesh.positions[v], 1.0f);
       const glm::vec4 pEye4 = st.eyeFromObject * pObj;
@@ -472,6 +485,10 @@ struct RasterRenderer::Impl {
         out[kPhongNormal + 0] = n.x;
         out[kPhongNormal + 1] = n.y;
         out[kPhongNormal + 2] = n.z;
+        if (st.colorMaterial) {
+          const glm::vec4 c = st.colorAt(v);
+          for (int k = 0; k < 4; ++k) out[kPhongColor + k] = c[k];
+        }
         continue;
       }
       if (!st.lit) {
@@ -488,8 +505,19 @@ struct RasterRenderer::Impl {
         dst[3] = c.primary.a;
       };
       const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
-      store(shade(lighting, st.front[m], pEye, n), out);
-      if (twoSide) store(shade(lighting, st.back[m], pEye, -n), out + 4);
+      const PreparedMaterial* front = &st.front[m];
+      const PreparedMaterial* back = &st.back[m];
+      if (st.colorMaterial) {  // §2.14.3: the vertex's colour replaces the tracked properties
+        const glm::vec4 c = st.colorAt(v);
+        applyColor(st.frontTerms[m], c, colored[0]);
+        front = &colored[0];
+        if (twoSide) {
+          applyColor(st.backTerms[m], c, colored[1]);
+          back = &colored[1];
+        }
+      }
+      store(shade(lighting, *front, pEye, n), out);
+      if (twoSide) store(shade(lighting, *back, pEye, -n), out + 4);
     }
   }
 
@@ -823,15 +851,22 @@ struct RasterRenderer::Impl {
   // Phong: each fragment lit with its interpolated position and normal (renormalized unless
   // render.normalize says otherwise), eight at a time (lighting_batch.h; a span's last batch has
   // unused lanes).
+  // Colour material: the fragment's interpolated colour replaces the tracked properties.
   template <class Writer>
-  void phongSpan(const Writer& w, const Tri& t, const PreparedMaterial& material, bool useBack, bool renormalize, int x,
-                 int n, float xOff, float fy, typename Writer::Pixel* dst) const {
+  void phongSpan(const Writer& w, const Tri& t, const ObjectState& st, bool useBack, int x, int n, float xOff, float fy,
+                 typename Writer::Pixel* dst) const {
     SurfaceBatch in;
-    ColorBatch c;
+    ColorBatch c, vertexColor;
+    const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
-      phongInputs(t, x + i0, lanes, xOff, fy, useBack, renormalize, in);
-      shadeBatch(lighting, material, in, c);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
+      if (st.colorMaterial) {
+        phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
+        shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c);
+      } else {
+        shadeBatch(lighting, material, in, c);
+      }
       for (int j = 0; j < lanes; ++j, dst += 4) w.put(dst, c.r[j], c.g[j], c.b[j], c.a[j]);
     }
   }
@@ -850,8 +885,7 @@ struct RasterRenderer::Impl {
     } else if (st.shading == Shading::Gouraud) {
       gouraudSpan(t.invW, &t.var[useBack ? 4 : 0], x, n, xOff, fy, rgba);
     } else {
-      const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-      phongSpan(FilmWriter{}, t, material, useBack, st.renormalize, x, n, xOff, fy, rgba);
+      phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba);
     }
     const Tri::Plane& coord = st.fogVar >= 0 ? t.var[st.fogVar] : t.var[kPhongPos + 2];
     for (int i = 0; i < n; ++i) {
@@ -930,9 +964,7 @@ struct RasterRenderer::Impl {
           } else if (st.shading == Shading::Gouraud) {
             w.gouraud(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);
           } else {
-            const bool useBack = t.back && twoSide;
-            const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-            phongSpan(w, t, material, useBack, st.renormalize, x, n, xOff, fy, dst);
+            phongSpan(w, t, st, t.back && twoSide, x, n, xOff, fy, dst);
           }
         }
         x = end;

@@ -41,6 +41,15 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   // glPolygonMode (§3.5.4) is rasterization state: the ray and radiosity backends draw filled surfaces.
   if (!scene.render.polygonMode.fill() && (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity))
     printWarning(std::string("the ") + nameOf(backend) + " backend ignores render.polygon_mode (only raster and gl apply it)");
+  // Colour material (§2.14.3) is drawn by the rasterizing backends; the ray and radiosity backends
+  // light the materials as the scene gives them.
+  if (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity)
+    for (const Object& o : scene.objects)
+      if (o.lighting && colorMaterialOf(o, scene.lightModel).enabled()) {
+        printWarning(std::string("the ") + nameOf(backend) + " backend ignores colour material and vertex colours (object \"" +
+                     o.name + "\" and any others; only raster and gl apply them)");
+        break;
+      }
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);

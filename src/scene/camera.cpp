@@ -41,5 +41,13 @@ const char* nameOf(PolygonMode mode) { return nameIn(kPolygonModeNames, mode); }
 const char* nameOf(FormFactorMethod method) { return nameIn(kFormFactorNames, method); }
 const char* nameOf(RadiositySolver solver) { return nameIn(kRadiositySolverNames, solver); }
 const char* nameOf(NormalizeMode mode) { return nameIn(kNormalizeNames, mode); }
+const char* nameOf(ColorMaterialMode mode) { return nameIn(kColorMaterialNames, mode); }
+const char* nameOf(Face face) { return nameIn(kFaceNames, face); }
+
+ColorMaterial colorMaterialOf(const Object& object, const LightModel& model) {
+  if (object.colorMaterial) return *object.colorMaterial;
+  if (object.mesh && object.mesh->colorMaterial) return *object.mesh->colorMaterial;
+  return model.colorMaterial;
+}
 
 }  // namespace glint

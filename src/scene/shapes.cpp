@@ -216,8 +216,10 @@ Mesh withFaceNormals(const Mesh& mesh) {
       out.positions.push_back(p[k]);
       out.normals.push_back(n);
       if (materials) out.vertexMaterial.push_back(mesh.vertexMaterial[mesh.indices[t + std::size_t(k)]]);
+      if (mesh.hasColors()) out.colors.push_back(mesh.colors[mesh.indices[t + std::size_t(k)]]);
     }
   }
+  out.colorMaterial = mesh.colorMaterial;
   return out;
 }
 
@@ -337,6 +339,7 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
   constexpr std::uint32_t kNone = ~std::uint32_t(0);
   GLINT_CHECK(mesh.indices.size() < std::size_t(kNone));
   const bool materials = mesh.hasMaterials();
+  const bool colors = mesh.hasColors();
 
   // Positions welded by exact bits: pid[v] for each input vertex.
   std::vector<std::uint32_t> pid(mesh.positions.size());
@@ -404,7 +407,7 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
   std::vector<std::uint32_t> parent, rootVertex;
   std::vector<glm::dvec3> sum;
   std::vector<double> weight;
-  std::unordered_map<std::uint64_t, std::uint32_t> otherMaterial;  // (group, material) after a group's first
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> others;  // (group, vertex) after a group's first
   auto newVertex = [&](std::uint32_t source, const glm::vec3& n) {
     vertexNormal.push_back(n);
     vertexSource.push_back(source);
@@ -454,7 +457,7 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
       weight[r] += angle;
     }
     rootVertex.assign(k, kNone);
-    otherMaterial.clear();
+    others.clear();
     for (std::uint32_t a = 0; a < k; ++a) {
       const std::size_t c = at[a];
       const std::uint32_t v = vertexOf(c), r = find(a);
@@ -466,10 +469,20 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
       const glm::vec3 n(sum[r] / len);
       if (rootVertex[r] == kNone) rootVertex[r] = newVertex(v, n);
       std::uint32_t& chosen = cornerVertex[c] = rootVertex[r];
-      if (materials && mesh.vertexMaterial[vertexSource[chosen]] != mesh.vertexMaterial[v]) {
-        auto [it, inserted] = otherMaterial.try_emplace((std::uint64_t(r) << 16) | mesh.vertexMaterial[v], 0);
-        if (inserted) it->second = newVertex(v, n);
-        chosen = it->second;
+      // One vertex per material and colour within the group (a colour differs where the file's
+      // vertices at this position do).
+      auto same = [&](std::uint32_t a, std::uint32_t b) {
+        return (!materials || mesh.vertexMaterial[a] == mesh.vertexMaterial[b]) && (!colors || mesh.colors[a] == mesh.colors[b]);
+      };
+      if (!same(vertexSource[chosen], v)) {
+        std::uint32_t found = kNone;
+        for (const auto& [group, vertex] : others)
+          if (group == r && same(vertexSource[vertex], v)) found = vertex;
+        if (found == kNone) {
+          found = newVertex(v, n);
+          others.push_back({r, found});
+        }
+        chosen = found;
       }
     }
   }
@@ -491,9 +504,11 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
       out.positions.push_back(mesh.positions[v]);
       out.normals.push_back(vertexNormal[cornerVertex[c]]);
       if (materials) out.vertexMaterial.push_back(mesh.vertexMaterial[v]);
+      if (colors) out.colors.push_back(mesh.colors[v]);
     }
     out.indices.push_back(id);
   }
+  out.colorMaterial = mesh.colorMaterial;
   return out;
 }
 

@@ -34,6 +34,23 @@ Frame makeFrame(const Scene& scene, const View& view) {
       of.front.push_back(prepareMaterial(f.lighting, o.material));
       of.back.push_back(prepareMaterial(f.lighting, o.back()));
     }
+    const ColorMaterial cm = colorMaterialOf(o, scene.lightModel);
+    of.colorMaterial = of.lit && cm.enabled();
+    if (of.colorMaterial) {
+      const ColorMaterialMode frontMode = cm.face != Face::Back ? cm.mode : ColorMaterialMode::None;
+      const ColorMaterialMode backMode = cm.face != Face::Front ? cm.mode : ColorMaterialMode::None;
+      if (of.meshMaterials) {
+        for (const Material& m : of.mesh->materials) {
+          of.frontTerms.push_back(prepareColorMaterial(f.lighting, m, frontMode));
+          of.backTerms.push_back(prepareColorMaterial(f.lighting, m, backMode));
+        }
+      } else {
+        of.frontTerms.push_back(prepareColorMaterial(f.lighting, o.material, frontMode));
+        of.backTerms.push_back(prepareColorMaterial(f.lighting, o.back(), backMode));
+      }
+      of.colors = of.mesh && of.mesh->hasColors() ? of.mesh->colors.data() : nullptr;
+      of.color = o.color;
+    }
     f.objects.push_back(std::move(of));
   }
   return f;

@@ -23,6 +23,14 @@ struct ObjectFrame {
   // vertexMaterial) or with the object's (one material, front and back).
   bool meshMaterials = false;
   std::vector<PreparedMaterial> front, back;  // mesh materials light both sides: back == front
+  // Colour material (colorMaterialOf): per material of front and back, the terms whose
+  // base + c * unit is the material lit with current colour c (a face the colour does not track
+  // has a zero unit). The colour per vertex is `colors` (the mesh's) when not null, else `color`.
+  bool colorMaterial = false;
+  std::vector<ColorMaterialTerms> frontTerms, backTerms;
+  const glm::vec4* colors = nullptr;
+  glm::vec4 color{1.0f};
+  glm::vec4 colorAt(std::size_t vertex) const { return colors ? colors[vertex] : color; }
 };
 
 struct Frame {

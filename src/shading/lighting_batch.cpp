@@ -137,22 +137,39 @@ GLINT_INLINE F clamp01(F c) {  // glm::clamp(c, 0, 1) = min(max(c, 0), 1) with g
 }
 
 // Lanes lane0 .. lane0 + LaneTraits<F>::n - 1 of the batch.
+// Colour material (unit and col not null): each lane's material is applyColor()'s base + c * unit,
+// m being the base; without, the material is the same for every lane.
 template <class F>
 GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                             ColorBatch& out, int lane0) {
+                             ColorBatch& out, int lane0, const PreparedMaterial* unit = nullptr,
+                             const ColorBatch* col = nullptr) {
   using I = typename LaneTraits<F>::I;
+  F cr{}, cg{}, cb{};
+  if (unit) {
+    cr = load<F>(col->r + lane0);
+    cg = load<F>(col->g + lane0);
+    cb = load<F>(col->b + lane0);
+  }
+  // base + c * u per lane (applyColor), or the splat of base.
+  auto term = [&](const glm::vec3& b, const glm::vec3& u) -> V3<F> {
+    if (!unit) return splat3<F>(b);
+    return {b.x + cr * u.x, b.y + cg * u.y, b.z + cb * u.z};
+  };
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   using V = V3<F>;
   const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
   const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
   // V: normalize(-pEye) for the local viewer, else (0, 0, 1).
   const V v = state.model.localViewer ? normalize(V{-p.x, -p.y, -p.z}) : splat3<F>(glm::vec3(0.0f, 0.0f, 1.0f));
-  V primary = splat3<F>(m.sceneColor);
+  V primary = term(m.sceneColor, unit ? unit->sceneColor : glm::vec3(0.0f));
   V secondary = splat3<F>(glm::vec3(0.0f));
 
   for (std::size_t i = 0; i < state.lights.size(); ++i) {
     const EyeLight& l = state.lights[i];
     const LightProducts& prod = m.products[i];
+    static const LightProducts kZero{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+    const LightProducts& uprod = unit ? unit->products[i] : kZero;
+    const V prodDiffuse = term(prod.diffuse, uprod.diffuse), prodSpecular = term(prod.specular, uprod.specular);
     V L;
     F attSpot = splat<F>(1.0f);
     if (l.directional) {
@@ -171,10 +188,10 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
       attSpot = attSpot * powUnit(t, l.spotExponent);
     }
-    V c = splat3<F>(prod.ambient);
+    V c = term(prod.ambient, uprod.ambient);
     const F nDotL = dot(n, L);
     const I lit = nDotL > 0.0f;  // f_i
-    V cLit{c.x + nDotL * prod.diffuse.x, c.y + nDotL * prod.diffuse.y, c.z + nDotL * prod.diffuse.z};
+    V cLit{c.x + nDotL * prodDiffuse.x, c.y + nDotL * prodDiffuse.y, c.z + nDotL * prodDiffuse.z};
     F base;
     if (state.reflection == Reflection::BlinnPhong) {
       V h;
@@ -190,7 +207,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
     }
     base = select(base > 0.0f, base, splat<F>(0.0f));
     const F power = powUnit(base, m.shininess);
-    const V spec{power * prod.specular.x, power * prod.specular.y, power * prod.specular.z};
+    const V spec{power * prodSpecular.x, power * prodSpecular.y, power * prodSpecular.z};
     if (separate) {
       const I add = lit & inside;
       secondary = {select(add, secondary.x + attSpot * spec.x, secondary.x),
@@ -208,6 +225,11 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
   store(out.r + lane0, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
   store(out.g + lane0, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
   store(out.b + lane0, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
+  if (unit) {
+    const F alpha = m.alpha + load<F>(col->a + lane0) * unit->alpha;
+    store(out.a + lane0, clamp01(alpha));
+    return;
+  }
   const float alpha = m.alpha < 0.0f ? 0.0f : (1.0f < m.alpha ? 1.0f : m.alpha);
   store(out.a + lane0, splat<F>(alpha));
 }
@@ -232,6 +254,23 @@ bool detail::haveAvx2() {
 
 void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out) {
   (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out);
+}
+
+namespace {
+__attribute__((target("avx2"))) void shadeColorAvx2(const LightingState& state, const ColorMaterialTerms& t,
+                                                    const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out) {
+  shadeLanes<F8>(state, t.base, in, out, 0, &t.unit, &colors);
+}
+void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
+                    const ColorBatch& colors, ColorBatch& out) {
+  shadeLanes<F4>(state, t.base, in, out, 0, &t.unit, &colors);
+  shadeLanes<F4>(state, t.base, in, out, 4, &t.unit, &colors);
+}
+}  // namespace
+
+void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
+                const ColorBatch& colors, ColorBatch& out) {
+  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out);
 }
 
 }  // namespace glint

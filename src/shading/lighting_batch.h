@@ -23,6 +23,10 @@ struct ColorBatch {
 };
 
 void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out);
+// Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
+// operations, per lane).
+void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
+                const ColorBatch& colors, ColorBatch& out);
 
 namespace detail {
 // The two paths shadeBatch chooses between (AVX2: 8 lanes; SSE2: two halves of 4), exposed so

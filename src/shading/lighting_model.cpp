@@ -64,6 +64,35 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   return pm;
 }
 
+ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Material& m, ColorMaterialMode mode) {
+  const bool ambient = mode == ColorMaterialMode::Ambient || mode == ColorMaterialMode::AmbientAndDiffuse;
+  const bool diffuse = mode == ColorMaterialMode::Diffuse || mode == ColorMaterialMode::AmbientAndDiffuse;
+  Material base = m, unit;
+  unit.ambient = unit.diffuse = unit.specular = unit.emission = glm::vec4(0.0f);
+  const glm::vec4 one(1.0f);
+  if (ambient) base.ambient = glm::vec4(0.0f), unit.ambient = one;
+  if (diffuse) base.diffuse = glm::vec4(0.0f), unit.diffuse = one;
+  if (mode == ColorMaterialMode::Specular) base.specular = glm::vec4(0.0f), unit.specular = one;
+  if (mode == ColorMaterialMode::Emission) base.emission = glm::vec4(0.0f), unit.emission = one;
+  ColorMaterialTerms t{prepareMaterial(state, base), prepareMaterial(state, unit)};
+  t.unit.shininess = 0.0f;
+  // §2.14.3: with the diffuse tracked, the colour's alpha is the diffuse alpha, the result's alpha.
+  t.unit.alpha = diffuse ? 1.0f : 0.0f;
+  return t;
+}
+
+void applyColor(const ColorMaterialTerms& t, const glm::vec4& c, PreparedMaterial& out) {
+  const glm::vec3 rgb(c);
+  out.sceneColor = t.base.sceneColor + rgb * t.unit.sceneColor;
+  out.alpha = t.base.alpha + c.a * t.unit.alpha;
+  out.shininess = t.base.shininess;
+  out.products.resize(t.base.products.size());
+  for (std::size_t i = 0; i < out.products.size(); ++i) {
+    const LightProducts &b = t.base.products[i], &u = t.unit.products[i];
+    out.products[i] = {b.ambient + rgb * u.ambient, b.diffuse + rgb * u.diffuse, b.specular + rgb * u.specular};
+  }
+}
+
 // x^y for x in [0, 1] and y in [0, 128] (specular and spot exponents): exp2(y log2 x) is within a
 // few units in the 6th digit of std::pow here and several times faster. x^0 = 1, also for x = 0.
 // x exceeds 1 only for n·h with a normal longer than 1 (render.normalize "off" or "rescale" under a

@@ -216,7 +216,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
       }
     }
     if (attr.contains("color")) {
-      // Unlit programs: Mesh::colors, or the object's constant colour with the array disabled.
+      // Unlit and colour-material programs: Mesh::colors, or the object's constant colour with the array disabled.
       const GLuint loc = attr["color"]["location"];
       if (o.value("mesh_colors", false)) {
         glBindBuffer(GL_ARRAY_BUFFER, buffers[4]);

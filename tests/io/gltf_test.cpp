@@ -197,6 +197,74 @@ TEST(GltfMesh, IndexedWithNormalsSharesVertices) {
   for (const glm::vec3& n : smooth.normals) expectVec(n, {0, 0, 1});
 }
 
+// COLOR_0 (glTF 2.0 §3.7.2.1): float VEC3 and normalized unsigned byte VEC4, each vertex's colour
+// times its primitive's baseColorFactor, and the mesh marked for colour material ambient_and_diffuse.
+TEST(GltfMesh, VertexColoursColor0) {
+  Gltf g;
+  const std::vector<glm::vec3> quad = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const std::vector<glm::vec3> normals(4, glm::vec3(0, 0, 1));
+  const std::vector<glm::vec3> floatColors = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5f, 0.5f, 0.5f}};
+  g.mesh(g.vec3s(quad), g.vec3s(normals), g.indices16({0, 1, 2, 0, 2, 3}));
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = g.vec3s(floatColors);
+  g.node({{"mesh", 0}});
+  ImportedModel m = load(g.write(freshDir()));
+  const Mesh& mesh = *m.objects[0].mesh;
+  ASSERT_TRUE(mesh.hasColors());
+  for (std::size_t i = 0; i < 4; ++i) expectVec4(mesh.colors[i], glm::vec4(floatColors[i], 1.0f));
+  ASSERT_TRUE(mesh.colorMaterial.has_value());
+  EXPECT_EQ(mesh.colorMaterial->mode, glint::ColorMaterialMode::AmbientAndDiffuse);
+  EXPECT_EQ(mesh.colorMaterial->face, glint::Face::FrontAndBack);
+
+  // Normalized unsigned bytes, VEC4, under a material whose base colour multiplies them; face
+  // normals (one vertex per corner) keep each corner's colour.
+  Gltf b;
+  const std::vector<std::uint8_t> bytes = {255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0, 51, 102, 153, 204};
+  const int view = b.view(bytes.data(), bytes.size());
+  b.mesh(b.vec3s(quad), b.vec3s(normals), b.indices16({0, 1, 2, 0, 2, 3}), 0);
+  b.doc["accessors"].push_back({{"bufferView", view}, {"componentType", 5121}, {"normalized", true}, {"count", 4}, {"type", "VEC4"}});
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = int(b.doc["accessors"].size()) - 1;
+  b.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 1.0, 1.0, 0.5}}, {"metallicFactor", 0.0}}}}});
+  b.node({{"mesh", 0}});
+  for (ObjNormals normals : {ObjNormals::File, ObjNormals::Face}) {
+    ImportedModel mb = load(b.write(freshDir()), normals);
+    const Mesh& mbm = *mb.objects[0].mesh;
+    ASSERT_TRUE(mbm.hasColors());
+    for (std::size_t t = 0; t < mbm.indices.size(); ++t) {
+      const std::uint32_t v = mbm.indices[t];
+      const glm::vec3 p = mbm.positions[v];
+      std::size_t src = 0;
+      while (quad[src] != p) ++src;
+      const glm::vec4 c(bytes[4 * src] / 255.0f, bytes[4 * src + 1] / 255.0f, bytes[4 * src + 2] / 255.0f, bytes[4 * src + 3] / 255.0f);
+      expectVec4(mbm.colors[v], c * glm::vec4(0.5f, 1.0f, 1.0f, 0.5f));
+    }
+  }
+  // A mesh without COLOR_0 has no colours and no colour material.
+  Gltf plain;
+  plain.mesh(plain.vec3s(kTriangle));
+  plain.node({{"mesh", 0}});
+  const auto none = load(plain.write(freshDir())).objects[0].mesh;
+  EXPECT_TRUE(none->colors.empty());
+  EXPECT_FALSE(none->colorMaterial.has_value());
+}
+
+TEST(GltfMesh, Color0Errors) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = g.vec3s({{1, 0, 0}, {0, 1, 0}});
+  g.node({{"mesh", 0}});
+  EXPECT_NE(errorOf(g.write(freshDir())).find("/meshes/0/primitives/0/attributes/COLOR_0: 2 colours for 3 positions"), std::string::npos);
+  Gltf h;
+  h.mesh(h.vec3s(kTriangle));
+  h.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = h.vec3s({{1, 0, 0}, {0, 2, 0}, {0, 0, 1}});
+  h.node({{"mesh", 0}});
+  EXPECT_NE(errorOf(h.write(freshDir())).find("COLOR_0: element 1 is not a colour in [0, 1]"), std::string::npos);
+  Gltf k;
+  k.mesh(k.vec3s(kTriangle));
+  k.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = k.indices16({1, 2, 3});
+  k.node({{"mesh", 0}});
+  EXPECT_NE(errorOf(k.write(freshDir())).find("COLOR_0 (VEC3 or VEC4"), std::string::npos) << errorOf(k.write(freshDir()));
+}
+
 TEST(GltfMesh, InterleavedStrideAnd32BitIndicesStripsAndFans) {
   Gltf g;
   // Position and normal interleaved in one view: 24 bytes per vertex.

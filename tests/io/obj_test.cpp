@@ -284,9 +284,9 @@ TEST(ObjErrors, BadNumber) {
 
 TEST(ObjErrors, WrongCoordinateCounts) {
   fs::path p = writeObj("v 0 0\n");
-  EXPECT_EQ(errorOf(p), p.string() + ": line 1: a vertex needs 3 coordinates (and an optional w)");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: a vertex needs 3 coordinates (and an optional w, or a colour r g b)");
   p = writeObj("v 0 0 0 1 5\n");
-  EXPECT_EQ(errorOf(p), p.string() + ": line 1: a vertex needs 3 coordinates (and an optional w)");
+  EXPECT_EQ(errorOf(p), p.string() + ": line 1: a vertex needs 3 coordinates (and an optional w, or a colour r g b)");
   p = writeObj("v 0 0 0 0\n");
   EXPECT_EQ(errorOf(p), p.string() + ": line 1: a vertex's w must not be 0");
   p = writeObj("vn 0 1\n");
@@ -803,6 +803,42 @@ TEST(ObjUpAxis, ZUpIsMinusNinetyDegreesAboutX) {
   } catch (const glint::Error& e) {
     EXPECT_EQ(std::string(e.what()).rfind("s.json: /objects/0/shape/up_axis: ", 0), 0u) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// OBJ vertex colours (`v x y z r g b`, as tinyobjloader reads them): kept per vertex; a file
+// without them has none (tinyobjloader's white fill is not taken for colours); a vertex without
+// one in a file that has them is white, GL's current colour.
+TEST(ObjParse, VertexColours) {
+  Mesh m = load("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.5\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
+  ASSERT_TRUE(m.hasColors());
+  ASSERT_EQ(m.positions.size(), m.colors.size());
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    const glm::vec3 p = m.positions[i];
+    const glm::vec4 want = p == glm::vec3(0, 0, 0)   ? glm::vec4(1, 0, 0, 1)
+                           : p == glm::vec3(1, 0, 0) ? glm::vec4(0, 1, 0, 1)
+                           : p == glm::vec3(0, 1, 0) ? glm::vec4(0, 0, 0.5f, 1)
+                                                     : glm::vec4(1.0f);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(m.colors[i][k], want[k]) << "vertex " << i;
+  }
+  EXPECT_FALSE(m.colorMaterial.has_value());  // an OBJ says nothing of what its colours mean
+  Mesh plain = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  EXPECT_TRUE(plain.colors.empty());
+  // Averaged normals weld by position but keep a vertex per colour.
+  Mesh smooth = load("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 1 1 0 0 0 1\nf 1 2 3\nf 2 4 3\n", ObjNormals::Averaged);
+  ASSERT_TRUE(smooth.hasColors());
+  for (std::size_t i = 0; i < smooth.positions.size(); ++i)
+    if (smooth.positions[i] == glm::vec3(1, 0, 0)) EXPECT_EQ(smooth.colors[i], glm::vec4(0, 1, 0, 1));
+}
+
+TEST(ObjParse, VertexColourErrors) {
+  EXPECT_NE(errorOf(writeObj("v 0 0 0 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).find("model.obj: line 1: a vertex needs 3 coordinates"),
+            std::string::npos);
+  EXPECT_NE(errorOf(writeObj("v 0 0 0 1 2 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).find("line 1: a vertex colour's r, g and b must lie in [0, 1]"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -257,6 +257,51 @@ TEST(SceneJsonFields, RenderNormalize) {
   EXPECT_TRUE(Contains(e, "/render/normalize")) << e;
 }
 
+TEST(SceneJsonFields, ColorMaterial) {
+  using glint::ColorMaterialMode;
+  using glint::Face;
+  // Defaults: disabled scene-wide, nothing on the object, GL's current colour white.
+  const Scene d = parse(R"({"objects": [{"shape": {"type": "plane"}}]})");
+  EXPECT_EQ(d.lightModel.colorMaterial.mode, ColorMaterialMode::None);
+  EXPECT_EQ(d.lightModel.colorMaterial.face, Face::FrontAndBack);
+  EXPECT_FALSE(d.objects[0].colorMaterial.has_value());
+  expectVec(d.objects[0].color, glm::vec4(1.0f));
+  EXPECT_FALSE(glint::colorMaterialOf(d.objects[0], d.lightModel).enabled());
+  // Every mode by name, scene-wide; an object's own (string or object form) overrides it.
+  for (const auto& n : glint::kColorMaterialNames) {
+    const Scene s = parse(std::string(R"({"light_model": {"color_material": ")") + n.name + "\"}}");
+    EXPECT_EQ(s.lightModel.colorMaterial.mode, n.value) << n.name;
+  }
+  const Scene s = parse(R"({"light_model": {"color_material": "ambient_and_diffuse"},
+    "objects": [{"shape": {"type": "plane"}},
+                {"shape": {"type": "plane"}, "color_material": "none"},
+                {"shape": {"type": "plane"}, "color_material": {"mode": "specular", "face": "back"}, "color": [0.1, 0.2, 0.3]},
+                {"shape": {"type": "plane"}, "color_material": {"mode": "emission"}, "color": [0.1, 0.2, 0.3, 0.4]}]})");
+  EXPECT_EQ(glint::colorMaterialOf(s.objects[0], s.lightModel).mode, ColorMaterialMode::AmbientAndDiffuse);
+  EXPECT_EQ(glint::colorMaterialOf(s.objects[1], s.lightModel).mode, ColorMaterialMode::None);
+  EXPECT_EQ(s.objects[2].colorMaterial->mode, ColorMaterialMode::Specular);
+  EXPECT_EQ(s.objects[2].colorMaterial->face, Face::Back);
+  expectVec(s.objects[2].color, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+  EXPECT_EQ(s.objects[3].colorMaterial->mode, ColorMaterialMode::Emission);
+  EXPECT_EQ(s.objects[3].colorMaterial->face, Face::FrontAndBack);
+  expectVec(s.objects[3].color, glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
+  // Errors: one line, the file and the JSON path.
+  EXPECT_TRUE(Rejects(R"({"light_model": {"color_material": "diffuse_and_ambient"}})",
+                      "/light_model/color_material: \"diffuse_and_ambient\" is not one of \"none\", \"ambient\", \"diffuse\", "
+                      "\"ambient_and_diffuse\", \"specular\", \"emission\""));
+  EXPECT_TRUE(Rejects(R"({"light_model": {"color_material": true}})", "/light_model/color_material: expected a mode name or an object"));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "color_material": {"face": "back"}}]})",
+                      "/objects/0/color_material/mode: missing"));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "color_material": {"mode": "diffuse", "face": "both"}}]})",
+                      "/objects/0/color_material/face: \"both\" is not one of \"front\", \"back\", \"front_and_back\""));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "color_material": {"mode": "diffuse", "side": "back"}}]})",
+                      "/objects/0/color_material/side: unknown key"));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "color": [1, 0]}]})", "/objects/0/color:"));
+  const std::string e = errorOf(R"({"objects": [{"shape": {"type": "plane"}, "color_material": "red"}]})");
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  EXPECT_TRUE(Contains(e, "scene.json: /objects/0/color_material")) << e;
+}
+
 TEST(SceneJsonFields, OrthographicCamera) {
   Scene s = parse(R"({"camera": {"projection": "orthographic", "left": -6, "right": 6, "bottom": -4.5, "top": 4.5,
                                  "near": -10, "far": 10}})");

@@ -9,6 +9,7 @@ add_executable(glint_mesa_tests
   fog_test.cpp
   normalize_test.cpp
   polygon_mode_test.cpp
+  color_material_test.cpp
   mesa_test_util.cpp)
 target_link_libraries(glint_mesa_tests PRIVATE glint_mesa glint_lib OpenGL::OpenGL OpenGL::EGL GTest::gtest_main)
 target_compile_definitions(glint_mesa_tests PRIVATE GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

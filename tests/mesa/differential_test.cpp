@@ -122,6 +122,20 @@ TEST(MesaScenes, CoverEveryParameter) {
       note(sh == Shading::Gouraud, "gouraud");
       note(o.shading.has_value(), "per-object shading");
       note(o.backMaterial.has_value(), "back material");
+      // Colour material (§2.14.3): every mode, both colour sources, each face choice.
+      const ColorMaterial cm = colorMaterialOf(o, s.lightModel);
+      if (cm.enabled()) {
+        note(true, (std::string("colour material ") + nameOf(cm.mode)).c_str());
+        note(cm.face != Face::FrontAndBack, "colour material on one face");
+        note(cm.face == Face::Back, "colour material on the back face");
+        note(o.mesh && o.mesh->hasColors(), "vertex colours");
+        note(!(o.mesh && o.mesh->hasColors()), "constant colour");
+        note(o.mesh && o.mesh->hasColors() && o.mesh->colorMaterial.has_value() && !o.colorMaterial, "glTF COLOR_0");
+        note(sh == Shading::Flat, "colour material flat");
+        note(o.color.a != 1.0f && (cm.mode == ColorMaterialMode::Diffuse || cm.mode == ColorMaterialMode::AmbientAndDiffuse),
+             "colour material alpha");
+        note(s.lightModel.colorMaterial.enabled() && !o.colorMaterial, "scene-wide colour material");
+      }
       for (const Material* m : {&o.material, &o.back()}) {
         note(m->ambient != defaultMaterial.ambient, "material ambient");
         note(m->diffuse != defaultMaterial.diffuse, "material diffuse");
@@ -167,7 +181,10 @@ TEST(MesaScenes, CoverEveryParameter) {
         "exp2 fog", "normalize always", "normalize rescale", "normalize off", "scaled object, normalize off",
         "non-uniform scale, normalize rescale",
         "polygon mode line", "polygon mode point", "front and back polygon modes apart",
-        "polygon mode with culling", "polygon mode with fog"})
+        "polygon mode with culling", "polygon mode with fog", "colour material ambient", "colour material diffuse",
+        "colour material ambient_and_diffuse", "colour material specular", "colour material emission",
+        "colour material on one face", "colour material on the back face", "vertex colours", "constant colour",
+        "glTF COLOR_0", "colour material flat", "colour material alpha", "scene-wide colour material"})
     EXPECT_TRUE(seen.count(want)) << "no scene in " << sceneDir().string() << " covers: " << want;
 }
 

@@ -251,8 +251,26 @@ void applyObjectState(const Scene& scene, const Object& object) {
   const glm::mat4 eyeFromObject = scene.camera.eyeFromWorld() * object.worldFromObject;
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixf(glm::value_ptr(eyeFromObject));
+  // The materials with GL_COLOR_MATERIAL off (so that no colour of the last object is left in a
+  // tracked property), then colour material as the object has it (§2.14.3); SceneBuffers::draw
+  // gives the colour (an array, or glColor).
+  glDisable(GL_COLOR_MATERIAL);
   material(GL_FRONT, object.material);
   material(GL_BACK, object.back());
+  const ColorMaterial cm = colorMaterialOf(object, scene.lightModel);
+  if (cm.enabled()) {
+    const GLenum face = cm.face == Face::Front ? GL_FRONT : cm.face == Face::Back ? GL_BACK : GL_FRONT_AND_BACK;
+    GLenum mode = GL_AMBIENT_AND_DIFFUSE;
+    switch (cm.mode) {
+      case ColorMaterialMode::Ambient: mode = GL_AMBIENT; break;
+      case ColorMaterialMode::Diffuse: mode = GL_DIFFUSE; break;
+      case ColorMaterialMode::Specular: mode = GL_SPECULAR; break;
+      case ColorMaterialMode::Emission: mode = GL_EMISSION; break;
+      default: break;
+    }
+    glColorMaterial(face, mode);
+    glEnable(GL_COLOR_MATERIAL);
+  }
   const Shading shading = object.shading ? *object.shading : scene.render.shading;
   glShadeModel(shading == Shading::Flat ? GL_FLAT : GL_SMOOTH);
   checkGl("object state");
@@ -262,7 +280,7 @@ void applyObjectState(const Scene& scene, const Object& object) {
 // Buffers
 
 struct SceneBuffers::MeshBuffers {
-  GLuint positions = 0, normals = 0, indices = 0;
+  GLuint positions = 0, normals = 0, indices = 0, colors = 0;  // colors: 0 without Mesh::colors
   GLsizei count = 0;
   // A mesh with its own materials: consecutive triangles of one material, in order.
   struct Run {
@@ -271,8 +289,8 @@ struct SceneBuffers::MeshBuffers {
   };
   std::vector<Run> runs;
   ~MeshBuffers() {
-    const GLuint b[3] = {positions, normals, indices};
-    glDeleteBuffers(3, b);
+    const GLuint b[4] = {positions, normals, indices, colors};
+    glDeleteBuffers(colors ? 4 : 3, b);
   }
 };
 
@@ -297,6 +315,11 @@ SceneBuffers::SceneBuffers(const Scene& scene) {
       glBindBuffer(GL_ARRAY_BUFFER, buf->normals);
       glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->normals.size() * sizeof(glm::vec3)), mesh->normals.data(),
                    GL_STATIC_DRAW);
+      if (mesh->hasColors()) {
+        glGenBuffers(1, &buf->colors);
+        glBindBuffer(GL_ARRAY_BUFFER, buf->colors);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->colors.size() * sizeof(glm::vec4)), mesh->colors.data(), GL_STATIC_DRAW);
+      }
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)),
                    mesh->indices.data(), GL_STATIC_DRAW);
@@ -330,12 +353,26 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
     glVertexPointer(3, GL_FLOAT, 0, nullptr);
     glBindBuffer(GL_ARRAY_BUFFER, buf->normals);
     glNormalPointer(GL_FLOAT, 0, nullptr);
+    // The mesh's colours per vertex (glColorPointer) where colour material reads them; else the
+    // object's constant colour (glColor, applyObjectState).
+    const bool colorArray = buf->colors && colorMaterialOf(scene.objects[i], scene.lightModel).enabled();
+    if (colorArray) {
+      glEnableClientState(GL_COLOR_ARRAY);
+      glBindBuffer(GL_ARRAY_BUFFER, buf->colors);
+      glColorPointer(4, GL_FLOAT, 0, nullptr);
+    } else {
+      // The array off first: Mesa leaves the last draw's array colour current otherwise.
+      glDisableClientState(GL_COLOR_ARRAY);
+      glColor4fv(glm::value_ptr(scene.objects[i].color));  // the current colour, glColor
+    }
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
     const Object& o = scene.objects[i];
     if (o.useMeshMaterials && !buf->runs.empty()) {
       // As glint lights them: the mesh's material on both faces, switched between runs.
       for (const MeshBuffers::Run& run : buf->runs) {
         material(GL_FRONT_AND_BACK, o.mesh->materials[run.material]);
+        // glMaterial set the tracked property too: the constant colour again (arrays set it per vertex).
+        if (!colorArray && colorMaterialOf(o, scene.lightModel).enabled()) glColor4fv(glm::value_ptr(o.color));
         glDrawElements(GL_TRIANGLES, run.count, GL_UNSIGNED_INT,
                        reinterpret_cast<const void*>(std::uintptr_t(run.first) * sizeof(std::uint32_t)));
       }
@@ -347,6 +384,8 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_COLOR_ARRAY);
+  glDisable(GL_COLOR_MATERIAL);
   checkGl("draw");
 }
 
