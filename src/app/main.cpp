@@ -243,6 +243,15 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
                 obj.mesh->triangleCount(), obj.mesh->droppedTriangles, obj.mesh->positions.size(),
                 nameOf(obj.shading ? *obj.shading : scene.render.shading));
     std::printf("    bounds: %s\n", boundsText(objectBounds(obj)).c_str());
+    // Colour material, where it or vertex colours are in play (docs/scene-format.md#colour-material).
+    const ColorMaterial cm = colorMaterialOf(obj, scene.lightModel);
+    if (obj.mesh->hasColors() || cm.enabled()) {
+      const std::string face = cm.face == Face::FrontAndBack ? "" : std::string(" (") + nameOf(cm.face) + ")";
+      char constant[96];
+      std::snprintf(constant, sizeof constant, "constant [%g, %g, %g, %g]", obj.color.r, obj.color.g, obj.color.b, obj.color.a);
+      std::printf("    colour material: %s%s; colour: %s\n", nameOf(cm.mode), face.c_str(),
+                  obj.mesh->hasColors() ? "the mesh's vertex colours" : constant);
+    }
   }
   std::printf("bounds: %s\n", boundsText(sceneBounds(scene)).c_str());
   std::printf("triangles: %zu\n", scene.triangleCount());

@@ -800,6 +800,27 @@ TEST_F(Cli, PolygonModeWarnsOnceOnTheRayBackends) {
   EXPECT_NE(r.err.find("bad.json: /render/polygon_mode/front: \"wire\" is not one of"), std::string::npos) << r.err;
 }
 
+// glint info says which colour material each object gets and where its colour comes from; an
+// unused set of vertex colours is a warning on load, and the ray backends say they ignore them.
+TEST_F(Cli, ColourMaterialInInfoAndWarnings) {
+  const std::string box = (kSourceDir / "scenes" / "models" / "color_box.gltf").string();
+  const std::string sphere = (kSourceDir / "scenes" / "models" / "color_sphere.obj").string();
+  Result r = glint("info " + scene("cm.json", R"({"objects": [{"shape": {"type": "mesh", "path": ")" + box + R"("}},
+      {"shape": {"type": "plane"}, "color_material": {"mode": "specular", "face": "back"}, "color": [0.5, 0.25, 1]}]})"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("colour material: ambient_and_diffuse; colour: the mesh's vertex colours"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("colour material: specular (back); colour: constant [0.5, 0.25, 1, 1]"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err, "");
+  r = glint("info " + scene("unused.json", R"({"objects": [{"name": "ball", "shape": {"type": "mesh", "path": ")" + sphere + R"("}}]})"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("object \"ball\": its mesh has vertex colours, which are not drawn without colour material"), std::string::npos)
+      << r.err;
+  r = glint("render " + scene("trace.json", R"({"objects": [{"name": "box", "shape": {"type": "mesh", "path": ")" + box +
+                                              R"("}}]})") + " --backend trace --width 16 --height 16 -o t.png");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("the trace backend ignores colour material"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, EveryExampleSceneRenders) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kSourceDir / "scenes")) {
