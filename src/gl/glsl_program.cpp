@@ -131,7 +131,7 @@ std::string materialSelector(const char* array, int materials, bool colorMateria
     for (int i = 0; i < materials; ++i) {
       const std::string k = std::to_string(i);
       const std::string body = "{ m = " + std::string(array) + "[" + k + "]; applyColor(m, " + unit + "[" + k + "], c); }";
-      s += i + 1 < materials ? "  if (k < " + k + ".5) " + body + "\n  else " : "  " + body + "\n";
+      s += std::string(i == 0 ? "  " : "  else ") + (i + 1 < materials ? "if (k < " + k + ".5) " : "") + body + "\n";
     }
     s += "  return shade(m, pEye, nEye);\n}\n";
     return s;
