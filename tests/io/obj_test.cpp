@@ -830,8 +830,11 @@ TEST(ObjParse, VertexColours) {
   // Averaged normals weld by position but keep a vertex per colour.
   Mesh smooth = load("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 1 1 0 0 0 1\nf 1 2 3\nf 2 4 3\n", ObjNormals::Averaged);
   ASSERT_TRUE(smooth.hasColors());
-  for (std::size_t i = 0; i < smooth.positions.size(); ++i)
-    if (smooth.positions[i] == glm::vec3(1, 0, 0)) EXPECT_EQ(smooth.colors[i], glm::vec4(0, 1, 0, 1));
+  for (std::size_t i = 0; i < smooth.positions.size(); ++i) {
+    if (smooth.positions[i] == glm::vec3(1, 0, 0)) {
+      EXPECT_EQ(smooth.colors[i], glm::vec4(0, 1, 0, 1));
+    }
+  }
 }
 
 TEST(ObjParse, VertexColourErrors) {
