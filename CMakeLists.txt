@@ -57,12 +57,15 @@ add_library(glint_lib STATIC
   src/core/parallel.cpp
   src/scene/bounds.cpp
   src/scene/camera.cpp
+  src/scene/draw_order.cpp
   src/scene/shapes.cpp
   src/scene/teapot.cpp
   src/shading/frame.cpp
   src/shading/lighting_model.cpp
   src/shading/world_lights.cpp
   src/shading/lighting_batch.cpp
+  src/shading/texture.cpp
+  src/shading/ggx.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
   src/io/input_file.cpp
@@ -78,6 +81,7 @@ add_library(glint_lib STATIC
   src/io/gltf_meshes.cpp
   src/io/gltf_nodes.cpp
   src/io/png.cpp
+  src/io/texture_image.cpp
   src/io/atomic_file.cpp
   src/io/exr.cpp
   src/io/strip.cpp
@@ -94,10 +98,11 @@ target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
 set_source_files_properties(src/shading/lighting_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_target_properties(glint_lib PROPERTIES OUTPUT_NAME glint)
 
-# What each key and drag of glint view does to a scene: pure, unit-tested in glint_tests.
-add_library(glint_view_state STATIC src/view/view_state.cpp)
+# What each key and drag of glint view does to a scene, and the tutor panel's model (edits, undo,
+# the scene file patched, the GL calls as text): pure, unit-tested in glint_tests.
+add_library(glint_view_state STATIC src/view/view_state.cpp src/view/tutor.cpp)
 target_include_directories(glint_view_state PUBLIC include PRIVATE src)
-target_link_libraries(glint_view_state PUBLIC glint_lib)
+target_link_libraries(glint_view_state PUBLIC glint_lib nlohmann_json::nlohmann_json)
 
 option(GLINT_GL "Build the OpenGL backend, glint shaders, glint view and their tests (EGL, OpenGL, GLFW)" ON)
 if(GLINT_GL)
@@ -121,10 +126,19 @@ if(GLINT_GL)
 
   # glint view: the interactive viewer, a GLFW window drawing through the gl backend's programs.
   find_package(glfw3 3.3 REQUIRED)
-  add_library(glint_view STATIC src/view/viewer.cpp)
+  # Its side panel (the lighting tutor): Dear ImGui with its GLFW and OpenGL 3 backends, as
+  # Debian's libimgui-dev builds them into one static library.
+  find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui)
+  find_library(IMGUI_LIBRARY imgui)
+  find_library(IMGUI_STB_LIBRARY stb)  # Debian's imgui uses libstb's rect packer and TrueType reader
+  if(NOT IMGUI_INCLUDE_DIR OR NOT IMGUI_LIBRARY OR NOT IMGUI_STB_LIBRARY OR NOT EXISTS ${IMGUI_INCLUDE_DIR}/backends/imgui_impl_glfw.h)
+    message(FATAL_ERROR "glint view needs Dear ImGui with its GLFW and OpenGL 3 backends (Debian: libimgui-dev), "
+                        "or configure with -DGLINT_GL=OFF")
+  endif()
+  add_library(glint_view STATIC src/view/viewer.cpp src/view/tutor_panel.cpp)
   target_include_directories(glint_view PUBLIC include PRIVATE src)
-  target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb)
-  target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw)
+  target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
+  target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw ${IMGUI_LIBRARY} ${IMGUI_STB_LIBRARY} ${CMAKE_DL_LIBS})
 endif()
 
 # The Embree scene (src/accel/), shared by the ray tracers and radiosity.

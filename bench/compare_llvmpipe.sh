@@ -13,7 +13,7 @@ echo "threads=$threads frames=$frames size=1024x1024"
 # the *_tuned columns raise glibc's trim and mmap thresholds for the llvmpipe process only.
 tuned=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456
 printf '%-10s %-8s %9s %12s %14s %13s %10s %10s\n' scene shading glint_ms llvmpipe_ms llvmpipe+read llvmpipe_tuned ratio ratio_tuned
-for scene in torus spheres; do
+for scene in torus spheres textured_teapot; do
   for shading in gouraud flat phong; do
     g=$("$build/glint" bench "bench/scenes/$scene.json" --threads "$threads" --frames "$frames" --shading "$shading" | median)
     if [ "$shading" = phong ]; then

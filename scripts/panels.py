@@ -16,6 +16,8 @@ The pictures in docs/images made with it:
       fog '{"mode": "linear", "start": 4, "end": 22, "color": [0.55, 0.6, 0.68]}' \\
       '{"mode": "exp", "density": 0.09, "color": [0.55, 0.6, 0.68]}' \\
       '{"mode": "exp2", "density": 0.075, "color": [0.55, 0.6, 0.68]}'
+  scripts/panels.py build/glint scenes/texture-filters.json docs/images/texture-filters.png \\
+      materials.floor.texture.filter '"nearest"' '"linear"' '"linear_mipmap_linear"'
 """
 import json, os, struct, subprocess, sys, tempfile, zlib
 

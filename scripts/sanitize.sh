@@ -6,10 +6,15 @@
 # suppressed by name; address and undefined-behaviour checks stay on for them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGLINT_BUILD_BENCH=OFF \
-  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+# -O2 -g1: optimised as the release build, with line tables only (reports name file and line;
+# full debug info would double the build's time on CI's two cores).
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DGLINT_BUILD_BENCH=OFF \
+  -DCMAKE_CXX_FLAGS="-O2 -g1 -DNDEBUG -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
 cmake --build build-asan -j2
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build-asan --output-on-failure -j2 -LE 'mesa|gl|view'
+# Two tests are left out: they check what a terminal shows while a long bench or render runs
+# (seconds of rendering under a pseudo-terminal), paths the other CLI tests run under the sanitizers.
+skip='Cli.BenchShowsItsTasksOnATerminalAndNothingWithQuiet|Cli.RenderOnATerminalNamesItsTasksAndKeepsWarningsOnTheirOwnLines'
+ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build-asan --output-on-failure -j2 -LE 'mesa|gl|view' -E "$skip"
 ASAN_OPTIONS=detect_leaks=0 ctest --test-dir build-asan --output-on-failure -j2 -L 'mesa|gl|view'

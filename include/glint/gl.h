@@ -68,6 +68,7 @@ std::vector<std::filesystem::path> writeShaderFiles(const std::vector<ShaderFile
 // GLSL ES 3.00 programs of `glint shaders --glsl 300es`, the uniform values of its uniforms.json
 // and the meshes (base64-inlined), with orbit controls; at load it shows the scene's camera and
 // image size (see docs/glsl.md). Throws glint::Error (Scene) for a mesh the gl backend refuses.
+// Textures are embedded with all their levels and drawn as the gl backend draws them.
 std::string exportWebPage(const Scene& scene);
 // Writes exportWebPage(scene) atomically to dir/index.html (dir created if missing); returns the
 // path. Throws glint::Error (ErrorKind::Io) on failure.

@@ -40,7 +40,8 @@ struct ModelOptions {
   std::vector<std::string>* warnings = nullptr;
 };
 
-// Loads a Wavefront OBJ with its MTL materials (tinyobjloader): v, vn, vt, f, mtllib, usemtl;
+// Loads a Wavefront OBJ with its MTL materials (tinyobjloader): v, vn, vt (Mesh::texcoords), f,
+// mtllib, usemtl, map_Kd (Material::texture, its image loaded once per model);
 // polygons fan-triangulated in file order. With usemtl the mesh carries its materials per vertex
 // (Mesh::materials, vertexMaterial). Zero-area triangles are dropped and counted. Throws
 // glint::Error naming the file and line (docs/scene-format.md#mesh).
@@ -70,6 +71,9 @@ struct ImportedModel {
   std::vector<ImportedCamera> cameras;
   std::vector<std::string> materialNames; // every material in the file
   std::vector<std::string> meshNames;     // every glTF mesh used by the scene
+  // The file's extensionsUsed (and extensionsRequired), each once: those glint honours and those
+  // it ignores (a warning each when loading).
+  std::vector<std::string> extensionsHonoured, extensionsIgnored;
 };
 // Throws glint::Error naming the file (and a JSON path into it where there is one).
 ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& options = {});
@@ -80,6 +84,7 @@ struct ImportReport {
     std::string path;                     // as opened
     std::string entry;                    // the scene entry that loaded it, e.g. /objects/2/shape/path
     std::vector<std::string> materials, meshes, lights, cameras;
+    std::vector<std::string> extensionsHonoured, extensionsIgnored;  // glTF
   };
   std::vector<File> files;
   std::string camera;                     // where the scene's camera came from when a model gave it

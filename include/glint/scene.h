@@ -39,6 +39,56 @@ enum class ExrPixels { Half, Float };
 enum class Projection { Perspective, Orthographic };
 enum class LightFrame { Eye, World };
 
+// OpenGL's fixed-function texture stage (OpenGL 2.1 §3.8), one 2D texture per material.
+// glTexEnv's GL_TEXTURE_ENV_MODE: how the texel colour Ct (alpha At) combines with the fragment's
+// lit primary colour Cf (alpha Af), before the secondary (specular) colour is added (§3.9):
+//   modulate: Cf * Ct, Af * At;  replace: Ct, At;  decal: Cf * (1 - At) + Ct * At, Af.
+enum class TextureEnv { Modulate, Replace, Decal };
+// GL_TEXTURE_MIN_FILTER (all six) and GL_TEXTURE_MAG_FILTER (Nearest or Linear).
+enum class TextureFilter {
+  Nearest, Linear, NearestMipmapNearest, LinearMipmapNearest, NearestMipmapLinear, LinearMipmapLinear
+};
+// GL_TEXTURE_WRAP_S / _T: GL_REPEAT, GL_CLAMP_TO_EDGE, GL_MIRRORED_REPEAT.
+enum class TextureWrap { Repeat, ClampToEdge, MirroredRepeat };
+
+// material.alpha_mode: what a fragment's alpha does (OpenGL 2.1 §4.1.4, §4.1.8). The fragment's
+// alpha is the lit primary colour's (the diffuse alpha), combined with the texel's by the texture
+// environment; fog keeps it (docs/scene-format.md#alpha).
+//   opaque: GL's default state (no alpha test, no blending); the alpha is written as computed.
+//   mask:   glAlphaFunc(GL_GEQUAL, alphaCutoff): a fragment with alpha < cutoff is discarded
+//           (neither colour nor depth written).
+//   blend:  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA) on colour and alpha, depth test on,
+//           glDepthMask(GL_FALSE); drawn after every other object, back to front (drawOrder).
+enum class AlphaMode : std::uint8_t { Opaque, Mask, Blend };
+
+// An RGBA8 image as GL stores a texture: levels[0] is the image, row 0 at t = 0 (the bottom of the
+// picture as it is viewed; loaders flip), then its mipmaps down to 1x1, each level
+// max(1, floor(size / 2)) of the one before (textureMipmaps in texture.h builds them).
+struct TextureLevel {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // width * height * 4, row-major from t = 0
+};
+struct TextureImage {
+  std::string name;  // the file (or "FILE#images/N") it came from, for messages and `glint info`
+  std::vector<TextureLevel> levels;
+  int width() const { return levels.empty() ? 0 : levels[0].width; }
+  int height() const { return levels.empty() ? 0 : levels[0].height; }
+};
+
+// material.texture: an image and the GL state it is sampled with. glint's defaults are what GL
+// applications set (trilinear minification, repeat), not GL's initial NEAREST_MIPMAP_LINEAR.
+struct Texture {
+  std::shared_ptr<const TextureImage> image;
+  TextureEnv env = TextureEnv::Modulate;
+  TextureFilter minFilter = TextureFilter::LinearMipmapLinear;
+  TextureFilter magFilter = TextureFilter::Linear;  // Nearest or Linear
+  TextureWrap wrapS = TextureWrap::Repeat, wrapT = TextureWrap::Repeat;
+  // The texture matrix (glMatrixMode(GL_TEXTURE)), affine: each vertex's (s, t, 0, 1) is
+  // multiplied by it before interpolation, e.g. a scale that repeats a texture over a floor.
+  glm::mat4 matrix{1.0f};
+  bool operator==(const Texture&) const = default;
+};
+
 // A texture a material refers to (used by the physically based backends of later issues): the
 // image's file, or "FILE#images/N" for an image embedded in a model file; empty: none.
 struct TextureRef {
@@ -76,6 +126,11 @@ struct Material {
   float ior = 1.0f;              // index of refraction (>= 1; 1: no bending)
 
   std::optional<PbrMaterial> pbr;
+  // glEnable(GL_TEXTURE_2D) with this texture bound, for the backends that draw triangles
+  // (raster, gl); a mesh without texture coordinates samples at (0, 0), GL's current texcoord.
+  std::optional<Texture> texture;
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;  // [0, 1], AlphaMode::Mask
 
   bool emits() const { return emission.r > 0.0f || emission.g > 0.0f || emission.b > 0.0f; }
 };
@@ -182,6 +237,10 @@ struct Mesh {
   // colour of colour material (ColorMaterial) for a lit one. Loaders fill them from OBJ `v x y z r
   // g b` and glTF COLOR_0. Empty: the object's constant colour.
   std::vector<glm::vec4> colors;
+  // Per-vertex texture coordinates (s, t), one per position, or none: t = 0 is the bottom row of
+  // an image (OBJ vt as it is; glTF's TEXCOORD_0 as (u, 1 - v) after KHR_texture_transform). The
+  // procedural shapes generate theirs (docs/scene-format.md#texture-coordinates).
+  std::vector<glm::vec2> texcoords;
   // What the file's colours mean, when the format says (glTF: COLOR_0 multiplies the base colour,
   // read as ambient_and_diffuse): the colour material of objects that set none.
   std::optional<ColorMaterial> colorMaterial;
@@ -189,6 +248,7 @@ struct Mesh {
   std::size_t triangleCount() const { return indices.size() / 3; }
   bool hasMaterials() const { return !materials.empty() && vertexMaterial.size() == positions.size(); }
   bool hasColors() const { return !colors.empty() && colors.size() == positions.size(); }
+  bool hasTexcoords() const { return !texcoords.empty() && texcoords.size() == positions.size(); }
 };
 
 struct Object {
@@ -210,6 +270,9 @@ struct Object {
   std::optional<ColorMaterial> colorMaterial;
   glm::vec4 color{1.0f};
   glm::mat4 worldFromObject{1.0f};
+  // The index of the scene file's /objects entry this object came from (a glTF model gives
+  // several objects one entry); -1 for objects made otherwise.
+  int fileObject = -1;
   const Material& back() const { return backMaterial ? *backMaterial : material; }
 };
 
@@ -291,6 +354,9 @@ struct RenderSettings {
   // render.polygon_mode: fill, or the edges of each polygon as width-1 lines (§3.4.1), or its
   // vertices as size-1 points (§3.3); culling first, facing per polygon (§3.5.1).
   PolygonModes polygonMode;
+  // render.sort_transparent: each blend object's triangles drawn back to front by the eye-space
+  // depth of their centroids (stable), instead of in file order (drawOrder).
+  bool sortTransparent = false;
   RasterSettings raster;
   GlSettings gl;
   TraceSettings trace;
@@ -353,6 +419,33 @@ constexpr float kFitMargin = 0.95f;
 Camera fitCamera(const Camera& camera, const BoundingSphere& sphere, int width, int height);
 void fitSceneCamera(Scene& scene);  // scene.camera = fitCamera(..., scene.image's size), fit set
 
+// The order in which the backends that draw triangles (raster, gl, the Mesa harness) submit a
+// scene, as GL applications draw transparency (docs/scene-format.md#alpha): every object's
+// non-blend triangles first, in scene order; then the blend triangles of each object with any,
+// objects sorted back to front by the eye-space depth of their world-bounds centre (farthest
+// first, ties in scene order), each object's in file order, or with render.sort_transparent by
+// the eye-space depth of their centroids, farthest first (stable). An object whose mesh materials
+// mix modes is split: its non-blend triangles in the first pass, its blend triangles in the
+// second with the whole object's sort key. A triangle's mode is its provoking (last) vertex's
+// material's (the front material: GL has one alpha state for both faces).
+struct DrawPart {
+  std::size_t object = 0;
+  bool blend = false;
+  bool allTriangles = true;              // the object's mesh as it is, in file order
+  std::vector<std::uint32_t> triangles;  // else these triangles of its mesh, in drawing order
+};
+// A part's index buffer (3 per triangle) in drawing order.
+std::vector<std::uint32_t> partIndices(const Mesh& mesh, const DrawPart& part);
+std::vector<DrawPart> drawOrder(const Scene& scene, const glm::mat4& eyeFromWorld);
+// The scene as drawOrder submits it: objects in that order, a part drawn with its own triangles
+// given a mesh that shares the vertices but holds those indices. `source` (optional) receives,
+// per triangle of the result, its index in the input scene's triangle numbering.
+Scene sceneInDrawOrder(const Scene& scene, const glm::mat4& eyeFromWorld, std::vector<std::uint32_t>* source = nullptr);
+// The alpha mode of an object's triangle t (its provoking vertex's material).
+AlphaMode triangleAlphaMode(const Object& object, std::size_t t);
+// Whether any material of the scene's objects is not opaque.
+bool sceneHasAlpha(const Scene& scene);
+
 // The one spelling of each setting's names, for the scene format, the CLI and the viewer.
 template <class E>
 struct NamedValue {
@@ -381,6 +474,20 @@ inline constexpr NamedValue<ColorMaterialMode> kColorMaterialNames[] = {
     {"specular", ColorMaterialMode::Specular}, {"emission", ColorMaterialMode::Emission}};
 inline constexpr NamedValue<Face> kFaceNames[] = {
     {"front", Face::Front}, {"back", Face::Back}, {"front_and_back", Face::FrontAndBack}};
+inline constexpr NamedValue<TextureEnv> kTextureEnvNames[] = {
+    {"modulate", TextureEnv::Modulate}, {"replace", TextureEnv::Replace}, {"decal", TextureEnv::Decal}};
+inline constexpr NamedValue<TextureFilter> kTextureFilterNames[] = {
+    {"nearest", TextureFilter::Nearest},
+    {"linear", TextureFilter::Linear},
+    {"nearest_mipmap_nearest", TextureFilter::NearestMipmapNearest},
+    {"linear_mipmap_nearest", TextureFilter::LinearMipmapNearest},
+    {"nearest_mipmap_linear", TextureFilter::NearestMipmapLinear},
+    {"linear_mipmap_linear", TextureFilter::LinearMipmapLinear}};
+inline constexpr NamedValue<TextureWrap> kTextureWrapNames[] = {
+    {"repeat", TextureWrap::Repeat}, {"clamp_to_edge", TextureWrap::ClampToEdge},
+    {"mirrored_repeat", TextureWrap::MirroredRepeat}};
+inline constexpr NamedValue<AlphaMode> kAlphaModeNames[] = {
+    {"opaque", AlphaMode::Opaque}, {"mask", AlphaMode::Mask}, {"blend", AlphaMode::Blend}};
 inline constexpr NamedValue<FogMode> kFogModeNames[] = {
     {"linear", FogMode::Linear}, {"exp", FogMode::Exp}, {"exp2", FogMode::Exp2}};
 const char* nameOf(Shading shading);
@@ -392,6 +499,10 @@ const char* nameOf(RadiositySolver solver);
 const char* nameOf(NormalizeMode mode);
 const char* nameOf(ColorMaterialMode mode);
 const char* nameOf(Face face);
+const char* nameOf(TextureEnv env);
+const char* nameOf(TextureFilter filter);
+const char* nameOf(TextureWrap wrap);
+const char* nameOf(AlphaMode mode);
 template <class E, std::size_t N>
 std::optional<E> valueNamed(const NamedValue<E> (&names)[N], std::string_view name) {
   for (const NamedValue<E>& n : names)

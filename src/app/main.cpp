@@ -5,6 +5,7 @@
 #include <glint/gl.h>
 #endif
 #include <glint/io.h>
+#include <glint/texture.h>
 #include <glint/radiosity.h>
 #include <glint/renderer.h>
 
@@ -255,6 +256,33 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
   }
   std::printf("bounds: %s\n", boundsText(sceneBounds(scene)).c_str());
   std::printf("triangles: %zu\n", scene.triangleCount());
+  // Textures: each image once, in the order objects first use it, with the GL state it is used with.
+  std::vector<const TextureImage*> images;
+  std::vector<std::string> uses;
+  for (const auto& obj : scene.objects) {
+    std::vector<const Material*> mats{&obj.material};
+    if (obj.useMeshMaterials && obj.mesh)
+      for (const Material& m : obj.mesh->materials) mats.push_back(&m);
+    for (const Material* m : mats) {
+      if (!m->texture) continue;
+      const Texture& t = *m->texture;
+      auto it = std::find(images.begin(), images.end(), t.image.get());
+      if (it == images.end()) {
+        images.push_back(t.image.get());
+        uses.emplace_back();
+        it = images.end() - 1;
+      }
+      std::string& u = uses[std::size_t(it - images.begin())];
+      const std::string use = obj.name + " (" + nameOf(t.env) + ", " + nameOf(t.minFilter) + "/" + nameOf(t.magFilter) + ", " +
+                              nameOf(t.wrapS) + (t.wrapS == t.wrapT ? "" : std::string("/") + nameOf(t.wrapT)) +
+                              (obj.mesh && obj.mesh->hasTexcoords() ? "" : ", no texture coordinates: sampled at (0, 0)") + ")";
+      if (u.find(use) == std::string::npos) u += (u.empty() ? "" : "; ") + use;
+    }
+  }
+  std::printf("textures: %zu\n", images.size());
+  for (std::size_t i = 0; i < images.size(); ++i)
+    std::printf("  %s: %dx%d, %zu mipmap levels; used by %s\n", images[i]->name.c_str(), images[i]->width(), images[i]->height(),
+                images[i]->levels.size(), uses[i].c_str());
   std::size_t enabled = std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; });
   std::printf("lights: %zu (%zu enabled)\n", scene.lights.size(), enabled);
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
@@ -277,6 +305,8 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
     list("materials", f.materials);
     list("lights", f.lights);
     list("cameras", f.cameras);
+    if (!f.extensionsHonoured.empty()) list("extensions honoured", f.extensionsHonoured);
+    if (!f.extensionsIgnored.empty()) list("extensions ignored", f.extensionsIgnored);
   }
   if (!imports.camera.empty()) std::printf("camera: %s\n", imports.camera.c_str());
   return 0;

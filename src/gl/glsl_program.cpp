@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace glint::gl {
 
@@ -74,6 +75,12 @@ std::string describe(const Scene& scene, const LightingShape& shape, Shading sha
   return s;
 }
 
+// The texture matrix (glMatrixMode(GL_TEXTURE), §2.11.2) on each vertex's (s, t, 0, 1); glint's
+// are affine, so q = 1 and no division is needed.
+const char* const kTextureMatrixDeclaration =
+    "uniform mat4 textureMatrix;     // the texture matrix (GL_TEXTURE), affine; per material run\n";
+const char* const kTexcoordStatement = "  vTexcoord = (textureMatrix * vec4(texcoord, 0.0, 1.0)).xy;  // §2.11.2\n";
+
 // One vertex attribute's declaration: a layout location, or in ES 1.00 the location to bind.
 std::string attribute(Dialect d, int loc, const char* type, const char* name, const char* comment) {
   if (d == Dialect::Essl100)
@@ -81,7 +88,7 @@ std::string attribute(Dialect d, int loc, const char* type, const char* name, co
   return "layout(location = " + std::to_string(loc) + ") in " + type + " " + name + ";  // " + comment + "\n";
 }
 
-std::string attributes(Dialect d, bool materialIndex, bool colorMaterial) {
+std::string attributes(Dialect d, bool materialIndex, bool colorMaterial, bool textured) {
   std::string s;
   auto attr = [&](int loc, const char* type, const char* name, const char* comment) { s += attribute(d, loc, type, name, comment); };
   attr(kPositionLocation, "vec3", "position", "object space");
@@ -89,10 +96,12 @@ std::string attributes(Dialect d, bool materialIndex, bool colorMaterial) {
   if (materialIndex) attr(kMaterialIndexLocation, "float", "materialIndex", "index into frontMaterial[]");
   if (colorMaterial)
     attr(kColorLocation, "vec4", "color", "the current colour of colour material (objects without vertex colours: a constant)");
+  if (textured) attr(kTexcoordLocation, "vec2", "texcoord", "(s, t) (meshes without texture coordinates: (0, 0))");
   s += "\nuniform mat4 clipFromObject;    // projection * modelview\n"
        "uniform mat4 eyeFromObject;     // modelview\n"
-       "uniform mat3 normalFromObject;  // inverse transpose of the modelview's upper 3x3 (§2.11.3)\n\n";
-  return s;
+       "uniform mat3 normalFromObject;  // inverse transpose of the modelview's upper 3x3 (§2.11.3)\n";
+  if (textured) s += kTextureMatrixDeclaration;
+  return s + "\n";
 }
 
 // The vertex stage's common part: rasterizer.cpp vertexStage().
@@ -111,14 +120,52 @@ std::string vertexPrologue(NormalizeMode normalize) {
              "  vec3 n = normalFromObject * normal;\n";
 }
 
-std::string fragmentOutput(Dialect d, bool srgb) {
-  // The colour buffer is RGBA8 and linear: the encoding is applied here, as the rasterizer does.
-  const std::string target = d == Dialect::Essl100 ? "gl_FragColor" : "fragColor";
-  return srgb ? "  " + target + " = vec4(linearToSrgb(color.rgb), color.a);\n" : "  " + target + " = color;\n";
+// Whether any object of the scene has a mask material: then every program tests alpha against
+// the uniform alphaCutoff, which the draw sets per material run (kNoAlphaTest for the others).
+bool sceneHasMask(const Scene& scene) {
+  for (const Object& o : scene.objects) {
+    if (o.material.alphaMode == AlphaMode::Mask) return true;
+    if (o.useMeshMaterials && o.mesh)
+      for (const Material& m : o.mesh->materials)
+        if (m.alphaMode == AlphaMode::Mask) return true;
+  }
+  return false;
 }
 
-std::string fragmentDeclaration(Dialect d) {
-  return d == Dialect::Essl100 ? "" : "layout(location = 0) out vec4 fragColor;\n";
+std::string fragmentOutput(Dialect d, bool srgb, bool alphaTest) {
+  // The colour buffer is RGBA8 and linear: the encoding is applied here, as the rasterizer does.
+  const std::string target = d == Dialect::Essl100 ? "gl_FragColor" : "fragColor";
+  const std::string test = alphaTest ? "  if (color.a < alphaCutoff) discard;  // GL_ALPHA_TEST, glAlphaFunc(GL_GEQUAL, cutoff) (§4.1.4)\n" : "";
+  return test + (srgb ? "  " + target + " = vec4(linearToSrgb(color.rgb), color.a);\n" : "  " + target + " = color;\n");
+}
+
+std::string fragmentDeclaration(Dialect d, bool alphaTest) {
+  return std::string(d == Dialect::Essl100 ? "" : "layout(location = 0) out vec4 fragColor;\n") +
+         (alphaTest ? "uniform float alphaCutoff;  // mask materials: alpha_cutoff; others: -1 (never discards)\n" : "");
+}
+
+// Texturing (§3.8) and the colour sum after it (§3.9), for a fragment stage with vTexcoord.
+std::string textureFunctions(Dialect d) {
+  const std::string sample = d == Dialect::Essl100 ? "texture2D" : "texture";
+  return "// Texturing (OpenGL 2.1 §3.8): the texel at the interpolated (s, t), filtered with the texture's\n"
+         "// parameters and levels, combined with the fragment's primary colour by the texture environment\n"
+         "// (Table 3.22, RGBA). textureEnv: 0 no texture, 1 GL_MODULATE, 2 GL_REPLACE, 3 GL_DECAL.\n"
+         "uniform sampler2D tex;  // texture unit 0\n"
+         "uniform float textureEnv;\n"
+         "vec4 applyTexture(vec4 cf, vec2 st) {\n"
+         "  vec4 ct = " + sample + "(tex, st);\n"
+         "  if (textureEnv < 0.5) return cf;\n"
+         "  if (textureEnv < 1.5) return cf * ct;  // modulate: Cf Ct, Af At\n"
+         "  if (textureEnv < 2.5) return ct;       // replace: Ct, At\n"
+         "  return vec4(cf.rgb * (1.0 - ct.a) + ct.rgb * ct.a, cf.a);  // decal: Cf (1 - At) + Ct At, Af\n"
+         "}\n";
+}
+std::string combineTexturedFunction() {
+  return "// The colour sum after texturing (§3.9): the textured primary plus the secondary colour's RGB, clamped.\n"
+         "vec4 combineTextured(LitColor c, vec2 st) {\n"
+         "  vec4 t = applyTexture(c.primary, st);\n"
+         "  return vec4(clamp(t.rgb + c.secondary.rgb, 0.0, 1.0), t.a);\n"
+         "}\n";
 }
 
 // GLSL ES 1.00 fragment shaders may index uniform arrays by constants only, and functions may not
@@ -159,10 +206,11 @@ MaterialUse materialUse(const char* array, const std::string& k, bool colorMater
 }
 
 ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials,
-                        bool colorMaterial) {
+                        bool colorMaterial, bool textured) {
   ProgramText p;
   p.shading = shading;
-  p.name = std::string(nameOf(shading)) + (colorMaterial ? "_color_material" : "");
+  p.name = std::string(nameOf(shading)) + (colorMaterial ? "_color_material" : "") + (textured ? "_textured" : "");
+  p.textured = textured;
   p.materials = materials;
   p.materialIndex = materials > 1;
   p.colorMaterial = colorMaterial;
@@ -176,12 +224,16 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide, cm);
   }
   const Words w = words(d);
-  const std::string head = describe(scene, shape, shading);
+  std::string head = describe(scene, shape, shading);
+  if (textured)
+    head += "// Textured (OpenGL 2.1 §3.8): the primary colour combined with the texel by textureEnv, then\n"
+            "// the secondary colour added (§3.9); each material run sets textureEnv and textureMatrix and binds\n"
+            "// its texture.\n";
   const std::string lighting = glsl::lightingDeclarations(shape, d, materials, twoSide, cm) + "\n" + glsl::shadeFunction(shape);
 
   std::string& vs = p.vertex;
   std::string& fs = p.fragment;
-  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex, cm);
+  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex, cm, textured);
   fs = glsl::versionHeader(d, true) + head + "\n";
 
   if (shading == Shading::Phong) {
@@ -191,15 +243,19 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
           (renormalize ? ", unit at the vertices\n" : ", as the normal matrix leaves it\n");
     if (p.materialIndex) vs += std::string(flatInt) + w.out + " float vMaterial;  // the provoking vertex's material\n";
     if (cm) vs += std::string(w.out) + " vec4 vColor;  // colour material: interpolated, applied per fragment\n";
+    if (textured) vs += std::string(w.out) + " vec2 vTexcoord;  // perspective-correct\n";
     vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize) + "  vPosEye = pEye;\n  vNormalEye = n;\n";
     if (p.materialIndex) vs += "  vMaterial = materialIndex;\n";
     if (cm) vs += "  vColor = color;\n";
+    if (textured) vs += kTexcoordStatement;
     vs += "}\n";
 
     fs += std::string(w.fragIn) + " vec3 vPosEye;\n" + w.fragIn + " vec3 vNormalEye;\n";
     if (p.materialIndex) fs += std::string(flatInt) + w.fragIn + " float vMaterial;\n";
     if (cm) fs += std::string(w.fragIn) + " vec4 vColor;\n";
-    fs += fragmentDeclaration(d) + "\n" + lighting + "\n" + glsl::combineFunction();
+    if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
+    fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + lighting + "\n" + glsl::combineFunction();
+    if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction();
     if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
     if (srgb) fs += "\n" + glsl::srgbFunction();
     std::string shadeFront = "shade(frontMaterial[0], vPosEye, ", shadeBack = "shade(backMaterial[0], vPosEye, ";
@@ -239,9 +295,10 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
             "  else lit = " + shadeBack + "-n" + tail + ";\n";
     else
       fs += "  LitColor lit = " + shadeFront + "n" + tail + ";\n";
-    fs += "  vec4 color = combine(lit);\n";
+    fs += textured ? "  vec4 color = combineTextured(lit, vTexcoord);  // textured, then the colour sum (§3.9)\n"
+                   : "  vec4 color = combine(lit);\n";
     if (scene.fog) fs += fogStatement("abs(vPosEye.z)");  // the fog coordinate |z_eye|
-    fs += fragmentOutput(d, srgb) + "}\n";
+    fs += fragmentOutput(d, srgb, sceneHasMask(scene)) + "}\n";
     return p;
   }
 
@@ -258,8 +315,11 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   for (const std::string& o : outs) vs += q + w.out + " vec4 " + o + ";\n";
   // The fog coordinate is interpolated (never flat: every fragment gets its own), §3.10.
   if (scene.fog) vs += std::string(w.out) + " float vFogCoord;  // |z_eye|\n";
+  // Texture coordinates are interpolated perspective-correctly, flat shading or not (§3.8).
+  if (textured) vs += std::string(w.out) + " vec2 vTexcoord;\n";
   vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize);
   if (scene.fog) vs += "  vFogCoord = abs(pEye.z);\n";
+  if (textured) vs += kTexcoordStatement;
   const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
   const MaterialUse fm = materialUse("frontMaterial", k, cm, "color", "frontM");
   vs += fm.prep + "  LitColor front = shade(" + fm.expr + ", pEye, n);\n  vFrontPrimary = front.primary;\n";
@@ -274,7 +334,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
 
   for (const std::string& o : outs) fs += q + w.fragIn + " vec4 " + o + ";\n";
   if (scene.fog) fs += std::string(w.fragIn) + " float vFogCoord;\n";
-  fs += fragmentDeclaration(d) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
+  if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
+  fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
+  if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction();
   if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
   fs += "\nvoid main() {\n";
@@ -287,10 +349,14 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
           "  else lit = LitColor(vBackPrimary, " + backSecondary + ");\n";
   else
     fs += "  LitColor lit = LitColor(vFrontPrimary, " + frontSecondary + ");\n";
-  fs += std::string("  vec4 color = combine(lit);") + (separate ? "  // separate specular: summed per fragment (§3.9)" : "") +
-        "\n";
+  if (textured)
+    fs += std::string("  vec4 color = combineTextured(lit, vTexcoord);  // textured") +
+          (separate ? ", then the separate specular colour added (§3.9)" : " (single colour: the whole lit colour is primary)") + "\n";
+  else
+    fs += std::string("  vec4 color = combine(lit);") + (separate ? "  // separate specular: summed per fragment (§3.9)" : "") +
+          "\n";
   if (scene.fog) fs += fogStatement("vFogCoord");
-  fs += fragmentOutput(d, srgb) + "}\n";
+  fs += fragmentOutput(d, srgb, sceneHasMask(scene)) + "}\n";
   return p;
 }
 
@@ -298,11 +364,12 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
 // on both sides, interpolated (Gouraud) or the provoking vertex's (flat) — the rasterizer's
 // `!st.lit` vertex stage. The colours are not clamped before `exposure` scales them, so that a
 // radiance over 1 can be exposed into range before the 8-bit colour buffer clamps it.
-ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading) {
+ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading, bool textured) {
   ProgramText p;
   p.shading = shading;
   p.lit = false;
-  p.name = std::string("unlit_") + nameOf(shading);
+  p.textured = textured;
+  p.name = std::string("unlit_") + nameOf(shading) + (textured ? "_textured" : "");
   const bool srgb = scene.image.encoding == Encoding::Srgb;
   const Words w = words(d);
   const std::string q = shading == Shading::Flat ? "flat " : "";
@@ -315,27 +382,36 @@ ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading) {
   std::string& fs = p.fragment;
   vs = glsl::versionHeader(d, false) + head + "\n" + attribute(d, kPositionLocation, "vec3", "position", "object space") +
        attribute(d, kColorLocation, "vec4", "color", "linear RGBA, unclamped (objects without vertex colours: a constant)") +
-       "\nuniform mat4 clipFromObject;  // projection * modelview\n" +
+       (textured ? attribute(d, kTexcoordLocation, "vec2", "texcoord", "(s, t) (meshes without texture coordinates: (0, 0))") : "") +
+       "\nuniform mat4 clipFromObject;  // projection * modelview\n" + (textured ? kTextureMatrixDeclaration : "") +
        (scene.fog ? "uniform mat4 eyeFromObject;   // modelview (for the fog coordinate)\n" : "") + "\n" + q + w.out +
        " vec4 vColor;\n" + (scene.fog ? std::string(w.out) + " float vFogCoord;  // |z_eye|\n" : std::string()) +
+       (textured ? std::string(w.out) + " vec2 vTexcoord;  // perspective-correct\n" : std::string()) +
        "\nvoid main() {\n"
        "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
        "  vColor = color;  // no lighting: the same colour on both sides\n" +
+       (textured ? kTexcoordStatement : "") +
        (scene.fog ? "  vFogCoord = abs((eyeFromObject * vec4(position, 1.0)).z);\n" : "") + "}\n";
   fs = glsl::versionHeader(d, true) + head + "\n" + q + w.fragIn + " vec4 vColor;\n" +
-       (scene.fog ? std::string(w.fragIn) + " float vFogCoord;\n" : std::string()) + fragmentDeclaration(d) +
+       (scene.fog ? std::string(w.fragIn) + " float vFogCoord;\n" : std::string()) +
+       (textured ? std::string(w.fragIn) + " vec2 vTexcoord;\n" : std::string()) + fragmentDeclaration(d, sceneHasMask(scene)) +
        "\nuniform vec4 exposure;  // (e, e, e, 1): image.exposure when every object is unlit, else (1, 1, 1, 1)\n";
+  if (textured) fs += "\n" + textureFunctions(d);
   if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
   fs += "\nvoid main() {\n";
+  // Textured: the colour as it is (unclamped, as the rasterizer keeps unlit colours) is the
+  // primary colour the texture environment combines with; fog and exposure follow.
+  const std::string base = textured ? "base" : "vColor";
+  if (textured) fs += "  vec4 base = applyTexture(vColor, vTexcoord);  // texturing, §3.8\n";
   if (scene.fog)
     fs += "  // Fog on the unclamped colour (the rasterizer's), then exposed and clamped.\n"
-          "  vec4 color = vec4(applyFog(fogFactor(vFogCoord), vColor.rgb), vColor.a);\n"
+          "  vec4 color = vec4(applyFog(fogFactor(vFogCoord), " + base + ".rgb), " + base + ".a);\n"
           "  color = clamp(color * exposure, 0.0, 1.0);\n";
   else
     fs += "  // Exposed first, then clamped as the 8-bit colour buffer (and glint's encoder) clamps.\n"
-          "  vec4 color = clamp(vColor * exposure, 0.0, 1.0);\n";
-  fs += fragmentOutput(d, srgb) + "}\n";
+          "  vec4 color = clamp(" + base + " * exposure, 0.0, 1.0);\n";
+  fs += fragmentOutput(d, srgb, sceneHasMask(scene)) + "}\n";
   return p;
 }
 
@@ -408,6 +484,29 @@ const char* dialectName(Dialect d) {
   return "";
 }
 
+float textureEnvValue(TextureEnv env) {
+  switch (env) {
+    case TextureEnv::Modulate: return 1.0f;
+    case TextureEnv::Replace: return 2.0f;
+    case TextureEnv::Decal: return 3.0f;
+  }
+  return kTextureEnvOff;
+}
+
+const Texture* materialTexture(const Object& object, std::size_t material) {
+  const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
+  const Material& m = mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+  return m.texture && m.texture->image && !m.texture->image->levels.empty() ? &*m.texture : nullptr;
+}
+
+bool objectTextured(const Object& object) {
+  const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
+  const std::size_t n = mesh ? object.mesh->materials.size() : 1;
+  for (std::size_t k = 0; k < n; ++k)
+    if (materialTexture(object, k)) return true;
+  return false;
+}
+
 SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   SceneShaders out;
   out.dialect = dialect;
@@ -419,36 +518,42 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   out.lights = glsl::lightUniforms(lighting, dialect);
 
   // Lit programs per shading and colour material: the largest material count among their objects.
-  using LitKey = std::pair<Shading, bool>;
+  // (shading, colour material, textured)
+  using LitKey = std::tuple<Shading, bool, bool>;
+  using UnlitKey = std::pair<Shading, bool>;
   std::map<LitKey, int> materialsPerShading;
-  std::map<Shading, bool> unlitShadings;       // the shadings of unlit objects (flat, Gouraud)
-  bool litFlat = false;
+  std::map<UnlitKey, bool> unlitShadings;  // the shadings of unlit objects (flat, Gouraud), textured or not
+  bool litFlat = false, unlitFlat = false;
+  auto textured = [](const ObjectFrame& o) { return objectTextured(*o.object); };
   for (const ObjectFrame& o : frame.objects) {
     if (!o.lit) {
-      unlitShadings[o.shading] = true;
+      unlitShadings[{o.shading, textured(o)}] = true;
+      unlitFlat = unlitFlat || o.shading == Shading::Flat;
       continue;
     }
-    int& m = materialsPerShading[{o.shading, o.colorMaterial}];
+    int& m = materialsPerShading[{o.shading, o.colorMaterial, textured(o)}];
     m = std::max(m, int(o.front.size()));
     litFlat = litFlat || o.shading == Shading::Flat;
   }
-  if (dialect == Dialect::Essl100 && (litFlat || unlitShadings.count(Shading::Flat)))
+  if (dialect == Dialect::Essl100 && (litFlat || unlitFlat))
     throw Error("", "", "GLSL ES 1.00 has no flat interpolation: flat shading needs --glsl 330 or 300es (or --shading gouraud|phong)");
 
   std::map<LitKey, std::size_t> programIndex;
-  std::map<Shading, std::size_t> unlitProgramIndex;
-  for (bool cm : {false, true})
-    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-      auto it = materialsPerShading.find({s, cm});
-      if (it == materialsPerShading.end()) continue;
-      programIndex[{s, cm}] = out.programs.size();
-      out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second, cm));
+  std::map<UnlitKey, std::size_t> unlitProgramIndex;
+  for (bool tex : {false, true})
+    for (bool cm : {false, true})
+      for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        auto it = materialsPerShading.find({s, cm, tex});
+        if (it == materialsPerShading.end()) continue;
+        programIndex[{s, cm, tex}] = out.programs.size();
+        out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second, cm, tex));
+      }
+  for (bool tex : {false, true})
+    for (Shading s : {Shading::Flat, Shading::Gouraud}) {
+      if (!unlitShadings.count({s, tex})) continue;
+      unlitProgramIndex[{s, tex}] = out.programs.size();
+      out.programs.push_back(makeUnlitProgram(scene, dialect, s, tex));
     }
-  for (Shading s : {Shading::Flat, Shading::Gouraud}) {
-    if (!unlitShadings.count(s)) continue;
-    unlitProgramIndex[s] = out.programs.size();
-    out.programs.push_back(makeUnlitProgram(scene, dialect, s));
-  }
   // Without a lit program nothing reads the lights: none are listed (no block to fill).
   if (materialsPerShading.empty() && !unlitShadings.empty()) out.lights.clear();
   const bool allUnlit = !frame.objects.empty() && unlitShadings.size() > 0 && materialsPerShading.empty();
@@ -458,7 +563,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   for (const ObjectFrame& o : frame.objects) {
     ObjectUniforms u;
     if (!o.lit) {
-      u.program = unlitProgramIndex.at(o.shading);
+      u.program = unlitProgramIndex.at({o.shading, textured(o)});
       u.meshColors = o.mesh && !o.mesh->colors.empty() && o.mesh->colors.size() == o.mesh->positions.size();
       u.color = o.object->material.diffuse;  // the rasterizer's colour for a mesh without (matching) colours
       u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
@@ -467,7 +572,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       out.objects.push_back(std::move(u));
       continue;
     }
-    u.program = programIndex.at({o.shading, o.colorMaterial});
+    u.program = programIndex.at({o.shading, o.colorMaterial, textured(o)});
     u.meshMaterials = o.meshMaterials;
     if (o.colorMaterial) {
       u.meshColors = o.colors != nullptr;
@@ -495,7 +600,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   return out;
 }
 
-std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
+std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const std::vector<DrawPart>* parts) {
   using json = nlohmann::ordered_json;
   json j;
   j["generator"] = "glint shaders";
@@ -522,6 +627,10 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
   if (!scene.render.polygonMode.fill())
     state["polygon_mode"] = {{"front", nameOf(scene.render.polygonMode.front)}, {"back", nameOf(scene.render.polygonMode.back)}};
   state["provoking_vertex"] = "GL_LAST_VERTEX_CONVENTION";
+  if (parts)
+    state["alpha"] = "objects are listed in drawing order (docs/scene-format.md#alpha); alpha.mode blend: GL_BLEND with "
+                     "glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA) and glDepthMask(GL_FALSE), else neither; uniform "
+                     "alphaCutoff per material run: alpha.cutoffs[material]";
   state["color_buffer"] = "GL_RGBA8 (linear; the shaders apply the scene's encoding)";
   j["state"] = state;
   json attributes;
@@ -533,6 +642,9 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
   if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return !p.lit || p.colorMaterial; }))
     attributes["color"] = {{"location", kColorLocation}, {"type", "vec4"},
                            {"when", "unlit and colour-material programs; objects without mesh_colors: the constant \"color\" (glVertexAttrib4fv)"}};
+  if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return p.textured; }))
+    attributes["texcoord"] = {{"location", kTexcoordLocation}, {"type", "vec2"},
+                              {"when", "textured programs; meshes without texture coordinates: (0, 0) (glVertexAttrib2f)"}};
   j["attributes"] = attributes;
 
   auto uniformList = [](const std::vector<UniformValue>& list) {
@@ -583,6 +695,53 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene) {
       if (!u.meshColors) e["color"] = {shortest(u.color.r), shortest(u.color.g), shortest(u.color.b), shortest(u.color.a)};
     }
     e["uniforms"] = uniformList(u.uniforms);
+    if (parts && i < parts->size()) {
+      const DrawPart& part = (*parts)[i];
+      e["source_object"] = part.object;
+      if (!part.allTriangles) e["triangle_order"] = part.triangles;
+      json alpha;
+      alpha["mode"] = part.blend ? "blend" : "opaque_or_mask";
+      json cutoffs = json::array();
+      const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+      for (std::size_t k = 0; k < (mesh ? o.mesh->materials.size() : 1); ++k) {
+        const Material& m = mesh ? o.mesh->materials[k] : o.material;
+        cutoffs.push_back(shortest(m.alphaMode == AlphaMode::Mask ? m.alphaCutoff : kNoAlphaTest));
+      }
+      alpha["cutoffs"] = cutoffs;
+      e["alpha"] = alpha;
+    }
+    // Textured programs: sampler tex on unit 0 and textureEnv, set per material run (the triangles
+    // whose last, provoking vertex has that material, or all of them): the texture each material binds.
+    if (shaders.programs[u.program].textured) {
+      json textures = json::array();
+      const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+      const std::size_t n = mesh ? o.mesh->materials.size() : 1;
+      for (std::size_t k = 0; k < n; ++k) {
+        const Texture* t = materialTexture(o, k);
+        json te;
+        te["material"] = k;
+        if (!t) {
+          te["textureEnv"] = kTextureEnvOff;
+          textures.push_back(te);
+          continue;
+        }
+        const TextureLevel& l0 = t->image->levels[0];
+        te["image"] = t->image->name;
+        te["size"] = {l0.width, l0.height};
+        te["levels"] = t->image->levels.size();
+        te["textureEnv"] = textureEnvValue(t->env);
+        te["env"] = nameOf(t->env);
+        te["min_filter"] = nameOf(t->minFilter);
+        te["mag_filter"] = nameOf(t->magFilter);
+        te["wrap_s"] = nameOf(t->wrapS);
+        te["wrap_t"] = nameOf(t->wrapT);
+        json matrix = json::array();  // textureMatrix, column-major
+        for (float f : matrixValue(t->matrix)) matrix.push_back(shortest(f));
+        te["textureMatrix"] = matrix;
+        textures.push_back(te);
+      }
+      e["textures"] = textures;
+    }
     objects.push_back(e);
   }
   j["objects"] = objects;

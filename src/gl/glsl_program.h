@@ -20,6 +20,14 @@ constexpr int kPositionLocation = 0;       // vec3, object space
 constexpr int kNormalLocation = 1;         // vec3, object space
 constexpr int kMaterialIndexLocation = 2;  // float, index into frontMaterial[] (mesh materials only)
 constexpr int kColorLocation = 3;          // vec4, linear RGBA, unclamped (unlit and colour-material programs)
+constexpr int kTexcoordLocation = 4;       // vec2, (s, t) (textured programs; meshes without texcoords: (0, 0))
+// The texture unit textured programs sample (uniform sampler2D tex).
+constexpr int kTextureUnit = 0;
+// uniform float textureEnv: what a textured program does with its texel, per material run.
+constexpr float kTextureEnvOff = 0.0f;  // no texture (GL_TEXTURE_2D disabled)
+float textureEnvValue(TextureEnv env);
+// uniform float alphaCutoff (scenes with a mask material): the value for a material without the alpha test.
+constexpr float kNoAlphaTest = -1.0f;  // modulate 1, replace 2, decal 3
 // Uniform block bindings (glUniformBlockBinding).
 constexpr int kLightsBinding = 0;
 constexpr int kMaterialsBinding = 1;
@@ -32,6 +40,7 @@ struct ProgramText {
   int materials = 1;            // size of frontMaterial[] (and backMaterial[])
   bool materialIndex = false;   // reads the materialIndex attribute (materials > 1)
   bool colorMaterial = false;   // lit with colour material: reads the color attribute
+  bool textured = false;        // reads the texcoord attribute, samples `tex` per `textureEnv` (§3.8, §3.9)
   std::string vertex, fragment;
   std::size_t lightsBlockSize = 0;     // std140 bytes of block Lights (0: no block)
   std::size_t materialsBlockSize = 0;  // std140 bytes of block Materials (0: no block)
@@ -65,10 +74,19 @@ struct SceneShaders {
 // interpolation qualifier.
 SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect);
 
+// The texture (or none) of an object's material `material`: Mesh::materials[material] when the
+// object is lit with its mesh's materials, else the object's material (texture state is not per face).
+const Texture* materialTexture(const Object& object, std::size_t material);
+// Whether any material the object is drawn with has a texture.
+bool objectTextured(const Object& object);
+
 const char* dialectName(Dialect dialect);  // "330", "300es", "100"
 
 // The uniform values as JSON (see docs/glsl.md): GL state, attributes, programs and their
 // blocks, the light uniforms and each object's matrices and materials.
-std::string uniformsJson(const SceneShaders& shaders, const Scene& scene);
+// `parts` (alpha scenes): `scene` is the file's scene in drawOrder and parts says where each of
+// its objects came from; every object then gets "source_object", "triangle_order" (when not all
+// of its mesh in file order) and "alpha" {"mode", "cutoffs" per material}.
+std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const std::vector<DrawPart>* parts = nullptr);
 
 }  // namespace glint::gl

@@ -45,6 +45,42 @@ void uploadUniformBuffer(GLuint& ubo, const std::vector<std::uint8_t>& data) {
   glBindBuffer(GL_UNIFORM_BUFFER, 0);
 }
 
+GLint glFilter(TextureFilter f) {
+  switch (f) {
+    case TextureFilter::Nearest: return GL_NEAREST;
+    case TextureFilter::Linear: return GL_LINEAR;
+    case TextureFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+    case TextureFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+    case TextureFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+    case TextureFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
+  }
+  return GL_LINEAR;
+}
+GLint glWrap(TextureWrap w) {
+  switch (w) {
+    case TextureWrap::Repeat: return GL_REPEAT;
+    case TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+    case TextureWrap::MirroredRepeat: return GL_MIRRORED_REPEAT;
+  }
+  return GL_REPEAT;
+}
+
+// The texture object's sampling state from a material's Texture (§3.8.4), set at each bind: one
+// image may be sampled differently by two materials.
+// glAlphaFunc's reference for a material of an object: its cutoff under mask, else one that
+// never discards.
+float cutoffOf(const Object& o, std::size_t material) {
+  const Material& m = o.useMeshMaterials && o.mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  return m.alphaMode == AlphaMode::Mask ? m.alphaCutoff : kNoAlphaTest;
+}
+
+void setTextureParameters(const Texture& t) {
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(t.minFilter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.magFilter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(t.wrapS));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(t.wrapT));
+}
+
 }  // namespace
 
 SceneDraw::SceneDraw(const Scene& scene) : scene_(scene) { build(); }
@@ -52,6 +88,7 @@ SceneDraw::SceneDraw(const Scene& scene) : scene_(scene) { build(); }
 SceneDraw::~SceneDraw() {
   for (auto& [text, prog] : programCache_) glDeleteProgram(prog);
   for (auto& [key, m] : meshes_) release(m);
+  for (auto& [key, t] : textures_) glDeleteTextures(1, &t.id);
   if (lightsUbo_) glDeleteBuffers(1, &lightsUbo_);
   if (materialsUbo_) glDeleteBuffers(1, &materialsUbo_);
 }
@@ -68,7 +105,9 @@ void SceneDraw::build() {
   if (std::size_t(enabled) > kMaxGlLights)
     fail("the gl backend draws at most " + std::to_string(kMaxGlLights) + " enabled lights (its shaders are specialised per light); this scene has " +
          std::to_string(enabled) + ": use --backend raster");
-  shaders_ = generateSceneShaders(scene_, Dialect::Glsl330);
+  // Alpha (docs/scene-format.md#alpha): drawn in drawOrder, blend parts last, back to front.
+  drawn_ = sceneHasAlpha(scene_) ? sceneInDrawOrder(scene_, scene_.camera.eyeFromWorld()) : scene_;
+  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330);
 
   GLint maxBlock = 0, alignment = 1;
   glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
@@ -115,9 +154,10 @@ void SceneDraw::build() {
   // once, kept while some object draws them.
   std::vector<std::uint8_t> materialData;
   std::map<MeshKey, MeshBuffers> meshes;
+  std::map<const TextureImage*, TextureObject> textures;
   draws_.clear();
-  for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
-    const Object& o = scene_.objects[i];
+  for (std::size_t i = 0; i < drawn_.objects.size(); ++i) {
+    const Object& o = drawn_.objects[i];
     const ObjectUniforms& u = shaders_.objects[i];
     const Mesh* mesh = o.mesh.get();
     if (!mesh || mesh->indices.size() < 3) continue;
@@ -141,22 +181,63 @@ void SceneDraw::build() {
     const MeshLayout layout = lit ? (u.meshMaterials ? (colors ? MeshLayout::LitMaterialsColors : MeshLayout::LitMaterials)
                                                      : (colors ? MeshLayout::LitColors : MeshLayout::Lit))
                                   : (u.meshColors ? MeshLayout::UnlitColors : MeshLayout::Unlit);
-    const MeshKey key{mesh, layout};
+    const bool textured = shaders_.programs[u.program].textured;
+    d.blend = triangleAlphaMode(o, 0) == AlphaMode::Blend;  // a part's triangles agree (drawOrder)
+    d.alphaCutoffLocation = glGetUniformLocation(programs_[u.program], "alphaCutoff");
+    const bool texcoords = textured && !mesh->texcoords.empty();
+    if (texcoords && mesh->texcoords.size() != mesh->positions.size())
+      fail("object '" + o.name + "': its mesh has " + std::to_string(mesh->texcoords.size()) + " texture coordinates for " +
+           std::to_string(mesh->positions.size()) + " positions");
+    const MeshKey key{mesh, layout, texcoords};
     auto found = meshes.find(key);
     if (found == meshes.end()) {
       if (auto old = meshes_.find(key); old != meshes_.end()) {
         found = meshes.emplace(key, std::move(old->second)).first;
         meshes_.erase(old);
       } else {
-        found = meshes.emplace(key, upload(o.mesh, layout)).first;
+        found = meshes.emplace(key, upload(o.mesh, layout, texcoords)).first;
       }
     }
     d.vao = found->second.vao;
     d.count = found->second.count;
+    // Runs of one texture and alpha cutoff: textured programs bind each run's texture, and with a
+    // mask material anywhere in the scene every program sets each run's alpha cutoff.
+    if (textured || d.alphaCutoffLocation >= 0) {
+      d.textureEnvLocation = glGetUniformLocation(programs_[u.program], "textureEnv");
+      d.textureMatrixLocation = glGetUniformLocation(programs_[u.program], "textureMatrix");
+      const GLint sampler = glGetUniformLocation(programs_[u.program], "tex");
+      if (sampler >= 0) {
+        glUseProgram(programs_[u.program]);
+        glUniform1i(sampler, kTextureUnit);
+        glUseProgram(0);
+      }
+      auto addRun = [&](long first, int count, std::size_t material) {
+        TextureRun r;
+        r.firstByte = first;
+        r.count = count;
+        r.texture = textured ? materialTexture(o, material) : nullptr;
+        if (r.texture) r.id = textureObject(r.texture->image, textures);
+        r.alphaCutoff = cutoffOf(o, material);
+        d.runs.push_back(r);
+      };
+      if (u.meshMaterials) {
+        for (int t = 0; t + 2 < d.count; t += 3) {
+          const std::size_t m = mesh->vertexMaterial[mesh->indices[std::size_t(t) + 2]];
+          if (d.runs.empty() || (textured ? materialTexture(o, m) : nullptr) != d.runs.back().texture ||
+              cutoffOf(o, m) != d.runs.back().alphaCutoff)
+            addRun(long(std::size_t(t) * sizeof(std::uint32_t)), 0, m);
+          d.runs.back().count += 3;
+        }
+      } else {
+        addRun(0, d.count, 0);
+      }
+    }
     draws_.push_back(std::move(d));
   }
   for (auto& [key, m] : meshes_) release(m);
   meshes_ = std::move(meshes);
+  for (auto& [key, t] : textures_) glDeleteTextures(1, &t.id);
+  textures_ = std::move(textures);
   uploadUniformBuffer(materialsUbo_, materialData);
 
   glm::vec4 bg = scene_.image.background;
@@ -170,7 +251,53 @@ void SceneDraw::build() {
   checkGlError("set-up");
 }
 
-SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shared, MeshLayout layout) {
+// A texture image with every level it carries (GL_TEXTURE_MAX_LEVEL = levels - 1), RGBA8 from
+// tightly packed bytes; never glGenerateMipmap, so that GL samples glint's own mipmaps.
+unsigned SceneDraw::textureObject(const std::shared_ptr<const TextureImage>& image,
+                                  std::map<const TextureImage*, TextureObject>& textures) {
+  if (auto it = textures.find(image.get()); it != textures.end()) return it->second.id;
+  if (auto old = textures_.find(image.get()); old != textures_.end()) {
+    const unsigned id = old->second.id;
+    textures.emplace(image.get(), std::move(old->second));
+    textures_.erase(old);
+    return id;
+  }
+  const TextureImage& img = *image;
+  GLint maxSize = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+  for (std::size_t k = 0; k < img.levels.size(); ++k) {
+    const TextureLevel& l = img.levels[k];
+    const int w = k == 0 ? l.width : std::max(1, img.levels[k - 1].width / 2);
+    const int h = k == 0 ? l.height : std::max(1, img.levels[k - 1].height / 2);
+    if (l.width <= 0 || l.height <= 0 || l.width != w || l.height != h || l.rgba.size() != std::size_t(w) * std::size_t(h) * 4)
+      fail("texture '" + img.name + "': level " + std::to_string(k) + " is " + std::to_string(l.width) + "x" +
+           std::to_string(l.height) + " with " + std::to_string(l.rgba.size()) + " bytes; expected " + std::to_string(w) +
+           "x" + std::to_string(h) + " RGBA8");
+    if (l.width > maxSize || l.height > maxSize)
+      fail("texture '" + img.name + "': " + std::to_string(l.width) + "x" + std::to_string(l.height) +
+           " is over this GL's GL_MAX_TEXTURE_SIZE " + std::to_string(maxSize));
+  }
+  TextureObject t;
+  t.image = image;
+  glGenTextures(1, &t.id);
+  glActiveTexture(GL_TEXTURE0 + kTextureUnit);
+  glBindTexture(GL_TEXTURE_2D, t.id);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  for (std::size_t k = 0; k < img.levels.size(); ++k) {
+    const TextureLevel& l = img.levels[k];
+    glTexImage2D(GL_TEXTURE_2D, GLint(k), GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, l.rgba.data());
+  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(img.levels.size()) - 1);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  checkGlError("texture upload");
+  const unsigned id = t.id;
+  textures.emplace(image.get(), std::move(t));
+  return id;
+}
+
+SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shared, MeshLayout layout, bool texcoords) {
   const Mesh& mesh = *shared;
   MeshBuffers m;
   m.mesh = shared;
@@ -195,6 +322,7 @@ SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shar
   }
   if (layout == MeshLayout::UnlitColors || layout == MeshLayout::LitColors || layout == MeshLayout::LitMaterialsColors)
     arrayBuffer(mesh.colors.data(), mesh.colors.size() * sizeof(glm::vec4), kColorLocation, 4);
+  if (texcoords) arrayBuffer(mesh.texcoords.data(), mesh.texcoords.size() * sizeof(glm::vec2), kTexcoordLocation, 2);
   GLuint ebo = 0;
   glGenBuffers(1, &ebo);
   m.buffers.push_back(ebo);
@@ -224,6 +352,8 @@ void SceneDraw::draw(bool wireframe) {
   glDepthMask(GL_TRUE);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);  // the blend pass's (§4.1.8)
+  glBlendEquation(GL_FUNC_ADD);
   glDisable(GL_DITHER);  // glint writes exact rounded values; dithering may perturb them
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_FRAMEBUFFER_SRGB);
@@ -231,6 +361,8 @@ void SceneDraw::draw(bool wireframe) {
   glFrontFace(GL_CCW);
   glProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // flat: the last vertex of each triangle (§2.14.7)
   glVertexAttrib1f(kMaterialIndexLocation, 0.0f);  // objects without mesh materials: material 0
+  glVertexAttrib2f(kTexcoordLocation, 0.0f, 0.0f);  // meshes without texture coordinates: GL's current (0, 0)
+  glActiveTexture(GL_TEXTURE0 + kTextureUnit);
 
   glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);
   glClearDepth(1.0);
@@ -281,7 +413,16 @@ void SceneDraw::setCull(Cull cull) {
 
 void SceneDraw::drawObjects() {
   std::size_t current = SIZE_MAX;
+  bool blending = false;
   for (const ObjectDraw& d : draws_) {
+    if (d.blend != blending) {  // the blend pass: blending on, depth tested but not written
+      blending = d.blend;
+      if (blending)
+        glEnable(GL_BLEND);
+      else
+        glDisable(GL_BLEND);
+      glDepthMask(blending ? GL_FALSE : GL_TRUE);
+    }
     if (d.program != current) {
       glUseProgram(programs_[d.program]);
       current = d.program;
@@ -302,8 +443,29 @@ void SceneDraw::drawObjects() {
     // The current value of a disabled attribute is context state, not the VAO's: set per object.
     if (d.constantColor) glVertexAttrib4fv(kColorLocation, &d.color[0]);
     glBindVertexArray(d.vao);
-    glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, nullptr);
+    if (d.runs.empty()) {
+      glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, nullptr);
+      continue;
+    }
+    for (const TextureRun& r : d.runs) {
+      if (d.alphaCutoffLocation >= 0) glUniform1f(d.alphaCutoffLocation, r.alphaCutoff);
+      if (r.texture) {
+        glBindTexture(GL_TEXTURE_2D, r.id);
+        setTextureParameters(*r.texture);
+      } else {
+        glBindTexture(GL_TEXTURE_2D, 0);
+      }
+      if (d.textureEnvLocation >= 0) glUniform1f(d.textureEnvLocation, r.texture ? textureEnvValue(r.texture->env) : kTextureEnvOff);
+      const glm::mat4 matrix = r.texture ? r.texture->matrix : glm::mat4(1.0f);  // glMatrixMode(GL_TEXTURE)
+      if (d.textureMatrixLocation >= 0) glUniformMatrix4fv(d.textureMatrixLocation, 1, GL_FALSE, &matrix[0][0]);
+      glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT, reinterpret_cast<const void*>(std::uintptr_t(r.firstByte)));
+    }
   }
+  if (blending) {
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
   glBindVertexArray(0);
   glUseProgram(0);
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -46,10 +47,22 @@ private:
     int location;
     const glsl::UniformValue* value;
   };
+  // Textured programs draw an object in runs of one material (the triangles whose last vertex
+  // has it: the provoking vertex, whose material Phong and the rasterizer use), each binding its material's texture.
+  struct TextureRun {
+    long firstByte = 0;  // offset into the index buffer
+    int count = 0;       // indices
+    const Texture* texture = nullptr;  // into scene_; null: textureEnv 0 (GL_TEXTURE_2D disabled)
+    unsigned id = 0;                   // its texture object
+    float alphaCutoff = kNoAlphaTest;  // the uniform alphaCutoff (programs of scenes with mask materials)
+  };
   struct ObjectDraw {
     std::size_t program = 0;
     unsigned vao = 0;
     int count = 0;
+    std::vector<TextureRun> runs;  // textured programs only
+    int textureEnvLocation = -1, textureMatrixLocation = -1, alphaCutoffLocation = -1;
+    bool blend = false;  // drawn in the blend pass (drawOrder's second)
     long materialsOffset = 0;
     std::vector<PlainUniform> uniforms;
     bool constantColor = false;  // unlit or colour material without mesh colours: the colour attribute's constant value
@@ -70,19 +83,27 @@ private:
     LitColors,           // position, normal, color (colour material)
     LitMaterialsColors,  // position, normal, materialIndex, color
   };
-  using MeshKey = std::pair<const Mesh*, MeshLayout>;
+  using MeshKey = std::tuple<const Mesh*, MeshLayout, bool>;  // bool: with texture coordinates
+  struct TextureObject {
+    unsigned id = 0;
+    std::shared_ptr<const TextureImage> image;  // keeps the key's address unique while cached
+  };
 
   void build();
   static void setCull(Cull cull);
   void drawObjects();  // one glDrawElements per object, under the current polygon mode and culling
-  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout);
+  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout, bool texcoords);
+  unsigned textureObject(const std::shared_ptr<const TextureImage>& image,
+                         std::map<const TextureImage*, TextureObject>& textures);
   static void release(MeshBuffers& m);
 
   Scene scene_;
+  Scene drawn_;  // scene_ in drawOrder (scene.h): what build() uploads and draw() draws
   SceneShaders shaders_;
   std::map<std::string, unsigned> programCache_;  // vertex + "\n//--\n" + fragment -> program
   std::vector<unsigned> programs_;                // per shaders_.programs
   std::map<MeshKey, MeshBuffers> meshes_;
+  std::map<const TextureImage*, TextureObject> textures_;  // each image uploaded once, all its levels
   std::vector<ObjectDraw> draws_;
   unsigned lightsUbo_ = 0, materialsUbo_ = 0;
   float clearColor_[4] = {0, 0, 0, 1};

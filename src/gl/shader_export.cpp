@@ -14,13 +14,17 @@ std::vector<ShaderFile> exportShaders(const Scene& scene, GlslVersion version) {
   const gl::Dialect dialect = version == GlslVersion::Glsl330   ? gl::Dialect::Glsl330
                               : version == GlslVersion::Essl300 ? gl::Dialect::Essl300
                                                                 : gl::Dialect::Essl100;
-  const gl::SceneShaders shaders = gl::generateSceneShaders(scene, dialect);
+  // Alpha: the objects in drawOrder (uniforms.json lists them so, with each one's source object,
+  // triangle order and blend state).
+  const std::vector<DrawPart> parts = sceneHasAlpha(scene) ? drawOrder(scene, scene.camera.eyeFromWorld()) : std::vector<DrawPart>{};
+  const Scene drawn = parts.empty() ? scene : sceneInDrawOrder(scene, scene.camera.eyeFromWorld());
+  const gl::SceneShaders shaders = gl::generateSceneShaders(drawn, dialect);
   std::vector<ShaderFile> files;
   for (const gl::ProgramText& p : shaders.programs) {
     files.push_back({p.name + ".vert", p.vertex});
     files.push_back({p.name + ".frag", p.fragment});
   }
-  files.push_back({"uniforms.json", gl::uniformsJson(shaders, scene)});
+  files.push_back({"uniforms.json", gl::uniformsJson(shaders, drawn, parts.empty() ? nullptr : &parts)});
   return files;
 }
 

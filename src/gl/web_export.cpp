@@ -75,8 +75,11 @@ std::string replaceOnce(std::string text, const std::string& key, const std::str
 
 }  // namespace
 
-std::string exportWebPage(const Scene& scene) {
+std::string exportWebPage(const Scene& input) {
   using json = nlohmann::ordered_json;
+  // Alpha: the objects in the first frame's drawOrder (the page does not sort again as it orbits).
+  const std::vector<DrawPart> parts = sceneHasAlpha(input) ? drawOrder(input, input.camera.eyeFromWorld()) : std::vector<DrawPart>{};
+  const Scene scene = parts.empty() ? input : sceneInDrawOrder(input, input.camera.eyeFromWorld());
   const gl::SceneShaders shaders = gl::generateSceneShaders(scene, gl::Dialect::Essl300);
   const View view = sceneView(scene);
 
@@ -89,13 +92,24 @@ std::string exportWebPage(const Scene& scene) {
   // Meshes once each (objects may share one), in the layouts their objects' programs read.
   std::vector<unsigned char> buffer;
   std::map<const Mesh*, std::size_t> meshIndex;
-  json meshes = json::array(), objectMesh = json::array();
+  std::map<const TextureImage*, std::size_t> textureIndex;
+  json meshes = json::array(), objectMesh = json::array(), textures = json::array(), objectRuns = json::array();
+  // Each texture image once, every level (RGBA8 bytes, row 0 at t = 0, as glTexImage2D takes them).
+  auto texture = [&](const TextureImage& image) {
+    auto found = textureIndex.find(&image);
+    if (found != textureIndex.end()) return found->second;
+    json levels = json::array();
+    for (const TextureLevel& l : image.levels) levels.push_back({{"width", l.width}, {"height", l.height}, {"offset", append(buffer, l.rgba)}});
+    textures.push_back({{"name", image.name}, {"levels", levels}});
+    return textureIndex.emplace(&image, textures.size() - 1).first->second;
+  };
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& o = scene.objects[i];
     const gl::ObjectUniforms& u = shaders.objects[i];
     const Mesh* mesh = o.mesh.get();
     if (!mesh || mesh->indices.size() < 3) {  // as the gl backend: nothing to draw
       objectMesh.push_back(-1);
+      objectRuns.push_back(json::array());
       continue;
     }
     const bool lit = shaders.programs[u.program].lit;
@@ -116,12 +130,32 @@ std::string exportWebPage(const Scene& scene) {
         m["materialIndex"] = -1;
       }
       m["colors"] = mesh->colors.size() == mesh->positions.size() ? append(buffer, mesh->colors) : -1;
+      m["texcoords"] = mesh->texcoords.size() == mesh->positions.size() ? append(buffer, mesh->texcoords) : -1;
       m["indices"] = append(buffer, mesh->indices);
       found = meshIndex.emplace(mesh, meshes.size()).first;
       meshes.push_back(m);
     }
     objectMesh.push_back(found->second);
+    // Textured programs: the runs of one material (by each triangle's provoking, last vertex, as
+    // gl::SceneDraw draws them), each with its material index and texture (-1: none).
+    json runs = json::array();
+    if (shaders.programs[u.program].textured) {
+      const std::size_t count = mesh->indices.size() / 3 * 3;
+      auto materialAt = [&](std::size_t t) -> std::size_t { return u.meshMaterials ? mesh->vertexMaterial[mesh->indices[t + 2]] : 0; };
+      for (std::size_t t = 0; t < count; t += 3) {
+        const std::size_t m = materialAt(t);
+        const Texture* tex = gl::materialTexture(o, m);
+        if (runs.empty() || gl::materialTexture(o, runs.back()["material"].get<std::size_t>()) != tex) {
+          const long ti = tex ? long(texture(*tex->image)) : -1;
+          runs.push_back({{"first", t}, {"count", 0}, {"material", m}, {"texture", ti}});
+        }
+        runs.back()["count"] = runs.back()["count"].get<std::size_t>() + 3;
+      }
+    }
+    objectRuns.push_back(runs);
   }
+  page["textures"] = textures;
+  page["objectRuns"] = objectRuns;
   page["meshes"] = meshes;
   page["objectMesh"] = objectMesh;
 
@@ -145,7 +179,7 @@ std::string exportWebPage(const Scene& scene) {
   // draws the framebuffer as it is, and says so.
   page["exposureNotApplied"] = scene.image.exposure != 1.0f && shaders.framebufferExposure != scene.image.exposure;
 
-  const std::string data = "{\"uniforms\": " + gl::uniformsJson(shaders, scene) + ", \"page\": " + page.dump() + "}";
+  const std::string data = "{\"uniforms\": " + gl::uniformsJson(shaders, scene, parts.empty() ? nullptr : &parts) + ", \"page\": " + page.dump() + "}";
   std::string html = gl::kWebPageTemplate;
   html = replaceOnce(html, "@TITLE@", "glint: " + std::to_string(view.width) + "x" + std::to_string(view.height));
   html = replaceOnce(html, "@DATA@", scriptSafe(data));
@@ -157,6 +191,13 @@ std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::pa
   // WebGL 2 has no glPolygonMode: the page draws every polygon filled.
   if (!scene.render.polygonMode.fill())
     printWarning("the web page ignores render.polygon_mode (WebGL has no glPolygonMode)");
+  // Its orbit camera would need the blend objects sorted again each frame: left for later.
+  bool blend = false;
+  for (const DrawPart& p : sceneHasAlpha(scene) ? drawOrder(scene, scene.camera.eyeFromWorld()) : std::vector<DrawPart>{})
+    blend = blend || p.blend;
+  if (blend)
+    printWarning("the web page keeps the first frame's back-to-front order of blend objects and triangles as it orbits "
+                 "(it does not sort them again)");
   const std::string html = exportWebPage(scene);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -100,13 +100,32 @@ pre { color: #f66; margin: 8px; }
       return b;
     }
     const r = {positions: array(m.positions, 3), normals: array(m.normals, 3), materialIndex: array(m.materialIndex, 1),
-               colors: array(m.colors, 4), count: m.count};
+               colors: array(m.colors, 4), texcoords: array(m.texcoords, 2), count: m.count};
     r.indices = gl.createBuffer();
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, r.indices);
     gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array(buffer, m.indices, m.count), gl.STATIC_DRAW);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, null);
     return r;
   });
+  // Textures: each image once with every level glint built (never generateMipmap), as the gl
+  // backend uploads them; the filters and wraps are set per draw from uniforms.json.
+  const textures = P.textures.map(function (t) {
+    const tex = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, tex);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    t.levels.forEach(function (l, k) {
+      gl.texImage2D(gl.TEXTURE_2D, k, gl.RGBA8, l.width, l.height, 0, gl.RGBA, gl.UNSIGNED_BYTE,
+                    new Uint8Array(buffer, l.offset, l.width * l.height * 4));
+    });
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_BASE_LEVEL, 0);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAX_LEVEL, t.levels.length - 1);
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    return tex;
+  });
+  const filters = {nearest: gl.NEAREST, linear: gl.LINEAR, nearest_mipmap_nearest: gl.NEAREST_MIPMAP_NEAREST,
+                   linear_mipmap_nearest: gl.LINEAR_MIPMAP_NEAREST, nearest_mipmap_linear: gl.NEAREST_MIPMAP_LINEAR,
+                   linear_mipmap_linear: gl.LINEAR_MIPMAP_LINEAR};
+  const wraps = {repeat: gl.REPEAT, clamp_to_edge: gl.CLAMP_TO_EDGE, mirrored_repeat: gl.MIRRORED_REPEAT};
   const draws = [];
   U.objects.forEach(function (o, i) {
     const meshIndex = P.objectMesh[i];
@@ -115,7 +134,7 @@ pre { color: #f66; margin: 8px; }
     const pi = U.programs.findIndex(function (p) { return p.name === o.program; });
     const prog = programs[pi];
     const lit = !o.program.startsWith("unlit");
-    const colored = !lit || o.program.endsWith("_color_material");  // reads the color attribute
+    const colored = !lit || o.program.includes("_color_material");  // reads the color attribute
     const vao = gl.createVertexArray();
     gl.bindVertexArray(vao);
     function attribute(b, location, components) {
@@ -127,15 +146,37 @@ pre { color: #f66; margin: 8px; }
     if (lit) attribute(m.normals, 1, 3);
     if (lit && o.mesh_materials) attribute(m.materialIndex, 2, 1);
     if (colored && o.mesh_colors) attribute(m.colors, 3, 4);
+    const textured = o.textures !== undefined;  // a _textured program: the texcoord attribute
+    if (textured && m.texcoords) attribute(m.texcoords, 4, 2);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, m.indices);
     gl.bindVertexArray(null);
     const size = prog.sizes.Materials || 0;
     const plain = o.uniforms.filter(function (u) { return !u.block; }).map(function (u) {
       return {name: u.name, type: u.type, value: new Float32Array(u.value), location: gl.getUniformLocation(prog.program, u.name)};
     });
-    draws.push({program: pi, vao: vao, count: m.count, uniforms: plain,
+    // Material runs of a textured object: its texture bound, textureEnv set (uniforms.json's
+    // "textures" entry for the run's material).
+    const runs = !textured ? null : P.objectRuns[i].map(function (r) {
+      const t = o.textures[r.material];
+      return {first: r.first, count: r.count, env: t.textureEnv, texture: r.texture >= 0 ? textures[r.texture] : null,
+              cutoff: o.alpha ? o.alpha.cutoffs[r.material] : -1,
+              matrix: new Float32Array(t.textureMatrix || [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]),
+              min: t.min_filter ? filters[t.min_filter] : 0, mag: t.mag_filter ? filters[t.mag_filter] : 0,
+              wrapS: t.wrap_s ? wraps[t.wrap_s] : 0, wrapT: t.wrap_t ? wraps[t.wrap_t] : 0};
+    });
+    if (textured) {
+      gl.useProgram(prog.program);
+      gl.uniform1i(gl.getUniformLocation(prog.program, "tex"), 0);
+      gl.useProgram(null);
+    }
+    draws.push({program: pi, vao: vao, count: m.count, uniforms: plain, runs: runs,
+                textureEnv: textured ? gl.getUniformLocation(prog.program, "textureEnv") : null,
+                textureMatrix: textured ? gl.getUniformLocation(prog.program, "textureMatrix") : null,
                 materialsUbo: size > 0 ? uniformBuffer(blockImage(size, o.uniforms, "Materials")) : null,
-                color: colored && !o.mesh_colors ? new Float32Array(o.color) : null});
+                color: colored && !o.mesh_colors ? new Float32Array(o.color) : null,
+                // Alpha (uniforms.json lists the objects in the first frame's drawing order).
+                blend: !!o.alpha && o.alpha.mode === "blend", cutoff: o.alpha ? o.alpha.cutoffs[0] : -1,
+                alphaCutoff: gl.getUniformLocation(prog.program, "alphaCutoff")});
   });
 
   // Matrices (column-major, in doubles until they are uploaded).
@@ -287,12 +328,19 @@ pre { color: #f66; margin: 8px; }
       gl.cullFace(U.state.cull_face === "GL_FRONT" ? gl.FRONT : gl.BACK);
     }
     gl.vertexAttrib1f(2, 0);  // objects without mesh materials: material 0
+    gl.vertexAttrib2f(4, 0, 0);  // meshes without texture coordinates: (0, 0)
+    gl.activeTexture(gl.TEXTURE0);
     gl.clearColor(clear[0], clear[1], clear[2], clear[3]);
     gl.clearDepth(1);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     if (lightsUbo) gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, lightsUbo);
+    gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
     draws.forEach(function (d) {
       gl.useProgram(programs[d.program].program);
+      if (d.blend) gl.enable(gl.BLEND);
+      else gl.disable(gl.BLEND);
+      gl.depthMask(!d.blend);
+      if (d.alphaCutoff !== null) gl.uniform1f(d.alphaCutoff, d.cutoff);
       d.uniforms.forEach(function (u, k) {
         if (u.location === null) return;
         const v = d.current[k];
@@ -303,8 +351,27 @@ pre { color: #f66; margin: 8px; }
       if (d.materialsUbo) gl.bindBufferBase(gl.UNIFORM_BUFFER, 1, d.materialsUbo);
       if (d.color) gl.vertexAttrib4fv(3, d.color);
       gl.bindVertexArray(d.vao);
-      gl.drawElements(gl.TRIANGLES, d.count, gl.UNSIGNED_INT, 0);
+      if (!d.runs) {
+        gl.drawElements(gl.TRIANGLES, d.count, gl.UNSIGNED_INT, 0);
+        return;
+      }
+      d.runs.forEach(function (r) {
+        gl.bindTexture(gl.TEXTURE_2D, r.texture);
+        if (r.texture) {
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, r.min);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, r.mag);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, r.wrapS);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, r.wrapT);
+        }
+        gl.uniform1f(d.textureEnv, r.env);
+        if (d.alphaCutoff !== null) gl.uniform1f(d.alphaCutoff, r.cutoff);
+        gl.uniformMatrix4fv(d.textureMatrix, false, r.matrix);
+        gl.drawElements(gl.TRIANGLES, r.count, gl.UNSIGNED_INT, r.first * 4);
+      });
     });
+    gl.disable(gl.BLEND);
+    gl.depthMask(true);
+    gl.bindTexture(gl.TEXTURE_2D, null);
     gl.bindVertexArray(null);
     const error = gl.getError();
     if (error !== gl.NO_ERROR) fail("WebGL error 0x" + error.toString(16));

@@ -1,5 +1,5 @@
 // glTF 2.0 (.gltf and .glb), read by tinygltf: the default scene's triangle meshes with their node
-// transforms, metallic-roughness materials (their textures named, not read) mapped onto glMaterial,
+// transforms, metallic-roughness materials (their textures named, the base colour's read) mapped onto glMaterial,
 // KHR_lights_punctual lights and cameras, as docs/scene-format.md#gltf describes.
 //
 // This file loads the document: tinygltf parses the JSON, decodes data URIs and reads the .bin
@@ -37,17 +37,9 @@ struct FsContext {
   bool confine = true;  // ModelOptions::confineUris
   std::filesystem::path realBase;  // baseDir with symbolic links resolved
   std::string refused;  // the first file refused for lying outside the model's directory
-  std::set<std::string> images;  // the image files the URIs name: glint names them, never reads them
+  std::set<std::string> images;  // the image files the URIs name: tinygltf leaves them to the reader
   std::uintmax_t bytesRead = 0;  // the .bin files together
 };
-
-// Whether `p` (normalized, links resolved) lies inside the directory `dir`.
-bool isInside(const std::filesystem::path& p, const std::filesystem::path& dir) {
-  auto d = dir.begin(), q = p.begin();
-  for (; d != dir.end(); ++d, ++q)
-    if (q == p.end() || *q != *d) return false;
-  return q != p.end();
-}
 
 // Only regular files reached by a URI relative to the model's directory (not tinygltf's fallback
 // to the current directory, nothing with a scheme: there is no network access), and unless the
@@ -60,7 +52,7 @@ bool fileExists(const std::string& path, void* user) {
   std::error_code ec;
   if (fs->confine) {
     const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
-    if (ec || !isInside(real, fs->realBase)) {
+    if (ec || !detail::isInsideDirectory(real, fs->realBase)) {
       if (fs->refused.empty()) fs->refused = path.substr(fs->baseDir.size());
       return false;
     }
@@ -99,8 +91,15 @@ bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsi
   return false;
 }
 
-// Images are not decoded: glint draws no textures yet.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+// Images are not decoded here: the reader decodes the base colour images it uses
+// (GltfReader::textureImage). A data URI's bytes exist only now, so they are kept as they are
+// (Image::as_is); an image in a buffer view is read from its buffer later.
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void*) {
+  if (image->bufferView < 0 && bytes && size > 0) {
+    image->image.assign(bytes, bytes + size);
+    image->as_is = true;
+  }
   return true;
 }
 
@@ -121,6 +120,7 @@ public:
   std::string error;
   std::size_t errorAt = 0;
   std::vector<std::string> imageUris;  // not data URIs
+  std::vector<std::string> required, used;  // extensionsRequired, extensionsUsed
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
@@ -129,12 +129,16 @@ public:
   bool number_float(number_float_t, const string_t&) override { return value(); }
   bool string(string_t& s) override {
     if (imageUri_ && s.rfind("data:", 0) != 0) imageUris.push_back(s);
+    if (depth_ == 2 && list_) (list_ == 1 ? required : used).push_back(s);
     return value();
   }
   bool binary(binary_t&) override { return value(); }
   bool start_object(std::size_t) override { return open(); }
   bool key(string_t& k) override {
-    if (depth_ == 1) inImages_ = k == "images";
+    if (depth_ == 1) {
+      inImages_ = k == "images";
+      list_ = k == "extensionsRequired" ? 1 : k == "extensionsUsed" ? 2 : 0;
+    }
     imageUri_ = inImages_ && depth_ == 3 && k == "uri";
     return true;
   }
@@ -171,19 +175,64 @@ private:
   }
   std::size_t values_ = 0, depth_ = 0;
   bool inImages_ = false, imageUri_ = false;  // within the top level's "images"; the next value is an image's "uri"
+  int list_ = 0;  // within the top level's extensionsRequired (1) or extensionsUsed (2)
 };
 
-// The URIs of the document's images.
-std::vector<std::string> scanJson(std::string_view json, const std::string& file, const char* what) {
+// The document's image URIs and extension lists.
+JsonScan scanJson(std::string_view json, const std::string& file, const char* what) {
   JsonScan scan;
-  if (nlohmann::json::sax_parse(json.begin(), json.end(), &scan)) return scan.imageUris;
+  if (nlohmann::json::sax_parse(json.begin(), json.end(), &scan)) return scan;
   if (scan.error.empty()) scan.error = "cannot be parsed";
   if (scan.errorAt == 0) throw Error(file, "", "malformed glTF: " + scan.error);
   throw Error(file, std::string(what) + lineColumnText(json, scan.errorAt - 1),
               "invalid JSON: " + scan.error);
 }
 
+// The extensions glint honours (docs/scene-format.md#gltf-20).
+bool honoured(const std::string& ext) {
+  for (const char* e : {"KHR_lights_punctual", "KHR_materials_ior", "KHR_materials_emissive_strength",
+                        "KHR_materials_transmission", "KHR_texture_transform", "KHR_materials_unlit"})
+    if (ext == e) return true;
+  return false;
+}
+
+// A required extension glint cannot honour is an error naming them all; a used one it ignores, one
+// warning each (the file still renders, without what the extension adds).
+void checkExtensions(const JsonScan& scan, const std::string& file, const ModelOptions& options,
+                     std::vector<std::string>& honouredOut, std::vector<std::string>& ignoredOut) {
+  std::string missing;
+  int count = 0;
+  for (const std::string& ext : scan.required)
+    if (!honoured(ext)) {
+      missing += (missing.empty() ? "" : ", ") + ext;
+      ++count;
+    }
+  if (!missing.empty()) {
+    std::string why = std::string(count == 1 ? "requires the extension " : "requires the extensions ") + missing +
+                      ", which glint does not support";
+    if (missing.find("KHR_draco_mesh_compression") != std::string::npos)
+      why += " (its meshes are Draco-compressed: export or convert the file without mesh compression)";
+    else if (missing.find("EXT_meshopt_compression") != std::string::npos)
+      why += " (its buffers are meshopt-compressed: convert the file without compression)";
+    throw Error(file, "/extensionsRequired", why);
+  }
+  for (const std::vector<std::string>* list : {&scan.used, &scan.required})
+    for (const std::string& ext : *list) {
+      std::vector<std::string>& out = honoured(ext) ? honouredOut : ignoredOut;
+      if (std::find(out.begin(), out.end(), ext) != out.end()) continue;
+      out.push_back(ext);
+      if (!honoured(ext)) detail::warn(options, file, "uses the extension " + ext + ", which glint ignores (it is drawn without it)");
+    }
+}
+
 }  // namespace
+
+bool detail::isInsideDirectory(const std::filesystem::path& p, const std::filesystem::path& dir) {
+  auto d = dir.begin(), q = p.begin();
+  for (; d != dir.end(); ++d, ++q)
+    if (q == p.end() || *q != *d) return false;
+  return q != p.end();
+}
 
 // As tinygltf's dlib::urldecode, '+' included, so that the path is the one it opens.
 std::string detail::decodeUri(const std::string& uri) {
@@ -220,22 +269,24 @@ ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& op
 
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &fs});
-  loader.SetImageLoader(&skipImage, nullptr);
+  loader.SetImageLoader(&keepEncodedImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;
   const bool binary = data.size() >= 4 && std::memcmp(data.data(), "glTF", 4) == 0;
   const std::size_t size = data.size();
-  std::vector<std::string> imageUris;
+  JsonScan scan;
   if (!binary) {
-    imageUris = scanJson(data, name, "");
+    scan = scanJson(data, name, "");
   } else if (size >= 20) {  // header, then the JSON chunk's length and type; tinygltf checks the rest
     std::uint32_t jsonLength;
     std::memcpy(&jsonLength, data.data() + 12, 4);
     if (std::uint64_t(jsonLength) + 20 <= size)
-      imageUris = scanJson(std::string_view(data).substr(20, jsonLength), name, "the JSON chunk, ");
+      scan = scanJson(std::string_view(data).substr(20, jsonLength), name, "the JSON chunk, ");
   }
-  for (const std::string& uri : imageUris) fs.images.insert(fs.baseDir + detail::decodeUri(uri));  // tinygltf's join
+  std::vector<std::string> honouredExt, ignoredExt;
+  checkExtensions(scan, name, options, honouredExt, ignoredExt);  // before tinygltf, which fails on e.g. Draco's buffers
+  for (const std::string& uri : scan.imageUris) fs.images.insert(fs.baseDir + detail::decodeUri(uri));  // tinygltf's join
   data.append(16, '\0');  // slack: tinygltf's GLB reader may look a few bytes past a short chunk
   try {
     if (binary)
@@ -256,7 +307,10 @@ ImportedModel loadGltf(const std::filesystem::path& path, const ModelOptions& op
     throw Error(name, "", "malformed glTF" + (why.empty() ? std::string() : ": " + why));
   }
   detail::GltfReader reader(model, name, options);
-  return reader.read();
+  ImportedModel imported = reader.read();
+  imported.extensionsHonoured = std::move(honouredExt);
+  imported.extensionsIgnored = std::move(ignoredExt);
+  return imported;
 }
 
 }  // namespace glint

@@ -1,12 +1,15 @@
-// The glTF materials: the metallic-roughness factors and KHR_materials_ior, _emissive_strength and
-// _transmission, checked, then mapped onto Material by materialFromPbr (gltf_mapping.cpp). Textures
-// are named (the image's file, or FILE#images/N for an embedded image), never read.
+// The glTF materials: the metallic-roughness factors and KHR_materials_ior, _emissive_strength,
+// _transmission and _unlit, checked, then mapped onto Material by materialFromPbr (gltf_mapping.cpp). Textures
+// are named (the image's file, or FILE#images/N for an embedded image); the base colour texture is
+// also read and decoded, with its sampler, as Material::texture (GL_MODULATE), the others are not.
 #include "io/gltf_reader.h"
 
 #include "core/text.h"
 #include "io/gltf_mapping.h"
 
+#include <cmath>
 #include <filesystem>
+#include <tuple>
 
 namespace glint::detail {
 
@@ -73,10 +76,189 @@ Material GltfReader::material(int index) {
   pbr.emissiveTexture = texture(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, where + "/emissiveTexture");
   auto tx = gm.extensions.find("KHR_materials_transmission");
   const bool transmissionTexture = tx != gm.extensions.end() && tx->second.IsObject() && tx->second.Has("transmissionTexture");
-  if (mr.baseColorTexture.index >= 0 || mr.metallicRoughnessTexture.index >= 0 || gm.emissiveTexture.index >= 0 ||
-      gm.normalTexture.index >= 0 || gm.occlusionTexture.index >= 0 || transmissionTexture)
-    warnOnce("textures are not drawn yet: materials use their factors");
-  return materialFromPbr(pbr, ior, transmission);
+  if (mr.metallicRoughnessTexture.index >= 0 || gm.emissiveTexture.index >= 0 || gm.normalTexture.index >= 0 ||
+      gm.occlusionTexture.index >= 0 || transmissionTexture)
+    warnOnce("only base colour textures are drawn: the metallic-roughness, normal, occlusion, emissive and transmission "
+             "textures are not (those materials use their factors)");
+  Material m = materialFromPbr(pbr, ior, transmission);
+  if (gm.extensions.count("KHR_materials_unlit")) {
+    // KHR_materials_unlit: the base colour whatever the lights. In GL's terms a material that only
+    // emits it (nothing reflected), which a base colour texture modulates like any lit colour.
+    m.ambient = m.specular = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    m.diffuse = glm::vec4(0.0f, 0.0f, 0.0f, pbr.baseColor.a);
+    m.emission = glm::vec4(glm::vec3(pbr.baseColor), 1.0f);
+    m.shininess = 0.0f;
+  }
+  if (!pbr.baseColorTexture.empty()) m.texture = baseColorTexture(index);
+  // glTF 2.0 §3.9.4 (alpha coverage): OPAQUE ignores alpha, so the diffuse alpha is 1 and a base
+  // colour image with any alpha below 255 is drawn from a copy with alpha 255; MASK is the alpha
+  // test at alphaCutoff; BLEND is alpha blending.
+  if (gm.alphaMode == "MASK") {
+    m.alphaMode = AlphaMode::Mask;
+    m.alphaCutoff = unit(gm.alphaCutoff, where + "/alphaCutoff");
+  } else if (gm.alphaMode == "BLEND") {
+    m.alphaMode = AlphaMode::Blend;
+  } else if (gm.alphaMode == "OPAQUE" || gm.alphaMode.empty()) {
+    m.diffuse.a = 1.0f;
+    if (m.texture && m.texture->image) m.texture->image = opaqueImage(m.texture->image);
+  } else {
+    fail(where + "/alphaMode", "\"" + gm.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+  }
+  return m;
+}
+
+namespace {
+
+// glTF 2.0 §5.26 (sampler): the GL enums of magFilter, minFilter, wrapS and wrapT.
+std::optional<TextureFilter> filterOf(int gl) {
+  switch (gl) {
+    case 9728: return TextureFilter::Nearest;
+    case 9729: return TextureFilter::Linear;
+    case 9984: return TextureFilter::NearestMipmapNearest;
+    case 9985: return TextureFilter::LinearMipmapNearest;
+    case 9986: return TextureFilter::NearestMipmapLinear;
+    case 9987: return TextureFilter::LinearMipmapLinear;
+    default: return std::nullopt;
+  }
+}
+std::optional<TextureWrap> wrapOf(int gl) {
+  switch (gl) {
+    case 10497: return TextureWrap::Repeat;
+    case 33071: return TextureWrap::ClampToEdge;
+    case 33648: return TextureWrap::MirroredRepeat;
+    default: return std::nullopt;
+  }
+}
+
+}  // namespace
+
+// KHR_texture_transform (its README): matrix = T * R * S applied to (u, v, 1), where the rotation
+// turns the UVs counter-clockwise in the image (v down): u' = cos r u + sin r v, v' = -sin r u + cos r v.
+glm::vec2 GltfReader::UvTransform::apply(glm::vec2 uv) const {
+  const double c = std::cos(double(rotation)), s = std::sin(double(rotation));
+  const double u = double(scale.x) * uv.x, v = double(scale.y) * uv.y;
+  return glm::vec2(float(offset.x + c * u + s * v), float(offset.y - s * u + c * v));
+}
+
+GltfReader::UvTransform GltfReader::uvTransform(const tinygltf::TextureInfo& info, const std::string& where) const {
+  UvTransform t;
+  t.texCoord = info.texCoord;
+  auto ext = info.extensions.find("KHR_texture_transform");
+  if (ext == info.extensions.end()) return t;
+  const std::string ep = where + "/extensions/KHR_texture_transform";
+  if (!ext->second.IsObject()) fail(ep, "expected an object");
+  const tinygltf::Value& v = ext->second;
+  auto pair = [&](const char* key, glm::vec2 fallback) {
+    if (!v.Has(key)) return fallback;
+    const tinygltf::Value& a = v.Get(key);
+    const std::string kp = ep + "/" + key;
+    if (!a.IsArray() || a.ArrayLen() != 2) fail(kp, "expected 2 numbers");
+    glm::vec2 out;
+    for (int k = 0; k < 2; ++k) {
+      if (!a.Get(k).IsNumber()) fail(kp + "/" + std::to_string(k), "expected a number");
+      out[k] = float(finite(a.Get(k).GetNumberAsDouble(), kp + "/" + std::to_string(k)));
+    }
+    return out;
+  };
+  t.offset = pair("offset", t.offset);
+  t.scale = pair("scale", t.scale);
+  if (v.Has("rotation")) {
+    if (!v.Get("rotation").IsNumber()) fail(ep + "/rotation", "expected a number");
+    t.rotation = float(finite(v.Get("rotation").GetNumberAsDouble(), ep + "/rotation"));
+  }
+  if (v.Has("texCoord")) {
+    const tinygltf::Value& tc = v.Get("texCoord");
+    if (!tc.IsInt() || tc.GetNumberAsInt() < 0) fail(ep + "/texCoord", "expected an integer >= 0");
+    t.texCoord = tc.GetNumberAsInt();
+  }
+  return t;
+}
+
+// The base colour texture of a material whose baseColorTexture names a readable image (texture()
+// has checked the references): the image decoded, the sampler's filters and wraps.
+std::optional<Texture> GltfReader::baseColorTexture(int index) {
+  if (index < 0) return std::nullopt;
+  const tinygltf::TextureInfo& info = g_.materials[std::size_t(index)].pbrMetallicRoughness.baseColorTexture;
+  if (info.index < 0) return std::nullopt;
+  const tinygltf::Texture& gt = g_.textures[std::size_t(info.index)];
+  Texture t;  // glint's defaults: LINEAR_MIPMAP_LINEAR, LINEAR, REPEAT (glTF leaves filters to the viewer)
+  if (gt.sampler >= 0) {
+    if (std::size_t(gt.sampler) >= g_.samplers.size())
+      fail(gltfPath("textures", std::size_t(info.index)) + "/sampler",
+           "sampler " + std::to_string(gt.sampler) + " refers to no sampler (" + std::to_string(g_.samplers.size()) + " in the file)");
+    const tinygltf::Sampler& s = g_.samplers[std::size_t(gt.sampler)];
+    const std::string sp = gltfPath("samplers", std::size_t(gt.sampler));
+    if (s.magFilter != -1) {
+      auto f = filterOf(s.magFilter);
+      if (!f || (*f != TextureFilter::Nearest && *f != TextureFilter::Linear))
+        fail(sp + "/magFilter", std::to_string(s.magFilter) + " is not 9728 (NEAREST) or 9729 (LINEAR)");
+      t.magFilter = *f;
+    }
+    if (s.minFilter != -1) {
+      auto f = filterOf(s.minFilter);
+      if (!f) fail(sp + "/minFilter", std::to_string(s.minFilter) + " is not a minification filter (9728, 9729, 9984 to 9987)");
+      t.minFilter = *f;
+    }
+    for (auto [gl, wrap, key] : {std::tuple{s.wrapS, &t.wrapS, "/wrapS"}, std::tuple{s.wrapT, &t.wrapT, "/wrapT"}}) {
+      auto w = wrapOf(gl);
+      if (!w) fail(sp + key, std::to_string(gl) + " is not 10497 (REPEAT), 33071 (CLAMP_TO_EDGE) or 33648 (MIRRORED_REPEAT)");
+      *wrap = *w;
+    }
+  }
+  t.image = textureImage(std::size_t(g_.textures[std::size_t(info.index)].source));
+  return t;
+}
+
+// The image with every alpha set to 255 (its mipmaps too), once per image; the image itself when
+// it is opaque already.
+std::shared_ptr<const TextureImage> GltfReader::opaqueImage(const std::shared_ptr<const TextureImage>& image) {
+  auto [it, inserted] = opaqueImages_.try_emplace(image.get());
+  if (!inserted) return it->second;
+  bool translucent = false;
+  for (const TextureLevel& l : image->levels)
+    for (std::size_t k = 3; k < l.rgba.size() && !translucent; k += 4) translucent = l.rgba[k] != 255;
+  if (!translucent) return it->second = image;
+  auto copy = std::make_shared<TextureImage>(*image);
+  for (TextureLevel& l : copy->levels)
+    for (std::size_t k = 3; k < l.rgba.size(); k += 4) l.rgba[k] = 255;
+  return it->second = copy;
+}
+
+// An image decoded once per model: from its buffer view (.glb), its data URI (kept as it was by
+// the image callback in gltf.cpp) or its file, which must lie inside the model's directory unless
+// confine_uris is off.
+std::shared_ptr<const TextureImage> GltfReader::textureImage(std::size_t i) {
+  auto [it, inserted] = images_.try_emplace(i);
+  if (!inserted) return it->second;
+  const tinygltf::Image& image = g_.images[i];
+  const std::string where = gltfPath("images", i);
+  const std::string name = file_ + "#images/" + std::to_string(i);
+  if (image.bufferView >= 0) {
+    const tinygltf::BufferView& bv = bufferView(image.bufferView, where + "/bufferView");
+    it->second = decodeTextureImage(g_.buffers[std::size_t(bv.buffer)].data.data() + bv.byteOffset, bv.byteLength, name);
+  } else if (image.as_is) {
+    it->second = decodeTextureImage(image.image.data(), image.image.size(), name);
+  } else if (!image.uri.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(file_).parent_path();
+    const std::filesystem::path path = (dir / std::filesystem::path(decodeUri(image.uri)).relative_path()).lexically_normal();
+    if (options_.confineUris) {
+      std::error_code ec;
+      const std::filesystem::path real = std::filesystem::weakly_canonical(path, ec);
+      const std::filesystem::path base = std::filesystem::weakly_canonical(std::filesystem::absolute(dir.empty() ? std::filesystem::path(".") : dir, ec), ec);
+      if (ec || !isInsideDirectory(real, base))
+        fail(where + "/uri", "the URI \"" + image.uri +
+                                 "\" leads outside the model's directory (give the mesh shape \"confine_uris\": false to allow it)");
+    }
+    try {
+      it->second = loadTextureImage(path);
+    } catch (const Error& e) {
+      images_.erase(it);
+      throw Error(file_, where + "/uri", "\"" + image.uri + "\" (" + path.string() + "): " + e.message(), e.kind());
+    }
+  } else {
+    fail(where, "the image has no data");
+  }
+  return it->second;
 }
 
 // A textureInfo (`where`): its texture's image and the TEXCOORD set it is read with.

@@ -117,6 +117,27 @@ glm::vec4 GltfReader::colorAt(const Data& d, std::size_t i, int components) {
   return c;
 }
 
+// A TEXCOORD_n element (glTF 2.0 §3.7.2.1): float, or normalized unsigned byte or short (c / 255,
+// c / 65535), as glTF's (u, v).
+glm::vec2 GltfReader::texcoordAt(const Data& d, std::size_t i) {
+  glm::vec2 uv(0.0f);
+  if (!d.bytes) return uv;
+  const unsigned char* p = d.bytes + i * d.stride;
+  for (int k = 0; k < 2; ++k) {
+    switch (d.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: uv[k] = float(p[k]) / 255.0f; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        std::uint16_t v;
+        std::memcpy(&v, p + 2 * k, 2);
+        uv[k] = float(v) / 65535.0f;
+        break;
+      }
+      default: std::memcpy(&uv[k], p + 4 * k, 4);
+    }
+  }
+  return uv;
+}
+
 // The drawable primitives of a mesh, checked; points and lines are skipped.
 std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
   std::vector<Primitive> out;
@@ -160,6 +181,25 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
                                                      std::to_string(prim.positions.count) + " positions");
       prim.colorComponents = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
       prim.hasColors = true;
+    }
+    // The texture coordinates the material's base colour texture reads: TEXCOORD_0 unless its
+    // texCoord (or KHR_texture_transform's) names another set; with the transform applied later.
+    if (gp.material >= 0 && std::size_t(gp.material) < g_.materials.size()) {
+      const tinygltf::TextureInfo& info = g_.materials[std::size_t(gp.material)].pbrMetallicRoughness.baseColorTexture;
+      if (info.index >= 0) prim.uv = uvTransform(info, gltfPath("materials", std::size_t(gp.material)) + "/pbrMetallicRoughness/baseColorTexture");
+    }
+    const std::string set = "TEXCOORD_" + std::to_string(prim.uv.texCoord);
+    if (auto tc = gp.attributes.find(set); tc != gp.attributes.end()) {
+      const std::string tp = prim.where + "/attributes/" + set;
+      prim.texcoords = accessor(tc->second, tp, TINYGLTF_TYPE_VEC2,
+                                {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                                "TEXCOORD (VEC2 of float, or of normalized unsigned byte or short)");
+      if (prim.texcoords.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !g_.accessors[std::size_t(tc->second)].normalized)
+        fail(gltfPath("accessors", std::size_t(tc->second)) + "/normalized",
+             "integer texture coordinates must be normalized (KHR_mesh_quantization is not supported)");
+      if (prim.texcoords.count != prim.positions.count)
+        fail(tp, std::to_string(prim.texcoords.count) + " texture coordinates for " + std::to_string(prim.positions.count) + " positions");
+      prim.hasTexcoords = true;
     }
     if (gp.indices >= 0) {
       prim.indices = accessor(gp.indices, prim.where + "/indices", TINYGLTF_TYPE_SCALAR,
@@ -233,6 +273,10 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
   // material's baseColorFactor, drawn as colour material ambient_and_diffuse (docs/scene-format.md#gltf).
   bool anyColors = false;
   for (const Primitive& p : prims) anyColors = anyColors || p.hasColors;
+  // TEXCOORD in any primitive: every vertex gets (s, t) = (u', 1 - v') after its material's
+  // KHR_texture_transform ((0, 0) without), so that t = 0 is the image's bottom row.
+  bool anyTexcoords = false;
+  for (const Primitive& p : prims) anyTexcoords = anyTexcoords || p.hasTexcoords;
 
   for (const Primitive& prim : prims) {
     const int matIndex = prim.material;
@@ -284,6 +328,20 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
           col[i] = c * base;
         }
     }
+    std::vector<glm::vec2> tex;
+    if (anyTexcoords) {
+      tex.assign(nv, glm::vec2(0.0f));
+      if (prim.hasTexcoords)
+        for (std::size_t i = 0; i < nv; ++i) {
+          const glm::vec2 uv = texcoordAt(prim.texcoords, i);
+          for (int k = 0; k < 2; ++k)
+            if (!std::isfinite(uv[k]) || std::fabs(uv[k]) > kMaxMagnitude)
+              fail(prim.where + "/attributes/TEXCOORD_" + std::to_string(prim.uv.texCoord),
+                   "element " + std::to_string(i) + " is not a finite number within 1e18");
+          const glm::vec2 t = prim.uv.apply(uv);
+          tex[i] = glm::vec2(t.x, 1.0f - t.y);
+        }
+    }
     // The corners, in order, as vertex numbers of this primitive.
     const std::size_t nc = prim.corners();
     std::vector<std::uint32_t> corner(nc);
@@ -300,6 +358,7 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
       out.positions.insert(out.positions.end(), pos.begin(), pos.end());
       out.normals.insert(out.normals.end(), nrm.begin(), nrm.end());
       out.colors.insert(out.colors.end(), col.begin(), col.end());
+      out.texcoords.insert(out.texcoords.end(), tex.begin(), tex.end());
       vertexMaterial.resize(out.positions.size(), slot);
     }
     const std::uint64_t nt = prim.triangles();
@@ -327,6 +386,7 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
           out.positions.push_back(pos[v]);
           out.normals.push_back(n);
           if (anyColors) out.colors.push_back(col[v]);
+          if (anyTexcoords) out.texcoords.push_back(tex[v]);
           vertexMaterial.push_back(slot);
         }
       }

@@ -19,10 +19,7 @@ constexpr float kPi = 3.14159265358979323846f;
 }  // namespace
 
 ImportedModel GltfReader::read() {
-  for (const std::string& ext : g_.extensionsRequired)
-    if (ext != "KHR_lights_punctual" && ext != "KHR_materials_ior" && ext != "KHR_materials_emissive_strength" &&
-        ext != "KHR_materials_transmission")
-      fail("/extensionsRequired", "requires the extension " + ext + ", which glint does not support");
+  // extensionsRequired and extensionsUsed were checked before tinygltf read the file (gltf.cpp).
   for (std::size_t i = 0; i < g_.materials.size(); ++i) out_.materialNames.push_back(materialName(i));
   if (!g_.animations.empty()) warnOnce("animations are ignored: the scene is drawn as the nodes are placed");
   if (!g_.skins.empty()) warnOnce("skins are ignored: skinned meshes are drawn as their node places them");

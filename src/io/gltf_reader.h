@@ -6,12 +6,14 @@
 #include <glint/error.h>
 #include <glint/io.h>
 #include <glint/scene.h>
+#include <glint/texture.h>
 
 #include "io/model_file.h"
 
 #include <tiny_gltf.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <map>
 #include <memory>
@@ -29,6 +31,8 @@ inline std::string gltfPath(const char* array, std::size_t i) { return std::stri
 
 // A URI's percent-escapes decoded as tinygltf decodes them before it opens the file.
 std::string decodeUri(const std::string& uri);
+// Whether `p` (normalized, links resolved) lies inside the directory `dir` (confine_uris).
+bool isInsideDirectory(const std::filesystem::path& p, const std::filesystem::path& dir);
 
 class GltfReader {
 public:
@@ -56,8 +60,22 @@ private:
   ImportedCamera camera(std::size_t i, const glm::mat4& world) const;
   ImportedLight light(std::size_t i, const glm::mat4& world);
 
-  // gltf_materials.cpp: materials, with their textures named but not read.
+  // gltf_materials.cpp: materials, their textures named; the base colour texture read and decoded
+  // as Material::texture.
   Material material(int index);
+  // KHR_texture_transform of a textureInfo: uv' = offset + R(-rotation) (scale * uv), and the
+  // TEXCOORD set it reads (its texCoord override, else the textureInfo's).
+  struct UvTransform {
+    glm::vec2 offset{0.0f}, scale{1.0f};
+    float rotation = 0.0f;
+    int texCoord = 0;
+    glm::vec2 apply(glm::vec2 uv) const;
+  };
+  UvTransform uvTransform(const tinygltf::TextureInfo& info, const std::string& where) const;
+  // The base colour texture of material `index` (< 0: the default material, none), or none.
+  std::optional<Texture> baseColorTexture(int index);
+  std::shared_ptr<const TextureImage> opaqueImage(const std::shared_ptr<const TextureImage>& image);
+  std::shared_ptr<const TextureImage> textureImage(std::size_t image);
   std::optional<double> extensionNumber(const tinygltf::Material& gm, const char* extension, const char* key,
                                         const std::string& where) const;
   TextureRef texture(int index, int texCoord, const std::string& where);
@@ -73,8 +91,9 @@ private:
     std::string where;
     int mode;
     int material;
-    Data positions, normals, indices, colors;
-    bool hasNormals = false, hasIndices = false, hasColors = false;
+    Data positions, normals, indices, colors, texcoords;
+    bool hasNormals = false, hasIndices = false, hasColors = false, hasTexcoords = false;
+    UvTransform uv;  // of its material's base colour texture (identity without)
     int colorComponents = 4;  // COLOR_0: VEC3 or VEC4
     std::size_t corners() const { return hasIndices ? indices.count : positions.count; }
     std::uint64_t triangles() const {
@@ -87,6 +106,7 @@ private:
   static glm::vec3 vec3At(const Data& d, std::size_t i);
   static std::uint32_t indexAt(const Data& d, std::size_t i);
   static glm::vec4 colorAt(const Data& d, std::size_t i, int components);
+  static glm::vec2 texcoordAt(const Data& d, std::size_t i);
   std::vector<Primitive> primitives(std::size_t m);
   void countTriangles(const std::vector<int>& roots);
   std::shared_ptr<const Mesh> meshOf(std::size_t m);
@@ -97,6 +117,8 @@ private:
   const ModelOptions& options_;
   ImportedModel out_;
   std::map<std::size_t, std::shared_ptr<const Mesh>> meshes_;
+  std::map<std::size_t, std::shared_ptr<const TextureImage>> images_;  // decoded base colour images
+  std::map<const TextureImage*, std::shared_ptr<const TextureImage>> opaqueImages_;  // OPAQUE's copies (alpha 255)
   std::set<std::string> warned_;
 };
 

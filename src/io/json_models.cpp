@@ -112,6 +112,8 @@ void ModelImporter::addGltf(Scene& s, const Object& proto, bool overrideMaterial
     if (ImportReport::File* f = reportFile(ref, path)) {
       f->materials = model->materialNames;
       f->meshes = model->meshNames;
+      f->extensionsHonoured = model->extensionsHonoured;
+      f->extensionsIgnored = model->extensionsIgnored;
       for (const ImportedLight& l : model->lights) f->lights.push_back(l.name + " (" + l.type + ")");
       for (const ImportedCamera& c : model->cameras)
         f->cameras.push_back(c.name + (c.camera.projection == Projection::Perspective ? " (perspective)" : " (orthographic)"));

@@ -3,6 +3,7 @@
 // json_reader, shapes by json_shapes, model files by json_models.
 #include <glint/error.h>
 #include <glint/io.h>
+#include <glint/texture.h>
 
 #include "core/text.h"
 #include "io/json_models.h"
@@ -30,7 +31,7 @@ constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
 class SceneReader : public JsonReader {
 public:
   SceneReader(std::string file, std::filesystem::path baseDir, ImportReport* report, LoadProgress progress)
-      : JsonReader(std::move(file)), models_(*this, std::move(baseDir), report), report_(report),
+      : JsonReader(std::move(file)), baseDir_(baseDir), models_(*this, std::move(baseDir), report), report_(report),
         progress_(std::move(progress)) {}
 
   // --- sections -----------------------------------------------------------------------------
@@ -124,7 +125,7 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "raster", "gl", "trace", "path", "radiosity"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
@@ -132,6 +133,7 @@ public:
       r.cull = choice<Cull>(j["cull"], path + "/cull", {{"none", Cull::None}, {"back", Cull::Back}, {"front", Cull::Front}});
     if (j.contains("normalize")) r.normalize = choice(j["normalize"], path + "/normalize", kNormalizeNames);
     if (j.contains("polygon_mode")) r.polygonMode = polygonModes(j["polygon_mode"], path + "/polygon_mode");
+    if (j.contains("sort_transparent")) r.sortTransparent = boolean(j["sort_transparent"], path + "/sort_transparent");
     // Each backend's own section.
     if (j.contains("raster")) {
       const std::string p = path + "/raster";
@@ -265,7 +267,8 @@ public:
   }
 
   Material material(const json& j, const std::string& path) const {
-    allowKeys(j, path, {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr"});
+    allowKeys(j, path,
+              {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "alpha_mode", "alpha_cutoff"});
     Material m;
     if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
     if (j.contains("diffuse")) m.diffuse = color(j["diffuse"], path + "/diffuse");
@@ -276,7 +279,63 @@ public:
     if (j.contains("transmissive")) m.transmissive = unitColor(j["transmissive"], path + "/transmissive");
     if (j.contains("ior")) m.ior = numberIn(j["ior"], path + "/ior", 1, 10);
     if (j.contains("pbr")) m.pbr = pbr(j["pbr"], path + "/pbr");
+    if (j.contains("texture")) m.texture = texture(j["texture"], path + "/texture");
+    if (j.contains("alpha_mode")) m.alphaMode = choice(j["alpha_mode"], path + "/alpha_mode", kAlphaModeNames);
+    if (j.contains("alpha_cutoff")) {
+      m.alphaCutoff = numberIn(j["alpha_cutoff"], path + "/alpha_cutoff", 0, 1);
+      if (m.alphaMode != AlphaMode::Mask)
+        fail(path + "/alpha_cutoff", std::string("applies to \"alpha_mode\": \"mask\" only (this material's is \"") +
+                                         nameOf(m.alphaMode) + "\")");
+    }
     return m;
+  }
+
+  // material.texture: an image file's name, or {path, env, filter, mag_filter, wrap, transform}
+  // (docs/scene-format.md#texture). Each file is read once per scene.
+  Texture texture(const json& j, const std::string& path) const {
+    Texture t;
+    const json* file = &j;
+    std::string filePath = path;
+    if (j.is_object()) {
+      allowKeys(j, path, {"path", "env", "filter", "mag_filter", "wrap", "transform"});
+      if (j.contains("transform")) t.matrix = transform(j["transform"], path + "/transform");
+      if (!j.contains("path")) fail(path + "/path", "missing: the texture's image file");
+      file = &j["path"];
+      filePath = path + "/path";
+      if (j.contains("env")) t.env = choice(j["env"], path + "/env", kTextureEnvNames);
+      if (j.contains("filter")) t.minFilter = choice(j["filter"], path + "/filter", kTextureFilterNames);
+      if (j.contains("mag_filter")) {
+        t.magFilter = choice(j["mag_filter"], path + "/mag_filter", kTextureFilterNames);
+        if (t.magFilter != TextureFilter::Nearest && t.magFilter != TextureFilter::Linear)
+          fail(path + "/mag_filter", std::string("\"") + nameOf(t.magFilter) +
+                                         "\" is a minification filter: magnification is \"nearest\" or \"linear\"");
+      }
+      if (j.contains("wrap")) {
+        const json& w = j["wrap"];
+        if (w.is_array()) {
+          if (w.size() != 2) fail(path + "/wrap", "expected one wrap mode or two, [s, t]");
+          t.wrapS = choice(w[0], path + "/wrap/0", kTextureWrapNames);
+          t.wrapT = choice(w[1], path + "/wrap/1", kTextureWrapNames);
+        } else {
+          t.wrapS = t.wrapT = choice(w, path + "/wrap", kTextureWrapNames);
+        }
+      }
+    } else if (!j.is_string()) {
+      fail(path, std::string("expected an image file's name or a texture object, got ") + typeName(j));
+    }
+    const std::string name = string(*file, filePath);
+    if (name.empty()) fail(filePath, "the texture's image file name is empty");
+    const std::filesystem::path resolved = baseDir_ / name;
+    auto it = textures_.find(resolved.string());
+    if (it == textures_.end()) {
+      try {
+        it = textures_.emplace(resolved.string(), loadTextureImage(resolved)).first;
+      } catch (const Error& e) {
+        fail(filePath, e.message() + " (" + resolved.string() + ")");
+      }
+    }
+    t.image = it->second;
+    return t;
   }
 
   // glTF's metallic-roughness factors, for the physically based backends (docs/scene-format.md#pbr).
@@ -370,7 +429,15 @@ public:
     obj.name = oj.contains("name") ? string(oj["name"], p + "/name") : "object " + std::to_string(i);
     if (!oj.contains("shape")) fail(p + "/shape", "missing: every object needs a shape");
     if (oj.contains("material")) obj.material = materialRef(oj["material"], p + "/material", s.materials);
-    if (oj.contains("back_material")) obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
+    if (oj.contains("back_material")) {
+      obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
+      if (obj.backMaterial->texture)
+        fail(p + "/back_material", "a back material cannot have a texture: GL binds one texture for both faces "
+                                   "(give it to \"material\"; the back face shows it too)");
+      if (obj.backMaterial->alphaMode != AlphaMode::Opaque)
+        fail(p + "/back_material", "a back material cannot have an alpha_mode: GL has one alpha test and blend state for both "
+                                   "faces (give it to \"material\"; the back face follows it)");
+    }
     if (oj.contains("shading")) obj.shading = shading(oj["shading"], p + "/shading");
     if (oj.contains("color_material")) obj.colorMaterial = colorMaterial(oj["color_material"], p + "/color_material");
     if (oj.contains("color")) obj.color = color(oj["color"], p + "/color");
@@ -405,8 +472,11 @@ public:
       Object& obj = spec.object;
       const std::string shapePath = spec.path + "/shape";
       if (spec.model && spec.model->zUp) obj.worldFromObject = obj.worldFromObject * yUpFromZUp();
+      obj.fileObject = int(i);
       if (spec.model && spec.model->gltf) {
+        const std::size_t first = s.objects.size();
         models_.addGltf(s, obj, oj.contains("material"), *spec.model, shapePath, budget);
+        for (std::size_t k = first; k < s.objects.size(); ++k) s.objects[k].fileObject = int(i);
         continue;
       }
       if (spec.model) {
@@ -474,6 +544,8 @@ public:
   }
 
 private:
+  std::filesystem::path baseDir_;
+  mutable std::map<std::string, std::shared_ptr<const TextureImage>> textures_;  // by resolved path
   ModelImporter models_;
   ImportReport* report_;
   LoadProgress progress_;

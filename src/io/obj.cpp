@@ -9,12 +9,14 @@
 #include <glint/error.h>
 #include <glint/io.h>
 #include <glint/shapes.h>
+#include <glint/texture.h>
 
 #include "core/text.h"
 #include "io/model_file.h"
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -110,7 +112,57 @@ struct MtlInfo {
   bool ka = false, kd = false, ks = false, ke = false, tf = false, ns = false, d = false, tr = false, ni = false, illum = false;
   int illumModel = 2;
   std::array<bool, 5> single{};  // Ka, Kd, Ks, Ke, Tf given as one number: g = b = r
+  // map_Kd: the image (as written, relative to the MTL file's directory), its line, -clamp on.
+  std::string mapKd = {};
+  std::size_t mapKdLine = 0;
+  bool clamp = false;
 };
+
+// map_Kd [options] file (MTL spec, "Texture map statements"): the options glint reads (-clamp)
+// and those it skips with their arguments; the file is what follows them (it may hold spaces).
+// Returns the options it ignored, for one warning per file.
+std::vector<std::string> parseMapKd(std::string_view line, MtlInfo& m, const Where& at) {
+  std::vector<std::string_view> tok = split(line);
+  std::vector<std::string> ignored;
+  // The number of arguments of each option: -o, -s and -t take 1 to 3 numbers.
+  auto arity = [](std::string_view o) -> int {
+    if (o == "-blendu" || o == "-blendv" || o == "-cc" || o == "-clamp" || o == "-bm" || o == "-boost" ||
+        o == "-imfchan" || o == "-texres" || o == "-type")
+      return 1;
+    if (o == "-mm") return 2;
+    if (o == "-o" || o == "-s" || o == "-t") return 3;
+    return -1;
+  };
+  auto isNumber = [](std::string_view t) {
+    double v = 0.0;
+    auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && ptr == t.data() + t.size();
+  };
+  std::size_t i = 1;
+  while (i + 1 < tok.size() && tok[i].size() > 1 && tok[i][0] == '-') {
+    const std::string_view option = tok[i++];
+    const int n = arity(option);
+    if (option == "-clamp") {
+      if (tok[i] != "on" && tok[i] != "off") at.fail("map_Kd -clamp needs on or off, got \"" + std::string(tok[i]) + "\"");
+      m.clamp = tok[i++] == "on";
+      continue;
+    }
+    ignored.emplace_back(option);
+    if (n == 3) {  // 1 to 3 numbers
+      for (int k = 0; k < 3 && i + 1 < tok.size() && isNumber(tok[i]); ++k) ++i;
+    } else if (n > 0) {
+      for (int k = 0; k < n && i + 1 < tok.size(); ++k) ++i;
+    } else {  // unknown: its arguments are what comes before the next option or the file
+      while (i + 1 < tok.size() && !(tok[i].size() > 1 && tok[i][0] == '-')) ++i;
+    }
+  }
+  if (i >= tok.size()) at.fail("map_Kd needs an image file");
+  // The file: the rest of the line as written, from its first token.
+  const std::string_view rest = trim(line.substr(std::size_t(tok[i].data() - line.data())));
+  m.mapKd = std::string(rest);
+  m.mapKdLine = at.line;
+  return ignored;
+}
 
 struct MtlFile {
   std::string name;  // path as opened
@@ -125,6 +177,8 @@ void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::strin
   MtlInfo* cur = nullptr;
   std::size_t clamped = 0, firstClampLine = 0;
   float firstClamp = 0.0f;
+  std::vector<std::string> ignoredOptions;
+  std::size_t firstIgnoredLine = 0;
   while (lines.next(text)) {
     const Where at{mtl.name, lines.number()};
     if (text.find('\0') != std::string_view::npos) at.fail("contains a NUL byte");
@@ -143,9 +197,17 @@ void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::strin
       cur = &out.back();
       continue;
     }
+    if (key == "map_Kd") {
+      if (!cur) at.fail("map_Kd before any newmtl");
+      std::vector<std::string> ignored = parseMapKd(text, *cur, at);
+      if (!ignored.empty() && ignoredOptions.empty()) firstIgnoredLine = lines.number();
+      for (std::string& o : ignored)
+        if (std::find(ignoredOptions.begin(), ignoredOptions.end(), o) == ignoredOptions.end()) ignoredOptions.push_back(std::move(o));
+      continue;
+    }
     const int color = key == "Ka" ? 0 : key == "Kd" ? 1 : key == "Ks" ? 2 : key == "Ke" ? 3 : key == "Tf" ? 4 : -1;
     const bool known = color >= 0 || key == "Ns" || key == "d" || key == "Tr" || key == "Ni" || key == "illum";
-    if (!known) continue;  // map_Kd, Pr, ...: not part of the lighting model
+    if (!known) continue;  // map_Ks, Pr, ...: not part of the lighting model
     if (!cur) at.fail(std::string(key) + " before any newmtl");
     const std::size_t n = tok.size() - 1;
     if (color >= 0) {
@@ -185,6 +247,13 @@ void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::strin
                  "line " + std::to_string(firstClampLine) + ": Ns " + fmtNumber(firstClamp) +
                      " is above OpenGL's limit of 128; clamped to 128" +
                      (clamped > 1 ? " (and " + std::to_string(clamped - 1) + " more Ns in this file)" : ""));
+  if (!ignoredOptions.empty()) {
+    std::string list;
+    for (const std::string& o : ignoredOptions) list += (list.empty() ? "" : ", ") + o;
+    detail::warn(options, mtl.name,
+                 "line " + std::to_string(firstIgnoredLine) + ": map_Kd option" + (ignoredOptions.size() > 1 ? "s " : " ") + list +
+                     (ignoredOptions.size() > 1 ? " are" : " is") + " not supported; ignored (glint reads -clamp)");
+  }
 }
 
 // --- OBJ ------------------------------------------------------------------------------------------
@@ -380,14 +449,41 @@ glm::vec4 rgb(const tinyobj::real_t* c, bool single, float alpha = 1.0f) {
   return single ? glm::vec4(c[0], c[0], c[0], alpha) : glm::vec4(c[0], c[1], c[2], alpha);
 }
 
-// MTL → glMaterial; keys the file does not give keep OpenGL's defaults.
-Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info) {
+// map_Kd images, each file loaded once per model (by its normalised path).
+class TextureCache {
+public:
+  std::shared_ptr<const TextureImage> load(const MtlInfo& info) {
+    const std::filesystem::path rel(info.mapKd);
+    const std::filesystem::path dir = std::filesystem::path(info.file).parent_path();
+    const std::filesystem::path full = (rel.is_absolute() || dir.empty() ? rel : dir / rel).lexically_normal();
+    auto [it, inserted] = images_.try_emplace(full.string());
+    if (inserted) {
+      try {
+        it->second = loadTextureImage(full);
+      } catch (const Error& e) {
+        images_.erase(it);
+        throw Error(info.file, "line " + std::to_string(info.mapKdLine),
+                    "map_Kd \"" + info.mapKd + "\" (" + full.string() + "): " + e.message(), e.kind());
+      }
+    }
+    return it->second;
+  }
+
+private:
+  std::map<std::string, std::shared_ptr<const TextureImage>> images_;
+};
+
+// MTL → glMaterial; keys the file does not give keep OpenGL's defaults. map_Kd modulates the lit
+// colour (GL_MODULATE), repeating unless -clamp on.
+Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info, TextureCache& textures) {
   Material m;
   if (info.ka) m.ambient = rgb(t.ambient, info.single[0]);
   if (info.kd) m.diffuse = rgb(t.diffuse, info.single[1]);
   if (info.ks) m.specular = rgb(t.specular, info.single[2]);
   if (info.ke) m.emission = rgb(t.emission, info.single[3]);
   if (info.d || info.tr) m.diffuse.a = t.dissolve;  // d wins over Tr (= 1 - d), as in tinyobjloader
+  // A dissolved material is see-through: blended (docs/scene-format.md#alpha).
+  if (m.diffuse.a < 1.0f) m.alphaMode = AlphaMode::Blend;
   if (info.ns) m.shininess = std::min(float(t.shininess), 128.0f);
   if (info.ni) m.ior = t.ior;
   // The ray-traced illumination models (MTL spec, "illum"): 3-7 add a mirror reflection weighted
@@ -397,6 +493,12 @@ Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info) {
   if (illum >= 3 && illum <= 7) m.reflective = glm::vec3(m.specular);
   if (illum == 4 || illum == 6 || illum == 7 || illum == 9)
     m.transmissive = info.tf ? glm::vec3(rgb(t.transmittance, info.single[4])) : glm::vec3(1.0f - m.diffuse.a);
+  if (!info.mapKd.empty()) {
+    Texture tex;
+    tex.image = textures.load(info);
+    if (info.clamp) tex.wrapS = tex.wrapT = TextureWrap::ClampToEdge;
+    m.texture = std::move(tex);
+  }
   return m;
 }
 
@@ -411,7 +513,7 @@ bool finiteMaterial(const Material& m) {
 }
 
 struct VertexKey {
-  std::int64_t v, vn;
+  std::int64_t v, vn, vt;
   std::uint32_t material;
   bool operator==(const VertexKey&) const = default;
 };
@@ -419,6 +521,7 @@ struct VertexKeyHash {
   std::size_t operator()(const VertexKey& k) const {
     std::uint64_t h = std::uint64_t(k.v) * 0x9E3779B97F4A7C15ull;
     h ^= (std::uint64_t(k.vn) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
+    h ^= (std::uint64_t(k.vt) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2));
     h ^= (std::uint64_t(k.material) + 0x85EBCA77C2B2AE63ull + (h << 6) + (h >> 2));
     return std::size_t(h);
   }
@@ -442,6 +545,15 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
       if (!std::isfinite(v)) throw Error(file, "", "tinyobjloader read a number as infinite or NaN (a number it cannot parse)");
 
   Mesh m;
+  TextureCache textures;
+  // Texture coordinates when some corner has a vt; corners without take (0, 0), GL's current
+  // texture coordinate.
+  bool anyTexcoords = false;
+  for (const tinyobj::index_t* i : corners) anyTexcoords = anyTexcoords || i->texcoord_index >= 0;
+  auto texcoord = [&](int vt) {
+    if (vt < 0) return glm::vec2(0.0f);
+    return glm::vec2(attrib.texcoords[2 * std::size_t(vt)], attrib.texcoords[2 * std::size_t(vt) + 1]);
+  };
   // Materials in order of first use; faces before any usemtl take OpenGL's default material.
   std::vector<std::uint32_t> slot(c.materials.size() + 1, kNoMaterial);
   bool anyMaterial = false;
@@ -457,7 +569,7 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
         m.materials.push_back(Material{});
         m.materialNames.push_back("(default)");
       } else {
-        m.materials.push_back(toMaterial(materials[material], c.materials[material]));
+        m.materials.push_back(toMaterial(materials[material], c.materials[material], textures));
         if (!finiteMaterial(m.materials.back()))
           throw Error(c.materials[material].file, "line " + std::to_string(c.materials[material].line),
                       "material \"" + c.materials[material].name + "\": tinyobjloader read a value as infinite or NaN");
@@ -485,6 +597,7 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
     m.positions.push_back(p);
     m.normals.push_back(n);
     if (c.hasColors) m.colors.push_back(c.colors[std::size_t(key.v)]);
+    if (anyTexcoords) m.texcoords.push_back(texcoord(int(key.vt)));
     vertexMaterial.push_back(std::uint16_t(key.material));
   };
 
@@ -506,11 +619,12 @@ Mesh build(const Checked& c, const tinyobj::attrib_t& attrib, const std::vector<
       if (fileNormals) {
         for (const tinyobj::index_t* i : tri) {
           const float* n = &attrib.normals[std::size_t(i->normal_index) * 3];
-          emit({i->vertex_index, i->normal_index, s}, true, position(i->vertex_index), glm::vec3(n[0], n[1], n[2]));
+          emit({i->vertex_index, i->normal_index, i->texcoord_index, s}, true, position(i->vertex_index),
+               glm::vec3(n[0], n[1], n[2]));
         }
       } else {
         const glm::vec3 n = faceNormal(p[0], p[1], p[2]);
-        for (int i = 0; i < 3; ++i) emit({tri[i]->vertex_index, -1, s}, false, p[i], n);
+        for (int i = 0; i < 3; ++i) emit({tri[i]->vertex_index, -1, tri[i]->texcoord_index, s}, false, p[i], n);
       }
     }
   }

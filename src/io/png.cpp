@@ -23,8 +23,9 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STBI_WRITE_NO_STDIO
 #include <stb_image_write.h>
+// The one stb_image implementation, with every format it reads: texture images (texture_image.cpp)
+// may be JPEG, BMP, TGA and the rest; decodePng checks the PNG signature itself.
 #define STB_IMAGE_IMPLEMENTATION
-#define STBI_ONLY_PNG
 #include <stb_image.h>
 #pragma GCC diagnostic pop
 
@@ -157,6 +158,7 @@ PngStripHeader readPngStripHeader(const std::string& file, const std::filesystem
 Image decodePng(const std::string& file, const std::filesystem::path& path) {
   const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
   int w = 0, h = 0, comp = 0;
+  if (file.size() < 8 || std::memcmp(bytes, kSignature, 8) != 0) ioFail(path, "not a PNG image");
   if (!stbi_info_from_memory(bytes, int(file.size()), &w, &h, &comp)) ioFail(path, "not a PNG image");
   if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || std::uint64_t(w) * std::uint64_t(h) > (1ull << 30))
     ioFail(path, "image size " + std::to_string(w) + "x" + std::to_string(h) + " is too large");

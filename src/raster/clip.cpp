@@ -23,42 +23,6 @@ unsigned outcode(const glm::vec4& p) {
   return code;
 }
 
-int clipPolygon(const ClipVertex in[3], int varyings, unsigned planes, ClipVertex out[kMaxClipVertices]) {
-  ClipVertex bufA[kMaxClipVertices + 1], bufB[kMaxClipVertices + 1];
-  ClipVertex* src = bufA;
-  ClipVertex* dst = bufB;
-  int n = 3;
-  for (int i = 0; i < 3; ++i) src[i] = in[i];
-  for (int plane = 0; plane < 6 && n > 0; ++plane) {
-    if (!(planes & (1u << plane))) continue;
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-      const ClipVertex& a = src[i];
-      const ClipVertex& b = src[(i + 1) % n];
-      float da = planeDistance(a.pos, plane), db = planeDistance(b.pos, plane);
-      bool ina = da >= 0.0f, inb = db >= 0.0f;
-      if (ina) dst[m++] = a;
-      if (ina != inb) {
-        // Always interpolate from the inside vertex so that a shared edge clips to the same point
-        // from both triangles (no cracks).
-        const ClipVertex& p = ina ? a : b;
-        const ClipVertex& q = ina ? b : a;
-        float dp = ina ? da : db, dq = ina ? db : da;
-        float t = dp / (dp - dq);
-        ClipVertex& v = dst[m++];
-        v.pos = p.pos + t * (q.pos - p.pos);
-        for (int k = 0; k < varyings; ++k) v.var[k] = p.var[k] + t * (q.var[k] - p.var[k]);
-      }
-    }
-    n = m;
-    ClipVertex* tmp = src;
-    src = dst;
-    dst = tmp;
-  }
-  for (int i = 0; i < n; ++i) out[i] = src[i];
-  return n;
-}
-
 int clipPolygonFlags(const ClipVertex in[3], int varyings, unsigned planes, ClipVertex out[kMaxClipVertices],
                      unsigned char flags[kMaxClipVertices]) {
   ClipVertex bufA[kMaxClipVertices + 1], bufB[kMaxClipVertices + 1];
@@ -86,8 +50,9 @@ int clipPolygonFlags(const ClipVertex in[3], int varyings, unsigned planes, Clip
         dst[m++] = a;
       }
       if (ina != inb) {
-        // As clipPolygon: from the inside vertex. Leaving (a in): the new vertex starts an edge
-        // along the plane; entering (b in): it starts the rest of the edge a -> b.
+        // Always from the inside vertex, so that a shared edge clips to the same point from both
+        // triangles (no cracks). Leaving (a in): the new vertex starts an edge along the plane;
+        // entering (b in): it starts the rest of the edge a -> b.
         const ClipVertex& p = ina ? a : b;
         const ClipVertex& q = ina ? b : a;
         float dp = ina ? da : db, dq = ina ? db : da;
@@ -107,6 +72,11 @@ int clipPolygonFlags(const ClipVertex in[3], int varyings, unsigned planes, Clip
     flags[i] = srcFlags[i];
   }
   return n;
+}
+
+int clipPolygon(const ClipVertex in[3], int varyings, unsigned planes, ClipVertex out[kMaxClipVertices]) {
+  unsigned char flags[kMaxClipVertices];
+  return clipPolygonFlags(in, varyings, planes, out, flags);
 }
 
 }  // namespace glint

@@ -4,7 +4,10 @@
 
 namespace glint {
 
-constexpr int kMaxVaryings = 10;  // two-sided colours (8) and the fog coordinate; Phong: position, normal, colour
+// Flat and Gouraud: two-sided primary colours (8), textured with separate specular two-sided
+// secondary colours (6), texture coordinates (2), the fog coordinate; Phong: position, normal,
+// colour, texture coordinates (12).
+constexpr int kMaxVaryings = 17;
 // A triangle clipped by 6 planes has at most 3 + 6 vertices.
 constexpr int kMaxClipVertices = 9;
 

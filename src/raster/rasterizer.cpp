@@ -6,9 +6,14 @@
 //                    the diamond-exit rule) or its vertices size-1 points (§3.3)
 //   tile stage       per tile, triangles in submission order: top-left fill rule, depth LESS,
 //                    keeping the nearest triangle per pixel; then each visible pixel is shaded
-//                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong)
-//                    straight into the film (linear floats) or the image (bytes, through the Encoder);
-//                    renderItems() stops after visibility and returns each pixel's source triangle
+//                    once (flat colour, perspective-correct Gouraud colour, or per-fragment Phong;
+//                    then texturing §3.8, the colour sum §3.9 and fog §3.10) straight into the film (linear floats) or the image (bytes, through the Encoder);
+//                    renderItems() stops after visibility and returns each pixel's source triangle;
+//                    alpha (docs/scene-format.md#alpha): the scene is submitted in drawOrder
+//                    (scene.h), mask triangles compute their fragments' alpha during visibility
+//                    and write no depth where it is below the cutoff, blend triangles are left
+//                    out of visibility and drawn after the resolve, in order, into a float copy
+//                    of the tile (depth tested, not written), which is then written out
 // Every stage's work items write disjoint outputs, so the image does not depend on the thread count.
 #include <glint/raster.h>
 
@@ -20,6 +25,8 @@
 #include "shading/fog.h"
 #include "shading/frame.h"
 #include "shading/lighting_batch.h"
+
+#include <glint/texture.h>
 
 #include <algorithm>
 #include <atomic>
@@ -52,8 +59,10 @@ constexpr int kChunkVertices = 4096;
 constexpr std::uint64_t kMaxBinEntries = std::uint64_t(1) << 28;
 
 // Varying layouts. Flat and Gouraud: front colour RGBA in 0..3, back colour in 4..7 (two-sided),
-// then with fog the fog coordinate |z_eye| (ObjectState::fogVar). Phong: eye position in 0..2, eye
-// normal in 3..5 (its fog coordinate is the interpolated position's |z|).
+// then, textured under separate specular, the secondary colours' RGB apart (front, then back;
+// ObjectState::secondaryVar), then when textured (s, t) (texVar), then with fog the fog coordinate
+// |z_eye| (fogVar). Phong: eye position in 0..2, eye normal in 3..5, with colour material the
+// vertex colour, then (s, t) when textured (its fog coordinate is the interpolated position's |z|).
 constexpr int kPhongPos = 0, kPhongNormal = 3;
 constexpr int kPhongColor = 6;  // colour material: the vertex colour RGBA in 6..9, lit per fragment
 
@@ -63,6 +72,14 @@ struct ObjectState : ObjectFrame {
   const std::uint16_t* vertexMaterial = nullptr;  // per vertex, when the mesh has its own materials
   int varyings = 0;
   int fogVar = -1;  // flat and Gouraud with fog: the fog coordinate's varying
+  // Texturing (§3.8): per material (front's; GL binds one texture for both faces) its texture or
+  // null; texVar the (s, t) varyings. splitSpecular: lit under separate specular, so the secondary
+  // colour is added after texturing (§3.9), its RGB carried apart from secondaryVar (flat, Gouraud).
+  std::vector<const Texture*> textures;
+  std::vector<AlphaMode> alphaModes;  // per material (front's)
+  std::vector<float> alphaCutoffs;
+  bool textured = false, splitSpecular = false;
+  int texVar = -1, secondaryVar = -1;
   // Vertex stage output.
   std::vector<glm::vec4> clip;
   std::vector<unsigned> outcodes;
@@ -84,6 +101,7 @@ struct Tri {
   Plane z, invW;
   Plane var[kMaxVaryings];
   float flat[4];  // flat shading: the provoking vertex's colour
+  float flatSecondary[3];  // and its secondary colour, when it is added after texturing
   std::uint32_t flatEncoded;  // and that colour encoded for 8-bit output (RGBA8)
   std::uint16_t object;
   std::uint16_t material;  // index into the object's materials (its provoking vertex's)
@@ -92,6 +110,7 @@ struct Tri {
   // line, or one vertex as a point (the pixel minX, minY). Its planes interpolate along the line.
   enum Kind : std::uint8_t { kFill, kLine, kPoint };
   std::uint8_t kind = kFill;
+  AlphaMode alpha = AlphaMode::Opaque;  // its material's alpha mode
   // kLine: the endpoints in OpenGL window space (y up), 1/256 px; the pixels (OpenGL column and
   // row) whose diamonds hold the perturbed start and end points, or -1 (§3.4.1).
   struct Line {
@@ -115,31 +134,40 @@ inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {  // b > 0
 }
 inline std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return -floorDiv(-a, b); }  // b > 0
 
+// The pixels [lo, hi] of row y (within [bx0, bx1]) a filled triangle covers, solved exactly from
+// the integer edge functions (pixel x is inside edge i when ea*(256x + 128) + r >= 0,
+// r = eb*Y + ec), the same pixels coverSmall's per-pixel test finds; false when none.
+inline bool rowSpan(const Tri& t, int y, int bx0, int bx1, int& lo, int& hi) {
+  const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+  std::int64_t l = bx0, h = bx1;
+  for (int e = 0; e < 3; ++e) {
+    const std::int64_t a = t.ea[e], r = t.eb[e] * Y + t.ec[e];
+    if (a > 0)
+      l = std::max(l, ceilDiv(ceilDiv(-r, a) - kHalfPixel, kSubPixel));
+    else if (a < 0)
+      h = std::min(h, floorDiv(floorDiv(r, -a) - kHalfPixel, kSubPixel));
+    else if (r < 0)
+      h = l - 1;
+  }
+  lo = int(l);
+  hi = int(h);
+  return l <= h;
+}
+
 // Depth test (LESS) and visibility write for one triangle over a pixel rectangle of a tile.
-// Large triangles: each row's covered span is solved exactly from the integer edge functions
-// (pixel x is inside edge i when ea*(256x + 128) + r >= 0, r = eb*Y + ec), then the span loop is
-// branch-free and vectorizes.
+// Large triangles: each row's covered span from rowSpan, then the span loop is branch-free and
+// vectorizes.
 __attribute__((target_clones("avx2", "default"))) void coverLarge(const Tri& t, int bx0, int bx1, int by0, int by1,
                                                                  int tileX0, int tileY0, float* depth,
                                                                  std::uint32_t* id, std::uint32_t tag) {
   const float zdx = t.z.dx, xOff = 0.5f - t.xRef;
   for (int y = by0; y <= by1; ++y) {
-    const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
-    std::int64_t lo = bx0, hi = bx1;
-    for (int e = 0; e < 3; ++e) {
-      const std::int64_t a = t.ea[e], r = t.eb[e] * Y + t.ec[e];
-      if (a > 0)
-        lo = std::max(lo, ceilDiv(ceilDiv(-r, a) - kHalfPixel, kSubPixel));
-      else if (a < 0)
-        hi = std::min(hi, floorDiv(floorDiv(r, -a) - kHalfPixel, kSubPixel));
-      else if (r < 0)
-        hi = lo - 1;
-    }
-    if (lo > hi) continue;
+    int lo, hi;
+    if (!rowSpan(t, y, bx0, bx1, lo, hi)) continue;
     const float zRow = t.z.c + t.z.dy * (float(y) + 0.5f - t.yRef);
     float* __restrict d = depth + std::size_t(y - tileY0) * kTileSize + std::size_t(lo - tileX0);
     std::uint32_t* __restrict ids = id + std::size_t(y - tileY0) * kTileSize + std::size_t(lo - tileX0);
-    const int count = int(hi - lo) + 1;
+    const int count = hi - lo + 1;
     const float xStart = float(lo);
     for (int i = 0; i < count; ++i) {
       const float z = zRow + zdx * ((xStart + float(i)) + xOff);
@@ -296,6 +324,7 @@ struct FilmWriter {
   static void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, float* dst) {
     gouraudSpan(invW, colour, x, n, xOff, fy, dst);
   }
+  static void putRow(float* dst, const float* rgba, int n) { std::memcpy(dst, rgba, sizeof(float) * 4 * std::size_t(n)); }
   static void put(float* dst, float r, float g, float b, float a) {
     dst[0] = r;
     dst[1] = g;
@@ -328,6 +357,7 @@ struct ImageWriter {
     gouraudSpan(invW, colour, x, n, xOff, fy, rgba);
     encoder.encodeRow(rgba, n, dst);
   }
+  void putRow(std::uint8_t* dst, const float* rgba, int n) const { encoder.encodeRow(rgba, n, dst); }
   void put(std::uint8_t* dst, float r, float g, float b, float a) const {
     dst[0] = encoder.channel(r);
     dst[1] = encoder.channel(g);
@@ -388,6 +418,7 @@ void phongColors(const Tri& t, int x, int lanes, float xOff, float fy, ColorBatc
 }  // namespace
 
 struct RasterRenderer::Impl {
+  std::vector<std::uint32_t> sourceOf;  // alpha scenes (drawOrder): each submitted triangle's input index
   Scene scene;
   View view;
   Frame frame;
@@ -406,6 +437,8 @@ struct RasterRenderer::Impl {
   struct Scratch {
     std::vector<float> depth;
     std::vector<std::uint32_t> id;
+    std::vector<std::uint32_t> blend;  // the tile's blend primitives' tags, in order
+    std::vector<float> color;          // a tile with blend primitives: its colours, RGBA per pixel
   };
   std::vector<Scratch> scratch;
 
@@ -413,7 +446,7 @@ struct RasterRenderer::Impl {
   std::atomic<int> tilesDone{0};
 
   Impl(const Scene& s, const View& v, const RasterOptions& options)
-      : scene(s), view(v), frame(makeFrame(scene, view)), encoder(encoderFor(scene.image)), lighting(frame.lighting),
+      : scene(sceneHasAlpha(s) ? sceneInDrawOrder(s, v.camera.eyeFromWorld(), &sourceOf) : s), view(v), frame(makeFrame(scene, view)), encoder(encoderFor(scene.image)), lighting(frame.lighting),
         progress(options.progress) {
     threads = resolveThreadCount(options.threads ? options.threads : scene.render.raster.threads);
     width = view.width;
@@ -430,7 +463,26 @@ struct RasterRenderer::Impl {
       static_cast<ObjectFrame&>(st) = std::move(frame.objects[i]);
       if (st.meshMaterials) st.vertexMaterial = st.mesh->vertexMaterial.data();
       st.varyings = st.shading == Shading::Phong ? (st.colorMaterial ? 10 : 6) : (twoSide ? 8 : 4);
+      if (st.mesh) {
+        for (std::size_t m = 0; m < st.front.size(); ++m) {
+          const Material& mat = st.meshMaterials ? st.mesh->materials[m] : st.object->material;
+          st.textures.push_back(mat.texture ? &*mat.texture : nullptr);
+          st.alphaModes.push_back(mat.alphaMode);
+          st.alphaCutoffs.push_back(mat.alphaCutoff);
+          st.textured = st.textured || mat.texture;
+        }
+      }
+      if (st.textured) {
+        st.splitSpecular = st.lit && scene.lightModel.colorControl == ColorControl::SeparateSpecular;
+        if (st.splitSpecular && st.shading != Shading::Phong) {
+          st.secondaryVar = st.varyings;
+          st.varyings += twoSide ? 6 : 3;
+        }
+        st.texVar = st.varyings;
+        st.varyings += 2;
+      }
       if (scene.fog && st.shading != Shading::Phong) st.fogVar = st.varyings++;
+      GLINT_CHECK(st.varyings <= kMaxVaryings);
       std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
       st.clip.resize(nv);
       st.outcodes.resize(nv);
@@ -478,6 +530,13 @@ struct RasterRenderer::Impl {
       }
       float* out = &st.var[v * std::size_t(nvar)];
       if (st.fogVar >= 0) out[st.fogVar] = fogCoordinate(pEye);  // per vertex, interpolated (§3.10)
+      if (st.texVar >= 0) {  // a mesh without texture coordinates: GL's current (0, 0)
+        const glm::vec2 tc = mesh.hasTexcoords() ? mesh.texcoords[v] : glm::vec2(0.0f);
+        const Texture* tex = st.textures[st.vertexMaterial ? st.vertexMaterial[v] : 0];
+        const glm::vec4 m = tex ? tex->matrix * glm::vec4(tc, 0.0f, 1.0f) : glm::vec4(tc, 0.0f, 1.0f);  // affine: q = 1
+        out[st.texVar] = m.x;
+        out[st.texVar + 1] = m.y;
+      }
       if (st.shading == Shading::Phong) {
         out[kPhongPos + 0] = pEye.x;
         out[kPhongPos + 1] = pEye.y;
@@ -497,13 +556,19 @@ struct RasterRenderer::Impl {
         for (int side = 0; side < (twoSide ? 2 : 1); ++side) std::memcpy(out + 4 * side, &c[0], 4 * sizeof(float));
         continue;
       }
-      auto store = [&](const LitColor& c, float* dst) {
+      auto store = [&](const LitColor& c, float* dst, float* secondary) {
+        if (secondary) {  // apart: texturing comes before the colour sum
+          for (int k = 0; k < 4; ++k) dst[k] = c.primary[k];
+          for (int k = 0; k < 3; ++k) secondary[k] = c.secondary[k];
+          return;
+        }
         // Unclamped sum of the separately clamped colours; the fragment clamps (§3.9 colour sum).
         dst[0] = c.primary.r + c.secondary.r;
         dst[1] = c.primary.g + c.secondary.g;
         dst[2] = c.primary.b + c.secondary.b;
         dst[3] = c.primary.a;
       };
+      float* secondary = st.secondaryVar >= 0 ? out + st.secondaryVar : nullptr;
       const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
       const PreparedMaterial* front = &st.front[m];
       const PreparedMaterial* back = &st.back[m];
@@ -516,8 +581,8 @@ struct RasterRenderer::Impl {
           back = &colored[1];
         }
       }
-      store(shade(lighting, *front, pEye, n), out);
-      if (twoSide) store(shade(lighting, *back, pEye, -n), out + 4);
+      store(shade(lighting, *front, pEye, n), out, secondary);
+      if (twoSide) store(shade(lighting, *back, pEye, -n), out + 4, secondary ? secondary + 3 : nullptr);
     }
   }
 
@@ -606,18 +671,25 @@ struct RasterRenderer::Impl {
     t.object = std::uint16_t(&st - objects.data());
     t.material = material;
     t.source = std::uint32_t(source);
-    if (st.shading == Shading::Flat) {
-      const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
-      std::memcpy(t.flat, c, sizeof t.flat);
-      t.flatEncoded = ImageWriter{encoder}.prepare(c);
-    }
+    if (st.shading == Shading::Flat) setFlat(t, st, back, flatFront, flatBack);
     bin(chunk, t);
+  }
+
+  // Flat shading: the provoking vertex's colour for the primitive's facing (its varyings start at
+  // flatFront; flatBack is its back colour).
+  void setFlat(Tri& t, const ObjectState& st, bool back, const float* flatFront, const float* flatBack) const {
+    const bool useBack = back && scene.lightModel.twoSide;
+    const float* c = useBack ? flatBack : flatFront;
+    std::memcpy(t.flat, c, sizeof t.flat);
+    t.flatEncoded = ImageWriter{encoder}.prepare(c);
+    if (st.secondaryVar >= 0) std::memcpy(t.flatSecondary, flatFront + st.secondaryVar + (useBack ? 3 : 0), sizeof t.flatSecondary);
   }
 
   // Appends a set-up primitive to the chunk and to the lists of the tiles its pixel bounds touch.
   void bin(Chunk& chunk, const Tri& t) const {
     const std::uint32_t local = std::uint32_t(chunk.tris.size());
     chunk.tris.push_back(t);
+    chunk.tris.back().alpha = objects[t.object].alphaModes[t.material];
     const int tx0 = t.minX / kTileSize, tx1 = t.maxX / kTileSize;
     const int ty0 = t.minY / kTileSize, ty1 = t.maxY / kTileSize;
     chunk.binEntries += std::uint64_t(tx1 - tx0 + 1) * std::uint64_t(ty1 - ty0 + 1);
@@ -682,11 +754,7 @@ struct RasterRenderer::Impl {
     t.material = material;
     t.source = std::uint32_t(source);
     t.small = false;
-    if (st.shading == Shading::Flat) {  // the polygon's provoking vertex, for each of its lines or points
-      const float* c = (back && scene.lightModel.twoSide) ? flatBack : flatFront;
-      std::memcpy(t.flat, c, sizeof t.flat);
-      t.flatEncoded = ImageWriter{encoder}.prepare(c);
-    }
+    if (st.shading == Shading::Flat) setFlat(t, st, back, flatFront, flatBack);  // for each of its lines or points
     if (mode == PolygonMode::Point) {
       for (int k = 0; k < n; ++k)
         if (!flags || (flags[k] & kVertexOriginal)) setupPoint(chunk, st, t, v[k], sv[k]);
@@ -771,14 +839,22 @@ struct RasterRenderer::Impl {
   // Depth test (LESS) and visibility write for a line's or a point's pixels within a rectangle.
   void coverLineOrPoint(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
                         std::uint32_t* id, std::uint32_t tag) const {
-    auto plot = [&](int x, int y) {
-      if (x < bx0 || x > bx1 || y < by0 || y > by1) return;
+    lineFragments(t, bx0, bx1, by0, by1, [&](int x, int y) {
       const float z = t.z.at(float(x) + 0.5f - t.xRef, float(y) + 0.5f - t.yRef);
       const std::size_t k = std::size_t(y - tileY0) * kTileSize + std::size_t(x - tileX0);
       if (z < depth[k]) {
         depth[k] = z;
         id[k] = tag;
       }
+    });
+  }
+
+  // f(x, y) for each fragment of a line or point within the rectangle (image pixels).
+  template <class F>
+  void lineFragments(const Tri& t, int bx0, int bx1, int by0, int by1, F f) const {
+    auto plot = [&](int x, int y) {
+      if (x < bx0 || x > bx1 || y < by0 || y > by1) return;
+      f(x, y);
     };
     if (t.kind == Tri::kPoint) {
       plot(t.minX, t.minY);
@@ -816,7 +892,7 @@ struct RasterRenderer::Impl {
       const std::uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
       // Flat shading: the provoking vertex is the last of each independent triangle (§2.14.7).
       const float* flatFront = &st.var[std::size_t(i2) * std::size_t(nvar)];
-      const float* flatBack = nvar >= 8 ? flatFront + 4 : flatFront;
+      const float* flatBack = scene.lightModel.twoSide && st.shading != Shading::Phong ? flatFront + 4 : flatFront;
       const std::uint16_t material = st.vertexMaterial ? st.vertexMaterial[i2] : 0;
       const unsigned c0 = st.outcodes[i0], c1 = st.outcodes[i1], c2 = st.outcodes[i2];
       if (c0 & c1 & c2) continue;  // wholly outside one plane
@@ -852,49 +928,106 @@ struct RasterRenderer::Impl {
   // render.normalize says otherwise), eight at a time (lighting_batch.h; a span's last batch has
   // unused lanes).
   // Colour material: the fragment's interpolated colour replaces the tracked properties.
+  // secondary (not null): the primary colours go to dst and the secondary RGB to secondary, 3
+  // floats per pixel, for texturing to come between (§3.9).
   template <class Writer>
   void phongSpan(const Writer& w, const Tri& t, const ObjectState& st, bool useBack, int x, int n, float xOff, float fy,
-                 typename Writer::Pixel* dst) const {
+                 typename Writer::Pixel* dst, float* secondary = nullptr) const {
     SurfaceBatch in;
-    ColorBatch c, vertexColor;
+    ColorBatch c, vertexColor, sec;
+    ColorBatch* secOut = secondary ? &sec : nullptr;
     const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
       if (st.colorMaterial) {
         phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
-        shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c);
+        shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut);
       } else {
-        shadeBatch(lighting, material, in, c);
+        shadeBatch(lighting, material, in, c, secOut);
       }
       for (int j = 0; j < lanes; ++j, dst += 4) w.put(dst, c.r[j], c.g[j], c.b[j], c.a[j]);
+      if (secondary)
+        for (int j = 0; j < lanes; ++j, secondary += 3) {
+          secondary[0] = sec.r[j];
+          secondary[1] = sec.g[j];
+          secondary[2] = sec.b[j];
+        }
     }
   }
 
-  // Fog (§3.10) over n pixels of a row: the fragment colours as the unfogged paths compute them,
-  // clamped as GL's colour sum is (lit objects; unlit colours stay unclamped, as without fog), then
-  // the factor from each fragment's perspective-correct fog coordinate.
+  // Texturing (§3.8) and fog (§3.10) over n pixels of a row, in GL's order: the fragment colours
+  // as the plain paths compute them, clamped (lit objects; unlit colours stay unclamped, as without
+  // texturing and fog), the texture environment on the primary colour with the texel at the
+  // fragment's perspective-correct (s, t) and its quad's level of detail, the
+  // secondary colour added and the sum clamped (§3.9), then the fog factor from each fragment's
+  // perspective-correct fog coordinate.
   template <class Writer>
-  void foggedSpan(const Writer& w, const Tri& t, const ObjectState& st, int x, int n, float xOff, float fy,
-                  typename Writer::Pixel* dst) const {
-    const Fog& fog = *scene.fog;
+  void compositeSpan(const Writer& w, const Tri& t, const ObjectState& st, int x, int y, int n, float xOff, float fy,
+                     typename Writer::Pixel* dst) const {
     const bool useBack = t.back && scene.lightModel.twoSide;
-    float rgba[4 * kTileSize];
+    float rgba[4 * kTileSize], secondary[3 * kTileSize];
+    const bool split = st.splitSpecular;
     if (st.shading == Shading::Flat) {
       fillSpan(rgba, n, t.flat);
+      if (split)
+        for (int i = 0; i < n; ++i) std::memcpy(secondary + 3 * i, t.flatSecondary, sizeof t.flatSecondary);
     } else if (st.shading == Shading::Gouraud) {
       gouraudSpan(t.invW, &t.var[useBack ? 4 : 0], x, n, xOff, fy, rgba);
+      if (split) {
+        const Tri::Plane* sp = &t.var[st.secondaryVar + (useBack ? 3 : 0)];
+        for (int i = 0; i < n; ++i) {
+          const float fx = float(x + i) + xOff, iw = 1.0f / t.invW.at(fx, fy);
+          for (int k = 0; k < 3; ++k) secondary[3 * i + k] = sp[k].at(fx, fy) * iw;
+        }
+      }
     } else {
-      phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba);
+      phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba, split ? secondary : nullptr);
     }
-    const Tri::Plane& coord = st.fogVar >= 0 ? t.var[st.fogVar] : t.var[kPhongPos + 2];
+    const Texture* texture = st.textured ? st.textures[t.material] : nullptr;
+    const Fog* fog = scene.fog ? &*scene.fog : nullptr;
+    const Tri::Plane* fogCoord = !fog ? nullptr : st.fogVar >= 0 ? &t.var[st.fogVar] : &t.var[kPhongPos + 2];
+    // The level of detail's quad: its GL row pair's lower row (qj) is the image row qfy is at.
+    const int qj = (height - 1 - y) & ~1;
+    const float qfy = float(height - 1 - qj) + 0.5f - t.yRef;
+    int lodQuad = -1;
+    float lambda = 0.0f;
     for (int i = 0; i < n; ++i) {
       float* c = rgba + 4 * i;
       if (st.lit)
         for (int k = 0; k < 4; ++k) c[k] = std::clamp(c[k], 0.0f, 1.0f);
       const float fx = float(x + i) + xOff;
-      const float z = coord.at(fx, fy) / t.invW.at(fx, fy);
-      applyFog(fog, fogFactor(fog, std::fabs(z)), c);
+      const float invW = t.invW.at(fx, fy), wv = 1.0f / invW;
+      if (texture) {
+        const Tri::Plane& ps = t.var[st.texVar];
+        const Tri::Plane& pt = t.var[st.texVar + 1];
+        const float s = ps.at(fx, fy) * wv, tt = pt.at(fx, fy) * wv;
+        // The level of detail per 2x2 quad, as GL implementations (Mesa's llvmpipe, GPUs) compute
+        // it: the derivatives are the differences of (s, t) between the quad's pixel centres in
+        // GL window space (rows from the bottom), from its lower-left pixel to its right and upper
+        // neighbours (the planes extend beyond the primitive, as a GPU's helper pixels do).
+        const int qx = (x + i) & ~1;
+        if (qx != lodQuad) {  // both pixels of a quad's row share it
+          lodQuad = qx;
+          const float qfx = float(qx) + xOff;
+          auto st2 = [&](float px, float py, float& so, float& to) {
+            const float iw = 1.0f / t.invW.at(px, py);
+            so = ps.at(px, py) * iw;
+            to = pt.at(px, py) * iw;
+          };
+          float s0, t0, s1, t1, s2, t2;
+          st2(qfx, qfy, s0, t0);
+          st2(qfx + 1.0f, qfy, s1, t1);
+          st2(qfx, qfy - 1.0f, s2, t2);  // GL row qj + 1 is the image row above
+          lambda = textureLod(*texture->image, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
+        }
+        const glm::vec4 texel = sampleTexture(*texture, s, tt, lambda);
+        const glm::vec4 out = applyTextureEnv(texture->env, glm::vec4(c[0], c[1], c[2], c[3]), texel);
+        for (int k = 0; k < 4; ++k) c[k] = out[k];
+      }
+      if (split)
+        for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + secondary[3 * i + k], 0.0f, 1.0f);
+      if (fog) applyFog(*fog, fogFactor(*fog, std::fabs(fogCoord->at(fx, fy) / invW)), c);
       w.put(dst + 4 * i, c[0], c[1], c[2], c[3]);
     }
   }
@@ -913,6 +1046,7 @@ struct RasterRenderer::Impl {
   void visibility(int tile, const TileRect& r, Scratch& s) const {
     std::fill(s.depth.begin(), s.depth.end(), 1.0f);
     std::fill(s.id.begin(), s.id.end(), kNoTriangle);
+    s.blend.clear();
     for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
       const Chunk& chunk = chunks[ci];
       for (std::uint32_t local : chunk.bins[std::size_t(tile)]) {
@@ -920,6 +1054,13 @@ struct RasterRenderer::Impl {
         const int bx0 = std::max(t.minX, r.x0), bx1 = std::min(t.maxX, r.x1 - 1);
         const int by0 = std::max(t.minY, r.y0), by1 = std::min(t.maxY, r.y1 - 1);
         const std::uint32_t tag = (std::uint32_t(ci) << kChunkTagShift) | local;
+        if (t.alpha != AlphaMode::Opaque) [[unlikely]] {
+          if (t.alpha == AlphaMode::Blend)
+            s.blend.push_back(tag);
+          else
+            coverMasked(t, bx0, bx1, by0, by1, r, s, tag);
+          continue;
+        }
         if (t.kind != Tri::kFill) {
           coverLineOrPoint(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
           continue;
@@ -929,15 +1070,97 @@ struct RasterRenderer::Impl {
     }
   }
 
+  // The alpha test (GL_GEQUAL cutoff) of a mask primitive's fragments: each fragment's colour is
+  // computed as the resolve would (compositeSpan: its alpha is the lit alpha combined by the texture
+  // environment, fog keeping it); a fragment below the cutoff writes neither depth nor visibility.
+  __attribute__((noinline)) void coverMasked(const Tri& t, int bx0, int bx1, int by0, int by1, const TileRect& r, Scratch& s, std::uint32_t tag) const {
+    const ObjectState& st = objects[t.object];
+    const float cutoff = st.alphaCutoffs[t.material];
+    const float xOff = 0.5f - t.xRef;
+    float rgba[4 * kTileSize];
+    auto test = [&](int x, int y, float z, float alpha) {
+      const std::size_t k = std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0);
+      if (alpha >= cutoff && z < s.depth[k]) {
+        s.depth[k] = z;
+        s.id[k] = tag;
+      }
+    };
+    if (t.kind != Tri::kFill) {
+      lineFragments(t, bx0, bx1, by0, by1, [&](int x, int y) {
+        const float fy = float(y) + 0.5f - t.yRef;
+        compositeSpan(FilmWriter{}, t, st, x, y, 1, xOff, fy, rgba);
+        test(x, y, t.z.at(float(x) + xOff, fy), rgba[3]);
+      });
+      return;
+    }
+    for (int y = by0; y <= by1; ++y) {
+      int lo, hi;
+      if (!rowSpan(t, y, bx0, bx1, lo, hi)) continue;
+      const float fy = float(y) + 0.5f - t.yRef;
+      const float zRow = t.z.c + t.z.dy * fy;
+      compositeSpan(FilmWriter{}, t, st, lo, y, hi - lo + 1, xOff, fy, rgba);
+      for (int x = lo; x <= hi; ++x) test(x, y, zRow + t.z.dx * (float(x) + xOff), rgba[4 * (x - lo) + 3]);
+    }
+  }
+
+  // The blend primitives of a tile, in order, over its resolved float colours (s.color): each
+  // fragment depth-tested (LESS, no write) against the tile's depth, shaded as compositeSpan does
+  // and blended as glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA) on all four channels.
+  void blendPass(const TileRect& r, Scratch& s) const {
+    float rgba[4 * kTileSize];
+    auto blend = [&](int x, int y, float z, const float* src) {
+      const std::size_t k = std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0);
+      if (!(z < s.depth[k])) return;
+      float* d = &s.color[4 * k];
+      const float a = std::clamp(src[3], 0.0f, 1.0f);
+      for (int c = 0; c < 4; ++c) d[c] = src[c] * a + d[c] * (1.0f - a);
+    };
+    for (std::uint32_t tag : s.blend) {
+      const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+      const ObjectState& st = objects[t.object];
+      const int bx0 = std::max(t.minX, r.x0), bx1 = std::min(t.maxX, r.x1 - 1);
+      const int by0 = std::max(t.minY, r.y0), by1 = std::min(t.maxY, r.y1 - 1);
+      const float xOff = 0.5f - t.xRef;
+      if (t.kind != Tri::kFill) {
+        lineFragments(t, bx0, bx1, by0, by1, [&](int x, int y) {
+          const float fy = float(y) + 0.5f - t.yRef;
+          compositeSpan(FilmWriter{}, t, st, x, y, 1, xOff, fy, rgba);
+          blend(x, y, t.z.at(float(x) + xOff, fy), rgba);
+        });
+        continue;
+      }
+      for (int y = by0; y <= by1; ++y) {
+        int lo, hi;
+        if (!rowSpan(t, y, bx0, bx1, lo, hi)) continue;
+        const float fy = float(y) + 0.5f - t.yRef;
+        const float zRow = t.z.c + t.z.dy * fy;
+        compositeSpan(FilmWriter{}, t, st, lo, y, hi - lo + 1, xOff, fy, rgba);
+        for (int x = lo; x <= hi; ++x) blend(x, y, zRow + t.z.dx * (float(x) + xOff), &rgba[4 * (x - lo)]);
+      }
+    }
+  }
+
   // One tile: visibility, then each visible pixel shaded once into `rows(y)`, the destination row
-  // for image row y, starting at the tile's first column.
+  // for image row y, starting at the tile's first column. A tile with blend primitives resolves
+  // into s.color instead, blends them there and then writes each row through `w`.
   template <class Writer, class Rows>
   void shadeTile(int tile, Scratch& s, const Writer& w, Rows rows) {
     const TileRect r = tileRect(tile);
-    const int x0 = r.x0, y0 = r.y0, x1 = r.x1, y1 = r.y1;
     visibility(tile, r, s);
+    if (s.blend.empty()) {
+      resolve(r, s, w, rows);
+      return;
+    }
+    s.color.resize(4 * kTileSize * kTileSize);
+    resolve(r, s, FilmWriter{}, [&](int y) { return &s.color[4 * std::size_t(y - r.y0) * kTileSize]; });
+    blendPass(r, s);
+    for (int y = r.y0; y < r.y1; ++y) w.putRow(rows(y), &s.color[4 * std::size_t(y - r.y0) * kTileSize], r.x1 - r.x0);
+  }
 
-    // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
+  // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
+  template <class Writer, class Rows>
+  void resolve(const TileRect& r, const Scratch& s, const Writer& w, Rows rows) const {
+    const int x0 = r.x0, y0 = r.y0, x1 = r.x1, y1 = r.y1;
     const glm::vec4& bg = scene.image.background;
     const float bgColor[4] = {bg.r, bg.g, bg.b, bg.a};
     const auto background = w.prepare(bgColor);
@@ -957,8 +1180,8 @@ struct RasterRenderer::Impl {
           const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
-          if (scene.fog) {
-            foggedSpan(w, t, st, x, n, xOff, fy, dst);
+          if (scene.fog || st.textured) {
+            compositeSpan(w, t, st, x, y, n, xOff, fy, dst);
           } else if (st.shading == Shading::Flat) {
             w.fillFlat(dst, n, t);
           } else if (st.shading == Shading::Gouraud) {
@@ -1025,7 +1248,9 @@ struct RasterRenderer::Impl {
         std::uint32_t* out = &items[std::size_t(y) * std::size_t(width)];
         for (int x = r.x0; x < r.x1; ++x) {
           const std::uint32_t tag = idRow[x - r.x0];
-          if (tag != kNoTriangle) out[x] = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask].source;
+          if (tag == kNoTriangle) continue;
+          const std::uint32_t source = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask].source;
+          out[x] = sourceOf.empty() ? source : sourceOf[source];
         }
       }
     });

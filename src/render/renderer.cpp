@@ -50,6 +50,19 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
                      o.name + "\" and any others; only raster and gl apply them)");
         break;
       }
+  // Texturing (§3.8) is the fixed-function texture stage: the ray and radiosity backends light the
+  // material's colours untextured.
+  if (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity)
+    for (const Object& o : scene.objects) {
+      bool textured = o.material.texture.has_value();
+      if (o.useMeshMaterials && o.mesh)
+        for (const Material& m : o.mesh->materials) textured = textured || m.texture;
+      if (textured) {
+        printWarning(std::string("the ") + nameOf(backend) + " backend ignores textures (object \"" + o.name +
+                     "\" and any others; only raster and gl apply them)");
+        break;
+      }
+    }
   switch (backend) {
     case Backend::Raster: return std::make_unique<RasterRenderer>(scene, options);
     case Backend::Trace: return std::make_unique<TraceRenderer>(scene, options);

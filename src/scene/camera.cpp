@@ -43,6 +43,10 @@ const char* nameOf(RadiositySolver solver) { return nameIn(kRadiositySolverNames
 const char* nameOf(NormalizeMode mode) { return nameIn(kNormalizeNames, mode); }
 const char* nameOf(ColorMaterialMode mode) { return nameIn(kColorMaterialNames, mode); }
 const char* nameOf(Face face) { return nameIn(kFaceNames, face); }
+const char* nameOf(TextureEnv env) { return nameIn(kTextureEnvNames, env); }
+const char* nameOf(TextureFilter filter) { return nameIn(kTextureFilterNames, filter); }
+const char* nameOf(TextureWrap wrap) { return nameIn(kTextureWrapNames, wrap); }
+const char* nameOf(AlphaMode mode) { return nameIn(kAlphaModeNames, mode); }
 
 ColorMaterial colorMaterialOf(const Object& object, const LightModel& model) {
   if (object.colorMaterial) return *object.colorMaterial;

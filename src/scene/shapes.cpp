@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -64,6 +65,67 @@ private:
   std::unordered_map<PosKey, std::uint32_t, PosKeyHash> index_;
 };
 
+// Texture coordinates given per triangle corner: a vertex takes those of the first corner that
+// uses it, and a corner that needs others (across a seam, at a pole) gets a copy of its vertex,
+// appended after all the others, so that the shape's own vertices keep their numbers.
+class CornerTexcoords {
+public:
+  explicit CornerTexcoords(Mesh& mesh) : mesh_(mesh), assigned_(mesh.positions.size(), false) {
+    mesh_.texcoords.resize(mesh.positions.size());  // those of vertices no set() reaches are kept
+  }
+  // Corner c (an index into mesh.indices) has texture coordinates st.
+  void set(std::size_t c, glm::vec2 st) {
+    const std::uint32_t v = mesh_.indices[c];
+    if (!assigned_[v]) {
+      assigned_[v] = true;
+      mesh_.texcoords[v] = st;
+      return;
+    }
+    if (mesh_.texcoords[v] == st) return;
+    std::uint32_t& copy = copies_[{v, st.x, st.y}];
+    if (copy == 0) {  // vertex 0 is never a copy
+      copy = std::uint32_t(mesh_.positions.size());
+      mesh_.positions.push_back(mesh_.positions[v]);
+      mesh_.normals.push_back(mesh_.normals[v]);
+      mesh_.texcoords.push_back(st);
+    }
+    mesh_.indices[c] = copy;
+  }
+
+private:
+  Mesh& mesh_;
+  std::vector<bool> assigned_;
+  std::map<std::tuple<std::uint32_t, float, float>, std::uint32_t> copies_;
+};
+
+// s of a direction around the y axis: the angle from +x towards -z (counter-clockwise seen from
+// +y) over 2 pi, in [0, 1]; the seam s = 0 = 1 is the half-plane z = 0, x > 0.
+double longitudeS(double x, double z) {
+  double s = std::atan2(-z, x) / 6.283185307179586 + 0.0;
+  return s < 0.0 ? s + 1.0 : s;
+}
+
+// Corners across the seam (s values more than 1/2 apart): the small ones gain 1, so s runs on
+// continuously through the triangle (up to 1.5 where the seam cuts through one).
+void unwrapSeam(double (&s)[3], const bool (&pole)[3]) {
+  double lo = 2.0, hi = -1.0;
+  for (int k = 0; k < 3; ++k)
+    if (!pole[k]) lo = std::min(lo, s[k]), hi = std::max(hi, s[k]);
+  if (hi - lo > 0.5)
+    for (int k = 0; k < 3; ++k)
+      if (!pole[k] && s[k] < 0.5) s[k] += 1.0;
+  // A corner on a pole, where every s meets, takes the mean of the others.
+  double sum = 0.0;
+  int others = 0;
+  for (int k = 0; k < 3; ++k)
+    if (!pole[k]) sum += s[k], ++others;
+  for (int k = 0; k < 3; ++k)
+    if (pole[k]) s[k] = others ? sum / others : 0.5;
+}
+
+// A planar cap or cube face's (s, t) = (0.5 + a / size_a, 0.5 + b / size_b) for signed offsets a, b.
+glm::vec2 planar(double a, double sizeA, double b, double sizeB) { return glm::vec2(float(0.5 + a / sizeA), float(0.5 + b / sizeB)); }
+
 }  // namespace
 
 glm::vec3 faceNormal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
@@ -120,7 +182,27 @@ Mesh makeSphere(float radius, int subdivisions, SphereBase base, SphereNormals n
     divide(mab, mbc, mac, depth - 1);
   };
   for (const auto& r : roots) divide(r[0], r[1], r[2], subdivisions);
-  return builder.take();
+  Mesh m = builder.take();
+  // Texture coordinates from the direction of each vertex: s = longitudeS, t = 1/2 + latitude / pi,
+  // then per triangle across the seam and at the poles.
+  std::vector<glm::dvec2> natural(m.positions.size());
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::dvec3 p(m.positions[v]);
+    natural[v] = {p.x == 0.0 && p.z == 0.0 ? -1.0 : longitudeS(p.x, p.z),  // -1: a pole
+                  0.5 + std::atan2(p.y, std::sqrt(p.x * p.x + p.z * p.z)) / 3.141592653589793};
+  }
+  CornerTexcoords st(m);
+  for (std::size_t c = 0; c + 2 < m.indices.size(); c += 3) {
+    double s[3];
+    bool pole[3];
+    for (int k = 0; k < 3; ++k) {
+      s[k] = natural[m.indices[c + std::size_t(k)]].x;
+      pole[k] = s[k] < 0.0;
+    }
+    unwrapSeam(s, pole);
+    for (int k = 0; k < 3; ++k) st.set(c + std::size_t(k), glm::vec2(float(s[k]), float(natural[m.indices[c + std::size_t(k)]].y)));
+  }
+  return m;
 }
 
 std::uint64_t sphereTriangles(int subdivisions, SphereBase base) {
@@ -147,6 +229,7 @@ Mesh makePlane(glm::vec2 size, int segments) {
       float u = float(i) / float(segments), v = float(j) / float(segments);
       m.positions.push_back({(u - 0.5f) * size.x, (v - 0.5f) * size.y, 0.0f});
       m.normals.push_back({0.0f, 0.0f, 1.0f});
+      m.texcoords.push_back({u, v});
     }
   m.indices.reserve(std::size_t(segments) * std::size_t(segments) * 6);
   for (int j = 0; j < segments; ++j)
@@ -176,6 +259,18 @@ Mesh makeTorus(float majorRadius, float minorRadius, int wraps, int segments) {
       auto at = [&](int a, int b) { return std::uint32_t((a % wraps) * segments + (b % segments)); };
       std::uint32_t p00 = at(i, j), p10 = at(i + 1, j), p01 = at(i, j + 1), p11 = at(i + 1, j + 1);
       m.indices.insert(m.indices.end(), {p00, p10, p11, p00, p11, p01});  // outward, counter-clockwise
+    }
+  // s = i / wraps around the major circle, t = j / segments around the tube; the last row and
+  // column of cells reach s = 1 and t = 1 on copies of the first ones.
+  CornerTexcoords st(m);
+  std::size_t c = 0;
+  for (int i = 0; i < wraps; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const float s0 = float(i) / float(wraps), s1 = float(i + 1) / float(wraps);
+      const float t0 = float(j) / float(segments), t1 = float(j + 1) / float(segments);
+      for (glm::vec2 uv : {glm::vec2(s0, t0), glm::vec2(s1, t0), glm::vec2(s1, t1), glm::vec2(s0, t0), glm::vec2(s1, t1),
+                           glm::vec2(s0, t1)})
+        st.set(c++, uv);
     }
   return m;
 }
@@ -217,6 +312,7 @@ Mesh withFaceNormals(const Mesh& mesh) {
       out.normals.push_back(n);
       if (materials) out.vertexMaterial.push_back(mesh.vertexMaterial[mesh.indices[t + std::size_t(k)]]);
       if (mesh.hasColors()) out.colors.push_back(mesh.colors[mesh.indices[t + std::size_t(k)]]);
+      if (mesh.hasTexcoords()) out.texcoords.push_back(mesh.texcoords[mesh.indices[t + std::size_t(k)]]);
     }
   }
   out.colorMaterial = mesh.colorMaterial;
@@ -238,8 +334,17 @@ Mesh makeCube(glm::vec3 size) {
       if (s < 0.0f) std::swap(u, v);
       const std::uint32_t base = std::uint32_t(m.positions.size());
       for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
-        m.positions.push_back(h * (n + c.x * u + c.y * v));
+        const glm::vec3 p = h * (n + c.x * u + c.y * v);
+        m.positions.push_back(p);
         m.normals.push_back(n);
+        // Each face shows the image upright and unmirrored seen from outside: the sides with +y
+        // up, the top with -z up, the bottom with +z up (docs/scene-format.md#texture-coordinates).
+        const glm::dvec3 q(p), d(size);
+        glm::vec2 st;
+        if (a == 0) st = planar(-s * q.z, d.z, q.y, d.y);       // +x: s along -z; -x: along +z
+        else if (a == 2) st = planar(s * q.x, d.x, q.y, d.y);   // +z: s along +x; -z: along -x
+        else st = planar(q.x, d.x, -s * q.z, d.z);              // +y: t along -z; -y: along +z
+        m.texcoords.push_back(st);
       }
       m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
     }
@@ -263,11 +368,15 @@ std::vector<glm::dvec2> unitCircle(int segments) {
 void addCap(Mesh& m, const std::vector<glm::dvec2>& ring, float radius, float y, float ny) {
   const std::uint32_t centre = std::uint32_t(m.positions.size());
   const glm::vec3 n(0.0f, ny, 0.0f);
+  // Planar texture coordinates, as the cube's top (ny > 0) and bottom faces: s along +x, t along
+  // -z on the top and +z on the bottom.
   m.positions.push_back({0.0f, y, 0.0f});
   m.normals.push_back(n);
+  m.texcoords.push_back({0.5f, 0.5f});
   for (const glm::dvec2& cs : ring) {
     m.positions.push_back({float(radius * cs.x), y, float(radius * cs.y)});
     m.normals.push_back(n);
+    m.texcoords.push_back(planar(cs.x, 2.0, -ny * cs.y, 2.0));
   }
   const std::uint32_t segments = std::uint32_t(ring.size());
   for (std::uint32_t i = 0; i < segments; ++i) {
@@ -292,6 +401,7 @@ Mesh makeCylinder(float radius, float height, int segments, bool open) {
     m.normals.push_back(n);
     m.positions.push_back({float(radius * cs.x), y1, float(radius * cs.y)});
     m.normals.push_back(n);
+    m.texcoords.resize(m.positions.size());  // set below
   }
   const std::uint32_t s = std::uint32_t(segments);
   for (std::uint32_t i = 0; i < s; ++i) {
@@ -302,6 +412,15 @@ Mesh makeCylinder(float radius, float height, int segments, bool open) {
   if (!open) {
     addCap(m, ring, radius, y0, -1.0f);
     addCap(m, ring, radius, y1, 1.0f);
+  }
+  // The side: s = longitudeS (1 - i / segments at vertex column i; the last quad ends on a copy of
+  // column 0 at s = 0), t = 0 at the bottom and 1 at the top.
+  CornerTexcoords st(m);
+  for (std::uint32_t i = 0; i < s; ++i) {
+    const float sa = float(s - i) / float(s), sb = float(s - i - 1) / float(s);
+    const glm::vec2 b0(sa, 0.0f), t0(sa, 1.0f), b1(sb, 0.0f), t1(sb, 1.0f);
+    std::size_t c = 6 * std::size_t(i);
+    for (glm::vec2 uv : {b0, t0, t1, b0, t1, b1}) st.set(c++, uv);
   }
   return m;
 }
@@ -318,6 +437,7 @@ Mesh makeCone(float radius, float height, int segments, bool open) {
   for (const glm::dvec2& cs : ring) {
     m.positions.push_back({float(r * cs.x), y0, float(r * cs.y)});
     m.normals.push_back(sideNormal(cs.x, cs.y));
+    m.texcoords.emplace_back();  // set below
   }
   const double twoPi = 6.283185307179586;
   const std::uint32_t s = std::uint32_t(segments);
@@ -327,10 +447,20 @@ Mesh makeCone(float radius, float height, int segments, bool open) {
     std::uint32_t apex = std::uint32_t(m.positions.size());
     m.positions.push_back({0.0f, y1, 0.0f});
     m.normals.push_back(sideNormal(std::cos(mid), std::sin(mid)));
+    m.texcoords.emplace_back();  // set below
     // cross(apex - b0, b1 - b0) = r dphi (h cos phi, r, h sin phi) to first order: outward.
     m.indices.insert(m.indices.end(), {i, apex, (i + 1) % s});
   }
   if (!open) addCap(m, ring, radius, y0, -1.0f);
+  // The side: s = longitudeS as on the cylinder, t = 0 on the base ring, 1 at the apex (whose copy
+  // per triangle takes the middle s).
+  CornerTexcoords st(m);
+  for (std::uint32_t i = 0; i < s; ++i) {
+    const float sa = float(s - i) / float(s), sb = float(s - i - 1) / float(s);
+    const float mid = float((double(s - i) - 0.5) / double(s));
+    std::size_t c = 3 * std::size_t(i);
+    for (glm::vec2 uv : {glm::vec2(sa, 0.0f), glm::vec2(mid, 1.0f), glm::vec2(sb, 0.0f)}) st.set(c++, uv);
+  }
   return m;
 }
 
@@ -340,6 +470,7 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
   GLINT_CHECK(mesh.indices.size() < std::size_t(kNone));
   const bool materials = mesh.hasMaterials();
   const bool colors = mesh.hasColors();
+  const bool texcoords = mesh.hasTexcoords();
 
   // Positions welded by exact bits: pid[v] for each input vertex.
   std::vector<std::uint32_t> pid(mesh.positions.size());
@@ -469,10 +600,11 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
       const glm::vec3 n(sum[r] / len);
       if (rootVertex[r] == kNone) rootVertex[r] = newVertex(v, n);
       std::uint32_t& chosen = cornerVertex[c] = rootVertex[r];
-      // One vertex per material and colour within the group (a colour differs where the file's
-      // vertices at this position do).
+      // One vertex per material, colour and texture coordinates within the group (they differ
+      // where the file's vertices at this position do, and along a shape's texture seams).
       auto same = [&](std::uint32_t a, std::uint32_t b) {
-        return (!materials || mesh.vertexMaterial[a] == mesh.vertexMaterial[b]) && (!colors || mesh.colors[a] == mesh.colors[b]);
+        return (!materials || mesh.vertexMaterial[a] == mesh.vertexMaterial[b]) && (!colors || mesh.colors[a] == mesh.colors[b]) &&
+               (!texcoords || mesh.texcoords[a] == mesh.texcoords[b]);
       };
       if (!same(vertexSource[chosen], v)) {
         std::uint32_t found = kNone;
@@ -505,6 +637,7 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
       out.normals.push_back(vertexNormal[cornerVertex[c]]);
       if (materials) out.vertexMaterial.push_back(mesh.vertexMaterial[v]);
       if (colors) out.colors.push_back(mesh.colors[v]);
+      if (texcoords) out.texcoords.push_back(mesh.texcoords[v]);
     }
     out.indices.push_back(id);
   }

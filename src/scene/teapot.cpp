@@ -242,6 +242,7 @@ Mesh makeTeapot(int level) {
   m.normals.reserve(32 * n * n);
   m.indices.reserve(teapotTriangles(level) * 3);
   std::vector<glm::vec3> pos(n * n), nrm(n * n);
+  m.texcoords.reserve(32 * n * n);
   std::vector<std::uint32_t> index(n * n);
   std::vector<std::array<std::uint32_t, 3>> kept;
   constexpr std::uint32_t kUnused = ~std::uint32_t(0);
@@ -278,6 +279,8 @@ Mesh makeTeapot(int level) {
         index[k] = std::uint32_t(m.positions.size());
         m.positions.push_back(pos[k]);
         m.normals.push_back(nrm[k]);
+        // The patch's own parameters: (u, v) = (column, row) / level, exact at 0 and 1.
+        m.texcoords.push_back({float(double(k % n) / level), float(double(k / n) / level)});
       }
     for (const auto& t : kept) m.indices.insert(m.indices.end(), {index[t[0]], index[t[1]], index[t[2]]});
   }

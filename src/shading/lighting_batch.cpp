@@ -142,7 +142,7 @@ GLINT_INLINE F clamp01(F c) {  // glm::clamp(c, 0, 1) = min(max(c, 0), 1) with g
 template <class F>
 GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
                              ColorBatch& out, int lane0, const PreparedMaterial* unit = nullptr,
-                             const ColorBatch* col = nullptr) {
+                             const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr) {
   using I = typename LaneTraits<F>::I;
   F cr{}, cg{}, cb{};
   if (unit) {
@@ -221,10 +221,20 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
                select(inside, primary.z + attSpot * c.z, primary.z)};
   }
 
-  // combine(): clamp01(clamp01(primary) + clamp01(secondary)), alpha the material's.
-  store(out.r + lane0, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
-  store(out.g + lane0, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
-  store(out.b + lane0, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
+  if (secondaryOut) {  // the two colours apart, each clamped: the caller textures, then sums
+    store(out.r + lane0, clamp01(primary.x));
+    store(out.g + lane0, clamp01(primary.y));
+    store(out.b + lane0, clamp01(primary.z));
+    store(secondaryOut->r + lane0, clamp01(secondary.x));
+    store(secondaryOut->g + lane0, clamp01(secondary.y));
+    store(secondaryOut->b + lane0, clamp01(secondary.z));
+    store(secondaryOut->a + lane0, splat<F>(0.0f));
+  } else {
+    // combine(): clamp01(clamp01(primary) + clamp01(secondary)), alpha the material's.
+    store(out.r + lane0, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
+    store(out.g + lane0, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
+    store(out.b + lane0, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
+  }
   if (unit) {
     const F alpha = m.alpha + load<F>(col->a + lane0) * unit->alpha;
     store(out.a + lane0, clamp01(alpha));
@@ -252,25 +262,40 @@ bool detail::haveAvx2() {
   return avx2;
 }
 
-void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out) {
-  (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out);
-}
-
 namespace {
+__attribute__((target("avx2"))) void shadeSplitAvx2(const LightingState& state, const PreparedMaterial& m,
+                                                    const SurfaceBatch& in, ColorBatch& out, ColorBatch* secondary) {
+  shadeLanes<F8>(state, m, in, out, 0, nullptr, nullptr, secondary);
+}
+void shadeSplitSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
+                    ColorBatch* secondary) {
+  shadeLanes<F4>(state, m, in, out, 0, nullptr, nullptr, secondary);
+  shadeLanes<F4>(state, m, in, out, 4, nullptr, nullptr, secondary);
+}
 __attribute__((target("avx2"))) void shadeColorAvx2(const LightingState& state, const ColorMaterialTerms& t,
-                                                    const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out) {
-  shadeLanes<F8>(state, t.base, in, out, 0, &t.unit, &colors);
+                                                    const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
+                                                    ColorBatch* secondary) {
+  shadeLanes<F8>(state, t.base, in, out, 0, &t.unit, &colors, secondary);
 }
 void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
-                    const ColorBatch& colors, ColorBatch& out) {
-  shadeLanes<F4>(state, t.base, in, out, 0, &t.unit, &colors);
-  shadeLanes<F4>(state, t.base, in, out, 4, &t.unit, &colors);
+                    const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary) {
+  shadeLanes<F4>(state, t.base, in, out, 0, &t.unit, &colors, secondary);
+  shadeLanes<F4>(state, t.base, in, out, 4, &t.unit, &colors, secondary);
 }
 }  // namespace
 
+void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
+                ColorBatch* secondary) {
+  if (secondary) {
+    (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary);
+    return;
+  }
+  (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out);
+}
+
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
-                const ColorBatch& colors, ColorBatch& out) {
-  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out);
+                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary) {
+  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary);
 }
 
 }  // namespace glint

@@ -22,11 +22,14 @@ struct ColorBatch {
   alignas(32) float r[kBatch], g[kBatch], b[kBatch], a[kBatch];
 };
 
-void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out);
+// With `secondary`, the colour sum is left to the caller (texturing comes between, §3.9): `out`
+// gets clamp01(primary) and its alpha, *secondary clamp01(secondary) (alpha 0).
+void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out,
+                ColorBatch* secondary = nullptr);
 // Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
 // operations, per lane).
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
-                const ColorBatch& colors, ColorBatch& out);
+                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary = nullptr);
 
 namespace detail {
 // The two paths shadeBatch chooses between (AVX2: 8 lanes; SSE2: two halves of 4), exposed so

@@ -168,6 +168,10 @@ const char* helpText() {
          "r            reset to the scene file\n"
          "s            screenshot to PNG\n"
          "h            this help\n"
+         "Tab          hide / show the tutor panel\n"
+         "Ctrl+S       save the panel's edits to the file\n"
+         "Ctrl+Z, Y    undo, redo a panel edit\n"
+         "g            export the GL calls (SCENE.gl.c)\n"
          "q, Esc       quit";
 }
 

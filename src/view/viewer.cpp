@@ -1,27 +1,40 @@
 #include "view/viewer.h"
 
 #include <glint/error.h>
+#include <glint/gl.h>
 #include <glint/io.h>
 
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
 #include "gl/gl_program.h"
 #include "gl/scene_draw.h"
+#include "io/atomic_file.h"
+#include "view/tutor.h"
+#include "view/tutor_panel.h"
 #include "view/view_state.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
 #include <stb_easy_font.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <system_error>
 
 namespace glint::view {
@@ -103,20 +116,22 @@ public:
   Overlay& operator=(const Overlay&) = delete;
 
   // Draws `text` at the top left of a width x height framebuffer, `scale` pixels per font unit.
-  void draw(const std::string& text, int width, int height, float scale) {
+  // `left`: where the area it is drawn in begins (the picture, right of the panel).
+  void draw(const std::string& text, int width, int height, float scale, float left = 0.0f) {
     std::string copy = text;
     std::vector<char> quads(copy.size() * 300 + 1024);
     unsigned char white[4] = {255, 255, 255, 255};
     const int count = stb_easy_font_print(0.0f, 0.0f, copy.data(), white, quads.data(), int(quads.size()));
     const float margin = 8.0f, pad = 6.0f;
+    width -= int(left);
     std::vector<Vertex> v;
     std::vector<std::uint32_t> idx;
     auto quad = [&](float x0, float y0, float x1, float y1, const std::uint8_t* c) {
       const auto base = std::uint32_t(v.size());
-      v.push_back({x0, y0, {c[0], c[1], c[2], c[3]}});
-      v.push_back({x1, y0, {c[0], c[1], c[2], c[3]}});
-      v.push_back({x1, y1, {c[0], c[1], c[2], c[3]}});
-      v.push_back({x0, y1, {c[0], c[1], c[2], c[3]}});
+      v.push_back({left + x0, y0, {c[0], c[1], c[2], c[3]}});
+      v.push_back({left + x1, y0, {c[0], c[1], c[2], c[3]}});
+      v.push_back({left + x1, y1, {c[0], c[1], c[2], c[3]}});
+      v.push_back({left + x0, y1, {c[0], c[1], c[2], c[3]}});
       for (std::uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) idx.push_back(base + k);
     };
     // Shrunk to fit a small window, down to the font's own size.
@@ -137,6 +152,7 @@ public:
       quad(margin + pad + p[0].x * scale, margin + pad + p[0].y * scale, margin + pad + p[2].x * scale,
            margin + pad + p[2].y * scale, p[0].c);
     }
+    width += int(left);
     glViewport(0, 0, width, height);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
@@ -170,7 +186,8 @@ public:
     std::error_code ec;
     if (!std::filesystem::is_directory(options_.screenshotDir, ec))
       fail("the screenshot directory '" + options_.screenshotDir.string() + "' does not exist");
-    file_ = load();
+    adopt(load());
+    traceWidgets_ = std::getenv("GLINT_VIEW_TRACE_WIDGETS") != nullptr;
 
     glfw_ = std::make_unique<Glfw>();
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -180,13 +197,7 @@ public:
     glfwWindowHint(GLFW_SAMPLES, 0);
     glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_FALSE);
     glfwWindowHint(GLFW_DEPTH_BITS, 0);  // the scene has its own depth buffer in the FBO
-    int width = file_.image.width, height = file_.image.height;
-    if (const GLFWvidmode* mode = glfwGetVideoMode(glfwGetPrimaryMonitor())) {
-      // Larger than the screen: shown scaled down (the FBO and screenshots keep the image size).
-      const double fit = std::min({1.0, 0.9 * mode->width / width, 0.9 * mode->height / height});
-      width = std::max(1, int(width * fit));
-      height = std::max(1, int(height * fit));
-    }
+    const auto [width, height] = windowSize();
     window_ = glfwCreateWindow(width, height, title().c_str(), nullptr, nullptr);
     if (!window_) fail("cannot open a window with OpenGL 3.3 core: " + lastGlfwError);
     glfwMakeContextCurrent(window_);
@@ -200,6 +211,14 @@ public:
     });
     glfwSetCursorPosCallback(window_, [](GLFWwindow* w, double x, double y) { self(w)->guard([&] { self(w)->onCursor(x, y); }); });
     glfwSetScrollCallback(window_, [](GLFWwindow* w, double, double y) { self(w)->guard([&] { self(w)->onScroll(y); }); });
+    // The panel: ImGui's GLFW backend chains the callbacks above (it calls them, then takes the
+    // event itself), so every event reaches both; onKey leaves keys to a field being typed into.
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the working directory
+    ImGui::StyleColorsDark();
+    imgui_ = ImGui_ImplGlfw_InitForOpenGL(window_, true) && ImGui_ImplOpenGL3_Init("#version 330 core");
+    if (!imgui_) fail("cannot set up the panel (Dear ImGui's GLFW and OpenGL 3 backends)");
     glfwSetFramebufferSizeCallback(window_, [](GLFWwindow* w, int, int) { self(w)->presented_ = false; });
     glfwSetWindowRefreshCallback(window_, [](GLFWwindow* w) { self(w)->presented_ = false; });
 
@@ -211,6 +230,11 @@ public:
   ~Viewer() {
     if (window_) {
       glfwMakeContextCurrent(window_);
+      if (imgui_) {
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+      }
+      if (ImGui::GetCurrentContext()) ImGui::DestroyContext();
       overlay_.reset();
       draw_.reset();
       framebuffer_.reset();
@@ -226,10 +250,12 @@ public:
     say("ready");
     double last = glfwGetTime(), lastCheck = last;
     while (!glfwWindowShouldClose(window_)) {
-      if (state_.animate)
+      if (state_.animate || wake_ > 0) {
+        wake_ = std::max(0, wake_ - 1);
         glfwPollEvents();
-      else
+      } else {
         glfwWaitEventsTimeout(0.25);
+      }
       if (error_) std::rethrow_exception(error_);
       const double now = glfwGetTime();
       if (state_.animate) {
@@ -241,7 +267,7 @@ public:
         lastCheck = now;
         reloadIfChanged();
       }
-      if (dirty_ || !presented_) present();
+      if (panel_ || dirty_ || !presented_) present();
     }
   }
 
@@ -270,17 +296,125 @@ private:
     if (!dirty_) return;
     draw_->update(applyView(file_, state_));
     dirty_ = false;
+    drawn_ = false;
     presented_ = false;
     glfwSetWindowTitle(window_, title().c_str());
   }
 
+  // Draws the scene into the FBO when it changed (the panel's frames reuse the last one).
   void renderScene() {
     sync();
+    if (drawn_) return;
     framebuffer_->bind();
     draw_->draw(state_.wireframe);
+    drawn_ = true;
+  }
+
+  // Where the picture goes in a fw x fh framebuffer (GL's y up): the image fitted right of the
+  // panel, aspect kept, 1:1 when it fits.
+  std::array<int, 4> placePicture(int fw, int fh) const {
+    const int iw = framebuffer_->width(), ih = framebuffer_->height();
+    const int left = panel_ ? std::min(fw, kPanelWidth) : 0;
+    const int aw = fw - left;
+    if (aw <= 0 || fh <= 0) return {left, 0, 0, 0};
+    const double s = std::min(double(aw) / iw, double(fh) / ih);
+    const int w = std::max(1, int(std::lround(iw * s))), h = std::max(1, int(std::lround(ih * s)));
+    return {left + (aw - w) / 2, (fh - h) / 2, w, h};
+  }
+
+  // Light gizmos over the picture (window only, never in screenshots): a disc at each positional
+  // light in its diffuse colour, the spot cone as lines, an arrow towards the scene for a
+  // directional light.
+  void drawGizmos(int fw, int fh) {
+    const auto [px, py, pw, ph] = placePicture(fw, fh);
+    if (pw <= 0 || ph <= 0) return;
+    const float top = float(fh - py - ph);
+    const Scene s = drawn();
+    const glm::mat4 eyeFromWorld = s.camera.eyeFromWorld();
+    const glm::mat4 clipFromEye = s.camera.clipFromEye(s.image.width, s.image.height);
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    dl->PushClipRect(ImVec2(float(px), top), ImVec2(float(px + pw), top + float(ph)));
+    auto toPixel = [&](const glm::vec4& eye, ImVec2& out) {
+      const glm::vec4 c = clipFromEye * eye;
+      if (!(c.w > 1e-6f)) return false;
+      out = ImVec2(float(px) + (c.x / c.w * 0.5f + 0.5f) * float(pw), top + (0.5f - c.y / c.w * 0.5f) * float(ph));
+      return true;
+    };
+    for (std::size_t i = 0; i < s.lights.size(); ++i) {
+      const Light& l = s.lights[i];
+      const glm::mat4 toEye = (l.frame == LightFrame::World ? eyeFromWorld : glm::mat4(1.0f)) * l.transform;
+      const glm::vec4 pos = toEye * l.position;
+      const glm::vec4 c = glm::clamp(l.diffuse, 0.0f, 1.0f);
+      const ImU32 fill = ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, l.enabled ? 1.0f : 0.35f));
+      const ImU32 edge = IM_COL32(255, 255, 255, l.enabled ? 220 : 90);
+      const std::string label = std::to_string(i + 1);
+      if (pos.w == 0.0f) {
+        // Directional: an arrow from the picture's edge towards its centre, along the light.
+        const glm::vec3 d = glm::normalize(glm::vec3(pos));
+        const glm::vec2 dir = glm::length(glm::vec2(d)) > 1e-4f ? glm::normalize(glm::vec2(d.x, -d.y)) : glm::vec2(0, 0);
+        const ImVec2 centre(float(px) + float(pw) * 0.5f, top + float(ph) * 0.5f);
+        const float r = 0.4f * float(std::min(pw, ph));
+        const ImVec2 from(centre.x + dir.x * r, centre.y + dir.y * r), to(centre.x + dir.x * r * 0.5f, centre.y + dir.y * r * 0.5f);
+        dl->AddLine(from, to, edge, 2.0f);
+        const glm::vec2 n(-dir.y, dir.x);
+        dl->AddTriangleFilled(to, ImVec2(to.x + dir.x * 10 + n.x * 5, to.y + dir.y * 10 + n.y * 5),
+                              ImVec2(to.x + dir.x * 10 - n.x * 5, to.y + dir.y * 10 - n.y * 5), edge);
+        dl->AddCircleFilled(from, 6.0f, fill);
+        dl->AddText(ImVec2(from.x + 8, from.y - 7), edge, label.c_str());
+        continue;
+      }
+      ImVec2 at;
+      if (!toPixel(pos, at)) continue;
+      if (l.spotCutoff != 180.0f) {
+        // The cone: eight lines from the light, one unit long, at the cutoff angle.
+        const glm::vec3 apex = glm::vec3(pos) / pos.w;
+        const glm::vec3 axis = glm::normalize(glm::mat3(toEye) * l.spotDirection);
+        const glm::vec3 a = glm::normalize(glm::cross(axis, std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+        const glm::vec3 b = glm::cross(axis, a);
+        const float t = glm::radians(l.spotCutoff);
+        ImVec2 rim[8];
+        bool ok[8];
+        for (int k = 0; k < 8; ++k) {
+          const float phi = float(k) * 3.14159265f / 4.0f;
+          const glm::vec3 p = apex + axis * std::cos(t) + (a * std::cos(phi) + b * std::sin(phi)) * std::sin(t);
+          ok[k] = toPixel(glm::vec4(p, 1.0f), rim[k]);
+          if (ok[k]) dl->AddLine(at, rim[k], fill, 1.5f);
+        }
+        for (int k = 0; k < 8; ++k)
+          if (ok[k] && ok[(k + 1) % 8]) dl->AddLine(rim[k], rim[(k + 1) % 8], fill, 1.0f);
+      }
+      dl->AddCircleFilled(at, 6.0f, fill);
+      dl->AddCircle(at, 6.0f, edge, 0, 1.5f);
+      dl->AddText(ImVec2(at.x + 8, at.y - 7), edge, label.c_str());
+    }
+    dl->PopClipRect();
   }
 
   void present() {
+    PanelActions actions;
+    if (panel_) {
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      // The pointer as this window's events put it (ImGui's backend asks only a focused window,
+      // and without a window manager focus follows the pointer late or not at all).
+      ImGuiIO& io = ImGui::GetIO();
+      if (haveCursor_) io.MousePos = ImVec2(float(cursorX_), float(cursorY_));
+      // ImGui 1.86 reads keys as held or not once a frame: a key pressed and released between two
+      // frames (a quick Return) is held for this one and released after it.
+      for (int key : releaseLater_) io.KeysDown[key] = true;
+      ImGui::NewFrame();
+      actions = runPanel();
+      if (gizmos_) {
+        int gw = 0, gh = 0;
+        glfwGetFramebufferSize(window_, &gw, &gh);
+        drawGizmos(gw, gh);
+      }
+      ImGui::Render();
+      for (int key : releaseLater_) io.KeysDown[key] = false;
+      if (!releaseLater_.empty()) wake_ = std::max(wake_, 2);
+      releaseLater_.clear();
+      pressedSinceFrame_.clear();
+    }
     renderScene();
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window_, &fw, &fh);
@@ -290,11 +424,15 @@ private:
     glDisable(GL_SCISSOR_TEST);
     glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
-    if (fw > 0 && fh > 0) {
-      // The image fitted into the window, aspect kept; 1:1 when the sizes agree.
-      const double s = std::min(double(fw) / iw, double(fh) / ih);
-      const int w = std::max(1, int(std::lround(iw * s))), h = std::max(1, int(std::lround(ih * s)));
-      const int x = (fw - w) / 2, y = (fh - h) / 2;
+    const int left = panel_ ? std::min(fw, kPanelWidth) : 0;
+    if (fw - left > 0 && fh > 0) {
+      // The image fitted into the window right of the panel, aspect kept; 1:1 when the sizes agree.
+      const auto [x, y, w, h] = placePicture(fw, fh);
+      const std::array<int, 4> picture = {x, fh - y - h, w, h};
+      if (picture != picture_) {
+        picture_ = picture;
+        say("picture " + std::to_string(x) + " " + std::to_string(fh - y - h) + " " + std::to_string(w) + " " + std::to_string(h));
+      }
       glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_->id());
       glBlitFramebuffer(0, 0, iw, ih, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT,
                         w == iw && h == ih ? GL_NEAREST : GL_LINEAR);
@@ -305,12 +443,234 @@ private:
         const float dpi = ww > 0 ? float(fw) / float(ww) : 1.0f;
         std::string status = describe(state_, file_);
         for (std::size_t at; (at = status.find(", ")) != std::string::npos;) status.replace(at, 2, "\n");
-        overlay_->draw(status + "\n\n" + helpText(), fw, fh, 1.5f * dpi);
+        overlay_->draw(status + "\n\n" + helpText(), fw, fh, 1.5f * dpi, float(left));
       }
     }
+    if (panel_) ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     gl::checkGlError("present");
     glfwSwapBuffers(window_);
     presented_ = true;
+    if (actions.save) save();
+    if (actions.undo) undo();
+    if (actions.redo) redo();
+    if (actions.copyGlCalls) copy(glCalls(), "gl calls");
+    if (actions.copyGlsl) copy(glsl(), "glsl");
+    if (actions.exportGlCalls) exportGlCalls();
+    if (actions.exportGlsl) exportGlsl();
+  }
+
+  // The window: the picture (the image, scaled down to fit 90% of the screen) and the panel left
+  // of it, at least kPanelMinHeight tall; without the panel, the picture alone.
+  std::pair<int, int> windowSize() const {
+    const int iw = file_.image.width, ih = file_.image.height;
+    double maxW = 1e9, maxH = 1e9;
+    if (const GLFWvidmode* mode = glfwGetVideoMode(glfwGetPrimaryMonitor())) {
+      maxW = 0.9 * mode->width;
+      maxH = 0.9 * mode->height;
+    }
+    const int extra = panel_ ? kPanelWidth : 0;
+    // Larger than the screen: shown scaled down (the FBO and screenshots keep the image size).
+    const double fit = std::max(0.05, std::min({1.0, (maxW - extra) / iw, maxH / ih}));
+    int w = std::max(1, int(iw * fit)), h = std::max(1, int(ih * fit));
+    if (panel_) {
+      w += kPanelWidth;
+      h = std::max(h, std::min(kPanelMinHeight, int(maxH)));
+    }
+    return {w, h};
+  }
+
+  // The scene as drawn: the edited file with the view's toggles, orbit and spin.
+  Scene drawn() const { return applyView(file_, state_); }
+
+  std::string glCalls() const {
+    const std::string name = options_.scenePath.empty() ? "default scene" : options_.scenePath.filename().string();
+    return glCallsText(drawn(), name);
+  }
+
+  std::string glsl() const {
+    try {
+      std::string out;
+      for (const ShaderFile& f : exportShaders(drawn(), GlslVersion::Glsl330)) {
+        if (f.name == "uniforms.json") continue;
+        out += "// ---- " + f.name + "\n" + f.text + (f.text.empty() || f.text.back() == '\n' ? "" : "\n") + "\n";
+      }
+      return out;
+    } catch (const Error& e) {
+      return std::string("// ") + e.what() + "\n";
+    }
+  }
+
+  PanelActions runPanel() {
+    const Edits before = edits_;
+    PanelInput in;
+    in.slots = &slots_;
+    in.glCalls = [this] { return glCalls(); };
+    in.glsl = [this] { return glsl(); };
+    in.saveable = doc_.has_value();
+    in.canUndo = !history_.undo.empty() || !sameEdits(stable_, edits_);
+    in.canRedo = !history_.redo.empty();
+    in.status = status_;
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    in.height = fh;
+    in.traceWidgets = traceWidgets_;
+    in.gizmos = &gizmos_;
+    PanelActions actions = drawPanel(edits_, in);
+    if (!sameEdits(before, edits_)) {
+      dropOverrides(before, edits_);
+      editsChanged();
+    }
+    // One undo step per finished edit: recorded once no control is held (a drag's end).
+    if (!ImGui::IsAnyItemActive()) commitEdit();
+    return actions;
+  }
+
+  // A panel edit of a value a key overrides takes over from the key.
+  void dropOverrides(const Edits& a, const Edits& b) {
+    for (std::size_t i = 0; i < a.lights.size() && i < b.lights.size() && i < std::size_t(kToggleLights); ++i)
+      if (a.lights[i].enabled != b.lights[i].enabled) state_.lightEnabled[i].reset();
+    if (a.shading != b.shading) {
+      state_.flat.reset();
+      state_.perFragment.reset();
+    }
+    if (a.reflection != b.reflection) state_.reflection.reset();
+    if (a.lightModel.localViewer != b.lightModel.localViewer) state_.localViewer.reset();
+    if (a.lightModel.twoSide != b.lightModel.twoSide) state_.twoSide.reset();
+  }
+
+  void editsChanged() {
+    file_ = applyEdits(base_, slots_, edits_);
+    dirty_ = true;
+  }
+
+  void commitEdit() {
+    if (sameEdits(stable_, edits_)) return;
+    history_.record(stable_);
+    stable_ = edits_;
+  }
+
+  void undo() {
+    commitEdit();
+    if (!history_.stepBack(edits_)) return;
+    stable_ = edits_;
+    editsChanged();
+    say("undo");
+  }
+
+  void redo() {
+    commitEdit();
+    if (!history_.stepForward(edits_)) return;
+    stable_ = edits_;
+    editsChanged();
+    say("redo");
+  }
+
+  void report(const std::string& message, bool error) {
+    status_ = message;
+    if (error) {
+      std::fprintf(stderr, "glint: error: view: %s\n", message.c_str());
+      std::fflush(stderr);
+    } else {
+      say(message);
+    }
+  }
+
+  // The scene file as a JSON document, to patch on save; none for no file or one that is not JSON.
+  std::optional<Document> readDocument() const {
+    if (options_.scenePath.empty()) return std::nullopt;
+    std::ifstream in(options_.scenePath, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      Document doc = Document::parse(text.str());
+      if (doc.is_object()) return doc;
+    } catch (const std::exception&) {
+    }
+    return std::nullopt;
+  }
+
+  // A freshly loaded scene becomes the base of the panel's edits (the history starts again).
+  void adopt(Scene scene) {
+    base_ = std::move(scene);
+    doc_ = readDocument();
+    slots_ = materialSlots(base_, doc_ ? &*doc_ : nullptr);
+    edits_ = baseEdits_ = stable_ = editsOf(base_, slots_);
+    history_ = History{};
+    file_ = base_;
+  }
+
+  // Ctrl+S: the file read again, only the edited values patched in, written atomically.
+  void save() {
+    commitEdit();
+    if (!doc_) {
+      report(options_.scenePath.empty() ? "no scene file to save to (the default scene)"
+                                        : "cannot save '" + options_.scenePath.string() + "': it is not a JSON scene file",
+             true);
+      return;
+    }
+    if (sameEdits(baseEdits_, edits_)) {
+      report("saved " + options_.scenePath.string() + " (no changes: the file is as it was)", false);
+      return;
+    }
+    std::optional<Document> doc = readDocument();
+    if (!doc) {
+      report("cannot save: '" + options_.scenePath.string() + "' can no longer be read as JSON", true);
+      return;
+    }
+    patchDocument(*doc, slots_, baseEdits_, edits_);
+    const std::string text = sceneText(*doc);
+    try {
+      writeFileAtomically(options_.scenePath, std::vector<unsigned char>(text.begin(), text.end()));
+    } catch (const Error& e) {
+      report(e.what(), true);
+      return;
+    }
+    doc_ = std::move(doc);
+    base_ = file_;
+    baseEdits_ = edits_;
+    // Our own write is not a change to reload.
+    for (auto& [path, st] : watched_)
+      if (path == options_.scenePath) stamp(path, st);
+    report("saved " + options_.scenePath.string(), false);
+  }
+
+  std::filesystem::path besideScene(const std::string& suffix) const {
+    if (options_.scenePath.empty()) return options_.screenshotDir / ("default-scene" + suffix);
+    return options_.scenePath.parent_path() / (options_.scenePath.stem().string() + suffix);
+  }
+
+  void exportGlCalls() {
+    const std::filesystem::path path = besideScene(".gl.c");
+    const std::string text = glCalls();
+    try {
+      writeFileAtomically(path, std::vector<unsigned char>(text.begin(), text.end()));
+      report("exported " + path.string(), false);
+    } catch (const Error& e) {
+      report(e.what(), true);
+    }
+  }
+
+  void exportGlsl() {
+    const std::filesystem::path dir = besideScene(".shaders");
+    try {
+      writeShaderFiles(exportShaders(drawn(), GlslVersion::Glsl330), dir);
+      report("exported " + dir.string(), false);
+    } catch (const Error& e) {
+      report(e.what(), true);
+    }
+  }
+
+  void copy(const std::string& text, const char* what) {
+    glfwSetClipboardString(window_, text.c_str());
+    report(std::string("copied ") + what + " (" + std::to_string(text.size()) + " bytes)", false);
+  }
+
+  void togglePanel() {
+    panel_ = !panel_;
+    const auto [w, h] = windowSize();
+    glfwSetWindowSize(window_, w, h);
+    presented_ = false;
   }
 
   void screenshot() {
@@ -381,7 +741,7 @@ private:
       Scene fresh = load();
       if (fresh.image.width != framebuffer_->width() || fresh.image.height != framebuffer_->height())
         framebuffer_ = std::make_unique<gl::Framebuffer>(fresh.image.width, fresh.image.height);
-      file_ = std::move(fresh);
+      adopt(std::move(fresh));
       reloadFailed_ = false;
       dirty_ = true;
       sync();
@@ -396,9 +756,25 @@ private:
   }
 
   void onKey(int key, int action, int mods) {
+    if (key >= 0 && key < int(IM_ARRAYSIZE(ImGuiIO::KeysDown))) {
+      if (action == GLFW_PRESS) pressedSinceFrame_.push_back(key);
+      if (action == GLFW_RELEASE && std::find(pressedSinceFrame_.begin(), pressedSinceFrame_.end(), key) != pressedSinceFrame_.end())
+        releaseLater_.push_back(key);
+    }
     if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
     const bool repeatable = key == GLFW_KEY_LEFT || key == GLFW_KEY_RIGHT || key == GLFW_KEY_UP || key == GLFW_KEY_DOWN;
     if (action == GLFW_REPEAT && !repeatable) return;
+    wake_ = 3;
+    // A field of the panel being typed into (or a control held) has the keyboard.
+    if (panel_ && ImGui::GetIO().WantCaptureKeyboard) return;
+    if ((mods & GLFW_MOD_CONTROL) && !(mods & (GLFW_MOD_ALT | GLFW_MOD_SUPER))) {
+      if (action != GLFW_PRESS) return;
+      if (key == GLFW_KEY_S) save();
+      if (key == GLFW_KEY_Z && (mods & GLFW_MOD_SHIFT)) redo();
+      else if (key == GLFW_KEY_Z) undo();
+      if (key == GLFW_KEY_Y) redo();
+      return;
+    }
     if (mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER)) return;
     bool changed = true;
     switch (key) {
@@ -419,6 +795,14 @@ private:
       case GLFW_KEY_DOWN: state_.spinPitch = std::remainder(state_.spinPitch + kSpinStep, 360.0f); break;
       case GLFW_KEY_R: reset(state_); dragging_ = false; break;
       case GLFW_KEY_H: state_.help = !state_.help; break;
+      case GLFW_KEY_TAB:
+        togglePanel();
+        changed = false;
+        break;
+      case GLFW_KEY_G:
+        exportGlCalls();
+        changed = false;
+        break;
       case GLFW_KEY_S:
         screenshot();  // now, so that keys after it in the same batch of events are not in it
         changed = false;
@@ -436,8 +820,12 @@ private:
     }
   }
 
+  bool overPanel() const { return panel_ && haveCursor_ && cursorX_ < kPanelWidth; }
+
   void onButton(int button, int action) {
+    wake_ = 3;
     if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+    if (action == GLFW_PRESS && overPanel()) return;  // the panel's
     if (action == GLFW_PRESS) {
       dragging_ = true;
       dragStart_ = state_;
@@ -458,12 +846,15 @@ private:
     cursorX_ = x;
     cursorY_ = y;
     haveCursor_ = true;
+    if (panel_) wake_ = 3;
     if (!dragging_) return;
     orbit(state_, dragStart_, file_, x - dragX_, y - dragY_);
     dirty_ = true;
   }
 
   void onScroll(double notches) {
+    wake_ = 3;
+    if (overPanel()) return;
     zoom(state_, notches);
     dirty_ = true;
   }
@@ -479,7 +870,17 @@ private:
 
   ViewerOptions options_;
   std::unique_ptr<Glfw> glfw_;
-  Scene file_;
+  Scene base_;  // as loaded
+  Scene file_;  // with the panel's edits: what Ctrl+S writes
+  std::optional<Document> doc_;
+  std::vector<MaterialSlot> slots_;
+  Edits edits_, baseEdits_, stable_;
+  History history_;
+  std::string status_;
+  bool panel_ = true, imgui_ = false, traceWidgets_ = false, gizmos_ = false, drawn_ = false;
+  int wake_ = 0;
+  std::vector<int> pressedSinceFrame_, releaseLater_;  // keys for ImGui (present())
+  std::array<int, 4> picture_{};
   std::vector<std::pair<std::filesystem::path, FileStamp>> watched_;
   ViewState state_, dragStart_;
   GLFWwindow* window_ = nullptr;

@@ -821,6 +821,33 @@ TEST_F(Cli, ColourMaterialInInfoAndWarnings) {
   EXPECT_NE(r.err.find("the trace backend ignores colour material"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, TexturesInInfoAndTheRayBackendsWarning) {
+  const std::string glb = (kSourceDir / "scenes" / "models" / "textured_box.glb").string();
+  const std::string checker = (kSourceDir / "scenes" / "models" / "checker.png").string();
+  const std::string file = scene("tex.json", R"({"objects": [{"name": "box", "shape": {"type": "mesh", "path": ")" + glb + R"("}},
+      {"name": "floor", "shape": {"type": "plane"}, "material": {"texture": {"path": ")" + checker +
+                                                  R"(", "env": "decal", "wrap": ["repeat", "clamp_to_edge"]}}},
+      {"name": "ball", "shape": {"type": "mesh", "path": ")" + (kSourceDir / "tests" / "mesa" / "scenes" / "box.obj").string() +
+                                                  R"("}, "material": {"texture": ")" + checker + R"("}}]})");
+  Result r = glint("info " + file);
+  EXPECT_EQ(r.code, 0) << r.err;
+  // Three textures: the glb's embedded image (64x64: 7 levels) and the checker (256x256: 9 levels), used twice.
+  EXPECT_NE(r.out.find("textures: 2\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("textured_box.glb#images/0: 64x64, 7 mipmap levels; used by box/box (modulate, linear_mipmap_linear/linear, repeat)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("checker.png: 256x256, 9 mipmap levels; used by floor (decal, linear_mipmap_linear/linear, "
+                       "repeat/clamp_to_edge); ball (modulate, linear_mipmap_linear/linear, repeat, no texture coordinates: "
+                       "sampled at (0, 0))"),
+            std::string::npos)
+      << r.out;
+  r = glint("render " + file + " --backend trace --width 16 --height 16 -o t.png");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("the trace backend ignores textures (object \"box/box\" and any others; only raster and gl apply them)"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Cli, EveryExampleSceneRenders) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kSourceDir / "scenes")) {

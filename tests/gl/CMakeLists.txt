@@ -12,6 +12,8 @@ add_executable(glint_gl_tests
   gl_cli_test.cpp
   doc_sample_test.cpp
   unlit_test.cpp
+  texture_test.cpp
+  alpha_test.cpp
   web_export_test.cpp
   exported_program.cpp
   gl_test_util.cpp

@@ -55,6 +55,26 @@ void setUniform(GLuint program, const json& u) {
   else glUniform4fv(loc, 1, v.data());
 }
 
+// uniforms.json's texture parameter names as GL enums.
+GLint filterEnum(const std::string& f) {
+  if (f == "nearest") return GL_NEAREST;
+  if (f == "linear") return GL_LINEAR;
+  if (f == "nearest_mipmap_nearest") return GL_NEAREST_MIPMAP_NEAREST;
+  if (f == "linear_mipmap_nearest") return GL_LINEAR_MIPMAP_NEAREST;
+  if (f == "nearest_mipmap_linear") return GL_NEAREST_MIPMAP_LINEAR;
+  return GL_LINEAR_MIPMAP_LINEAR;
+}
+GLint wrapEnum(const std::string& w) {
+  return w == "clamp_to_edge" ? GL_CLAMP_TO_EDGE : w == "mirrored_repeat" ? GL_MIRRORED_REPEAT : GL_REPEAT;
+}
+
+// The image of an object's material `material` (uniforms.json names it; the texels are the scene's).
+const TextureImage* imageOf(const Object& o, std::size_t material) {
+  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  return m.texture && m.texture->image ? m.texture->image.get() : nullptr;
+}
+
 struct Program {
   GLuint id = 0;
   std::map<std::string, std::size_t> blockSize;  // block name -> std140 size
@@ -172,13 +192,55 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   }
 
   // 4. Each object: its program, matrices and materials, then its mesh.
-  GLuint buffers[5];
-  glGenBuffers(5, buffers);
+  GLuint buffers[6];
+  glGenBuffers(6, buffers);
+  // Textures: every level of each image, once (GLSL ES 1.00 / OpenGL ES 2.0: internal format
+  // GL_RGBA and no GL_TEXTURE_MAX_LEVEL, the levels being complete down to 1x1).
+  std::map<const TextureImage*, GLuint> textures;
+  auto textureId = [&](const TextureImage& image) {
+    GLuint& id = textures[&image];
+    if (id) return id;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (std::size_t k = 0; k < image.levels.size(); ++k) {
+      const TextureLevel& l = image.levels[k];
+      glTexImage2D(GL_TEXTURE_2D, GLint(k), es2 ? GL_RGBA : GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   l.rgba.data());
+    }
+    if (!es2) glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(image.levels.size()) - 1);
+    return id;
+  };
+  // Alpha scenes: each listed object is its source object's mesh with the listed triangle order.
+  std::vector<Object> listed;
+  for (std::size_t i = 0; i < j["objects"].size(); ++i) {
+    const json& o = j["objects"][i];
+    Object obj = scene.objects.at(o.contains("source_object") ? o["source_object"].get<std::size_t>() : i);
+    if (o.contains("triangle_order") && obj.mesh) {
+      auto m = std::make_shared<Mesh>(*obj.mesh);
+      m->indices.clear();
+      for (std::uint32_t t : o["triangle_order"].get<std::vector<std::uint32_t>>())
+        m->indices.insert(m->indices.end(), &obj.mesh->indices[3 * t], &obj.mesh->indices[3 * t] + 3);
+      obj.mesh = m;
+    }
+    listed.push_back(std::move(obj));
+  }
   auto drawObjects = [&] {
   for (std::size_t i = 0; i < j["objects"].size(); ++i) {
     const json& o = j["objects"][i];
-    const Mesh* mesh = scene.objects.at(i).mesh.get();
+    const Mesh* mesh = listed.at(i).mesh.get();
     if (!mesh || mesh->indices.empty()) continue;
+    const bool blend = o.contains("alpha") && o["alpha"]["mode"] == "blend";
+    if (blend) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    } else {
+      glDisable(GL_BLEND);
+    }
+    glDepthMask(blend ? GL_FALSE : GL_TRUE);
+    auto setCutoff = [&](GLuint program, std::size_t material) {
+      if (o.contains("alpha")) glUniform1f(glGetUniformLocation(program, "alphaCutoff"), o["alpha"]["cutoffs"].at(material).get<float>());
+    };
     const Program& prog = programs.at(o["program"]);
     glUseProgram(prog.id);
     std::vector<std::uint8_t> materials(prog.blockSize.count("Materials") ? prog.blockSize.at("Materials") : 0, 0);
@@ -234,7 +296,68 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[3]);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)), mesh->indices.data(),
                  GL_STREAM_DRAW);
-    glDrawElements(GL_TRIANGLES, GLsizei(mesh->indices.size() / 3 * 3), GL_UNSIGNED_INT, nullptr);
+    const GLsizei count = GLsizei(mesh->indices.size() / 3 * 3);
+    if (!o.contains("textures")) {
+      if (o["mesh_materials"] && o.contains("alpha")) {  // per material run, each its alpha cutoff
+        GLsizei first = 0;
+        for (GLsizei k = 3; k <= count; k += 3) {
+          const std::size_t m = mesh->vertexMaterial[mesh->indices[std::size_t(first) + 2]];
+          if (k == count || mesh->vertexMaterial[mesh->indices[std::size_t(k) + 2]] != m) {
+            setCutoff(prog.id, m);
+            glDrawElements(GL_TRIANGLES, k - first, GL_UNSIGNED_INT, reinterpret_cast<const void*>(std::uintptr_t(first) * sizeof(std::uint32_t)));
+            first = k;
+          }
+        }
+        continue;
+      }
+      setCutoff(prog.id, 0);
+      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+      continue;
+    }
+    // Textured: texcoords (or (0, 0)), then per material run (by each triangle's provoking, last vertex)
+    // its texture bound with the listed parameters and textureEnv set.
+    const GLuint tc = attr["texcoord"]["location"];
+    if (!mesh->texcoords.empty()) {
+      glBindBuffer(GL_ARRAY_BUFFER, buffers[5]);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->texcoords.size() * sizeof(glm::vec2)), mesh->texcoords.data(), GL_STREAM_DRAW);
+      glVertexAttribPointer(tc, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+      glEnableVertexAttribArray(tc);
+    } else {
+      glDisableVertexAttribArray(tc);
+      glVertexAttrib2f(tc, 0.0f, 0.0f);
+    }
+    glUniform1i(glGetUniformLocation(prog.id, "tex"), 0);
+    const GLint envLoc = glGetUniformLocation(prog.id, "textureEnv");
+    auto drawRun = [&](GLsizei first, GLsizei n, std::size_t material) {
+      const json& t = o["textures"].at(material);
+      const TextureImage* image = imageOf(listed.at(i), material);
+      setCutoff(prog.id, material);
+      if (t.contains("image") && image) {
+        glBindTexture(GL_TEXTURE_2D, textureId(*image));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filterEnum(t["min_filter"]));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filterEnum(t["mag_filter"]));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrapEnum(t["wrap_s"]));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapEnum(t["wrap_t"]));
+      }
+      glUniform1f(envLoc, t["textureEnv"].get<float>());
+      const std::vector<float> matrix = t.contains("textureMatrix") ? floats(t["textureMatrix"])
+                                                                   : std::vector<float>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+      glUniformMatrix4fv(glGetUniformLocation(prog.id, "textureMatrix"), 1, GL_FALSE, matrix.data());
+      glDrawElements(GL_TRIANGLES, n, GL_UNSIGNED_INT, reinterpret_cast<const void*>(std::uintptr_t(first) * sizeof(std::uint32_t)));
+    };
+    if (o["mesh_materials"]) {
+      GLsizei first = 0;
+      for (GLsizei k = 3; k <= count; k += 3) {
+        const std::size_t m = mesh->vertexMaterial[mesh->indices[std::size_t(first) + 2]];
+        if (k == count || mesh->vertexMaterial[mesh->indices[std::size_t(k) + 2]] != m) {
+          drawRun(first, k - first, m);
+          first = k;
+        }
+      }
+    } else {
+      drawRun(0, count, 0);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
   }
   };
   // state.polygon_mode (present when not fill): glPolygonMode on desktop GL, one pass when both
@@ -264,7 +387,8 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
   Image out;
   fbo.read(out);
-  glDeleteBuffers(5, buffers);
+  glDeleteBuffers(6, buffers);
+  for (auto& [image, id] : textures) glDeleteTextures(1, &id);
   if (vao) glDeleteVertexArrays(1, &vao);
   if (lightsUbo) glDeleteBuffers(1, &lightsUbo);
   if (materialsUbo) glDeleteBuffers(1, &materialsUbo);

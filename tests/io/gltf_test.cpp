@@ -7,11 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "io/strip_file.h"  // encodePng: images for the documents
 #include "test_util.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -106,11 +109,10 @@ struct Gltf {
     while (js.size() % 4) js += ' ';
     std::vector<unsigned char> b = bin;
     while (b.size() % 4) b.push_back(0);
-    std::vector<unsigned char> out;
+    std::vector<unsigned char> out = {'g', 'l', 'T', 'F'};
     auto u32 = [&](std::uint32_t v) {
       for (int i = 0; i < 4; ++i) out.push_back((v >> (8 * i)) & 0xff);
     };
-    out.insert(out.end(), {'g', 'l', 'T', 'F'});
     u32(2);
     u32(std::uint32_t(12 + 8 + js.size() + 8 + b.size()));
     u32(std::uint32_t(js.size()));
@@ -419,7 +421,8 @@ TEST(GltfMaterial, MetallicRoughnessMapping) {
   const Material& p = a.materials[0];
   // By hand (docs/scene-format.md#gltf): base (0.8, 0.4, 0.2, 0.5), metallic 0.25, roughness 0.5.
   expectVec4(p.ambient, {0.8f, 0.4f, 0.2f, 1});                // base colour
-  expectVec4(p.diffuse, {0.6f, 0.3f, 0.15f, 0.5f});            // base * (1 - metallic), alpha = base alpha
+  expectVec4(p.diffuse, {0.6f, 0.3f, 0.15f, 1.0f});            // base * (1 - metallic); alpha 1: OPAQUE (the default) ignores alpha
+  EXPECT_EQ(p.alphaMode, glint::AlphaMode::Opaque);
   expectVec4(p.specular, {0.23f, 0.13f, 0.08f, 1});            // 0.04 * 0.75 + base * 0.25
   expectVec4(p.emission, {0.1f, 0.2f, 0.3f, 1});
   EXPECT_NEAR(p.shininess, 30.0f, 1e-4f);                      // alpha = 0.25: 2 / 0.0625 - 2
@@ -434,6 +437,62 @@ TEST(GltfMaterial, MetallicRoughnessMapping) {
   EXPECT_NEAR(d.shininess, 2.0 / std::pow(0.36, 2) - 2.0, 1e-3);  // alpha = 0.36: 13.43
   EXPECT_FLOAT_EQ(d.ior, 1.33f);
   expectVec4(d.emission, {2, 1, 0, 1});                        // times the emissive strength
+}
+
+TEST(GltfMaterial, AlphaModes) {
+  // glTF 2.0 §3.9.4: MASK is the alpha test at alphaCutoff (default 0.5), BLEND keeps the base alpha.
+  Gltf g;
+  const json base = {{"baseColorFactor", {1, 1, 1, 0.3}}, {"metallicFactor", 0.0}};
+  g.doc["materials"] = json::array({{{"pbrMetallicRoughness", base}, {"alphaMode", "MASK"}, {"alphaCutoff", 0.25}},
+                                    {{"pbrMetallicRoughness", base}, {"alphaMode", "MASK"}},
+                                    {{"pbrMetallicRoughness", base}, {"alphaMode", "BLEND"}}});
+  for (int k = 0; k < 3; ++k) {
+    g.mesh(g.vec3s(kTriangle), -1, -1, k);
+    g.node({{"mesh", k}});
+  }
+  ImportedModel m = load(g.write(freshDir()));
+  ASSERT_EQ(m.objects.size(), 3u);
+  const Material& a = m.objects[0].mesh->materials.at(0);
+  EXPECT_EQ(a.alphaMode, glint::AlphaMode::Mask);
+  EXPECT_FLOAT_EQ(a.alphaCutoff, 0.25f);
+  EXPECT_FLOAT_EQ(a.diffuse.a, 0.3f);
+  EXPECT_FLOAT_EQ(m.objects[1].mesh->materials.at(0).alphaCutoff, 0.5f);
+  const Material& c = m.objects[2].mesh->materials.at(0);
+  EXPECT_EQ(c.alphaMode, glint::AlphaMode::Blend);
+  EXPECT_FLOAT_EQ(c.diffuse.a, 0.3f);
+}
+
+TEST(GltfMaterial, OpaqueDrawsAnOpaqueCopyOfTheBaseColourImage) {
+  fs::path dir = freshDir();
+  glint::Image png(2, 1);
+  const std::uint8_t texels[8] = {10, 20, 30, 255, 40, 50, 60, 40};
+  std::copy(texels, texels + 8, png.rgba.begin());
+  glint::writePng(dir / "t.png", png);
+  Gltf g;
+  g.doc["images"] = json::array({{{"uri", "t.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}});
+  const json pbr = {{"baseColorTexture", {{"index", 0}}}, {"baseColorFactor", {1, 1, 1, 0.5}}};
+  g.doc["materials"] = json::array({{{"pbrMetallicRoughness", pbr}},
+                                    {{"pbrMetallicRoughness", pbr}, {"alphaMode", "OPAQUE"}},
+                                    {{"pbrMetallicRoughness", pbr}, {"alphaMode", "BLEND"}}});
+  for (int k = 0; k < 3; ++k) {
+    g.mesh(g.vec3s(kTriangle), -1, -1, k);
+    g.node({{"mesh", k}});
+  }
+  ImportedModel m = load(g.write(dir));
+  ASSERT_EQ(m.objects.size(), 3u);
+  const Material& a = m.objects[0].mesh->materials.at(0);
+  const Material& b = m.objects[1].mesh->materials.at(0);
+  const Material& c = m.objects[2].mesh->materials.at(0);
+  ASSERT_TRUE(a.texture && b.texture && c.texture);
+  EXPECT_FLOAT_EQ(a.diffuse.a, 1.0f);
+  EXPECT_FLOAT_EQ(c.diffuse.a, 0.5f);
+  EXPECT_EQ(a.texture->image, b.texture->image);  // one copy per image
+  EXPECT_NE(a.texture->image, c.texture->image);
+  for (const glint::TextureLevel& l : a.texture->image->levels)
+    for (std::size_t k = 3; k < l.rgba.size(); k += 4) EXPECT_EQ(l.rgba[k], 255);
+  EXPECT_EQ(a.texture->image->levels[0].rgba[4], 40);  // the colours kept
+  EXPECT_EQ(c.texture->image->levels[0].rgba[7], 40);  // BLEND: the image as it is
 }
 
 TEST(GltfMaterial, ShininessClampsAtTheEnds) {
@@ -487,7 +546,8 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
   fs::path dir = freshDir();
   fs::create_directories(dir / "models");
   fs::create_directories(dir / "textures");
-  writeFile(dir / "textures" / "base color.png", "not a PNG: glint names the file, never reads or decodes it");
+  // The base colour image is read and decoded (GltfTexture below); the others are only named.
+  glint::writePng(dir / "textures" / "base color.png", glint::Image(1, 1));
   Gltf g;
   g.mesh(g.vec3s(kTriangle));
   g.node({{"mesh", 0}});
@@ -507,7 +567,10 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
                    {"emissiveFactor", {0.1, 0.2, 0.3}}});
   const fs::path p = g.write(dir / "models", "m.gltf");
   std::vector<std::string> warnings;
-  ImportedModel m = load(p, ObjNormals::File, &warnings);
+  ModelOptions options;  // the base colour image lies outside models/, which it may here
+  options.confineUris = false;
+  options.warnings = &warnings;
+  ImportedModel m = glint::loadGltf(p, options);
   const Material& mat = m.objects.at(0).mesh->materials.at(0);
   ASSERT_TRUE(mat.pbr.has_value());
   const glint::PbrMaterial& pbr = *mat.pbr;
@@ -534,7 +597,12 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
   expectVec4(mat.diffuse, {0.4f, 0.2f, 0.1f, 1});
   expectVec4(mat.emission, {0.1f, 0.2f, 0.3f, 1});
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("textures are not drawn yet: materials use their factors"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("only base colour textures are drawn: the metallic-roughness, normal, occlusion, emissive and "
+                             "transmission textures are not (those materials use their factors)"),
+            std::string::npos)
+      << warnings[0];
+  ASSERT_TRUE(mat.texture.has_value());
+  EXPECT_EQ(mat.texture->image->name, file);
 }
 
 TEST(GltfMaterial, WithoutTexturesThePbrDescriptionHasItsDefaults) {
@@ -568,7 +636,8 @@ TEST(GltfMaterial, TextureWithoutAFileIsLeftOut) {
   ASSERT_EQ(warnings.size(), 3u);
   EXPECT_NE(warnings[0].find("/images/0/uri: \"https://example.com/wood.png\" is not a file glint reads"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("/textures/1: the texture names no image glint reads"), std::string::npos) << warnings[1];
-  EXPECT_NE(warnings[2].find("textures are not drawn yet"), std::string::npos) << warnings[2];
+  EXPECT_NE(warnings[2].find("only base colour textures are drawn"), std::string::npos) << warnings[2];
+  EXPECT_FALSE(mat.texture.has_value());
 }
 
 TEST(GltfMaterial, TransmissionTintedByTheBaseColour) {
@@ -871,7 +940,8 @@ TEST(GltfErrors, BadReferencesAndValues) {
       {"bad material", [](Gltf& g) { g.doc["meshes"][0]["primitives"][0]["material"] = 3; },
        "/meshes/0/primitives/0/material: material 3 refers to no material (0 in the file)"},
       {"required extension", [](Gltf& g) { g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
-       "/extensionsRequired: requires the extension KHR_draco_mesh_compression, which glint does not support"},
+       "/extensionsRequired: requires the extension KHR_draco_mesh_compression, which glint does not support (its meshes "
+       "are Draco-compressed: export or convert the file without mesh compression)"},
       {"bad light", [](Gltf& g) {
          g.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"type", "area"}}});
          g.doc["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 0;
@@ -1020,6 +1090,343 @@ TEST(GltfErrors, NoNodeWithAMesh) {
   unused.scene({unused.node({{"name", "empty"}})});
   const fs::path b = unused.write(dir, "unused.gltf");
   EXPECT_EQ(errorOf(b), b.string() + ": no node of its scene holds a mesh (nothing to draw)");
+}
+
+}  // namespace
+
+// --- Texture coordinates and the base colour texture ----------------------------------------------
+
+namespace {
+
+using glint::TextureFilter;
+using glint::TextureWrap;
+
+// A 2 x 2 PNG as it is viewed: top row red, green; bottom row blue, white.
+std::vector<unsigned char> quadPng() {
+  glint::Image img(2, 2);
+  const std::uint8_t px[4][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}, {255, 255, 255, 255}};
+  for (int i = 0; i < 4; ++i)
+    for (int c = 0; c < 4; ++c) img.pixel(i % 2, i / 2)[c] = px[i][c];
+  return glint::encodePng(img, "quad.png");
+}
+
+std::array<int, 4> texel0(const glint::TextureImage& image, int i, int j) {
+  const glint::TextureLevel& l = image.levels.at(0);
+  const std::uint8_t* p = &l.rgba[(std::size_t(j) * std::size_t(l.width) + std::size_t(i)) * 4];
+  return {p[0], p[1], p[2], p[3]};
+}
+
+// One triangle whose primitive has `attributes` added (name -> accessor) and material 0.
+Gltf texturedTriangle(const std::vector<std::pair<std::string, int>>& extra = {}) {
+  Gltf g;
+  const int pos = g.vec3s(kTriangle);
+  g.mesh(pos);
+  for (const auto& [name, acc] : extra) g.doc["meshes"][0]["primitives"][0]["attributes"][name] = acc;
+  g.node({{"mesh", 0}});
+  return g;
+}
+int uvs(Gltf& g, const std::vector<glm::vec2>& v) { return g.accessor(g.view(v.data(), v.size() * 8), 5126, v.size(), "VEC2"); }
+
+// Images in the document: the quad as a data URI.
+void withQuadImage(Gltf& g) {
+  g.doc["images"] = json::array({{{"uri", "data:image/png;base64," + base64(quadPng())}}});
+  g.doc["textures"] = json::array({{{"source", 0}}});
+}
+
+const Mesh& meshOf(const ImportedModel& m) { return *m.objects.at(0).mesh; }
+
+TEST(GltfTexcoords, Texcoord0IsUAndOneMinusV) {
+  // glTF's v runs down the image, glint's t up: (u, v) -> (u, 1 - v).
+  Gltf g;
+  const int pos = g.vec3s(kTriangle);
+  const int tc = uvs(g, {{0, 0}, {1, 0}, {0.25f, 0.5f}});
+  g.mesh(pos);
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = tc;
+  g.node({{"mesh", 0}});
+  const ImportedModel m = load(g.write(freshDir()));
+  const Mesh& mesh = meshOf(m);
+  ASSERT_TRUE(mesh.hasTexcoords());
+  EXPECT_EQ(mesh.texcoords[mesh.indices[0]], glm::vec2(0, 1));
+  EXPECT_EQ(mesh.texcoords[mesh.indices[1]], glm::vec2(1, 1));
+  EXPECT_EQ(mesh.texcoords[mesh.indices[2]], glm::vec2(0.25f, 0.5f));
+  // Without TEXCOORD_0: none.
+  Gltf plain;
+  plain.mesh(plain.vec3s(kTriangle));
+  plain.node({{"mesh", 0}});
+  EXPECT_TRUE(meshOf(load(plain.write(freshDir(), "plain.gltf"))).texcoords.empty());
+}
+
+TEST(GltfTexcoords, NormalizedUnsignedByteAndShort) {
+  // Unsigned byte (255, 0), (51, 102), (0, 255): (1, 0), (0.2, 0.4), (0, 1) -> t = 1 - v.
+  Gltf g;
+  const int pos = g.vec3s(kTriangle);
+  const std::uint8_t b[6] = {255, 0, 51, 102, 0, 255};
+  const int tb = g.accessor(g.view(b, 6), 5121, 3, "VEC2");
+  g.doc["accessors"][tb]["normalized"] = true;
+  g.mesh(pos);
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = tb;
+  g.node({{"mesh", 0}});
+  const fs::path dir = freshDir();
+  Mesh m = meshOf(load(g.write(dir)));
+  EXPECT_EQ(m.texcoords[m.indices[0]], glm::vec2(1.0f, 1.0f));
+  EXPECT_NEAR(m.texcoords[m.indices[1]].x, 0.2f, 1e-7f);
+  EXPECT_NEAR(m.texcoords[m.indices[1]].y, 0.6f, 1e-7f);
+  EXPECT_EQ(m.texcoords[m.indices[2]], glm::vec2(0.0f, 0.0f));
+  // Unsigned short (65535, 32768): u = 1, v = 32768 / 65535 = 0.5000076, t = 0.4999924.
+  const std::uint16_t h[6] = {65535, 32768, 0, 0, 0, 0};
+  const int th = g.accessor(g.view(h, 12), 5123, 3, "VEC2");
+  g.doc["accessors"][th]["normalized"] = true;
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = th;
+  m = meshOf(load(g.write(dir, "short.gltf")));
+  EXPECT_EQ(m.texcoords[m.indices[0]].x, 1.0f);
+  EXPECT_NEAR(m.texcoords[m.indices[0]].y, 1.0 - 32768.0 / 65535.0, 1e-7);
+  // Integers that are not normalized are refused, naming the accessor.
+  g.doc["accessors"][th]["normalized"] = false;
+  EXPECT_EQ(errorOf(g.write(dir, "raw.gltf")), (dir / "raw.gltf").string() + ": /accessors/" + std::to_string(th) +
+                                                   "/normalized: integer texture coordinates must be normalized "
+                                                   "(KHR_mesh_quantization is not supported)");
+  // A count that differs from POSITION's.
+  g.doc["accessors"][th]["normalized"] = true;
+  g.doc["accessors"][th]["count"] = 2;
+  EXPECT_NE(errorOf(g.write(dir, "count.gltf")).find("/meshes/0/primitives/0/attributes/TEXCOORD_0: 2 texture coordinates for 3 positions"),
+            std::string::npos);
+}
+
+TEST(GltfTexcoords, KhrTextureTransformOfTheBaseColourTexture) {
+  // The README's example: offset (0, 1), rotation pi/2, scale (0.5, 0.5) (the lower left quadrant,
+  // turned): u' = cos r su + sin r sv + 0 = 0.5 v, v' = -sin r su + cos r sv + 1 = 1 - 0.5 u, so
+  // (0, 0) -> (0, 1), (1, 0) -> (0, 0.5), (0, 1) -> (0.5, 1); and t = 1 - v': (0, 0), (0, 0.5), (0.5, 0).
+  Gltf g;
+  const int pos = g.vec3s(kTriangle);
+  const int tc0 = uvs(g, {{9, 9}, {9, 9}, {9, 9}});  // not the set the texture reads
+  const int tc1 = uvs(g, {{0, 0}, {1, 0}, {0, 1}});
+  g.mesh(pos);
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = tc0;
+  g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = tc1;
+  g.node({{"mesh", 0}});
+  withQuadImage(g);
+  json transform = {{"offset", {0, 1}}, {"rotation", kPi / 2}, {"scale", {0.5, 0.5}}, {"texCoord", 1}};
+  withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", transform}}}}}}}});
+  g.doc["extensionsRequired"] = {"KHR_texture_transform"};  // supported
+  const fs::path dir = freshDir();
+  Mesh m = meshOf(load(g.write(dir)));
+  auto near = [](glm::vec2 got, glm::vec2 want) {
+    EXPECT_NEAR(got.x, want.x, 1e-6f);
+    EXPECT_NEAR(got.y, want.y, 1e-6f);
+  };
+  near(m.texcoords[m.indices[0]], {0.0f, 0.0f});
+  near(m.texcoords[m.indices[1]], {0.0f, 0.5f});
+  near(m.texcoords[m.indices[2]], {0.5f, 0.0f});
+  // Offset (0.5, 0.25), rotation pi/2, scale (2, 3) on TEXCOORD_1 again, via the textureInfo's own
+  // texCoord: (1, 0) -> S (2, 0) -> R (0, -2) -> (0.5, -1.75), t = 2.75; (0, 1) -> S (0, 3) -> R (3, 0)
+  // -> (3.5, 0.25), t = 0.75.
+  transform = {{"offset", {0.5, 0.25}}, {"rotation", kPi / 2}, {"scale", {2, 3}}};
+  g.doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {
+      {"index", 0}, {"texCoord", 1}, {"extensions", {{"KHR_texture_transform", transform}}}};
+  m = meshOf(load(g.write(dir, "b.gltf")));
+  near(m.texcoords[m.indices[0]], {0.5f, 0.75f});
+  near(m.texcoords[m.indices[1]], {0.5f, 2.75f});
+  near(m.texcoords[m.indices[2]], {3.5f, 0.75f});
+  // Without the extension, TEXCOORD_0 as it is: (9, 9) -> (9, -8).
+  g.doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+  m = meshOf(load(g.write(dir, "c.gltf")));
+  EXPECT_EQ(m.texcoords[m.indices[0]], glm::vec2(9.0f, -8.0f));
+  // A bad value names its path.
+  g.doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {
+      {"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {1}}}}}}};
+  EXPECT_NE(errorOf(g.write(dir, "d.gltf"))
+                .find("/materials/0/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform/scale: expected 2 numbers"),
+            std::string::npos);
+}
+
+TEST(GltfTexture, BaseColourTextureWithItsSampler) {
+  Gltf g = texturedTriangle();
+  withQuadImage(g);
+  withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  const fs::path dir = freshDir();
+  // No sampler: LINEAR_MIPMAP_LINEAR, LINEAR, REPEAT; env modulate.
+  Material mat = meshOf(load(g.write(dir))).materials.at(0);
+  ASSERT_TRUE(mat.texture.has_value());
+  EXPECT_EQ(mat.texture->env, glint::TextureEnv::Modulate);
+  EXPECT_EQ(mat.texture->minFilter, TextureFilter::LinearMipmapLinear);
+  EXPECT_EQ(mat.texture->magFilter, TextureFilter::Linear);
+  EXPECT_EQ(mat.texture->wrapS, TextureWrap::Repeat);
+  EXPECT_EQ(mat.texture->wrapT, TextureWrap::Repeat);
+  // The data URI's image: named FILE#images/0, row 0 the picture's bottom (blue, white).
+  EXPECT_EQ(mat.texture->image->name, (dir / "model.gltf").string() + "#images/0");
+  EXPECT_EQ(texel0(*mat.texture->image, 0, 0), (std::array<int, 4>{0, 0, 255, 255}));
+  EXPECT_EQ(texel0(*mat.texture->image, 1, 1), (std::array<int, 4>{0, 255, 0, 255}));
+  // A sampler with every field: NEAREST, NEAREST_MIPMAP_NEAREST, CLAMP_TO_EDGE, MIRRORED_REPEAT.
+  g.doc["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9984}, {"wrapS", 33071}, {"wrapT", 33648}}});
+  g.doc["textures"][0]["sampler"] = 0;
+  mat = meshOf(load(g.write(dir, "s.gltf"))).materials.at(0);
+  EXPECT_EQ(mat.texture->magFilter, TextureFilter::Nearest);
+  EXPECT_EQ(mat.texture->minFilter, TextureFilter::NearestMipmapNearest);
+  EXPECT_EQ(mat.texture->wrapS, TextureWrap::ClampToEdge);
+  EXPECT_EQ(mat.texture->wrapT, TextureWrap::MirroredRepeat);
+  const std::pair<int, TextureFilter> mins[] = {{9729, TextureFilter::Linear},
+                                                {9985, TextureFilter::LinearMipmapNearest},
+                                                {9986, TextureFilter::NearestMipmapLinear},
+                                                {9987, TextureFilter::LinearMipmapLinear}};
+  for (const auto& [gl, filter] : mins) {
+    g.doc["samplers"][0] = {{"minFilter", gl}, {"magFilter", 9729}};
+    mat = meshOf(load(g.write(dir, "f.gltf"))).materials.at(0);
+    EXPECT_EQ(mat.texture->minFilter, filter) << gl;
+    EXPECT_EQ(mat.texture->magFilter, TextureFilter::Linear);
+    EXPECT_EQ(mat.texture->wrapS, TextureWrap::Repeat);  // glTF's default wraps
+  }
+  // Values GL does not have for the field name it.
+  g.doc["samplers"][0] = {{"magFilter", 9984}};
+  EXPECT_EQ(errorOf(g.write(dir, "e.gltf")), (dir / "e.gltf").string() + ": /samplers/0/magFilter: 9984 is not 9728 (NEAREST) or 9729 (LINEAR)");
+  g.doc["samplers"][0] = {{"wrapT", 10}};
+  EXPECT_EQ(errorOf(g.write(dir, "e.gltf")),
+            (dir / "e.gltf").string() + ": /samplers/0/wrapT: 10 is not 10497 (REPEAT), 33071 (CLAMP_TO_EDGE) or 33648 (MIRRORED_REPEAT)");
+  g.doc["textures"][0]["sampler"] = 3;
+  EXPECT_EQ(errorOf(g.write(dir, "e.gltf")), (dir / "e.gltf").string() + ": /textures/0/sampler: sampler 3 refers to no sampler (1 in the file)");
+}
+
+TEST(GltfTexture, ImagesFromAGlbBufferViewAndFilesDecodedOncePerImage) {
+  // Image 0 in the .glb's buffer, image 1 a file beside it; materials 0 and 1 both use image 0
+  // (through two textures), material 2 image 1.
+  const fs::path dir = freshDir();
+  const std::vector<unsigned char> quad = quadPng();
+  writeFile(dir / "quad.png", std::string(quad.begin(), quad.end()));
+  Gltf g;
+  const int pos = g.vec3s(kTriangle);
+  const std::vector<unsigned char> png = quadPng();
+  const int view = g.view(png.data(), png.size());
+  json prims = json::array();
+  for (int mat = 0; mat < 3; ++mat) prims.push_back({{"attributes", {{"POSITION", pos}}}, {"material", mat}});
+  g.doc["meshes"] = json::array({{{"primitives", prims}}});
+  g.node({{"mesh", 0}});
+  g.doc["images"] = json::array({{{"bufferView", view}, {"mimeType", "image/png"}}, {{"uri", "quad.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}, {{"source", 0}}, {{"source", 1}}});
+  for (int t = 0; t < 3; ++t) g.doc["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", t}}}}}});
+  const std::vector<unsigned char> glb = g.glb();
+  writeFile(dir / "m.glb", std::string(glb.begin(), glb.end()));
+  const ImportedModel m = load(dir / "m.glb");
+  const Mesh& mesh = meshOf(m);
+  ASSERT_EQ(mesh.materials.size(), 3u);
+  const auto& a = mesh.materials[0].texture->image;
+  EXPECT_EQ(a, mesh.materials[1].texture->image);
+  EXPECT_EQ(a->name, (dir / "m.glb").string() + "#images/0");
+  EXPECT_EQ(texel0(*a, 1, 0), (std::array<int, 4>{255, 255, 255, 255}));
+  const auto& file = mesh.materials[2].texture->image;
+  EXPECT_EQ(file->name, (dir / "quad.png").string());
+  EXPECT_EQ(texel0(*file, 0, 1), (std::array<int, 4>{255, 0, 0, 255}));
+}
+
+TEST(GltfTexture, ImageFileErrorsAndConfinement) {
+  const fs::path dir = freshDir();
+  fs::create_directories(dir / "models");
+  const std::vector<unsigned char> quad = quadPng();
+  writeFile(dir / "quad.png", std::string(quad.begin(), quad.end()));
+  Gltf g = texturedTriangle();
+  g.doc["images"] = json::array({{{"uri", "../quad.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}});
+  withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  const fs::path p = g.write(dir / "models", "up.gltf");
+  EXPECT_EQ(errorOf(p), p.string() + ": /images/0/uri: the URI \"../quad.png\" leads outside the model's directory "
+                                     "(give the mesh shape \"confine_uris\": false to allow it)");
+  ModelOptions open;
+  std::vector<std::string> sink;
+  open.warnings = &sink;
+  open.confineUris = false;
+  const ImportedModel m = glint::loadGltf(p, open);
+  EXPECT_EQ(meshOf(m).materials.at(0).texture->image->name, (dir / "quad.png").string());
+  // A missing file, and one that is no image, name the glTF file, the URI and the path tried.
+  g.doc["images"][0]["uri"] = "missing.png";
+  const fs::path q = g.write(dir / "models", "missing.gltf");
+  EXPECT_EQ(errorOf(q).find(q.string() + ": /images/0/uri: \"missing.png\" (" + (dir / "models" / "missing.png").string() + "): no such file"),
+            0u)
+      << errorOf(q);
+  writeFile(dir / "models" / "bad.png", "no image");
+  g.doc["images"][0]["uri"] = "bad.png";
+  const fs::path r = g.write(dir / "models", "bad.gltf");
+  EXPECT_EQ(errorOf(r).find(r.string() + ": /images/0/uri: \"bad.png\" (" + (dir / "models" / "bad.png").string() +
+                            "): cannot decode the texture image: "),
+            0u)
+      << errorOf(r);
+  // An embedded image that is no image: named FILE#images/0.
+  g.doc["images"][0] = {{"uri", "data:image/png;base64," + base64({1, 2, 3, 4})}};
+  const fs::path e = g.write(dir / "models", "embedded.gltf");
+  EXPECT_EQ(errorOf(e).find(e.string() + "#images/0: cannot decode the texture image: "), 0u) << errorOf(e);
+}
+
+
+// --- extensions ----------------------------------------------------------------------------------
+
+TEST(GltfExtensions, RequiredDracoIsNamedBeforeItsBuffersFailToLoad) {
+  // A Draco primitive's accessors have no bufferView of their own: read plainly, the file is broken.
+  for (bool binary : {false, true}) {
+    Gltf g;
+    g.mesh(g.vec3s(kTriangle));
+    g.node({{"mesh", 0}});
+    g.doc["accessors"][0].erase("bufferView");
+    g.doc["accessors"][0]["bufferView"] = 9;
+    g.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    const fs::path dir = freshDir();
+    fs::path p = dir / "draco.gltf";
+    if (binary) {
+      p = dir / "draco.glb";
+      const std::vector<unsigned char> b = g.glb();
+      writeFile(p, std::string(b.begin(), b.end()));
+    } else {
+      g.write(dir, "draco.gltf");
+    }
+    const std::string e = errorOf(p);
+    EXPECT_EQ(e.find(p.string() + ": /extensionsRequired: requires the extension KHR_draco_mesh_compression, which glint "
+                                  "does not support (its meshes are Draco-compressed"),
+              0u)
+        << e;
+  }
+  // Several are listed together.
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  g.doc["extensionsRequired"] = {"KHR_lights_punctual", "EXT_meshopt_compression", "KHR_materials_volume"};
+  const fs::path p = g.write(freshDir());
+  EXPECT_NE(errorOf(p).find("requires the extensions EXT_meshopt_compression, KHR_materials_volume, which glint does not support"),
+            std::string::npos)
+      << errorOf(p);
+}
+
+TEST(GltfExtensions, UsedButIgnoredGivesOneWarningEach) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  g.doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform", "KHR_materials_unlit", "KHR_materials_clearcoat",
+                             "EXT_lights_image_based"};
+  std::vector<std::string> warnings;
+  const fs::path p = g.write(freshDir());
+  const ImportedModel m = load(p, ObjNormals::File, &warnings);
+  EXPECT_EQ(m.extensionsHonoured, (std::vector<std::string>{"KHR_texture_transform", "KHR_materials_unlit"}));
+  EXPECT_EQ(m.extensionsIgnored, (std::vector<std::string>{"KHR_materials_clearcoat", "EXT_lights_image_based"}));
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], p.string() + ": uses the extension KHR_materials_clearcoat, which glint ignores (it is drawn without it)");
+  EXPECT_EQ(warnings[1], p.string() + ": uses the extension EXT_lights_image_based, which glint ignores (it is drawn without it)");
+}
+
+TEST(GltfExtensions, UnlitMaterialEmitsItsBaseColourAndReflectsNothing) {
+  Gltf g;
+  g.mesh(g.vec3s(kTriangle));
+  g.node({{"mesh", 0}});
+  withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.4, 0.2, 0.5}}}},
+                   {"alphaMode", "BLEND"},
+                   {"extensions", {{"KHR_materials_unlit", json::object()}}}});
+  g.doc["extensionsUsed"] = {"KHR_materials_unlit"};
+  g.doc["extensionsRequired"] = {"KHR_materials_unlit"};
+  std::vector<std::string> warnings;
+  const Material m = load(g.write(freshDir()), ObjNormals::File, &warnings).objects.at(0).mesh->materials.at(0);
+  EXPECT_TRUE(warnings.empty());
+  expectVec4(m.emission, {0.8f, 0.4f, 0.2f, 1.0f});
+  expectVec4(m.diffuse, {0.0f, 0.0f, 0.0f, 0.5f});  // the lit alpha stays the base colour's (BLEND)
+  expectVec4(m.ambient, {0.0f, 0.0f, 0.0f, 1.0f});
+  expectVec4(m.specular, {0.0f, 0.0f, 0.0f, 1.0f});
+  // OPAQUE (the default) ignores alpha, unlit or not.
+  g.doc["materials"][0].erase("alphaMode");
+  expectVec4(load(g.write(freshDir())).objects.at(0).mesh->materials.at(0).diffuse, {0.0f, 0.0f, 0.0f, 1.0f});
 }
 
 }  // namespace

@@ -336,6 +336,15 @@ using glint::Material;
 using glint::ModelOptions;
 using glint::testing::writeFile;
 
+// A 2 x 2 PNG: top row red, green; bottom row blue, white.
+void writeQuadPng(const fs::path& path) {
+  glint::Image img(2, 2);
+  const std::uint8_t px[4][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}, {255, 255, 255, 255}};
+  for (int i = 0; i < 4; ++i)
+    for (int c = 0; c < 4; ++c) img.pixel(i % 2, i / 2)[c] = px[i][c];
+  glint::writePng(path, img);
+}
+
 // A directory holding the given files; returns the path of the first.
 fs::path writeFiles(std::initializer_list<std::pair<const char*, std::string_view>> files) {
   fs::path dir = freshDir();
@@ -390,6 +399,7 @@ TEST(ObjMtl, EveryKeyMapsOntoGlMaterial) {
                             "  illum 3\n"
                             "  map_Kd texture.png\n"
                             "  Tf 1 1 1\n"}});
+  writeQuadPng(p.parent_path() / "texture.png");  // map_Kd: the image must exist (ObjMapKd below)
   Mesh m = loadObj(p, ObjNormals::File);
   ASSERT_EQ(m.materials.size(), 1u);
   EXPECT_EQ(m.materialNames, std::vector<std::string>{"shiny"});
@@ -404,6 +414,8 @@ TEST(ObjMtl, EveryKeyMapsOntoGlMaterial) {
   expectColor(glm::vec4(mat.transmissive, 1), {0, 0, 0, 1});        // no refraction under illum 3
   EXPECT_FALSE(mat.pbr.has_value());
   EXPECT_EQ(m.vertexMaterial, (std::vector<std::uint16_t>{0, 0, 0}));
+  ASSERT_TRUE(mat.texture.has_value());
+  EXPECT_EQ(mat.texture->image->width(), 2);
 }
 
 TEST(ObjMtl, KeysNotGivenKeepOpenGLDefaults) {
@@ -842,6 +854,133 @@ TEST(ObjParse, VertexColourErrors) {
             std::string::npos);
   EXPECT_NE(errorOf(writeObj("v 0 0 0 1 2 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).find("line 1: a vertex colour's r, g and b must lie in [0, 1]"),
             std::string::npos);
+}
+
+}  // namespace
+
+// --- Texture coordinates and map_Kd ---------------------------------------------------------------
+
+namespace {
+
+using glint::TextureWrap;
+
+glm::vec2 cornerTexcoord(const Mesh& m, std::size_t tri, int k) { return m.texcoords[m.indices[3 * tri + std::size_t(k)]]; }
+
+TEST(ObjTexcoords, VtAsItIsAndVerticesDifferingOnlyInVtStayApart) {
+  // The second triangle uses vertex 3 with vt 4 (the first with vt 3) and vertex 2 with vt 2, as the
+  // first does: 2/2/1 is shared, 3/4/1 is not. Vertices: 1/1/1, 2/2/1, 3/3/1, 4/4/1, 3/4/1 = 5.
+  Mesh m = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 0.25 0.75\nvn 0 0 1\n"
+                "f 1/1/1 2/2/1 3/3/1\nf 2/2/1 4/4/1 3/4/1\n");
+  ASSERT_TRUE(m.hasTexcoords());
+  EXPECT_EQ(m.positions.size(), 5u);
+  EXPECT_EQ(cornerTexcoord(m, 0, 1), glm::vec2(1, 0));
+  EXPECT_EQ(cornerTexcoord(m, 0, 2), glm::vec2(0, 1));
+  EXPECT_EQ(m.indices[1], m.indices[3]);
+  EXPECT_EQ(cornerTexcoord(m, 1, 1), glm::vec2(0.25f, 0.75f));
+  EXPECT_EQ(cornerTexcoord(m, 1, 2), glm::vec2(0.25f, 0.75f));
+  EXPECT_NE(m.indices[2], m.indices[5]);
+  EXPECT_EQ(m.positions[m.indices[2]], m.positions[m.indices[5]]);
+  // vt u alone: v = 0. Face normals (no vn) keep each corner's vt.
+  Mesh u = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nvt 0.5 1 0\nf 1/1 2/2 3/1\n");
+  EXPECT_EQ(cornerTexcoord(u, 0, 0), glm::vec2(0.5f, 0.0f));
+  EXPECT_EQ(cornerTexcoord(u, 0, 1), glm::vec2(0.5f, 1.0f));
+  // No vt anywhere: no texture coordinates.
+  EXPECT_TRUE(load("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 1 1\nf 1 2 3\n").texcoords.empty());
+}
+
+TEST(ObjTexcoords, FacesWithoutVtTakeZeroZero) {
+  // Face 1 with vt, face 2 without: its corners are other vertices (2//1 is not 2/2/1), at (0, 0).
+  Mesh m = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0.5 0.5\nvt 1 0.5\nvt 0.5 1\nvn 0 0 1\n"
+                "f 1/1/1 2/2/1 3/3/1\nf 2//1 4//1 3//1\n");
+  ASSERT_TRUE(m.hasTexcoords());
+  EXPECT_EQ(m.positions.size(), 6u);
+  EXPECT_EQ(cornerTexcoord(m, 0, 0), glm::vec2(0.5f, 0.5f));
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(cornerTexcoord(m, 1, k), glm::vec2(0.0f, 0.0f)) << k;
+  // Averaged normals weld by position but keep a vertex per texture coordinate: vertex 2 at (1, 0.5)
+  // and (0, 0), vertex 3 at (0.5, 1) and (0, 0).
+  const std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0.5 0.5\nvt 1 0.5\nvt 0.5 1\n"
+                           "f 1/1 2/2 3/3\nf 2 4 3\n";
+  Mesh smooth = load(text, ObjNormals::Averaged);
+  EXPECT_EQ(smooth.positions.size(), 6u);
+  EXPECT_EQ(cornerTexcoord(smooth, 1, 0), glm::vec2(0.0f, 0.0f));
+  EXPECT_EQ(cornerTexcoord(smooth, 0, 1), glm::vec2(1.0f, 0.5f));
+}
+
+constexpr std::string_view kTexturedQuads =
+    "mtllib mtl/m.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+    "usemtl a\nf 1/1 2/2 3/3 4/4\n"
+    "usemtl b\nf 2/1 5/2 6/3 3/4\n"
+    "usemtl c\nf 1/1 5/2 6/3\n";
+
+TEST(ObjMapKd, LoadsTheImageRelativeToTheMtlFileOncePerModel) {
+  // The MTL in mtl/, its images in mtl/tex/: a and b name the same file (one image), c another
+  // with -clamp on; options glint does not read (-bm, -o, -foo) are skipped with one warning.
+  const fs::path dir = freshDir();
+  const fs::path p = dir / "m.obj";
+  fs::create_directories(dir / "mtl" / "tex");
+  glint::testing::writeFile(p, kTexturedQuads);
+  glint::testing::writeFile(dir / "mtl" / "m.mtl",
+                            "newmtl a\nKd 1 1 1\nmap_Kd tex/quad.png\n"
+                            "newmtl b\nmap_Kd -bm 0.5 tex/../tex/quad.png\n"
+                            "newmtl c\nmap_Kd -clamp on -o 0.5 0.5 -foo 3 tex/other.png\n");
+  writeQuadPng(dir / "mtl" / "tex" / "quad.png");
+  writeQuadPng(dir / "mtl" / "tex" / "other.png");
+  std::vector<std::string> warnings;
+  Mesh m = loadWithWarnings(p, warnings);
+  ASSERT_EQ(m.materials.size(), 3u);
+  for (const Material& mat : m.materials) {
+    ASSERT_TRUE(mat.texture.has_value());
+    ASSERT_TRUE(mat.texture->image);
+    EXPECT_EQ(mat.texture->env, glint::TextureEnv::Modulate);
+  }
+  const auto& a = *m.materials[0].texture;
+  const auto& b = *m.materials[1].texture;
+  const auto& c = *m.materials[2].texture;
+  EXPECT_EQ(a.image, b.image);  // one load of mtl/tex/quad.png
+  EXPECT_NE(a.image, c.image);
+  EXPECT_EQ(a.image->name, (dir / "mtl" / "tex" / "quad.png").lexically_normal().string());
+  EXPECT_EQ(a.wrapS, TextureWrap::Repeat);
+  EXPECT_EQ(a.wrapT, TextureWrap::Repeat);
+  EXPECT_EQ(c.wrapS, TextureWrap::ClampToEdge);
+  EXPECT_EQ(c.wrapT, TextureWrap::ClampToEdge);
+  // Row 0 is the picture's bottom: blue, white.
+  const glint::TextureLevel& l = a.image->levels.at(0);
+  ASSERT_EQ(l.rgba.size(), 16u);
+  EXPECT_EQ((std::array<int, 4>{l.rgba[0], l.rgba[1], l.rgba[2], l.rgba[3]}), (std::array<int, 4>{0, 0, 255, 255}));
+  EXPECT_EQ((std::array<int, 4>{l.rgba[12], l.rgba[13], l.rgba[14], l.rgba[15]}), (std::array<int, 4>{0, 255, 0, 255}));
+  ASSERT_EQ(warnings.size(), 2u);  // this one, and the OBJ's "has no vertex normals"
+  EXPECT_EQ(warnings[0], (dir / "mtl" / "m.mtl").string() +
+                             ": line 5: map_Kd options -bm, -o, -foo are not supported; ignored (glint reads -clamp)");
+  // The quads' corners keep their vt.
+  ASSERT_TRUE(m.hasTexcoords());
+  EXPECT_EQ(cornerTexcoord(m, 2, 1), glm::vec2(1, 0));
+}
+
+TEST(ObjMapKd, ErrorsNameTheMtlFileLineAndImage) {
+  const fs::path p = writeObj("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+  const fs::path dir = p.parent_path();
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nKd 1 0 0\nmap_Kd missing.png\n");
+  std::string e = errorOf(p);
+  EXPECT_EQ(e.find((dir / "m.mtl").string() + ": line 3: map_Kd \"missing.png\" (" + (dir / "missing.png").string() + "): no such file"),
+            0u)
+      << e;
+  glint::testing::writeFile(dir / "bad.png", "this is no image");
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nmap_Kd  bad.png \n");
+  e = errorOf(p);
+  EXPECT_EQ(e.find((dir / "m.mtl").string() + ": line 2: map_Kd \"bad.png\" (" + (dir / "bad.png").string() +
+                   "): cannot decode the texture image: "),
+            0u)
+      << e;
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nmap_Kd -clamp on\n");
+  EXPECT_NE(errorOf(p).find("m.mtl: line 2: map_Kd needs an image file"), std::string::npos) << errorOf(p);
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nmap_Kd -clamp yes x.png\n");
+  EXPECT_NE(errorOf(p).find("m.mtl: line 2: map_Kd -clamp needs on or off, got \"yes\""), std::string::npos) << errorOf(p);
+  glint::testing::writeFile(dir / "m.mtl", "map_Kd x.png\nnewmtl a\n");
+  EXPECT_NE(errorOf(p).find("m.mtl: line 1: map_Kd before any newmtl"), std::string::npos) << errorOf(p);
+  // A material no face uses is not loaded: its missing image is no error.
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nnewmtl unused\nmap_Kd missing.png\n");
+  EXPECT_EQ(errorOf(p), "<no error>");
 }
 
 }  // namespace

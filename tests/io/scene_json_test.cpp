@@ -1146,3 +1146,116 @@ TEST(SceneJsonProgress, EachObjectIsAnnouncedBeforeItLoadsWithItsFileOrName) {
 }
 
 }  // namespace
+
+namespace {
+
+// --- material.texture ----------------------------------------------------------------------------
+
+// A 4x2 PNG whose top row is red and bottom row blue.
+void writeTexture(const fs::path& path) {
+  glint::Image im(4, 2);
+  for (int x = 0; x < 4; ++x) {
+    std::uint8_t* top = im.pixel(x, 0);
+    std::uint8_t* bottom = im.pixel(x, 1);
+    top[0] = 255, top[1] = 0, top[2] = 0, top[3] = 255;
+    bottom[0] = 0, bottom[1] = 0, bottom[2] = 255, bottom[3] = 255;
+  }
+  glint::writePng(path, im);
+}
+
+TEST(SceneJsonTexture, ReadsThePathAndEveryGlState) {
+  const fs::path dir = freshDir();
+  fs::create_directories(dir / "tex");
+  writeTexture(dir / "tex" / "rb.png");
+  const Scene s = parse(R"({"materials": {
+      "a": {"texture": "tex/rb.png"},
+      "b": {"texture": {"path": "tex/rb.png", "env": "decal", "filter": "nearest_mipmap_linear", "mag_filter": "nearest",
+                        "wrap": ["clamp_to_edge", "mirrored_repeat"], "transform": [{"scale": [4, 2, 1]}]}}}})",
+                        dir);
+  const glint::Material& a = s.materials.at("a");
+  ASSERT_TRUE(a.texture.has_value());
+  const glint::Texture& ta = *a.texture;
+  EXPECT_EQ(ta.env, glint::TextureEnv::Modulate);
+  EXPECT_EQ(ta.minFilter, glint::TextureFilter::LinearMipmapLinear);
+  EXPECT_EQ(ta.magFilter, glint::TextureFilter::Linear);
+  EXPECT_EQ(ta.wrapS, glint::TextureWrap::Repeat);
+  EXPECT_EQ(ta.wrapT, glint::TextureWrap::Repeat);
+  EXPECT_EQ(ta.matrix, glm::mat4(1.0f));
+  ASSERT_EQ(ta.image->width(), 4);
+  ASSERT_EQ(ta.image->height(), 2);
+  EXPECT_EQ(ta.image->levels.size(), 3u);  // 4x2, 2x1, 1x1
+  // Row 0 is the picture's bottom (blue), row 1 its top (red).
+  EXPECT_EQ(int(ta.image->levels[0].rgba[2]), 255);
+  EXPECT_EQ(int(ta.image->levels[0].rgba[4 * 4 + 0]), 255);
+  const glint::Texture& tb = *s.materials.at("b").texture;
+  EXPECT_EQ(tb.env, glint::TextureEnv::Decal);
+  EXPECT_EQ(tb.minFilter, glint::TextureFilter::NearestMipmapLinear);
+  EXPECT_EQ(tb.magFilter, glint::TextureFilter::Nearest);
+  EXPECT_EQ(tb.wrapS, glint::TextureWrap::ClampToEdge);
+  EXPECT_EQ(tb.wrapT, glint::TextureWrap::MirroredRepeat);
+  EXPECT_EQ(tb.matrix * glm::vec4(1, 1, 0, 1), glm::vec4(4, 2, 0, 1));
+  EXPECT_EQ(ta.image, tb.image);  // read once
+}
+
+TEST(SceneJsonTexture, BadTexturesNameTheField) {
+  const fs::path dir = freshDir();
+  writeTexture(dir / "rb.png");
+  writeFile(dir / "broken.png", "not an image");
+  auto rejects = [&](std::string_view text, const std::string& want) {
+    std::string e;
+    try {
+      parse(text, dir);
+      e = "<no error>";
+    } catch (const Error& err) {
+      e = err.what();
+    }
+    EXPECT_TRUE(Contains(e, "scene.json: " + want)) << e;
+  };
+  rejects(R"({"materials": {"m": {"texture": "missing.png"}}})", "/materials/m/texture: ");
+  rejects(R"({"materials": {"m": {"texture": {"path": "missing.png"}}}})", "/materials/m/texture/path: ");
+  rejects(R"({"materials": {"m": {"texture": "broken.png"}}})", "/materials/m/texture: cannot decode");
+  rejects(R"({"materials": {"m": {"texture": {"env": "add"}}}})", "/materials/m/texture/path: missing");
+  rejects(R"({"materials": {"m": {"texture": {"path": "rb.png", "env": "add"}}}})",
+          "/materials/m/texture/env: \"add\" is not one of \"modulate\", \"replace\", \"decal\"");
+  rejects(R"({"materials": {"m": {"texture": {"path": "rb.png", "mag_filter": "linear_mipmap_linear"}}}})",
+          "/materials/m/texture/mag_filter: \"linear_mipmap_linear\" is a minification filter");
+  rejects(R"({"materials": {"m": {"texture": {"path": "rb.png", "wrap": ["repeat"]}}}})",
+          "/materials/m/texture/wrap: expected one wrap mode or two");
+  rejects(R"({"materials": {"m": {"texture": {"path": "rb.png", "wrap": "clamp"}}}})", "/materials/m/texture/wrap: \"clamp\"");
+  rejects(R"({"materials": {"m": {"texture": {"path": "rb.png", "filtre": "nearest"}}}})", "/materials/m/texture");
+  rejects(R"({"materials": {"m": {"texture": 3}}})", "/materials/m/texture: expected an image file's name");
+  rejects(R"({"materials": {"m": {"texture": ""}}})", "/materials/m/texture: the texture's image file name is empty");
+  rejects(R"({"objects": [{"shape": {"type": "sphere"}, "back_material": {"texture": "rb.png"}}]})",
+          "/objects/0/back_material: a back material cannot have a texture");
+}
+
+TEST(SceneJson, AlphaModesAndSortTransparent) {
+  const Scene s = parse(R"({"render": {"sort_transparent": true}, "objects": [
+    {"shape": {"type": "plane"}},
+    {"shape": {"type": "plane"}, "material": {"alpha_mode": "mask"}},
+    {"shape": {"type": "plane"}, "material": {"alpha_mode": "mask", "alpha_cutoff": 0.25}},
+    {"shape": {"type": "plane"}, "material": {"alpha_mode": "blend", "diffuse": [1, 0, 0, 0.5]}}]})");
+  EXPECT_TRUE(s.render.sortTransparent);
+  EXPECT_FALSE(Scene().render.sortTransparent);
+  EXPECT_EQ(s.objects[0].material.alphaMode, glint::AlphaMode::Opaque);
+  EXPECT_EQ(s.objects[1].material.alphaMode, glint::AlphaMode::Mask);
+  EXPECT_FLOAT_EQ(s.objects[1].material.alphaCutoff, 0.5f);
+  EXPECT_FLOAT_EQ(s.objects[2].material.alphaCutoff, 0.25f);
+  EXPECT_EQ(s.objects[3].material.alphaMode, glint::AlphaMode::Blend);
+}
+
+TEST(SceneJson, AlphaErrorsNameTheField) {
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "material": {"alpha_mode": "glass"}}]})",
+                      "/objects/0/material/alpha_mode: "));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "material": {"alpha_mode": "mask", "alpha_cutoff": 1.5}}]})",
+                      "/objects/0/material/alpha_cutoff: "));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "material": {"alpha_mode": "mask", "alpha_cutoff": "half"}}]})",
+                      "/objects/0/material/alpha_cutoff: "));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"alpha_cutoff": 0.3}}})", "/materials/m/alpha_cutoff: applies to \"alpha_mode\": \"mask\" only"));
+  EXPECT_TRUE(Rejects(R"({"render": {"sort_transparent": "yes"}})", "/render/sort_transparent: expected true or false"));
+  EXPECT_TRUE(Rejects(R"({"objects": [{"shape": {"type": "plane"}, "back_material": {"alpha_mode": "blend"}}]})",
+                      "/objects/0/back_material: a back material cannot have an alpha_mode"));
+  EXPECT_EQ(errorOf(R"({"objects": [{"shape": {"type": "plane"}, "material": {"alpha_mode": 1}}]})").find('\n'), std::string::npos);
+}
+
+}  // namespace

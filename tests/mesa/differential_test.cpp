@@ -157,6 +157,12 @@ TEST(MesaScenes, CoverEveryParameter) {
       note(std::abs(glm::dot(l[0], l[1])) + std::abs(glm::dot(l[0], l[2])) + std::abs(glm::dot(l[1], l[2])) > 1e-3f,
            "sheared transform");
       // A triangle with vertices on both sides of the near plane (eye z = -near).
+      note(o.material.alphaMode == AlphaMode::Mask, "alpha mask");
+      note(o.material.alphaMode == AlphaMode::Mask && o.material.texture.has_value(), "textured alpha mask");
+      note(o.material.alphaMode == AlphaMode::Blend, "alpha blend");
+      note(o.material.alphaMode == AlphaMode::Blend && o.material.texture.has_value(), "textured alpha blend");
+      note(o.material.alphaMode == AlphaMode::Blend && s.render.sortTransparent, "sort_transparent on");
+      note(o.material.alphaMode == AlphaMode::Blend && !s.render.sortTransparent, "sort_transparent off");
       if (o.mesh && s.camera.projection == Projection::Perspective) {
         const glm::mat4 eyeFromObject = s.camera.eyeFromWorld() * o.worldFromObject;
         const Mesh& mesh = *o.mesh;
@@ -184,7 +190,8 @@ TEST(MesaScenes, CoverEveryParameter) {
         "polygon mode with culling", "polygon mode with fog", "colour material ambient", "colour material diffuse",
         "colour material ambient_and_diffuse", "colour material specular", "colour material emission",
         "colour material on one face", "colour material on the back face", "vertex colours", "constant colour",
-        "glTF COLOR_0", "colour material flat", "colour material alpha", "scene-wide colour material"})
+        "glTF COLOR_0", "colour material flat", "colour material alpha", "scene-wide colour material", "alpha mask",
+        "textured alpha mask", "alpha blend", "textured alpha blend", "sort_transparent on", "sort_transparent off"})
     EXPECT_TRUE(seen.count(want)) << "no scene in " << sceneDir().string() << " covers: " << want;
 }
 

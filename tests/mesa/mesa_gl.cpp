@@ -39,6 +39,33 @@ void material(GLenum face, const Material& m) {
   glMaterialf(face, GL_SHININESS, m.shininess);
 }
 
+// The texture of an object's material `material` (the mesh's when it is lit with them), or null.
+const Texture* textureOf(const Object& o, std::size_t material) {
+  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  return m.texture && m.texture->image && !m.texture->image->levels.empty() ? &*m.texture : nullptr;
+}
+
+GLint glFilter(TextureFilter f) {
+  switch (f) {
+    case TextureFilter::Nearest: return GL_NEAREST;
+    case TextureFilter::Linear: return GL_LINEAR;
+    case TextureFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+    case TextureFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+    case TextureFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+    case TextureFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
+  }
+  return GL_LINEAR;
+}
+GLint glWrap(TextureWrap w) {
+  switch (w) {
+    case TextureWrap::Repeat: return GL_REPEAT;
+    case TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+    case TextureWrap::MirroredRepeat: return GL_MIRRORED_REPEAT;
+  }
+  return GL_REPEAT;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -279,8 +306,72 @@ void applyObjectState(const Scene& scene, const Object& object) {
 // ---------------------------------------------------------------------------------------------
 // Buffers
 
+// Texture objects by image, with all the image's levels (GL_TEXTURE_MAX_LEVEL = levels - 1).
+struct SceneBuffers::Textures {
+  std::map<const TextureImage*, GLuint> ids;
+  GLuint get(const TextureImage& image) {
+    GLuint& id = ids[&image];
+    if (id) return id;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (std::size_t k = 0; k < image.levels.size(); ++k) {
+      const TextureLevel& l = image.levels[k];
+      glTexImage2D(GL_TEXTURE_2D, GLint(k), GL_RGBA8, l.width, l.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, l.rgba.data());
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, GLint(image.levels.size()) - 1);
+    checkGl("texture upload");
+    return id;
+  }
+  ~Textures() {
+    for (auto& [image, id] : ids) glDeleteTextures(1, &id);
+  }
+  void bind(const Texture* t);
+};
+
+// The alpha state of a material (docs/scene-format.md#alpha): GL_ALPHA_TEST with
+// glAlphaFunc(GL_GEQUAL, cutoff) for mask; GL_BLEND with glBlendFunc(GL_SRC_ALPHA,
+// GL_ONE_MINUS_SRC_ALPHA) and glDepthMask(GL_FALSE) for blend; neither for opaque.
+void applyAlphaState(const Material& m) {
+  if (m.alphaMode == AlphaMode::Mask) {
+    glEnable(GL_ALPHA_TEST);
+    glAlphaFunc(GL_GEQUAL, m.alphaCutoff);
+  } else {
+    glDisable(GL_ALPHA_TEST);
+  }
+  if (m.alphaMode == AlphaMode::Blend) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+  } else {
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+}
+
+// GL_TEXTURE_2D as a material has it: enabled with its texture bound and parameters set, or disabled.
+void SceneBuffers::Textures::bind(const Texture* t) {
+  if (!t) {
+    glDisable(GL_TEXTURE_2D);
+    return;
+  }
+  glBindTexture(GL_TEXTURE_2D, get(*t->image));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(t->minFilter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t->magFilter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(t->wrapS));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(t->wrapT));
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE,
+            t->env == TextureEnv::Replace ? GL_REPLACE : t->env == TextureEnv::Decal ? GL_DECAL : GL_MODULATE);
+  glMatrixMode(GL_TEXTURE);  // the texture matrix (§2.11.2)
+  glLoadMatrixf(glm::value_ptr(t->matrix));
+  glMatrixMode(GL_MODELVIEW);
+  glEnable(GL_TEXTURE_2D);
+}
+
 struct SceneBuffers::MeshBuffers {
   GLuint positions = 0, normals = 0, indices = 0, colors = 0;  // colors: 0 without Mesh::colors
+  GLuint texcoords = 0;                                         // 0 without Mesh::texcoords
   GLsizei count = 0;
   // A mesh with its own materials: consecutive triangles of one material, in order.
   struct Run {
@@ -289,12 +380,12 @@ struct SceneBuffers::MeshBuffers {
   };
   std::vector<Run> runs;
   ~MeshBuffers() {
-    const GLuint b[4] = {positions, normals, indices, colors};
-    glDeleteBuffers(colors ? 4 : 3, b);
+    const GLuint b[5] = {positions, normals, indices, colors, texcoords};
+    glDeleteBuffers(5, b);  // zeros are ignored
   }
 };
 
-SceneBuffers::SceneBuffers(const Scene& scene) {
+SceneBuffers::SceneBuffers(const Scene& scene) : textures_(std::make_shared<Textures>()) {
   std::map<const Mesh*, std::shared_ptr<MeshBuffers>> uploaded;  // meshes shared between objects go up once
   for (const Object& o : scene.objects) {
     const Mesh* mesh = o.mesh.get();
@@ -319,6 +410,13 @@ SceneBuffers::SceneBuffers(const Scene& scene) {
         glGenBuffers(1, &buf->colors);
         glBindBuffer(GL_ARRAY_BUFFER, buf->colors);
         glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->colors.size() * sizeof(glm::vec4)), mesh->colors.data(), GL_STATIC_DRAW);
+      }
+      if (!mesh->texcoords.empty()) {
+        if (mesh->texcoords.size() != mesh->positions.size()) fail("object '" + o.name + "': texcoords do not match positions");
+        glGenBuffers(1, &buf->texcoords);
+        glBindBuffer(GL_ARRAY_BUFFER, buf->texcoords);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->texcoords.size() * sizeof(glm::vec2)), mesh->texcoords.data(),
+                     GL_STATIC_DRAW);
       }
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)),
@@ -367,9 +465,20 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
     }
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
     const Object& o = scene.objects[i];
+    // Texture coordinates from the mesh, else GL's current texture coordinate (0, 0).
+    if (buf->texcoords) {
+      glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+      glBindBuffer(GL_ARRAY_BUFFER, buf->texcoords);
+      glTexCoordPointer(2, GL_FLOAT, 0, nullptr);
+    } else {
+      glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+      glTexCoord2f(0.0f, 0.0f);
+    }
     if (o.useMeshMaterials && !buf->runs.empty()) {
       // As glint lights them: the mesh's material on both faces, switched between runs.
       for (const MeshBuffers::Run& run : buf->runs) {
+        textures_->bind(textureOf(o, run.material));
+        applyAlphaState(o.mesh->materials[run.material]);
         material(GL_FRONT_AND_BACK, o.mesh->materials[run.material]);
         // glMaterial set the tracked property too: the constant colour again (arrays set it per vertex).
         if (!colorArray && colorMaterialOf(o, scene.lightModel).enabled()) glColor4fv(glm::value_ptr(o.color));
@@ -377,9 +486,19 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
                        reinterpret_cast<const void*>(std::uintptr_t(run.first) * sizeof(std::uint32_t)));
       }
     } else {
+      textures_->bind(textureOf(o, 0));
+      applyAlphaState(o.material);
       glDrawElements(GL_TRIANGLES, buf->count, GL_UNSIGNED_INT, nullptr);
     }
   }
+  glDisable(GL_ALPHA_TEST);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_TEXTURE_2D);
+  glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+  glMatrixMode(GL_TEXTURE);
+  glLoadIdentity();
+  glMatrixMode(GL_MODELVIEW);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
   glDisableClientState(GL_VERTEX_ARRAY);
@@ -395,7 +514,10 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
 void clearFrame() { glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT); }
 void finishFrame() { glFinish(); }
 
-Image renderWithMesa(const Scene& scene) {
+Image renderWithMesa(const Scene& input) {
+  // Alpha: the objects in drawOrder (scene.h), blend parts last with their triangles in drawing
+  // order in their own index buffers; each run then sets its material's alpha state.
+  const Scene scene = sceneHasAlpha(input) ? sceneInDrawOrder(input, input.camera.eyeFromWorld()) : input;
   MesaContext& ctx = MesaContext::instance();
   const int maxLights = ctx.maxLights();
   checkRepresentable(scene, maxLights);

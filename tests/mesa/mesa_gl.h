@@ -56,8 +56,10 @@ void applySceneState(const Scene& scene, int maxLights);
 // Per-object state: modelview = eyeFromWorld * worldFromObject, front and back materials, shade model.
 void applyObjectState(const Scene& scene, const Object& object);
 
-// The scene's meshes in vertex buffer objects (positions, normals, 32-bit indices), uploaded once;
-// draw() issues one glDrawElements(GL_TRIANGLES) per object. Needs the context current.
+// The scene's meshes in vertex buffer objects (positions, normals, colours and texture coordinates
+// where the mesh has them, 32-bit indices) and its textures (each image once, every level),
+// uploaded once; draw() issues one glDrawElements(GL_TRIANGLES) per object (per material run with
+// mesh materials). Needs the context current.
 class SceneBuffers {
 public:
   explicit SceneBuffers(const Scene& scene);
@@ -65,13 +67,16 @@ public:
   SceneBuffers(const SceneBuffers&) = delete;
   SceneBuffers& operator=(const SceneBuffers&) = delete;
 
-  // Draws every object with its state (applyObjectState). With passThrough, a
+  // Draws every object with its state (applyObjectState) and, per material run, its texture
+  // (glEnable(GL_TEXTURE_2D), glBindTexture, glTexParameter, glTexEnv). With passThrough, a
   // glPassThrough(object index) marker precedes each object (for feedback mode).
   void draw(const Scene& scene, bool passThrough = false) const;
 
 private:
   struct MeshBuffers;
+  struct Textures;
   std::vector<std::shared_ptr<MeshBuffers>> perObject_;
+  std::shared_ptr<Textures> textures_;  // each TextureImage once, every level (glTexImage2D)
 };
 
 // glClear of colour and depth; glFinish (waits for llvmpipe's rasterizer threads).

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -78,28 +80,41 @@ TEST(ShapeJson, TeapotDefaultsToLevelTen) {
 }
 
 TEST(ShapeJson, NormalsModes) {
-  // face: every triangle its own vertices (3 per triangle); averaged: shared by position and
-  // normal. A cylinder of 8 segments: 32 triangles; built with 8 * 2 + 2 * 9 = 34 vertices;
-  // face 96; averaged at the default 60 deg (neighbouring sides 45 deg apart, caps at 90): the
-  // same 34. At crease 30 every side edge is sharp too: 8 * 4 side corners + 18 cap = 50.
+  // face: every triangle its own vertices (3 per triangle); averaged: shared by position, normal
+  // and texture coordinates. A cylinder of 8 segments: 32 triangles; built with 8 * 2 + 2 * 9 = 34
+  // vertices + 2 copies at the texture seam = 36; face 96; averaged at the default 60 deg
+  // (neighbouring sides 45 deg apart, caps at 90): the same 36. At crease 30 every side edge is
+  // sharp too: 8 * 4 side corners + 18 cap = 50 (the seam's copies are among the side corners).
   auto vertices = [](const std::string& extra) {
     return meshOf(parse(withShape(R"({"type": "cylinder", "segments": 8)" + extra + "}"))).positions.size();
   };
-  EXPECT_EQ(vertices(""), 34u);
-  EXPECT_EQ(vertices(R"(, "normals": "vertex")"), 34u);
+  EXPECT_EQ(vertices(""), 36u);
+  EXPECT_EQ(vertices(R"(, "normals": "vertex")"), 36u);
   EXPECT_EQ(vertices(R"(, "normals": "face")"), 96u);
-  EXPECT_EQ(vertices(R"(, "normals": "averaged")"), 34u);
+  EXPECT_EQ(vertices(R"(, "normals": "averaged")"), 36u);
   EXPECT_EQ(vertices(R"(, "normals": "averaged", "crease_angle": 30)"), 50u);
-  // A cube is built with face normals: "face" is its default, "averaged" at 120 deg rounds it (8).
+  // A cube is built with face normals: "face" is its default, "averaged" at 120 deg rounds it: one
+  // normal at each of the 8 corners, but a corner's three faces keep
+  // their own texture coordinates where they differ: by the faces' rules (texcoords_test.cpp) two
+  // of them agree at the four corners (+,+,-), (+,-,-), (-,+,-), (-,-,-) (e.g. -x and -y both (0, 0)
+  // at (-1,-1,-1)), so 4 * 3 + 4 * 2 = 20 vertices
+  // (smooth_normals_test.cpp).
   EXPECT_EQ(meshOf(parse(withShape(R"({"type": "cube", "normals": "face"})"))).positions.size(), 24u);
-  EXPECT_EQ(meshOf(parse(withShape(R"({"type": "cube", "normals": "averaged", "crease_angle": 120})"))).positions.size(), 8u);
-  // Sphere and torus take "averaged" too; the icosphere n = 2 welds to 10 * 16 + 2 = 162 vertices.
-  EXPECT_EQ(meshOf(parse(withShape(R"({"type": "sphere", "base": "icosahedron", "subdivisions": 2, "normals": "averaged"})")))
-                .positions.size(),
-            162u);
-  // A torus of 12 x 8 (neighbouring faces 30 and 45 deg apart) stays one vertex per position.
+  const Mesh round = meshOf(parse(withShape(R"({"type": "cube", "normals": "averaged", "crease_angle": 120})")));
+  EXPECT_EQ(round.positions.size(), 20u);
+  for (std::size_t i = 0; i < round.positions.size(); ++i)
+    EXPECT_NEAR(glm::dot(round.normals[i], glm::normalize(round.positions[i])), 1.0f, 1e-6f) << i;
+  // Sphere and torus take "averaged" too; the icosphere n = 2 welds to 10 * 16 + 2 = 162 positions,
+  // and keeps the same vertices as "vertex" normals (the texture seam's copies included).
+  const Mesh ico = meshOf(parse(withShape(R"({"type": "sphere", "base": "icosahedron", "subdivisions": 2, "normals": "averaged"})")));
+  std::set<std::array<float, 3>> icoPositions;
+  for (const glm::vec3& p : ico.positions) icoPositions.insert({p.x, p.y, p.z});
+  EXPECT_EQ(icoPositions.size(), 162u);
+  EXPECT_EQ(ico.positions.size(), makeSphere(1.0f, 2, SphereBase::Icosahedron, SphereNormals::Vertex).positions.size());
+  // A torus of 12 x 8 (neighbouring faces 30 and 45 deg apart) stays one vertex per position and
+  // texture coordinate: 12 * 8 + the seams' 9 + 12 copies.
   EXPECT_EQ(meshOf(parse(withShape(R"({"type": "torus", "wraps": 12, "segments": 8, "normals": "averaged"})"))).positions.size(),
-            96u);
+            117u);
   // The teapot: averaged keeps the triangles and the dropped count.
   const Mesh t = meshOf(parse(withShape(R"({"type": "teapot", "level": 4, "normals": "averaged", "crease_angle": 45})")));
   EXPECT_EQ(t.triangleCount() + t.droppedTriangles, 1024u);

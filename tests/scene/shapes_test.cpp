@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -44,6 +45,13 @@ vec3 cornerNormal(const Mesh& m, std::size_t tri, int k) { return m.normals[m.in
 
 std::size_t pow4(int n) { return std::size_t(1) << (2 * n); }
 
+// The distinct positions of a mesh (texture seams copy vertices at the same position).
+std::size_t distinctPositions(const Mesh& m) {
+  std::set<std::array<float, 3>> p;
+  for (const vec3& v : m.positions) p.insert({v.x, v.y, v.z});
+  return p.size();
+}
+
 void expectWellFormed(const Mesh& m) {
   ASSERT_EQ(m.indices.size() % 3, 0u);
   ASSERT_EQ(m.positions.size(), m.normals.size());
@@ -71,9 +79,13 @@ TEST(SphereTetrahedron, SubdivisionZeroIsTheFourBaseTriangles) {
 }
 
 TEST(SphereTetrahedron, SubdivisionZeroWeldsToFourVertices) {
-  // Vertex normals: the 12 corners are 4 distinct points, welded into 4 vertices (Euler: 4/2+2 = 4).
+  // Vertex normals: the 12 corners are 4 distinct points, welded into 4 vertices (Euler: 4/2+2 = 4),
+  // numbered first; the texture seam's copies of some of them follow.
   Mesh m = makeSphere(1.0f, 0, SphereBase::Tetrahedron, SphereNormals::Vertex);
-  EXPECT_EQ(m.positions.size(), 4u);
+  EXPECT_EQ(distinctPositions(m), 4u);
+  std::set<std::array<float, 3>> first;
+  for (std::size_t i = 0; i < 4; ++i) first.insert({m.positions[i].x, m.positions[i].y, m.positions[i].z});
+  EXPECT_EQ(first.size(), 4u);
   // Face normals: nothing is shared, 12 vertices.
   Mesh f = makeSphere(1.0f, 0, SphereBase::Tetrahedron, SphereNormals::Face);
   EXPECT_EQ(f.positions.size(), 12u);
@@ -132,7 +144,7 @@ TEST(SphereIcosahedron, BaseVerticesAreTheNormalizedGoldenRectangles) {
   // sorted absolute coordinates (0, 0.525731, 0.850651) since 1/sqrt(1+φ²) = 0.52573111 and
   // φ/sqrt(1+φ²) = 0.85065081.
   Mesh m = makeSphere(1.0f, 0, SphereBase::Icosahedron, SphereNormals::Vertex);
-  ASSERT_EQ(m.positions.size(), 12u);
+  ASSERT_EQ(distinctPositions(m), 12u);  // and the texture seam's copies of some
   for (const vec3& p : m.positions) {
     float a[3] = {std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)};
     std::sort(a, a + 3);
@@ -242,19 +254,20 @@ TEST(SphereTetrahedron, FaceNormalOfBaseTriangleIsMinusTheOppositeVertex) {
   }
 }
 
-// Closed triangulated sphere (genus 0): V - E + F = 2 with E = 3F/2, so V = F/2 + 2.
+// Closed triangulated sphere (genus 0): V - E + F = 2 with E = 3F/2, so V = F/2 + 2 positions
+// (the texture seam's copies of some of them come on top).
 TEST(SphereProperties, VertexNormalSpheresAreWeldedPerEuler) {
   // Tetrahedron n: F = 4*4^n, V = 2*4^n + 2 (n=0: 4, n=1: 10, n=2: 34, n=3: 130, ...).
   for (int n = 0; n <= 6; ++n) {
     SCOPED_TRACE("tetrahedron n=" + std::to_string(n));
     Mesh m = makeSphere(1.0f, n, SphereBase::Tetrahedron, SphereNormals::Vertex);
-    EXPECT_EQ(m.positions.size(), 2 * pow4(n) + 2);
+    EXPECT_EQ(distinctPositions(m), 2 * pow4(n) + 2);
   }
   // Icosahedron n: F = 20*4^n, V = 10*4^n + 2 (n=0: 12, n=1: 42, n=2: 162, ...).
   for (int n = 0; n <= 5; ++n) {
     SCOPED_TRACE("icosahedron n=" + std::to_string(n));
     Mesh m = makeSphere(1.0f, n, SphereBase::Icosahedron, SphereNormals::Vertex);
-    EXPECT_EQ(m.positions.size(), 10 * pow4(n) + 2);
+    EXPECT_EQ(distinctPositions(m), 10 * pow4(n) + 2);
   }
 }
 
@@ -264,9 +277,15 @@ TEST(SphereProperties, WeldedSphereIsAClosedConsistentlyOrientedManifold) {
   for (const SphereCase& c : kCases) {
     SCOPED_TRACE(describe(c));
     Mesh m = makeSphere(c.radius, c.subdivisions, c.base, SphereNormals::Vertex);
+    // By position: the texture seam's copies of a vertex are the same point.
+    std::map<std::array<float, 3>, std::uint32_t> id;
+    auto idOf = [&](std::uint32_t v) {
+      const vec3& p = m.positions[v];
+      return id.try_emplace({p.x, p.y, p.z}, std::uint32_t(id.size())).first->second;
+    };
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
     for (std::size_t t = 0; t < m.triangleCount(); ++t)
-      for (int k = 0; k < 3; ++k) ++directed[{m.indices[3 * t + k], m.indices[3 * t + (k + 1) % 3]}];
+      for (int k = 0; k < 3; ++k) ++directed[{idOf(m.indices[3 * t + k]), idOf(m.indices[3 * t + (k + 1) % 3])}];
     EXPECT_EQ(directed.size(), 3 * m.triangleCount());
     for (const auto& [edge, count] : directed) {
       ASSERT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second;
@@ -278,11 +297,17 @@ TEST(SphereProperties, WeldedSphereIsAClosedConsistentlyOrientedManifold) {
 
 TEST(SphereProperties, WeldedVerticesAreDistinctPoints) {
   // No two welded vertices of a sphere may be (nearly) the same point: the minimum spacing on a
-  // subdivided tetrahedron n=4 is far above 1e-4 (1024 triangles on a unit sphere).
+  // subdivided tetrahedron n=4 is far above 1e-4 (1024 triangles on a unit sphere). The texture
+  // seam's copies are the very same point, with other texture coordinates.
   Mesh m = makeSphere(1.0f, 4, SphereBase::Tetrahedron, SphereNormals::Vertex);
   for (std::size_t i = 0; i < m.positions.size(); ++i)
-    for (std::size_t j = i + 1; j < m.positions.size(); ++j)
+    for (std::size_t j = i + 1; j < m.positions.size(); ++j) {
+      if (m.positions[i] == m.positions[j]) {
+        ASSERT_NE(m.texcoords[i], m.texcoords[j]) << i << " " << j;
+        continue;
+      }
       ASSERT_GT(glm::length(m.positions[i] - m.positions[j]), 1e-4f) << i << " " << j;
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -387,7 +412,7 @@ TEST(ShapeNormals, WithFaceNormalsOfWeldedSphereMatchesFaceMode) {
   // result has the same corners and normals as makeSphere's face-normal mode (both emit the
   // same triangles in the same order).
   Mesh welded = makeSphere(1.5f, 2, SphereBase::Tetrahedron, SphereNormals::Vertex);
-  ASSERT_EQ(welded.positions.size(), 34u);
+  ASSERT_EQ(distinctPositions(welded), 34u);
   Mesh u = withFaceNormals(welded);
   Mesh f = makeSphere(1.5f, 2, SphereBase::Tetrahedron, SphereNormals::Face);
   ASSERT_EQ(u.positions.size(), 192u);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <set>
 #include <string>
@@ -110,9 +112,12 @@ TEST(SmoothNormals, CubeWithThirtyDegreesStaysACube) {
 TEST(SmoothNormals, CubeAboveNinetyDegreesIsRoundedAtTheCorners) {
   // At 120 deg all edges are smooth. At a corner each of the three faces contributes a total angle
   // of 90 deg (its square's corner, whether one triangle holds it or two share it), so the normal is
-  // (+-1, +-1, +-1) / sqrt3 = p / |p| for the size-2 cube; one vertex per corner, 8 in all.
+  // (+-1, +-1, +-1) / sqrt3 = p / |p| for the size-2 cube; one normal per corner, but a corner's three faces keep
+  // their own texture coordinates where they differ: by the faces' rules (texcoords_test.cpp) two
+  // of them agree at the four corners (+,+,-), (+,-,-), (-,+,-), (-,-,-) (e.g. -x and -y both (0, 0)
+  // at (-1,-1,-1)), so 4 * 3 + 4 * 2 = 20 vertices.
   Mesh m = smoothNormals(makeCube(vec3(2.0f)), 120.0f);
-  EXPECT_EQ(m.positions.size(), 8u);
+  EXPECT_EQ(m.positions.size(), 20u);
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
     vec3 expected = m.positions[i] / std::sqrt(3.0f);
     EXPECT_VEC3(m.normals[i], expected.x, expected.y, expected.z);
@@ -121,8 +126,9 @@ TEST(SmoothNormals, CubeAboveNinetyDegreesIsRoundedAtTheCorners) {
 
 TEST(SmoothNormals, AnEdgeExactlyAtTheCreaseAngleIsSmooth) {
   // Sharp means "above the crease": the cube's 90 degree edges are smooth at a crease of 90 (8
-  // vertices, though cos(90 deg) rounds to 6e-17 > 0 = the normals' dot) and sharp at 89.9 (24).
-  EXPECT_EQ(smoothNormals(makeCube(vec3(2.0f)), 90.0f).positions.size(), 8u);
+  // vertices' worth of normals, on 20 vertices for the texture coordinates, though cos(90 deg)
+  // rounds to 6e-17 > 0 = the normals' dot) and sharp at 89.9 (24).
+  EXPECT_EQ(smoothNormals(makeCube(vec3(2.0f)), 90.0f).positions.size(), 20u);
   EXPECT_EQ(smoothNormals(makeCube(vec3(2.0f)), 89.9f).positions.size(), 24u);
   // And at 0 only coplanar neighbours join: the cube's face diagonals.
   EXPECT_EQ(smoothNormals(makeCube(vec3(2.0f)), 0.0f).positions.size(), 24u);
@@ -130,12 +136,16 @@ TEST(SmoothNormals, AnEdgeExactlyAtTheCreaseAngleIsSmooth) {
 
 TEST(SmoothNormals, SphereWithSixtyDegreesIsSmooth) {
   // An icosphere n = 3 (642 positions, neighbouring faces a few degrees apart): one smoothing group
-  // per position, so 642 vertices, and normals within a fraction of a degree of p / r.
+  // per position, so 642 positions, on as many vertices as the welded sphere has with its texture
+  // seam's copies, and normals within a fraction of a degree of p / r.
   const float r = 2.0f;
   Mesh sphere = makeSphere(r, 3, SphereBase::Icosahedron, SphereNormals::Face);  // unshared input
   ASSERT_EQ(sphere.positions.size(), 3u * 1280u);
   Mesh m = smoothNormals(sphere, 60.0f);
-  EXPECT_EQ(m.positions.size(), 642u);
+  std::set<std::array<float, 3>> positions;
+  for (const vec3& p : m.positions) positions.insert({p.x, p.y, p.z});
+  EXPECT_EQ(positions.size(), 642u);
+  EXPECT_EQ(m.positions.size(), makeSphere(r, 3, SphereBase::Icosahedron, SphereNormals::Vertex).positions.size());
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
     EXPECT_NEAR(glm::length(m.normals[i]), 1.0f, kTol);
     EXPECT_GT(glm::dot(m.normals[i], m.positions[i] / r), 0.9999f) << "vertex " << i;
@@ -155,11 +165,12 @@ TEST(SmoothNormals, TetrahedronWithSixtyDegreesStaysFaceted) {
 TEST(SmoothNormals, CylinderSidesBecomeRadialAndCapsStayFlat) {
   // At a side vertex the two adjacent quads each contribute 90 deg of corner angle with face normals
   // at +-pi/s about the vertex's azimuth: the sum is exactly radial, (x, 0, z) / r. The side-cap
-  // edges are 90 deg: sharp at 60, so the caps keep (0, +-1, 0). 4 s + 2 vertices, as built.
+  // edges are 90 deg: sharp at 60, so the caps keep (0, +-1, 0). 4 s + 4 vertices, as built (with
+  // the texture seam's 2 copies).
   const float r = 1.3f;
   const int s = 16;
   Mesh m = smoothNormals(makeCylinder(r, 2.0f, s, false), 60.0f);
-  EXPECT_EQ(m.positions.size(), std::size_t(4 * s + 2));
+  EXPECT_EQ(m.positions.size(), std::size_t(4 * s + 4));
   for (std::size_t t = 0; t < m.triangleCount(); ++t) {
     bool cap = std::fabs(faceNormal(corner(m, t, 0), corner(m, t, 1), corner(m, t, 2)).y) > 0.5f;
     for (int k = 0; k < 3; ++k) {

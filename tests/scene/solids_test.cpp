@@ -120,16 +120,17 @@ TEST(Cube, ClosedWithVolumeSizeCubed) {
 // Cylinder.
 
 TEST(Cylinder, CountsClosedAndOpen) {
-  // Closed: 2s side triangles + 2 fans of s = 4s; vertices 2s on the side + 2 (s + 1) for the caps.
-  // Open: 2s triangles on 2s vertices.
+  // Closed: 2s side triangles + 2 fans of s = 4s; vertices 2s on the side + 2 (s + 1) for the caps
+  // + 2 copies of the first side column at the texture seam (s = 0).
+  // Open: 2s triangles on 2s + 2 vertices.
   Mesh c = makeCylinder(1.0f, 2.0f, 16, false);
   expectWellFormed(c);
   EXPECT_EQ(c.triangleCount(), 64u);
-  EXPECT_EQ(c.positions.size(), 66u);
+  EXPECT_EQ(c.positions.size(), 68u);
   Mesh o = makeCylinder(1.0f, 2.0f, 16, true);
   expectWellFormed(o);
   EXPECT_EQ(o.triangleCount(), 32u);
-  EXPECT_EQ(o.positions.size(), 32u);
+  EXPECT_EQ(o.positions.size(), 34u);
 }
 
 TEST(Cylinder, FourSegmentsByHand) {
@@ -192,15 +193,16 @@ TEST(Cylinder, OpenHasTwoBoundaryRings) {
 // Cone.
 
 TEST(Cone, CountsClosedAndOpen) {
-  // Closed: s side triangles + a fan of s; vertices s (base ring) + s (split apex) + s + 1 (cap).
+  // Closed: s side triangles + a fan of s; vertices s (base ring) + s (split apex) + s + 1 (cap)
+  // + 1 copy of base ring vertex 0 at the texture seam (s = 0).
   Mesh c = makeCone(1.0f, 2.0f, 16, false);
   expectWellFormed(c);
   EXPECT_EQ(c.triangleCount(), 32u);
-  EXPECT_EQ(c.positions.size(), 49u);
+  EXPECT_EQ(c.positions.size(), 50u);
   Mesh o = makeCone(1.0f, 2.0f, 16, true);
   expectWellFormed(o);
   EXPECT_EQ(o.triangleCount(), 16u);
-  EXPECT_EQ(o.positions.size(), 32u);
+  EXPECT_EQ(o.positions.size(), 33u);
 }
 
 TEST(Cone, FourSegmentsByHand) {
@@ -273,13 +275,13 @@ TEST(Cone, OpenHasOneBoundaryRing) {
 // Torus.
 
 TEST(Torus, CountsAndAnalyticNormals) {
-  // W wraps x S segments: W S vertices, 2 W S triangles. The normal at a vertex is the unit vector
+  // W wraps x S segments: W S vertices (and seam copies), 2 W S triangles. The normal at a vertex is the unit vector
   // from the tube's centre circle point (R cos u, R sin u, 0) to the vertex, i.e.
   // (p - R * normalize(p.x, p.y, 0)) / r.
   const float R = 1.2f, r = 0.4f;
   Mesh m = makeTorus(R, r, 48, 24);
   expectWellFormed(m);
-  EXPECT_EQ(m.positions.size(), 48u * 24u);
+  EXPECT_EQ(m.positions.size(), 49u * 25u);  // W S + the texture seams' copies: S + 1 at s = 1, W at t = 1
   EXPECT_EQ(m.triangleCount(), 2u * 48u * 24u);
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
     SCOPED_TRACE("vertex " + std::to_string(i));

@@ -231,5 +231,24 @@ TEST(Teapot, LayoutMatchesTheGridAtTheCorners) {
   EXPECT_EQ(at(20, n, n), vec3(0.0f, 2.7f, 0.2f));
 }
 
+TEST(Teapot, TexcoordsAreEachPatchsParameters) {
+  // Vertex (i, j) of a patch's grid has (s, t) = (u, v) = (j, i) / level; the pole patches leave out
+  // the last vertex of their pole row, which shifts the rest but not their parameters.
+  const int n = 6;
+  Mesh m = makeTeapot(n);
+  ASSERT_EQ(m.texcoords.size(), m.positions.size());
+  auto st = [&](int p, int i, int j) { return m.texcoords[indexOf(n, p, i, j)]; };
+  EXPECT_EQ(st(0, 0, 0), glm::vec2(0.0f, 0.0f));
+  EXPECT_EQ(st(0, n, n), glm::vec2(1.0f, 1.0f));
+  EXPECT_EQ(st(0, 2, 3), glm::vec2(0.5f, float(2.0 / 6.0)));
+  EXPECT_EQ(st(12, n, 0), glm::vec2(0.0f, 1.0f));
+  EXPECT_EQ(st(20, 0, 0), glm::vec2(0.0f, 0.0f));
+  EXPECT_EQ(st(20, 1, 0), glm::vec2(0.0f, float(1.0 / 6.0)));
+  EXPECT_EQ(st(20, n, n), glm::vec2(1.0f, 1.0f));
+  for (const glm::vec2& t : m.texcoords) {
+    ASSERT_TRUE(t.x >= 0.0f && t.x <= 1.0f && t.y >= 0.0f && t.y <= 1.0f);
+  }
+}
+
 }  // namespace
 }  // namespace glint

@@ -40,6 +40,16 @@ TEST(Trace, WithoutShadowsEqualsTheRasterizersPhongImage) {
     s.render.trace.shadows = false;
     s.render.shading = Shading::Phong;
     for (Object& o : s.objects) o.shading.reset();
+    // The ray tracers ignore alpha_mode (OBJ's d < 1 makes a material blend): the rasterizer's
+    // opaque reading of the scene is the one to match.
+    for (Object& o : s.objects) {
+      o.material.alphaMode = AlphaMode::Opaque;
+      if (o.mesh && !o.mesh->materials.empty()) {
+        auto mesh = std::make_shared<Mesh>(*o.mesh);
+        for (Material& m : mesh->materials) m.alphaMode = AlphaMode::Opaque;
+        o.mesh = mesh;
+      }
+    }
     TraceRenderer t(s, testing::withThreads(2));
     RasterRenderer r(s, testing::withThreads(2));
     const Image traced = renderImage(t), rasterized = renderImage(r);

@@ -15,8 +15,15 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <thread>
 
 namespace glint {
@@ -50,6 +57,35 @@ Image screenshot(XClient& x, ViewerProcess& viewer) {
   x.key("s");
   const std::string line = viewer.waitLine("glint view: screenshot ", 20s);
   return readPng(line.substr(std::string("glint view: screenshot ").size()));
+}
+
+// A rectangle in window pixels, as the viewer's "glint view: picture" and "widget" lines give it.
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;
+};
+
+Rect rectOf(const std::string& numbers) {
+  Rect r;
+  if (std::sscanf(numbers.c_str(), "%d %d %d %d", &r.x, &r.y, &r.w, &r.h) != 4) throw std::runtime_error("not a rectangle: " + numbers);
+  return r;
+}
+
+Image crop(const Image& img, const Rect& r) {
+  Image out;
+  out.width = r.w;
+  out.height = r.h;
+  out.rgba.resize(std::size_t(r.w) * std::size_t(r.h) * 4);
+  for (int y = 0; y < r.h; ++y)
+    for (int x = 0; x < r.w; ++x)
+      if (r.x + x < img.width && r.y + y < img.height) std::memcpy(&out.rgba[(std::size_t(y) * r.w + x) * 4], img.pixel(r.x + x, r.y + y), 4);
+  return out;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 ::testing::AssertionResult sameBytes(const Image& a, const Image& b) {
@@ -88,19 +124,41 @@ protected:
   void start() {
     viewer = std::make_unique<ViewerProcess>(
         xvfb->display(), std::vector<std::string>{scenePath.string(), "--screenshot-dir", shots.string()}, dir / "stderr.txt");
-    viewer->waitLine("glint view: ready", 60s);
+    readUntil("glint view: ready", 60s);
     window = x->findWindow("glint view", 10s);
-    // Keyboard focus follows the pointer without a window manager: keep it over the window.
-    x->moveTo(window.x + window.width / 2, window.y + window.height / 2);
+    // Keyboard focus follows the pointer without a window manager: keep it over the picture
+    // (right of the panel).
+    x->moveTo(window.x + picture.x + picture.w / 2, window.y + picture.y + picture.h / 2);
     x->sync();
   }
 
-  // The window's pixels once they equal `expected` (the swap may land a moment after the
-  // viewer's report); the last capture otherwise.
+  // Reads the viewer's lines up to one starting with `prefix`, noting the picture's place and
+  // the panel's controls on the way.
+  std::string readUntil(const std::string& prefix, std::chrono::milliseconds timeout) {
+    for (;;) {
+      const std::string line = viewer->waitLine("glint view: ", timeout);
+      const std::string rest = line.substr(std::string("glint view: ").size());
+      if (rest.rfind("picture ", 0) == 0) picture = rectOf(rest.substr(8));
+      if (rest.rfind("widget ", 0) == 0) {
+        const std::size_t space = rest.find(' ', 7);
+        widgets[rest.substr(7, space - 7)] = rectOf(rest.substr(space + 1));
+      }
+      if (line.rfind(prefix, 0) == 0) return line;
+    }
+  }
+
+  // A panel control's rectangle in window pixels (waiting for the viewer to draw it).
+  Rect widget(const std::string& name) {
+    if (!widgets.count(name)) readUntil("glint view: widget " + name + " ", 20s);
+    return widgets.at(name);
+  }
+
+  // The picture part of the window's pixels once it equals `expected` (the swap may land a
+  // moment after the viewer's report); the last capture otherwise.
   Image windowShowing(const Image& expected) {
     Image shown;
     for (int i = 0; i < 100; ++i) {
-      shown = x->capture(window);
+      shown = crop(x->capture(window), picture);
       if (sameRgb(shown, expected)) break;
       std::this_thread::sleep_for(20ms);
     }
@@ -112,13 +170,16 @@ protected:
   std::unique_ptr<XClient> x;
   std::unique_ptr<ViewerProcess> viewer;
   XClient::Window window;
+  Rect picture;
+  std::map<std::string, Rect> widgets;
 };
 
 TEST_F(ViewerWindow, ShowsTheGlBackendsImageAndScreenshotsIt) {
   start();
   const Image expected = renderGl(fileScene());
-  EXPECT_EQ(window.width, 200);
-  EXPECT_EQ(window.height, 150);
+  EXPECT_EQ(picture.w, 200);
+  EXPECT_EQ(picture.h, 150);
+  EXPECT_EQ(window.width, 340 + 200) << "the panel, then the picture";
   EXPECT_TRUE(sameRgb(windowShowing(expected), expected)) << "the window shows the gl backend's image 1:1";
   EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), expected));
   EXPECT_TRUE(fs::exists(shots / "glint-view-0001.png"));
@@ -170,7 +231,7 @@ TEST_F(ViewerWindow, LightingKeysMatchTheGlBackend) {
 TEST_F(ViewerWindow, MouseOrbitZoomAndArrowSpinMatchTheirScenes) {
   start();
   const Scene file = fileScene();
-  const int cx = window.x + window.width / 2, cy = window.y + window.height / 2;
+  const int cx = window.x + picture.x + picture.w / 2, cy = window.y + picture.y + picture.h / 2;
 
   // A drag 180 pixels to the right at 0.5 degrees per pixel: the camera goes a quarter turn
   // left around the target, from (0, 0, 6) to (-6, 0, 0).
@@ -231,7 +292,7 @@ TEST_F(ViewerWindow, WireframeAnimationAndHelpChangeTheView) {
   Image shown = filled;
   for (int i = 0; i < 100 && sameRgb(shown, filled); ++i) {
     std::this_thread::sleep_for(20ms);
-    shown = x->capture(window);
+    shown = crop(x->capture(window), picture);
   }
   EXPECT_FALSE(sameRgb(shown, filled)) << "the help overlay is on screen";
   writePng((dir / "window_with_help.png").string(), shown);  // for a look by eye
@@ -291,13 +352,13 @@ TEST_F(ViewerWindow, DefaultSceneLargerThanTheScreenIsShownScaled) {
   // No scene file: the embedded default scene, whose image is larger than this 640x480 screen.
   viewer = std::make_unique<ViewerProcess>(xvfb->display(), std::vector<std::string>{"--screenshot-dir", shots.string()},
                                            dir / "stderr.txt");
-  viewer->waitLine("glint view: ready", 60s);
+  readUntil("glint view: ready", 60s);
   window = x->findWindow("glint view - default scene", 10s);
   const Scene scene = defaultScene();
   EXPECT_LE(window.width, 640);
   EXPECT_LE(window.height, 480);
-  EXPECT_NEAR(double(window.width) / window.height, double(scene.image.width) / scene.image.height, 0.02);
-  x->moveTo(window.x + window.width / 2, window.y + window.height / 2);
+  EXPECT_NEAR(double(picture.w) / picture.h, double(scene.image.width) / scene.image.height, 0.02);
+  x->moveTo(window.x + picture.x + picture.w / 2, window.y + picture.y + picture.h / 2);
   EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(scene))) << "screenshots keep the image size";
   x->key("q");
   EXPECT_EQ(viewer->wait(20s), 0);
@@ -325,6 +386,180 @@ TEST_F(ViewerWindow, ReloadsWhenAModelFileItImportsChanges) {
   EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), quad));
   x->key("Escape");
   EXPECT_EQ(viewer->wait(20s), 0);
+}
+
+// A press, a slow drag (the panel reads the mouse once a frame) and a release, in root pixels.
+void drag(XClient& x, int fromX, int fromY, int dx, int steps) {
+  x.moveTo(fromX, fromY);
+  std::this_thread::sleep_for(150ms);
+  x.button(1, true);
+  std::this_thread::sleep_for(150ms);
+  for (int i = 1; i <= steps; ++i) {
+    x.moveTo(fromX + dx * i / steps, fromY);
+    std::this_thread::sleep_for(40ms);
+  }
+  std::this_thread::sleep_for(150ms);
+  x.button(1, false);
+  std::this_thread::sleep_for(300ms);  // the drag's end: one undo step
+}
+
+TEST_F(ViewerWindow, PanelDragSavesUndoesAndHides) {
+  start();
+  const Scene file = fileScene();
+  const Image original = renderGl(file);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original));
+  writePng((dir / "window_with_panel.png").string(), x->capture(window));  // for a look by eye
+
+  // Light 1's diffuse red (1): its field is the colour editor's first, dragged 60 pixels left.
+  const Rect d = widget("light1.diffuse");
+  drag(*x, window.x + d.x + 15, window.y + d.y + d.h / 2, -60, 12);
+  const Image edited = screenshot(*x, *viewer);
+  EXPECT_FALSE(sameBytes(edited, original)) << "the drag changed the light";
+
+  // Ctrl+S: the file gets the new red and nothing else changes; its render is the viewer's.
+  x->chord("Control_L", "s");
+  viewer->waitLine("glint view: saved ", 20s);
+  const Scene saved = fileScene();
+  EXPECT_LT(saved.lights[0].diffuse.r, 1.0f);
+  EXPECT_GT(saved.lights[0].diffuse.r, 0.5f);
+  EXPECT_EQ(saved.lights[0].diffuse.g, 0.9f);
+  EXPECT_EQ(saved.lights[0].diffuse.b, 0.8f);
+  EXPECT_TRUE(sameBytes(edited, renderGl(saved))) << "the saved file renders as the viewer showed it";
+  // The text: the original document with that one value replaced, keys in their order.
+  nlohmann::ordered_json want = nlohmann::ordered_json::parse(kScene);
+  want["lights"][0]["diffuse"][0] = nlohmann::ordered_json::parse(readText(scenePath))["lights"][0]["diffuse"][0];
+  EXPECT_EQ(nlohmann::ordered_json::parse(readText(scenePath)).dump(), want.dump());
+  EXPECT_NE(readText(scenePath).find("\"diffuse\": [0.3, 0.4, 0.9, 1]"), std::string::npos) << "arrays stay on one line";
+
+  // Ctrl+Z: back to the original picture; Ctrl+Y: the edit again; Ctrl+Shift+Z after Ctrl+Z too.
+  x->chord("Control_L", "z");
+  viewer->waitLine("glint view: undo", 20s);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "undo";
+  x->chord("Control_L", "y");
+  viewer->waitLine("glint view: redo", 20s);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), edited)) << "redo";
+  x->chord("Control_L", "z");
+  viewer->waitLine("glint view: undo", 20s);
+
+  // Tab: the panel goes, the window is the picture alone (the unedited render again).
+  x->key("Tab");
+  readUntil("glint view: picture 0 0 200 150", 20s);
+  for (int i = 0; i < 100 && (window.width != 200 || window.height != 150); ++i) {
+    std::this_thread::sleep_for(20ms);
+    window = x->findWindow("glint view", 10s);
+  }
+  EXPECT_EQ(window.width, 200);
+  EXPECT_EQ(window.height, 150);
+  EXPECT_TRUE(sameRgb(windowShowing(original), original)) << "the window without the panel";
+  // g: the GL calls beside the scene file.
+  x->key("g");
+  viewer->waitLine("glint view: exported ", 20s);
+  const std::string calls = readText(dir / "scene.gl.c");
+  EXPECT_NE(calls.find("glLightfv(GL_LIGHT1, GL_DIFFUSE, (GLfloat[]){0.3f, 0.4f, 0.9f, 1.0f});"), std::string::npos) << calls;
+  EXPECT_NE(calls.find("glMaterialfv(GL_FRONT_AND_BACK, GL_SHININESS, (GLfloat[]){30.0f});"), std::string::npos) << calls;
+  x->key("1");  // the keys still work
+  Scene lightOff = file;
+  lightOff.lights[0].enabled = false;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(lightOff)));
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
+}
+
+TEST_F(ViewerWindow, TypingIntoThePanelLeavesTheViewersKeysAlone) {
+  start();
+  const Scene file = fileScene();
+  const Rect tab = widget("tab.materials");
+  x->moveTo(window.x + tab.x + tab.w / 2, window.y + tab.y + tab.h / 2);
+  std::this_thread::sleep_for(150ms);
+  x->button(1, true);
+  std::this_thread::sleep_for(80ms);
+  x->button(1, false);
+  const Rect f = widget("material1.shininess");
+  // A double click makes the drag field a text field: "1", "2" and Return type 12 into it
+  // (not light 1's or light 2's toggle).
+  x->moveTo(window.x + f.x + f.w / 3, window.y + f.y + f.h / 2);
+  std::this_thread::sleep_for(150ms);
+  for (int i = 0; i < 2; ++i) {
+    x->button(1, true);
+    std::this_thread::sleep_for(40ms);
+    x->button(1, false);
+    std::this_thread::sleep_for(40ms);
+  }
+  std::this_thread::sleep_for(200ms);
+  x->key("1");
+  x->key("2");
+  std::this_thread::sleep_for(100ms);
+  x->key("Return");
+  std::this_thread::sleep_for(300ms);
+  Scene expected = file;
+  for (Object& o : expected.objects) o.material.shininess = 12.0f;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(expected))) << "shininess 12, both lights on";
+  x->chord("Control_L", "s");
+  viewer->waitLine("glint view: saved ", 20s);
+  EXPECT_EQ(fileScene().objects[0].material.shininess, 12.0f);
+  EXPECT_NE(readText(scenePath).find("\"shininess\": 12"), std::string::npos) << readText(scenePath);
+  x->key("q");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
+}
+
+TEST_F(ViewerWindow, LightGizmosShowInTheWindowButNotInScreenshots) {
+  start();
+  const Image original = renderGl(fileScene());
+  auto click = [&](const Rect& r) {
+    x->moveTo(window.x + r.x + 8, window.y + r.y + r.h / 2);
+    std::this_thread::sleep_for(150ms);
+    x->button(1, true);
+    std::this_thread::sleep_for(80ms);
+    x->button(1, false);
+    std::this_thread::sleep_for(150ms);
+  };
+  click(widget("tab.model"));
+  click(widget("model.gizmos"));
+  Image shown = original;
+  for (int i = 0; i < 100 && sameRgb(shown, original); ++i) {
+    std::this_thread::sleep_for(20ms);
+    shown = crop(x->capture(window), picture);
+  }
+  EXPECT_FALSE(sameRgb(shown, original)) << "the gizmos are drawn over the picture";
+  writePng((dir / "window_with_gizmos.png").string(), x->capture(window));  // for a look by eye
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "and never into screenshots";
+}
+
+// docs/images/tutor.png: GLINT_TUTOR_SCREENSHOT=PATH writes the window with the panel over
+// scenes/light_torus.json, its light 1's diffuse dragged (skipped otherwise).
+TEST(ViewerDocs, TutorScreenshot) {
+  const char* out = std::getenv("GLINT_TUTOR_SCREENSHOT");
+  if (!out) GTEST_SKIP() << "GLINT_TUTOR_SCREENSHOT not set";
+  const fs::path dir = testing::freshDir();
+  fs::copy_file(fs::path(GLINT_SOURCE_DIR) / "scenes" / "light_torus.json", dir / "light_torus.json");
+  Xvfb xvfb(1024, 768, dir / "xvfb.log");
+  XClient x(xvfb.display());
+  ViewerProcess viewer(xvfb.display(), {(dir / "light_torus.json").string()}, dir / "stderr.txt");
+  std::map<std::string, Rect> widgets;
+  auto widget = [&](const std::string& name) {
+    while (!widgets.count(name)) {
+      const std::string line = viewer.waitLine("glint view: widget ", 60s).substr(19);
+      const std::size_t space = line.find(' ');
+      widgets[line.substr(0, space)] = rectOf(line.substr(space + 1));
+    }
+    return widgets.at(name);
+  };
+  const Rect diffuse = widget("light1.diffuse");
+  const XClient::Window w = x.findWindow("glint view", 10s);
+  auto click = [&](const Rect& r) {
+    x.moveTo(w.x + r.x + 8, w.y + r.y + r.h / 2);
+    std::this_thread::sleep_for(150ms);
+    x.button(1, true);
+    std::this_thread::sleep_for(80ms);
+    x.button(1, false);
+    std::this_thread::sleep_for(150ms);
+  };
+  click(widget("tab.model"));
+  click(widget("model.gizmos"));
+  click(widget("tab.lights"));
+  drag(x, w.x + diffuse.x + 15, w.y + diffuse.y + diffuse.h / 2, -40, 8);
+  std::this_thread::sleep_for(500ms);
+  writePng(out, x.capture(w));
 }
 
 TEST(ViewerWithoutGlx, ExitsWithOneErrorLine) {

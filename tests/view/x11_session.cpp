@@ -199,6 +199,19 @@ void XClient::key(const char* keysym) {
   std::this_thread::sleep_for(4ms);
 }
 
+void XClient::chord(const char* modifier, const char* keysym) {
+  Display* dpy = impl_->dpy;
+  const KeyCode mod = XKeysymToKeycode(dpy, XStringToKeysym(modifier));
+  if (!mod) throw std::runtime_error(std::string("no key code for ") + modifier);
+  XTestFakeKeyEvent(dpy, mod, True, CurrentTime);
+  XSync(dpy, False);
+  std::this_thread::sleep_for(4ms);
+  key(keysym);
+  XTestFakeKeyEvent(dpy, mod, False, CurrentTime);
+  XSync(dpy, False);
+  std::this_thread::sleep_for(4ms);
+}
+
 void XClient::moveTo(int x, int y) {
   XTestFakeMotionEvent(impl_->dpy, -1, x, y, CurrentTime);
   XFlush(impl_->dpy);
@@ -226,6 +239,7 @@ ViewerProcess::ViewerProcess(const std::string& display, const std::vector<std::
     if (errFd >= 0) ::dup2(errFd, 2);
     ::setenv("DISPLAY", display.c_str(), 1);
     ::unsetenv("WAYLAND_DISPLAY");
+    ::setenv("GLINT_VIEW_TRACE_WIDGETS", "1", 1);  // where the panel's controls are
     std::vector<char*> v;
     for (std::string& a : argv) v.push_back(a.data());
     v.push_back(nullptr);

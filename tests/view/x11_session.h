@@ -51,6 +51,7 @@ public:
   Image capture(const Window& w);
 
   void key(const char* keysym);  // press and release, e.g. "1", "p", "Right", "Escape"
+  void chord(const char* modifier, const char* keysym);  // e.g. "Control_L", "s": Ctrl+S
   void moveTo(int x, int y);     // root coordinates
   void button(int button, bool press);  // 1 left, 4/5 wheel up/down
   void sync();
@@ -60,7 +61,8 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-// `glint view ARGS...` with DISPLAY set; stdout read line by line, stderr into a file.
+// `glint view ARGS...` with DISPLAY and GLINT_VIEW_TRACE_WIDGETS set (the panel prints where its
+// controls are: "glint view: widget NAME X Y W H"); stdout read line by line, stderr into a file.
 class ViewerProcess {
 public:
   ViewerProcess(const std::string& display, const std::vector<std::string>& args, const std::filesystem::path& stderrFile);

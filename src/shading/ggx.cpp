@@ -1,0 +1,38 @@
+// Cook-Torrance with GGX for one light (ggx.h).
+#include "shading/ggx.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glint {
+
+namespace {
+constexpr float kPi = 3.14159265358979323846f;
+}
+
+GgxTerms ggx(const GgxSurface& s, const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& incoming) {
+  GgxTerms t;
+  t.nDotL = glm::dot(n, l);
+  t.nDotV = glm::dot(n, v);
+  if (!(t.nDotL > 0.0f) || !(t.nDotV > 0.0f)) return t;  // the light or the eye behind the surface
+  const glm::vec3 sum = v + l;
+  const float len = glm::length(sum);
+  const glm::vec3 h = len > 0.0f ? sum / len : n;
+  t.nDotH = std::max(glm::dot(n, h), 0.0f);
+  t.hDotV = std::max(glm::dot(h, v), 0.0f);
+  const float alpha = s.roughness * s.roughness, alpha2 = alpha * alpha;
+  const float q = t.nDotH * t.nDotH * (alpha2 - 1.0f) + 1.0f;
+  t.d = alpha2 / (kPi * q * q);
+  const float k = (s.roughness + 1.0f) * (s.roughness + 1.0f) / 8.0f;
+  auto g1 = [k](float x) { return x / (x * (1.0f - k) + k); };
+  t.g = g1(t.nDotV) * g1(t.nDotL);
+  const glm::vec3 f0 = glm::mix(glm::vec3(0.04f), s.baseColor, s.metallic);
+  const float w = std::pow(1.0f - t.hDotV, 5.0f);
+  t.f = f0 + (glm::vec3(1.0f) - f0) * w;
+  t.specular = t.d * t.g * t.f / (4.0f * t.nDotV * t.nDotL + kGgxEpsilon);
+  t.diffuse = (glm::vec3(1.0f) - t.f) * (1.0f - s.metallic) * s.baseColor / kPi;
+  t.radiance = (t.diffuse + t.specular) * incoming * t.nDotL;
+  return t;
+}
+
+}  // namespace glint
