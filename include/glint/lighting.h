@@ -20,6 +20,7 @@ struct EyeLight {
   bool attenuated = false;       // positional with attenuation != (1,0,0)
   glm::vec3 attenuation{1, 0, 0};
   glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
+  float intensity = 1.0f;  // Light::intensity: GGX's radiance is diffuse * intensity (/ d^2 if positional)
 };
 
 // Transforms a scene light into eye space given the viewing transform (eyeFromWorld).
@@ -50,6 +51,7 @@ struct LightProducts {
 
 // A material prepared against a lighting state: e_m + a_m*a_global and the per-light products.
 struct PreparedMaterial {
+  Reflection reflection = Reflection::BlinnPhong;  // the material's, else the state's
   glm::vec3 sceneColor;  // emission + ambient * global ambient (Mesa's STATE_LIGHTMODEL_SCENECOLOR)
   float alpha;           // diffuse alpha
   float shininess;

@@ -13,7 +13,10 @@
 namespace glint {
 
 enum class Shading { Flat, Gouraud, Phong };
-enum class Reflection { BlinnPhong, Phong };
+// How a surface reflects each light: OpenGL's Blinn-Phong (GL_LIGHT_MODEL's default), the
+// Phong r.v variant, or Cook-Torrance GGX with glTF's metallic-roughness (issue 11 §4,
+// docs/scene-format.md#ggx).
+enum class Reflection { BlinnPhong, Phong, Ggx };
 enum class Cull { None, Back, Front };
 // glPolygonMode (OpenGL 2.1 §3.5.4): how a polygon of each facing is rasterized.
 enum class PolygonMode { Fill, Line, Point };
@@ -97,13 +100,16 @@ struct TextureRef {
   bool empty() const { return source.empty(); }
 };
 
-// glTF 2.0's metallic-roughness material (glTF 2.0 spec §3.9.2): what physically based backends
-// shade with. Importers also derive the GL terms of Material from it (docs/scene-format.md#gltf).
+// glTF 2.0's metallic-roughness material (glTF 2.0 spec §3.9.2): what `reflection: "ggx"` shades
+// with. Importers also derive the GL terms of Material from it (docs/scene-format.md#gltf). The
+// defaults are the scene format's (a plastic); glTF's own (metallic 1, roughness 1) are set by
+// its importer.
 struct PbrMaterial {
   glm::vec4 baseColor{1.0f};   // linear RGBA
-  float metallic = 1.0f;       // [0, 1]
-  float roughness = 1.0f;      // [0, 1], perceptual (alpha = roughness^2)
+  float metallic = 0.0f;       // [0, 1]
+  float roughness = 0.5f;      // [0, 1], perceptual (alpha = roughness^2)
   glm::vec3 emissive{0.0f};    // emitted radiance, linear RGB (emissiveStrength applied)
+  float ao = 1.0f;             // [0, 1], ambient occlusion: scales the constant ambient term
   float normalScale = 1.0f;
   float occlusionStrength = 1.0f;
   TextureRef baseColorTexture, metallicRoughnessTexture, normalTexture, occlusionTexture, emissiveTexture;
@@ -126,6 +132,9 @@ struct Material {
   float ior = 1.0f;              // index of refraction (>= 1; 1: no bending)
 
   std::optional<PbrMaterial> pbr;
+  // The reflection model of this material; none: the scene's render.reflection. Ggx shades with
+  // `pbr` (PbrMaterial's defaults when absent) and ignores the GL terms above.
+  std::optional<Reflection> reflection;
   // glEnable(GL_TEXTURE_2D) with this texture bound, for the backends that draw triangles
   // (raster, gl); a mesh without texture coordinates samples at (0, 0), GL's current texcoord.
   std::optional<Texture> texture;
@@ -455,7 +464,7 @@ struct NamedValue {
 inline constexpr NamedValue<Shading> kShadingNames[] = {
     {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
 inline constexpr NamedValue<Reflection> kReflectionNames[] = {
-    {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}};
+    {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}, {"ggx", Reflection::Ggx}};
 inline constexpr NamedValue<Backend> kBackendNames[] = {
     {"raster", Backend::Raster}, {"gl", Backend::Gl}, {"trace", Backend::Trace}, {"path", Backend::Path},
     {"radiosity", Backend::Radiosity}};

@@ -30,8 +30,11 @@ std::optional<double> GltfReader::extensionNumber(const tinygltf::Material& gm, 
 }
 
 Material GltfReader::material(int index) {
-  if (index < 0)  // glTF's default material (spec 3.9.6): white, metallic 1, roughness 1 (PbrMaterial's defaults)
-    return materialFromPbr(PbrMaterial{}, 1.5f, 0.0f);
+  if (index < 0) {  // glTF's default material (spec 3.9.6): white, metallic 1, roughness 1
+    PbrMaterial pbr;
+    pbr.metallic = pbr.roughness = 1.0f;
+    return materialFromPbr(pbr, 1.5f, 0.0f);
+  }
   const std::size_t i = std::size_t(index);
   if (i >= g_.materials.size()) fail("", "material " + std::to_string(index) + " refers to no material");
   const tinygltf::Material& gm = g_.materials[i];

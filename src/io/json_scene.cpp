@@ -268,7 +268,8 @@ public:
 
   Material material(const json& j, const std::string& path) const {
     allowKeys(j, path,
-              {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "alpha_mode", "alpha_cutoff"});
+              {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "alpha_mode", "alpha_cutoff",
+               "reflection", "base_color", "metallic", "roughness", "emissive", "ao"});
     Material m;
     if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
     if (j.contains("diffuse")) m.diffuse = color(j["diffuse"], path + "/diffuse");
@@ -278,7 +279,16 @@ public:
     if (j.contains("reflective")) m.reflective = unitColor(j["reflective"], path + "/reflective");
     if (j.contains("transmissive")) m.transmissive = unitColor(j["transmissive"], path + "/transmissive");
     if (j.contains("ior")) m.ior = numberIn(j["ior"], path + "/ior", 1, 10);
-    if (j.contains("pbr")) m.pbr = pbr(j["pbr"], path + "/pbr");
+    if (j.contains("reflection")) m.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
+    // The metallic-roughness keys, on the material itself or grouped under "pbr" (not both).
+    const bool flat = j.contains("base_color") || j.contains("metallic") || j.contains("roughness") ||
+                      j.contains("emissive") || j.contains("ao");
+    if (j.contains("pbr")) {
+      if (flat) fail(path + "/pbr", "give base_color, metallic, roughness, emissive and ao either here or on the material, not both");
+      m.pbr = pbr(j["pbr"], path + "/pbr");
+    } else if (flat || m.reflection == Reflection::Ggx) {
+      m.pbr = pbr(j, path, true);
+    }
     if (j.contains("texture")) m.texture = texture(j["texture"], path + "/texture");
     if (j.contains("alpha_mode")) m.alphaMode = choice(j["alpha_mode"], path + "/alpha_mode", kAlphaModeNames);
     if (j.contains("alpha_cutoff")) {
@@ -339,8 +349,9 @@ public:
   }
 
   // glTF's metallic-roughness factors, for the physically based backends (docs/scene-format.md#pbr).
-  PbrMaterial pbr(const json& j, const std::string& path) const {
-    allowKeys(j, path, {"base_color", "metallic", "roughness", "emissive"});
+  // `inMaterial`: the keys sit on the material object itself (whose other keys material() checks).
+  PbrMaterial pbr(const json& j, const std::string& path, bool inMaterial = false) const {
+    if (!inMaterial) allowKeys(j, path, {"base_color", "metallic", "roughness", "emissive", "ao"});
     PbrMaterial p;
     if (j.contains("base_color")) {
       const std::string bp = path + "/base_color";
@@ -356,6 +367,7 @@ public:
       for (int i = 0; i < 3; ++i)
         if (p.emissive[i] < 0.0f) fail(path + "/emissive/" + std::to_string(i), fmtNumber(p.emissive[i]) + " is negative");
     }
+    if (j.contains("ao")) p.ao = numberIn(j["ao"], path + "/ao", 0, 1);
     return p;
   }
 

@@ -193,7 +193,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
     const I lit = nDotL > 0.0f;  // f_i
     V cLit{c.x + nDotL * prodDiffuse.x, c.y + nDotL * prodDiffuse.y, c.z + nDotL * prodDiffuse.z};
     F base;
-    if (state.reflection == Reflection::BlinnPhong) {
+    if (m.reflection == Reflection::BlinnPhong) {
       V h;
       if (l.directional && !state.model.localViewer)
         h = splat3<F>(l.halfInfinite);

@@ -39,6 +39,7 @@ EyeLight resolveLight(const Light& light, const glm::mat4& eyeFromWorld) {
   e.ambient = light.ambient;
   e.diffuse = light.diffuse;
   e.specular = light.specular;
+  e.intensity = light.intensity;
   return e;
 }
 
@@ -53,6 +54,7 @@ LightingState makeLightingState(const Scene& scene, const glm::mat4& eyeFromWorl
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) {
   PreparedMaterial pm;
+  pm.reflection = m.reflection.value_or(state.reflection);
   // Eq. 2.1, first two terms: e_m + a_m * a_cs.
   pm.sceneColor = glm::vec3(m.emission) + glm::vec3(m.ambient) * glm::vec3(state.model.ambient);
   pm.alpha = m.diffuse.a;  // §2.14.1: the alpha of the result is the material's diffuse alpha
@@ -83,6 +85,7 @@ ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Materi
 
 void applyColor(const ColorMaterialTerms& t, const glm::vec4& c, PreparedMaterial& out) {
   const glm::vec3 rgb(c);
+  out.reflection = t.base.reflection;
   out.sceneColor = t.base.sceneColor + rgb * t.unit.sceneColor;
   out.alpha = t.base.alpha + c.a * t.unit.alpha;
   out.shininess = t.base.shininess;
@@ -150,7 +153,7 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
     if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
       c += vis * (nDotL * prod.diffuse);
       float base;
-      if (state.reflection == Reflection::BlinnPhong) {
+      if (material.reflection == Reflection::BlinnPhong) {
         // Eq. 2.1: h_i = P_pli P_V + V normalized (Blinn 1977).
         glm::vec3 h = (l.directional && infiniteV) ? l.halfInfinite : glm::normalize(dirToLight + v);
         base = glm::dot(nEye, h);
