@@ -13,17 +13,20 @@ constexpr float kPi = 3.14159265358979323846f;
 GgxTerms ggx(const GgxSurface& s, const glm::vec3& n, const glm::vec3& v, const glm::vec3& l, const glm::vec3& incoming) {
   GgxTerms t;
   t.nDotL = glm::dot(n, l);
-  t.nDotV = glm::dot(n, v);
-  if (!(t.nDotL > 0.0f) || !(t.nDotV > 0.0f)) return t;  // the light or the eye behind the surface
+  if (!(t.nDotL > 0.0f)) return t;  // the light behind the surface
+  // As the tutorials' max(dot(N, V), 0): seen from behind (interpolated normals at silhouettes),
+  // G = 0 removes the specular lobe and the diffuse term remains.
+  t.nDotV = std::max(glm::dot(n, v), 0.0f);
   const glm::vec3 sum = v + l;
   const float len = glm::length(sum);
   const glm::vec3 h = len > 0.0f ? sum / len : n;
   t.nDotH = std::max(glm::dot(n, h), 0.0f);
   t.hDotV = std::max(glm::dot(h, v), 0.0f);
-  const float alpha = s.roughness * s.roughness, alpha2 = alpha * alpha;
+  const float r = std::max(s.roughness, kGgxMinRoughness);
+  const float alpha = r * r, alpha2 = alpha * alpha;
   const float q = t.nDotH * t.nDotH * (alpha2 - 1.0f) + 1.0f;
   t.d = alpha2 / (kPi * q * q);
-  const float k = (s.roughness + 1.0f) * (s.roughness + 1.0f) / 8.0f;
+  const float k = (r + 1.0f) * (r + 1.0f) / 8.0f;
   auto g1 = [k](float x) { return x / (x * (1.0f - k) + k); };
   t.g = g1(t.nDotV) * g1(t.nDotL);
   const glm::vec3 f0 = glm::mix(glm::vec3(0.04f), s.baseColor, s.metallic);

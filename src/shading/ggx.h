@@ -26,6 +26,9 @@ struct GgxTerms {
 // The denominator's epsilon (as the tutorials' 0.0001): keeps D G F / (4 (n.v)(n.l)) finite at
 // grazing angles.
 constexpr float kGgxEpsilon = 1e-4f;
+// Perceptual roughness below this is raised to it (Filament's MIN_PERCEPTUAL_ROUGHNESS): at 0, D
+// is a delta and the formula gives 0 / 0 at n.h = 1.
+constexpr float kGgxMinRoughness = 0.045f;
 
 // Unit n, v (towards the eye) and l (towards the light); `incoming` is the light's radiance at the
 // point (colour x intensity, over d^2 for point and spot lights). Back-facing n.l or n.v gives zero.

@@ -47,10 +47,27 @@ TEST(Ggx, MetalTintsItsHighlightAndHasNoDiffuse) {
   EXPECT_NEAR(t.radiance.b, 0.0265927f, 2e-6f);
 }
 
-TEST(Ggx, NothingFromBehind) {
+TEST(Ggx, NothingFromALightBehind) {
   const GgxSurface s{{0.8f, 0.3f, 0.2f}, 0.0f, 0.5f};
-  EXPECT_EQ(ggx(s, {0, 0, 1}, {0, 0, 1}, {0, 0.6f, -0.8f}, glm::vec3(1.0f)).radiance, glm::vec3(0.0f));  // light below
-  EXPECT_EQ(ggx(s, {0, 0, 1}, {0, 0.6f, -0.8f}, {0, 0, 1}, glm::vec3(1.0f)).radiance, glm::vec3(0.0f));  // eye below
+  EXPECT_EQ(ggx(s, {0, 0, 1}, {0, 0, 1}, {0, 0.6f, -0.8f}, glm::vec3(1.0f)).radiance, glm::vec3(0.0f));
+}
+
+TEST(Ggx, SeenFromBehindKeepsOnlyTheDiffuseTerm) {
+  // V = (0, 0.6, -0.8), L = N: n.v clamps to 0, so G = 0 and the specular term is 0. H = normalize(0, 0.6, 0.2),
+  // h.v = 0.316228, F = 0.04 + 0.96 (1 - h.v)^5 = 0.183491; red = (1 - F) 0.8 / pi = 0.207922.
+  const GgxTerms t = ggx({{0.8f, 0.3f, 0.2f}, 0.0f, 0.5f}, {0, 0, 1}, {0, 0.6f, -0.8f}, {0, 0, 1}, glm::vec3(1.0f));
+  EXPECT_EQ(t.specular, glm::vec3(0.0f));
+  EXPECT_NEAR(t.radiance.r, 0.2079220f, 2e-6f);
+  EXPECT_NEAR(t.radiance.g, 0.0779707f, 2e-6f);
+  EXPECT_NEAR(t.radiance.b, 0.0519805f, 2e-6f);
+}
+
+TEST(Ggx, RoughnessZeroStaysFinite) {
+  // Raised to kGgxMinRoughness: head on, D = 1 / (pi alpha^2) with alpha = 0.045^2.
+  const GgxTerms t = ggx({{0.8f, 0.3f, 0.2f}, 0.0f, 0.0f}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, glm::vec3(1.0f));
+  const float a = 0.045f * 0.045f;
+  EXPECT_NEAR(t.d / (1.0f / (kPi * a * a)), 1.0f, 1e-4f);
+  EXPECT_TRUE(std::isfinite(t.radiance.r));
 }
 
 }  // namespace
