@@ -38,6 +38,10 @@ struct ModelOptions {
   // Warnings (e.g. a shininess clamped to 128) go here; null: printed on stderr, one line each,
   // as "glint: warning: FILE: MESSAGE".
   std::vector<std::string>* warnings = nullptr;
+  // glTF materials: false lights them with Cook-Torrance GGX (Material::reflection = Ggx, their
+  // metallic-roughness in Material::pbr); true with the Blinn-Phong terms derived from it
+  // (docs/scene-format.md#gltf), the scene's reflection. The GL terms are derived either way.
+  bool legacyMaterials = false;
 };
 
 // Loads a Wavefront OBJ with its MTL materials (tinyobjloader): v, vn, vt (Mesh::texcoords), f,
@@ -101,6 +105,15 @@ using LoadProgress = std::function<void(std::size_t index, std::size_t count, co
 Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress);
 Scene parseScene(std::string_view json, const std::string& file, const std::filesystem::path& baseDir,
                  ImportReport* report, const LoadProgress& progress);
+
+// What the command line decides about loading, over the scene file's own settings.
+struct SceneLoadOptions {
+  bool legacyMaterials = false;  // --legacy-materials: as "gltf": {"materials": "blinn-phong"}
+};
+Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress,
+                const SceneLoadOptions& options);
+Scene parseScene(std::string_view json, const std::string& file, const std::filesystem::path& baseDir,
+                 ImportReport* report, const LoadProgress& progress, const SceneLoadOptions& options);
 
 // Writes a PNG atomically: to a temporary file beside `path`, then renamed over it.
 void writePng(const std::filesystem::path& path, const Image& image);

@@ -50,12 +50,28 @@ struct LightProducts {
 };
 
 // A material prepared against a lighting state: e_m + a_m*a_global and the per-light products.
+// Under Reflection::Ggx (/work/notes/ggx_spec.md) shininess and products are not used (products is
+// still filled, one per light): sceneColor is the constant term emissive + ambient * C * ao, alpha
+// the base colour's alpha, and the fields below hold the values the GGX sum needs, derived once.
 struct PreparedMaterial {
   Reflection reflection = Reflection::BlinnPhong;  // the material's, else the state's
   glm::vec3 sceneColor;  // emission + ambient * global ambient (Mesa's STATE_LIGHTMODEL_SCENECOLOR)
   float alpha;           // diffuse alpha
   float shininess;
   std::vector<LightProducts> products;  // one per LightingState::lights
+
+  // GGX only (reflection == Ggx).
+  glm::vec3 baseColor{1.0f};  // C = pbr.baseColor.rgb
+  float metallic = 0.0f;      // m
+  float roughness = 0.5f;     // r = max(pbr.roughness, kGgxMinRoughness)
+  float a2 = 0.0625f;         // (r*r)^2
+  float k = 0.28125f;         // (r + 1)^2 / 8, Schlick-GGX for direct light
+  glm::vec3 f0{0.04f};        // mix(0.04, C, m) = 0.04 (1 - m) + C m
+  // pbr.emissive, pbr.ao and light_model.ambient.rgb, kept so that colour material can re-derive
+  // sceneColor = emissive + ambient * C * ao from a new base colour.
+  glm::vec3 emissive{0.0f}, ambient{0.0f};
+  float ao = 1.0f;
+  std::vector<glm::vec3> radiance;  // per light: l.diffuse.rgb * l.intensity
 };
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);
@@ -65,12 +81,20 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& mat
 // base + c * unit, where `base` is the material with the tracked property zero and `unit` the
 // prepared value of that property at 1 with everything else zero (alpha: base 0 and unit 1 when
 // the diffuse is tracked, else the material's and 0). Exact: 0 + c * x and x * 1 round to c * x.
+// GGX (reflection Ggx) is not linear in its base colour: `base` is the material prepared as it is,
+// and when the mode tracks the diffuse (diffuse, ambient_and_diffuse) applyColor re-derives the
+// base colour's values from c (rgb and alpha replace pbr.baseColor); the other modes leave a GGX
+// material as it is. `unit` is unused under GGX.
 struct ColorMaterialTerms {
   PreparedMaterial base, unit;
+  bool ggxTracksBaseColor = false;  // GGX: c replaces the base colour
 };
 ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Material& material, ColorMaterialMode mode);
 // base + c * unit into `out` (whose storage is reused): the material lit with current colour c.
 void applyColor(const ColorMaterialTerms& terms, const glm::vec4& c, PreparedMaterial& out);
+// GGX: `m`'s base colour set to c (rgb and alpha) with the values derived from it (baseColor, alpha,
+// f0, sceneColor), as prepareMaterial derives them.
+void setGgxBaseColor(const glm::vec4& c, PreparedMaterial& m);
 
 // The unclamped sums of eq. 2.1 at one surface point, before any clamping: `primary` is
 // emission + scene ambient + each light's att*spot*(ambient + diffuse [+ specular]); `secondary`
@@ -96,7 +120,8 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& mate
 glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye);
 
 // Lights a surface point as OpenGL does (the raster and gl paths): shadeUnclamped with
-// viewVector and every light visible, each colour clamped to [0, 1].
+// viewVector (GGX: normalize(-pEye), ggx_spec.md) and every light visible, each colour clamped to
+// [0, 1].
 LitColor shade(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
                const glm::vec3& nEye);
 

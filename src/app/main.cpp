@@ -41,6 +41,7 @@ struct SceneOverrides {
   std::string shading, backend;
   int width = 0, height = 0;
   bool fit = false;
+  bool legacyMaterials = false;
 };
 
 void addShadingOption(CLI::App* cmd, std::string& shading) {
@@ -58,6 +59,9 @@ void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   cmd->add_flag("--fit", o.fit,
                 "Move the camera along its view direction until the scene's bounding sphere fills 95% of the "
                 "view (as \"camera\": {\"fit\": true}); keeps direction, up, fovy and aspect, sets near and far");
+  cmd->add_flag("--legacy-materials", o.legacyMaterials,
+                "Light glTF materials with the Blinn-Phong terms derived from their metallic-roughness instead of "
+                "Cook-Torrance GGX (as \"gltf\": {\"materials\": \"blinn-phong\"})");
 }
 
 // The progress line's task while a scene loads: "loading scene.json: object 3 of 12 (bunny.obj)".
@@ -81,7 +85,9 @@ std::string preparingTask(Backend backend) {
 Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, ImportReport* imports = nullptr,
                         Progress* progress = nullptr) {
   const LoadProgress loading = loadingTask(progress, path);
-  Scene scene = path.empty() ? defaultScene() : loadScene(path, imports, loading);
+  SceneLoadOptions load;
+  load.legacyMaterials = o.legacyMaterials;
+  Scene scene = path.empty() ? defaultScene() : loadScene(path, imports, loading, load);
   if (!o.shading.empty()) {
     scene.render.shading = *valueNamed(kShadingNames, o.shading);
     for (auto& obj : scene.objects) obj.shading.reset();

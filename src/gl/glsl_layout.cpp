@@ -3,6 +3,10 @@
 // (include/glint/lighting.h) and what shadeFunction() reads from them.
 #include "gl/glsl_layout.h"
 
+#include "shading/ggx.h"
+
+#include <algorithm>
+
 #include <string>
 #include <utility>
 
@@ -31,6 +35,7 @@ constexpr std::size_t kLightRowCount = sizeof kLightRows / sizeof kLightRows[0];
 constexpr std::size_t kVec4 = 16;
 constexpr std::size_t kMaterialHeadRows = 2;   // sceneColor, shininess
 constexpr std::size_t kProductRows = 3;        // ambient, diffuse, specular
+constexpr std::size_t kModelRows = 4;          // baseColor, pbr, emissive, ambient
 
 std::string num(std::size_t v) { return std::to_string(v); }
 
@@ -57,9 +62,46 @@ std::string versionHeader(Dialect dialect, bool fragment) {
 bool hasUniformBlocks(Dialect dialect) { return dialect != Dialect::Essl100; }
 
 std::size_t lightStride() { return kLightRowCount * kVec4; }
-std::size_t materialStride(std::size_t lightCount) { return (kMaterialHeadRows + kProductRows * lightCount) * kVec4; }
-std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide, bool colorMaterial) {
-  return std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1) * (colorMaterial ? 2 : 1);
+std::size_t materialStride(std::size_t lightCount, bool modelRows) {
+  return (kMaterialHeadRows + kProductRows * lightCount + (modelRows ? kModelRows : 0)) * kVec4;
+}
+std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSide, bool colorMaterial, bool modelRows) {
+  return std::size_t(materials) * materialStride(lightCount, modelRows) * (twoSide ? 2 : 1) * (colorMaterial ? 2 : 1);
+}
+
+ModelRows modelRows(const LightingState& state, const Material& material, Reflection reflection) {
+  ModelRows r;
+  r.pbr.w = modelCode(reflection);
+  if (reflection != Reflection::Ggx) return r;
+  const PbrMaterial pbr = material.pbr.value_or(PbrMaterial{});
+  r.baseColor = pbr.baseColor;
+  r.pbr = glm::vec4(pbr.metallic, std::max(pbr.roughness, kGgxMinRoughness), pbr.ao, modelCode(reflection));
+  r.emissive = glm::vec4(pbr.emissive, 0.0f);
+  r.ambient = glm::vec4(glm::vec3(state.model.ambient), 0.0f);
+  return r;
+}
+
+PreparedMaterial ggxLightTerms(const LightingState& state, const ModelRows& rows) {
+  PreparedMaterial pm;
+  pm.reflection = Reflection::Ggx;
+  pm.sceneColor = glm::vec3(0.0f);
+  pm.alpha = rows.baseColor.a;
+  pm.shininess = 0.0f;
+  for (const EyeLight& l : state.lights)
+    pm.products.push_back({glm::vec3(0.0f), glm::vec3(l.diffuse) * l.intensity, glm::vec3(0.0f)});
+  return pm;
+}
+
+ColorModelRows colorModelRows(const ModelRows& rows, bool ggx, ColorMaterialMode mode) {
+  ColorModelRows c{rows, ModelRows{}};
+  c.unit.baseColor = glm::vec4(0.0f);
+  c.unit.pbr = glm::vec4(0.0f);
+  const bool replaces = mode == ColorMaterialMode::Diffuse || mode == ColorMaterialMode::AmbientAndDiffuse;
+  if (ggx && replaces) {
+    c.base.baseColor = glm::vec4(0.0f);
+    c.unit.baseColor = glm::vec4(1.0f);
+  }
+  return c;
 }
 
 std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide,
@@ -87,6 +129,13 @@ std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, in
        "  vec4 sceneColor;  // rgb: e_m + a_m * a_global (Mesa's STATE_LIGHTMODEL_SCENECOLOR); a: diffuse alpha\n"
        "  vec4 shininess;   // x: specular exponent\n";
   if (n > 0) s += "  LightProducts products[" + num(n) + "];\n";
+  if (shape.modelRows())
+    s += "  // The material's reflection model and GGX's values (issue 11 §4); a GGX material's products[i]\n"
+         "  // are (0, d_l * intensity, 0): the light's radiance.\n"
+         "  vec4 baseColor;   // GGX: linear base colour, rgb and alpha\n"
+         "  vec4 pbr;         // x: metallic; y: roughness; z: ao; w: reflection (0 Blinn-Phong, 1 Phong, 2 GGX)\n"
+         "  vec4 emissive;    // rgb: GGX emissive radiance\n"
+         "  vec4 ambient;     // rgb: the light model's ambient (GGX: times base colour and ao)\n";
   s += "};\n";
   const std::string m = num(std::size_t(materials));
   std::vector<std::string> arrays = {"frontMaterial"};
@@ -114,6 +163,8 @@ std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, in
         const std::string f = "m.products[" + num(i) + "]." + t;
         s += "  " + f + " = " + f + " + vec4(c.rgb, 0.0) * u.products[" + num(i) + "]." + t + ";\n";
       }
+    if (shape.modelRows())
+      s += "  m.baseColor = m.baseColor + c * u.baseColor;  // GGX: diffuse modes replace the base colour\n";
     s += "}\n";
   }
   s += "\n" + litColorDeclaration();
@@ -132,11 +183,15 @@ std::vector<UniformValue> lightUniforms(const LightingState& state, Dialect dial
 
 std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& front,
                                            const std::vector<PreparedMaterial>& back, int materials,
-                                           std::size_t lightCount, Dialect dialect) {
+                                           std::size_t lightCount, Dialect dialect,
+                                           const std::vector<ModelRows>* frontRows,
+                                           const std::vector<ModelRows>* backRows) {
   std::vector<UniformValue> out;
   const std::string block = hasUniformBlocks(dialect) ? "Materials" : "";
-  const std::size_t stride = materialStride(lightCount);
-  auto emit = [&](const std::vector<PreparedMaterial>& list, const char* array, std::size_t base) {
+  const bool withRows = frontRows != nullptr;
+  const std::size_t stride = materialStride(lightCount, withRows);
+  auto emit = [&](const std::vector<PreparedMaterial>& list, const char* array, std::size_t base,
+                  const std::vector<ModelRows>* rows) {
     for (std::size_t k = 0; k < list.size(); ++k) {
       const PreparedMaterial& pm = list[k];
       const std::string prefix = std::string(array) + "[" + num(k) + "].";
@@ -150,20 +205,30 @@ std::vector<UniformValue> materialUniforms(const std::vector<PreparedMaterial>& 
         add(out, p + "diffuse", glm::vec4(pm.products[i].diffuse, 0.0f), block, pat + kVec4);
         add(out, p + "specular", glm::vec4(pm.products[i].specular, 0.0f), block, pat + 2 * kVec4);
       }
+      if (withRows) {
+        const ModelRows r = rows && k < rows->size() ? (*rows)[k] : ModelRows{};
+        const std::size_t rat = at + (kMaterialHeadRows + kProductRows * lightCount) * kVec4;
+        add(out, prefix + "baseColor", r.baseColor, block, rat);
+        add(out, prefix + "pbr", r.pbr, block, rat + kVec4);
+        add(out, prefix + "emissive", r.emissive, block, rat + 2 * kVec4);
+        add(out, prefix + "ambient", r.ambient, block, rat + 3 * kVec4);
+      }
     }
   };
-  emit(front, "frontMaterial", 0);
-  emit(back, "backMaterial", std::size_t(materials) * stride);
+  emit(front, "frontMaterial", 0, frontRows);
+  emit(back, "backMaterial", std::size_t(materials) * stride, backRows);
   return out;
 }
 
 std::vector<UniformValue> colorMaterialUniforms(const std::vector<PreparedMaterial>& front,
                                                 const std::vector<PreparedMaterial>& back, int materials,
-                                                std::size_t lightCount, bool twoSide, Dialect dialect) {
+                                                std::size_t lightCount, bool twoSide, Dialect dialect,
+                                                const std::vector<ModelRows>* frontRows,
+                                                const std::vector<ModelRows>* backRows) {
   // The unit terms are laid out as materials are, after the front (and back) base arrays.
   std::vector<UniformValue> out = materialUniforms(front, twoSide ? back : std::vector<PreparedMaterial>{}, materials,
-                                                   lightCount, dialect);
-  const std::size_t shift = std::size_t(materials) * materialStride(lightCount) * (twoSide ? 2 : 1);
+                                                   lightCount, dialect, frontRows, twoSide ? backRows : nullptr);
+  const std::size_t shift = std::size_t(materials) * materialStride(lightCount, frontRows != nullptr) * (twoSide ? 2 : 1);
   for (UniformValue& v : out) {
     v.offset += shift;
     if (v.name.rfind("frontMaterial", 0) == 0) v.name = "frontColorMaterial" + v.name.substr(13);

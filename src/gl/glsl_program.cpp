@@ -52,16 +52,32 @@ std::string fogStatement(const char* coordinate) {
   return std::string("  color.rgb = applyFog(fogFactor(") + coordinate + "), color.rgb);  // fog, §3.10\n";
 }
 
+// The reflection models of a program, as `glint shaders` names them.
+std::string reflectionName(const LightingShape& shape) {
+  std::vector<std::string> names;
+  if (shape.blinnPhong) names.push_back("Blinn-Phong");
+  if (shape.phong) names.push_back("Phong");
+  if (shape.ggx) names.push_back("GGX (Cook-Torrance)");
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? i + 1 == names.size() ? " and " : ", " : "") + names[i];
+  return s + (names.size() > 1 ? " reflection, per material" : " reflection");
+}
+
 std::string describe(const Scene& scene, const LightingShape& shape, Shading shading) {
-  std::string s = "// glint: OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1), ";
+  const bool gl = shape.blinnPhong || shape.phong;
+  std::string s = std::string("// glint: ") +
+                  (gl ? shape.ggx ? "OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1) and GGX (issue 11 §4), "
+                                  : "OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1), "
+                      : "GGX (Cook-Torrance, metallic-roughness; issue 11 §4) lighting, ");
   s += shading == Shading::Phong ? "lit per fragment (Phong shading)" : shading == Shading::Flat
                                                                             ? "lit per vertex, flat (provoking vertex: the last)"
                                                                             : "lit per vertex (Gouraud shading)";
   s += ".\n// Generated from the scene's lighting state; the lighting code mirrors glint::shade()\n"
-       "// (src/shading/lighting_model.cpp). Uniform values, in eye space: uniforms.json.\n";
-  s += "// " + std::to_string(shape.lights.size()) + " light(s); " +
-       (shape.reflection == Reflection::BlinnPhong ? "Blinn-Phong" : "Phong") + " reflection; " +
-       (shape.localViewer ? "local" : "infinite") + " viewer; " + (scene.lightModel.twoSide ? "two-sided" : "one-sided") +
+       "// (src/shading/lighting_model.cpp)" + std::string(shape.ggx ? " and glint::ggx() (src/shading/ggx.cpp)" : "") +
+       ". Uniform values, in eye space: uniforms.json.\n";
+  s += "// " + std::to_string(shape.lights.size()) + " light(s); " + reflectionName(shape) + "; " +
+       (!gl ? "local viewer (GGX's always)" : std::string(shape.localViewer ? "local" : "infinite") + " viewer" +
+                                                  (shape.ggx && !shape.localViewer ? " (GGX: local)" : "")) + "; " + (scene.lightModel.twoSide ? "two-sided" : "one-sided") +
        "; " + (shape.separateSpecular ? "separate specular" : "single colour") + "; " +
        (scene.image.encoding == Encoding::Srgb ? "sRGB" : "linear") + " output" +
        (scene.fog ? std::string("; ") + fogModeName(scene.fog->mode) + " fog" : std::string()) + ".\n";
@@ -221,7 +237,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   const bool blocks = glsl::hasUniformBlocks(d);
   if (blocks) {
     p.lightsBlockSize = shape.lights.size() * glsl::lightStride();
-    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide, cm);
+    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide, cm, shape.modelRows());
   }
   const Words w = words(d);
   std::string head = describe(scene, shape, shading);
@@ -507,6 +523,21 @@ bool objectTextured(const Object& object) {
   return false;
 }
 
+namespace {
+
+// The scene materials an object's prepared materials come from (ObjectFrame::front and back).
+std::vector<const Material*> sourceMaterials(const ObjectFrame& o, bool back) {
+  std::vector<const Material*> out;
+  if (o.meshMaterials) {
+    for (const Material& m : o.mesh->materials) out.push_back(&m);
+  } else {
+    out.push_back(back ? &o.object->back() : &o.object->material);
+  }
+  return out;
+}
+
+}  // namespace
+
 SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   SceneShaders out;
   out.dialect = dialect;
@@ -522,6 +553,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   using LitKey = std::tuple<Shading, bool, bool>;
   using UnlitKey = std::pair<Shading, bool>;
   std::map<LitKey, int> materialsPerShading;
+  std::map<LitKey, LightingShape> programShapes;  // the lighting shape with the models of its objects' materials
   std::map<UnlitKey, bool> unlitShadings;  // the shadings of unlit objects (flat, Gouraud), textured or not
   bool litFlat = false, unlitFlat = false;
   auto textured = [](const ObjectFrame& o) { return objectTextured(*o.object); };
@@ -531,14 +563,22 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       unlitFlat = unlitFlat || o.shading == Shading::Flat;
       continue;
     }
-    int& m = materialsPerShading[{o.shading, o.colorMaterial, textured(o)}];
+    const LitKey key{o.shading, o.colorMaterial, textured(o)};
+    int& m = materialsPerShading[key];
     m = std::max(m, int(o.front.size()));
     litFlat = litFlat || o.shading == Shading::Flat;
+    // The program shades each material with its own reflection model (PreparedMaterial::reflection).
+    auto [it, fresh] = programShapes.try_emplace(key, shape);
+    if (fresh) it->second.blinnPhong = it->second.phong = it->second.ggx = false;
+    for (const PreparedMaterial& pm : o.front) it->second.use(pm.reflection);
+    if (twoSide)
+      for (const PreparedMaterial& pm : o.back) it->second.use(pm.reflection);
   }
   if (dialect == Dialect::Essl100 && (litFlat || unlitFlat))
     throw Error("", "", "GLSL ES 1.00 has no flat interpolation: flat shading needs --glsl 330 or 300es (or --shading gouraud|phong)");
 
   std::map<LitKey, std::size_t> programIndex;
+  std::vector<LightingShape> shapeOfProgram;  // per lit program (they come first)
   std::map<UnlitKey, std::size_t> unlitProgramIndex;
   for (bool tex : {false, true})
     for (bool cm : {false, true})
@@ -546,7 +586,8 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
         auto it = materialsPerShading.find({s, cm, tex});
         if (it == materialsPerShading.end()) continue;
         programIndex[{s, cm, tex}] = out.programs.size();
-        out.programs.push_back(makeProgram(scene, shape, dialect, s, it->second, cm, tex));
+        shapeOfProgram.push_back(programShapes.at({s, cm, tex}));
+        out.programs.push_back(makeProgram(scene, shapeOfProgram.back(), dialect, s, it->second, cm, tex));
       }
   for (bool tex : {false, true})
     for (Shading s : {Shading::Flat, Shading::Gouraud}) {
@@ -583,16 +624,58 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
     u.uniforms.push_back({"normalFromObject", "mat3", matrixValue(o.normalFromObject), "", 0});
     const int materials = out.programs[u.program].materials;
     const std::vector<PreparedMaterial> none;
+    const std::size_t n = lighting.lights.size();
+    // Programs with model rows: each material's reflection model and GGX values; a GGX material's
+    // GL terms become the lights' radiances (glsl::ggxLightTerms).
+    const bool rows = shapeOfProgram[u.program].modelRows();
+    const std::vector<const Material*> frontSource = sourceMaterials(o, false), backSource = sourceMaterials(o, true);
+    auto modelRowsOf = [&](const std::vector<const Material*>& source, std::size_t k, Reflection r) {
+      return glsl::modelRows(lighting, k < source.size() ? *source[k] : Material{}, r);
+    };
     if (o.colorMaterial) {  // base terms where the materials go, unit terms after them
+      const ColorMaterial cmat = colorMaterialOf(*o.object, scene.lightModel);
+      PreparedMaterial zero;  // a GGX material's unit GL terms: the colour changes none of them
+      zero.sceneColor = glm::vec3(0.0f);
+      zero.alpha = zero.shininess = 0.0f;
+      zero.products.assign(n, {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)});
       std::vector<PreparedMaterial> frontBase, backBase, frontUnit, backUnit;
-      for (const ColorMaterialTerms& t : o.frontTerms) frontBase.push_back(t.base), frontUnit.push_back(t.unit);
-      for (const ColorMaterialTerms& t : o.backTerms) backBase.push_back(t.base), backUnit.push_back(t.unit);
-      for (UniformValue& v : glsl::materialUniforms(frontBase, twoSide ? backBase : none, materials, lighting.lights.size(), dialect))
+      std::vector<glsl::ModelRows> frontBaseRows, backBaseRows, frontUnitRows, backUnitRows;
+      auto terms = [&](const std::vector<ColorMaterialTerms>& list, const std::vector<const Material*>& source, bool back,
+                       std::vector<PreparedMaterial>& base, std::vector<PreparedMaterial>& unit,
+                       std::vector<glsl::ModelRows>& baseRows, std::vector<glsl::ModelRows>& unitRows) {
+        const ColorMaterialMode mode = (back ? cmat.face != Face::Front : cmat.face != Face::Back) ? cmat.mode : ColorMaterialMode::None;
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          const ColorMaterialTerms& t = list[k];
+          const bool ggx = t.base.reflection == Reflection::Ggx;
+          const glsl::ColorModelRows r = glsl::colorModelRows(modelRowsOf(source, k, t.base.reflection), ggx, mode);
+          base.push_back(ggx ? glsl::ggxLightTerms(lighting, r.base) : t.base);
+          unit.push_back(ggx ? zero : t.unit);
+          baseRows.push_back(r.base);
+          unitRows.push_back(r.unit);
+        }
+      };
+      terms(o.frontTerms, frontSource, false, frontBase, frontUnit, frontBaseRows, frontUnitRows);
+      terms(o.backTerms, backSource, true, backBase, backUnit, backBaseRows, backUnitRows);
+      for (UniformValue& v : glsl::materialUniforms(frontBase, twoSide ? backBase : none, materials, n, dialect,
+                                                    rows ? &frontBaseRows : nullptr, rows && twoSide ? &backBaseRows : nullptr))
         u.uniforms.push_back(std::move(v));
-      for (UniformValue& v : glsl::colorMaterialUniforms(frontUnit, backUnit, materials, lighting.lights.size(), twoSide, dialect))
+      for (UniformValue& v : glsl::colorMaterialUniforms(frontUnit, backUnit, materials, n, twoSide, dialect,
+                                                         rows ? &frontUnitRows : nullptr, rows ? &backUnitRows : nullptr))
         u.uniforms.push_back(std::move(v));
     } else {
-      for (UniformValue& v : glsl::materialUniforms(o.front, twoSide ? o.back : none, materials, lighting.lights.size(), dialect))
+      std::vector<PreparedMaterial> front = o.front, back = o.back;
+      std::vector<glsl::ModelRows> frontRows, backRows;
+      auto prepare = [&](std::vector<PreparedMaterial>& list, const std::vector<const Material*>& source,
+                         std::vector<glsl::ModelRows>& out) {
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          out.push_back(modelRowsOf(source, k, list[k].reflection));
+          if (list[k].reflection == Reflection::Ggx) list[k] = glsl::ggxLightTerms(lighting, out.back());
+        }
+      };
+      prepare(front, frontSource, frontRows);
+      prepare(back, backSource, backRows);
+      for (UniformValue& v : glsl::materialUniforms(front, twoSide ? back : none, materials, n, dialect,
+                                                    rows ? &frontRows : nullptr, rows && twoSide ? &backRows : nullptr))
         u.uniforms.push_back(std::move(v));
     }
     out.objects.push_back(std::move(u));

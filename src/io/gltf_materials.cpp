@@ -33,7 +33,9 @@ Material GltfReader::material(int index) {
   if (index < 0) {  // glTF's default material (spec 3.9.6): white, metallic 1, roughness 1
     PbrMaterial pbr;
     pbr.metallic = pbr.roughness = 1.0f;
-    return materialFromPbr(pbr, 1.5f, 0.0f);
+    Material m = materialFromPbr(pbr, 1.5f, 0.0f);
+    if (!options_.legacyMaterials) m.reflection = Reflection::Ggx;
+    return m;
   }
   const std::size_t i = std::size_t(index);
   if (i >= g_.materials.size()) fail("", "material " + std::to_string(index) + " refers to no material");
@@ -84,6 +86,7 @@ Material GltfReader::material(int index) {
     warnOnce("only base colour textures are drawn: the metallic-roughness, normal, occlusion, emissive and transmission "
              "textures are not (those materials use their factors)");
   Material m = materialFromPbr(pbr, ior, transmission);
+  if (!options_.legacyMaterials) m.reflection = Reflection::Ggx;
   if (gm.extensions.count("KHR_materials_unlit")) {
     // KHR_materials_unlit: the base colour whatever the lights. In GL's terms a material that only
     // emits it (nothing reflected), which a base colour texture modulates like any lit colour.
@@ -91,6 +94,7 @@ Material GltfReader::material(int index) {
     m.diffuse = glm::vec4(0.0f, 0.0f, 0.0f, pbr.baseColor.a);
     m.emission = glm::vec4(glm::vec3(pbr.baseColor), 1.0f);
     m.shininess = 0.0f;
+    m.reflection = Reflection::BlinnPhong;  // nothing reflected: the model does not matter
   }
   if (!pbr.baseColorTexture.empty()) m.texture = baseColorTexture(index);
   // glTF 2.0 §3.9.4 (alpha coverage): OPAQUE ignores alpha, so the diffuse alpha is 1 and a base

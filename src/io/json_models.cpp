@@ -50,13 +50,14 @@ ModelRef ModelImporter::read(const json& j, const std::string& path) const {
   }
   if (j.contains("up_axis")) r.zUp = in_.choice<bool>(j["up_axis"], path + "/up_axis", {{"y", false}, {"z", true}});
   if (j.contains("confine_uris")) r.options.confineUris = in_.boolean(j["confine_uris"], path + "/confine_uris");
+  r.options.legacyMaterials = legacyMaterials_;
   r.full = rel.is_absolute() ? rel : baseDir_ / rel;
   std::string ext = r.full.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   r.gltf = ext == ".gltf" || ext == ".glb";
   if (ext != ".obj" && !r.gltf) in_.fail(path + "/path", "unsupported model format \"" + ext + "\" (supported: .obj, .gltf, .glb)");
   r.key = r.full.lexically_normal().string() + "\n" + std::to_string(int(r.options.normals)) + "\n" + fmtNumber(r.options.creaseAngle) +
-          (r.options.confineUris ? "" : "\nanywhere");
+          (r.options.confineUris ? "" : "\nanywhere") + (r.options.legacyMaterials ? "\nlegacy" : "");
   return r;
 }
 

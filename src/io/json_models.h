@@ -36,6 +36,8 @@ public:
   ModelImporter(const JsonReader& in, std::filesystem::path baseDir, ImportReport* report)
       : in_(in), baseDir_(std::move(baseDir)), report_(report) {}
 
+  // The scene's "gltf": {"materials"} (or --legacy-materials), for every model read after it.
+  void setLegacyMaterials(bool legacy) { legacyMaterials_ = legacy; }
   // Reads and checks a mesh shape's keys (path, normals, crease_angle) and the file's format.
   ModelRef read(const json& j, const std::string& path) const;
 
@@ -60,6 +62,7 @@ private:
   ImportReport::File* reportFile(const ModelRef& ref, const std::string& path);
 
   const JsonReader& in_;
+  bool legacyMaterials_ = false;
   std::filesystem::path baseDir_;
   ImportReport* report_;
   std::map<std::string, std::shared_ptr<const Mesh>> meshes_;

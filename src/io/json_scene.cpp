@@ -30,9 +30,10 @@ constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;
 
 class SceneReader : public JsonReader {
 public:
-  SceneReader(std::string file, std::filesystem::path baseDir, ImportReport* report, LoadProgress progress)
+  SceneReader(std::string file, std::filesystem::path baseDir, ImportReport* report, LoadProgress progress,
+              SceneLoadOptions options = {})
       : JsonReader(std::move(file)), baseDir_(baseDir), models_(*this, std::move(baseDir), report), report_(report),
-        progress_(std::move(progress)) {}
+        progress_(std::move(progress)), options_(options) {}
 
   // --- sections -----------------------------------------------------------------------------
   void image(const json& j, const std::string& path, ImageSettings& im) const {
@@ -521,8 +522,16 @@ public:
   }
 
   Scene scene(const json& root) {
-    allowKeys(root, "", {"image", "camera", "render", "light_model", "fog", "materials", "lights", "objects"});
+    allowKeys(root, "", {"image", "camera", "render", "light_model", "fog", "materials", "lights", "objects", "gltf"});
     Scene s;
+    bool legacy = options_.legacyMaterials;
+    if (root.contains("gltf")) {
+      const json& g = root["gltf"];
+      allowKeys(g, "/gltf", {"materials"});
+      if (g.contains("materials"))
+        legacy = choice<bool>(g["materials"], "/gltf/materials", {{"ggx", false}, {"blinn-phong", true}}) || legacy;
+    }
+    models_.setLegacyMaterials(legacy);
     if (root.contains("image")) image(root["image"], "/image", s.image);
     if (root.contains("camera")) camera(root["camera"], "/camera", s.camera);
     if (root.contains("render")) render(root["render"], "/render", s.render);
@@ -541,6 +550,9 @@ public:
     }
     if (root.contains("objects")) objects(root["objects"], s);
     colorsUnused(s);
+    // GGX computes linear radiance: a scene that lights anything with it writes sRGB unless the
+    // file says otherwise (docs/scene-format.md#image).
+    if (!(root.contains("image") && root["image"].contains("encoding")) && litWithGgx(s)) s.image.encoding = Encoding::Srgb;
     if (!root.contains("camera") && models_.camera()) {
       s.camera = *models_.camera();
       if (report_) report_->camera = models_.cameraSource();
@@ -561,15 +573,36 @@ private:
   ModelImporter models_;
   ImportReport* report_;
   LoadProgress progress_;
+  SceneLoadOptions options_;
+
+  // Whether any lit object has a material whose reflection, or else the scene's, is GGX.
+  static bool litWithGgx(const Scene& s) {
+    auto ggx = [&](const Material& m) { return m.reflection.value_or(s.render.reflection) == Reflection::Ggx; };
+    for (const Object& o : s.objects) {
+      if (!o.lighting) continue;
+      if (o.useMeshMaterials && o.mesh && o.mesh->hasMaterials()) {
+        for (const Material& m : o.mesh->materials)
+          if (ggx(m)) return true;
+      } else if (ggx(o.material)) {
+        return true;
+      }
+    }
+    return false;
+  }
 };
 
 }  // namespace
 
 Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir,
-                 ImportReport* report, const LoadProgress& progress) {
+                 ImportReport* report, const LoadProgress& progress, const SceneLoadOptions& options) {
   json root = parseStrict(text, file);
-  SceneReader reader(file, baseDir, report, progress);
+  SceneReader reader(file, baseDir, report, progress, options);
   return reader.scene(root);
+}
+
+Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir,
+                 ImportReport* report, const LoadProgress& progress) {
+  return parseScene(text, file, baseDir, report, progress, {});
 }
 
 Scene parseScene(std::string_view text, const std::string& file, const std::filesystem::path& baseDir,
@@ -583,11 +616,16 @@ Scene parseScene(std::string_view text, const std::string& file, const std::file
 
 Scene loadScene(const std::filesystem::path& path) { return loadScene(path, nullptr); }
 
-Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress) {
+Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress,
+                const SceneLoadOptions& options) {
   const std::string name = path.string();
   const std::string text = readInputFile(path, name, {kMaxSceneFileBytes, "scene file", ErrorKind::Scene});
   std::filesystem::path dir = path.parent_path();
-  return parseScene(text, name, dir.empty() ? std::filesystem::path(".") : dir, report, progress);
+  return parseScene(text, name, dir.empty() ? std::filesystem::path(".") : dir, report, progress, options);
+}
+
+Scene loadScene(const std::filesystem::path& path, ImportReport* report, const LoadProgress& progress) {
+  return loadScene(path, report, progress, {});
 }
 
 Scene loadScene(const std::filesystem::path& path, ImportReport* report) { return loadScene(path, report, {}); }

@@ -18,19 +18,22 @@ GgxTerms ggx(const GgxSurface& s, const glm::vec3& n, const glm::vec3& v, const 
   // G = 0 removes the specular lobe and the diffuse term remains.
   t.nDotV = std::max(glm::dot(n, v), 0.0f);
   const glm::vec3 sum = v + l;
-  const float len = glm::length(sum);
-  const glm::vec3 h = len > 0.0f ? sum / len : n;
+  const glm::vec3 h = glm::dot(sum, sum) > 0.0f ? glm::normalize(sum) : n;
   t.nDotH = std::max(glm::dot(n, h), 0.0f);
   t.hDotV = std::max(glm::dot(h, v), 0.0f);
   const float r = std::max(s.roughness, kGgxMinRoughness);
   const float alpha = r * r, alpha2 = alpha * alpha;
-  const float q = t.nDotH * t.nDotH * (alpha2 - 1.0f) + 1.0f;
+  // q = (n.h)^2 (alpha^2 - 1) + 1, summed as (n.h)^2 alpha^2 + (1 - (n.h)^2): the same value, without
+  // the cancellation that costs the tutorials' form its precision when alpha^2 is small (at n.h = 1
+  // it is alpha^2 exactly).
+  const float nDotH2 = t.nDotH * t.nDotH;
+  const float q = nDotH2 * alpha2 + (1.0f - nDotH2);
   t.d = alpha2 / (kPi * q * q);
   const float k = (r + 1.0f) * (r + 1.0f) / 8.0f;
   auto g1 = [k](float x) { return x / (x * (1.0f - k) + k); };
   t.g = g1(t.nDotV) * g1(t.nDotL);
   const glm::vec3 f0 = glm::mix(glm::vec3(0.04f), s.baseColor, s.metallic);
-  const float w = std::pow(1.0f - t.hDotV, 5.0f);
+  const float c = 1.0f - t.hDotV, c2 = c * c, w = c2 * c2 * c;  // (1 - h.v)^5
   t.f = f0 + (glm::vec3(1.0f) - f0) * w;
   t.specular = t.d * t.g * t.f / (4.0f * t.nDotV * t.nDotL + kGgxEpsilon);
   t.diffuse = (glm::vec3(1.0f) - t.f) * (1.0f - s.metallic) * s.baseColor / kPi;

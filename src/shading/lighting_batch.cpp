@@ -136,6 +136,126 @@ GLINT_INLINE F clamp01(F c) {  // glm::clamp(c, 0, 1) = min(max(c, 0), 1) with g
   return select(1.0f < c, splat<F>(1.0f), c);
 }
 
+// The colour sum and alpha of shade() + combine() (or the two colours apart, secondaryOut).
+template <class F>
+GLINT_INLINE void storeLit(const V3<F>& primary, const V3<F>& secondary, ColorBatch& out, int lane0,
+                           ColorBatch* secondaryOut) {
+  if (secondaryOut) {  // the two colours apart, each clamped: the caller textures, then sums
+    store(out.r + lane0, clamp01(primary.x));
+    store(out.g + lane0, clamp01(primary.y));
+    store(out.b + lane0, clamp01(primary.z));
+    store(secondaryOut->r + lane0, clamp01(secondary.x));
+    store(secondaryOut->g + lane0, clamp01(secondary.y));
+    store(secondaryOut->b + lane0, clamp01(secondary.z));
+    store(secondaryOut->a + lane0, splat<F>(0.0f));
+  } else {
+    // combine(): clamp01(clamp01(primary) + clamp01(secondary)), alpha the material's.
+    store(out.r + lane0, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
+    store(out.g + lane0, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
+    store(out.b + lane0, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
+  }
+}
+
+template <class F>
+GLINT_INLINE F max0(F x) {  // std::max(x, 0.0f) = (x < 0) ? 0 : x
+  return select(x < 0.0f, splat<F>(0.0f), x);
+}
+
+// Cook-Torrance GGX: shadeGgx() of lighting_model.cpp statement by statement, with its `continue`s
+// per lane turned into selects. Colour material (col not null): each lane's base colour is its
+// colour (rgb and alpha), and what derives from it is derived per lane as setGgxBaseColor does.
+template <class F>
+GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                                ColorBatch& out, int lane0, const ColorBatch* col, ColorBatch* secondaryOut) {
+  using I = typename LaneTraits<F>::I;
+  using V = V3<F>;
+  constexpr float kPi = 3.14159265358979323846f;  // glm::pi<float>()
+  const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
+  const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
+  const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
+  const V v = normalize(V{-p.x, -p.y, -p.z});  // shade(): GGX sees along normalize(-pEye)
+  V baseColor, f0, primary;
+  if (col) {  // setGgxBaseColor per lane
+    baseColor = {load<F>(col->r + lane0), load<F>(col->g + lane0), load<F>(col->b + lane0)};
+    const float f0Base = 0.04f * (1.0f - m.metallic);
+    f0 = {f0Base + baseColor.x * m.metallic, f0Base + baseColor.y * m.metallic, f0Base + baseColor.z * m.metallic};
+    primary = {m.emissive.x + m.ambient.x * baseColor.x * m.ao, m.emissive.y + m.ambient.y * baseColor.y * m.ao,
+               m.emissive.z + m.ambient.z * baseColor.z * m.ao};
+  } else {
+    baseColor = splat3<F>(m.baseColor);
+    f0 = splat3<F>(m.f0);
+    primary = splat3<F>(m.sceneColor);
+  }
+  V secondary = splat3<F>(glm::vec3(0.0f));
+  const F nDotV = max0(dot(n, v));
+  const float oneMinusK = 1.0f - m.k, oneMinusM = 1.0f - m.metallic;
+  const V oneMinusF0{1.0f - f0.x, 1.0f - f0.y, 1.0f - f0.z};
+  const F g1V = nDotV / (nDotV * oneMinusK + m.k);
+
+  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+    const EyeLight& l = state.lights[i];
+    V L;
+    F att = splat<F>(1.0f);
+    if (l.directional) {
+      L = splat3<F>(l.position);
+    } else {
+      const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
+      const F dist = vsqrt(dot(d, d));  // glm::length
+      L = {d.x / dist, d.y / dist, d.z / dist};
+      att = 1.0f / (dist * dist);
+    }
+    I inside = I{} - 1;  // every lane
+    F spot = splat<F>(1.0f);
+    if (l.spot) {
+      const V minusL{-L.x, -L.y, -L.z};
+      const F t = dot(minusL, splat3<F>(l.spotDirection));
+      inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
+      spot = powUnit(t, l.spotExponent);
+    }
+    const F nDotL = dot(n, L);
+    const I add = (nDotL > 0.0f) & inside;  // scalar: `if (!(nDotL > 0)) continue`
+    const glm::vec3& lr = m.radiance[i];
+    const V radiance{lr.x * att * spot, lr.y * att * spot, lr.z * att * spot};
+    const V sum{v.x + L.x, v.y + L.y, v.z + L.z};
+    const I nonZero = dot(sum, sum) > 0.0f;
+    const V hn = normalize(sum);
+    const V h{select(nonZero, hn.x, n.x), select(nonZero, hn.y, n.y), select(nonZero, hn.z, n.z)};
+    const F nDotH = max0(dot(n, h));
+    const F hDotV = max0(dot(h, v));
+    const F nDotH2 = nDotH * nDotH;
+    const F q = nDotH2 * m.a2 + (1.0f - nDotH2);
+    const F dTerm = m.a2 / (kPi * q * q);
+    const F g = g1V * (nDotL / (nDotL * oneMinusK + m.k));
+    const F t = 1.0f - hDotV, t2 = t * t, w = t2 * t2 * t;
+    const V f{f0.x + oneMinusF0.x * w, f0.y + oneMinusF0.y * w, f0.z + oneMinusF0.z * w};
+    const F dg = dTerm * g;
+    const F denom = 4.0f * nDotV * nDotL + 1e-4f;  // kGgxEpsilon
+    const V specular{dg * f.x / denom, dg * f.y / denom, dg * f.z / denom};
+    const V diffuse{(1.0f - f.x) * oneMinusM * baseColor.x / kPi, (1.0f - f.y) * oneMinusM * baseColor.y / kPi,
+                    (1.0f - f.z) * oneMinusM * baseColor.z / kPi};
+    if (separate) {
+      primary = {select(add, primary.x + diffuse.x * radiance.x * nDotL, primary.x),
+                 select(add, primary.y + diffuse.y * radiance.y * nDotL, primary.y),
+                 select(add, primary.z + diffuse.z * radiance.z * nDotL, primary.z)};
+      secondary = {select(add, secondary.x + specular.x * radiance.x * nDotL, secondary.x),
+                   select(add, secondary.y + specular.y * radiance.y * nDotL, secondary.y),
+                   select(add, secondary.z + specular.z * radiance.z * nDotL, secondary.z)};
+    } else {
+      primary = {select(add, primary.x + (diffuse.x + specular.x) * radiance.x * nDotL, primary.x),
+                 select(add, primary.y + (diffuse.y + specular.y) * radiance.y * nDotL, primary.y),
+                 select(add, primary.z + (diffuse.z + specular.z) * radiance.z * nDotL, primary.z)};
+    }
+  }
+
+  storeLit(primary, secondary, out, lane0, secondaryOut);
+  if (col) {
+    store(out.a + lane0, clamp01(load<F>(col->a + lane0)));
+    return;
+  }
+  const float alpha = m.alpha < 0.0f ? 0.0f : (1.0f < m.alpha ? 1.0f : m.alpha);
+  store(out.a + lane0, splat<F>(alpha));
+}
+
 // Lanes lane0 .. lane0 + LaneTraits<F>::n - 1 of the batch.
 // Colour material (unit and col not null): each lane's material is applyColor()'s base + c * unit,
 // m being the base; without, the material is the same for every lane.
@@ -144,6 +264,10 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
                              ColorBatch& out, int lane0, const PreparedMaterial* unit = nullptr,
                              const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr) {
   using I = typename LaneTraits<F>::I;
+  if (m.reflection == Reflection::Ggx) {  // once per batch; colour material's GGX branch is in shadeColor*
+    shadeLanesGgx<F>(state, m, in, out, lane0, nullptr, secondaryOut);
+    return;
+  }
   F cr{}, cg{}, cb{};
   if (unit) {
     cr = load<F>(col->r + lane0);
@@ -221,20 +345,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
                select(inside, primary.z + attSpot * c.z, primary.z)};
   }
 
-  if (secondaryOut) {  // the two colours apart, each clamped: the caller textures, then sums
-    store(out.r + lane0, clamp01(primary.x));
-    store(out.g + lane0, clamp01(primary.y));
-    store(out.b + lane0, clamp01(primary.z));
-    store(secondaryOut->r + lane0, clamp01(secondary.x));
-    store(secondaryOut->g + lane0, clamp01(secondary.y));
-    store(secondaryOut->b + lane0, clamp01(secondary.z));
-    store(secondaryOut->a + lane0, splat<F>(0.0f));
-  } else {
-    // combine(): clamp01(clamp01(primary) + clamp01(secondary)), alpha the material's.
-    store(out.r + lane0, clamp01(clamp01(primary.x) + clamp01(secondary.x)));
-    store(out.g + lane0, clamp01(clamp01(primary.y) + clamp01(secondary.y)));
-    store(out.b + lane0, clamp01(clamp01(primary.z) + clamp01(secondary.z)));
-  }
+  storeLit(primary, secondary, out, lane0, secondaryOut);
   if (unit) {
     const F alpha = m.alpha + load<F>(col->a + lane0) * unit->alpha;
     store(out.a + lane0, clamp01(alpha));
@@ -275,10 +386,20 @@ void shadeSplitSse2(const LightingState& state, const PreparedMaterial& m, const
 __attribute__((target("avx2"))) void shadeColorAvx2(const LightingState& state, const ColorMaterialTerms& t,
                                                     const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
                                                     ColorBatch* secondary) {
+  if (t.base.reflection == Reflection::Ggx) {
+    shadeLanesGgx<F8>(state, t.base, in, out, 0, t.ggxTracksBaseColor ? &colors : nullptr, secondary);
+    return;
+  }
   shadeLanes<F8>(state, t.base, in, out, 0, &t.unit, &colors, secondary);
 }
 void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
                     const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary) {
+  if (t.base.reflection == Reflection::Ggx) {
+    const ColorBatch* col = t.ggxTracksBaseColor ? &colors : nullptr;
+    shadeLanesGgx<F4>(state, t.base, in, out, 0, col, secondary);
+    shadeLanesGgx<F4>(state, t.base, in, out, 4, col, secondary);
+    return;
+  }
   shadeLanes<F4>(state, t.base, in, out, 0, &t.unit, &colors, secondary);
   shadeLanes<F4>(state, t.base, in, out, 4, &t.unit, &colors, secondary);
 }

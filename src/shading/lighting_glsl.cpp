@@ -6,6 +6,7 @@
 #include "shading/lighting_glsl.h"
 
 #include "shading/fog.h"
+#include "shading/ggx.h"
 
 #include <charconv>
 
@@ -16,6 +17,7 @@ namespace glint::glsl {
 namespace {
 
 std::string num(std::size_t v) { return std::to_string(v); }
+std::string literal(float f);
 
 }  // namespace
 
@@ -25,8 +27,11 @@ LightingShape shapeOf(const LightingState& state) {
   s.localViewer = state.model.localViewer;
   s.separateSpecular = state.model.colorControl == ColorControl::SeparateSpecular;
   s.reflection = state.reflection;
+  s.useOnly(state.reflection);
   return s;
 }
+
+float modelCode(Reflection r) { return r == Reflection::Ggx ? 2.0f : r == Reflection::Phong ? 1.0f : 0.0f; }
 
 std::string litColorDeclaration() {
   return "// glint::LitColor: the primary colour and, with separate specular, the secondary (specular) colour.\n"
@@ -53,20 +58,17 @@ std::string srgbFunction() {
          "}\n";
 }
 
-std::string shadeFunction(const LightingShape& shape) {
+namespace {
+
+// The OpenGL equation as function `name`: Blinn-Phong, Phong, or both picked by m.pbr.w.
+std::string glShadeFunction(const LightingShape& shape, const std::string& name) {
   const bool separate = shape.separateSpecular;
-  const bool blinn = shape.reflection == Reflection::BlinnPhong;
+  const bool both = shape.blinnPhong && shape.phong;
+  const bool blinn = shape.blinnPhong && !shape.phong;
   std::string s;
-  // powUnit() in lighting_model.cpp: x^y = exp2(y log2 x) for x in [0,1], x^0 = 1 also for x = 0.
-  s += "// glint::powUnit(): x^y for x in [0, 1], y in [0, 128]; x^0 = 1 also for x = 0.\n"
-       "float powUnit(float x, float y) {\n"
-       "  if (y == 0.0) return 1.0;\n"
-       "  if (!(x > 0.0)) return 0.0;\n"
-       "  return exp2(y * log2(x));\n"
-       "}\n\n";
   s += "// glint::shade() (src/shading/lighting_model.cpp): the OpenGL 2.1 lighting equation (§2.14.1,\n"
        "// eq. 2.1-2.3) at eye-space point pEye with unit normal nEye, unrolled per light.\n"
-       "LitColor shade(Material m, vec3 pEye, vec3 nEye) {\n";
+       "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
   // shade(): const glm::vec3 v = localViewer ? normalize(-pEye) : (0,0,1);
   s += shape.localViewer ? "  vec3 v = normalize(-pEye);  // local viewer: unit vector to the eye\n"
                          : "  vec3 v = vec3(0.0, 0.0, 1.0);  // infinite viewer\n";
@@ -116,11 +118,19 @@ std::string shadeFunction(const LightingShape& shape) {
     s += in2 + "c += nDotL * " + P + ".diffuse.rgb;\n";
     // shade(): h = (l.directional && !localViewer) ? l.halfInfinite : normalize(dirToLight + v); base = dot(nEye, h);
     // or, Phong: glm::vec3 r = 2.0f * nDotL * nEye - dirToLight; base = glm::dot(r, v);
-    if (blinn) {
-      if (l.directional && !shape.localViewer)
-        s += in2 + "float base = dot(nEye, " + L + ".halfInfinite.xyz);  // h_i of a directional light, infinite viewer\n";
-      else
-        s += in2 + "float base = dot(nEye, normalize(dirToLight + v));  // h_i = L_i + V normalized (Blinn 1977)\n";
+    const std::string halfBase = l.directional && !shape.localViewer
+                                     ? "dot(nEye, " + L + ".halfInfinite.xyz);  // h_i of a directional light, infinite viewer\n"
+                                     : "dot(nEye, normalize(dirToLight + v));  // h_i = L_i + V normalized (Blinn 1977)\n";
+    if (both) {  // the material's model: Material.pbr.w 1 Phong, 0 Blinn-Phong
+      s += in2 + "float base;\n";
+      s += in2 + "if (m.pbr.w > 0.5) {\n";
+      s += in2 + "  vec3 r = 2.0 * nDotL * nEye - dirToLight;  // Phong 1975: mirror direction\n";
+      s += in2 + "  base = dot(r, v);\n";
+      s += in2 + "} else {\n";
+      s += in2 + "  base = " + halfBase;
+      s += in2 + "}\n";
+    } else if (blinn) {
+      s += in2 + "float base = " + halfBase;
     } else {
       s += in2 + "vec3 r = 2.0 * nDotL * nEye - dirToLight;  // Phong 1975: mirror direction\n";
       s += in2 + "float base = dot(r, v);\n";
@@ -144,6 +154,106 @@ std::string shadeFunction(const LightingShape& shape) {
   s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n"
                 : "                  vec4(0.0));\n";
   s += "}\n";
+  return s;
+}
+
+// Cook-Torrance with GGX (issue 11 §4): ggx() of src/shading/ggx.cpp per light, statement by
+// statement, with GL's spot factor and 1/d^2 for positional lights.
+std::string ggxShadeFunction(const LightingShape& shape, const std::string& name) {
+  const bool separate = shape.separateSpecular;
+  const std::string pi = literal(3.14159265358979323846f);
+  std::string s;
+  s += "// glint GGX (issue 11 §4, glint::ggx() in src/shading/ggx.cpp per light): Cook-Torrance with the GGX\n"
+       "// distribution (Walter et al. 2007), Smith-Schlick G with k = (r + 1)^2 / 8 and Schlick's Fresnel\n"
+       "// (glTF 2.0 Appendix B), lit by each light's radiance d_l * intensity (products[i].diffuse), over d^2\n"
+       "// for positional lights, times GL's spot factor (eq. 2.3).\n"
+       "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
+  s += "  vec3 v = normalize(-pEye);  // GGX: always the unit vector to the eye\n";
+  s += "  vec3 C = m.baseColor.rgb;\n";
+  s += "  float metallic = m.pbr.x;\n";
+  s += "  float r = max(m.pbr.y, " + literal(kGgxMinRoughness) + ");  // kGgxMinRoughness\n";
+  s += "  float a = r * r;\n  float a2 = a * a;\n";
+  s += "  float k = (r + 1.0) * (r + 1.0) / 8.0;  // Schlick-GGX for direct light\n";
+  s += "  vec3 F0 = mix(vec3(0.04), C, metallic);\n";
+  s += "  vec3 primary = m.emissive.rgb + m.ambient.rgb * C * m.pbr.z;  // emissive + a_global * C * ao\n";
+  if (separate) s += "  vec3 secondary = vec3(0.0);\n";
+  for (std::size_t i = 0; i < shape.lights.size(); ++i) {
+    const LightingShape::LightShape& l = shape.lights[i];
+    const std::string L = "lights[" + num(i) + "]";
+    const std::string P = "m.products[" + num(i) + "]";
+    std::string kind = l.directional ? "directional" : "positional";
+    if (l.spot) kind += ", spot";
+    s += "  {  // light " + num(i) + ": " + kind + "\n";
+    std::string in = "    ";
+    if (l.directional) {
+      s += in + "vec3 dirToLight = " + L + ".position.xyz;  // L, unit\n";
+      s += in + "vec3 radiance = " + P + ".diffuse.rgb;  // d_l * intensity\n";
+    } else {
+      s += in + "vec3 d = " + L + ".position.xyz - pEye;\n";
+      s += in + "float dist = length(d);\n";
+      s += in + "vec3 dirToLight = d / dist;  // L, unit\n";
+      s += in + "vec3 radiance = " + P + ".diffuse.rgb * (1.0 / (dist * dist));  // d_l * intensity / d^2\n";
+    }
+    if (l.spot) {
+      s += in + "float t = dot(-dirToLight, " + L + ".spotDirection.xyz);  // eq. 2.3\n";
+      s += in + "if (!(t < " + L + ".attenuation.w)) {  // inside the cone; outside, spot = 0\n";
+      in = "      ";
+      s += in + "radiance = radiance * powUnit(t, " + L + ".spotDirection.w);\n";
+    }
+    s += in + "float nDotL = dot(nEye, dirToLight);\n";
+    s += in + "if (nDotL > 0.0) {\n";
+    const std::string in2 = in + "  ";
+    s += in2 + "float nDotV = max(dot(nEye, v), 0.0);\n";
+    s += in2 + "vec3 sum = v + dirToLight;\n";
+    s += in2 + "vec3 h = dot(sum, sum) > 0.0 ? normalize(sum) : nEye;\n";
+    s += in2 + "float nDotH = max(dot(nEye, h), 0.0);\n";
+    s += in2 + "float hDotV = max(dot(h, v), 0.0);\n";
+    s += in2 + "float nDotH2 = nDotH * nDotH;\n";
+    s += in2 + "float q = nDotH2 * a2 + (1.0 - nDotH2);  // (n.h)^2 (a2 - 1) + 1 without the cancellation\n";
+    s += in2 + "float D = a2 / (" + pi + " * q * q);  // GGX / Trowbridge-Reitz\n";
+    s += in2 + "float G = nDotV / (nDotV * (1.0 - k) + k) * (nDotL / (nDotL * (1.0 - k) + k));  // Smith: G1(n.v) G1(n.l)\n";
+    s += in2 + "float t1 = 1.0 - hDotV;\n";
+    s += in2 + "float t2 = t1 * t1;\n";
+    s += in2 + "float w = t2 * t2 * t1;  // (1 - h.v)^5\n";
+    s += in2 + "vec3 F = F0 + (vec3(1.0) - F0) * w;  // Schlick 1994\n";
+    s += in2 + "vec3 specular = D * G * F / (4.0 * nDotV * nDotL + " + literal(kGgxEpsilon) + ");\n";
+    s += in2 + "vec3 diffuse = (vec3(1.0) - F) * (1.0 - metallic) * C / " + pi + ";\n";
+    if (separate) {
+      s += in2 + "primary += diffuse * radiance * nDotL;\n";
+      s += in2 + "secondary += specular * radiance * nDotL;\n";
+    } else {
+      s += in2 + "primary += (diffuse + specular) * radiance * nDotL;\n";
+    }
+    s += in + "}\n";
+    if (l.spot) s += "    }\n";
+    s += "  }\n";
+  }
+  s += "  return LitColor(vec4(clamp(primary, 0.0, 1.0), clamp(m.baseColor.a, 0.0, 1.0)),\n";
+  s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n" : "                  vec4(0.0));\n";
+  s += "}\n";
+  return s;
+}
+
+}  // namespace
+
+std::string shadeFunction(const LightingShape& shape) {
+  std::string s;
+  // powUnit() in lighting_model.cpp: x^y = exp2(y log2 x) for x in [0,1], x^0 = 1 also for x = 0.
+  s += "// glint::powUnit(): x^y for x in [0, 1], y in [0, 128]; x^0 = 1 also for x = 0.\n"
+       "float powUnit(float x, float y) {\n"
+       "  if (y == 0.0) return 1.0;\n"
+       "  if (!(x > 0.0)) return 0.0;\n"
+       "  return exp2(y * log2(x));\n"
+       "}\n\n";
+  const bool gl = shape.blinnPhong || shape.phong;
+  if (!shape.ggx) return s + glShadeFunction(shape, "shade");
+  if (!gl) return s + ggxShadeFunction(shape, "shade");
+  s += glShadeFunction(shape, "shadeGl") + "\n" + ggxShadeFunction(shape, "shadeGgx") + "\n";
+  s += "// Each material with its own reflection model: Material.pbr.w 2 GGX, else the OpenGL equation.\n"
+       "LitColor shade(Material m, vec3 pEye, vec3 nEye) {\n"
+       "  if (m.pbr.w > 1.5) return shadeGgx(m, pEye, nEye);\n"
+       "  return shadeGl(m, pEye, nEye);\n"
+       "}\n";
   return s;
 }
 

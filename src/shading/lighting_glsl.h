@@ -20,14 +20,31 @@ struct LightingShape {
   std::vector<LightShape> lights;
   bool localViewer = false;
   bool separateSpecular = false;
-  Reflection reflection = Reflection::BlinnPhong;
+  Reflection reflection = Reflection::BlinnPhong;  // the state's (render.reflection)
+  // The reflection models of the program's materials (PreparedMaterial::reflection, per material):
+  // shade() evaluates each model used, picked per material by Material.pbr.w when there are several.
+  bool blinnPhong = true, phong = false, ggx = false;
+  // Whether struct Material carries the rows baseColor, pbr, emissive, ambient (GGX's values and
+  // the model selector): with a GGX material, or with both Blinn-Phong and Phong ones.
+  bool modelRows() const { return ggx || (blinnPhong && phong); }
+  int modelCount() const { return int(blinnPhong) + int(phong) + int(ggx); }
+  void useOnly(Reflection r) {
+    blinnPhong = r == Reflection::BlinnPhong, phong = r == Reflection::Phong, ggx = r == Reflection::Ggx;
+  }
+  void use(Reflection r) {
+    blinnPhong = blinnPhong || r == Reflection::BlinnPhong, phong = phong || r == Reflection::Phong, ggx = ggx || r == Reflection::Ggx;
+  }
 };
+// The state's shape, its materials all of the state's reflection model.
 LightingShape shapeOf(const LightingState& state);
+// Material.pbr.w: the reflection model of a material where a program holds several.
+float modelCode(Reflection r);  // Blinn-Phong 0, Phong 1, GGX 2
 
 // struct LitColor and combine(): needed by fragment shaders that only sum interpolated colours.
 std::string litColorDeclaration();
 std::string combineFunction();
-// powUnit() and shade(Material m, vec3 pEye, vec3 nEye), mirroring lighting_model.cpp. It reads
+// powUnit() and shade(Material m, vec3 pEye, vec3 nEye), mirroring lighting_model.cpp for the GL
+// models and the GGX equation of issue 11 §4 (ggx() of src/shading/ggx.cpp per light). It reads
 // lights[i] and struct Material as glsl::lightingDeclarations() (src/gl/glsl_layout.h) declares them.
 std::string shadeFunction(const LightingShape& shape);
 // linearToSrgb() of src/core/image.cpp, for Encoding::Srgb.

@@ -5,6 +5,8 @@
 
 #include <glint/error.h>
 
+#include "shading/ggx.h"
+
 #include <glm/gtc/constants.hpp>
 #include <algorithm>
 #include <cmath>
@@ -63,7 +65,30 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   for (const EyeLight& l : state.lights)
     pm.products.push_back({glm::vec3(m.ambient) * glm::vec3(l.ambient), glm::vec3(m.diffuse) * glm::vec3(l.diffuse),
                            glm::vec3(m.specular) * glm::vec3(l.specular)});
+  if (pm.reflection == Reflection::Ggx) {
+    // ggx_spec.md: the parameters are pbr (PbrMaterial's defaults when absent); GL's terms are unused.
+    const PbrMaterial pbr = m.pbr.value_or(PbrMaterial{});
+    pm.metallic = pbr.metallic;
+    pm.roughness = std::max(pbr.roughness, kGgxMinRoughness);
+    const float a = pm.roughness * pm.roughness;
+    pm.a2 = a * a;
+    pm.k = (pm.roughness + 1.0f) * (pm.roughness + 1.0f) / 8.0f;
+    pm.emissive = pbr.emissive;
+    pm.ambient = glm::vec3(state.model.ambient);
+    pm.ao = pbr.ao;
+    setGgxBaseColor(pbr.baseColor, pm);
+    pm.radiance.reserve(state.lights.size());
+    for (const EyeLight& l : state.lights) pm.radiance.push_back(glm::vec3(l.diffuse) * l.intensity);
+  }
   return pm;
+}
+
+void setGgxBaseColor(const glm::vec4& c, PreparedMaterial& m) {
+  m.baseColor = glm::vec3(c);
+  m.alpha = c.a;
+  // F0 = mix(0.04, C, m), written out as glm::mix and GLSL's mix evaluate it.
+  m.f0 = glm::vec3(0.04f) * (1.0f - m.metallic) + m.baseColor * m.metallic;
+  m.sceneColor = m.emissive + m.ambient * m.baseColor * m.ao;
 }
 
 ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Material& m, ColorMaterialMode mode) {
@@ -80,10 +105,20 @@ ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Materi
   t.unit.shininess = 0.0f;
   // §2.14.3: with the diffuse tracked, the colour's alpha is the diffuse alpha, the result's alpha.
   t.unit.alpha = diffuse ? 1.0f : 0.0f;
+  if (t.base.reflection == Reflection::Ggx) {
+    // Not linear in the base colour: the material as it is, its base colour replaced per colour.
+    t.base = prepareMaterial(state, m);
+    t.ggxTracksBaseColor = diffuse;
+  }
   return t;
 }
 
 void applyColor(const ColorMaterialTerms& t, const glm::vec4& c, PreparedMaterial& out) {
+  if (t.base.reflection == Reflection::Ggx) {
+    out = t.base;
+    if (t.ggxTracksBaseColor) setGgxBaseColor(c, out);
+    return;
+  }
   const glm::vec3 rgb(c);
   out.reflection = t.base.reflection;
   out.sceneColor = t.base.sceneColor + rgb * t.unit.sceneColor;
@@ -114,9 +149,72 @@ glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye) {
   return state.model.localViewer ? glm::normalize(-pEye) : glm::vec3(0.0f, 0.0f, 1.0f);
 }
 
+// Cook-Torrance GGX over every light (/work/notes/ggx_spec.md): per light the expressions of
+// ggx() (ggx.cpp) in the same order, except (1 - h.v)^5 as t2 * t2 * t, and values that do not
+// depend on the light taken out of the loop (the same operations on the same operands).
+// lighting_batch.cpp's shadeLanesGgx evaluates this statement by statement.
+static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
+                         const glm::vec3& n, const glm::vec3& v, std::span<const glm::vec3> visibility) {
+  constexpr float kPi = glm::pi<float>();
+  const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
+  LightSum out;
+  out.primary = m.sceneColor;  // emissive + ambient * C * ao
+  out.alpha = m.alpha;         // the base colour's alpha
+  const float nDotV = std::max(glm::dot(n, v), 0.0f);
+  const float oneMinusK = 1.0f - m.k, oneMinusM = 1.0f - m.metallic;
+  const glm::vec3 oneMinusF0 = glm::vec3(1.0f) - m.f0;
+  // Smith-Schlick G1(x) = x / (x (1 - k) + k).
+  const float g1V = nDotV / (nDotV * oneMinusK + m.k);
+  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+    const EyeLight& l = state.lights[i];
+    glm::vec3 dirToLight;
+    float att = 1.0f;
+    if (l.directional) {
+      dirToLight = l.position;
+    } else {
+      const glm::vec3 d = l.position - pEye;
+      const float dist = glm::length(d);
+      dirToLight = d / dist;
+      att = 1.0f / (dist * dist);  // inverse square; GL's attenuation coefficients are not used
+    }
+    float spot = 1.0f;
+    if (l.spot) {  // eq. 2.3, as the GL path
+      const float t = glm::dot(-dirToLight, l.spotDirection);
+      if (t < l.cosCutoff) continue;
+      spot = powUnit(t, l.spotExponent);
+    }
+    const float nDotL = glm::dot(n, dirToLight);
+    if (!(nDotL > 0.0f)) continue;
+    glm::vec3 radiance = m.radiance[i] * att * spot;
+    if (!visibility.empty()) radiance = radiance * visibility[i];  // a shadow scales the radiance
+    const glm::vec3 sum = v + dirToLight;
+    const glm::vec3 h = glm::dot(sum, sum) > 0.0f ? glm::normalize(sum) : n;
+    const float nDotH = std::max(glm::dot(n, h), 0.0f);
+    const float hDotV = std::max(glm::dot(h, v), 0.0f);
+    // Trowbridge-Reitz / GGX: D = a2 / (pi q^2), q = (n.h)^2 (a2 - 1) + 1 summed as ggx() sums it.
+    const float nDotH2 = nDotH * nDotH;
+    const float q = nDotH2 * m.a2 + (1.0f - nDotH2);
+    const float dTerm = m.a2 / (kPi * q * q);
+    const float g = g1V * (nDotL / (nDotL * oneMinusK + m.k));
+    // Schlick 1994: F = F0 + (1 - F0) (1 - h.v)^5.
+    const float t = 1.0f - hDotV, t2 = t * t, w = t2 * t2 * t;
+    const glm::vec3 f = m.f0 + oneMinusF0 * w;
+    const glm::vec3 specular = dTerm * g * f / (4.0f * nDotV * nDotL + kGgxEpsilon);
+    const glm::vec3 diffuse = (glm::vec3(1.0f) - f) * oneMinusM * m.baseColor / kPi;
+    if (separate) {
+      out.primary += diffuse * radiance * nDotL;
+      out.secondary += specular * radiance * nDotL;
+    } else {
+      out.primary += (diffuse + specular) * radiance * nDotL;
+    }
+  }
+  return out;
+}
+
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
                         const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility) {
   GLINT_CHECK(visibility.empty() || visibility.size() == state.lights.size());
+  if (m.reflection == Reflection::Ggx) return shadeGgx(state, m, pEye, nEye, v, visibility);
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   // Mesa's _h_inf_norm applies when V is GL's infinite-viewer direction.
   const bool infiniteV = v == glm::vec3(0.0f, 0.0f, 1.0f);
@@ -153,7 +251,7 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
     if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
       c += vis * (nDotL * prod.diffuse);
       float base;
-      if (material.reflection == Reflection::BlinnPhong) {
+      if (m.reflection == Reflection::BlinnPhong) {
         // Eq. 2.1: h_i = P_pli P_V + V normalized (Blinn 1977).
         glm::vec3 h = (l.directional && infiniteV) ? l.halfInfinite : glm::normalize(dirToLight + v);
         base = glm::dot(nEye, h);
@@ -175,7 +273,9 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
 }
 
 LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
-  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, viewVector(state, pEye));
+  // GGX sees along v = normalize(-p) whatever the viewer model (ggx_spec.md).
+  const glm::vec3 v = m.reflection == Reflection::Ggx ? glm::normalize(-pEye) : viewVector(state, pEye);
+  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, v);
   LitColor out;
   out.primary = glm::vec4(clamp01(sum.primary), glm::clamp(sum.alpha, 0.0f, 1.0f));
   out.secondary = glm::vec4(clamp01(sum.secondary), 0.0f);

@@ -240,7 +240,11 @@ struct TraceRenderer::Impl {
     const glm::vec3 n = l.back ? -l.sp.shadingNormal : l.sp.shadingNormal;
     l.pEye = glm::vec3(camera.eyeFromWorld() * glm::vec4(l.sp.position, 1.0f));
     l.nEye = glm::normalize(eyeFromWorld3 * n);
-    l.vEye = primary ? viewVector(frame.lighting, l.pEye) : -glm::normalize(eyeFromWorld3 * ray.direction);
+    // GGX sees along normalize(-pEye) as the raster path does (ggx_spec.md), whatever the viewer model.
+    const PreparedMaterial& pm = l.back ? of.back[l.slot] : of.front[l.slot];
+    l.vEye = !primary                             ? -glm::normalize(eyeFromWorld3 * ray.direction)
+             : pm.reflection == Reflection::Ggx ? glm::normalize(-l.pEye)
+                                                : viewVector(frame.lighting, l.pEye);
     return l;
   }
 

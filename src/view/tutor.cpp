@@ -327,6 +327,9 @@ std::string glCallsText(const Scene& scene, const std::string& name) {
   out += "\n";
   if (scene.render.reflection == Reflection::Phong)
     out += "/* reflection \"phong\": specular from the reflected light vector, not the fixed-function half vector */\n";
+  if (scene.render.reflection == Reflection::Ggx)
+    out += "/* reflection \"ggx\": Cook-Torrance with metallic-roughness materials, a shader model that no GL call sets\n"
+           "   (see the GLSL tab); the calls below are the state GL would hold, which GGX reads only in part */\n";
   out += "glEnable(GL_LIGHTING);\n";
   const LightModel& m = scene.lightModel;
   out += "glLightModelfv(GL_LIGHT_MODEL_AMBIENT, " + cFloats(glm::value_ptr(m.ambient), 4) + ");\n";

@@ -139,7 +139,7 @@ std::string describe(const ViewState& v, const Scene& file) {
   const Shading sh = s.render.shading;
   std::string text = nameOf(sh);
   if (perObject) text += " (objects may differ)";
-  text += s.render.reflection == Reflection::BlinnPhong ? ", blinn-phong" : ", phong reflection";
+  text += s.render.reflection == Reflection::Phong ? ", phong reflection" : std::string(", ") + nameOf(s.render.reflection);
   text += s.lightModel.localViewer ? ", local viewer" : ", infinite viewer";
   text += s.lightModel.twoSide ? ", two-sided" : ", one-sided";
   if (!s.lights.empty()) {

@@ -454,7 +454,7 @@ TEST(SceneJsonTransform, Errors) {
 TEST(SceneJsonKeys, UnknownKeyAtTopLevel) {
   std::string e = errorOf(R"({"imagee": {}})");
   EXPECT_TRUE(Contains(e, "scene.json: /imagee: unknown key \"imagee\" (expected one of: image, camera, render, "
-                          "light_model, fog, materials, lights, objects)"));
+                          "light_model, fog, materials, lights, objects, gltf)"));
 }
 
 TEST(SceneJsonKeys, UnknownKeyNested) {
@@ -522,7 +522,7 @@ TEST(SceneJsonTypes, WrongTypes) {
   EXPECT_TRUE(Rejects(R"({"camera": {"projection": "fisheye"}})", "/camera/projection: \"fisheye\" is not one of \"perspective\", \"orthographic\""));
   EXPECT_TRUE(Rejects(R"({"camera": {"fovy": null}})", "/camera/fovy: expected a number, got null"));
   EXPECT_TRUE(Rejects(R"({"render": {"shading": "smooth"}})", "/render/shading: \"smooth\" is not one of \"flat\", \"gouraud\", \"phong\""));
-  EXPECT_TRUE(Rejects(R"({"render": {"reflection": "cook-torrance"}})", "/render/reflection: \"cook-torrance\" is not one of \"blinn-phong\", \"phong\""));
+  EXPECT_TRUE(Rejects(R"({"render": {"reflection": "cook-torrance"}})", "/render/reflection: \"cook-torrance\" is not one of \"blinn-phong\", \"phong\", \"ggx\""));
   EXPECT_TRUE(Rejects(R"({"render": {"cull": true}})", "/render/cull: expected a string, got a boolean"));
   EXPECT_TRUE(Rejects(R"({"light_model": {"local_viewer": 1}})", "/light_model/local_viewer: expected true or false, got a number"));
   EXPECT_TRUE(Rejects(R"({"light_model": {"two_side": "yes"}})", "/light_model/two_side: expected true or false, got a string"));
@@ -1259,3 +1259,52 @@ TEST(SceneJson, AlphaErrorsNameTheField) {
 }
 
 }  // namespace
+
+TEST(SceneJsonGgx, ReadsTheMetallicRoughnessKeysOnTheMaterial) {
+  const Scene s = parse(R"({"objects": [{"shape": {"type": "sphere"}, "material": {"reflection": "ggx",
+      "base_color": [0.9, 0.5, 0.25, 0.75], "metallic": 1, "roughness": 0.3, "emissive": [2, 0, 0.5], "ao": 0.5}}]})");
+  const glint::Material& m = s.objects.at(0).material;
+  ASSERT_TRUE(m.reflection.has_value());
+  EXPECT_EQ(*m.reflection, glint::Reflection::Ggx);
+  ASSERT_TRUE(m.pbr.has_value());
+  EXPECT_EQ(m.pbr->baseColor, glm::vec4(0.9f, 0.5f, 0.25f, 0.75f));
+  EXPECT_EQ(m.pbr->metallic, 1.0f);
+  EXPECT_EQ(m.pbr->roughness, 0.3f);
+  EXPECT_EQ(m.pbr->emissive, glm::vec3(2.0f, 0.0f, 0.5f));
+  EXPECT_EQ(m.pbr->ao, 0.5f);
+}
+
+TEST(SceneJsonGgx, DefaultsAreAWhitePlasticAndTheSceneReflectionApplies) {
+  const Scene s = parse(R"({"render": {"reflection": "ggx"},
+      "objects": [{"shape": {"type": "sphere"}, "material": {"reflection": "ggx"}},
+                  {"shape": {"type": "sphere"}, "material": {"pbr": {"roughness": 0.25}}},
+                  {"shape": {"type": "sphere"}, "material": {"reflection": "blinn-phong"}}]})");
+  EXPECT_EQ(s.render.reflection, glint::Reflection::Ggx);
+  const glint::Material& a = s.objects.at(0).material;
+  ASSERT_TRUE(a.pbr.has_value());
+  EXPECT_EQ(a.pbr->baseColor, glm::vec4(1.0f));
+  EXPECT_EQ(a.pbr->metallic, 0.0f);
+  EXPECT_EQ(a.pbr->roughness, 0.5f);
+  EXPECT_EQ(a.pbr->emissive, glm::vec3(0.0f));
+  EXPECT_EQ(a.pbr->ao, 1.0f);
+  const glint::Material& b = s.objects.at(1).material;
+  EXPECT_FALSE(b.reflection.has_value());  // the scene's ggx
+  ASSERT_TRUE(b.pbr.has_value());
+  EXPECT_EQ(b.pbr->roughness, 0.25f);
+  EXPECT_EQ(b.pbr->metallic, 0.0f);
+  EXPECT_EQ(s.objects.at(2).material.reflection, glint::Reflection::BlinnPhong);
+}
+
+TEST(SceneJsonGgx, BadValuesNameTheField) {
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"reflection": "cook-torrance"}}})",
+                      "/materials/m/reflection: \"cook-torrance\" is not one of"));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"roughness": 1.5}}})", "/materials/m/roughness: "));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"metallic": -0.1}}})", "/materials/m/metallic: "));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"ao": 2}}})", "/materials/m/ao: "));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"base_color": [0.5, 1.2, 0]}}})", "/materials/m/base_color/1: "));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"emissive": [0, -1, 0]}}})", "/materials/m/emissive/1: "));
+  EXPECT_TRUE(Contains(errorOf(R"({"materials": {"m": {"roughness": NaN}}})"), "scene.json: line 1, column "));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"metallic": 1, "pbr": {"roughness": 0.2}}}})",
+                      "/materials/m/pbr: give base_color, metallic, roughness, emissive and ao either here or on the material"));
+  EXPECT_TRUE(Rejects(R"({"materials": {"m": {"pbr": {"shine": 1}}}})", "/materials/m/pbr"));
+}
