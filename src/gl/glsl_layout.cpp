@@ -130,7 +130,7 @@ std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, in
        "  vec4 shininess;   // x: specular exponent\n";
   if (n > 0) s += "  LightProducts products[" + num(n) + "];\n";
   if (shape.modelRows())
-    s += "  // The material's reflection model and GGX's values (issue 11 §4); a GGX material's products[i]\n"
+    s += "  // The material's reflection model and GGX's values (glTF metallic-roughness); a GGX material's products[i]\n"
          "  // are (0, d_l * intensity, 0): the light's radiance.\n"
          "  vec4 baseColor;   // GGX: linear base colour, rgb and alpha\n"
          "  vec4 pbr;         // x: metallic; y: roughness; z: ao; w: reflection (0 Blinn-Phong, 1 Phong, 2 GGX)\n"

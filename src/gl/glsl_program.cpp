@@ -66,9 +66,9 @@ std::string reflectionName(const LightingShape& shape) {
 std::string describe(const Scene& scene, const LightingShape& shape, Shading shading) {
   const bool gl = shape.blinnPhong || shape.phong;
   std::string s = std::string("// glint: ") +
-                  (gl ? shape.ggx ? "OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1) and GGX (issue 11 §4), "
+                  (gl ? shape.ggx ? "OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1) and GGX (Cook-Torrance, glTF metallic-roughness), "
                                   : "OpenGL fixed-function lighting (OpenGL 2.1 §2.14.1), "
-                      : "GGX (Cook-Torrance, metallic-roughness; issue 11 §4) lighting, ");
+                      : "GGX (Cook-Torrance, glTF metallic-roughness) lighting, ");
   s += shading == Shading::Phong ? "lit per fragment (Phong shading)" : shading == Shading::Flat
                                                                             ? "lit per vertex, flat (provoking vertex: the last)"
                                                                             : "lit per vertex (Gouraud shading)";

@@ -163,7 +163,7 @@ std::string ggxShadeFunction(const LightingShape& shape, const std::string& name
   const bool separate = shape.separateSpecular;
   const std::string pi = literal(3.14159265358979323846f);
   std::string s;
-  s += "// glint GGX (issue 11 §4, glint::ggx() in src/shading/ggx.cpp per light): Cook-Torrance with the GGX\n"
+  s += "// glint GGX (glint::ggx() in src/shading/ggx.cpp per light): Cook-Torrance with the GGX\n"
        "// distribution (Walter et al. 2007), Smith-Schlick G with k = (r + 1)^2 / 8 and Schlick's Fresnel\n"
        "// (glTF 2.0 Appendix B), lit by each light's radiance d_l * intensity (products[i].diffuse), over d^2\n"
        "// for positional lights, times GL's spot factor (eq. 2.3).\n"

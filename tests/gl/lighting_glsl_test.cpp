@@ -3,7 +3,7 @@
 // shade() runs on the GL in a vertex shader, its results come back through transform feedback and
 // must equal the C++ for random points, normals and lighting states covering every specialisation
 // (directional or positional, spot, attenuated, local or infinite viewer, Blinn-Phong or Phong,
-// single or separate specular, zero lights).
+// single or separate specular, zero lights), and GGX (issue 11 §4) alone and beside the GL models.
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
 #include "gl/glsl_layout.h"
@@ -29,6 +29,12 @@ using glsl::Dialect;
 // specular power of up to 128 amplifies a relative error of log2 128-fold. 2e-4 is under a
 // twentieth of an 8-bit level.
 constexpr float kMaxDiff = 2e-4f;
+// GGX: D = a2 / (pi q^2) turns an error e in n.h into a relative error of up to 4 e / q, and q
+// falls to a2 = roughness^4 at the peak of the lobe (4e-6 at the lowest roughness), so the GL's
+// normalize() (not correctly rounded) costs the sharp lobes more than the GL models' powers. Seen
+// on llvmpipe: 3.1e-4 at roughness 0.13, under 3e-5 at roughness 0.3 and above. The limit is a
+// tenth of an 8-bit level.
+constexpr float kGgxMaxDiff = 0.1f / 255.0f;
 
 GLuint compile(GLenum type, const std::string& src) {
   GLuint s = glCreateShader(type);
@@ -224,6 +230,90 @@ float compareShade(Dialect dialect, const Case& c, const std::vector<Sample>& sa
   return worst;
 }
 
+// shade() on the GL for scene materials `ms` (any reflection models) in one program whose shape
+// holds every model they use, each material k through frontMaterial[k] with its model rows, held
+// against the C++ shade(); returns the largest difference.
+float compareMaterials(Dialect dialect, const LightingState& state, const std::vector<Material>& ms,
+                       const std::vector<Sample>& samples, const std::string& label) {
+  glsl::LightingShape shape = glsl::shapeOf(state);
+  std::vector<PreparedMaterial> cpu, gpu;
+  std::vector<glsl::ModelRows> rows;
+  shape.blinnPhong = shape.phong = shape.ggx = false;
+  for (const Material& m : ms) {
+    cpu.push_back(prepareMaterial(state, m));
+    shape.use(cpu.back().reflection);
+    rows.push_back(glsl::modelRows(state, m, cpu.back().reflection));
+    gpu.push_back(cpu.back().reflection == Reflection::Ggx ? glsl::ggxLightTerms(state, rows.back()) : cpu.back());
+  }
+  const int count = int(ms.size());
+  const std::string decl = glsl::lightingDeclarations(shape, dialect, count, false) + glsl::shadeFunction(shape);
+  std::vector<glsl::UniformValue> uniforms = glsl::lightUniforms(state, dialect);
+  for (auto& u : glsl::materialUniforms(gpu, {}, count, state.lights.size(), dialect, shape.modelRows() ? &rows : nullptr))
+    uniforms.push_back(u);
+  float worst = 0.0f;
+  for (int k = 0; k < count; ++k) {
+    const std::string body = "  LitColor c = shade(frontMaterial[" + std::to_string(k) +
+                             "], a, b);\n  out0 = c.primary;\n  out1 = c.secondary;\n";
+    const std::vector<glm::vec4> gl =
+        runVertexShader(dialect, decl, body, samples, uniforms, state.lights.size() * glsl::lightStride(),
+                        glsl::materialBlockSize(count, state.lights.size(), false, false, shape.modelRows()));
+    if (gl.size() != samples.size() * 2) return INFINITY;
+    float worstHere = 0.0f;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const LitColor want = shade(state, cpu[k], samples[i].p, samples[i].n);
+      for (int j = 0; j < 4; ++j) {
+        const float d = std::max(std::abs(gl[2 * i][j] - want.primary[j]), std::abs(gl[2 * i + 1][j] - want.secondary[j]));
+        if (!(d <= worstHere)) worstHere = d, at = i;
+      }
+    }
+    const LitColor w = shade(state, cpu[k], samples[at].p, samples[at].n);
+    const float limit = cpu[k].reflection == Reflection::Ggx ? kGgxMaxDiff : kMaxDiff;
+    EXPECT_LE(worstHere, limit) << label << " material " << k << ": sample " << at << " GLSL primary ("
+                                   << gl[2 * at].r << ", " << gl[2 * at].g << ", " << gl[2 * at].b << ", " << gl[2 * at].a
+                                   << ") secondary (" << gl[2 * at + 1].r << ", " << gl[2 * at + 1].g << ", "
+                                   << gl[2 * at + 1].b << ") C++ primary (" << w.primary.r << ", " << w.primary.g << ", "
+                                   << w.primary.b << ", " << w.primary.a << ") secondary (" << w.secondary.r << ", "
+                                   << w.secondary.g << ", " << w.secondary.b << ")";
+    worst = std::max(worst, worstHere);
+  }
+  return worst;
+}
+
+// A GGX material with random metallic-roughness values (roughness 0 now and then: raised to
+// kGgxMinRoughness) and GL terms that GGX must not read.
+Material randomGgxMaterial(std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  Material m;
+  m.reflection = Reflection::Ggx;
+  PbrMaterial p;
+  p.baseColor = {u(rng), u(rng), u(rng), u(rng)};
+  p.metallic = u(rng) < 0.3f ? 1.0f : u(rng);
+  p.roughness = u(rng) < 0.1f ? 0.0f : u(rng);
+  p.emissive = {0.05f * u(rng), 0.05f * u(rng), 0.05f * u(rng)};
+  p.ao = u(rng);
+  m.pbr = p;
+  m.ambient = {0.9f, 0.1f, 0.5f, 1.0f};
+  m.diffuse = {0.1f, 0.9f, 0.3f, 0.25f};
+  m.emission = {0.3f, 0.0f, 0.0f, 1.0f};
+  m.shininess = 10.0f;
+  return m;
+}
+
+// Lights bright enough that GGX's values spread over [0, 1] (the GL lights' products carry
+// d_l * intensity; a point light 3 units away needs about 10).
+LightingState ggxState(std::mt19937& rng, bool localViewer, bool separate, int lightCopies) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  LightingState s = randomCase(rng, Reflection::BlinnPhong, localViewer, separate, lightCopies).state;
+  std::vector<EyeLight> lights;
+  for (EyeLight l : s.lights) {
+    l.intensity = l.directional ? 0.5f + 2.0f * u(rng) : 2.0f + 20.0f * u(rng);
+    lights.push_back(l);
+  }
+  s.lights = lights;
+  return s;
+}
+
 gl::EglContext& coreContext() {
   static gl::EglContext context(gl::Api::GlCore33);
   context.makeCurrent();
@@ -320,6 +410,71 @@ TEST(LightingGlsl, Essl300ShadeMatchesTheCxx) {
       const Case c = randomCase(rng, reflection, local, local, 1);
       compareShade(Dialect::Essl300, c, randomSamples(rng, 1024), "300 es");
     }
+  const LightingState state = ggxState(rng, false, true, 1);
+  compareMaterials(Dialect::Essl300, state, {randomGgxMaterial(rng), randomGgxMaterial(rng)}, randomSamples(rng, 1024),
+                   "300 es ggx");
+}
+
+// GGX (issue 11 §4): the generated shadeGgx against the C++ shadeGgx over every light
+// specialisation, both colour controls and both viewer models (GGX ignores the viewer model).
+TEST(LightingGlsl, GgxMatchesTheCxx) {
+  coreContext();
+  std::mt19937 rng(2026122311);
+  float worst = 0.0f;
+  for (bool localViewer : {false, true})
+    for (bool separate : {false, true})
+      for (int seed = 0; seed < 3; ++seed) {
+        const LightingState state = ggxState(rng, localViewer, separate, 1 + seed % 2);
+        const std::vector<Material> ms = {randomGgxMaterial(rng), randomGgxMaterial(rng), randomGgxMaterial(rng)};
+        const std::string label = std::string("ggx") + (localViewer ? " local" : " infinite") +
+                                  (separate ? " separate" : " single") + " seed " + std::to_string(seed);
+        worst = std::max(worst, compareMaterials(Dialect::Glsl330, state, ms, randomSamples(rng, 2048), label));
+      }
+  std::printf("[ stats    ] GGX: 12 lighting states x 3 materials x 2048 samples: largest |GLSL - C++| %.3g\n", worst);
+}
+
+// A program holding Blinn-Phong, Phong and GGX materials picks each material's model by its
+// Material.pbr.w; the GL models keep their exact values beside GGX.
+TEST(LightingGlsl, MixedModelsPickEachMaterialsOwn) {
+  coreContext();
+  std::mt19937 rng(31);
+  for (bool localViewer : {false, true}) {
+    const LightingState state = ggxState(rng, localViewer, true, 1);
+    Material blinn = randomGgxMaterial(rng), phong = randomGgxMaterial(rng);
+    blinn.reflection = Reflection::BlinnPhong;
+    phong.reflection = Reflection::Phong;
+    blinn.specular = phong.specular = {0.8f, 0.7f, 0.6f, 1.0f};
+    compareMaterials(Dialect::Glsl330, state, {blinn, randomGgxMaterial(rng), phong}, randomSamples(rng, 1024),
+                     localViewer ? "mixed local" : "mixed infinite");
+    // Blinn-Phong and Phong alone (no GGX) also share a program through the model rows.
+    compareMaterials(Dialect::Glsl330, state, {phong, blinn}, randomSamples(rng, 512), "blinn-phong and phong");
+  }
+}
+
+TEST(LightingGlsl, GgxEdgeCasesMatch) {
+  coreContext();
+  LightingState state;
+  Light head;  // directional along +z: n = v = L at the centre sample
+  head.intensity = 1.0f;
+  state.lights.push_back(resolveLight(head, glm::mat4(1.0f)));
+  Light point;
+  point.position = {0.0f, 1.2f, -2.4f, 1.0f};
+  point.intensity = 2.0f;
+  state.lights.push_back(resolveLight(point, glm::mat4(1.0f)));
+  Material m;
+  m.reflection = Reflection::Ggx;
+  PbrMaterial p;
+  p.baseColor = {0.8f, 0.3f, 0.2f, 1.0f};
+  p.roughness = 0.0f;  // raised to kGgxMinRoughness: the sharpest lobe
+  m.pbr = p;
+  Material rough = m;
+  rough.pbr->roughness = 1.0f;
+  rough.pbr->metallic = 1.0f;
+  const std::vector<Sample> samples = {{{0.0f, 0.0f, -4.0f}, {0.0f, 0.0f, 1.0f}},   // n = v = L of the directional light
+                                       {{0.0f, 0.0f, -4.0f}, {0.0f, 0.0f, -1.0f}},  // facing away from the eye and light
+                                       {{0.0f, 0.0f, -4.0f}, {0.0f, 0.6f, -0.8f}},  // n.v < 0, n.L > 0 for the point
+                                       {{0.0f, 0.0f, -4.0f}, {1.0f, 0.0f, 0.0f}}};  // n.L = 0 for both
+  compareMaterials(Dialect::Glsl330, state, {m, rough}, samples, "ggx edge cases");
 }
 
 // GLSL ES 1.00 has no transform feedback: its declarations and shade() must compile in an
@@ -337,6 +492,16 @@ TEST(LightingGlsl, Essl100Compiles) {
     const GLuint s = compile(GL_VERTEX_SHADER, src);
     glDeleteShader(s);
   }
+  // With GGX and Phong materials: both shade functions and the model rows.
+  const LightingState state = ggxState(rng, true, false, 1);
+  glsl::LightingShape shape = glsl::shapeOf(state);
+  shape.use(Reflection::Ggx);
+  shape.use(Reflection::Phong);
+  const std::string src = glsl::versionHeader(Dialect::Essl100, false) +
+                          glsl::lightingDeclarations(shape, Dialect::Essl100, 2, true) + glsl::shadeFunction(shape) +
+                          "attribute vec3 a;\nvarying vec4 c;\nvoid main() {\n  c = shade(backMaterial[1], a, a).primary;\n"
+                          "  gl_Position = vec4(a, 1.0);\n}\n";
+  glDeleteShader(compile(GL_VERTEX_SHADER, src));
 }
 
 }  // namespace
