@@ -52,6 +52,12 @@ void addBackendOption(CLI::App* cmd, SceneOverrides& o, const std::string& help)
   cmd->add_option("--backend", o.backend, help)->check(CLI::IsMember(namesOf(kBackendNames)));
 }
 
+void addLegacyMaterialsFlag(CLI::App* cmd, bool& legacy) {
+  cmd->add_flag("--legacy-materials", legacy,
+                "Light glTF materials with the Blinn-Phong terms derived from their metallic-roughness instead of "
+                "Cook-Torrance GGX (as \"gltf\": {\"materials\": \"blinn-phong\"})");
+}
+
 void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   addShadingOption(cmd, o.shading);
   cmd->add_option("--width", o.width, "Image width in pixels (1..16384)")->check(CLI::Range(1, 16384));
@@ -59,9 +65,7 @@ void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   cmd->add_flag("--fit", o.fit,
                 "Move the camera along its view direction until the scene's bounding sphere fills 95% of the "
                 "view (as \"camera\": {\"fit\": true}); keeps direction, up, fovy and aspect, sets near and far");
-  cmd->add_flag("--legacy-materials", o.legacyMaterials,
-                "Light glTF materials with the Blinn-Phong terms derived from their metallic-roughness instead of "
-                "Cook-Torrance GGX (as \"gltf\": {\"materials\": \"blinn-phong\"})");
+  addLegacyMaterialsFlag(cmd, o.legacyMaterials);
 }
 
 // The progress line's task while a scene loads: "loading scene.json: object 3 of 12 (bunny.obj)".
@@ -357,9 +361,10 @@ int cmdBench(const std::string& scenePath, int frames, int threads, const SceneO
 }
 
 int cmdShaders(const std::string& scenePath, const std::string& shading, const std::string& glsl, const std::string& dir,
-               bool quiet) {
+               bool legacyMaterials, bool quiet) {
   SceneOverrides o;
   o.shading = shading;
+  o.legacyMaterials = legacyMaterials;
   Progress progress(progressWanted(quiet));
   Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
   progress.stop();
@@ -375,9 +380,11 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
 }
 
 // glint export-web: the scene as one WebGL 2 page (src/gl/web_export.cpp).
-int cmdExportWeb(const std::string& scenePath, const std::string& dir, bool quiet) {
+int cmdExportWeb(const std::string& scenePath, const std::string& dir, bool legacyMaterials, bool quiet) {
   Progress progress(progressWanted(quiet));
-  Scene scene = loadWithOverrides(scenePath, SceneOverrides{}, nullptr, &progress);
+  SceneOverrides o;
+  o.legacyMaterials = legacyMaterials;
+  Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
 #ifndef GLINT_HAVE_GL
   (void)dir;
   throw Error("", "", "glint export-web is not built into this glint (it was configured with -DGLINT_GL=OFF)", ErrorKind::Io);
@@ -556,6 +563,8 @@ int main(int argc, char** argv) {
   shaders->add_option("--glsl", shadersGlsl, "GLSL version: 330 (default), 300es or 100")
       ->check(CLI::IsMember({"330", "300es", "100"}));
   shaders->add_option("-o,--output", shadersDir, "Output directory (default: the current one)");
+  bool shadersLegacy = false, webLegacy = false;
+  addLegacyMaterialsFlag(shaders, shadersLegacy);
   addQuiet(shaders);
 
   // export-web: a WebGL 2 page of the scene.
@@ -563,6 +572,7 @@ int main(int argc, char** argv) {
   auto* exportWeb = app.add_subcommand("export-web", "Write DIR/index.html: the scene drawn with WebGL 2 by the gl backend's GLSL ES programs, with orbit controls");
   exportWeb->add_option("SCENE", webPath, "Scene file (JSON)")->required();
   exportWeb->add_option("-o,--output", webDir, "Output directory")->required();
+  addLegacyMaterialsFlag(exportWeb, webLegacy);
   addQuiet(exportWeb);
 
   std::string viewPath, viewShots = ".";
@@ -620,8 +630,8 @@ int main(int argc, char** argv) {
     if (*radiosityCmd) return cmdRadiosity(radiosityPath, radiosityOut, radiosityThreads, radiosityQuiet);
     if (*info) return cmdInfo(infoPath, quiet);
     if (*bench) return cmdBench(benchPath, frames, benchThreads, benchOverrides, quiet);
-    if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir, quiet);
-    if (*exportWeb) return cmdExportWeb(webPath, webDir, quiet);
+    if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir, shadersLegacy, quiet);
+    if (*exportWeb) return cmdExportWeb(webPath, webDir, webLegacy, quiet);
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
     if (*compare) {
       CompareLimits l = cmpPreset == "mesa" ? kMesaLimits : CompareLimits{};

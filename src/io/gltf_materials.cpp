@@ -107,6 +107,7 @@ Material GltfReader::material(int index) {
     m.alphaMode = AlphaMode::Blend;
   } else if (gm.alphaMode == "OPAQUE" || gm.alphaMode.empty()) {
     m.diffuse.a = 1.0f;
+    if (m.pbr) m.pbr->baseColor.a = 1.0f;  // GGX's alpha is the base colour's
     if (m.texture && m.texture->image) m.texture->image = opaqueImage(m.texture->image);
   } else {
     fail(where + "/alphaMode", "\"" + gm.alphaMode + "\" is not OPAQUE, MASK or BLEND");

@@ -74,6 +74,60 @@ TEST_F(GlCli, SceneChoosesTheBackendAndTheFlagOverridesIt) {
   EXPECT_NE(bench.out.find("backend=raster threads=2"), std::string::npos) << bench.out;
 }
 
+// A GGX sphere lit from the eye (reflection "ggx" in the scene file): at the centre pixel
+// n = v = l, so the value is the hand-computed head-on one, (0.2953903, 0.1426016, 0.1120438)
+// (tests/shading/lighting_ggx_test.cpp) -> bytes 75, 36, 29 in linear 8-bit; both backends, every
+// shading. A path render warns that it lights the GL terms instead.
+TEST_F(GlCli, GgxSphereCentreIsTheHandValueInBothBackends) {
+  std::ofstream(work_ / "ggx.json") << R"({
+    "image": {"width": 33, "height": 33, "encoding": "linear", "background": [0, 0, 0, 1]},
+    "camera": {"projection": "orthographic", "left": -1.2, "right": 1.2, "bottom": -1.2, "top": 1.2, "eye": [0, 0, 3]},
+    "light_model": {"ambient": [0, 0, 0]},
+    "lights": [{"position": [0, 0, 1, 0]}],
+    "objects": [{"shape": {"type": "sphere", "subdivisions": 5},
+                 "material": {"reflection": "ggx", "base_color": [0.8, 0.3, 0.2], "roughness": 0.5}}]})";
+  for (const char* backend : {"raster", "gl"})
+    for (const char* shading : {"phong", "gouraud"}) {
+      const std::string out = std::string(backend) + "_" + shading + ".png";
+      Result r = glint(std::string("render ggx.json --backend ") + backend + " --shading " + shading + " -o " + out);
+      ASSERT_EQ(r.code, 0) << r.err;
+      EXPECT_EQ(r.err, "");
+      const Image img = readPng(work_ / out);
+      const std::uint8_t* px = img.pixel(16, 16);
+      EXPECT_NEAR(int(px[0]), 75, 1) << out;
+      EXPECT_NEAR(int(px[1]), 36, 1) << out;
+      EXPECT_NEAR(int(px[2]), 29, 1) << out;
+    }
+  expectAgree(readPng(work_ / "gl_phong.png"), readPng(work_ / "raster_phong.png"), "cli_ggx_sphere", "gl", "raster");
+  Result path = glint("render ggx.json --backend path -o path.png");
+  ASSERT_EQ(path.code, 0) << path.err;
+  EXPECT_NE(path.err.find("the path backend ignores reflection \"ggx\""), std::string::npos) << path.err;
+}
+
+// glTF materials are GGX by default; --legacy-materials keeps the Blinn-Phong mapping (and the
+// linear encoding that goes with it), for render, bench and shaders alike.
+TEST_F(GlCli, LegacyMaterialsFlag) {
+  std::ofstream(work_ / "box.json") << R"({"image": {"width": 48, "height": 48},
+    "objects": [{"shape": {"type": "mesh", "path": ")" << (fs::path(GLINT_SOURCE_DIR) / "scenes/models/textured_box.glb").string()
+                                     << R"("}}]})";
+  for (const char* backend : {"raster", "gl"}) {
+    const std::string b = backend;
+    ASSERT_EQ(glint("render box.json --backend " + b + " -o " + b + "_ggx.png").code, 0);
+    Result r = glint("render box.json --legacy-materials --backend " + b + " -o " + b + "_legacy.png");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(readFile(work_ / (b + "_ggx.png")), readFile(work_ / (b + "_legacy.png"))) << b;
+  }
+  expectAgree(readPng(work_ / "gl_ggx.png"), readPng(work_ / "raster_ggx.png"), "cli_ggx_box", "gl", "raster");
+  expectAgree(readPng(work_ / "gl_legacy.png"), readPng(work_ / "raster_legacy.png"), "cli_legacy_box", "gl", "raster");
+  Result sh = glint("shaders box.json --shading phong -o ggx");
+  ASSERT_EQ(sh.code, 0) << sh.err;
+  EXPECT_NE(readFile(work_ / "ggx" / "phong_textured.frag").find("GGX (Cook-Torrance"), std::string::npos);
+  sh = glint("shaders box.json --shading phong --legacy-materials -o legacy");
+  ASSERT_EQ(sh.code, 0) << sh.err;
+  EXPECT_EQ(readFile(work_ / "legacy" / "phong_textured.frag").find("GGX"), std::string::npos);
+  EXPECT_EQ(glint("bench box.json --legacy-materials --frames 1").code, 0);
+}
+
 TEST_F(GlCli, BenchBackendGlReportsTheRendererAndEndsWithMsPerFrame) {
   Result r = glint("bench " + source("bench/scenes/torus.json") + " --backend gl --frames 3 --width 128 --height 128 --threads 2");
   ASSERT_EQ(r.code, 0) << r.err;

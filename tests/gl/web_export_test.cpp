@@ -99,6 +99,19 @@ const WebCase kCases[] = {
                    "material": {"diffuse": [0.3, 0.9, 0.3, 0.4], "alpha_mode": "mask"}},
                   {"shape": {"type": "cube"}, "shading": "flat", "transform": [{"translate": [0, -1.2, -1]}, {"scale": [3, 0.2, 2]}],
                    "material": {"diffuse": [0.7, 0.7, 0.6]}}]})"},
+    // GGX beside Blinn-Phong in one program (the model picked per material), separate specular.
+    {"ggx_mixed", R"({"image": {"width": 160, "height": 120, "background": [0.1, 0.1, 0.15]},
+      "camera": {"eye": [0, 1.5, 5], "center": [0, 0, 0], "fovy": 40},
+      "lights": [{"position": [2, 3, 2, 1], "frame": "world", "intensity": 12},
+                 {"position": [-1, 0.5, 1, 0], "diffuse": [0.3, 0.3, 0.4], "intensity": 2}],
+      "light_model": {"color_control": "separate_specular", "ambient": [0.05, 0.05, 0.05]},
+      "render": {"shading": "phong"},
+      "objects": [{"shape": {"type": "sphere", "subdivisions": 3}, "transform": [{"translate": [-1.1, 0, 0]}],
+                   "material": {"reflection": "ggx", "base_color": [1, 0.78, 0.34], "metallic": 1, "roughness": 0.3}},
+                  {"shape": {"type": "sphere", "subdivisions": 3}, "transform": [{"translate": [1.1, 0, 0]}],
+                   "material": {"diffuse": [0.2, 0.6, 0.9], "specular": [0.5, 0.5, 0.5], "shininess": 20}},
+                  {"shape": {"type": "cube"}, "transform": [{"translate": [0, -1.2, -1]}, {"scale": [3, 0.2, 2]}],
+                   "material": {"reflection": "ggx", "base_color": [0.7, 0.7, 0.6], "roughness": 0.8}}]})"},
 };
 
 TEST(WebExport, FirstFrameInChromiumMatchesTheGlBackend) {

@@ -428,7 +428,7 @@ TEST(GltfMaterial, MetallicRoughnessMapping) {
   EXPECT_NEAR(p.shininess, 30.0f, 1e-4f);                      // alpha = 0.25: 2 / 0.0625 - 2
   EXPECT_FLOAT_EQ(p.ior, 1.5f);                                // glTF's default
   ASSERT_TRUE(p.pbr.has_value());
-  expectVec4(p.pbr->baseColor, {0.8f, 0.4f, 0.2f, 0.5f});
+  expectVec4(p.pbr->baseColor, {0.8f, 0.4f, 0.2f, 1.0f});  // OPAQUE: GGX's alpha (the base colour's) is 1 too
   EXPECT_FLOAT_EQ(p.pbr->metallic, 0.25f);
   EXPECT_FLOAT_EQ(p.pbr->roughness, 0.5f);
   const Material& d = m.objects[1].mesh->materials.at(0);
@@ -437,6 +437,36 @@ TEST(GltfMaterial, MetallicRoughnessMapping) {
   EXPECT_NEAR(d.shininess, 2.0 / std::pow(0.36, 2) - 2.0, 1e-3);  // alpha = 0.36: 13.43
   EXPECT_FLOAT_EQ(d.ior, 1.33f);
   expectVec4(d.emission, {2, 1, 0, 1});                        // times the emissive strength
+}
+
+// glTF materials are drawn with GGX (issue 11 §4) unless ModelOptions::legacyMaterials keeps the
+// Blinn-Phong mapping; unlit materials reflect nothing under either.
+TEST(GltfMaterial, DrawnWithGgxUnlessLegacy) {
+  Gltf g;
+  g.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.4, 0.2, 0.5}}, {"roughnessFactor", 0.3}}},
+                                     {"alphaMode", "BLEND"}},
+                                    {{"extensions", {{"KHR_materials_unlit", json::object()}}}}});
+  g.doc["extensionsUsed"] = {"KHR_materials_unlit"};
+  g.mesh(g.vec3s(kTriangle), -1, -1, 0);
+  g.mesh(g.vec3s(kTriangle), -1, -1, 1);
+  g.node({{"mesh", 0}});
+  g.node({{"mesh", 1}});
+  const fs::path file = g.write(freshDir());
+  ImportedModel m = load(file);
+  ASSERT_EQ(m.objects.size(), 2u);
+  const Material& lit = m.objects[0].mesh->materials.at(0);
+  EXPECT_EQ(lit.reflection, glint::Reflection::Ggx);
+  expectVec4(lit.pbr->baseColor, {0.8f, 0.4f, 0.2f, 0.5f});  // BLEND keeps the base alpha
+  EXPECT_FLOAT_EQ(lit.pbr->roughness, 0.3f);
+  EXPECT_EQ(m.objects[1].mesh->materials.at(0).reflection, glint::Reflection::BlinnPhong);  // unlit
+
+  ModelOptions legacy;
+  std::vector<std::string> sink;
+  legacy.warnings = &sink;
+  legacy.legacyMaterials = true;
+  ImportedModel old = glint::loadGltf(file, legacy);
+  EXPECT_FALSE(old.objects[0].mesh->materials.at(0).reflection.has_value());  // the scene's model applies
+  expectVec4(old.objects[0].mesh->materials.at(0).diffuse, lit.diffuse);  // the same GL terms either way
 }
 
 TEST(GltfMaterial, AlphaModes) {
@@ -831,6 +861,33 @@ TEST(GltfScene, ExpandsIntoObjectsLightsAndTheCamera) {
   glint::Scene own = glint::parseScene(R"({"camera": {"eye": [0, 0, 9]}, "objects": [{"shape": {"type": "mesh", "path": "robot.gltf"}}]})",
                                        "s.json", dir);
   expectVec(own.camera.eye, {0, 0, 9});
+}
+
+// In a scene: "gltf": {"materials": ...} and SceneLoadOptions pick the mapping; a scene with GGX is
+// written sRGB-encoded unless image.encoding says otherwise.
+TEST(GltfScene, GgxMaterialsAndTheirEncoding) {
+  const fs::path dir = freshDir();
+  sceneModel(dir);
+  const std::string objects = R"("objects": [{"shape": {"type": "mesh", "path": "robot.gltf"}}])";
+  const glint::Scene ggx = glint::parseScene("{" + objects + "}", "s.json", dir);
+  ASSERT_FALSE(ggx.objects.empty());
+  EXPECT_EQ(ggx.objects[0].mesh->materials.at(0).reflection, glint::Reflection::Ggx);
+  EXPECT_EQ(ggx.image.encoding, glint::Encoding::Srgb);
+  const glint::Scene linear = glint::parseScene(R"({"image": {"encoding": "linear"}, )" + objects + "}", "s.json", dir);
+  EXPECT_EQ(linear.image.encoding, glint::Encoding::Linear);
+  const glint::Scene legacy = glint::parseScene(R"({"gltf": {"materials": "blinn-phong"}, )" + objects + "}", "s.json", dir);
+  EXPECT_FALSE(legacy.objects[0].mesh->materials.at(0).reflection.has_value());
+  EXPECT_EQ(legacy.image.encoding, glint::Encoding::Linear);
+  glint::SceneLoadOptions options;
+  options.legacyMaterials = true;  // --legacy-materials wins over the file's "ggx"
+  const glint::Scene flag = glint::parseScene(R"({"gltf": {"materials": "ggx"}, )" + objects + "}", "s.json", dir, nullptr, {}, options);
+  EXPECT_FALSE(flag.objects[0].mesh->materials.at(0).reflection.has_value());
+  try {
+    glint::parseScene(R"({"gltf": {"materials": "pbr"}})", "s.json", dir);
+    ADD_FAILURE() << "no error";
+  } catch (const glint::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.json: /gltf/materials"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GltfScene, UnsupportedExtensionAndErrorsNameTheEntry) {
