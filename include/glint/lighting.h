@@ -75,6 +75,9 @@ struct PreparedMaterial {
 };
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);
+// What a material's emission texture scales (Material::emissionTexture), for the material lit with
+// `reflection` (PreparedMaterial::reflection): pbr.emissive under GGX, else emission.rgb.
+glm::vec3 emissionFactor(const Material& material, Reflection reflection);
 
 // Colour material (OpenGL 2.1 §2.14.3) as two prepared materials: every prepared value is linear in
 // each material property, so the material whose tracked property is the colour c prepares to

@@ -138,6 +138,12 @@ struct Material {
   // glEnable(GL_TEXTURE_2D) with this texture bound, for the backends that draw triangles
   // (raster, gl); a mesh without texture coordinates samples at (0, 0), GL's current texcoord.
   std::optional<Texture> texture;
+  // An emission texture (glTF's emissiveTexture, or "emission_texture"): when set, the emission
+  // (GL: `emission`; GGX: pbr.emissive) is left out of the lit colour, and the raster and gl
+  // backends add texel.rgb x that emission after texturing and the secondary colour, clamped to
+  // [0, 1], sampled at the (s, t) that `texture` is (after its matrix). Its image holds linear
+  // values (sRGB-decoded when loaded: linearizedImage); its env is unused.
+  std::optional<Texture> emissionTexture;
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;  // [0, 1], AlphaMode::Mask
 

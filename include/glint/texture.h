@@ -22,6 +22,12 @@ constexpr int kMaxTextureSize = 16384;
 // OpenGL, so that every backend samples the same texels.
 void buildMipmaps(TextureImage& image);
 
+// The image with its RGB decoded from sRGB (IEC 61966-2-1) to linear values, rounded to 8 bits
+// (alpha kept), and its mipmaps rebuilt from that level 0, so that they average linear light: for
+// images whose texels are sRGB-encoded colours that are added rather than modulated (glTF's
+// emissive texture). Named `name` + " (linear)".
+std::shared_ptr<const TextureImage> linearizedImage(const TextureImage& image);
+
 // An image file (PNG, JPEG, and the other formats stb_image reads) as a texture: RGBA8 (grey and
 // RGB gain alpha 1), rows flipped so that row 0 is the picture's bottom (t = 0), mipmaps built.
 // Throws glint::Error (ErrorKind::Io) naming the file: unreadable, undecodable, empty, or wider

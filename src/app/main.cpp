@@ -273,21 +273,23 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
     std::vector<const Material*> mats{&obj.material};
     if (obj.useMeshMaterials && obj.mesh)
       for (const Material& m : obj.mesh->materials) mats.push_back(&m);
-    for (const Material* m : mats) {
-      if (!m->texture) continue;
-      const Texture& t = *m->texture;
-      auto it = std::find(images.begin(), images.end(), t.image.get());
-      if (it == images.end()) {
-        images.push_back(t.image.get());
-        uses.emplace_back();
-        it = images.end() - 1;
+    for (const Material* m : mats)
+      for (const Texture* tex : {m->texture ? &*m->texture : nullptr, m->emissionTexture ? &*m->emissionTexture : nullptr}) {
+        if (!tex) continue;
+        const Texture& t = *tex;
+        const bool emission = tex != (m->texture ? &*m->texture : nullptr);
+        auto it = std::find(images.begin(), images.end(), t.image.get());
+        if (it == images.end()) {
+          images.push_back(t.image.get());
+          uses.emplace_back();
+          it = images.end() - 1;
+        }
+        std::string& u = uses[std::size_t(it - images.begin())];
+        const std::string use = obj.name + " (" + (emission ? std::string("emission") : std::string(nameOf(t.env))) + ", " + nameOf(t.minFilter) + "/" + nameOf(t.magFilter) + ", " +
+                                nameOf(t.wrapS) + (t.wrapS == t.wrapT ? "" : std::string("/") + nameOf(t.wrapT)) +
+                                (obj.mesh && obj.mesh->hasTexcoords() ? "" : ", no texture coordinates: sampled at (0, 0)") + ")";
+        if (u.find(use) == std::string::npos) u += (u.empty() ? "" : "; ") + use;
       }
-      std::string& u = uses[std::size_t(it - images.begin())];
-      const std::string use = obj.name + " (" + nameOf(t.env) + ", " + nameOf(t.minFilter) + "/" + nameOf(t.magFilter) + ", " +
-                              nameOf(t.wrapS) + (t.wrapS == t.wrapT ? "" : std::string("/") + nameOf(t.wrapT)) +
-                              (obj.mesh && obj.mesh->hasTexcoords() ? "" : ", no texture coordinates: sampled at (0, 0)") + ")";
-      if (u.find(use) == std::string::npos) u += (u.empty() ? "" : "; ") + use;
-    }
   }
   std::printf("textures: %zu\n", images.size());
   for (std::size_t i = 0; i < images.size(); ++i)

@@ -176,11 +176,18 @@ std::string textureFunctions(Dialect d) {
          "  return vec4(cf.rgb * (1.0 - ct.a) + ct.rgb * ct.a, cf.a);  // decal: Cf (1 - At) + Ct At, Af\n"
          "}\n";
 }
-std::string combineTexturedFunction() {
-  return "// The colour sum after texturing (§3.9): the textured primary plus the secondary colour's RGB, clamped.\n"
+std::string combineTexturedFunction(Dialect d) {
+  const std::string sample = d == Dialect::Essl100 ? "texture2D" : "texture";
+  return "// The colour sum after texturing (§3.9): the textured primary plus the secondary colour's RGB, clamped;\n"
+         "// then a material's emission texture (glint: Material::emissionTexture, glTF's emissiveTexture): its\n"
+         "// linear texel times the emission, added and clamped. emissionFactor is 0 for runs without one.\n"
+         "uniform sampler2D emissionTex;  // texture unit 1\n"
+         "uniform vec3 emissionFactor;\n"
          "vec4 combineTextured(LitColor c, vec2 st) {\n"
          "  vec4 t = applyTexture(c.primary, st);\n"
-         "  return vec4(clamp(t.rgb + c.secondary.rgb, 0.0, 1.0), t.a);\n"
+         "  vec3 rgb = clamp(t.rgb + c.secondary.rgb, 0.0, 1.0);\n"
+         "  rgb = clamp(rgb + " + sample + "(emissionTex, st).rgb * emissionFactor, 0.0, 1.0);\n"
+         "  return vec4(rgb, t.a);\n"
          "}\n";
 }
 
@@ -271,7 +278,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     if (cm) fs += std::string(w.fragIn) + " vec4 vColor;\n";
     if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
     fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + lighting + "\n" + glsl::combineFunction();
-    if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction();
+    if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction(d);
     if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
     if (srgb) fs += "\n" + glsl::srgbFunction();
     std::string shadeFront = "shade(frontMaterial[0], vPosEye, ", shadeBack = "shade(backMaterial[0], vPosEye, ";
@@ -352,7 +359,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   if (scene.fog) fs += std::string(w.fragIn) + " float vFogCoord;\n";
   if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
   fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
-  if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction();
+  if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction(d);
   if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
   fs += "\nvoid main() {\n";
@@ -515,11 +522,26 @@ const Texture* materialTexture(const Object& object, std::size_t material) {
   return m.texture && m.texture->image && !m.texture->image->levels.empty() ? &*m.texture : nullptr;
 }
 
+const Texture* materialEmissionTexture(const Object& object, std::size_t material) {
+  if (!object.lighting) return nullptr;
+  const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
+  const Material& m = mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+  return m.emissionTexture && m.emissionTexture->image && !m.emissionTexture->image->levels.empty() ? &*m.emissionTexture
+                                                                                                     : nullptr;
+}
+
+glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::size_t material) {
+  if (!materialEmissionTexture(object, material)) return glm::vec3(0.0f);
+  const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
+  const Material& m = mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+  return emissionFactor(m, m.reflection.value_or(scene.render.reflection));
+}
+
 bool objectTextured(const Object& object) {
   const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
   const std::size_t n = mesh ? object.mesh->materials.size() : 1;
   for (std::size_t k = 0; k < n; ++k)
-    if (materialTexture(object, k)) return true;
+    if (materialTexture(object, k) || materialEmissionTexture(object, k)) return true;
   return false;
 }
 
@@ -803,6 +825,23 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const 
         const Texture* t = materialTexture(o, k);
         json te;
         te["material"] = k;
+        // An emission texture (Material::emissionTexture): sampler emissionTex on unit 1 and the
+        // uniform emissionFactor (0, 0, 0 without one), set per run as the texture is.
+        json factor = json::array();
+        for (float f : {materialEmissionFactor(scene, o, k).r, materialEmissionFactor(scene, o, k).g, materialEmissionFactor(scene, o, k).b})
+          factor.push_back(shortest(f));
+        te["emissionFactor"] = factor;
+        if (const Texture* e = materialEmissionTexture(o, k)) {
+          json em;
+          em["image"] = e->image->name;
+          em["size"] = {e->image->levels[0].width, e->image->levels[0].height};
+          em["levels"] = e->image->levels.size();
+          em["min_filter"] = nameOf(e->minFilter);
+          em["mag_filter"] = nameOf(e->magFilter);
+          em["wrap_s"] = nameOf(e->wrapS);
+          em["wrap_t"] = nameOf(e->wrapT);
+          te["emission"] = em;
+        }
         if (!t) {
           te["textureEnv"] = kTextureEnvOff;
           textures.push_back(te);

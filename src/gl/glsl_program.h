@@ -23,6 +23,7 @@ constexpr int kColorLocation = 3;          // vec4, linear RGBA, unclamped (unli
 constexpr int kTexcoordLocation = 4;       // vec2, (s, t) (textured programs; meshes without texcoords: (0, 0))
 // The texture unit textured programs sample (uniform sampler2D tex).
 constexpr int kTextureUnit = 0;
+constexpr int kEmissionTextureUnit = 1;  // Material::emissionTexture (sampler emissionTex)
 // uniform float textureEnv: what a textured program does with its texel, per material run.
 constexpr float kTextureEnvOff = 0.0f;  // no texture (GL_TEXTURE_2D disabled)
 float textureEnvValue(TextureEnv env);
@@ -77,6 +78,10 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect);
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the
 // object is lit with its mesh's materials, else the object's material (texture state is not per face).
 const Texture* materialTexture(const Object& object, std::size_t material);
+// Material `material`'s emission texture (lit objects) and what it scales (emissionFactor), or
+// null and 0.
+const Texture* materialEmissionTexture(const Object& object, std::size_t material);
+glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::size_t material);
 // Whether any material the object is drawn with has a texture.
 bool objectTextured(const Object& object);
 

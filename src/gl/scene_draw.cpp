@@ -205,10 +205,13 @@ void SceneDraw::build() {
     if (textured || d.alphaCutoffLocation >= 0) {
       d.textureEnvLocation = glGetUniformLocation(programs_[u.program], "textureEnv");
       d.textureMatrixLocation = glGetUniformLocation(programs_[u.program], "textureMatrix");
+      d.emissionFactorLocation = glGetUniformLocation(programs_[u.program], "emissionFactor");
       const GLint sampler = glGetUniformLocation(programs_[u.program], "tex");
-      if (sampler >= 0) {
+      const GLint emissionSampler = glGetUniformLocation(programs_[u.program], "emissionTex");
+      if (sampler >= 0 || emissionSampler >= 0) {
         glUseProgram(programs_[u.program]);
-        glUniform1i(sampler, kTextureUnit);
+        if (sampler >= 0) glUniform1i(sampler, kTextureUnit);
+        if (emissionSampler >= 0) glUniform1i(emissionSampler, kEmissionTextureUnit);
         glUseProgram(0);
       }
       auto addRun = [&](long first, int count, std::size_t material) {
@@ -218,13 +221,20 @@ void SceneDraw::build() {
         r.texture = textured ? materialTexture(o, material) : nullptr;
         if (r.texture) r.id = textureObject(r.texture->image, textures);
         r.alphaCutoff = cutoffOf(o, material);
+        r.emission = textured ? materialEmissionTexture(o, material) : nullptr;
+        if (r.emission) {
+          r.emissionId = textureObject(r.emission->image, textures);
+          r.emissionFactor = materialEmissionFactor(drawn_, o, material);
+        }
         d.runs.push_back(r);
       };
       if (u.meshMaterials) {
         for (int t = 0; t + 2 < d.count; t += 3) {
           const std::size_t m = mesh->vertexMaterial[mesh->indices[std::size_t(t) + 2]];
           if (d.runs.empty() || (textured ? materialTexture(o, m) : nullptr) != d.runs.back().texture ||
-              cutoffOf(o, m) != d.runs.back().alphaCutoff)
+              cutoffOf(o, m) != d.runs.back().alphaCutoff ||
+              (textured ? materialEmissionTexture(o, m) : nullptr) != d.runs.back().emission ||
+              (textured && materialEmissionFactor(drawn_, o, m) != d.runs.back().emissionFactor))
             addRun(long(std::size_t(t) * sizeof(std::uint32_t)), 0, m);
           d.runs.back().count += 3;
         }
@@ -456,6 +466,13 @@ void SceneDraw::drawObjects() {
         glBindTexture(GL_TEXTURE_2D, 0);
       }
       if (d.textureEnvLocation >= 0) glUniform1f(d.textureEnvLocation, r.texture ? textureEnvValue(r.texture->env) : kTextureEnvOff);
+      if (d.emissionFactorLocation >= 0) {
+        glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
+        glBindTexture(GL_TEXTURE_2D, r.emission ? r.emissionId : 0);
+        if (r.emission) setTextureParameters(*r.emission);
+        glActiveTexture(GL_TEXTURE0 + kTextureUnit);
+        glUniform3fv(d.emissionFactorLocation, 1, &r.emissionFactor[0]);
+      }
       const glm::mat4 matrix = r.texture ? r.texture->matrix : glm::mat4(1.0f);  // glMatrixMode(GL_TEXTURE)
       if (d.textureMatrixLocation >= 0) glUniformMatrix4fv(d.textureMatrixLocation, 1, GL_FALSE, &matrix[0][0]);
       glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT, reinterpret_cast<const void*>(std::uintptr_t(r.firstByte)));
@@ -465,6 +482,9 @@ void SceneDraw::drawObjects() {
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
   }
+  glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glActiveTexture(GL_TEXTURE0 + kTextureUnit);
   glBindTexture(GL_TEXTURE_2D, 0);
   glBindVertexArray(0);
   glUseProgram(0);

@@ -55,13 +55,16 @@ private:
     const Texture* texture = nullptr;  // into scene_; null: textureEnv 0 (GL_TEXTURE_2D disabled)
     unsigned id = 0;                   // its texture object
     float alphaCutoff = kNoAlphaTest;  // the uniform alphaCutoff (programs of scenes with mask materials)
+    const Texture* emission = nullptr;  // Material::emissionTexture, on unit kEmissionTextureUnit
+    unsigned emissionId = 0;
+    glm::vec3 emissionFactor{0.0f};     // the uniform emissionFactor: 0 without an emission texture
   };
   struct ObjectDraw {
     std::size_t program = 0;
     unsigned vao = 0;
     int count = 0;
     std::vector<TextureRun> runs;  // textured programs only
-    int textureEnvLocation = -1, textureMatrixLocation = -1, alphaCutoffLocation = -1;
+    int textureEnvLocation = -1, textureMatrixLocation = -1, alphaCutoffLocation = -1, emissionFactorLocation = -1;
     bool blend = false;  // drawn in the blend pass (drawOrder's second)
     long materialsOffset = 0;
     std::vector<PlainUniform> uniforms;

@@ -145,9 +145,13 @@ std::string exportWebPage(const Scene& input) {
       for (std::size_t t = 0; t < count; t += 3) {
         const std::size_t m = materialAt(t);
         const Texture* tex = gl::materialTexture(o, m);
-        if (runs.empty() || gl::materialTexture(o, runs.back()["material"].get<std::size_t>()) != tex) {
+        const Texture* emission = gl::materialEmissionTexture(o, m);
+        const std::size_t last = runs.empty() ? 0 : runs.back()["material"].get<std::size_t>();
+        if (runs.empty() || gl::materialTexture(o, last) != tex || gl::materialEmissionTexture(o, last) != emission ||
+            gl::materialEmissionFactor(scene, o, last) != gl::materialEmissionFactor(scene, o, m)) {
           const long ti = tex ? long(texture(*tex->image)) : -1;
-          runs.push_back({{"first", t}, {"count", 0}, {"material", m}, {"texture", ti}});
+          const long ei = emission ? long(texture(*emission->image)) : -1;
+          runs.push_back({{"first", t}, {"count", 0}, {"material", m}, {"texture", ti}, {"emission", ei}});
         }
         runs.back()["count"] = runs.back()["count"].get<std::size_t>() + 3;
       }

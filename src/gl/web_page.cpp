@@ -162,16 +162,22 @@ pre { color: #f66; margin: 8px; }
               cutoff: o.alpha ? o.alpha.cutoffs[r.material] : -1,
               matrix: new Float32Array(t.textureMatrix || [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]),
               min: t.min_filter ? filters[t.min_filter] : 0, mag: t.mag_filter ? filters[t.mag_filter] : 0,
-              wrapS: t.wrap_s ? wraps[t.wrap_s] : 0, wrapT: t.wrap_t ? wraps[t.wrap_t] : 0};
+              wrapS: t.wrap_s ? wraps[t.wrap_s] : 0, wrapT: t.wrap_t ? wraps[t.wrap_t] : 0,
+              // The emission texture on unit 1 and its factor (0 without one).
+              emission: r.emission >= 0 ? textures[r.emission] : null, emissionFactor: new Float32Array(t.emissionFactor),
+              emissionParams: !t.emission ? null : [filters[t.emission.min_filter], filters[t.emission.mag_filter],
+                                                    wraps[t.emission.wrap_s], wraps[t.emission.wrap_t]]};
     });
     if (textured) {
       gl.useProgram(prog.program);
       gl.uniform1i(gl.getUniformLocation(prog.program, "tex"), 0);
+      gl.uniform1i(gl.getUniformLocation(prog.program, "emissionTex"), 1);
       gl.useProgram(null);
     }
     draws.push({program: pi, vao: vao, count: m.count, uniforms: plain, runs: runs,
                 textureEnv: textured ? gl.getUniformLocation(prog.program, "textureEnv") : null,
                 textureMatrix: textured ? gl.getUniformLocation(prog.program, "textureMatrix") : null,
+                emissionFactor: textured ? gl.getUniformLocation(prog.program, "emissionFactor") : null,
                 materialsUbo: size > 0 ? uniformBuffer(blockImage(size, o.uniforms, "Materials")) : null,
                 color: colored && !o.mesh_colors ? new Float32Array(o.color) : null,
                 // Alpha (uniforms.json lists the objects in the first frame's drawing order).
@@ -363,6 +369,16 @@ pre { color: #f66; margin: 8px; }
           gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, r.wrapS);
           gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, r.wrapT);
         }
+        gl.activeTexture(gl.TEXTURE1);
+        gl.bindTexture(gl.TEXTURE_2D, r.emission);
+        if (r.emission) {
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, r.emissionParams[0]);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, r.emissionParams[1]);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, r.emissionParams[2]);
+          gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, r.emissionParams[3]);
+        }
+        gl.activeTexture(gl.TEXTURE0);
+        if (d.emissionFactor !== null) gl.uniform3fv(d.emissionFactor, r.emissionFactor);
         gl.uniform1f(d.textureEnv, r.env);
         if (d.alphaCutoff !== null) gl.uniform1f(d.alphaCutoff, r.cutoff);
         gl.uniformMatrix4fv(d.textureMatrix, false, r.matrix);

@@ -81,10 +81,10 @@ Material GltfReader::material(int index) {
   pbr.emissiveTexture = texture(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, where + "/emissiveTexture");
   auto tx = gm.extensions.find("KHR_materials_transmission");
   const bool transmissionTexture = tx != gm.extensions.end() && tx->second.IsObject() && tx->second.Has("transmissionTexture");
-  if (mr.metallicRoughnessTexture.index >= 0 || gm.emissiveTexture.index >= 0 || gm.normalTexture.index >= 0 ||
-      gm.occlusionTexture.index >= 0 || transmissionTexture)
-    warnOnce("only base colour textures are drawn: the metallic-roughness, normal, occlusion, emissive and transmission "
-             "textures are not (those materials use their factors)");
+  if (mr.metallicRoughnessTexture.index >= 0 || gm.normalTexture.index >= 0 || gm.occlusionTexture.index >= 0 ||
+      transmissionTexture)
+    warnOnce("only base colour and emissive textures are drawn: the metallic-roughness, normal, occlusion and "
+             "transmission textures are not (those materials use their factors)");
   Material m = materialFromPbr(pbr, ior, transmission);
   if (!options_.legacyMaterials) m.reflection = Reflection::Ggx;
   if (gm.extensions.count("KHR_materials_unlit")) {
@@ -97,6 +97,21 @@ Material GltfReader::material(int index) {
     m.reflection = Reflection::BlinnPhong;  // nothing reflected: the model does not matter
   }
   if (!pbr.baseColorTexture.empty()) m.texture = baseColorTexture(index);
+  if (!pbr.emissiveTexture.empty()) {
+    // Emissive texels are sRGB-encoded colours (glTF 2.0 §3.9.5), added: decoded to linear once.
+    m.emissionTexture = textureOf(gm.emissiveTexture);
+    auto& linear = linearImages_[m.emissionTexture->image.get()];
+    if (!linear) linear = linearizedImage(*m.emissionTexture->image);
+    m.emissionTexture->image = linear;
+    // One set of texture coordinates per primitive (the base colour texture's, else the emissive's).
+    if (!pbr.baseColorTexture.empty()) {
+      const UvTransform a = uvTransform(mr.baseColorTexture, where + "/pbrMetallicRoughness/baseColorTexture");
+      const UvTransform b = uvTransform(gm.emissiveTexture, where + "/emissiveTexture");
+      if (a.texCoord != b.texCoord || a.offset != b.offset || a.scale != b.scale || a.rotation != b.rotation)
+        warnOnce("an emissive texture reads other texture coordinates than its material's base colour texture "
+                 "(another TEXCOORD set or KHR_texture_transform): it is sampled at the base colour texture's");
+    }
+  }
   // glTF 2.0 §3.9.4 (alpha coverage): OPAQUE ignores alpha, so the diffuse alpha is 1 and a base
   // colour image with any alpha below 255 is drawn from a copy with alpha 255; MASK is the alpha
   // test at alphaCutoff; BLEND is alpha blending.
@@ -186,7 +201,10 @@ GltfReader::UvTransform GltfReader::uvTransform(const tinygltf::TextureInfo& inf
 // has checked the references): the image decoded, the sampler's filters and wraps.
 std::optional<Texture> GltfReader::baseColorTexture(int index) {
   if (index < 0) return std::nullopt;
-  const tinygltf::TextureInfo& info = g_.materials[std::size_t(index)].pbrMetallicRoughness.baseColorTexture;
+  return textureOf(g_.materials[std::size_t(index)].pbrMetallicRoughness.baseColorTexture);
+}
+
+std::optional<Texture> GltfReader::textureOf(const tinygltf::TextureInfo& info) {
   if (info.index < 0) return std::nullopt;
   const tinygltf::Texture& gt = g_.textures[std::size_t(info.index)];
   Texture t;  // glint's defaults: LINEAR_MIPMAP_LINEAR, LINEAR, REPEAT (glTF leaves filters to the viewer)

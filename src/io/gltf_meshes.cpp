@@ -182,11 +182,14 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
       prim.colorComponents = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
       prim.hasColors = true;
     }
-    // The texture coordinates the material's base colour texture reads: TEXCOORD_0 unless its
-    // texCoord (or KHR_texture_transform's) names another set; with the transform applied later.
+    // The texture coordinates the material's base colour texture (else its emissive texture)
+    // reads: TEXCOORD_0 unless its texCoord (or KHR_texture_transform's) names another set; with
+    // the transform applied later.
     if (gp.material >= 0 && std::size_t(gp.material) < g_.materials.size()) {
       const tinygltf::TextureInfo& info = g_.materials[std::size_t(gp.material)].pbrMetallicRoughness.baseColorTexture;
+      const tinygltf::TextureInfo& emissive = g_.materials[std::size_t(gp.material)].emissiveTexture;
       if (info.index >= 0) prim.uv = uvTransform(info, gltfPath("materials", std::size_t(gp.material)) + "/pbrMetallicRoughness/baseColorTexture");
+      else if (emissive.index >= 0) prim.uv = uvTransform(emissive, gltfPath("materials", std::size_t(gp.material)) + "/emissiveTexture");
     }
     const std::string set = "TEXCOORD_" + std::to_string(prim.uv.texCoord);
     if (auto tc = gp.attributes.find(set); tc != gp.attributes.end()) {

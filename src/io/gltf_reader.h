@@ -74,6 +74,8 @@ private:
   UvTransform uvTransform(const tinygltf::TextureInfo& info, const std::string& where) const;
   // The base colour texture of material `index` (< 0: the default material, none), or none.
   std::optional<Texture> baseColorTexture(int index);
+  // A textureInfo's texture: its image decoded, its sampler's filters and wraps.
+  std::optional<Texture> textureOf(const tinygltf::TextureInfo& info);
   std::shared_ptr<const TextureImage> opaqueImage(const std::shared_ptr<const TextureImage>& image);
   std::shared_ptr<const TextureImage> textureImage(std::size_t image);
   std::optional<double> extensionNumber(const tinygltf::Material& gm, const char* extension, const char* key,
@@ -119,6 +121,7 @@ private:
   std::map<std::size_t, std::shared_ptr<const Mesh>> meshes_;
   std::map<std::size_t, std::shared_ptr<const TextureImage>> images_;  // decoded base colour images
   std::map<const TextureImage*, std::shared_ptr<const TextureImage>> opaqueImages_;  // OPAQUE's copies (alpha 255)
+  std::map<const TextureImage*, std::shared_ptr<const TextureImage>> linearImages_;  // emissive textures, linear
   std::set<std::string> warned_;
 };
 

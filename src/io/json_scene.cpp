@@ -269,7 +269,7 @@ public:
 
   Material material(const json& j, const std::string& path) const {
     allowKeys(j, path,
-              {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "alpha_mode", "alpha_cutoff",
+              {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "emission_texture", "alpha_mode", "alpha_cutoff",
                "reflection", "base_color", "metallic", "roughness", "emissive", "ao"});
     Material m;
     if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
@@ -291,6 +291,17 @@ public:
       m.pbr = pbr(j, path, true);
     }
     if (j.contains("texture")) m.texture = texture(j["texture"], path + "/texture");
+    if (j.contains("emission_texture")) {
+      const json& e = j["emission_texture"];
+      if (e.is_object() && e.contains("env")) fail(path + "/emission_texture/env", "an emission texture is added, it has no env");
+      if (e.is_object() && e.contains("transform"))
+        fail(path + "/emission_texture/transform",
+             "an emission texture is sampled where \"texture\" is: give the transform to \"texture\"");
+      m.emissionTexture = texture(e, path + "/emission_texture");
+      auto& linear = linearTextures_[m.emissionTexture->image.get()];
+      if (!linear) linear = linearizedImage(*m.emissionTexture->image);
+      m.emissionTexture->image = linear;
+    }
     if (j.contains("alpha_mode")) m.alphaMode = choice(j["alpha_mode"], path + "/alpha_mode", kAlphaModeNames);
     if (j.contains("alpha_cutoff")) {
       m.alphaCutoff = numberIn(j["alpha_cutoff"], path + "/alpha_cutoff", 0, 1);
@@ -444,8 +455,8 @@ public:
     if (oj.contains("material")) obj.material = materialRef(oj["material"], p + "/material", s.materials);
     if (oj.contains("back_material")) {
       obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
-      if (obj.backMaterial->texture)
-        fail(p + "/back_material", "a back material cannot have a texture: GL binds one texture for both faces "
+      if (obj.backMaterial->texture || obj.backMaterial->emissionTexture)
+        fail(p + "/back_material", "a back material cannot have a texture or emission_texture: GL binds one texture for both faces "
                                    "(give it to \"material\"; the back face shows it too)");
       if (obj.backMaterial->alphaMode != AlphaMode::Opaque)
         fail(p + "/back_material", "a back material cannot have an alpha_mode: GL has one alpha test and blend state for both "
@@ -570,6 +581,8 @@ public:
 private:
   std::filesystem::path baseDir_;
   mutable std::map<std::string, std::shared_ptr<const TextureImage>> textures_;  // by resolved path
+  // Emission textures' linear copies (linearizedImage), by the image they decode.
+  mutable std::map<const TextureImage*, std::shared_ptr<const TextureImage>> linearTextures_;
   ModelImporter models_;
   ImportReport* report_;
   LoadProgress progress_;

@@ -76,6 +76,10 @@ struct ObjectState : ObjectFrame {
   // null; texVar the (s, t) varyings. splitSpecular: lit under separate specular, so the secondary
   // colour is added after texturing (§3.9), its RGB carried apart from secondaryVar (flat, Gouraud).
   std::vector<const Texture*> textures;
+  // Per material: its emission texture (lit objects) and what it scales (emissionFactor), for
+  // both faces as GL's one bound texture is.
+  std::vector<const Texture*> emissionTextures;
+  std::vector<glm::vec3> emissionScales;
   std::vector<AlphaMode> alphaModes;  // per material (front's)
   std::vector<float> alphaCutoffs;
   bool textured = false, splitSpecular = false;
@@ -470,6 +474,10 @@ struct RasterRenderer::Impl {
           st.alphaModes.push_back(mat.alphaMode);
           st.alphaCutoffs.push_back(mat.alphaCutoff);
           st.textured = st.textured || mat.texture;
+          const bool emission = st.lit && mat.emissionTexture;
+          st.emissionTextures.push_back(emission ? &*mat.emissionTexture : nullptr);
+          st.emissionScales.push_back(emission ? emissionFactor(mat, st.front[m].reflection) : glm::vec3(0.0f));
+          st.textured = st.textured || emission;
         }
       }
       if (st.textured) {
@@ -985,20 +993,22 @@ struct RasterRenderer::Impl {
       phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba, split ? secondary : nullptr);
     }
     const Texture* texture = st.textured ? st.textures[t.material] : nullptr;
+    const Texture* emission = st.textured ? st.emissionTextures[t.material] : nullptr;
+    const glm::vec3 emissionScale = emission ? st.emissionScales[t.material] : glm::vec3(0.0f);
     const Fog* fog = scene.fog ? &*scene.fog : nullptr;
     const Tri::Plane* fogCoord = !fog ? nullptr : st.fogVar >= 0 ? &t.var[st.fogVar] : &t.var[kPhongPos + 2];
     // The level of detail's quad: its GL row pair's lower row (qj) is the image row qfy is at.
     const int qj = (height - 1 - y) & ~1;
     const float qfy = float(height - 1 - qj) + 0.5f - t.yRef;
     int lodQuad = -1;
-    float lambda = 0.0f;
+    float lambda = 0.0f, emissionLambda = 0.0f;
     for (int i = 0; i < n; ++i) {
       float* c = rgba + 4 * i;
       if (st.lit)
         for (int k = 0; k < 4; ++k) c[k] = std::clamp(c[k], 0.0f, 1.0f);
       const float fx = float(x + i) + xOff;
       const float invW = t.invW.at(fx, fy), wv = 1.0f / invW;
-      if (texture) {
+      if (texture || emission) {
         const Tri::Plane& ps = t.var[st.texVar];
         const Tri::Plane& pt = t.var[st.texVar + 1];
         const float s = ps.at(fx, fy) * wv, tt = pt.at(fx, fy) * wv;
@@ -1019,14 +1029,23 @@ struct RasterRenderer::Impl {
           st2(qfx, qfy, s0, t0);
           st2(qfx + 1.0f, qfy, s1, t1);
           st2(qfx, qfy - 1.0f, s2, t2);  // GL row qj + 1 is the image row above
-          lambda = textureLod(*texture->image, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
+          if (texture) lambda = textureLod(*texture->image, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
+          if (emission) emissionLambda = textureLod(*emission->image, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
         }
-        const glm::vec4 texel = sampleTexture(*texture, s, tt, lambda);
-        const glm::vec4 out = applyTextureEnv(texture->env, glm::vec4(c[0], c[1], c[2], c[3]), texel);
-        for (int k = 0; k < 4; ++k) c[k] = out[k];
-      }
-      if (split)
+        if (texture) {
+          const glm::vec4 texel = sampleTexture(*texture, s, tt, lambda);
+          const glm::vec4 out = applyTextureEnv(texture->env, glm::vec4(c[0], c[1], c[2], c[3]), texel);
+          for (int k = 0; k < 4; ++k) c[k] = out[k];
+        }
+        if (split)
+          for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + secondary[3 * i + k], 0.0f, 1.0f);
+        if (emission) {  // Material::emissionTexture: texel x emission, added after the colour sum
+          const glm::vec4 e = sampleTexture(*emission, s, tt, emissionLambda);
+          for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + e[k] * emissionScale[k], 0.0f, 1.0f);
+        }
+      } else if (split) {
         for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + secondary[3 * i + k], 0.0f, 1.0f);
+      }
       if (fog) applyFog(*fog, fogFactor(*fog, std::fabs(fogCoord->at(fx, fy) / invW)), c);
       w.put(dst + 4 * i, c[0], c[1], c[2], c[3]);
     }

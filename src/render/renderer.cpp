@@ -68,9 +68,9 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   // material's colours untextured.
   if (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity)
     for (const Object& o : scene.objects) {
-      bool textured = o.material.texture.has_value();
+      bool textured = o.material.texture || o.material.emissionTexture;
       if (o.useMeshMaterials && o.mesh)
-        for (const Material& m : o.mesh->materials) textured = textured || m.texture;
+        for (const Material& m : o.mesh->materials) textured = textured || m.texture || m.emissionTexture;
       if (textured) {
         printWarning(std::string("the ") + nameOf(backend) + " backend ignores textures (object \"" + o.name +
                      "\" and any others; only raster and gl apply them)");

@@ -58,7 +58,9 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   PreparedMaterial pm;
   pm.reflection = m.reflection.value_or(state.reflection);
   // Eq. 2.1, first two terms: e_m + a_m * a_cs.
-  pm.sceneColor = glm::vec3(m.emission) + glm::vec3(m.ambient) * glm::vec3(state.model.ambient);
+  // With an emission texture the emission is added after texturing instead (emissionFactor).
+  pm.sceneColor = (m.emissionTexture ? glm::vec3(0.0f) : glm::vec3(m.emission)) +
+                  glm::vec3(m.ambient) * glm::vec3(state.model.ambient);
   pm.alpha = m.diffuse.a;  // §2.14.1: the alpha of the result is the material's diffuse alpha
   pm.shininess = m.shininess;
   pm.products.reserve(state.lights.size());
@@ -73,7 +75,7 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
     const float a = pm.roughness * pm.roughness;
     pm.a2 = a * a;
     pm.k = (pm.roughness + 1.0f) * (pm.roughness + 1.0f) / 8.0f;
-    pm.emissive = pbr.emissive;
+    pm.emissive = m.emissionTexture ? glm::vec3(0.0f) : pbr.emissive;
     pm.ambient = glm::vec3(state.model.ambient);
     pm.ao = pbr.ao;
     setGgxBaseColor(pbr.baseColor, pm);
@@ -81,6 +83,10 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
     for (const EyeLight& l : state.lights) pm.radiance.push_back(glm::vec3(l.diffuse) * l.intensity);
   }
   return pm;
+}
+
+glm::vec3 emissionFactor(const Material& m, Reflection reflection) {
+  return reflection == Reflection::Ggx ? m.pbr.value_or(PbrMaterial{}).emissive : glm::vec3(m.emission);
 }
 
 void setGgxBaseColor(const glm::vec4& c, PreparedMaterial& m) {

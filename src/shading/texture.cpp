@@ -11,6 +11,24 @@
 
 namespace glint {
 
+std::shared_ptr<const TextureImage> linearizedImage(const TextureImage& image) {
+  GLINT_CHECK(!image.levels.empty());
+  std::uint8_t table[256];
+  for (int v = 0; v < 256; ++v) {
+    const double c = v / 255.0;
+    const double linear = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+    table[v] = std::uint8_t(std::lround(linear * 255.0));
+  }
+  auto out = std::make_shared<TextureImage>();
+  out->name = image.name + " (linear)";
+  out->levels.push_back(image.levels[0]);
+  std::vector<std::uint8_t>& rgba = out->levels[0].rgba;
+  for (std::size_t i = 0; i < rgba.size(); ++i)
+    if (i % 4 != 3) rgba[i] = table[rgba[i]];
+  buildMipmaps(*out);
+  return out;
+}
+
 void buildMipmaps(TextureImage& image) {
   GLINT_CHECK(!image.levels.empty());
   image.levels.resize(1);

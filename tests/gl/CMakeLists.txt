@@ -14,6 +14,7 @@ add_executable(glint_gl_tests
   unlit_test.cpp
   texture_test.cpp
   alpha_test.cpp
+  emission_texture_test.cpp
   web_export_test.cpp
   exported_program.cpp
   gl_test_util.cpp

@@ -74,6 +74,12 @@ const TextureImage* imageOf(const Object& o, std::size_t material) {
   const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
   return m.texture && m.texture->image ? m.texture->image.get() : nullptr;
 }
+// Its emission texture's image (Material::emissionTexture), or null.
+const TextureImage* emissionImageOf(const Object& o, std::size_t material) {
+  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  return m.emissionTexture && m.emissionTexture->image ? m.emissionTexture->image.get() : nullptr;
+}
 
 struct Program {
   GLuint id = 0;
@@ -327,6 +333,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
       glVertexAttrib2f(tc, 0.0f, 0.0f);
     }
     glUniform1i(glGetUniformLocation(prog.id, "tex"), 0);
+    glUniform1i(glGetUniformLocation(prog.id, "emissionTex"), 1);
     const GLint envLoc = glGetUniformLocation(prog.id, "textureEnv");
     auto drawRun = [&](GLsizei first, GLsizei n, std::size_t material) {
       const json& t = o["textures"].at(material);
@@ -340,6 +347,20 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapEnum(t["wrap_t"]));
       }
       glUniform1f(envLoc, t["textureEnv"].get<float>());
+      // The emission texture on unit 1 with its factor (uniforms.json's "emission" and "emissionFactor").
+      const TextureImage* emission = emissionImageOf(listed.at(i), material);
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, t.contains("emission") && emission ? textureId(*emission) : 0);
+      if (t.contains("emission") && emission) {
+        const json& e = t["emission"];
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filterEnum(e["min_filter"]));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filterEnum(e["mag_filter"]));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrapEnum(e["wrap_s"]));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapEnum(e["wrap_t"]));
+      }
+      glActiveTexture(GL_TEXTURE0);
+      const std::vector<float> factor = t.contains("emissionFactor") ? floats(t["emissionFactor"]) : std::vector<float>{0, 0, 0};
+      glUniform3fv(glGetUniformLocation(prog.id, "emissionFactor"), 1, factor.data());
       const std::vector<float> matrix = t.contains("textureMatrix") ? floats(t["textureMatrix"])
                                                                    : std::vector<float>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
       glUniformMatrix4fv(glGetUniformLocation(prog.id, "textureMatrix"), 1, GL_FALSE, matrix.data());

@@ -81,6 +81,8 @@ const WebCase kCases[] = {
                    "material": {"diffuse": [0.7, 0.7, 0.6]}}]})"},
     // OBJ materials chosen per vertex (the materialIndex attribute), Phong and Gouraud.
     {"obj_materials", "scenes/obj_materials.json"},
+    // Emission textures (unit 1, emissionFactor per run) on GGX and Blinn-Phong materials.
+    {"emission_texture", "scenes/emission_texture.json"},
     // Alpha: blend spheres sorted back to front (their triangles too) over an opaque floor and
     // sphere, an untextured mask sphere at alpha 0.6 (drawn) and one at 0.4 (discarded).
     {"alpha", R"({"image": {"width": 160, "height": 120, "background": [0.1, 0.1, 0.15]},

@@ -593,7 +593,7 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
                      {"metallicRoughnessTexture", {{"index", 1}}}}},
                    {"normalTexture", {{"index", 2}, {"texCoord", 2}, {"scale", 0.5}}},
                    {"occlusionTexture", {{"index", 0}, {"strength", 0.25}}},
-                   {"emissiveTexture", {{"index", 1}, {"texCoord", 3}}},
+                   {"emissiveTexture", {{"index", 0}, {"texCoord", 3}}},
                    {"emissiveFactor", {0.1, 0.2, 0.3}}});
   const fs::path p = g.write(dir / "models", "m.gltf");
   std::vector<std::string> warnings;
@@ -619,20 +619,57 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
   // An image in a buffer view or a data URI: the model file and the image's index.
   EXPECT_EQ(pbr.metallicRoughnessTexture.source, p.string() + "#images/1");
   EXPECT_EQ(pbr.metallicRoughnessTexture.texCoord, 0);
-  EXPECT_EQ(pbr.emissiveTexture.source, p.string() + "#images/1");
+  EXPECT_EQ(pbr.emissiveTexture.source, file);
   EXPECT_EQ(pbr.emissiveTexture.texCoord, 3);
   EXPECT_EQ(pbr.normalTexture.source, p.string() + "#images/2");
   EXPECT_EQ(pbr.normalTexture.texCoord, 2);
   // The GL terms come from the factors alone.
   expectVec4(mat.diffuse, {0.4f, 0.2f, 0.1f, 1});
   expectVec4(mat.emission, {0.1f, 0.2f, 0.3f, 1});
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("only base colour textures are drawn: the metallic-roughness, normal, occlusion, emissive and "
-                             "transmission textures are not (those materials use their factors)"),
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("only base colour and emissive textures are drawn: the metallic-roughness, normal, occlusion "
+                             "and transmission textures are not (those materials use their factors)"),
             std::string::npos)
       << warnings[0];
+  // The emissive texture reads TEXCOORD_3, the base colour texture TEXCOORD_1: one set is drawn.
+  EXPECT_NE(warnings[1].find("an emissive texture reads other texture coordinates than its material's base colour texture"),
+            std::string::npos)
+      << warnings[1];
   ASSERT_TRUE(mat.texture.has_value());
   EXPECT_EQ(mat.texture->image->name, file);
+  ASSERT_TRUE(mat.emissionTexture.has_value());
+  EXPECT_EQ(mat.emissionTexture->image->name, file + " (linear)");
+}
+
+// glTF 2.0 §3.9.5: the emissive texture holds sRGB-encoded colours multiplied by emissiveFactor:
+// glint decodes it to linear once (its mipmaps averaged in linear), and the factor stays the
+// material's emission (GL) and emissive (GGX) that the texture scales.
+TEST(GltfMaterial, EmissiveTextureIsDecodedToLinear) {
+  fs::path dir = freshDir();
+  glint::Image png(4, 1);
+  const std::uint8_t texels[16] = {0, 0, 0, 255, 128, 128, 128, 255, 188, 10, 255, 255, 255, 255, 255, 255};
+  std::copy(texels, texels + 16, png.rgba.begin());
+  glint::writePng(dir / "glow.png", png);
+  Gltf g;
+  g.doc["images"] = json::array({{{"uri", "glow.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}});
+  g.mesh(g.vec3s(kTriangle), -1, -1, 0);
+  g.node({{"mesh", 0}});
+  g.doc["materials"] = json::array({{{"emissiveTexture", {{"index", 0}}}, {"emissiveFactor", {1, 1, 1}}}});
+  std::vector<std::string> warnings;
+  const Material m = load(g.write(dir), ObjNormals::File, &warnings).objects.at(0).mesh->materials.at(0);
+  EXPECT_TRUE(warnings.empty()) << warnings.at(0);
+  ASSERT_TRUE(m.emissionTexture.has_value());
+  EXPECT_FALSE(m.texture.has_value());
+  const glint::TextureLevel& l0 = m.emissionTexture->image->levels.at(0);
+  // sRGB 0, 128, 188, 10, 255 -> linear 0, 0.215861, 0.502886, 0.003035, 1 -> bytes 0, 55, 128, 1, 255.
+  EXPECT_EQ(std::vector<std::uint8_t>(l0.rgba.begin(), l0.rgba.end()),
+            (std::vector<std::uint8_t>{0, 0, 0, 255, 55, 55, 55, 255, 128, 1, 255, 255, 255, 255, 255, 255}));
+  ASSERT_EQ(m.emissionTexture->image->levels.size(), 3u);  // 4x1, 2x1, 1x1 from the linear texels
+  // Level 1: (0 + 55 + 2) / 4 ... as buildMipmaps averages a 1-high level: texels (0, 55) and (128, 255).
+  EXPECT_EQ(int(m.emissionTexture->image->levels[1].rgba[0]), (0 + 55 + 0 + 55 + 2) / 4);
+  expectVec4(m.emission, {1, 1, 1, 1});
+  expectVec(m.pbr->emissive, {1, 1, 1});
 }
 
 TEST(GltfMaterial, WithoutTexturesThePbrDescriptionHasItsDefaults) {
@@ -666,7 +703,7 @@ TEST(GltfMaterial, TextureWithoutAFileIsLeftOut) {
   ASSERT_EQ(warnings.size(), 3u);
   EXPECT_NE(warnings[0].find("/images/0/uri: \"https://example.com/wood.png\" is not a file glint reads"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("/textures/1: the texture names no image glint reads"), std::string::npos) << warnings[1];
-  EXPECT_NE(warnings[2].find("only base colour textures are drawn"), std::string::npos) << warnings[2];
+  EXPECT_NE(warnings[2].find("only base colour and emissive textures are drawn"), std::string::npos) << warnings[2];
   EXPECT_FALSE(mat.texture.has_value());
 }
 
