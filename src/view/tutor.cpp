@@ -20,9 +20,17 @@ bool sameLight(const Light& a, const Light& b) {
          a.radius == b.radius && a.intensity == b.intensity;
 }
 
+// The metallic-roughness values the panel edits (PbrMaterial's defaults when the material has none).
+bool samePbr(const Material& a, const Material& b) {
+  if (!a.pbr && !b.pbr) return true;
+  const PbrMaterial p = a.pbr.value_or(PbrMaterial{}), q = b.pbr.value_or(PbrMaterial{});
+  return p.baseColor == q.baseColor && p.metallic == q.metallic && p.roughness == q.roughness && p.emissive == q.emissive &&
+         p.ao == q.ao;
+}
+
 bool sameMaterial(const Material& a, const Material& b) {
   return a.ambient == b.ambient && a.diffuse == b.diffuse && a.specular == b.specular && a.emission == b.emission &&
-         a.shininess == b.shininess;
+         a.shininess == b.shininess && samePbr(a, b);
 }
 
 bool sameModel(const LightModel& a, const LightModel& b) {
@@ -40,6 +48,16 @@ void setGlTerms(Material& to, const Material& from) {
   to.specular = from.specular;
   to.emission = from.emission;
   to.shininess = from.shininess;
+  // GGX's values, keeping the texture references of the material's own description.
+  if (from.pbr) {
+    PbrMaterial p = to.pbr.value_or(PbrMaterial{});
+    p.baseColor = from.pbr->baseColor;
+    p.metallic = from.pbr->metallic;
+    p.roughness = from.pbr->roughness;
+    p.emissive = from.pbr->emissive;
+    p.ao = from.pbr->ao;
+    to.pbr = p;
+  }
 }
 
 std::string escapePointer(const std::string& key) {
@@ -92,6 +110,17 @@ void patchMaterial(Document& doc, const std::string& p, const Material& was, con
   if (now.specular != was.specular) putColor(doc, p + "/specular", now.specular);
   if (now.emission != was.emission) putColor(doc, p + "/emission", now.emission);
   if (now.shininess != was.shininess) put(doc, p + "/shininess", number(now.shininess));
+  if (!samePbr(was, now)) {
+    // GGX's keys where the file keeps them: grouped under "pbr", else on the material.
+    const Document* group = at(doc, p + "/pbr");
+    const std::string q = group && group->is_object() ? p + "/pbr" : p;
+    const PbrMaterial a = was.pbr.value_or(PbrMaterial{}), b = now.pbr.value_or(PbrMaterial{});
+    if (b.baseColor != a.baseColor) putColor(doc, q + "/base_color", b.baseColor);
+    if (b.metallic != a.metallic) put(doc, q + "/metallic", number(b.metallic));
+    if (b.roughness != a.roughness) put(doc, q + "/roughness", number(b.roughness));
+    if (b.emissive != a.emissive) put(doc, q + "/emissive", numbers<3>(b.emissive));
+    if (b.ao != a.ao) put(doc, q + "/ao", number(b.ao));
+  }
 }
 
 void patchLight(Document& doc, const std::string& p, const Light& was, const Light& now) {
@@ -105,6 +134,7 @@ void patchLight(Document& doc, const std::string& p, const Light& was, const Lig
   if (now.spotExponent != was.spotExponent) put(doc, p + "/spot_exponent", number(now.spotExponent));
   if (now.spotCutoff != was.spotCutoff) put(doc, p + "/spot_cutoff", number(now.spotCutoff));
   if (now.attenuation != was.attenuation) put(doc, p + "/attenuation", numbers<3>(now.attenuation));
+  if (now.intensity != was.intensity) put(doc, p + "/intensity", number(now.intensity));
 }
 
 bool flatArray(const Document& j) {
@@ -169,8 +199,16 @@ std::string cFloats(const float* v, int n) {
 
 std::string lightName(std::size_t i) { return i < 8 ? "GL_LIGHT" + std::to_string(i) : "GL_LIGHT0 + " + std::to_string(i); }
 
-void materialCalls(std::string& out, const char* face, const Material& m) {
+void materialCalls(std::string& out, const char* face, const Material& m, Reflection sceneReflection) {
   const std::string f = face;
+  if (m.reflection.value_or(sceneReflection) == Reflection::Ggx) {
+    // No GL call sets GGX's values: they are the GLSL tab's uniforms.
+    const PbrMaterial p = m.pbr.value_or(PbrMaterial{});
+    out += "/* " + f + ": GGX, base colour " + cFloats(glm::value_ptr(p.baseColor), 4) + ", metallic " + cFloat(p.metallic) +
+           ", roughness " + cFloat(p.roughness) + ", emissive " + cFloats(glm::value_ptr(p.emissive), 3) + ", ao " +
+           cFloat(p.ao) + " (uniforms of the GLSL tab) */\n";
+    return;
+  }
   out += "glMaterialfv(" + f + ", GL_AMBIENT, " + cFloats(glm::value_ptr(m.ambient), 4) + ");\n";
   out += "glMaterialfv(" + f + ", GL_DIFFUSE, " + cFloats(glm::value_ptr(m.diffuse), 4) + ");\n";
   out += "glMaterialfv(" + f + ", GL_SPECULAR, " + cFloats(glm::value_ptr(m.specular), 4) + ");\n";
@@ -390,10 +428,10 @@ std::string glCallsText(const Scene& scene, const std::string& name) {
       continue;
     }
     if (obj.backMaterial) {
-      materialCalls(out, "GL_FRONT", obj.material);
-      materialCalls(out, "GL_BACK", *obj.backMaterial);
+      materialCalls(out, "GL_FRONT", obj.material, scene.render.reflection);
+      materialCalls(out, "GL_BACK", *obj.backMaterial, scene.render.reflection);
     } else {
-      materialCalls(out, "GL_FRONT_AND_BACK", obj.material);
+      materialCalls(out, "GL_FRONT_AND_BACK", obj.material, scene.render.reflection);
     }
   }
   return out;
@@ -425,7 +463,17 @@ void clampEdits(Edits& e) {
     if (l.position.w == 0.0f && glm::vec3(l.position) == glm::vec3(0.0f)) l.position.z = 1e-3f;
     if (l.spotDirection == glm::vec3(0.0f)) l.spotDirection.z = -1e-3f;
   }
-  for (Material& m : e.materials) m.shininess = std::clamp(m.shininess, 0.0f, 128.0f);
+  for (Material& m : e.materials) {
+    m.shininess = std::clamp(m.shininess, 0.0f, 128.0f);
+    if (m.pbr) {
+      m.pbr->baseColor = glm::clamp(m.pbr->baseColor, glm::vec4(0.0f), glm::vec4(1.0f));
+      m.pbr->metallic = std::clamp(m.pbr->metallic, 0.0f, 1.0f);
+      m.pbr->roughness = std::clamp(m.pbr->roughness, 0.0f, 1.0f);
+      m.pbr->emissive = glm::max(m.pbr->emissive, glm::vec3(0.0f));
+      m.pbr->ao = std::clamp(m.pbr->ao, 0.0f, 1.0f);
+    }
+  }
+  for (Light& l : e.lights) l.intensity = std::max(l.intensity, 0.0f);
   if (!(e.camera.fovy > 0.0f && e.camera.fovy < 180.0f)) e.camera.fovy = std::clamp(e.camera.fovy, 0.01f, 179.9f);
 }
 

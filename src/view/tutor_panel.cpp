@@ -67,9 +67,27 @@ void lightControls(Light& l, std::size_t i, Tracer& trace) {
     ImGui::DragFloat3("attenuation", glm::value_ptr(l.attenuation), 0.005f, 0.0f, 100.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
     ImGui::TextDisabled("constant, linear, quadratic");
   }
+  // The radiance of GGX and the path backend: diffuse x intensity (over d^2 when positional).
+  ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  trace(n + "intensity");
 }
 
-void materialControls(Material& m, const std::string& n, Tracer& trace) {
+void materialControls(Material& m, Reflection sceneReflection, const std::string& n, Tracer& trace) {
+  if (m.reflection.value_or(sceneReflection) == Reflection::Ggx) {
+    // GGX reads the metallic-roughness values (docs/scene-format.md#ggx), not the GL terms.
+    ImGui::TextDisabled("GGX (metallic-roughness)");
+    PbrMaterial p = m.pbr.value_or(PbrMaterial{});
+    bool changed = color("base colour", p.baseColor);
+    trace(n + "base_color");
+    changed |= ImGui::DragFloat("metallic", &p.metallic, 0.01f, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+    trace(n + "metallic");
+    changed |= ImGui::DragFloat("roughness", &p.roughness, 0.01f, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+    trace(n + "roughness");
+    changed |= ImGui::ColorEdit3("emissive", glm::value_ptr(p.emissive), kColor | ImGuiColorEditFlags_HDR);
+    changed |= ImGui::DragFloat("ao", &p.ao, 0.01f, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+    if (changed) m.pbr = p;
+    return;
+  }
   color("ambient", m.ambient);
   color("diffuse", m.diffuse);
   trace(n + "diffuse");
@@ -138,7 +156,7 @@ PanelActions drawPanel(Edits& e, const PanelInput& in) {
         const char* faces = s.front.empty() ? " - back" : s.back.empty() ? " - front" : "";
         const std::string label = s.label + faces;
         if (ImGui::CollapsingHeader(label.c_str(), k == 0 ? ImGuiTreeNodeFlags_DefaultOpen : 0))
-          materialControls(e.materials[k], "material" + std::to_string(k + 1) + ".", trace);
+          materialControls(e.materials[k], e.reflection, "material" + std::to_string(k + 1) + ".", trace);
         ImGui::PopID();
       }
       ImGui::EndTabItem();

@@ -230,5 +230,74 @@ TEST(Tutor, ClampKeepsTheFormatsRanges) {
   EXPECT_EQ(e.materials[0].shininess, 0.0f);
 }
 
+// GGX materials (issue 11 §4): the panel edits their metallic-roughness values and the lights'
+// intensity; the patch writes them where the file keeps them (on the material, or grouped under
+// "pbr"), and the GL calls text names the values no GL call sets.
+constexpr const char* kGgx = R"({
+  "lights": [{"position": [0, 0, 5, 1]}],
+  "objects": [
+    {"shape": {"type": "sphere"}, "material": {"reflection": "ggx", "base_color": [0.8, 0.2, 0.1], "roughness": 0.4}},
+    {"shape": {"type": "cube"}, "material": {"reflection": "ggx", "pbr": {"metallic": 1}}}
+  ]
+})";
+
+TEST(Tutor, GgxValuesAndIntensityArePatchedWhereTheFileKeepsThem) {
+  const Scene scene = parseScene(kGgx, "ggx.json", ".");
+  Document doc = Document::parse(kGgx);
+  const auto slots = materialSlots(scene, &doc);
+  ASSERT_EQ(slots.size(), 2u);
+  const Edits was = editsOf(scene, slots);
+  Edits now = was;
+  now.materials[0].pbr->roughness = 0.75f;
+  now.materials[0].pbr->baseColor = {0.5f, 0.25f, 0.1f, 1.0f};
+  now.materials[1].pbr->emissive = {0.5f, 0.0f, 0.0f};
+  now.lights[0].intensity = 12.0f;
+  EXPECT_FALSE(sameEdits(was, now));
+  patchDocument(doc, slots, was, now);
+  EXPECT_EQ(sceneText(doc), R"({
+  "lights": [
+    {"position": [0, 0, 5, 1], "intensity": 12}
+  ],
+  "objects": [
+    {
+      "shape": {"type": "sphere"},
+      "material": {"reflection": "ggx", "base_color": [0.5, 0.25, 0.1], "roughness": 0.75}
+    },
+    {
+      "shape": {"type": "cube"},
+      "material": {
+        "reflection": "ggx",
+        "pbr": {"metallic": 1, "emissive": [0.5, 0, 0]}
+      }
+    }
+  ]
+}
+)");
+  const Scene reloaded = parseScene(sceneText(doc), "ggx.json", ".");
+  const Scene edited = applyEdits(scene, slots, now);
+  for (std::size_t o = 0; o < 2; ++o) {
+    EXPECT_EQ(reloaded.objects[o].material.pbr->baseColor, edited.objects[o].material.pbr->baseColor) << o;
+    EXPECT_EQ(reloaded.objects[o].material.pbr->roughness, edited.objects[o].material.pbr->roughness) << o;
+    EXPECT_EQ(reloaded.objects[o].material.pbr->metallic, edited.objects[o].material.pbr->metallic) << o;
+    EXPECT_EQ(reloaded.objects[o].material.pbr->emissive, edited.objects[o].material.pbr->emissive) << o;
+  }
+  EXPECT_EQ(reloaded.lights[0].intensity, 12.0f);
+  const std::string calls = glCallsText(edited, "ggx.json");
+  EXPECT_NE(calls.find("/* GL_FRONT_AND_BACK: GGX, base colour (GLfloat[]){0.5f, 0.25f, 0.1f, 1.0f}, metallic 0.0f, roughness "
+                       "0.75f, emissive (GLfloat[]){0.0f, 0.0f, 0.0f}, ao 1.0f (uniforms of the GLSL tab) */"),
+            std::string::npos)
+      << calls;
+  // Clamped to the scene format's ranges.
+  now.materials[0].pbr->metallic = 2.0f;
+  now.materials[0].pbr->roughness = -1.0f;
+  now.materials[1].pbr->emissive = {-1.0f, 3.0f, 0.0f};
+  now.lights[0].intensity = -5.0f;
+  clampEdits(now);
+  EXPECT_EQ(now.materials[0].pbr->metallic, 1.0f);
+  EXPECT_EQ(now.materials[0].pbr->roughness, 0.0f);
+  EXPECT_EQ(now.materials[1].pbr->emissive, glm::vec3(0.0f, 3.0f, 0.0f));
+  EXPECT_EQ(now.lights[0].intensity, 0.0f);
+}
+
 }  // namespace
 }  // namespace glint::view
