@@ -97,6 +97,14 @@ Material GltfReader::material(int index) {
     m.reflection = Reflection::BlinnPhong;  // nothing reflected: the model does not matter
   }
   if (!pbr.baseColorTexture.empty()) m.texture = baseColorTexture(index);
+  if (m.texture && m.reflection == Reflection::Ggx) {
+    // GGX lights in linear light: the base colour texels (sRGB-encoded, glTF 2.0 §3.9.2) are
+    // decoded once, as GL decodes an SRGB8_ALPHA8 texture; the Blinn-Phong mapping keeps them as
+    // the fixed-function texture stage reads them.
+    auto& linear = linearImages_[m.texture->image.get()];
+    if (!linear) linear = linearizedImage(*m.texture->image);
+    m.texture->image = linear;
+  }
   if (!pbr.emissiveTexture.empty()) {
     // Emissive texels are sRGB-encoded colours (glTF 2.0 §3.9.5), added: decoded to linear once.
     m.emissionTexture = textureOf(gm.emissiveTexture);

@@ -135,6 +135,16 @@ ImportedModel load(const fs::path& p, ObjNormals normals = ObjNormals::File, std
   return glint::loadGltf(p, o);
 }
 
+// The Blinn-Phong mapping (--legacy-materials): base colour texels as the file stores them, what
+// the texture-loading tests below check; GGX decodes them (GltfTexture.GgxDecodesTheBaseColourFromSrgb).
+ImportedModel loadLegacy(const fs::path& p) {
+  ModelOptions o;
+  std::vector<std::string> sink;
+  o.warnings = &sink;
+  o.legacyMaterials = true;
+  return glint::loadGltf(p, o);
+}
+
 std::string errorOf(const fs::path& p) {
   try {
     load(p);
@@ -509,7 +519,7 @@ TEST(GltfMaterial, OpaqueDrawsAnOpaqueCopyOfTheBaseColourImage) {
     g.mesh(g.vec3s(kTriangle), -1, -1, k);
     g.node({{"mesh", k}});
   }
-  ImportedModel m = load(g.write(dir));
+  ImportedModel m = loadLegacy(g.write(dir));
   ASSERT_EQ(m.objects.size(), 3u);
   const Material& a = m.objects[0].mesh->materials.at(0);
   const Material& b = m.objects[1].mesh->materials.at(0);
@@ -636,7 +646,7 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
             std::string::npos)
       << warnings[1];
   ASSERT_TRUE(mat.texture.has_value());
-  EXPECT_EQ(mat.texture->image->name, file);
+  EXPECT_EQ(mat.texture->image->name, file + " (linear)");  // GGX: sRGB-decoded
   ASSERT_TRUE(mat.emissionTexture.has_value());
   EXPECT_EQ(mat.emissionTexture->image->name, file + " (linear)");
 }
@@ -1333,13 +1343,37 @@ TEST(GltfTexcoords, KhrTextureTransformOfTheBaseColourTexture) {
             std::string::npos);
 }
 
+// GGX (the default) lights in linear light: the base colour texels are decoded from sRGB once
+// (alpha kept), as GL decodes an SRGB8_ALPHA8 texture; the Blinn-Phong mapping keeps them.
+TEST(GltfTexture, GgxDecodesTheBaseColourFromSrgb) {
+  fs::path dir = freshDir();
+  glint::Image png(2, 1);
+  const std::uint8_t texels[8] = {128, 188, 0, 255, 255, 128, 64, 200};
+  std::copy(texels, texels + 8, png.rgba.begin());
+  glint::writePng(dir / "base.png", png);
+  Gltf g = texturedTriangle();
+  g.doc["images"] = json::array({{{"uri", "base.png"}}});
+  g.doc["textures"] = json::array({{{"source", 0}}});
+  withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}, {"alphaMode", "BLEND"}});
+  const fs::path file = g.write(dir);
+  const Material ggx = meshOf(load(file)).materials.at(0);
+  ASSERT_TRUE(ggx.texture.has_value());
+  EXPECT_EQ(ggx.texture->image->name, (dir / "base.png").string() + " (linear)");
+  // sRGB 128, 188, 0, 255, 64 -> linear 0.215861, 0.502886, 0, 1, 0.051269 -> 55, 128, 0, 255, 13.
+  EXPECT_EQ(texel0(*ggx.texture->image, 0, 0), (std::array<int, 4>{55, 128, 0, 255}));
+  EXPECT_EQ(texel0(*ggx.texture->image, 1, 0), (std::array<int, 4>{255, 55, 13, 200}));
+  const Material legacy = meshOf(loadLegacy(file)).materials.at(0);
+  EXPECT_EQ(texel0(*legacy.texture->image, 0, 0), (std::array<int, 4>{128, 188, 0, 255}));
+  EXPECT_EQ(texel0(*legacy.texture->image, 1, 0), (std::array<int, 4>{255, 128, 64, 200}));
+}
+
 TEST(GltfTexture, BaseColourTextureWithItsSampler) {
   Gltf g = texturedTriangle();
   withQuadImage(g);
   withMaterial(g, {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
   const fs::path dir = freshDir();
   // No sampler: LINEAR_MIPMAP_LINEAR, LINEAR, REPEAT; env modulate.
-  Material mat = meshOf(load(g.write(dir))).materials.at(0);
+  Material mat = meshOf(loadLegacy(g.write(dir))).materials.at(0);
   ASSERT_TRUE(mat.texture.has_value());
   EXPECT_EQ(mat.texture->env, glint::TextureEnv::Modulate);
   EXPECT_EQ(mat.texture->minFilter, TextureFilter::LinearMipmapLinear);
@@ -1353,7 +1387,7 @@ TEST(GltfTexture, BaseColourTextureWithItsSampler) {
   // A sampler with every field: NEAREST, NEAREST_MIPMAP_NEAREST, CLAMP_TO_EDGE, MIRRORED_REPEAT.
   g.doc["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9984}, {"wrapS", 33071}, {"wrapT", 33648}}});
   g.doc["textures"][0]["sampler"] = 0;
-  mat = meshOf(load(g.write(dir, "s.gltf"))).materials.at(0);
+  mat = meshOf(loadLegacy(g.write(dir, "s.gltf"))).materials.at(0);
   EXPECT_EQ(mat.texture->magFilter, TextureFilter::Nearest);
   EXPECT_EQ(mat.texture->minFilter, TextureFilter::NearestMipmapNearest);
   EXPECT_EQ(mat.texture->wrapS, TextureWrap::ClampToEdge);
@@ -1364,7 +1398,7 @@ TEST(GltfTexture, BaseColourTextureWithItsSampler) {
                                                 {9987, TextureFilter::LinearMipmapLinear}};
   for (const auto& [gl, filter] : mins) {
     g.doc["samplers"][0] = {{"minFilter", gl}, {"magFilter", 9729}};
-    mat = meshOf(load(g.write(dir, "f.gltf"))).materials.at(0);
+    mat = meshOf(loadLegacy(g.write(dir, "f.gltf"))).materials.at(0);
     EXPECT_EQ(mat.texture->minFilter, filter) << gl;
     EXPECT_EQ(mat.texture->magFilter, TextureFilter::Linear);
     EXPECT_EQ(mat.texture->wrapS, TextureWrap::Repeat);  // glTF's default wraps
@@ -1398,7 +1432,7 @@ TEST(GltfTexture, ImagesFromAGlbBufferViewAndFilesDecodedOncePerImage) {
   for (int t = 0; t < 3; ++t) g.doc["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", t}}}}}});
   const std::vector<unsigned char> glb = g.glb();
   writeFile(dir / "m.glb", std::string(glb.begin(), glb.end()));
-  const ImportedModel m = load(dir / "m.glb");
+  const ImportedModel m = loadLegacy(dir / "m.glb");
   const Mesh& mesh = meshOf(m);
   ASSERT_EQ(mesh.materials.size(), 3u);
   const auto& a = mesh.materials[0].texture->image;
@@ -1426,6 +1460,7 @@ TEST(GltfTexture, ImageFileErrorsAndConfinement) {
   std::vector<std::string> sink;
   open.warnings = &sink;
   open.confineUris = false;
+  open.legacyMaterials = true;  // the file's texels, not GGX's decoded copy
   const ImportedModel m = glint::loadGltf(p, open);
   EXPECT_EQ(meshOf(m).materials.at(0).texture->image->name, (dir / "quad.png").string());
   // A missing file, and one that is no image, name the glTF file, the URI and the path tried.
