@@ -250,9 +250,23 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
               scene.image.encoding == Encoding::Srgb ? "srgb" : "linear");
   std::printf("objects: %zu\n", scene.objects.size());
   for (const auto& obj : scene.objects) {
-    std::printf("  %s: %zu triangles (%zu zero-area dropped), %zu vertices, %s shading\n", obj.name.c_str(),
+    // The reflection models its materials use (Material::reflection, else render.reflection).
+    std::vector<Reflection> models;
+    auto use = [&](const Material& m) {
+      const Reflection r = m.reflection.value_or(scene.render.reflection);
+      if (std::find(models.begin(), models.end(), r) == models.end()) models.push_back(r);
+    };
+    if (obj.useMeshMaterials && obj.mesh->hasMaterials())
+      for (const Material& m : obj.mesh->materials) use(m);
+    else
+      use(obj.material);
+    if (obj.backMaterial && !(obj.useMeshMaterials && obj.mesh->hasMaterials())) use(*obj.backMaterial);
+    std::string reflection;
+    for (Reflection r : models) reflection += (reflection.empty() ? "" : " and ") + std::string(nameOf(r));
+    std::printf("  %s: %zu triangles (%zu zero-area dropped), %zu vertices, %s shading, %s\n", obj.name.c_str(),
                 obj.mesh->triangleCount(), obj.mesh->droppedTriangles, obj.mesh->positions.size(),
-                nameOf(obj.shading ? *obj.shading : scene.render.shading));
+                nameOf(obj.shading ? *obj.shading : scene.render.shading),
+                obj.lighting ? (reflection + " reflection").c_str() : "unlit");
     std::printf("    bounds: %s\n", boundsText(objectBounds(obj)).c_str());
     // Colour material, where it or vertex colours are in play (docs/scene-format.md#colour-material).
     const ColorMaterial cm = colorMaterialOf(obj, scene.lightModel);

@@ -526,7 +526,7 @@ TEST_F(Cli, InfoPrintsCounts) {
   EXPECT_TRUE(hasLine("materials: 2")) << r.out;
   EXPECT_NE(r.out.find("ball: 16 triangles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("floor: 8 triangles"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("phong shading"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("phong shading, blinn-phong reflection"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("quad: 2 triangles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("image: 512x512"), std::string::npos) << r.out;
   EXPECT_EQ(listDir(work_), (std::set<std::string>{"info.json", "quad.obj"}));  // info writes nothing

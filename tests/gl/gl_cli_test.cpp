@@ -126,6 +126,13 @@ TEST_F(GlCli, LegacyMaterialsFlag) {
   ASSERT_EQ(sh.code, 0) << sh.err;
   EXPECT_EQ(readFile(work_ / "legacy" / "phong_textured.frag").find("GGX"), std::string::npos);
   EXPECT_EQ(glint("bench box.json --legacy-materials --frames 1").code, 0);
+  // glint info names each object's reflection model.
+  std::ofstream(work_ / "mixed.json") << R"({"objects": [{"name": "gold", "shape": {"type": "sphere"}, "material": {"reflection": "ggx"}},
+      {"name": "plain", "shape": {"type": "cube"}}]})";
+  const Result info = glint("info mixed.json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_NE(info.out.find("gouraud shading, ggx reflection\n"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("gouraud shading, blinn-phong reflection\n"), std::string::npos) << info.out;
 }
 
 TEST_F(GlCli, BenchBackendGlReportsTheRendererAndEndsWithMsPerFrame) {
