@@ -35,8 +35,19 @@ void material(GLenum face, const Material& m) {
   glMaterialfv(face, GL_AMBIENT, glm::value_ptr(m.ambient));
   glMaterialfv(face, GL_DIFFUSE, glm::value_ptr(m.diffuse));
   glMaterialfv(face, GL_SPECULAR, glm::value_ptr(m.specular));
-  glMaterialfv(face, GL_EMISSION, glm::value_ptr(m.emission));
+  // With an emission texture the emission comes from texture unit 1 instead (Textures::bindEmission).
+  const glm::vec4 noEmission(0.0f, 0.0f, 0.0f, 1.0f);
+  glMaterialfv(face, GL_EMISSION, glm::value_ptr(m.emissionTexture ? noEmission : m.emission));
   glMaterialf(face, GL_SHININESS, m.shininess);
+}
+
+// The emission texture of an object's material `material` (lit objects), or null.
+const Texture* emissionTextureOf(const Object& o, std::size_t material) {
+  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  return o.lighting && m.emissionTexture && m.emissionTexture->image && !m.emissionTexture->image->levels.empty()
+             ? &*m.emissionTexture
+             : nullptr;
 }
 
 // The texture of an object's material `material` (the mesh's when it is lit with them), or null.
@@ -160,6 +171,14 @@ void checkRepresentable(const Scene& scene, int maxLights) {
     if (o.mesh && o.mesh->normals.size() != o.mesh->positions.size())
       fail("object '" + o.name + "': mesh normals do not match its positions");
     if (o.mesh && o.mesh->indices.size() % 3 != 0) fail("object '" + o.name + "': index count is not a multiple of 3");
+    // An emission texture is texture unit 1 adding its texel (GL_COMBINE, GL_ADD): exact for an
+    // emission of 1, which scales nothing.
+    const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+    for (std::size_t k = 0; k < (mesh ? o.mesh->materials.size() : 1); ++k) {
+      const Material& m = mesh ? o.mesh->materials[k] : o.material;
+      if (m.emissionTexture && glm::vec3(m.emission) != glm::vec3(1.0f))
+        fail("object '" + o.name + "': an emission texture scaled by an emission other than 1 has no fixed-function form");
+    }
   }
 }
 
@@ -328,6 +347,7 @@ struct SceneBuffers::Textures {
     for (auto& [image, id] : ids) glDeleteTextures(1, &id);
   }
   void bind(const Texture* t);
+  void bindEmission(const Texture* t, const Texture* base);
 };
 
 // The alpha state of a material (docs/scene-format.md#alpha): GL_ALPHA_TEST with
@@ -367,6 +387,39 @@ void SceneBuffers::Textures::bind(const Texture* t) {
   glLoadMatrixf(glm::value_ptr(t->matrix));
   glMatrixMode(GL_MODELVIEW);
   glEnable(GL_TEXTURE_2D);
+}
+
+// Texture unit 1 as a material's emission texture needs it: enabled with the texture bound,
+// adding its RGB to the textured colour (GL_COMBINE: GL_ADD of GL_PREVIOUS and GL_TEXTURE; alpha
+// GL_REPLACE of GL_PREVIOUS), sampled where unit 0 is (unit 0's texture matrix); or disabled.
+// The colour sum (§3.9) follows both units, which equals glint's order for non-negative colours:
+// clamp(clamp(a + e) + s) = clamp(clamp(a + s) + e).
+void SceneBuffers::Textures::bindEmission(const Texture* t, const Texture* base) {
+  glActiveTexture(GL_TEXTURE1);
+  if (!t) {
+    glDisable(GL_TEXTURE_2D);
+    glActiveTexture(GL_TEXTURE0);
+    return;
+  }
+  glBindTexture(GL_TEXTURE_2D, get(*t->image));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(t->minFilter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t->magFilter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(t->wrapS));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(t->wrapT));
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+  glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_ADD);
+  glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_PREVIOUS);
+  glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_RGB, GL_SRC_COLOR);
+  glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE1_RGB, GL_TEXTURE);
+  glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND1_RGB, GL_SRC_COLOR);
+  glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_ALPHA, GL_REPLACE);
+  glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_ALPHA, GL_PREVIOUS);
+  glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND0_ALPHA, GL_SRC_ALPHA);
+  glMatrixMode(GL_TEXTURE);
+  glLoadMatrixf(glm::value_ptr(base ? base->matrix : glm::mat4(1.0f)));
+  glMatrixMode(GL_MODELVIEW);
+  glEnable(GL_TEXTURE_2D);
+  glActiveTexture(GL_TEXTURE0);
 }
 
 struct SceneBuffers::MeshBuffers {
@@ -466,18 +519,22 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buf->indices);
     const Object& o = scene.objects[i];
     // Texture coordinates from the mesh, else GL's current texture coordinate (0, 0).
-    if (buf->texcoords) {
-      glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-      glBindBuffer(GL_ARRAY_BUFFER, buf->texcoords);
-      glTexCoordPointer(2, GL_FLOAT, 0, nullptr);
-    } else {
-      glDisableClientState(GL_TEXTURE_COORD_ARRAY);
-      glTexCoord2f(0.0f, 0.0f);
+    for (GLenum unit : {GL_TEXTURE1, GL_TEXTURE0}) {  // unit 1 (emission textures) reads the same set
+      glClientActiveTexture(unit);
+      if (buf->texcoords) {
+        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+        glBindBuffer(GL_ARRAY_BUFFER, buf->texcoords);
+        glTexCoordPointer(2, GL_FLOAT, 0, nullptr);
+      } else {
+        glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+        glMultiTexCoord2f(unit, 0.0f, 0.0f);
+      }
     }
     if (o.useMeshMaterials && !buf->runs.empty()) {
       // As glint lights them: the mesh's material on both faces, switched between runs.
       for (const MeshBuffers::Run& run : buf->runs) {
         textures_->bind(textureOf(o, run.material));
+        textures_->bindEmission(emissionTextureOf(o, run.material), textureOf(o, run.material));
         applyAlphaState(o.mesh->materials[run.material]);
         material(GL_FRONT_AND_BACK, o.mesh->materials[run.material]);
         // glMaterial set the tracked property too: the constant colour again (arrays set it per vertex).
@@ -487,6 +544,7 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
       }
     } else {
       textures_->bind(textureOf(o, 0));
+      textures_->bindEmission(emissionTextureOf(o, 0), textureOf(o, 0));
       applyAlphaState(o.material);
       glDrawElements(GL_TRIANGLES, buf->count, GL_UNSIGNED_INT, nullptr);
     }
@@ -494,6 +552,14 @@ void SceneBuffers::draw(const Scene& scene, bool passThrough) const {
   glDisable(GL_ALPHA_TEST);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
+  glActiveTexture(GL_TEXTURE1);
+  glClientActiveTexture(GL_TEXTURE1);
+  glDisable(GL_TEXTURE_2D);
+  glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+  glMatrixMode(GL_TEXTURE);
+  glLoadIdentity();
+  glActiveTexture(GL_TEXTURE0);
+  glClientActiveTexture(GL_TEXTURE0);
   glDisable(GL_TEXTURE_2D);
   glDisableClientState(GL_TEXTURE_COORD_ARRAY);
   glMatrixMode(GL_TEXTURE);
