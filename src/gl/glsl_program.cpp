@@ -516,24 +516,31 @@ float textureEnvValue(TextureEnv env) {
   return kTextureEnvOff;
 }
 
-const Texture* materialTexture(const Object& object, std::size_t material) {
+namespace {
+
+// Material `material` of an object as it is drawn: its mesh's when lit with them, else its own.
+const Material& drawnMaterial(const Object& object, std::size_t material) {
   const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
-  const Material& m = mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+  return mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+}
+
+}  // namespace
+
+const Texture* materialTexture(const Object& object, std::size_t material) {
+  const Material& m = drawnMaterial(object, material);
   return m.texture && m.texture->image && !m.texture->image->levels.empty() ? &*m.texture : nullptr;
 }
 
 const Texture* materialEmissionTexture(const Object& object, std::size_t material) {
   if (!object.lighting) return nullptr;
-  const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
-  const Material& m = mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+  const Material& m = drawnMaterial(object, material);
   return m.emissionTexture && m.emissionTexture->image && !m.emissionTexture->image->levels.empty() ? &*m.emissionTexture
                                                                                                      : nullptr;
 }
 
 glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::size_t material) {
   if (!materialEmissionTexture(object, material)) return glm::vec3(0.0f);
-  const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
-  const Material& m = mesh && material < object.mesh->materials.size() ? object.mesh->materials[material] : object.material;
+  const Material& m = drawnMaterial(object, material);
   return emissionFactor(m, m.reflection.value_or(scene.render.reflection));
 }
 
@@ -828,8 +835,8 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const 
         // An emission texture (Material::emissionTexture): sampler emissionTex on unit 1 and the
         // uniform emissionFactor (0, 0, 0 without one), set per run as the texture is.
         json factor = json::array();
-        for (float f : {materialEmissionFactor(scene, o, k).r, materialEmissionFactor(scene, o, k).g, materialEmissionFactor(scene, o, k).b})
-          factor.push_back(shortest(f));
+        const glm::vec3 emission = materialEmissionFactor(scene, o, k);
+        for (int c = 0; c < 3; ++c) factor.push_back(shortest(emission[c]));
         te["emissionFactor"] = factor;
         if (const Texture* e = materialEmissionTexture(o, k)) {
           json em;

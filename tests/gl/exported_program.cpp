@@ -69,15 +69,17 @@ GLint wrapEnum(const std::string& w) {
 }
 
 // The image of an object's material `material` (uniforms.json names it; the texels are the scene's).
-const TextureImage* imageOf(const Object& o, std::size_t material) {
+const Material& drawnMaterial(const Object& o, std::size_t material) {
   const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
-  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  return mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+}
+const TextureImage* imageOf(const Object& o, std::size_t material) {
+  const Material& m = drawnMaterial(o, material);
   return m.texture && m.texture->image ? m.texture->image.get() : nullptr;
 }
 // Its emission texture's image (Material::emissionTexture), or null.
 const TextureImage* emissionImageOf(const Object& o, std::size_t material) {
-  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
-  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  const Material& m = drawnMaterial(o, material);
   return m.emissionTexture && m.emissionTexture->image ? m.emissionTexture->image.get() : nullptr;
 }
 
@@ -335,16 +337,20 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
     glUniform1i(glGetUniformLocation(prog.id, "tex"), 0);
     glUniform1i(glGetUniformLocation(prog.id, "emissionTex"), 1);
     const GLint envLoc = glGetUniformLocation(prog.id, "textureEnv");
+    // The bound texture's filters and wraps as uniforms.json lists them.
+    auto sampling = [](const json& e) {
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filterEnum(e["min_filter"]));
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filterEnum(e["mag_filter"]));
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrapEnum(e["wrap_s"]));
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapEnum(e["wrap_t"]));
+    };
     auto drawRun = [&](GLsizei first, GLsizei n, std::size_t material) {
       const json& t = o["textures"].at(material);
       const TextureImage* image = imageOf(listed.at(i), material);
       setCutoff(prog.id, material);
       if (t.contains("image") && image) {
         glBindTexture(GL_TEXTURE_2D, textureId(*image));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filterEnum(t["min_filter"]));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filterEnum(t["mag_filter"]));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrapEnum(t["wrap_s"]));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapEnum(t["wrap_t"]));
+        sampling(t);
       }
       glUniform1f(envLoc, t["textureEnv"].get<float>());
       // The emission texture on unit 1 with its factor (uniforms.json's "emission" and "emissionFactor").
@@ -352,11 +358,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
       glActiveTexture(GL_TEXTURE1);
       glBindTexture(GL_TEXTURE_2D, t.contains("emission") && emission ? textureId(*emission) : 0);
       if (t.contains("emission") && emission) {
-        const json& e = t["emission"];
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filterEnum(e["min_filter"]));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filterEnum(e["mag_filter"]));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrapEnum(e["wrap_s"]));
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrapEnum(e["wrap_t"]));
+        sampling(t["emission"]);
       }
       glActiveTexture(GL_TEXTURE0);
       const std::vector<float> factor = t.contains("emissionFactor") ? floats(t["emissionFactor"]) : std::vector<float>{0, 0, 0};

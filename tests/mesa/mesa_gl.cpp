@@ -41,10 +41,15 @@ void material(GLenum face, const Material& m) {
   glMaterialf(face, GL_SHININESS, m.shininess);
 }
 
+// An object's material `material`: the mesh's when it is lit with them, else its own.
+const Material& drawnMaterial(const Object& o, std::size_t material) {
+  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
+  return mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+}
+
 // The emission texture of an object's material `material` (lit objects), or null.
 const Texture* emissionTextureOf(const Object& o, std::size_t material) {
-  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
-  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  const Material& m = drawnMaterial(o, material);
   return o.lighting && m.emissionTexture && m.emissionTexture->image && !m.emissionTexture->image->levels.empty()
              ? &*m.emissionTexture
              : nullptr;
@@ -52,8 +57,7 @@ const Texture* emissionTextureOf(const Object& o, std::size_t material) {
 
 // The texture of an object's material `material` (the mesh's when it is lit with them), or null.
 const Texture* textureOf(const Object& o, std::size_t material) {
-  const bool mesh = o.useMeshMaterials && o.mesh && o.mesh->hasMaterials();
-  const Material& m = mesh && material < o.mesh->materials.size() ? o.mesh->materials[material] : o.material;
+  const Material& m = drawnMaterial(o, material);
   return m.texture && m.texture->image && !m.texture->image->levels.empty() ? &*m.texture : nullptr;
 }
 
@@ -370,6 +374,14 @@ void applyAlphaState(const Material& m) {
   }
 }
 
+// The bound texture's filters and wraps (§3.8.4), as the material's Texture gives them.
+void setSampling(const Texture& t) {
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(t.minFilter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.magFilter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(t.wrapS));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(t.wrapT));
+}
+
 // GL_TEXTURE_2D as a material has it: enabled with its texture bound and parameters set, or disabled.
 void SceneBuffers::Textures::bind(const Texture* t) {
   if (!t) {
@@ -377,10 +389,7 @@ void SceneBuffers::Textures::bind(const Texture* t) {
     return;
   }
   glBindTexture(GL_TEXTURE_2D, get(*t->image));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(t->minFilter));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t->magFilter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(t->wrapS));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(t->wrapT));
+  setSampling(*t);
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE,
             t->env == TextureEnv::Replace ? GL_REPLACE : t->env == TextureEnv::Decal ? GL_DECAL : GL_MODULATE);
   glMatrixMode(GL_TEXTURE);  // the texture matrix (§2.11.2)
@@ -402,10 +411,7 @@ void SceneBuffers::Textures::bindEmission(const Texture* t, const Texture* base)
     return;
   }
   glBindTexture(GL_TEXTURE_2D, get(*t->image));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, glFilter(t->minFilter));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t->magFilter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(t->wrapS));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(t->wrapT));
+  setSampling(*t);
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
   glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, GL_ADD);
   glTexEnvi(GL_TEXTURE_ENV, GL_SOURCE0_RGB, GL_PREVIOUS);
