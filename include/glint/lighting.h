@@ -64,6 +64,7 @@ struct PreparedMaterial {
   glm::vec3 baseColor{1.0f};  // C = pbr.baseColor.rgb
   float metallic = 0.0f;      // m
   float roughness = 0.5f;     // r = max(pbr.roughness, kGgxMinRoughness)
+  float roughnessFactor = 0.5f;  // pbr.roughness as given (the material maps scale it)
   float a2 = 0.0625f;         // (r*r)^2
   float k = 0.28125f;         // (r + 1)^2 / 8, Schlick-GGX for direct light
   glm::vec3 f0{0.04f};        // mix(0.04, C, m) = 0.04 (1 - m) + C m
@@ -98,6 +99,28 @@ void applyColor(const ColorMaterialTerms& terms, const glm::vec4& c, PreparedMat
 // GGX: `m`'s base colour set to c (rgb and alpha) with the values derived from it (baseColor, alpha,
 // f0, sceneColor), as prepareMaterial derives them.
 void setGgxBaseColor(const glm::vec4& c, PreparedMaterial& m);
+
+// GGX's per-fragment inputs from the material maps (Material::metallicRoughnessTexture and the
+// others): `m` (prepared, GGX) with its base colour, metallic, roughness factor and ao replaced
+// and every value derived from them (roughness, a2, k, f0, sceneColor) re-derived as
+// prepareMaterial derives them. `m`'s light vectors are left alone (no allocation).
+struct GgxInputs {
+  glm::vec4 baseColor{1.0f};
+  float metallic = 0.0f, roughness = 0.5f, ao = 1.0f;  // roughness: the factor, before the minimum
+};
+void setGgxInputs(const GgxInputs& in, PreparedMaterial& m);
+// The inputs a GGX material `m` (as prepared, colour material applied) has at a fragment whose
+// texels are `base` (the base colour map's, linear), `mr` (metallic-roughness: B metal, G
+// roughness) and `occlusion` (R), each (1, 1, 1, 1) for a map the material lacks:
+// C = baseColor x base, alpha x base.a; metallic x mr.b; roughnessFactor x mr.g;
+// ao x (1 + occlusionStrength (occlusion.r - 1)).
+GgxInputs mappedGgxInputs(const PreparedMaterial& m, const glm::vec4& base, const glm::vec4& mr, const glm::vec4& occlusion,
+                          float occlusionStrength);
+// A normal map's normal (glTF 2.0 §3.9.3): b = normalize((2 texel.rgb - 1) (scale, scale, 1)) in
+// the frame T = normalize(t - n (n . t)), B = w (n x T), N = n: normalize(T b.x + B b.y + n b.z).
+// n is the interpolated normal facing the front, t the interpolated eye-space tangent. Returns n
+// as it is where the frame is degenerate (t parallel to n or zero, b zero).
+glm::vec3 mappedNormal(const glm::vec3& n, const glm::vec3& t, float w, const glm::vec4& texel, float scale);
 
 // The unclamped sums of eq. 2.1 at one surface point, before any clamping: `primary` is
 // emission + scene ambient + each light's att*spot*(ambient + diffuse [+ specular]); `secondary`

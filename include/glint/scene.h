@@ -144,6 +144,18 @@ struct Material {
   // [0, 1], sampled at the (s, t) that `texture` is (after its matrix). Its image holds linear
   // values (sRGB-decoded when loaded: linearizedImage); its env is unused.
   std::optional<Texture> emissionTexture;
+  // The metallic-roughness maps (glTF's textures of the same names, or "metallic_roughness_texture",
+  // "normal_texture", "occlusion_texture"): per-fragment inputs of a GGX material lit with Phong
+  // shading, sampled at the (s, t) that `texture` is (after its matrix), each with its own filters
+  // and level of detail, texels read as linear values (docs/scene-format.md#material-maps):
+  //   metallic = pbr.metallic x B, roughness = pbr.roughness x G (metallicRoughnessTexture);
+  //   n = normalize(T x + B y + N z), (x, y, z) = normalize((2 texel - 1) (s, s, 1)), s = pbr.normalScale,
+  //     in the frame of the interpolated normal N and tangent Mesh::tangents (normalTexture);
+  //   ao = pbr.ao (1 + pbr.occlusionStrength (R - 1)), scaling the ambient term (occlusionTexture).
+  // Under the same conditions `texture` is the base colour map, C = pbr.baseColor x texel (its env
+  // unused), instead of the texture stage on the lit colour. Flat and Gouraud shading light each
+  // vertex, so they ignore these three and keep the texture stage.
+  std::optional<Texture> metallicRoughnessTexture, normalTexture, occlusionTexture;
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;  // [0, 1], AlphaMode::Mask
 
@@ -256,6 +268,11 @@ struct Mesh {
   // an image (OBJ vt as it is; glTF's TEXCOORD_0 as (u, 1 - v) after KHR_texture_transform). The
   // procedural shapes generate theirs (docs/scene-format.md#texture-coordinates).
   std::vector<glm::vec2> texcoords;
+  // Per-vertex object-space tangents (one per position, or none), for normal maps: xyz the unit
+  // direction of increasing s, w = +-1 so that the bitangent w cross(N, T) is the direction of
+  // increasing t, up the image (glTF's TANGENT as it is: its bitangent points up the image too). The
+  // glTF loader reads TANGENT; generateTangents() derives them from the texture coordinates.
+  std::vector<glm::vec4> tangents;
   // What the file's colours mean, when the format says (glTF: COLOR_0 multiplies the base colour,
   // read as ambient_and_diffuse): the colour material of objects that set none.
   std::optional<ColorMaterial> colorMaterial;
@@ -264,6 +281,7 @@ struct Mesh {
   bool hasMaterials() const { return !materials.empty() && vertexMaterial.size() == positions.size(); }
   bool hasColors() const { return !colors.empty() && colors.size() == positions.size(); }
   bool hasTexcoords() const { return !texcoords.empty() && texcoords.size() == positions.size(); }
+  bool hasTangents() const { return !tangents.empty() && tangents.size() == positions.size(); }
 };
 
 struct Object {

@@ -61,6 +61,17 @@ std::uint64_t teapotTriangles(int level);  // 64 * level^2, the count before dro
 // Unit face normal of a triangle (counter-clockwise), zero for a degenerate one.
 glm::vec3 faceNormal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
 
+// Per-vertex tangents for normal maps (Mesh::tangents) from the positions, normals and texture
+// coordinates: each triangle's dP/ds and dP/dt (Lengyel 2001, from its edges and their (s, t)
+// differences), summed at its three vertices weighted by the triangle's area in (s, t) as the
+// unnormalized solution weights them; then per vertex T = normalize(sum_s - N (N . sum_s)) (Gram-
+// Schmidt against the vertex normal) and w = +1 where (N x T) . sum_t >= 0, else -1. A vertex
+// whose sum is zero or parallel to N (no texture variation) gets any unit tangent perpendicular to
+// N, w = +1. Triangles are not split at mirrored seams: a vertex shared across one averages its
+// sides (MikkTSpace splits there; glTF files that need it ship TANGENT). Needs texcoords; throws
+// nothing, leaves `tangents` empty without them.
+void generateTangents(Mesh& mesh);
+
 // Replaces the normals by area-weighted averages of the adjacent face normals at shared positions.
 void averageNormals(Mesh& mesh);
 // Unshares vertices so that each triangle carries its own face normal.

@@ -52,6 +52,15 @@ float textureLod(const TextureImage& image, float dsdx, float dtdx, float dsdy, 
 // v - 1/2), each index wrapped. RGBA in [0, 1].
 glm::vec4 sampleTexture(const Texture& texture, float s, float t, float lambda);
 
+// A material's GGX material maps (Material::metallicRoughnessTexture and the others; `base` its
+// texture as the base colour map), each null when absent or without an image.
+struct MaterialMaps {
+  const Texture *base = nullptr, *metallicRoughness = nullptr, *normal = nullptr, *occlusion = nullptr;
+  float normalScale = 1.0f, occlusionStrength = 1.0f;  // pbr.normalScale, pbr.occlusionStrength
+  bool any() const { return base || metallicRoughness || normal || occlusion; }
+};
+MaterialMaps materialMaps(const Material& material);
+
 // The texture environment (Table 3.22, RGBA base format): the fragment's primary colour and the
 // texel combined per TextureEnv.
 inline glm::vec4 applyTextureEnv(TextureEnv env, const glm::vec4& f, const glm::vec4& t) {

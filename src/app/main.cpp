@@ -288,10 +288,12 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
     if (obj.useMeshMaterials && obj.mesh)
       for (const Material& m : obj.mesh->materials) mats.push_back(&m);
     for (const Material* m : mats)
-      for (const Texture* tex : {m->texture ? &*m->texture : nullptr, m->emissionTexture ? &*m->emissionTexture : nullptr}) {
-        if (!tex) continue;
-        const Texture& t = *tex;
-        const bool emission = tex != (m->texture ? &*m->texture : nullptr);
+      for (auto [slot, role] : {std::pair{&m->texture, ""}, std::pair{&m->emissionTexture, "emission"},
+                                std::pair{&m->metallicRoughnessTexture, "metallic-roughness map"},
+                                std::pair{&m->normalTexture, "normal map"}, std::pair{&m->occlusionTexture, "occlusion map"}}) {
+        if (!*slot || !(*slot)->image) continue;
+        const Texture& t = **slot;
+        const bool base = *role == '\0';
         auto it = std::find(images.begin(), images.end(), t.image.get());
         if (it == images.end()) {
           images.push_back(t.image.get());
@@ -299,7 +301,11 @@ int cmdInfo(const std::string& scenePath, bool quiet) {
           it = images.end() - 1;
         }
         std::string& u = uses[std::size_t(it - images.begin())];
-        const std::string use = obj.name + " (" + (emission ? std::string("emission") : std::string(nameOf(t.env))) + ", " + nameOf(t.minFilter) + "/" + nameOf(t.magFilter) + ", " +
+        // A GGX material under Phong shading reads its texture as the base colour map (material maps).
+        const bool mapped = obj.lighting && obj.shading.value_or(scene.render.shading) == Shading::Phong &&
+                            m->reflection.value_or(scene.render.reflection) == Reflection::Ggx;
+        const std::string what = !base ? std::string(role) : mapped ? std::string("base colour map") : std::string(nameOf(t.env));
+        const std::string use = obj.name + " (" + what + ", " + nameOf(t.minFilter) + "/" + nameOf(t.magFilter) + ", " +
                                 nameOf(t.wrapS) + (t.wrapS == t.wrapT ? "" : std::string("/") + nameOf(t.wrapT)) +
                                 (obj.mesh && obj.mesh->hasTexcoords() ? "" : ", no texture coordinates: sampled at (0, 0)") + ")";
         if (u.find(use) == std::string::npos) u += (u.empty() ? "" : "; ") + use;

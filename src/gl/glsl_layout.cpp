@@ -75,7 +75,7 @@ ModelRows modelRows(const LightingState& state, const Material& material, Reflec
   if (reflection != Reflection::Ggx) return r;
   const PbrMaterial pbr = material.pbr.value_or(PbrMaterial{});
   r.baseColor = pbr.baseColor;
-  r.pbr = glm::vec4(pbr.metallic, std::max(pbr.roughness, kGgxMinRoughness), pbr.ao, modelCode(reflection));
+  r.pbr = glm::vec4(pbr.metallic, pbr.roughness, pbr.ao, modelCode(reflection));  // the shader raises r to kGgxMinRoughness
   // With an emission texture the emissive is added after texturing instead (emissionFactor).
   r.emissive = glm::vec4(material.emissionTexture ? glm::vec3(0.0f) : pbr.emissive, 0.0f);
   r.ambient = glm::vec4(glm::vec3(state.model.ambient), 0.0f);

@@ -104,7 +104,7 @@ std::string attribute(Dialect d, int loc, const char* type, const char* name, co
   return "layout(location = " + std::to_string(loc) + ") in " + type + " " + name + ";  // " + comment + "\n";
 }
 
-std::string attributes(Dialect d, bool materialIndex, bool colorMaterial, bool textured) {
+std::string attributes(Dialect d, bool materialIndex, bool colorMaterial, bool textured, bool mapped = false) {
   std::string s;
   auto attr = [&](int loc, const char* type, const char* name, const char* comment) { s += attribute(d, loc, type, name, comment); };
   attr(kPositionLocation, "vec3", "position", "object space");
@@ -113,6 +113,7 @@ std::string attributes(Dialect d, bool materialIndex, bool colorMaterial, bool t
   if (colorMaterial)
     attr(kColorLocation, "vec4", "color", "the current colour of colour material (objects without vertex colours: a constant)");
   if (textured) attr(kTexcoordLocation, "vec2", "texcoord", "(s, t) (meshes without texture coordinates: (0, 0))");
+  if (mapped) attr(kTangentLocation, "vec4", "tangent", "object-space tangent, w the bitangent's sign (meshes without: (0, 0, 0, 1))");
   s += "\nuniform mat4 clipFromObject;    // projection * modelview\n"
        "uniform mat4 eyeFromObject;     // modelview\n"
        "uniform mat3 normalFromObject;  // inverse transpose of the modelview's upper 3x3 (§2.11.3)\n";
@@ -176,24 +177,86 @@ std::string textureFunctions(Dialect d) {
          "  return vec4(cf.rgb * (1.0 - ct.a) + ct.rgb * ct.a, cf.a);  // decal: Cf (1 - At) + Ct At, Af\n"
          "}\n";
 }
-std::string combineTexturedFunction(Dialect d) {
+std::string combineTexturedFunction(Dialect d, bool mapped) {
   const std::string sample = d == Dialect::Essl100 ? "texture2D" : "texture";
+  const std::string textured = mapped ? "  vec4 t = mappedFace ? c.primary : applyTexture(c.primary, st);  // a mapped GGX face: no texture stage\n"
+                                      : "  vec4 t = applyTexture(c.primary, st);\n";
   return "// The colour sum after texturing (§3.9): the textured primary plus the secondary colour's RGB, clamped;\n"
          "// then a material's emission texture (glint: Material::emissionTexture, glTF's emissiveTexture): its\n"
          "// linear texel times the emission, added and clamped. emissionFactor is 0 for runs without one.\n"
          "uniform sampler2D emissionTex;  // texture unit 1\n"
          "uniform vec3 emissionFactor;\n"
-         "vec4 combineTextured(LitColor c, vec2 st) {\n"
-         "  vec4 t = applyTexture(c.primary, st);\n"
+         "vec4 combineTextured(LitColor c, vec2 st) {\n" + textured +
          "  vec3 rgb = clamp(t.rgb + c.secondary.rgb, 0.0, 1.0);\n"
          "  rgb = clamp(rgb + " + sample + "(emissionTex, st).rgb * emissionFactor, 0.0, 1.0);\n"
          "  return vec4(rgb, t.a);\n"
          "}\n";
 }
 
+// GGX material maps (glint::mappedGgxInputs and mappedNormal, src/shading/lighting_model.cpp):
+// sampled once at the top of main (uniform control flow, for the derivatives), then a GGX face's
+// material takes its inputs from them. `shade` is the lighting function they wrap.
+std::string mapsFunctions(Dialect d, bool twoSide) {
+  const std::string sample = d == Dialect::Essl100 ? "texture2D" : "texture";
+  std::string s =
+      "// GGX material maps (glint: Material::metallicRoughnessTexture, normalTexture, occlusionTexture; the\n"
+      "// base colour map is tex). Per material run mapFlags says which it has (x base colour, y metallic-\n"
+      "// roughness, z normal, w occlusion: 1 or 0), mapScales their normal scale (x) and occlusion strength (y).\n"
+      "uniform sampler2D metallicRoughnessTex;  // texture unit 2\n"
+      "uniform sampler2D normalTex;             // texture unit 3\n"
+      "uniform sampler2D occlusionTex;          // texture unit 4\n"
+      "uniform vec4 mapFlags;\n"
+      "uniform vec2 mapScales;\n"
+      "vec4 mapBase, mapMetallicRoughness, mapNormal, mapOcclusion;  // this fragment's texels (1 where none)\n"
+      "bool mappedFace = false;  // lit by shadeMapped with the maps: no texture stage after\n"
+      "void sampleMaps(vec2 st) {\n"
+      "  vec4 b = " + sample + "(tex, st), mr = " + sample + "(metallicRoughnessTex, st);\n"
+      "  vec4 nm = " + sample + "(normalTex, st), oc = " + sample + "(occlusionTex, st);\n"
+      "  mapBase = mapFlags.x > 0.5 ? b : vec4(1.0);\n"
+      "  mapMetallicRoughness = mapFlags.y > 0.5 ? mr : vec4(1.0);\n"
+      "  mapNormal = nm;\n"
+      "  mapOcclusion = mapFlags.w > 0.5 ? oc : vec4(1.0);\n"
+      "}\n"
+      "// A normal map's normal: b = normalize((2 texel - 1) (s, s, 1)) in the frame T (t made perpendicular\n"
+      "// to n), B = w (n x T), n; n as it is where the frame is degenerate.\n"
+      "vec3 mappedNormal(vec3 n, vec4 t, vec4 texel, float scale) {\n"
+      "  vec3 b = (texel.rgb * 2.0 - 1.0) * vec3(scale, scale, 1.0);\n"
+      "  float bl = length(b);\n"
+      "  if (!(bl > 0.0)) return n;\n"
+      "  b = b / bl;\n"
+      "  vec3 tt = t.xyz - n * dot(n, t.xyz);\n"
+      "  float tl = length(tt);\n"
+      "  if (!(tl > 0.0)) return n;\n"
+      "  tt = tt / tl;\n"
+      "  vec3 bt = cross(n, tt) * (t.w < 0.0 ? -1.0 : 1.0);\n"
+      "  vec3 r = tt * b.x + bt * b.y + n * b.z;\n"
+      "  float rl = length(r);\n"
+      "  return rl > 0.0 ? r / rl : n;\n"
+      "}\n"
+      "LitColor shadeMapped(Material m, vec3 pEye, vec3 nEye) {\n"
+      "  if (m.pbr.w > 1.5 && dot(mapFlags, vec4(1.0)) > 0.5) {  // a GGX face: the maps are its inputs\n"
+      "    mappedFace = true;\n"
+      "    m.baseColor = m.baseColor * mapBase;\n"
+      "    m.pbr.x = m.pbr.x * mapMetallicRoughness.b;  // metallic\n"
+      "    m.pbr.y = m.pbr.y * mapMetallicRoughness.g;  // roughness\n"
+      "    m.pbr.z = m.pbr.z * (1.0 + mapScales.y * (mapOcclusion.r - 1.0));  // ao\n"
+      "    if (mapFlags.z > 0.5) {\n";
+  if (twoSide)
+    s += "      vec3 front = gl_FrontFacing ? nEye : -nEye;  // perturbed facing the front, then turned back\n"
+         "      vec3 n = mappedNormal(front, vTangent, mapNormal, mapScales.x);\n"
+         "      nEye = gl_FrontFacing ? n : -n;\n";
+  else
+    s += "      nEye = mappedNormal(nEye, vTangent, mapNormal, mapScales.x);\n";
+  s += "    }\n"
+       "  }\n"
+       "  return shade(m, pEye, nEye);\n"
+       "}\n";
+  return s;
+}
+
 // GLSL ES 1.00 fragment shaders may index uniform arrays by constants only, and functions may not
 // return structs holding arrays: shade() is called once per material index.
-std::string materialSelector(const char* array, int materials, bool colorMaterial) {
+std::string materialSelector(const char* array, int materials, bool colorMaterial, const std::string& shade = "shade") {
   if (colorMaterial) {  // the material with the colour applied (colorArray: the unit terms)
     const std::string side = std::string(array).substr(0, std::string(array).find("Material"));
     const std::string unit = side + "ColorMaterial";
@@ -203,13 +266,13 @@ std::string materialSelector(const char* array, int materials, bool colorMateria
       const std::string body = "{ m = " + std::string(array) + "[" + k + "]; applyColor(m, " + unit + "[" + k + "], c); }";
       s += std::string(i == 0 ? "  " : "  else ") + (i + 1 < materials ? "if (k < " + k + ".5) " : "") + body + "\n";
     }
-    s += "  return shade(m, pEye, nEye);\n}\n";
+    s += "  return " + shade + "(m, pEye, nEye);\n}\n";
     return s;
   }
   std::string s = std::string("LitColor shade_") + array + "(float k, vec3 pEye, vec3 nEye) {\n";
   for (int i = 0; i + 1 < materials; ++i)
-    s += "  if (k < " + std::to_string(i) + ".5) return shade(" + array + "[" + std::to_string(i) + "], pEye, nEye);\n";
-  s += "  return shade(" + std::string(array) + "[" + std::to_string(materials - 1) + "], pEye, nEye);\n}\n";
+    s += "  if (k < " + std::to_string(i) + ".5) return " + shade + "(" + array + "[" + std::to_string(i) + "], pEye, nEye);\n";
+  s += "  return " + shade + "(" + std::string(array) + "[" + std::to_string(materials - 1) + "], pEye, nEye);\n}\n";
   return s;
 }
 
@@ -229,10 +292,12 @@ MaterialUse materialUse(const char* array, const std::string& k, bool colorMater
 }
 
 ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials,
-                        bool colorMaterial, bool textured) {
+                        bool colorMaterial, bool textured, bool mapped) {
   ProgramText p;
+  p.mapped = mapped = mapped && shading == Shading::Phong && textured;
   p.shading = shading;
-  p.name = std::string(nameOf(shading)) + (colorMaterial ? "_color_material" : "") + (textured ? "_textured" : "");
+  p.name = std::string(nameOf(shading)) + (colorMaterial ? "_color_material" : "") + (textured ? "_textured" : "") +
+           (mapped ? "_mapped" : "");
   p.textured = textured;
   p.materials = materials;
   p.materialIndex = materials > 1;
@@ -256,7 +321,10 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
 
   std::string& vs = p.vertex;
   std::string& fs = p.fragment;
-  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex, cm, textured);
+  if (mapped)
+    head += "// Mapped (glint's GGX material maps): a GGX face's base colour, metallic, roughness, ao and normal come\n"
+            "// from its maps per fragment (shadeMapped), and its colour skips the texture stage.\n";
+  vs = glsl::versionHeader(d, false) + head + "\n" + attributes(d, p.materialIndex, cm, textured, mapped);
   fs = glsl::versionHeader(d, true) + head + "\n";
 
   if (shading == Shading::Phong) {
@@ -267,7 +335,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     if (p.materialIndex) vs += std::string(flatInt) + w.out + " float vMaterial;  // the provoking vertex's material\n";
     if (cm) vs += std::string(w.out) + " vec4 vColor;  // colour material: interpolated, applied per fragment\n";
     if (textured) vs += std::string(w.out) + " vec2 vTexcoord;  // perspective-correct\n";
+    if (mapped) vs += std::string(w.out) + " vec4 vTangent;  // eye space (by the modelview), w as given\n";
     vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize) + "  vPosEye = pEye;\n  vNormalEye = n;\n";
+    if (mapped) vs += "  vTangent = vec4((eyeFromObject * vec4(tangent.xyz, 0.0)).xyz, tangent.w);\n";
     if (p.materialIndex) vs += "  vMaterial = materialIndex;\n";
     if (cm) vs += "  vColor = color;\n";
     if (textured) vs += kTexcoordStatement;
@@ -277,30 +347,35 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     if (p.materialIndex) fs += std::string(flatInt) + w.fragIn + " float vMaterial;\n";
     if (cm) fs += std::string(w.fragIn) + " vec4 vColor;\n";
     if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
+    if (mapped) fs += std::string(w.fragIn) + " vec4 vTangent;\n";
     fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + lighting + "\n" + glsl::combineFunction();
-    if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction(d);
+    if (textured) fs += "\n" + textureFunctions(d);
+    if (mapped) fs += "\n" + mapsFunctions(d, twoSide);
+    if (textured) fs += combineTexturedFunction(d, mapped);
     if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
     if (srgb) fs += "\n" + glsl::srgbFunction();
-    std::string shadeFront = "shade(frontMaterial[0], vPosEye, ", shadeBack = "shade(backMaterial[0], vPosEye, ";
+    const std::string shadeName = mapped ? "shadeMapped" : "shade";
+    std::string shadeFront, shadeBack;
     std::string prep;  // colour material: the fragment's materials with its colour applied
     if (p.materialIndex && d == Dialect::Essl100) {
-      fs += "\n" + materialSelector("frontMaterial", materials, cm);
-      if (twoSide) fs += materialSelector("backMaterial", materials, cm);
+      fs += "\n" + materialSelector("frontMaterial", materials, cm, shadeName);
+      if (twoSide) fs += materialSelector("backMaterial", materials, cm, shadeName);
       shadeFront = "shade_frontMaterial(vMaterial, vPosEye, ";  // colour material: the colour after the normal
       shadeBack = "shade_backMaterial(vMaterial, vPosEye, ";
     } else {
       const std::string k = p.materialIndex ? "int(vMaterial)" : "0";
       const MaterialUse f = materialUse("frontMaterial", k, cm, "vColor", "front");
-      shadeFront = "shade(" + f.expr + ", vPosEye, ";
+      shadeFront = shadeName + "(" + f.expr + ", vPosEye, ";
       prep += f.prep;
       if (twoSide) {
         const MaterialUse b = materialUse("backMaterial", k, cm, "vColor", "back");
-        shadeBack = "shade(" + b.expr + ", vPosEye, ";
+        shadeBack = shadeName + "(" + b.expr + ", vPosEye, ";
         prep += b.prep;
       }
     }
     const std::string tail = cm && p.materialIndex && d == Dialect::Essl100 ? ", vColor)" : ")";
     fs += "\nvoid main() {\n" + prep;
+    if (mapped) fs += "  sampleMaps(vTexcoord);\n";
     if (renormalize)
       fs += "  // Phong: light the fragment with the interpolated, renormalized normal.\n"
             "  vec3 n = vNormalEye;\n"
@@ -359,7 +434,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   if (scene.fog) fs += std::string(w.fragIn) + " float vFogCoord;\n";
   if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
   fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
-  if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction(d);
+  if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction(d, false);
   if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
   fs += "\nvoid main() {\n";
@@ -544,6 +619,11 @@ glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::
   return emissionFactor(m, m.reflection.value_or(scene.render.reflection));
 }
 
+MaterialMaps objectMaterialMaps(const Object& object, Shading shading, std::size_t material) {
+  if (!object.lighting || shading != Shading::Phong) return {};
+  return materialMaps(drawnMaterial(object, material));
+}
+
 bool objectTextured(const Object& object) {
   const bool mesh = object.useMeshMaterials && object.mesh && object.mesh->hasMaterials();
   const std::size_t n = mesh ? object.mesh->materials.size() : 1;
@@ -567,7 +647,22 @@ std::vector<const Material*> sourceMaterials(const ObjectFrame& o, bool back) {
 
 }  // namespace
 
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
+namespace {
+
+// Whether an object is drawn with a mapped program: lit with Phong shading and some material
+// (front's maps) both mapped and lit by GGX on a face.
+bool objectMapped(const ObjectFrame& o) {
+  if (!o.lit || o.shading != Shading::Phong) return false;
+  for (std::size_t k = 0; k < o.front.size(); ++k) {
+    const bool ggx = o.front[k].reflection == Reflection::Ggx || (k < o.back.size() && o.back[k].reflection == Reflection::Ggx);
+    if (ggx && objectMaterialMaps(*o.object, o.shading, k).any()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool maps) {
   SceneShaders out;
   out.dialect = dialect;
   // The rasterizer's set-up (shading/frame.h): the same matrices and prepared materials.
@@ -579,20 +674,22 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
 
   // Lit programs per shading and colour material: the largest material count among their objects.
   // (shading, colour material, textured)
-  using LitKey = std::tuple<Shading, bool, bool>;
+  // (shading, colour material, textured, mapped)
+  using LitKey = std::tuple<Shading, bool, bool, bool>;
   using UnlitKey = std::pair<Shading, bool>;
   std::map<LitKey, int> materialsPerShading;
   std::map<LitKey, LightingShape> programShapes;  // the lighting shape with the models of its objects' materials
   std::map<UnlitKey, bool> unlitShadings;  // the shadings of unlit objects (flat, Gouraud), textured or not
   bool litFlat = false, unlitFlat = false;
-  auto textured = [](const ObjectFrame& o) { return objectTextured(*o.object); };
+  auto mapped = [&](const ObjectFrame& o) { return maps && objectMapped(o); };
+  auto textured = [&](const ObjectFrame& o) { return objectTextured(*o.object) || mapped(o); };
   for (const ObjectFrame& o : frame.objects) {
     if (!o.lit) {
       unlitShadings[{o.shading, textured(o)}] = true;
       unlitFlat = unlitFlat || o.shading == Shading::Flat;
       continue;
     }
-    const LitKey key{o.shading, o.colorMaterial, textured(o)};
+    const LitKey key{o.shading, o.colorMaterial, textured(o), mapped(o)};
     int& m = materialsPerShading[key];
     m = std::max(m, int(o.front.size()));
     litFlat = litFlat || o.shading == Shading::Flat;
@@ -609,15 +706,17 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   std::map<LitKey, std::size_t> programIndex;
   std::vector<LightingShape> shapeOfProgram;  // per lit program (they come first)
   std::map<UnlitKey, std::size_t> unlitProgramIndex;
-  for (bool tex : {false, true})
-    for (bool cm : {false, true})
-      for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-        auto it = materialsPerShading.find({s, cm, tex});
-        if (it == materialsPerShading.end()) continue;
-        programIndex[{s, cm, tex}] = out.programs.size();
-        shapeOfProgram.push_back(programShapes.at({s, cm, tex}));
-        out.programs.push_back(makeProgram(scene, shapeOfProgram.back(), dialect, s, it->second, cm, tex));
-      }
+  for (bool mp : {false, true})
+    for (bool tex : {false, true})
+      for (bool cm : {false, true})
+        for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+          const LitKey key{s, cm, tex, mp};
+          auto it = materialsPerShading.find(key);
+          if (it == materialsPerShading.end()) continue;
+          programIndex[key] = out.programs.size();
+          shapeOfProgram.push_back(programShapes.at(key));
+          out.programs.push_back(makeProgram(scene, shapeOfProgram.back(), dialect, s, it->second, cm, tex, mp));
+        }
   for (bool tex : {false, true})
     for (Shading s : {Shading::Flat, Shading::Gouraud}) {
       if (!unlitShadings.count({s, tex})) continue;
@@ -642,7 +741,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       out.objects.push_back(std::move(u));
       continue;
     }
-    u.program = programIndex.at({o.shading, o.colorMaterial, textured(o)});
+    u.program = programIndex.at({o.shading, o.colorMaterial, textured(o), mapped(o)});
     u.meshMaterials = o.meshMaterials;
     if (o.colorMaterial) {
       u.meshColors = o.colors != nullptr;
@@ -712,6 +811,17 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   return out;
 }
 
+SceneShaders generateExportShaders(const Scene& scene, Dialect dialect, const std::string& what) {
+  const Frame frame = makeFrame(scene, sceneView(scene));
+  for (const ObjectFrame& o : frame.objects)
+    if (objectMapped(o)) {
+      printWarning(what + " does not carry GGX material maps yet (metallic-roughness, normal, occlusion): object \"" +
+                   o.object->name + "\" and any like it are exported with their base colour texture on the texture stage");
+      break;
+    }
+  return generateSceneShaders(scene, dialect, false);
+}
+
 std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const std::vector<DrawPart>* parts) {
   using json = nlohmann::ordered_json;
   json j;
@@ -757,6 +867,9 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const 
   if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return p.textured; }))
     attributes["texcoord"] = {{"location", kTexcoordLocation}, {"type", "vec2"},
                               {"when", "textured programs; meshes without texture coordinates: (0, 0) (glVertexAttrib2f)"}};
+  if (std::any_of(shaders.programs.begin(), shaders.programs.end(), [](const ProgramText& p) { return p.mapped; }))
+    attributes["tangent"] = {{"location", kTangentLocation}, {"type", "vec4"},
+                             {"when", "mapped programs; meshes without tangents: (0, 0, 0, 1) (glVertexAttrib4f)"}};
   j["attributes"] = attributes;
 
   auto uniformList = [](const std::vector<UniformValue>& list) {
@@ -838,16 +951,31 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const 
         const glm::vec3 emission = materialEmissionFactor(scene, o, k);
         for (int c = 0; c < 3; ++c) factor.push_back(shortest(emission[c]));
         te["emissionFactor"] = factor;
-        if (const Texture* e = materialEmissionTexture(o, k)) {
-          json em;
-          em["image"] = e->image->name;
-          em["size"] = {e->image->levels[0].width, e->image->levels[0].height};
-          em["levels"] = e->image->levels.size();
-          em["min_filter"] = nameOf(e->minFilter);
-          em["mag_filter"] = nameOf(e->magFilter);
-          em["wrap_s"] = nameOf(e->wrapS);
-          em["wrap_t"] = nameOf(e->wrapT);
-          te["emission"] = em;
+        // A texture's image and sampling state.
+        auto sampled = [](const Texture& t) {
+          json x;
+          x["image"] = t.image->name;
+          x["size"] = {t.image->levels[0].width, t.image->levels[0].height};
+          x["levels"] = t.image->levels.size();
+          x["min_filter"] = nameOf(t.minFilter);
+          x["mag_filter"] = nameOf(t.magFilter);
+          x["wrap_s"] = nameOf(t.wrapS);
+          x["wrap_t"] = nameOf(t.wrapT);
+          return x;
+        };
+        if (const Texture* e = materialEmissionTexture(o, k)) te["emission"] = sampled(*e);
+        // Mapped programs: the material's maps (sampler metallicRoughnessTex on unit 2, normalTex on 3,
+        // occlusionTex on 4) and the uniforms mapFlags and mapScales, per run.
+        if (shaders.programs[u.program].mapped) {
+          const MaterialMaps maps = objectMaterialMaps(o, Shading::Phong, k);
+          json mj;
+          mj["mapFlags"] = {maps.base ? 1 : 0, maps.metallicRoughness ? 1 : 0, maps.normal ? 1 : 0, maps.occlusion ? 1 : 0};
+          mj["mapScales"] = {shortest(maps.normalScale), shortest(maps.occlusionStrength)};
+          for (auto [key, map] : {std::pair{"metallic_roughness", maps.metallicRoughness}, std::pair{"normal", maps.normal},
+                                  std::pair{"occlusion", maps.occlusion}}) {
+            if (map) mj[key] = sampled(*map);
+          }
+          te["maps"] = mj;
         }
         if (!t) {
           te["textureEnv"] = kTextureEnvOff;

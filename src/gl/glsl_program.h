@@ -4,6 +4,7 @@
 // and `glint shaders` hand them to OpenGL.
 #pragma once
 #include <glint/scene.h>
+#include <glint/texture.h>
 
 #include "gl/glsl_layout.h"
 
@@ -21,9 +22,15 @@ constexpr int kNormalLocation = 1;         // vec3, object space
 constexpr int kMaterialIndexLocation = 2;  // float, index into frontMaterial[] (mesh materials only)
 constexpr int kColorLocation = 3;          // vec4, linear RGBA, unclamped (unlit and colour-material programs)
 constexpr int kTexcoordLocation = 4;       // vec2, (s, t) (textured programs; meshes without texcoords: (0, 0))
+constexpr int kTangentLocation = 5;        // vec4, object-space tangent and w (mapped programs; without: (0, 0, 0, 1))
 // The texture unit textured programs sample (uniform sampler2D tex).
 constexpr int kTextureUnit = 0;
 constexpr int kEmissionTextureUnit = 1;  // Material::emissionTexture (sampler emissionTex)
+// Mapped programs (GGX material maps under Phong shading, Material::metallicRoughnessTexture):
+// the metallic-roughness, normal and occlusion maps; the base colour map is `tex` on kTextureUnit.
+constexpr int kMetallicRoughnessTextureUnit = 2;  // sampler metallicRoughnessTex
+constexpr int kNormalTextureUnit = 3;             // sampler normalTex
+constexpr int kOcclusionTextureUnit = 4;          // sampler occlusionTex
 // uniform float textureEnv: what a textured program does with its texel, per material run.
 constexpr float kTextureEnvOff = 0.0f;  // no texture (GL_TEXTURE_2D disabled)
 float textureEnvValue(TextureEnv env);
@@ -42,6 +49,9 @@ struct ProgramText {
   bool materialIndex = false;   // reads the materialIndex attribute (materials > 1)
   bool colorMaterial = false;   // lit with colour material: reads the color attribute
   bool textured = false;        // reads the texcoord attribute, samples `tex` per `textureEnv` (§3.8, §3.9)
+  // Phong with GGX material maps: reads the tangent attribute and samples the maps per the
+  // uniforms mapFlags and mapScales (per material run); a GGX face takes its inputs from them.
+  bool mapped = false;
   std::string vertex, fragment;
   std::size_t lightsBlockSize = 0;     // std140 bytes of block Lights (0: no block)
   std::size_t materialsBlockSize = 0;  // std140 bytes of block Materials (0: no block)
@@ -73,7 +83,12 @@ struct SceneShaders {
 
 // Throws glint::Error (ErrorKind::Scene) for flat shading in GLSL ES 1.00, which has no flat
 // interpolation qualifier.
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect);
+// `maps` off: GGX material maps are left out (each such object drawn as if it had none but its
+// base colour texture, through the texture stage), for the exports that do not carry them yet.
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool maps = true);
+// generateSceneShaders without the maps for an export named `what` ("glint shaders", "the web page"),
+// with one warning when the scene has objects the maps would draw.
+SceneShaders generateExportShaders(const Scene& scene, Dialect dialect, const std::string& what);
 
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the
 // object is lit with its mesh's materials, else the object's material (texture state is not per face).
@@ -82,8 +97,11 @@ const Texture* materialTexture(const Object& object, std::size_t material);
 // null and 0.
 const Texture* materialEmissionTexture(const Object& object, std::size_t material);
 glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::size_t material);
-// Whether any material the object is drawn with has a texture.
+// Whether any material the object is drawn with has a texture (or, under `maps`, a material map).
 bool objectTextured(const Object& object);
+// The GGX material maps of an object's material `material` (materialMaps), all null unless the
+// object is lit with Phong shading.
+MaterialMaps objectMaterialMaps(const Object& object, Shading shading, std::size_t material);
 
 const char* dialectName(Dialect dialect);  // "330", "300es", "100"
 

@@ -188,14 +188,16 @@ void SceneDraw::build() {
     if (texcoords && mesh->texcoords.size() != mesh->positions.size())
       fail("object '" + o.name + "': its mesh has " + std::to_string(mesh->texcoords.size()) + " texture coordinates for " +
            std::to_string(mesh->positions.size()) + " positions");
-    const MeshKey key{mesh, layout, texcoords};
+    const bool mapped = shaders_.programs[u.program].mapped;
+    const bool tangents = mapped && mesh->hasTangents();
+    const MeshKey key{mesh, layout, texcoords, tangents};
     auto found = meshes.find(key);
     if (found == meshes.end()) {
       if (auto old = meshes_.find(key); old != meshes_.end()) {
         found = meshes.emplace(key, std::move(old->second)).first;
         meshes_.erase(old);
       } else {
-        found = meshes.emplace(key, upload(o.mesh, layout, texcoords)).first;
+        found = meshes.emplace(key, upload(o.mesh, layout, texcoords, tangents)).first;
       }
     }
     d.vao = found->second.vao;
@@ -206,14 +208,14 @@ void SceneDraw::build() {
       d.textureEnvLocation = glGetUniformLocation(programs_[u.program], "textureEnv");
       d.textureMatrixLocation = glGetUniformLocation(programs_[u.program], "textureMatrix");
       d.emissionFactorLocation = glGetUniformLocation(programs_[u.program], "emissionFactor");
-      const GLint sampler = glGetUniformLocation(programs_[u.program], "tex");
-      const GLint emissionSampler = glGetUniformLocation(programs_[u.program], "emissionTex");
-      if (sampler >= 0 || emissionSampler >= 0) {
-        glUseProgram(programs_[u.program]);
-        if (sampler >= 0) glUniform1i(sampler, kTextureUnit);
-        if (emissionSampler >= 0) glUniform1i(emissionSampler, kEmissionTextureUnit);
-        glUseProgram(0);
-      }
+      d.mapFlagsLocation = glGetUniformLocation(programs_[u.program], "mapFlags");
+      d.mapScalesLocation = glGetUniformLocation(programs_[u.program], "mapScales");
+      glUseProgram(programs_[u.program]);
+      for (auto [name, unit] : {std::pair{"tex", kTextureUnit}, std::pair{"emissionTex", kEmissionTextureUnit},
+                                std::pair{"metallicRoughnessTex", kMetallicRoughnessTextureUnit},
+                                std::pair{"normalTex", kNormalTextureUnit}, std::pair{"occlusionTex", kOcclusionTextureUnit}})
+        if (const GLint sampler = glGetUniformLocation(programs_[u.program], name); sampler >= 0) glUniform1i(sampler, unit);
+      glUseProgram(0);
       auto addRun = [&](long first, int count, std::size_t material) {
         TextureRun r;
         r.firstByte = first;
@@ -226,7 +228,17 @@ void SceneDraw::build() {
           r.emissionId = textureObject(r.emission->image, textures);
           r.emissionFactor = materialEmissionFactor(drawn_, o, material);
         }
+        if (mapped) {
+          r.maps = objectMaterialMaps(o, Shading::Phong, material);
+          const Texture* maps[3] = {r.maps.metallicRoughness, r.maps.normal, r.maps.occlusion};
+          for (int k = 0; k < 3; ++k)
+            if (maps[k]) r.mapIds[k] = textureObject(maps[k]->image, textures);
+        }
         d.runs.push_back(r);
+      };
+      auto mapsOf = [&](std::size_t m) {
+        const MaterialMaps x = mapped ? objectMaterialMaps(o, Shading::Phong, m) : MaterialMaps{};
+        return std::tuple{x.metallicRoughness, x.normal, x.occlusion, x.normalScale, x.occlusionStrength};
       };
       if (u.meshMaterials) {
         for (int t = 0; t + 2 < d.count; t += 3) {
@@ -234,7 +246,9 @@ void SceneDraw::build() {
           if (d.runs.empty() || (textured ? materialTexture(o, m) : nullptr) != d.runs.back().texture ||
               cutoffOf(o, m) != d.runs.back().alphaCutoff ||
               (textured ? materialEmissionTexture(o, m) : nullptr) != d.runs.back().emission ||
-              (textured && materialEmissionFactor(drawn_, o, m) != d.runs.back().emissionFactor))
+              (textured && materialEmissionFactor(drawn_, o, m) != d.runs.back().emissionFactor) ||
+              mapsOf(m) != std::tuple{d.runs.back().maps.metallicRoughness, d.runs.back().maps.normal, d.runs.back().maps.occlusion,
+                                      d.runs.back().maps.normalScale, d.runs.back().maps.occlusionStrength})
             addRun(long(std::size_t(t) * sizeof(std::uint32_t)), 0, m);
           d.runs.back().count += 3;
         }
@@ -307,7 +321,8 @@ unsigned SceneDraw::textureObject(const std::shared_ptr<const TextureImage>& ima
   return id;
 }
 
-SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shared, MeshLayout layout, bool texcoords) {
+SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shared, MeshLayout layout, bool texcoords,
+                                         bool tangents) {
   const Mesh& mesh = *shared;
   MeshBuffers m;
   m.mesh = shared;
@@ -333,6 +348,7 @@ SceneDraw::MeshBuffers SceneDraw::upload(const std::shared_ptr<const Mesh>& shar
   if (layout == MeshLayout::UnlitColors || layout == MeshLayout::LitColors || layout == MeshLayout::LitMaterialsColors)
     arrayBuffer(mesh.colors.data(), mesh.colors.size() * sizeof(glm::vec4), kColorLocation, 4);
   if (texcoords) arrayBuffer(mesh.texcoords.data(), mesh.texcoords.size() * sizeof(glm::vec2), kTexcoordLocation, 2);
+  if (tangents) arrayBuffer(mesh.tangents.data(), mesh.tangents.size() * sizeof(glm::vec4), kTangentLocation, 4);
   GLuint ebo = 0;
   glGenBuffers(1, &ebo);
   m.buffers.push_back(ebo);
@@ -372,6 +388,7 @@ void SceneDraw::draw(bool wireframe) {
   glProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // flat: the last vertex of each triangle (§2.14.7)
   glVertexAttrib1f(kMaterialIndexLocation, 0.0f);  // objects without mesh materials: material 0
   glVertexAttrib2f(kTexcoordLocation, 0.0f, 0.0f);  // meshes without texture coordinates: GL's current (0, 0)
+  glVertexAttrib4f(kTangentLocation, 0.0f, 0.0f, 0.0f, 1.0f);  // meshes without tangents: no normal map
   glActiveTexture(GL_TEXTURE0 + kTextureUnit);
 
   glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);
@@ -473,6 +490,19 @@ void SceneDraw::drawObjects() {
         glActiveTexture(GL_TEXTURE0 + kTextureUnit);
         glUniform3fv(d.emissionFactorLocation, 1, &r.emissionFactor[0]);
       }
+      if (d.mapFlagsLocation >= 0) {
+        const Texture* maps[3] = {r.maps.metallicRoughness, r.maps.normal, r.maps.occlusion};
+        const int units[3] = {kMetallicRoughnessTextureUnit, kNormalTextureUnit, kOcclusionTextureUnit};
+        for (int k = 0; k < 3; ++k) {
+          glActiveTexture(GL_TEXTURE0 + GLenum(units[k]));
+          glBindTexture(GL_TEXTURE_2D, maps[k] ? r.mapIds[k] : 0);
+          if (maps[k]) setTextureParameters(*maps[k]);
+        }
+        glActiveTexture(GL_TEXTURE0 + kTextureUnit);
+        const float flags[4] = {r.maps.base ? 1.0f : 0.0f, maps[0] ? 1.0f : 0.0f, maps[1] ? 1.0f : 0.0f, maps[2] ? 1.0f : 0.0f};
+        glUniform4fv(d.mapFlagsLocation, 1, flags);
+        if (d.mapScalesLocation >= 0) glUniform2f(d.mapScalesLocation, r.maps.normalScale, r.maps.occlusionStrength);
+      }
       const glm::mat4 matrix = r.texture ? r.texture->matrix : glm::mat4(1.0f);  // glMatrixMode(GL_TEXTURE)
       if (d.textureMatrixLocation >= 0) glUniformMatrix4fv(d.textureMatrixLocation, 1, GL_FALSE, &matrix[0][0]);
       glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT, reinterpret_cast<const void*>(std::uintptr_t(r.firstByte)));
@@ -482,8 +512,10 @@ void SceneDraw::drawObjects() {
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
   }
-  glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
-  glBindTexture(GL_TEXTURE_2D, 0);
+  for (int unit : {kEmissionTextureUnit, kMetallicRoughnessTextureUnit, kNormalTextureUnit, kOcclusionTextureUnit}) {
+    glActiveTexture(GL_TEXTURE0 + GLenum(unit));
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
   glActiveTexture(GL_TEXTURE0 + kTextureUnit);
   glBindTexture(GL_TEXTURE_2D, 0);
   glBindVertexArray(0);

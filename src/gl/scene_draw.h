@@ -58,6 +58,10 @@ private:
     const Texture* emission = nullptr;  // Material::emissionTexture, on unit kEmissionTextureUnit
     unsigned emissionId = 0;
     glm::vec3 emissionFactor{0.0f};     // the uniform emissionFactor: 0 without an emission texture
+    // Mapped programs: the material's maps (MaterialMaps; base is `texture`) on units 2 to 4, their
+    // texture objects, and the uniforms mapFlags and mapScales.
+    MaterialMaps maps;
+    unsigned mapIds[3] = {0, 0, 0};  // metallic-roughness, normal, occlusion
   };
   struct ObjectDraw {
     std::size_t program = 0;
@@ -65,6 +69,7 @@ private:
     int count = 0;
     std::vector<TextureRun> runs;  // textured programs only
     int textureEnvLocation = -1, textureMatrixLocation = -1, alphaCutoffLocation = -1, emissionFactorLocation = -1;
+    int mapFlagsLocation = -1, mapScalesLocation = -1;  // mapped programs
     bool blend = false;  // drawn in the blend pass (drawOrder's second)
     long materialsOffset = 0;
     std::vector<PlainUniform> uniforms;
@@ -86,7 +91,7 @@ private:
     LitColors,           // position, normal, color (colour material)
     LitMaterialsColors,  // position, normal, materialIndex, color
   };
-  using MeshKey = std::tuple<const Mesh*, MeshLayout, bool>;  // bool: with texture coordinates
+  using MeshKey = std::tuple<const Mesh*, MeshLayout, bool, bool>;  // with texture coordinates, with tangents
   struct TextureObject {
     unsigned id = 0;
     std::shared_ptr<const TextureImage> image;  // keeps the key's address unique while cached
@@ -95,7 +100,7 @@ private:
   void build();
   static void setCull(Cull cull);
   void drawObjects();  // one glDrawElements per object, under the current polygon mode and culling
-  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout, bool texcoords);
+  MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout, bool texcoords, bool tangents);
   unsigned textureObject(const std::shared_ptr<const TextureImage>& image,
                          std::map<const TextureImage*, TextureObject>& textures);
   static void release(MeshBuffers& m);

@@ -80,7 +80,7 @@ std::string exportWebPage(const Scene& input) {
   // Alpha: the objects in the first frame's drawOrder (the page does not sort again as it orbits).
   const std::vector<DrawPart> parts = sceneHasAlpha(input) ? drawOrder(input, input.camera.eyeFromWorld()) : std::vector<DrawPart>{};
   const Scene scene = parts.empty() ? input : sceneInDrawOrder(input, input.camera.eyeFromWorld());
-  const gl::SceneShaders shaders = gl::generateSceneShaders(scene, gl::Dialect::Essl300);
+  const gl::SceneShaders shaders = gl::generateExportShaders(scene, gl::Dialect::Essl300, "the web page");
   const View view = sceneView(scene);
 
   json page;

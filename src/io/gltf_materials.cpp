@@ -81,10 +81,7 @@ Material GltfReader::material(int index) {
   pbr.emissiveTexture = texture(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, where + "/emissiveTexture");
   auto tx = gm.extensions.find("KHR_materials_transmission");
   const bool transmissionTexture = tx != gm.extensions.end() && tx->second.IsObject() && tx->second.Has("transmissionTexture");
-  if (mr.metallicRoughnessTexture.index >= 0 || gm.normalTexture.index >= 0 || gm.occlusionTexture.index >= 0 ||
-      transmissionTexture)
-    warnOnce("only base colour and emissive textures are drawn: the metallic-roughness, normal, occlusion and "
-             "transmission textures are not (those materials use their factors)");
+  if (transmissionTexture) warnOnce("transmission textures are not drawn (those materials use their transmissionFactor)");
   Material m = materialFromPbr(pbr, ior, transmission);
   if (!options_.legacyMaterials) m.reflection = Reflection::Ggx;
   if (gm.extensions.count("KHR_materials_unlit")) {
@@ -119,6 +116,32 @@ Material GltfReader::material(int index) {
         warnOnce("an emissive texture reads other texture coordinates than its material's base colour texture "
                  "(another TEXCOORD set or KHR_texture_transform): it is sampled at the base colour texture's");
     }
+  }
+  // The metallic-roughness, normal and occlusion maps: linear data (glTF 2.0 §3.9.3 to 3.9.5), kept
+  // as stored; per-fragment inputs of GGX under Phong shading (Material::metallicRoughnessTexture).
+  struct Map {
+    const tinygltf::TextureInfo& info;
+    const TextureRef& ref;  // empty: none, or left out with a warning (texture())
+    std::optional<Texture> Material::*slot;
+    const char* where;
+  };
+  const tinygltf::TextureInfo normalInfo = plainInfo(gm.normalTexture), occlusionInfo = plainInfo(gm.occlusionTexture);
+  const tinygltf::TextureInfo* first = !pbr.baseColorTexture.empty() ? &mr.baseColorTexture
+                                       : !pbr.emissiveTexture.empty() ? &gm.emissiveTexture : nullptr;
+  for (const Map& map : {Map{mr.metallicRoughnessTexture, pbr.metallicRoughnessTexture, &Material::metallicRoughnessTexture,
+                             "/pbrMetallicRoughness/metallicRoughnessTexture"},
+                         Map{normalInfo, pbr.normalTexture, &Material::normalTexture, "/normalTexture"},
+                         Map{occlusionInfo, pbr.occlusionTexture, &Material::occlusionTexture, "/occlusionTexture"}}) {
+    if (map.ref.empty()) continue;
+    m.*map.slot = textureOf(map.info);
+    if (!first) {
+      first = &map.info;
+      continue;
+    }
+    const UvTransform a = uvTransform(*first, where), b = uvTransform(map.info, where + map.where);
+    if (a.texCoord != b.texCoord || a.offset != b.offset || a.scale != b.scale || a.rotation != b.rotation)
+      warnOnce("a material's textures read different texture coordinates (another TEXCOORD set or KHR_texture_transform): "
+               "all are sampled at its first texture's (base colour, emissive, metallic-roughness, normal, occlusion)");
   }
   // glTF 2.0 §3.9.4 (alpha coverage): OPAQUE ignores alpha, so the diffuse alpha is 1 and a base
   // colour image with any alpha below 255 is drawn from a copy with alpha 255; MASK is the alpha

@@ -166,6 +166,15 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
                                                     std::to_string(prim.positions.count) + " positions");
       prim.hasNormals = true;
     }
+    // TANGENT (glTF 2.0 §3.7.2.1): VEC4 of float, xyz unit, w +-1; used with the file's normals.
+    if (auto tan = gp.attributes.find("TANGENT"); tan != gp.attributes.end() && prim.hasNormals) {
+      prim.tangents = accessor(tan->second, prim.where + "/attributes/TANGENT", TINYGLTF_TYPE_VEC4,
+                               {TINYGLTF_COMPONENT_TYPE_FLOAT}, "TANGENT (VEC4 of FLOAT)");
+      if (prim.tangents.count != prim.positions.count)
+        fail(prim.where + "/attributes/TANGENT", std::to_string(prim.tangents.count) + " tangents for " +
+                                                     std::to_string(prim.positions.count) + " positions");
+      prim.hasTangents = true;
+    }
     // COLOR_0 (glTF 2.0 §3.7.2.1): VEC3 or VEC4 of float, or of normalized unsigned byte or short.
     if (auto col = gp.attributes.find("COLOR_0"); col != gp.attributes.end()) {
       int type = TINYGLTF_TYPE_VEC4;
@@ -187,9 +196,15 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
     // the transform applied later.
     if (gp.material >= 0 && std::size_t(gp.material) < g_.materials.size()) {
       const tinygltf::TextureInfo& info = g_.materials[std::size_t(gp.material)].pbrMetallicRoughness.baseColorTexture;
-      const tinygltf::TextureInfo& emissive = g_.materials[std::size_t(gp.material)].emissiveTexture;
-      if (info.index >= 0) prim.uv = uvTransform(info, gltfPath("materials", std::size_t(gp.material)) + "/pbrMetallicRoughness/baseColorTexture");
-      else if (emissive.index >= 0) prim.uv = uvTransform(emissive, gltfPath("materials", std::size_t(gp.material)) + "/emissiveTexture");
+      const tinygltf::Material& gm = g_.materials[std::size_t(gp.material)];
+      const tinygltf::TextureInfo& emissive = gm.emissiveTexture;
+      const std::string mp = gltfPath("materials", std::size_t(gp.material));
+      if (info.index >= 0) prim.uv = uvTransform(info, mp + "/pbrMetallicRoughness/baseColorTexture");
+      else if (emissive.index >= 0) prim.uv = uvTransform(emissive, mp + "/emissiveTexture");
+      else if (gm.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0)
+        prim.uv = uvTransform(gm.pbrMetallicRoughness.metallicRoughnessTexture, mp + "/pbrMetallicRoughness/metallicRoughnessTexture");
+      else if (gm.normalTexture.index >= 0) prim.uv = uvTransform(plainInfo(gm.normalTexture), mp + "/normalTexture");
+      else if (gm.occlusionTexture.index >= 0) prim.uv = uvTransform(plainInfo(gm.occlusionTexture), mp + "/occlusionTexture");
     }
     const std::string set = "TEXCOORD_" + std::to_string(prim.uv.texCoord);
     if (auto tc = gp.attributes.find(set); tc != gp.attributes.end()) {
@@ -280,6 +295,10 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
   // KHR_texture_transform ((0, 0) without), so that t = 0 is the image's bottom row.
   bool anyTexcoords = false;
   for (const Primitive& p : prims) anyTexcoords = anyTexcoords || p.hasTexcoords;
+  // TANGENT kept only when every primitive has it and shares the file's normals (vertices made
+  // anew with other normals get theirs from generateTangents when a normal map needs them).
+  bool allTangents = !prims.empty();
+  for (const Primitive& p : prims) allTangents = allTangents && p.hasTangents && mode == ObjNormals::File;
 
   for (const Primitive& prim : prims) {
     const int matIndex = prim.material;
@@ -362,6 +381,14 @@ std::shared_ptr<const Mesh> GltfReader::buildMesh(std::size_t m) {
       out.normals.insert(out.normals.end(), nrm.begin(), nrm.end());
       out.colors.insert(out.colors.end(), col.begin(), col.end());
       out.texcoords.insert(out.texcoords.end(), tex.begin(), tex.end());
+      if (allTangents)
+        for (std::size_t i = 0; i < nv; ++i) {
+          const glm::vec4 t = colorAt(prim.tangents, i, 4);  // FLOAT: as stored
+          const glm::vec3 xyz(t);
+          if (!(std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.z) && std::isfinite(t.w)) || glm::length(xyz) == 0.0f)
+            fail(prim.where + "/attributes/TANGENT", "element " + std::to_string(i) + " is not a finite non-zero vector");
+          out.tangents.push_back(glm::vec4(glm::normalize(xyz), t.w < 0.0f ? -1.0f : 1.0f));
+        }
       vertexMaterial.resize(out.positions.size(), slot);
     }
     const std::uint64_t nt = prim.triangles();

@@ -72,6 +72,15 @@ private:
     glm::vec2 apply(glm::vec2 uv) const;
   };
   UvTransform uvTransform(const tinygltf::TextureInfo& info, const std::string& where) const;
+  // A normalTextureInfo or occlusionTextureInfo as the plain textureInfo it extends.
+  template <class Info>
+  static tinygltf::TextureInfo plainInfo(const Info& in) {
+    tinygltf::TextureInfo t;
+    t.index = in.index;
+    t.texCoord = in.texCoord;
+    t.extensions = in.extensions;
+    return t;
+  }
   // The base colour texture of material `index` (< 0: the default material, none), or none.
   std::optional<Texture> baseColorTexture(int index);
   // A textureInfo's texture: its image decoded, its sampler's filters and wraps.
@@ -93,8 +102,8 @@ private:
     std::string where;
     int mode;
     int material;
-    Data positions, normals, indices, colors, texcoords;
-    bool hasNormals = false, hasIndices = false, hasColors = false, hasTexcoords = false;
+    Data positions, normals, indices, colors, texcoords, tangents;
+    bool hasNormals = false, hasIndices = false, hasColors = false, hasTexcoords = false, hasTangents = false;
     UvTransform uv;  // of its material's base colour texture (identity without)
     int colorComponents = 4;  // COLOR_0: VEC3 or VEC4
     std::size_t corners() const { return hasIndices ? indices.count : positions.count; }

@@ -3,6 +3,7 @@
 // json_reader, shapes by json_shapes, model files by json_models.
 #include <glint/error.h>
 #include <glint/io.h>
+#include <glint/shapes.h>
 #include <glint/texture.h>
 
 #include "core/text.h"
@@ -270,7 +271,8 @@ public:
   Material material(const json& j, const std::string& path) const {
     allowKeys(j, path,
               {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "emission_texture", "alpha_mode", "alpha_cutoff",
-               "reflection", "base_color", "metallic", "roughness", "emissive", "ao"});
+               "reflection", "base_color", "metallic", "roughness", "emissive", "ao", "normal_scale", "occlusion_strength",
+               "metallic_roughness_texture", "normal_texture", "occlusion_texture"});
     Material m;
     if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
     if (j.contains("diffuse")) m.diffuse = color(j["diffuse"], path + "/diffuse");
@@ -283,9 +285,10 @@ public:
     if (j.contains("reflection")) m.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
     // The metallic-roughness keys, on the material itself or grouped under "pbr" (not both).
     const bool flat = j.contains("base_color") || j.contains("metallic") || j.contains("roughness") ||
-                      j.contains("emissive") || j.contains("ao");
+                      j.contains("emissive") || j.contains("ao") || j.contains("normal_scale") || j.contains("occlusion_strength");
     if (j.contains("pbr")) {
-      if (flat) fail(path + "/pbr", "give base_color, metallic, roughness, emissive and ao either here or on the material, not both");
+      if (flat) fail(path + "/pbr", "give the metallic-roughness keys (base_color, metallic, roughness, emissive, ao, normal_scale, "
+                                    "occlusion_strength) either here or on the material, not both");
       m.pbr = pbr(j["pbr"], path + "/pbr");
     } else if (flat || m.reflection == Reflection::Ggx) {
       m.pbr = pbr(j, path, true);
@@ -301,6 +304,18 @@ public:
       auto& linear = linearTextures_[m.emissionTexture->image.get()];
       if (!linear) linear = linearizedImage(*m.emissionTexture->image);
       m.emissionTexture->image = linear;
+    }
+    // The metallic-roughness maps (docs/scene-format.md#material-maps): linear data, sampled where
+    // "texture" is.
+    for (auto [key, slot] : {std::pair{"metallic_roughness_texture", &Material::metallicRoughnessTexture},
+                             std::pair{"normal_texture", &Material::normalTexture}, std::pair{"occlusion_texture", &Material::occlusionTexture}}) {
+      if (!j.contains(key)) continue;
+      const json& e = j[key];
+      const std::string kp = path + "/" + key;
+      if (e.is_object() && e.contains("env")) fail(kp + "/env", "a material map is an input of the GGX model, it has no env");
+      if (e.is_object() && e.contains("transform"))
+        fail(kp + "/transform", "a material map is sampled where \"texture\" is: give the transform to \"texture\"");
+      m.*slot = texture(e, kp);
     }
     if (j.contains("alpha_mode")) m.alphaMode = choice(j["alpha_mode"], path + "/alpha_mode", kAlphaModeNames);
     if (j.contains("alpha_cutoff")) {
@@ -363,7 +378,7 @@ public:
   // glTF's metallic-roughness factors, for the physically based backends (docs/scene-format.md#pbr).
   // `inMaterial`: the keys sit on the material object itself (whose other keys material() checks).
   PbrMaterial pbr(const json& j, const std::string& path, bool inMaterial = false) const {
-    if (!inMaterial) allowKeys(j, path, {"base_color", "metallic", "roughness", "emissive", "ao"});
+    if (!inMaterial) allowKeys(j, path, {"base_color", "metallic", "roughness", "emissive", "ao", "normal_scale", "occlusion_strength"});
     PbrMaterial p;
     if (j.contains("base_color")) {
       const std::string bp = path + "/base_color";
@@ -380,6 +395,8 @@ public:
         if (p.emissive[i] < 0.0f) fail(path + "/emissive/" + std::to_string(i), fmtNumber(p.emissive[i]) + " is negative");
     }
     if (j.contains("ao")) p.ao = numberIn(j["ao"], path + "/ao", 0, 1);
+    if (j.contains("normal_scale")) p.normalScale = numberIn(j["normal_scale"], path + "/normal_scale", -1000, 1000);
+    if (j.contains("occlusion_strength")) p.occlusionStrength = numberIn(j["occlusion_strength"], path + "/occlusion_strength", 0, 1);
     return p;
   }
 
@@ -455,9 +472,10 @@ public:
     if (oj.contains("material")) obj.material = materialRef(oj["material"], p + "/material", s.materials);
     if (oj.contains("back_material")) {
       obj.backMaterial = materialRef(oj["back_material"], p + "/back_material", s.materials);
-      if (obj.backMaterial->texture || obj.backMaterial->emissionTexture)
-        fail(p + "/back_material", "a back material cannot have a texture or emission_texture: GL binds one texture for both faces "
-                                   "(give it to \"material\"; the back face shows it too)");
+      if (obj.backMaterial->texture || obj.backMaterial->emissionTexture || obj.backMaterial->metallicRoughnessTexture ||
+          obj.backMaterial->normalTexture || obj.backMaterial->occlusionTexture)
+        fail(p + "/back_material", "a back material cannot have a texture, emission_texture or material map: GL binds one texture "
+                                   "for both faces (give it to \"material\"; the back face shows it too)");
       if (obj.backMaterial->alphaMode != AlphaMode::Opaque)
         fail(p + "/back_material", "a back material cannot have an alpha_mode: GL has one alpha test and blend state for both "
                                    "faces (give it to \"material\"; the back face follows it)");
@@ -532,6 +550,33 @@ public:
     }
   }
 
+  // Meshes drawn with a normal map get tangents (generateTangents) when their file gave none; a
+  // mesh is copied once however many objects draw it.
+  void addTangents(Scene& s) const {
+    std::map<const Mesh*, std::shared_ptr<const Mesh>> done;
+    for (Object& o : s.objects) {
+      if (!o.mesh || o.mesh->hasTangents()) continue;
+      bool normalMap = false;
+      if (o.useMeshMaterials && o.mesh->hasMaterials())
+        for (const Material& m : o.mesh->materials) normalMap = normalMap || m.normalTexture;
+      else
+        normalMap = bool(o.material.normalTexture);
+      if (!normalMap) continue;
+      auto [it, fresh] = done.try_emplace(o.mesh.get());
+      if (fresh) {
+        if (!o.mesh->hasTexcoords()) {
+          warn("/objects", "object \"" + o.name + "\": its mesh has no texture coordinates, so its normal map is not drawn");
+          it->second = o.mesh;
+        } else {
+          auto copy = std::make_shared<Mesh>(*o.mesh);
+          generateTangents(*copy);
+          it->second = copy;
+        }
+      }
+      o.mesh = it->second;
+    }
+  }
+
   Scene scene(const json& root) {
     allowKeys(root, "", {"image", "camera", "render", "light_model", "fog", "materials", "lights", "objects", "gltf"});
     Scene s;
@@ -561,6 +606,7 @@ public:
     }
     if (root.contains("objects")) objects(root["objects"], s);
     colorsUnused(s);
+    addTangents(s);
     // GGX computes linear radiance: a scene that lights anything with it writes sRGB unless the
     // file says otherwise (docs/scene-format.md#image).
     if (!(root.contains("image") && root["image"].contains("encoding")) && litWithGgx(s)) s.image.encoding = Encoding::Srgb;

@@ -80,6 +80,14 @@ struct ObjectState : ObjectFrame {
   // both faces as GL's one bound texture is.
   std::vector<const Texture*> emissionTextures;
   std::vector<glm::vec3> emissionScales;
+  // Per material (front's, for both faces): its GGX material maps under Phong shading
+  // (Material::metallicRoughnessTexture), where `on`; a face lit by GGX then takes its base colour,
+  // metallic, roughness, ao and normal from them per fragment, and skips the texture stage.
+  struct Maps : MaterialMaps {
+    bool on = false;
+  };
+  std::vector<Maps> maps;
+  int tangentVar = -1;  // Phong with a normal map: the eye-space tangent xyz and w
   std::vector<AlphaMode> alphaModes;  // per material (front's)
   std::vector<float> alphaCutoffs;
   bool textured = false, splitSpecular = false;
@@ -319,6 +327,7 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
 // scene's Encoder (the one encoding; the 8-bit path encodes as it goes instead of keeping floats).
 struct FilmWriter {
   using Pixel = float;
+  static constexpr bool kEncodes = false;  // linear values out (films, and tiles that blend)
   struct Prepared {
     float rgba[4];
   };
@@ -339,6 +348,7 @@ struct FilmWriter {
 
 struct ImageWriter {
   using Pixel = std::uint8_t;
+  static constexpr bool kEncodes = true;  // the image's encoding out
   Encoder encoder;
   using Prepared = std::uint32_t;  // the encoded pixel
   Prepared prepare(const float* rgba) const {
@@ -478,6 +488,13 @@ struct RasterRenderer::Impl {
           st.emissionTextures.push_back(emission ? &*mat.emissionTexture : nullptr);
           st.emissionScales.push_back(emission ? emissionFactor(mat, st.front[m].reflection) : glm::vec3(0.0f));
           st.textured = st.textured || emission;
+          ObjectState::Maps maps;
+          static_cast<MaterialMaps&>(maps) = materialMaps(mat);
+          const bool ggx = st.front[m].reflection == Reflection::Ggx || st.back[m].reflection == Reflection::Ggx;
+          maps.on = st.lit && st.shading == Shading::Phong && ggx && maps.any();
+          st.textured = st.textured || maps.on;
+          if (maps.on && maps.normal && st.mesh->hasTangents()) st.tangentVar = 0;  // placed below
+          st.maps.push_back(maps);
         }
       }
       if (st.textured) {
@@ -488,6 +505,10 @@ struct RasterRenderer::Impl {
         }
         st.texVar = st.varyings;
         st.varyings += 2;
+        if (st.tangentVar >= 0) {
+          st.tangentVar = st.varyings;
+          st.varyings += 4;
+        }
       }
       if (scene.fog && st.shading != Shading::Phong) st.fogVar = st.varyings++;
       GLINT_CHECK(st.varyings <= kMaxVaryings);
@@ -544,6 +565,14 @@ struct RasterRenderer::Impl {
         const glm::vec4 m = tex ? tex->matrix * glm::vec4(tc, 0.0f, 1.0f) : glm::vec4(tc, 0.0f, 1.0f);  // affine: q = 1
         out[st.texVar] = m.x;
         out[st.texVar + 1] = m.y;
+      }
+      if (st.tangentVar >= 0) {  // the tangent as a direction: by the modelview's upper 3x3
+        const glm::vec4& tan = mesh.tangents[v];
+        const glm::vec3 te = glm::mat3(st.eyeFromObject) * glm::vec3(tan);
+        out[st.tangentVar] = te.x;
+        out[st.tangentVar + 1] = te.y;
+        out[st.tangentVar + 2] = te.z;
+        out[st.tangentVar + 3] = tan.w;
       }
       if (st.shading == Shading::Phong) {
         out[kPhongPos + 0] = pEye.x;
@@ -964,6 +993,99 @@ struct RasterRenderer::Impl {
     }
   }
 
+  // The level of detail's quad for image row y: the plane coordinate of its GL row pair's lower
+  // row (GL window rows count from the bottom).
+  float quadRow(const Tri& t, int y) const {
+    const int qj = (height - 1 - y) & ~1;
+    return float(height - 1 - qj) + 0.5f - t.yRef;
+  }
+  // The derivatives of (s, t) for the quad whose lower-left pixel is column qx (even) on the quad
+  // row qfy, as GL implementations (Mesa's llvmpipe, GPUs) compute them: the differences of (s, t)
+  // between the quad's pixel centres in GL window space, from its lower-left pixel to its right and
+  // upper neighbours (the planes extend beyond the primitive, as a GPU's helper pixels do).
+  struct QuadDerivatives {
+    float dsdx, dtdx, dsdy, dtdy;
+  };
+  static QuadDerivatives quadDerivatives(const Tri& t, const ObjectState& st, int qx, float xOff, float qfy) {
+    const Tri::Plane& ps = t.var[st.texVar];
+    const Tri::Plane& pt = t.var[st.texVar + 1];
+    const float qfx = float(qx) + xOff;
+    auto st2 = [&](float px, float py, float& so, float& to) {
+      const float iw = 1.0f / t.invW.at(px, py);
+      so = ps.at(px, py) * iw;
+      to = pt.at(px, py) * iw;
+    };
+    float s0, t0, s1, t1, s2, t2;
+    st2(qfx, qfy, s0, t0);
+    st2(qfx + 1.0f, qfy, s1, t1);
+    st2(qfx, qfy - 1.0f, s2, t2);  // GL row qj + 1 is the image row above
+    return {s1 - s0, t1 - t0, s2 - s0, t2 - t0};
+  }
+
+  // Phong shading of a GGX face with material maps (ObjectState::Maps) over n pixels of a row:
+  // per fragment the maps sampled at its (s, t) with their quad's level of detail, the inputs
+  // (mappedGgxInputs) and normal (mappedNormal, the front-facing normal perturbed, then negated
+  // for a back face) lit by shade(); out as phongSpan's: clamped primary RGBA, and with
+  // `secondary` the clamped secondary RGB apart.
+  void mappedSpan(const Tri& t, const ObjectState& st, const ObjectState::Maps& maps, bool useBack, int x, int y, int n,
+                  float xOff, float fy, float* rgba, float* secondary) const {
+    thread_local PreparedMaterial fragment;  // reused: its light vectors keep their storage
+    thread_local PreparedMaterial colored;
+    const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
+    const Tri::Plane& ps = t.var[st.texVar];
+    const Tri::Plane& pt = t.var[st.texVar + 1];
+    const float qfy = quadRow(t, y);
+    const Texture* const textures[4] = {maps.base, maps.metallicRoughness, maps.normal, maps.occlusion};
+    float lambda[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    int lodQuad = -1;
+    SurfaceBatch in;
+    ColorBatch vertexColor;
+    for (int i0 = 0; i0 < n; i0 += kBatch) {
+      const int lanes = std::min(kBatch, n - i0);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
+      if (st.colorMaterial) phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
+      for (int j = 0; j < lanes; ++j) {
+        const int px = x + i0 + j;
+        const float fx = float(px) + xOff, wv = 1.0f / t.invW.at(fx, fy);
+        const float s = ps.at(fx, fy) * wv, tt = pt.at(fx, fy) * wv;
+        if ((px & ~1) != lodQuad) {
+          lodQuad = px & ~1;
+          const QuadDerivatives d = quadDerivatives(t, st, lodQuad, xOff, qfy);
+          for (int k = 0; k < 4; ++k)
+            if (textures[k]) lambda[k] = textureLod(*textures[k]->image, d.dsdx, d.dtdx, d.dsdy, d.dtdy);
+        }
+        glm::vec4 texel[4];
+        for (int k = 0; k < 4; ++k) texel[k] = textures[k] ? sampleTexture(*textures[k], s, tt, lambda[k]) : glm::vec4(1.0f);
+        const PreparedMaterial* base = &material;
+        if (st.colorMaterial) {
+          applyColor(useBack ? st.backTerms[t.material] : st.frontTerms[t.material],
+                     glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j]), colored);
+          base = &colored;
+        }
+        fragment = *base;
+        setGgxInputs(mappedGgxInputs(*base, texel[0], texel[1], texel[3], maps.occlusionStrength), fragment);
+        glm::vec3 nEye(in.nx[j], in.ny[j], in.nz[j]);
+        if (maps.normal && st.tangentVar >= 0) {
+          const Tri::Plane* tp = &t.var[st.tangentVar];
+          const glm::vec3 tangent(tp[0].at(fx, fy) * wv, tp[1].at(fx, fy) * wv, tp[2].at(fx, fy) * wv);
+          const float w = tp[3].at(fx, fy) * wv < 0.0f ? -1.0f : 1.0f;
+          const glm::vec3 front = useBack ? -nEye : nEye;
+          const glm::vec3 mappedN = mappedNormal(front, tangent, w, texel[2], maps.normalScale);
+          nEye = useBack ? -mappedN : mappedN;
+        }
+        const LitColor c = shade(lighting, fragment, glm::vec3(in.px[j], in.py[j], in.pz[j]), nEye);
+        float* dst = rgba + 4 * (i0 + j);
+        if (secondary) {
+          for (int k = 0; k < 4; ++k) dst[k] = c.primary[k];
+          for (int k = 0; k < 3; ++k) secondary[3 * (i0 + j) + k] = c.secondary[k];
+        } else {
+          const glm::vec4 sum = combine(c);
+          for (int k = 0; k < 4; ++k) dst[k] = sum[k];
+        }
+      }
+    }
+  }
+
   // Texturing (§3.8) and fog (§3.10) over n pixels of a row, in GL's order: the fragment colours
   // as the plain paths compute them, clamped (lit objects; unlit colours stay unclamped, as without
   // texturing and fog), the texture environment on the primary colour with the texel at the
@@ -976,6 +1098,7 @@ struct RasterRenderer::Impl {
     const bool useBack = t.back && scene.lightModel.twoSide;
     float rgba[4 * kTileSize], secondary[3 * kTileSize];
     const bool split = st.splitSpecular;
+    bool mapped = false;
     if (st.shading == Shading::Flat) {
       fillSpan(rgba, n, t.flat);
       if (split)
@@ -989,17 +1112,20 @@ struct RasterRenderer::Impl {
           for (int k = 0; k < 3; ++k) secondary[3 * i + k] = sp[k].at(fx, fy) * iw;
         }
       }
+    } else if (const ObjectState::Maps& maps = st.maps[t.material];
+               maps.on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
+      mappedSpan(t, st, maps, useBack, x, y, n, xOff, fy, rgba, split ? secondary : nullptr);
+      mapped = true;
     } else {
       phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba, split ? secondary : nullptr);
     }
-    const Texture* texture = st.textured ? st.textures[t.material] : nullptr;
+    // Mapped: the base colour map was an input of the lighting; no texture stage follows.
+    const Texture* texture = st.textured && !mapped ? st.textures[t.material] : nullptr;
     const Texture* emission = st.textured ? st.emissionTextures[t.material] : nullptr;
     const glm::vec3 emissionScale = emission ? st.emissionScales[t.material] : glm::vec3(0.0f);
     const Fog* fog = scene.fog ? &*scene.fog : nullptr;
     const Tri::Plane* fogCoord = !fog ? nullptr : st.fogVar >= 0 ? &t.var[st.fogVar] : &t.var[kPhongPos + 2];
-    // The level of detail's quad: its GL row pair's lower row (qj) is the image row qfy is at.
-    const int qj = (height - 1 - y) & ~1;
-    const float qfy = float(height - 1 - qj) + 0.5f - t.yRef;
+    const float qfy = quadRow(t, y);
     int lodQuad = -1;
     float lambda = 0.0f, emissionLambda = 0.0f;
     for (int i = 0; i < n; ++i) {
@@ -1019,18 +1145,9 @@ struct RasterRenderer::Impl {
         const int qx = (x + i) & ~1;
         if (qx != lodQuad) {  // both pixels of a quad's row share it
           lodQuad = qx;
-          const float qfx = float(qx) + xOff;
-          auto st2 = [&](float px, float py, float& so, float& to) {
-            const float iw = 1.0f / t.invW.at(px, py);
-            so = ps.at(px, py) * iw;
-            to = pt.at(px, py) * iw;
-          };
-          float s0, t0, s1, t1, s2, t2;
-          st2(qfx, qfy, s0, t0);
-          st2(qfx + 1.0f, qfy, s1, t1);
-          st2(qfx, qfy - 1.0f, s2, t2);  // GL row qj + 1 is the image row above
-          if (texture) lambda = textureLod(*texture->image, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
-          if (emission) emissionLambda = textureLod(*emission->image, s1 - s0, t1 - t0, s2 - s0, t2 - t0);
+          const QuadDerivatives d = quadDerivatives(t, st, qx, xOff, qfy);
+          if (texture) lambda = textureLod(*texture->image, d.dsdx, d.dtdx, d.dsdy, d.dtdy);
+          if (emission) emissionLambda = textureLod(*emission->image, d.dsdx, d.dtdx, d.dsdy, d.dtdy);
         }
         if (texture) {
           const glm::vec4 texel = sampleTexture(*texture, s, tt, lambda);
@@ -1125,13 +1242,20 @@ struct RasterRenderer::Impl {
   // The blend primitives of a tile, in order, over its resolved float colours (s.color): each
   // fragment depth-tested (LESS, no write) against the tile's depth, shaded as compositeSpan does
   // and blended as glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA) on all four channels.
-  void blendPass(const TileRect& r, Scratch& s) const {
+  // `encoded`: s.color holds the framebuffer's encoded values (sRGB output), and each fragment is
+  // encoded before it is blended, as GL blends what its shaders wrote.
+  void blendPass(const TileRect& r, Scratch& s, bool encoded) const {
     float rgba[4 * kTileSize];
     auto blend = [&](int x, int y, float z, const float* src) {
       const std::size_t k = std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0);
       if (!(z < s.depth[k])) return;
       float* d = &s.color[4 * k];
       const float a = std::clamp(src[3], 0.0f, 1.0f);
+      if (encoded) {
+        for (int c = 0; c < 3; ++c) d[c] = linearToSrgb(encoder.exposure * src[c]) * a + d[c] * (1.0f - a);
+        d[3] = src[3] * a + d[3] * (1.0f - a);
+        return;
+      }
       for (int c = 0; c < 4; ++c) d[c] = src[c] * a + d[c] * (1.0f - a);
     };
     for (std::uint32_t tag : s.blend) {
@@ -1172,7 +1296,19 @@ struct RasterRenderer::Impl {
     }
     s.color.resize(4 * kTileSize * kTileSize);
     resolve(r, s, FilmWriter{}, [&](int y) { return &s.color[4 * std::size_t(y - r.y0) * kTileSize]; });
-    blendPass(r, s);
+    // sRGB output: GL's framebuffer holds encoded values, and blending mixes those (GL_FRAMEBUFFER_SRGB
+    // off): blend in that space, then turn back to linear for the writer, which encodes again.
+    const bool encoded = encoder.encoding == Encoding::Srgb && encoder.exposure > 0.0f && Writer::kEncodes;
+    auto each = [&](auto f) {
+      for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) {
+          float* c = &s.color[4 * (std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0))];
+          for (int k = 0; k < 3; ++k) c[k] = f(c[k]);
+        }
+    };
+    if (encoded) each([&](float v) { return linearToSrgb(encoder.exposure * v); });
+    blendPass(r, s, encoded);
+    if (encoded) each([&](float v) { return srgbToLinear(v) / encoder.exposure; });
     for (int y = r.y0; y < r.y1; ++y) w.putRow(rows(y), &s.color[4 * std::size_t(y - r.y0) * kTileSize], r.x1 - r.x0);
   }
 

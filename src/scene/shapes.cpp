@@ -646,3 +646,56 @@ Mesh smoothNormals(const Mesh& mesh, float creaseAngleDegrees) {
 }
 
 }  // namespace glint
+
+namespace glint {
+
+namespace {
+
+// A unit vector perpendicular to unit n (any, chosen from n alone).
+glm::vec3 perpendicularTo(const glm::vec3& n) {
+  const glm::vec3 a = std::fabs(n.x) < 0.9f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+  const glm::vec3 t = glm::cross(n, a);
+  const float len = glm::length(t);
+  return len > 0.0f ? t / len : glm::vec3(1.0f, 0.0f, 0.0f);
+}
+
+}  // namespace
+
+void generateTangents(Mesh& mesh) {
+  mesh.tangents.clear();
+  if (!mesh.hasTexcoords() || mesh.normals.size() != mesh.positions.size()) return;
+  const std::size_t n = mesh.positions.size();
+  std::vector<glm::dvec3> sumS(n, glm::dvec3(0.0)), sumT(n, glm::dvec3(0.0));
+  for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    const std::uint32_t v[3] = {mesh.indices[i], mesh.indices[i + 1], mesh.indices[i + 2]};
+    const glm::dvec3 p0(mesh.positions[v[0]]), e1 = glm::dvec3(mesh.positions[v[1]]) - p0,
+        e2 = glm::dvec3(mesh.positions[v[2]]) - p0;
+    const glm::dvec2 t0(mesh.texcoords[v[0]]), d1 = glm::dvec2(mesh.texcoords[v[1]]) - t0,
+        d2 = glm::dvec2(mesh.texcoords[v[2]]) - t0;
+    // e1 = d1.s dP/ds + d1.t dP/dt, e2 likewise: solved, times the determinant's sign and
+    // magnitude (the triangle's doubled (s, t) area), which weights it.
+    const double det = d1.x * d2.y - d2.x * d1.y;
+    if (det == 0.0) continue;
+    const double sign = det > 0.0 ? 1.0 : -1.0;
+    const glm::dvec3 ds = (e1 * d2.y - e2 * d1.y) * sign, dt = (e2 * d1.x - e1 * d2.x) * sign;
+    for (std::uint32_t k : v) {
+      sumS[k] += ds;
+      sumT[k] += dt;
+    }
+  }
+  mesh.tangents.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const glm::dvec3 nn(mesh.normals[k]);
+    const glm::dvec3 t = sumS[k] - nn * glm::dot(nn, sumS[k]);
+    const double len = glm::length(t);
+    if (!(len > 1e-12 * (glm::length(sumS[k]) + 1e-30))) {
+      mesh.tangents[k] = glm::vec4(perpendicularTo(mesh.normals[k]), 1.0f);
+      continue;
+    }
+    const glm::dvec3 tu = t / len;
+    const float w = glm::dot(glm::cross(nn, tu), sumT[k]) >= 0.0 ? 1.0f : -1.0f;
+    mesh.tangents[k] = glm::vec4(glm::vec3(tu), w);
+  }
+}
+
+}  // namespace glint

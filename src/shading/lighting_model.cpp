@@ -70,15 +70,9 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   if (pm.reflection == Reflection::Ggx) {
     // ggx_spec.md: the parameters are pbr (PbrMaterial's defaults when absent); GL's terms are unused.
     const PbrMaterial pbr = m.pbr.value_or(PbrMaterial{});
-    pm.metallic = pbr.metallic;
-    pm.roughness = std::max(pbr.roughness, kGgxMinRoughness);
-    const float a = pm.roughness * pm.roughness;
-    pm.a2 = a * a;
-    pm.k = (pm.roughness + 1.0f) * (pm.roughness + 1.0f) / 8.0f;
     pm.emissive = m.emissionTexture ? glm::vec3(0.0f) : pbr.emissive;
     pm.ambient = glm::vec3(state.model.ambient);
-    pm.ao = pbr.ao;
-    setGgxBaseColor(pbr.baseColor, pm);
+    setGgxInputs({pbr.baseColor, pbr.metallic, pbr.roughness, pbr.ao}, pm);
     pm.radiance.reserve(state.lights.size());
     for (const EyeLight& l : state.lights) pm.radiance.push_back(glm::vec3(l.diffuse) * l.intensity);
   }
@@ -95,6 +89,42 @@ void setGgxBaseColor(const glm::vec4& c, PreparedMaterial& m) {
   // F0 = mix(0.04, C, m), written out as glm::mix and GLSL's mix evaluate it.
   m.f0 = glm::vec3(0.04f) * (1.0f - m.metallic) + m.baseColor * m.metallic;
   m.sceneColor = m.emissive + m.ambient * m.baseColor * m.ao;
+}
+
+void setGgxInputs(const GgxInputs& in, PreparedMaterial& m) {
+  m.metallic = in.metallic;
+  m.roughnessFactor = in.roughness;
+  m.roughness = std::max(in.roughness, kGgxMinRoughness);
+  const float a = m.roughness * m.roughness;
+  m.a2 = a * a;
+  m.k = (m.roughness + 1.0f) * (m.roughness + 1.0f) / 8.0f;
+  m.ao = in.ao;
+  setGgxBaseColor(in.baseColor, m);
+}
+
+GgxInputs mappedGgxInputs(const PreparedMaterial& m, const glm::vec4& base, const glm::vec4& mr, const glm::vec4& occlusion,
+                          float occlusionStrength) {
+  GgxInputs in;
+  in.baseColor = glm::vec4(m.baseColor, m.alpha) * base;
+  in.metallic = m.metallic * mr.b;
+  in.roughness = m.roughnessFactor * mr.g;
+  in.ao = m.ao * (1.0f + occlusionStrength * (occlusion.r - 1.0f));
+  return in;
+}
+
+glm::vec3 mappedNormal(const glm::vec3& n, const glm::vec3& t, float w, const glm::vec4& texel, float scale) {
+  glm::vec3 b = (glm::vec3(texel) * 2.0f - 1.0f) * glm::vec3(scale, scale, 1.0f);
+  const float bl = glm::length(b);
+  if (!(bl > 0.0f)) return n;
+  b = b / bl;
+  glm::vec3 tt = t - n * glm::dot(n, t);
+  const float tl = glm::length(tt);
+  if (!(tl > 0.0f)) return n;
+  tt = tt / tl;
+  const glm::vec3 bt = glm::cross(n, tt) * w;
+  const glm::vec3 r = tt * b.x + bt * b.y + n * b.z;
+  const float rl = glm::length(r);
+  return rl > 0.0f ? r / rl : n;
 }
 
 ColorMaterialTerms prepareColorMaterial(const LightingState& state, const Material& m, ColorMaterialMode mode) {

@@ -176,4 +176,17 @@ glm::vec4 sampleTexture(const Texture& tex, float s, float t, float lambda) {
   return glm::vec4(0.0f);
 }
 
+MaterialMaps materialMaps(const Material& m) {
+  auto usable = [](const std::optional<Texture>& t) { return t && t->image && !t->image->levels.empty() ? &*t : nullptr; };
+  MaterialMaps maps;
+  maps.base = usable(m.texture);
+  maps.metallicRoughness = usable(m.metallicRoughnessTexture);
+  maps.normal = usable(m.normalTexture);
+  maps.occlusion = usable(m.occlusionTexture);
+  const PbrMaterial pbr = m.pbr.value_or(PbrMaterial{});
+  maps.normalScale = pbr.normalScale;
+  maps.occlusionStrength = pbr.occlusionStrength;
+  return maps;
+}
+
 }  // namespace glint

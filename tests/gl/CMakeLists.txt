@@ -15,6 +15,8 @@ add_executable(glint_gl_tests
   texture_test.cpp
   alpha_test.cpp
   emission_texture_test.cpp
+  material_maps_test.cpp
+  gltf_samples_test.cpp
   web_export_test.cpp
   exported_program.cpp
   gl_test_util.cpp

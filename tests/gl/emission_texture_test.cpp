@@ -141,7 +141,7 @@ TEST(EmissionTexture, SceneKeyErrorsNameTheField) {
                 .find("scene.json: /objects/0/material/emission_texture"),
             std::string::npos);
   EXPECT_NE(error(R"({"objects": [{"shape": {"type": "plane"}, "back_material": {"emission_texture": "quad.png"}}]})")
-                .find("scene.json: /objects/0/back_material: a back material cannot have a texture or emission_texture"),
+                .find("scene.json: /objects/0/back_material: a back material cannot have a texture, emission_texture or material map"),
             std::string::npos);
 }
 

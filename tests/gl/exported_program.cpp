@@ -77,6 +77,12 @@ const TextureImage* imageOf(const Object& o, std::size_t material) {
   const Material& m = drawnMaterial(o, material);
   return m.texture && m.texture->image ? m.texture->image.get() : nullptr;
 }
+// Its material maps' images (metallic-roughness, normal, occlusion), each or null.
+const TextureImage* mapImageOf(const Object& o, std::size_t material, int which) {
+  const Material& m = drawnMaterial(o, material);
+  const std::optional<Texture>& t = which == 0 ? m.metallicRoughnessTexture : which == 1 ? m.normalTexture : m.occlusionTexture;
+  return t && t->image ? t->image.get() : nullptr;
+}
 // Its emission texture's image (Material::emissionTexture), or null.
 const TextureImage* emissionImageOf(const Object& o, std::size_t material) {
   const Material& m = drawnMaterial(o, material);
@@ -200,8 +206,8 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   }
 
   // 4. Each object: its program, matrices and materials, then its mesh.
-  GLuint buffers[6];
-  glGenBuffers(6, buffers);
+  GLuint buffers[7];
+  glGenBuffers(7, buffers);
   // Textures: every level of each image, once (GLSL ES 1.00 / OpenGL ES 2.0: internal format
   // GL_RGBA and no GL_TEXTURE_MAX_LEVEL, the levels being complete down to 1x1).
   std::map<const TextureImage*, GLuint> textures;
@@ -336,6 +342,21 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
     }
     glUniform1i(glGetUniformLocation(prog.id, "tex"), 0);
     glUniform1i(glGetUniformLocation(prog.id, "emissionTex"), 1);
+    glUniform1i(glGetUniformLocation(prog.id, "metallicRoughnessTex"), 2);
+    glUniform1i(glGetUniformLocation(prog.id, "normalTex"), 3);
+    glUniform1i(glGetUniformLocation(prog.id, "occlusionTex"), 4);
+    if (attr.contains("tangent")) {  // mapped programs: Mesh::tangents, or (0, 0, 0, 1)
+      const GLuint tl = attr["tangent"]["location"];
+      if (mesh->hasTangents()) {
+        glBindBuffer(GL_ARRAY_BUFFER, buffers[6]);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->tangents.size() * sizeof(glm::vec4)), mesh->tangents.data(), GL_STREAM_DRAW);
+        glVertexAttribPointer(tl, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(tl);
+      } else {
+        glDisableVertexAttribArray(tl);
+        glVertexAttrib4f(tl, 0.0f, 0.0f, 0.0f, 1.0f);
+      }
+    }
     const GLint envLoc = glGetUniformLocation(prog.id, "textureEnv");
     // The bound texture's filters and wraps as uniforms.json lists them.
     auto sampling = [](const json& e) {
@@ -359,6 +380,19 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
       glBindTexture(GL_TEXTURE_2D, t.contains("emission") && emission ? textureId(*emission) : 0);
       if (t.contains("emission") && emission) {
         sampling(t["emission"]);
+      }
+      // The material maps on units 2 to 4 with mapFlags and mapScales (uniforms.json's "maps").
+      if (t.contains("maps")) {
+        const json& m = t["maps"];
+        const char* keys[3] = {"metallic_roughness", "normal", "occlusion"};
+        for (int k = 0; k < 3; ++k) {
+          const TextureImage* map = mapImageOf(listed.at(i), material, k);
+          glActiveTexture(GLenum(GL_TEXTURE2 + k));
+          glBindTexture(GL_TEXTURE_2D, m.contains(keys[k]) && map ? textureId(*map) : 0);
+          if (m.contains(keys[k]) && map) sampling(m[keys[k]]);
+        }
+        glUniform4fv(glGetUniformLocation(prog.id, "mapFlags"), 1, floats(m["mapFlags"]).data());
+        glUniform2fv(glGetUniformLocation(prog.id, "mapScales"), 1, floats(m["mapScales"]).data());
       }
       glActiveTexture(GL_TEXTURE0);
       const std::vector<float> factor = t.contains("emissionFactor") ? floats(t["emissionFactor"]) : std::vector<float>{0, 0, 0};
@@ -410,7 +444,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
   EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
   Image out;
   fbo.read(out);
-  glDeleteBuffers(6, buffers);
+  glDeleteBuffers(7, buffers);
   for (auto& [image, id] : textures) glDeleteTextures(1, &id);
   if (vao) glDeleteVertexArrays(1, &vao);
   if (lightsUbo) glDeleteBuffers(1, &lightsUbo);

@@ -121,7 +121,8 @@ TEST_F(GlCli, LegacyMaterialsFlag) {
   expectAgree(readPng(work_ / "gl_legacy.png"), readPng(work_ / "raster_legacy.png"), "cli_legacy_box", "gl", "raster");
   Result sh = glint("shaders box.json --shading phong -o ggx");
   ASSERT_EQ(sh.code, 0) << sh.err;
-  EXPECT_NE(readFile(work_ / "ggx" / "phong_textured.frag").find("GGX (Cook-Torrance"), std::string::npos);
+  // GGX under Phong: the base colour texture is a material map (the mapped program).
+  EXPECT_NE(readFile(work_ / "ggx" / "phong_textured_mapped.frag").find("GGX (Cook-Torrance"), std::string::npos);
   sh = glint("shaders box.json --shading phong --legacy-materials -o legacy");
   ASSERT_EQ(sh.code, 0) << sh.err;
   EXPECT_EQ(readFile(work_ / "legacy" / "phong_textured.frag").find("GGX"), std::string::npos);

@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "io/strip_file.h"  // encodePng: images for the documents
 #include "test_util.h"
 
@@ -586,12 +589,16 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
   fs::path dir = freshDir();
   fs::create_directories(dir / "models");
   fs::create_directories(dir / "textures");
-  // The base colour image is read and decoded (GltfTexture below); the others are only named.
+  // Every image is read and decoded (the base colour one: GltfTexture below).
   glint::writePng(dir / "textures" / "base color.png", glint::Image(1, 1));
   Gltf g;
   g.mesh(g.vec3s(kTriangle));
   g.node({{"mesh", 0}});
-  const std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  std::vector<unsigned char> png;
+  {
+    std::ifstream in(dir / "textures" / "base color.png", std::ios::binary);
+    png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   const int pngView = g.view(png.data(), png.size());
   g.doc["images"] = json::array({{{"uri", "../textures/base%20color.png"}},
                                  {{"bufferView", pngView}, {"mimeType", "image/png"}},
@@ -637,14 +644,19 @@ TEST(GltfMaterial, PbrDescriptionNamesEachTexture) {
   expectVec4(mat.diffuse, {0.4f, 0.2f, 0.1f, 1});
   expectVec4(mat.emission, {0.1f, 0.2f, 0.3f, 1});
   ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_NE(warnings[0].find("only base colour and emissive textures are drawn: the metallic-roughness, normal, occlusion "
-                             "and transmission textures are not (those materials use their factors)"),
+  // The emissive texture reads TEXCOORD_3, the base colour texture TEXCOORD_1: one set is drawn.
+  EXPECT_NE(warnings[0].find("an emissive texture reads other texture coordinates than its material's base colour texture"),
             std::string::npos)
       << warnings[0];
-  // The emissive texture reads TEXCOORD_3, the base colour texture TEXCOORD_1: one set is drawn.
-  EXPECT_NE(warnings[1].find("an emissive texture reads other texture coordinates than its material's base colour texture"),
-            std::string::npos)
-      << warnings[1];
+  // So do the maps (TEXCOORD_0 and 2).
+  EXPECT_NE(warnings[1].find("a material's textures read different texture coordinates"), std::string::npos) << warnings[1];
+  // The maps decoded as they are (linear data), each with its image.
+  ASSERT_TRUE(mat.metallicRoughnessTexture.has_value());
+  EXPECT_EQ(mat.metallicRoughnessTexture->image->name, p.string() + "#images/1");
+  ASSERT_TRUE(mat.normalTexture.has_value());
+  EXPECT_EQ(mat.normalTexture->image->name, p.string() + "#images/2");
+  ASSERT_TRUE(mat.occlusionTexture.has_value());
+  EXPECT_EQ(mat.occlusionTexture->image->name, file);
   ASSERT_TRUE(mat.texture.has_value());
   EXPECT_EQ(mat.texture->image->name, file + " (linear)");  // GGX: sRGB-decoded
   ASSERT_TRUE(mat.emissionTexture.has_value());
@@ -710,11 +722,11 @@ TEST(GltfMaterial, TextureWithoutAFileIsLeftOut) {
   const Material mat = load(g.write(freshDir()), ObjNormals::File, &warnings).objects.at(0).mesh->materials.at(0);
   EXPECT_TRUE(mat.pbr->baseColorTexture.empty());
   EXPECT_TRUE(mat.pbr->normalTexture.empty());
-  ASSERT_EQ(warnings.size(), 3u);
+  ASSERT_EQ(warnings.size(), 2u);
   EXPECT_NE(warnings[0].find("/images/0/uri: \"https://example.com/wood.png\" is not a file glint reads"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("/textures/1: the texture names no image glint reads"), std::string::npos) << warnings[1];
-  EXPECT_NE(warnings[2].find("only base colour and emissive textures are drawn"), std::string::npos) << warnings[2];
   EXPECT_FALSE(mat.texture.has_value());
+  EXPECT_FALSE(mat.normalTexture.has_value());
 }
 
 TEST(GltfMaterial, TransmissionTintedByTheBaseColour) {

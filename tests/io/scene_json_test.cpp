@@ -1305,6 +1305,6 @@ TEST(SceneJsonGgx, BadValuesNameTheField) {
   EXPECT_TRUE(Rejects(R"({"materials": {"m": {"emissive": [0, -1, 0]}}})", "/materials/m/emissive/1: "));
   EXPECT_TRUE(Contains(errorOf(R"({"materials": {"m": {"roughness": NaN}}})"), "scene.json: line 1, column "));
   EXPECT_TRUE(Rejects(R"({"materials": {"m": {"metallic": 1, "pbr": {"roughness": 0.2}}}})",
-                      "/materials/m/pbr: give base_color, metallic, roughness, emissive and ao either here or on the material"));
+                      "/materials/m/pbr: give the metallic-roughness keys (base_color, metallic, roughness, emissive, ao, normal_scale, occlusion_strength) either here or on the material"));
   EXPECT_TRUE(Rejects(R"({"materials": {"m": {"pbr": {"shine": 1}}}})", "/materials/m/pbr"));
 }
