@@ -94,10 +94,11 @@ Material GltfReader::material(int index) {
     m.reflection = Reflection::BlinnPhong;  // nothing reflected: the model does not matter
   }
   if (!pbr.baseColorTexture.empty()) m.texture = baseColorTexture(index);
-  if (m.texture && m.reflection == Reflection::Ggx) {
-    // GGX lights in linear light: the base colour texels (sRGB-encoded, glTF 2.0 §3.9.2) are
-    // decoded once, as GL decodes an SRGB8_ALPHA8 texture; the Blinn-Phong mapping keeps them as
-    // the fixed-function texture stage reads them.
+  if (m.texture && !options_.legacyMaterials) {
+    // The GGX mapping lights in linear light (an unlit material too: its scene is written sRGB):
+    // the base colour texels (sRGB-encoded, glTF 2.0 §3.9.2) are decoded once, as GL decodes an
+    // SRGB8_ALPHA8 texture; the Blinn-Phong mapping keeps them as the fixed-function texture stage
+    // reads them.
     auto& linear = linearImages_[m.texture->image.get()];
     if (!linear) linear = linearizedImage(*m.texture->image);
     m.texture->image = linear;

@@ -516,6 +516,7 @@ public:
       if (spec.model && spec.model->zUp) obj.worldFromObject = obj.worldFromObject * yUpFromZUp();
       obj.fileObject = int(i);
       if (spec.model && spec.model->gltf) {
+        gltfObjects_ = true;
         const std::size_t first = s.objects.size();
         models_.addGltf(s, obj, oj.contains("material"), *spec.model, shapePath, budget);
         for (std::size_t k = first; k < s.objects.size(); ++k) s.objects[k].fileObject = int(i);
@@ -609,7 +610,9 @@ public:
     addTangents(s);
     // GGX computes linear radiance: a scene that lights anything with it writes sRGB unless the
     // file says otherwise (docs/scene-format.md#image).
-    if (!(root.contains("image") && root["image"].contains("encoding")) && litWithGgx(s)) s.image.encoding = Encoding::Srgb;
+    // So does a glTF model under the GGX mapping, whose colours are linear (its unlit materials too).
+    if (!(root.contains("image") && root["image"].contains("encoding")) && (litWithGgx(s) || (gltfObjects_ && !legacy)))
+      s.image.encoding = Encoding::Srgb;
     if (!root.contains("camera") && models_.camera()) {
       s.camera = *models_.camera();
       if (report_) report_->camera = models_.cameraSource();
@@ -630,6 +633,7 @@ private:
   // Emission textures' linear copies (linearizedImage), by the image they decode.
   mutable std::map<const TextureImage*, std::shared_ptr<const TextureImage>> linearTextures_;
   ModelImporter models_;
+  bool gltfObjects_ = false;  // some object is a glTF model
   ImportReport* report_;
   LoadProgress progress_;
   SceneLoadOptions options_;

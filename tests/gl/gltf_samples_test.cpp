@@ -14,8 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <fstream>
 #include <string>
+#include <tuple>
 
 namespace glint::gltest {
 namespace {
@@ -148,6 +152,44 @@ TEST(GltfSamples, HelmetLikePackedMapsAtHandComputedPixels) {
     expectRgb(*img, 12, 12, encoded({e[0] + c[0], e[1] + c[1], e[2] + c[2]}), what);  // emissive, unoccluded
     expectRgb(*img, 12, 52, encoded(c), what);                                           // unoccluded
     expectRgb(*img, 52, 52, encoded({c[0] * ao, c[1] * ao, c[2] * ao}), what);           // half occluded
+  }
+}
+
+// KHR_materials_unlit on BoxTextured's material, beside a GGX sphere (out of view): the scene is
+// written sRGB and the box shows its texture as the file stores it, decoded once and encoded again,
+// so its pixels are those of the legacy mapping alone (raw texels, linear output), within the
+// 8-bit decode's rounding.
+TEST(GltfSamples, UnlitTextureIsNotEncodedTwice) {
+  nlohmann::json g = nlohmann::json::parse(std::ifstream(sample("BoxTextured.gltf")));
+  g["extensionsUsed"] = {"KHR_materials_unlit"};
+  g["materials"][0]["extensions"] = {{"KHR_materials_unlit", nlohmann::json::object()}};
+  const fs::path dir = ::glint::testing::freshDir();
+  std::ofstream(dir / "unlit.gltf") << g.dump();
+  auto scene = [&](bool legacy) {
+    return parseScene(R"({"image": {"width": 64, "height": 64}, "gltf": {"materials": ")" + std::string(legacy ? "blinn-phong" : "ggx") +
+                          R"("}, "camera": {"eye": [0, 0, 4], "fovy": 40}, "render": {"shading": "phong"},
+        "objects": [{"shape": {"type": "mesh", "path": "unlit.gltf"}})" +
+                          std::string(legacy ? "" : R"(, {"shape": {"type": "sphere", "center": [0, 0, -30]}, "material": {"reflection": "ggx"}})") +
+                          "]}",
+                      "scene.json", dir);
+  };
+  const Scene ggx = scene(false), legacy = scene(true);
+  ASSERT_EQ(ggx.image.encoding, Encoding::Srgb);
+  ASSERT_EQ(legacy.image.encoding, Encoding::Linear);
+  for (const auto& [a, b, what] : {std::tuple{rasterize(ggx), rasterize(legacy), "raster"}, std::tuple{renderGl(ggx), renderGl(legacy), "gl"}}) {
+    // Where the logo's colours meet, filtering mixes decoded texels rather than encoded ones and
+    // may differ much; inside its regions the two agree. Encoded twice, every coloured pixel would
+    // be far brighter (the green (90, 138, 47) as (166, 194, 120)).
+    int close = 0, total = 0;
+    for (int y = 16; y < 48; ++y)
+      for (int x = 16; x < 48; ++x) {
+        int worst = 0;
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(a.pixel(x, y)[k]) - int(b.pixel(x, y)[k])));
+        close += worst <= 3;
+        ++total;
+      }
+    EXPECT_GE(double(close) / total, 0.8) << what << ": " << close << " of " << total << " pixels within 3/255";
+    EXPECT_GT(int(a.pixel(32, 32)[0]) + a.pixel(32, 32)[1] + a.pixel(32, 32)[2], 0) << what;  // the box is there
   }
 }
 
