@@ -662,7 +662,7 @@ bool objectMapped(const ObjectFrame& o) {
 
 }  // namespace
 
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool maps) {
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   SceneShaders out;
   out.dialect = dialect;
   // The rasterizer's set-up (shading/frame.h): the same matrices and prepared materials.
@@ -681,7 +681,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool maps
   std::map<LitKey, LightingShape> programShapes;  // the lighting shape with the models of its objects' materials
   std::map<UnlitKey, bool> unlitShadings;  // the shadings of unlit objects (flat, Gouraud), textured or not
   bool litFlat = false, unlitFlat = false;
-  auto mapped = [&](const ObjectFrame& o) { return maps && objectMapped(o); };
+  auto mapped = [&](const ObjectFrame& o) { return objectMapped(o); };
   auto textured = [&](const ObjectFrame& o) { return objectTextured(*o.object) || mapped(o); };
   for (const ObjectFrame& o : frame.objects) {
     if (!o.lit) {
@@ -809,17 +809,6 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool maps
     out.objects.push_back(std::move(u));
   }
   return out;
-}
-
-SceneShaders generateExportShaders(const Scene& scene, Dialect dialect, const std::string& what) {
-  const Frame frame = makeFrame(scene, sceneView(scene));
-  for (const ObjectFrame& o : frame.objects)
-    if (objectMapped(o)) {
-      printWarning(what + " does not carry GGX material maps yet (metallic-roughness, normal, occlusion): object \"" +
-                   o.object->name + "\" and any like it are exported with their base colour texture on the texture stage");
-      break;
-    }
-  return generateSceneShaders(scene, dialect, false);
 }
 
 std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const std::vector<DrawPart>* parts) {

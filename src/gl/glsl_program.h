@@ -83,12 +83,8 @@ struct SceneShaders {
 
 // Throws glint::Error (ErrorKind::Scene) for flat shading in GLSL ES 1.00, which has no flat
 // interpolation qualifier.
-// `maps` off: GGX material maps are left out (each such object drawn as if it had none but its
-// base colour texture, through the texture stage), for the exports that do not carry them yet.
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool maps = true);
-// generateSceneShaders without the maps for an export named `what` ("glint shaders", "the web page"),
-// with one warning when the scene has objects the maps would draw.
-SceneShaders generateExportShaders(const Scene& scene, Dialect dialect, const std::string& what);
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect);
+
 
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the
 // object is lit with its mesh's materials, else the object's material (texture state is not per face).

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <tuple>
 #include <system_error>
 
 namespace glint {
@@ -80,7 +81,7 @@ std::string exportWebPage(const Scene& input) {
   // Alpha: the objects in the first frame's drawOrder (the page does not sort again as it orbits).
   const std::vector<DrawPart> parts = sceneHasAlpha(input) ? drawOrder(input, input.camera.eyeFromWorld()) : std::vector<DrawPart>{};
   const Scene scene = parts.empty() ? input : sceneInDrawOrder(input, input.camera.eyeFromWorld());
-  const gl::SceneShaders shaders = gl::generateExportShaders(scene, gl::Dialect::Essl300, "the web page");
+  const gl::SceneShaders shaders = gl::generateSceneShaders(scene, gl::Dialect::Essl300);
   const View view = sceneView(scene);
 
   json page;
@@ -131,6 +132,7 @@ std::string exportWebPage(const Scene& input) {
       }
       m["colors"] = mesh->colors.size() == mesh->positions.size() ? append(buffer, mesh->colors) : -1;
       m["texcoords"] = mesh->texcoords.size() == mesh->positions.size() ? append(buffer, mesh->texcoords) : -1;
+      m["tangents"] = mesh->hasTangents() ? append(buffer, mesh->tangents) : -1;
       m["indices"] = append(buffer, mesh->indices);
       found = meshIndex.emplace(mesh, meshes.size()).first;
       meshes.push_back(m);
@@ -147,11 +149,20 @@ std::string exportWebPage(const Scene& input) {
         const Texture* tex = gl::materialTexture(o, m);
         const Texture* emission = gl::materialEmissionTexture(o, m);
         const std::size_t last = runs.empty() ? 0 : runs.back()["material"].get<std::size_t>();
+        // Mapped programs: the material maps of the run's material (metallic-roughness, normal, occlusion).
+        const bool mapped = shaders.programs[u.program].mapped;
+        auto mapsOf = [&](std::size_t k) {
+          const MaterialMaps x = mapped ? gl::objectMaterialMaps(o, Shading::Phong, k) : MaterialMaps{};
+          return std::tuple{x.metallicRoughness, x.normal, x.occlusion, x.normalScale, x.occlusionStrength};
+        };
         if (runs.empty() || gl::materialTexture(o, last) != tex || gl::materialEmissionTexture(o, last) != emission ||
-            gl::materialEmissionFactor(scene, o, last) != gl::materialEmissionFactor(scene, o, m)) {
+            gl::materialEmissionFactor(scene, o, last) != gl::materialEmissionFactor(scene, o, m) || mapsOf(last) != mapsOf(m)) {
           const long ti = tex ? long(texture(*tex->image)) : -1;
           const long ei = emission ? long(texture(*emission->image)) : -1;
-          runs.push_back({{"first", t}, {"count", 0}, {"material", m}, {"texture", ti}, {"emission", ei}});
+          json maps = json::array();
+          const auto [mr, normal, occlusion, scale, strength] = mapsOf(m);
+          for (const Texture* x : {mr, normal, occlusion}) maps.push_back(x ? long(texture(*x->image)) : -1L);
+          runs.push_back({{"first", t}, {"count", 0}, {"material", m}, {"texture", ti}, {"emission", ei}, {"maps", maps}});
         }
         runs.back()["count"] = runs.back()["count"].get<std::size_t>() + 3;
       }

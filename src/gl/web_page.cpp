@@ -100,7 +100,7 @@ pre { color: #f66; margin: 8px; }
       return b;
     }
     const r = {positions: array(m.positions, 3), normals: array(m.normals, 3), materialIndex: array(m.materialIndex, 1),
-               colors: array(m.colors, 4), texcoords: array(m.texcoords, 2), count: m.count};
+               colors: array(m.colors, 4), texcoords: array(m.texcoords, 2), tangents: array(m.tangents, 4), count: m.count};
     r.indices = gl.createBuffer();
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, r.indices);
     gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array(buffer, m.indices, m.count), gl.STATIC_DRAW);
@@ -148,6 +148,8 @@ pre { color: #f66; margin: 8px; }
     if (colored && o.mesh_colors) attribute(m.colors, 3, 4);
     const textured = o.textures !== undefined;  // a _textured program: the texcoord attribute
     if (textured && m.texcoords) attribute(m.texcoords, 4, 2);
+    const mapped = o.program.includes("_mapped");  // GGX material maps: the tangent attribute
+    if (mapped && m.tangents) attribute(m.tangents, 5, 4);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, m.indices);
     gl.bindVertexArray(null);
     const size = prog.sizes.Materials || 0;
@@ -166,18 +168,31 @@ pre { color: #f66; margin: 8px; }
               // The emission texture on unit 1 and its factor (0 without one).
               emission: r.emission >= 0 ? textures[r.emission] : null, emissionFactor: new Float32Array(t.emissionFactor),
               emissionParams: !t.emission ? null : [filters[t.emission.min_filter], filters[t.emission.mag_filter],
-                                                    wraps[t.emission.wrap_s], wraps[t.emission.wrap_t]]};
+                                                    wraps[t.emission.wrap_s], wraps[t.emission.wrap_t]],
+              // The material maps on units 2 to 4, with mapFlags and mapScales (uniforms.json's "maps").
+              maps: !t.maps ? null : ["metallic_roughness", "normal", "occlusion"].map(function (key, k) {
+                const e = t.maps[key];
+                return !e || r.maps[k] < 0 ? null : {texture: textures[r.maps[k]], params: [filters[e.min_filter], filters[e.mag_filter],
+                                                                                             wraps[e.wrap_s], wraps[e.wrap_t]]};
+              }),
+              mapFlags: t.maps ? new Float32Array(t.maps.mapFlags) : null, mapScales: t.maps ? new Float32Array(t.maps.mapScales) : null};
     });
     if (textured) {
       gl.useProgram(prog.program);
       gl.uniform1i(gl.getUniformLocation(prog.program, "tex"), 0);
       gl.uniform1i(gl.getUniformLocation(prog.program, "emissionTex"), 1);
+      ["metallicRoughnessTex", "normalTex", "occlusionTex"].forEach(function (name, k) {
+        const loc = gl.getUniformLocation(prog.program, name);
+        if (loc !== null) gl.uniform1i(loc, 2 + k);
+      });
       gl.useProgram(null);
     }
     draws.push({program: pi, vao: vao, count: m.count, uniforms: plain, runs: runs,
                 textureEnv: textured ? gl.getUniformLocation(prog.program, "textureEnv") : null,
                 textureMatrix: textured ? gl.getUniformLocation(prog.program, "textureMatrix") : null,
                 emissionFactor: textured ? gl.getUniformLocation(prog.program, "emissionFactor") : null,
+                mapFlags: mapped ? gl.getUniformLocation(prog.program, "mapFlags") : null,
+                mapScales: mapped ? gl.getUniformLocation(prog.program, "mapScales") : null,
                 materialsUbo: size > 0 ? uniformBuffer(blockImage(size, o.uniforms, "Materials")) : null,
                 color: colored && !o.mesh_colors ? new Float32Array(o.color) : null,
                 // Alpha (uniforms.json lists the objects in the first frame's drawing order).
@@ -335,6 +350,7 @@ pre { color: #f66; margin: 8px; }
     }
     gl.vertexAttrib1f(2, 0);  // objects without mesh materials: material 0
     gl.vertexAttrib2f(4, 0, 0);  // meshes without texture coordinates: (0, 0)
+    gl.vertexAttrib4f(5, 0, 0, 0, 1);  // meshes without tangents: no normal map
     gl.activeTexture(gl.TEXTURE0);
     gl.clearColor(clear[0], clear[1], clear[2], clear[3]);
     gl.clearDepth(1);
@@ -376,6 +392,19 @@ pre { color: #f66; margin: 8px; }
           gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, r.emissionParams[1]);
           gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, r.emissionParams[2]);
           gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, r.emissionParams[3]);
+        }
+        if (r.maps) {
+          r.maps.forEach(function (m, k) {
+            gl.activeTexture(gl.TEXTURE2 + k);
+            gl.bindTexture(gl.TEXTURE_2D, m ? m.texture : null);
+            if (!m) return;
+            gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, m.params[0]);
+            gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, m.params[1]);
+            gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, m.params[2]);
+            gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, m.params[3]);
+          });
+          gl.uniform4fv(d.mapFlags, r.mapFlags);
+          gl.uniform2fv(d.mapScales, r.mapScales);
         }
         gl.activeTexture(gl.TEXTURE0);
         if (d.emissionFactor !== null) gl.uniform3fv(d.emissionFactor, r.emissionFactor);
