@@ -517,6 +517,9 @@ public:
       obj.fileObject = int(i);
       if (spec.model && spec.model->gltf) {
         gltfObjects_ = true;
+        // glTF's materials are meant per pixel (their maps are per-fragment inputs): under the GGX
+        // mapping its objects are shaded Phong unless the file says otherwise (docs/scene-format.md#gltf).
+        if (!gltfLegacy_ && !shadingGiven_ && !obj.shading) obj.shading = Shading::Phong;
         const std::size_t first = s.objects.size();
         models_.addGltf(s, obj, oj.contains("material"), *spec.model, shapePath, budget);
         for (std::size_t k = first; k < s.objects.size(); ++k) s.objects[k].fileObject = int(i);
@@ -589,6 +592,8 @@ public:
         legacy = choice<bool>(g["materials"], "/gltf/materials", {{"ggx", false}, {"blinn-phong", true}}) || legacy;
     }
     models_.setLegacyMaterials(legacy);
+    gltfLegacy_ = legacy;
+    shadingGiven_ = root.contains("render") && root["render"].is_object() && root["render"].contains("shading");
     if (root.contains("image")) image(root["image"], "/image", s.image);
     if (root.contains("camera")) camera(root["camera"], "/camera", s.camera);
     if (root.contains("render")) render(root["render"], "/render", s.render);
@@ -634,6 +639,8 @@ private:
   mutable std::map<const TextureImage*, std::shared_ptr<const TextureImage>> linearTextures_;
   ModelImporter models_;
   bool gltfObjects_ = false;  // some object is a glTF model
+  bool gltfLegacy_ = false;   // glTF materials on the Blinn-Phong mapping
+  bool shadingGiven_ = false;  // the file gives render.shading
   ImportReport* report_;
   LoadProgress progress_;
   SceneLoadOptions options_;

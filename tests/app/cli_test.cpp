@@ -833,7 +833,7 @@ TEST_F(Cli, TexturesInInfoAndTheRayBackendsWarning) {
   EXPECT_EQ(r.code, 0) << r.err;
   // Three textures: the glb's embedded image (64x64: 7 levels) and the checker (256x256: 9 levels), used twice.
   EXPECT_NE(r.out.find("textures: 2\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("textured_box.glb#images/0 (linear): 64x64, 7 mipmap levels; used by box/box (modulate, linear_mipmap_linear/linear, repeat)"),
+  EXPECT_NE(r.out.find("textured_box.glb#images/0 (linear): 64x64, 7 mipmap levels; used by box/box (base colour map, linear_mipmap_linear/linear, repeat)"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("checker.png: 256x256, 9 mipmap levels; used by floor (decal, linear_mipmap_linear/linear, "

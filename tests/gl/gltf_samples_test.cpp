@@ -155,6 +155,20 @@ TEST(GltfSamples, HelmetLikePackedMapsAtHandComputedPixels) {
   }
 }
 
+// glTF models under the GGX mapping are shaded per fragment unless the file names a shading; the
+// Blinn-Phong mapping keeps GL's default (Gouraud).
+TEST(GltfSamples, GgxMappingShadesPhongByDefault) {
+  auto shadingOf = [](const std::string& extra) {
+    const Scene s = parseScene(R"({)" + extra + R"("objects": [{"shape": {"type": "mesh", "path": ")" + sample("BoxTextured.gltf").string() +
+                                   R"("}}, {"shape": {"type": "sphere"}}]})",
+                               "scene.json", fs::path(GLINT_SOURCE_DIR));
+    return std::pair{s.objects.at(0).shading.value_or(s.render.shading), s.objects.at(1).shading.value_or(s.render.shading)};
+  };
+  EXPECT_EQ(shadingOf(""), std::pair(Shading::Phong, Shading::Gouraud));
+  EXPECT_EQ(shadingOf(R"("render": {"shading": "gouraud"}, )"), std::pair(Shading::Gouraud, Shading::Gouraud));
+  EXPECT_EQ(shadingOf(R"("gltf": {"materials": "blinn-phong"}, )"), std::pair(Shading::Gouraud, Shading::Gouraud));
+}
+
 // KHR_materials_unlit on BoxTextured's material, beside a GGX sphere (out of view): the scene is
 // written sRGB and the box shows its texture as the file stores it, decoded once and encoded again,
 // so its pixels are those of the legacy mapping alone (raw texels, linear output), within the
