@@ -109,13 +109,13 @@ struct GgxInputs {
   float metallic = 0.0f, roughness = 0.5f, ao = 1.0f;  // roughness: the factor, before the minimum
 };
 void setGgxInputs(const GgxInputs& in, PreparedMaterial& m);
-// The inputs a GGX material `m` (as prepared, colour material applied) has at a fragment whose
-// texels are `base` (the base colour map's, linear), `mr` (metallic-roughness: B metal, G
-// roughness) and `occlusion` (R), each (1, 1, 1, 1) for a map the material lacks:
-// C = baseColor x base, alpha x base.a; metallic x mr.b; roughnessFactor x mr.g;
+// The inputs a GGX material `m` (as prepared) with base colour `baseColor` (m's, or colour
+// material's) has at a fragment whose texels are `base` (the base colour map's, linear), `mr`
+// (metallic-roughness: B metal, G roughness) and `occlusion` (R), each (1, 1, 1, 1) for a map the
+// material lacks: C = baseColor x base (RGBA); metallic x mr.b; roughnessFactor x mr.g;
 // ao x (1 + occlusionStrength (occlusion.r - 1)).
-GgxInputs mappedGgxInputs(const PreparedMaterial& m, const glm::vec4& base, const glm::vec4& mr, const glm::vec4& occlusion,
-                          float occlusionStrength);
+GgxInputs mappedGgxInputs(const PreparedMaterial& m, const glm::vec4& baseColor, const glm::vec4& base, const glm::vec4& mr,
+                          const glm::vec4& occlusion, float occlusionStrength);
 // A normal map's normal (glTF 2.0 §3.9.3): b = normalize((2 texel.rgb - 1) (scale, scale, 1)) in
 // the frame T = normalize(t - n (n . t)), B = w (n x T), N = n: normalize(T b.x + B b.y + n b.z).
 // n is the interpolated normal facing the front, t the interpolated eye-space tangent. Returns n

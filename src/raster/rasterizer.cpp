@@ -1029,9 +1029,14 @@ struct RasterRenderer::Impl {
   // `secondary` the clamped secondary RGB apart.
   void mappedSpan(const Tri& t, const ObjectState& st, const ObjectState::Maps& maps, bool useBack, int x, int y, int n,
                   float xOff, float fy, float* rgba, float* secondary) const {
-    thread_local PreparedMaterial fragment;  // reused: its light vectors keep their storage
-    thread_local PreparedMaterial colored;
-    const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
+    // The face's material, copied once per span (its light vectors keep their storage across
+    // spans); per fragment only the values the maps change are set (setGgxInputs). Under colour
+    // material a GGX face's colour replaces its base colour or nothing (applyColor).
+    thread_local PreparedMaterial fragment;
+    const ColorMaterialTerms* terms = st.colorMaterial ? &(useBack ? st.backTerms : st.frontTerms)[t.material] : nullptr;
+    const PreparedMaterial& material = terms ? terms->base : useBack ? st.back[t.material] : st.front[t.material];
+    fragment = material;
+    const bool tracksColor = terms && terms->ggxTracksBaseColor;
     const Tri::Plane& ps = t.var[st.texVar];
     const Tri::Plane& pt = t.var[st.texVar + 1];
     const float qfy = quadRow(t, y);
@@ -1056,14 +1061,9 @@ struct RasterRenderer::Impl {
         }
         glm::vec4 texel[4];
         for (int k = 0; k < 4; ++k) texel[k] = textures[k] ? sampleTexture(*textures[k], s, tt, lambda[k]) : glm::vec4(1.0f);
-        const PreparedMaterial* base = &material;
-        if (st.colorMaterial) {
-          applyColor(useBack ? st.backTerms[t.material] : st.frontTerms[t.material],
-                     glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j]), colored);
-          base = &colored;
-        }
-        fragment = *base;
-        setGgxInputs(mappedGgxInputs(*base, texel[0], texel[1], texel[3], maps.occlusionStrength), fragment);
+        const glm::vec4 baseColor = tracksColor ? glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j])
+                                                : glm::vec4(material.baseColor, material.alpha);
+        setGgxInputs(mappedGgxInputs(material, baseColor, texel[0], texel[1], texel[3], maps.occlusionStrength), fragment);
         glm::vec3 nEye(in.nx[j], in.ny[j], in.nz[j]);
         if (maps.normal && st.tangentVar >= 0) {
           const Tri::Plane* tp = &t.var[st.tangentVar];

@@ -102,10 +102,10 @@ void setGgxInputs(const GgxInputs& in, PreparedMaterial& m) {
   setGgxBaseColor(in.baseColor, m);
 }
 
-GgxInputs mappedGgxInputs(const PreparedMaterial& m, const glm::vec4& base, const glm::vec4& mr, const glm::vec4& occlusion,
-                          float occlusionStrength) {
+GgxInputs mappedGgxInputs(const PreparedMaterial& m, const glm::vec4& baseColor, const glm::vec4& base, const glm::vec4& mr,
+                          const glm::vec4& occlusion, float occlusionStrength) {
   GgxInputs in;
-  in.baseColor = glm::vec4(m.baseColor, m.alpha) * base;
+  in.baseColor = baseColor * base;
   in.metallic = m.metallic * mr.b;
   in.roughness = m.roughnessFactor * mr.g;
   in.ao = m.ao * (1.0f + occlusionStrength * (occlusion.r - 1.0f));
