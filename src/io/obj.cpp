@@ -112,14 +112,17 @@ struct MtlInfo {
   bool ka = false, kd = false, ks = false, ke = false, tf = false, ns = false, d = false, tr = false, ni = false, illum = false;
   int illumModel = 2;
   std::array<bool, 5> single{};  // Ka, Kd, Ks, Ke, Tf given as one number: g = b = r
-  // map_Kd: the image (as written, relative to the MTL file's directory), its line, -clamp on.
+  // map_Kd: the image (as written, relative to the MTL file's directory), its line, -clamp on,
+  // and the -o (origin offset) and -s (scale) of its texture coordinates (u and v; w unused).
   std::string mapKd = {};
   std::size_t mapKdLine = 0;
   bool clamp = false;
+  glm::vec2 offset{0.0f}, scale{1.0f};
 };
 
-// map_Kd [options] file (MTL spec, "Texture map statements"): the options glint reads (-clamp)
-// and those it skips with their arguments; the file is what follows them (it may hold spaces).
+// map_Kd [options] file (MTL spec, "Texture map statements"): the options glint reads (-clamp,
+// -o u [v [w]] and -s u [v [w]], v defaulting to 0 and 1 as in the spec's defaults) and those it
+// skips with their arguments; the file is what follows them (it may hold spaces).
 // Returns the options it ignored, for one warning per file.
 std::vector<std::string> parseMapKd(std::string_view line, MtlInfo& m, const Where& at) {
   std::vector<std::string_view> tok = split(line);
@@ -145,6 +148,18 @@ std::vector<std::string> parseMapKd(std::string_view line, MtlInfo& m, const Whe
     if (option == "-clamp") {
       if (tok[i] != "on" && tok[i] != "off") at.fail("map_Kd -clamp needs on or off, got \"" + std::string(tok[i]) + "\"");
       m.clamp = tok[i++] == "on";
+      continue;
+    }
+    if (option == "-o" || option == "-s") {  // 1 to 3 numbers: u, v, w
+      glm::vec2& into = option == "-o" ? m.offset : m.scale;
+      int k = 0;
+      for (; k < 3 && i + 1 < tok.size() && isNumber(tok[i]); ++k, ++i) {
+        const float v = number(tok[i], at);
+        if (!std::isfinite(v) || std::fabs(v) > 1e6f)
+          at.fail("map_Kd " + std::string(option) + " " + std::string(tok[i]) + " is outside [-1e6, 1e6]");
+        if (k < 2) into[k] = v;
+      }
+      if (k == 0) at.fail("map_Kd " + std::string(option) + " needs 1 to 3 numbers (u [v [w]])");
       continue;
     }
     ignored.emplace_back(option);
@@ -252,7 +267,7 @@ void checkMtl(const MtlFile& mtl, std::vector<MtlInfo>& out, std::map<std::strin
     for (const std::string& o : ignoredOptions) list += (list.empty() ? "" : ", ") + o;
     detail::warn(options, mtl.name,
                  "line " + std::to_string(firstIgnoredLine) + ": map_Kd option" + (ignoredOptions.size() > 1 ? "s " : " ") + list +
-                     (ignoredOptions.size() > 1 ? " are" : " is") + " not supported; ignored (glint reads -clamp)");
+                     (ignoredOptions.size() > 1 ? " are" : " is") + " not supported; ignored (glint reads -clamp, -o and -s)");
   }
 }
 
@@ -474,7 +489,8 @@ private:
 };
 
 // MTL → glMaterial; keys the file does not give keep OpenGL's defaults. map_Kd modulates the lit
-// colour (GL_MODULATE), repeating unless -clamp on.
+// colour (GL_MODULATE), repeating unless -clamp on; -s and -o are the texture matrix
+// (s, t) -> (s scale.u + offset.u, t scale.v + offset.v), as viewers read them.
 Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info, TextureCache& textures) {
   Material m;
   if (info.ka) m.ambient = rgb(t.ambient, info.single[0]);
@@ -497,6 +513,11 @@ Material toMaterial(const tinyobj::material_t& t, const MtlInfo& info, TextureCa
     Texture tex;
     tex.image = textures.load(info);
     if (info.clamp) tex.wrapS = tex.wrapT = TextureWrap::ClampToEdge;
+    tex.matrix = glm::mat4(1.0f);
+    tex.matrix[0][0] = info.scale.x;
+    tex.matrix[1][1] = info.scale.y;
+    tex.matrix[3][0] = info.offset.x;
+    tex.matrix[3][1] = info.offset.y;
     m.texture = std::move(tex);
   }
   return m;

@@ -915,7 +915,7 @@ constexpr std::string_view kTexturedQuads =
 
 TEST(ObjMapKd, LoadsTheImageRelativeToTheMtlFileOncePerModel) {
   // The MTL in mtl/, its images in mtl/tex/: a and b name the same file (one image), c another
-  // with -clamp on; options glint does not read (-bm, -o, -foo) are skipped with one warning.
+  // with -clamp on, -o and -s; options glint does not read (-bm, -foo) are skipped with one warning.
   const fs::path dir = freshDir();
   const fs::path p = dir / "m.obj";
   fs::create_directories(dir / "mtl" / "tex");
@@ -923,7 +923,7 @@ TEST(ObjMapKd, LoadsTheImageRelativeToTheMtlFileOncePerModel) {
   glint::testing::writeFile(dir / "mtl" / "m.mtl",
                             "newmtl a\nKd 1 1 1\nmap_Kd tex/quad.png\n"
                             "newmtl b\nmap_Kd -bm 0.5 tex/../tex/quad.png\n"
-                            "newmtl c\nmap_Kd -clamp on -o 0.5 0.5 -foo 3 tex/other.png\n");
+                            "newmtl c\nmap_Kd -clamp on -o 0.5 0.25 -s 2 -foo 3 tex/other.png\n");
   writeQuadPng(dir / "mtl" / "tex" / "quad.png");
   writeQuadPng(dir / "mtl" / "tex" / "other.png");
   std::vector<std::string> warnings;
@@ -944,6 +944,10 @@ TEST(ObjMapKd, LoadsTheImageRelativeToTheMtlFileOncePerModel) {
   EXPECT_EQ(a.wrapT, TextureWrap::Repeat);
   EXPECT_EQ(c.wrapS, TextureWrap::ClampToEdge);
   EXPECT_EQ(c.wrapT, TextureWrap::ClampToEdge);
+  // -s 2 (v keeps 1) and -o 0.5 0.25: (s, t) -> (2 s + 0.5, t + 0.25); a and b keep the identity.
+  EXPECT_EQ(a.matrix, glm::mat4(1.0f));
+  const glm::vec4 st = c.matrix * glm::vec4(0.25f, 0.5f, 0.0f, 1.0f);
+  EXPECT_EQ(st, glm::vec4(1.0f, 0.75f, 0.0f, 1.0f));
   // Row 0 is the picture's bottom: blue, white.
   const glint::TextureLevel& l = a.image->levels.at(0);
   ASSERT_EQ(l.rgba.size(), 16u);
@@ -951,7 +955,7 @@ TEST(ObjMapKd, LoadsTheImageRelativeToTheMtlFileOncePerModel) {
   EXPECT_EQ((std::array<int, 4>{l.rgba[12], l.rgba[13], l.rgba[14], l.rgba[15]}), (std::array<int, 4>{0, 255, 0, 255}));
   ASSERT_EQ(warnings.size(), 2u);  // this one, and the OBJ's "has no vertex normals"
   EXPECT_EQ(warnings[0], (dir / "mtl" / "m.mtl").string() +
-                             ": line 5: map_Kd options -bm, -o, -foo are not supported; ignored (glint reads -clamp)");
+                             ": line 5: map_Kd options -bm, -foo are not supported; ignored (glint reads -clamp, -o and -s)");
   // The quads' corners keep their vt.
   ASSERT_TRUE(m.hasTexcoords());
   EXPECT_EQ(cornerTexcoord(m, 2, 1), glm::vec2(1, 0));
@@ -976,6 +980,10 @@ TEST(ObjMapKd, ErrorsNameTheMtlFileLineAndImage) {
   EXPECT_NE(errorOf(p).find("m.mtl: line 2: map_Kd needs an image file"), std::string::npos) << errorOf(p);
   glint::testing::writeFile(dir / "m.mtl", "newmtl a\nmap_Kd -clamp yes x.png\n");
   EXPECT_NE(errorOf(p).find("m.mtl: line 2: map_Kd -clamp needs on or off, got \"yes\""), std::string::npos) << errorOf(p);
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nmap_Kd -s x.png\n");
+  EXPECT_NE(errorOf(p).find("m.mtl: line 2: map_Kd -s needs 1 to 3 numbers (u [v [w]])"), std::string::npos) << errorOf(p);
+  glint::testing::writeFile(dir / "m.mtl", "newmtl a\nmap_Kd -o 1e9 x.png\n");
+  EXPECT_NE(errorOf(p).find("m.mtl: line 2: map_Kd -o 1e9 is outside [-1e6, 1e6]"), std::string::npos) << errorOf(p);
   glint::testing::writeFile(dir / "m.mtl", "map_Kd x.png\nnewmtl a\n");
   EXPECT_NE(errorOf(p).find("m.mtl: line 1: map_Kd before any newmtl"), std::string::npos) << errorOf(p);
   // A material no face uses is not loaded: its missing image is no error.
