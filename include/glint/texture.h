@@ -58,6 +58,7 @@ struct MaterialMaps {
   const Texture *base = nullptr, *metallicRoughness = nullptr, *normal = nullptr, *occlusion = nullptr;
   float normalScale = 1.0f, occlusionStrength = 1.0f;  // pbr.normalScale, pbr.occlusionStrength
   bool any() const { return base || metallicRoughness || normal || occlusion; }
+  bool operator==(const MaterialMaps&) const = default;
 };
 MaterialMaps materialMaps(const Material& material);
 

@@ -619,8 +619,8 @@ glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::
   return emissionFactor(m, m.reflection.value_or(scene.render.reflection));
 }
 
-MaterialMaps objectMaterialMaps(const Object& object, Shading shading, std::size_t material) {
-  if (!object.lighting || shading != Shading::Phong) return {};
+MaterialMaps objectMaterialMaps(const Object& object, std::size_t material) {
+  if (!object.lighting) return {};
   return materialMaps(drawnMaterial(object, material));
 }
 
@@ -655,7 +655,7 @@ bool objectMapped(const ObjectFrame& o) {
   if (!o.lit || o.shading != Shading::Phong) return false;
   for (std::size_t k = 0; k < o.front.size(); ++k) {
     const bool ggx = o.front[k].reflection == Reflection::Ggx || (k < o.back.size() && o.back[k].reflection == Reflection::Ggx);
-    if (ggx && objectMaterialMaps(*o.object, o.shading, k).any()) return true;
+    if (ggx && objectMaterialMaps(*o.object, k).any()) return true;
   }
   return false;
 }
@@ -673,7 +673,6 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   out.lights = glsl::lightUniforms(lighting, dialect);
 
   // Lit programs per shading and colour material: the largest material count among their objects.
-  // (shading, colour material, textured)
   // (shading, colour material, textured, mapped)
   using LitKey = std::tuple<Shading, bool, bool, bool>;
   using UnlitKey = std::pair<Shading, bool>;
@@ -681,15 +680,14 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
   std::map<LitKey, LightingShape> programShapes;  // the lighting shape with the models of its objects' materials
   std::map<UnlitKey, bool> unlitShadings;  // the shadings of unlit objects (flat, Gouraud), textured or not
   bool litFlat = false, unlitFlat = false;
-  auto mapped = [&](const ObjectFrame& o) { return objectMapped(o); };
-  auto textured = [&](const ObjectFrame& o) { return objectTextured(*o.object) || mapped(o); };
+  auto textured = [&](const ObjectFrame& o) { return objectTextured(*o.object) || objectMapped(o); };
   for (const ObjectFrame& o : frame.objects) {
     if (!o.lit) {
       unlitShadings[{o.shading, textured(o)}] = true;
       unlitFlat = unlitFlat || o.shading == Shading::Flat;
       continue;
     }
-    const LitKey key{o.shading, o.colorMaterial, textured(o), mapped(o)};
+    const LitKey key{o.shading, o.colorMaterial, textured(o), objectMapped(o)};
     int& m = materialsPerShading[key];
     m = std::max(m, int(o.front.size()));
     litFlat = litFlat || o.shading == Shading::Flat;
@@ -741,7 +739,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       out.objects.push_back(std::move(u));
       continue;
     }
-    u.program = programIndex.at({o.shading, o.colorMaterial, textured(o), mapped(o)});
+    u.program = programIndex.at({o.shading, o.colorMaterial, textured(o), objectMapped(o)});
     u.meshMaterials = o.meshMaterials;
     if (o.colorMaterial) {
       u.meshColors = o.colors != nullptr;
@@ -956,7 +954,7 @@ std::string uniformsJson(const SceneShaders& shaders, const Scene& scene, const 
         // Mapped programs: the material's maps (sampler metallicRoughnessTex on unit 2, normalTex on 3,
         // occlusionTex on 4) and the uniforms mapFlags and mapScales, per run.
         if (shaders.programs[u.program].mapped) {
-          const MaterialMaps maps = objectMaterialMaps(o, Shading::Phong, k);
+          const MaterialMaps maps = objectMaterialMaps(o, k);
           json mj;
           mj["mapFlags"] = {maps.base ? 1 : 0, maps.metallicRoughness ? 1 : 0, maps.normal ? 1 : 0, maps.occlusion ? 1 : 0};
           mj["mapScales"] = {shortest(maps.normalScale), shortest(maps.occlusionStrength)};

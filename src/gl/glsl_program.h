@@ -95,9 +95,9 @@ const Texture* materialEmissionTexture(const Object& object, std::size_t materia
 glm::vec3 materialEmissionFactor(const Scene& scene, const Object& object, std::size_t material);
 // Whether any material the object is drawn with has a texture (or, under `maps`, a material map).
 bool objectTextured(const Object& object);
-// The GGX material maps of an object's material `material` (materialMaps), all null unless the
-// object is lit with Phong shading.
-MaterialMaps objectMaterialMaps(const Object& object, Shading shading, std::size_t material);
+// The GGX material maps of an object's material `material` (materialMaps), all null for an unlit
+// object; a mapped program (Phong shading) reads them.
+MaterialMaps objectMaterialMaps(const Object& object, std::size_t material);
 
 const char* dialectName(Dialect dialect);  // "330", "300es", "100"
 

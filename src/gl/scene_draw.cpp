@@ -229,16 +229,12 @@ void SceneDraw::build() {
           r.emissionFactor = materialEmissionFactor(drawn_, o, material);
         }
         if (mapped) {
-          r.maps = objectMaterialMaps(o, Shading::Phong, material);
+          r.maps = objectMaterialMaps(o, material);
           const Texture* maps[3] = {r.maps.metallicRoughness, r.maps.normal, r.maps.occlusion};
           for (int k = 0; k < 3; ++k)
             if (maps[k]) r.mapIds[k] = textureObject(maps[k]->image, textures);
         }
         d.runs.push_back(r);
-      };
-      auto mapsOf = [&](std::size_t m) {
-        const MaterialMaps x = mapped ? objectMaterialMaps(o, Shading::Phong, m) : MaterialMaps{};
-        return std::tuple{x.metallicRoughness, x.normal, x.occlusion, x.normalScale, x.occlusionStrength};
       };
       if (u.meshMaterials) {
         for (int t = 0; t + 2 < d.count; t += 3) {
@@ -247,8 +243,7 @@ void SceneDraw::build() {
               cutoffOf(o, m) != d.runs.back().alphaCutoff ||
               (textured ? materialEmissionTexture(o, m) : nullptr) != d.runs.back().emission ||
               (textured && materialEmissionFactor(drawn_, o, m) != d.runs.back().emissionFactor) ||
-              mapsOf(m) != std::tuple{d.runs.back().maps.metallicRoughness, d.runs.back().maps.normal, d.runs.back().maps.occlusion,
-                                      d.runs.back().maps.normalScale, d.runs.back().maps.occlusionStrength})
+              (mapped && objectMaterialMaps(o, m) != d.runs.back().maps))
             addRun(long(std::size_t(t) * sizeof(std::uint32_t)), 0, m);
           d.runs.back().count += 3;
         }

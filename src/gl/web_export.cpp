@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
-#include <tuple>
 #include <system_error>
 
 namespace glint {
@@ -144,24 +143,21 @@ std::string exportWebPage(const Scene& input) {
     if (shaders.programs[u.program].textured) {
       const std::size_t count = mesh->indices.size() / 3 * 3;
       auto materialAt = [&](std::size_t t) -> std::size_t { return u.meshMaterials ? mesh->vertexMaterial[mesh->indices[t + 2]] : 0; };
+      // Mapped programs: the material maps of the run's material (metallic-roughness, normal, occlusion).
+      const bool mapped = shaders.programs[u.program].mapped;
+      auto mapsOf = [&](std::size_t k) { return mapped ? gl::objectMaterialMaps(o, k) : MaterialMaps{}; };
       for (std::size_t t = 0; t < count; t += 3) {
         const std::size_t m = materialAt(t);
         const Texture* tex = gl::materialTexture(o, m);
         const Texture* emission = gl::materialEmissionTexture(o, m);
         const std::size_t last = runs.empty() ? 0 : runs.back()["material"].get<std::size_t>();
-        // Mapped programs: the material maps of the run's material (metallic-roughness, normal, occlusion).
-        const bool mapped = shaders.programs[u.program].mapped;
-        auto mapsOf = [&](std::size_t k) {
-          const MaterialMaps x = mapped ? gl::objectMaterialMaps(o, Shading::Phong, k) : MaterialMaps{};
-          return std::tuple{x.metallicRoughness, x.normal, x.occlusion, x.normalScale, x.occlusionStrength};
-        };
         if (runs.empty() || gl::materialTexture(o, last) != tex || gl::materialEmissionTexture(o, last) != emission ||
             gl::materialEmissionFactor(scene, o, last) != gl::materialEmissionFactor(scene, o, m) || mapsOf(last) != mapsOf(m)) {
           const long ti = tex ? long(texture(*tex->image)) : -1;
           const long ei = emission ? long(texture(*emission->image)) : -1;
           json maps = json::array();
-          const auto [mr, normal, occlusion, scale, strength] = mapsOf(m);
-          for (const Texture* x : {mr, normal, occlusion}) maps.push_back(x ? long(texture(*x->image)) : -1L);
+          const MaterialMaps mm = mapsOf(m);
+          for (const Texture* x : {mm.metallicRoughness, mm.normal, mm.occlusion}) maps.push_back(x ? long(texture(*x->image)) : -1L);
           runs.push_back({{"first", t}, {"count", 0}, {"material", m}, {"texture", ti}, {"emission", ei}, {"maps", maps}});
         }
         runs.back()["count"] = runs.back()["count"].get<std::size_t>() + 3;
