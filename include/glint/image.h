@@ -32,7 +32,5 @@ inline std::uint8_t toUnorm8(float c) {
 
 // The sRGB transfer function (IEC 61966-2-1) for a linear value in [0,1].
 float linearToSrgb(float c);
-// Its inverse, for an encoded value in [0, 1] (clamped).
-float srgbToLinear(float s);
 
 }  // namespace glint

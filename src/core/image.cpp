@@ -10,9 +10,4 @@ float linearToSrgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-float srgbToLinear(float s) {
-  s = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
-  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-}
-
 }  // namespace glint

@@ -372,6 +372,8 @@ struct ImageWriter {
     encoder.encodeRow(rgba, n, dst);
   }
   void putRow(std::uint8_t* dst, const float* rgba, int n) const { encoder.encodeRow(rgba, n, dst); }
+  // Values already encoded (a blend tile under sRGB output): only rounded to 8 bits.
+  static void putEncodedRow(std::uint8_t* dst, const float* rgba, int n) { Encoder{}.encodeRow(rgba, n, dst); }
   void put(std::uint8_t* dst, float r, float g, float b, float a) const {
     dst[0] = encoder.channel(r);
     dst[1] = encoder.channel(g);
@@ -1040,7 +1042,9 @@ struct RasterRenderer::Impl {
     const Tri::Plane& ps = t.var[st.texVar];
     const Tri::Plane& pt = t.var[st.texVar + 1];
     const float qfy = quadRow(t, y);
-    const Texture* const textures[4] = {maps.base, maps.metallicRoughness, maps.normal, maps.occlusion};
+    // A normal map is read only with tangents to frame it.
+    const Texture* const normalMap = st.tangentVar >= 0 ? maps.normal : nullptr;
+    const Texture* const textures[4] = {maps.base, maps.metallicRoughness, normalMap, maps.occlusion};
     float lambda[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     int lodQuad = -1;
     SurfaceBatch in;
@@ -1065,7 +1069,7 @@ struct RasterRenderer::Impl {
                                                 : glm::vec4(material.baseColor, material.alpha);
         setGgxInputs(mappedGgxInputs(material, baseColor, texel[0], texel[1], texel[3], maps.occlusionStrength), fragment);
         glm::vec3 nEye(in.nx[j], in.ny[j], in.nz[j]);
-        if (maps.normal && st.tangentVar >= 0) {
+        if (normalMap) {
           const Tri::Plane* tp = &t.var[st.tangentVar];
           const glm::vec3 tangent(tp[0].at(fx, fy) * wv, tp[1].at(fx, fy) * wv, tp[2].at(fx, fy) * wv);
           const float w = tp[3].at(fx, fy) * wv < 0.0f ? -1.0f : 1.0f;
@@ -1297,19 +1301,24 @@ struct RasterRenderer::Impl {
     s.color.resize(4 * kTileSize * kTileSize);
     resolve(r, s, FilmWriter{}, [&](int y) { return &s.color[4 * std::size_t(y - r.y0) * kTileSize]; });
     // sRGB output: GL's framebuffer holds encoded values, and blending mixes those (GL_FRAMEBUFFER_SRGB
-    // off): blend in that space, then turn back to linear for the writer, which encodes again.
-    const bool encoded = encoder.encoding == Encoding::Srgb && encoder.exposure > 0.0f && Writer::kEncodes;
-    auto each = [&](auto f) {
+    // off): the resolved colours are encoded, blended in that space and written as they are.
+    const bool encoded = Writer::kEncodes && encoder.encoding == Encoding::Srgb;
+    if (encoded)
       for (int y = r.y0; y < r.y1; ++y)
         for (int x = r.x0; x < r.x1; ++x) {
           float* c = &s.color[4 * (std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0))];
-          for (int k = 0; k < 3; ++k) c[k] = f(c[k]);
+          for (int k = 0; k < 3; ++k) c[k] = linearToSrgb(encoder.exposure * c[k]);
         }
-    };
-    if (encoded) each([&](float v) { return linearToSrgb(encoder.exposure * v); });
     blendPass(r, s, encoded);
-    if (encoded) each([&](float v) { return srgbToLinear(v) / encoder.exposure; });
-    for (int y = r.y0; y < r.y1; ++y) w.putRow(rows(y), &s.color[4 * std::size_t(y - r.y0) * kTileSize], r.x1 - r.x0);
+    for (int y = r.y0; y < r.y1; ++y) {
+      const float* row = &s.color[4 * std::size_t(y - r.y0) * kTileSize];
+      if constexpr (Writer::kEncodes)
+        if (encoded) {
+          w.putEncodedRow(rows(y), row, r.x1 - r.x0);
+          continue;
+        }
+      w.putRow(rows(y), row, r.x1 - r.x0);
+    }
   }
 
   // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
