@@ -113,34 +113,30 @@ Material GltfReader::material(int index) {
     if (!pbr.baseColorTexture.empty()) {
       const UvTransform a = uvTransform(mr.baseColorTexture, where + "/pbrMetallicRoughness/baseColorTexture");
       const UvTransform b = uvTransform(gm.emissiveTexture, where + "/emissiveTexture");
-      if (a.texCoord != b.texCoord || a.offset != b.offset || a.scale != b.scale || a.rotation != b.rotation)
+      if (a != b)
         warnOnce("an emissive texture reads other texture coordinates than its material's base colour texture "
                  "(another TEXCOORD set or KHR_texture_transform): it is sampled at the base colour texture's");
     }
   }
   // The metallic-roughness, normal and occlusion maps: linear data (glTF 2.0 §3.9.3 to 3.9.5), kept
   // as stored; per-fragment inputs of GGX under Phong shading (Material::metallicRoughnessTexture).
+  const std::array<TextureSlot, 5> slots = textureSlots(gm);  // base colour, emissive, then the three maps
   struct Map {
-    const tinygltf::TextureInfo& info;
+    const TextureSlot& slot;
     const TextureRef& ref;  // empty: none, or left out with a warning (texture())
-    std::optional<Texture> Material::*slot;
-    const char* where;
+    std::optional<Texture> Material::*texture;
   };
-  const tinygltf::TextureInfo normalInfo = plainInfo(gm.normalTexture), occlusionInfo = plainInfo(gm.occlusionTexture);
-  const tinygltf::TextureInfo* first = !pbr.baseColorTexture.empty() ? &mr.baseColorTexture
-                                       : !pbr.emissiveTexture.empty() ? &gm.emissiveTexture : nullptr;
-  for (const Map& map : {Map{mr.metallicRoughnessTexture, pbr.metallicRoughnessTexture, &Material::metallicRoughnessTexture,
-                             "/pbrMetallicRoughness/metallicRoughnessTexture"},
-                         Map{normalInfo, pbr.normalTexture, &Material::normalTexture, "/normalTexture"},
-                         Map{occlusionInfo, pbr.occlusionTexture, &Material::occlusionTexture, "/occlusionTexture"}}) {
+  const tinygltf::TextureInfo* first = !pbr.baseColorTexture.empty() ? &slots[0].info : !pbr.emissiveTexture.empty() ? &slots[1].info : nullptr;
+  for (const Map& map : {Map{slots[2], pbr.metallicRoughnessTexture, &Material::metallicRoughnessTexture},
+                         Map{slots[3], pbr.normalTexture, &Material::normalTexture},
+                         Map{slots[4], pbr.occlusionTexture, &Material::occlusionTexture}}) {
     if (map.ref.empty()) continue;
-    m.*map.slot = textureOf(map.info);
+    m.*map.texture = textureOf(map.slot.info);
     if (!first) {
-      first = &map.info;
+      first = &map.slot.info;
       continue;
     }
-    const UvTransform a = uvTransform(*first, where), b = uvTransform(map.info, where + map.where);
-    if (a.texCoord != b.texCoord || a.offset != b.offset || a.scale != b.scale || a.rotation != b.rotation)
+    if (uvTransform(*first, where) != uvTransform(map.slot.info, where + map.slot.path))
       warnOnce("a material's textures read different texture coordinates (another TEXCOORD set or KHR_texture_transform): "
                "all are sampled at its first texture's (base colour, emissive, metallic-roughness, normal, occlusion)");
   }

@@ -157,22 +157,22 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
     if (pos == gp.attributes.end()) fail(prim.where + "/attributes", "missing: POSITION");
     prim.positions = accessor(pos->second, prim.where + "/attributes/POSITION", TINYGLTF_TYPE_VEC3,
                               {TINYGLTF_COMPONENT_TYPE_FLOAT}, "POSITION (VEC3 of FLOAT)");
-    auto nrm = gp.attributes.find("NORMAL");
-    if (nrm != gp.attributes.end()) {
-      prim.normals = accessor(nrm->second, prim.where + "/attributes/NORMAL", TINYGLTF_TYPE_VEC3,
-                              {TINYGLTF_COMPONENT_TYPE_FLOAT}, "NORMAL (VEC3 of FLOAT)");
-      if (prim.normals.count != prim.positions.count)
-        fail(prim.where + "/attributes/NORMAL", std::to_string(prim.normals.count) + " normals for " +
-                                                    std::to_string(prim.positions.count) + " positions");
+    // A per-vertex attribute: its accessor, one element per position (`noun` names them).
+    auto perVertex = [&](const char* name, int index, int type, std::initializer_list<int> components, const char* what,
+                         const char* noun) {
+      const std::string where = prim.where + "/attributes/" + name;
+      Data d = accessor(index, where, type, components, what);
+      if (d.count != prim.positions.count)
+        fail(where, std::to_string(d.count) + " " + noun + " for " + std::to_string(prim.positions.count) + " positions");
+      return d;
+    };
+    if (auto nrm = gp.attributes.find("NORMAL"); nrm != gp.attributes.end()) {
+      prim.normals = perVertex("NORMAL", nrm->second, TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT}, "NORMAL (VEC3 of FLOAT)", "normals");
       prim.hasNormals = true;
     }
     // TANGENT (glTF 2.0 §3.7.2.1): VEC4 of float, xyz unit, w +-1; used with the file's normals.
     if (auto tan = gp.attributes.find("TANGENT"); tan != gp.attributes.end() && prim.hasNormals) {
-      prim.tangents = accessor(tan->second, prim.where + "/attributes/TANGENT", TINYGLTF_TYPE_VEC4,
-                               {TINYGLTF_COMPONENT_TYPE_FLOAT}, "TANGENT (VEC4 of FLOAT)");
-      if (prim.tangents.count != prim.positions.count)
-        fail(prim.where + "/attributes/TANGENT", std::to_string(prim.tangents.count) + " tangents for " +
-                                                     std::to_string(prim.positions.count) + " positions");
+      prim.tangents = perVertex("TANGENT", tan->second, TINYGLTF_TYPE_VEC4, {TINYGLTF_COMPONENT_TYPE_FLOAT}, "TANGENT (VEC4 of FLOAT)", "tangents");
       prim.hasTangents = true;
     }
     // COLOR_0 (glTF 2.0 §3.7.2.1): VEC3 or VEC4 of float, or of normalized unsigned byte or short.
@@ -181,30 +181,21 @@ std::vector<GltfReader::Primitive> GltfReader::primitives(std::size_t m) {
       if (col->second >= 0 && std::size_t(col->second) < g_.accessors.size() &&
           g_.accessors[std::size_t(col->second)].type == TINYGLTF_TYPE_VEC3)
         type = TINYGLTF_TYPE_VEC3;
-      prim.colors = accessor(col->second, prim.where + "/attributes/COLOR_0", type,
-                             {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                             "COLOR_0 (VEC3 or VEC4 of float, or of normalized unsigned byte or short)");
-      if (prim.colors.count != prim.positions.count)
-        fail(prim.where + "/attributes/COLOR_0", std::to_string(prim.colors.count) + " colours for " +
-                                                     std::to_string(prim.positions.count) + " positions");
+      prim.colors = perVertex("COLOR_0", col->second, type,
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                              "COLOR_0 (VEC3 or VEC4 of float, or of normalized unsigned byte or short)", "colours");
       prim.colorComponents = type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
       prim.hasColors = true;
     }
-    // The texture coordinates the material's base colour texture (else its emissive texture)
-    // reads: TEXCOORD_0 unless its texCoord (or KHR_texture_transform's) names another set; with
-    // the transform applied later.
+    // The texture coordinates the material's first texture (textureSlots) reads: TEXCOORD_0 unless
+    // its texCoord (or KHR_texture_transform's) names another set; with the transform applied later.
     if (gp.material >= 0 && std::size_t(gp.material) < g_.materials.size()) {
-      const tinygltf::TextureInfo& info = g_.materials[std::size_t(gp.material)].pbrMetallicRoughness.baseColorTexture;
-      const tinygltf::Material& gm = g_.materials[std::size_t(gp.material)];
-      const tinygltf::TextureInfo& emissive = gm.emissiveTexture;
       const std::string mp = gltfPath("materials", std::size_t(gp.material));
-      if (info.index >= 0) prim.uv = uvTransform(info, mp + "/pbrMetallicRoughness/baseColorTexture");
-      else if (emissive.index >= 0) prim.uv = uvTransform(emissive, mp + "/emissiveTexture");
-      else if (gm.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0)
-        prim.uv = uvTransform(gm.pbrMetallicRoughness.metallicRoughnessTexture, mp + "/pbrMetallicRoughness/metallicRoughnessTexture");
-      else if (gm.normalTexture.index >= 0) prim.uv = uvTransform(plainInfo(gm.normalTexture), mp + "/normalTexture");
-      else if (gm.occlusionTexture.index >= 0) prim.uv = uvTransform(plainInfo(gm.occlusionTexture), mp + "/occlusionTexture");
+      for (const TextureSlot& slot : textureSlots(g_.materials[std::size_t(gp.material)]))
+        if (slot.info.index >= 0) {
+          prim.uv = uvTransform(slot.info, mp + slot.path);
+          break;
+        }
     }
     const std::string set = "TEXCOORD_" + std::to_string(prim.uv.texCoord);
     if (auto tc = gp.attributes.find(set); tc != gp.attributes.end()) {

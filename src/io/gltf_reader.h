@@ -12,6 +12,7 @@
 
 #include <tiny_gltf.h>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
@@ -70,6 +71,7 @@ private:
     float rotation = 0.0f;
     int texCoord = 0;
     glm::vec2 apply(glm::vec2 uv) const;
+    bool operator==(const UvTransform&) const = default;
   };
   UvTransform uvTransform(const tinygltf::TextureInfo& info, const std::string& where) const;
   // A normalTextureInfo or occlusionTextureInfo as the plain textureInfo it extends.
@@ -80,6 +82,20 @@ private:
     t.texCoord = in.texCoord;
     t.extensions = in.extensions;
     return t;
+  }
+  // A material's five textures as textureInfos with their paths under the material, in the order
+  // that picks a primitive's one set of texture coordinates (the first present): base colour,
+  // emissive, metallic-roughness, normal, occlusion.
+  struct TextureSlot {
+    tinygltf::TextureInfo info;
+    const char* path;
+  };
+  static std::array<TextureSlot, 5> textureSlots(const tinygltf::Material& gm) {
+    return {{{gm.pbrMetallicRoughness.baseColorTexture, "/pbrMetallicRoughness/baseColorTexture"},
+             {gm.emissiveTexture, "/emissiveTexture"},
+             {gm.pbrMetallicRoughness.metallicRoughnessTexture, "/pbrMetallicRoughness/metallicRoughnessTexture"},
+             {plainInfo(gm.normalTexture), "/normalTexture"},
+             {plainInfo(gm.occlusionTexture), "/occlusionTexture"}}};
   }
   // The base colour texture of material `index` (< 0: the default material, none), or none.
   std::optional<Texture> baseColorTexture(int index);
