@@ -269,23 +269,20 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
       glBindBufferBase(GL_UNIFORM_BUFFER, prog.blockBinding.at("Materials"), materialsUbo);
     }
     const auto& attr = j["attributes"];
-    const GLuint pos = attr["position"]["location"], nrm = attr["normal"]["location"];
-    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->positions.size() * sizeof(glm::vec3)), mesh->positions.data(), GL_STREAM_DRAW);
-    glVertexAttribPointer(pos, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(pos);
-    glBindBuffer(GL_ARRAY_BUFFER, buffers[1]);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->normals.size() * sizeof(glm::vec3)), mesh->normals.data(), GL_STREAM_DRAW);
-    glVertexAttribPointer(nrm, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glEnableVertexAttribArray(nrm);
+    // One vertex array of floats: `data` (a vector of float or glm vectors) into buffer b, read by
+    // attribute `loc` with `components` floats per vertex.
+    auto arrayAttribute = [&](GLuint loc, int b, const auto& data, GLint components) {
+      glBindBuffer(GL_ARRAY_BUFFER, buffers[b]);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(data[0])), data.data(), GL_STREAM_DRAW);
+      glVertexAttribPointer(loc, components, GL_FLOAT, GL_FALSE, 0, nullptr);
+      glEnableVertexAttribArray(loc);
+    };
+    arrayAttribute(attr["position"]["location"], 0, mesh->positions, 3);
+    arrayAttribute(attr["normal"]["location"], 1, mesh->normals, 3);
     if (attr.contains("materialIndex")) {
       const GLuint loc = attr["materialIndex"]["location"];
       if (o["mesh_materials"]) {
-        std::vector<float> index(mesh->vertexMaterial.begin(), mesh->vertexMaterial.end());
-        glBindBuffer(GL_ARRAY_BUFFER, buffers[2]);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(index.size() * sizeof(float)), index.data(), GL_STREAM_DRAW);
-        glVertexAttribPointer(loc, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glEnableVertexAttribArray(loc);
+        arrayAttribute(loc, 2, std::vector<float>(mesh->vertexMaterial.begin(), mesh->vertexMaterial.end()), 1);
       } else {
         glDisableVertexAttribArray(loc);
         glVertexAttrib1f(loc, 0.0f);
@@ -295,10 +292,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
       // Unlit and colour-material programs: Mesh::colors, or the object's constant colour with the array disabled.
       const GLuint loc = attr["color"]["location"];
       if (o.value("mesh_colors", false)) {
-        glBindBuffer(GL_ARRAY_BUFFER, buffers[4]);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->colors.size() * sizeof(glm::vec4)), mesh->colors.data(), GL_STREAM_DRAW);
-        glVertexAttribPointer(loc, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glEnableVertexAttribArray(loc);
+        arrayAttribute(loc, 4, mesh->colors, 4);
       } else {
         glDisableVertexAttribArray(loc);
         if (o.contains("color")) {
@@ -332,10 +326,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
     // its texture bound with the listed parameters and textureEnv set.
     const GLuint tc = attr["texcoord"]["location"];
     if (!mesh->texcoords.empty()) {
-      glBindBuffer(GL_ARRAY_BUFFER, buffers[5]);
-      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->texcoords.size() * sizeof(glm::vec2)), mesh->texcoords.data(), GL_STREAM_DRAW);
-      glVertexAttribPointer(tc, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-      glEnableVertexAttribArray(tc);
+      arrayAttribute(tc, 5, mesh->texcoords, 2);
     } else {
       glDisableVertexAttribArray(tc);
       glVertexAttrib2f(tc, 0.0f, 0.0f);
@@ -348,10 +339,7 @@ Image renderExported(const std::filesystem::path& dir, const Scene& scene, gl::A
     if (attr.contains("tangent")) {  // mapped programs: Mesh::tangents, or (0, 0, 0, 1)
       const GLuint tl = attr["tangent"]["location"];
       if (mesh->hasTangents()) {
-        glBindBuffer(GL_ARRAY_BUFFER, buffers[6]);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh->tangents.size() * sizeof(glm::vec4)), mesh->tangents.data(), GL_STREAM_DRAW);
-        glVertexAttribPointer(tl, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glEnableVertexAttribArray(tl);
+        arrayAttribute(tl, 6, mesh->tangents, 4);
       } else {
         glDisableVertexAttribArray(tl);
         glVertexAttrib4f(tl, 0.0f, 0.0f, 0.0f, 1.0f);

@@ -83,6 +83,9 @@ const WebCase kCases[] = {
     {"obj_materials", "scenes/obj_materials.json"},
     // Emission textures (unit 1, emissionFactor per run) on GGX and Blinn-Phong materials.
     {"emission_texture", "scenes/emission_texture.json"},
+    // GGX material maps (the mapped program: tangents, units 2-4, mapFlags and mapScales per run),
+    // tangents generated for a plane, a cube and a sphere.
+    {"material_maps", "scenes/material_maps.json"},
     // Alpha: blend spheres sorted back to front (their triangles too) over an opaque floor and
     // sphere, an untextured mask sphere at alpha 0.6 (drawn) and one at 0.4 (discarded).
     {"alpha", R"({"image": {"width": 160, "height": 120, "background": [0.1, 0.1, 0.15]},
@@ -273,34 +276,6 @@ TEST(WebExport, TexturedSceneInChromiumMatchesTheGlBackend) {
   if (::testing::Test::HasFailure()) {
     writePng(work / "gl.png", expected);
     std::printf("[web textured] kept in %s\n", work.string().c_str());
-  } else {
-    fs::remove_all(work);
-  }
-}
-
-// The GGX material maps (scenes/material_maps.json: four maps, tangents generated for a plane, a
-// cube and a sphere) in the page's mapped program, against the gl backend.
-TEST(WebExport, MaterialMapsInChromiumMatchTheGlBackend) {
-  const std::string browser = chromium();
-  if (browser.empty()) GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
-  const Scene scene = loadScene(fs::path(GLINT_SOURCE_DIR) / "scenes" / "material_maps.json");
-  const fs::path work = ::glint::testing::freshDir();
-  const fs::path page = writeWebPage(scene, work / "web");
-  Image expected = renderGl(scene);
-  for (std::size_t i = 3; i < expected.rgba.size(); i += 4) expected.rgba[i] = 255;
-  constexpr int kMargin = 64;
-  auto r = run(work, screenshotCommand(browser, work / "profile", fs::absolute(page), work / "web.png", expected.width + kMargin,
-                                       expected.height + kMargin));
-  ASSERT_EQ(r.code, 0) << r.err;
-  const Image got = crop(readPng(work / "web.png"), expected.width, expected.height);
-  const ImageDiff d = compareImages(got, expected, 3);
-  std::printf("[web material maps] mean_abs=%.4f max_abs=%d fraction_over_3=%.5f\n", d.meanAbs, d.maxAbs, d.fractionOver);
-  EXPECT_LE(d.fractionOver, 0.01);
-  EXPECT_LE(d.meanAbs, 0.5);
-  EXPECT_NE(readFile(page).find("phong_textured_mapped"), std::string::npos);
-  if (::testing::Test::HasFailure()) {
-    writePng(work / "gl.png", expected);
-    std::printf("[web material maps] kept in %s\n", work.string().c_str());
   } else {
     fs::remove_all(work);
   }
