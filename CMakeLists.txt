@@ -175,9 +175,10 @@ target_include_directories(glint_radiosity PUBLIC include PRIVATE src)
 target_link_libraries(glint_radiosity PUBLIC glint_lib glint_accel PRIVATE nlohmann_json::nlohmann_json)
 
 # Every backend by name (include/glint/renderer.h): the one dispatch of the CLI and the tests.
-add_library(glint_render STATIC src/render/renderer.cpp)
+# Explain a pixel (glint explain, the viewer's overlay) beside it: it reads the gl backend's pixel.
+add_library(glint_render STATIC src/render/renderer.cpp src/render/explain.cpp)
 target_include_directories(glint_render PUBLIC include PRIVATE src)
-target_link_libraries(glint_render PUBLIC glint_lib glint_trace glint_radiosity)
+target_link_libraries(glint_render PUBLIC glint_lib glint_trace glint_radiosity PRIVATE nlohmann_json::nlohmann_json)
 if(GLINT_GL)
   target_link_libraries(glint_render PUBLIC glint_gl)
   target_compile_definitions(glint_render PRIVATE GLINT_HAVE_GL)

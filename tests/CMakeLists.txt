@@ -12,6 +12,7 @@ file(GLOB_RECURSE GLINT_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shading/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/raster/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/accel/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/trace/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/radiosity/*_test.cpp

@@ -56,6 +56,7 @@ struct LightProducts {
 struct PreparedMaterial {
   Reflection reflection = Reflection::BlinnPhong;  // the material's, else the state's
   glm::vec3 sceneColor;  // emission + ambient * global ambient (Mesa's STATE_LIGHTMODEL_SCENECOLOR)
+  glm::vec3 emission{0.0f};  // its emission part: e_m (GGX: pbr.emissive), zero with an emission texture
   float alpha;           // diffuse alpha
   float shininess;
   std::vector<LightProducts> products;  // one per LightingState::lights
@@ -140,6 +141,32 @@ struct LightSum {
 // attenuation act on all three terms, as in eq. 2.1.
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
                         const glm::vec3& nEye, const glm::vec3& vEye, std::span<const glm::vec3> visibility = {});
+
+// One light's part of the sums at a point, as shadeUnclamped adds it (`glint explain`). Values
+// that do not apply keep their defaults: a light outside its spot cone has `inCone` false and adds
+// nothing; where n.L <= 0 only the ambient term is added (GGX: nothing).
+struct LightTerm {
+  bool inCone = true;          // spot_i > 0 (eq. 2.3); always true for a light that is no spot
+  float distance = 0.0f;       // positional lights: |P_pli - P|
+  float attenuation = 1.0f;    // att_i (eq. 2.2); GGX: 1 / d^2 for positional lights
+  float spot = 1.0f;           // spot_i
+  float nDotL = 0.0f;          // n . L_i, before any clamping
+  float specularBase = 0.0f;   // max(n . h_i, 0) (Blinn-Phong, GGX) or max(r . v, 0) (Phong)
+  float specularPower = 0.0f;  // base^shininess, the factor of s_m * s_cli (0 where n.L <= 0)
+  // Blinn-Phong and Phong: a_m a_cli, (n.L) d_m d_cli and power s_m s_cli, each scaled by the
+  // light's visibility, before att_i spot_i. GGX: ambient zero; diffuse and specular the two lobes
+  // times radiance times n.L.
+  glm::vec3 ambient{0.0f}, diffuse{0.0f}, specular{0.0f};
+  glm::vec3 primary{0.0f}, secondary{0.0f};  // what the light added to each sum
+  // GGX only: D, G, F at the point and the light's radiance there (colour x intensity x att x spot).
+  float d = 0.0f, g = 0.0f;
+  glm::vec3 f{0.0f}, radiance{0.0f};
+};
+
+// shadeUnclamped, with each light's terms written to terms[i] (terms.size() == state.lights.size()).
+// The sums are the same floats shadeUnclamped returns.
+LightSum shadeTerms(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
+                    const glm::vec3& nEye, const glm::vec3& vEye, std::span<LightTerm> terms);
 
 // OpenGL's V (§2.14.1): the unit vector from pEye to the eye under a local viewer, (0, 0, 1) under
 // the infinite one.

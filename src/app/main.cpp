@@ -1,6 +1,7 @@
 // The glint command: argument parsing and wiring only.
 #include <glint/compare.h>
 #include <glint/error.h>
+#include <glint/explain.h>
 #ifdef GLINT_HAVE_GL
 #include <glint/gl.h>
 #endif
@@ -446,6 +447,27 @@ struct CompareLimits {
 // tests/gl holds the gl backend to against raster): 3/255, 1% of pixels, mean 0.5/255.
 constexpr CompareLimits kMesaLimits{3, 0.01, 0.5};
 
+// glint explain: the pixel's fragments and lighting terms (docs/explain.md).
+int cmdExplain(const std::string& scenePath, int x, int y, const SceneOverrides& o, bool json) {
+  Scene scene = loadWithOverrides(scenePath, o);
+  Backend backend = scene.render.backend;
+  if (o.backend.empty() && backend != Backend::Raster && backend != Backend::Gl) {
+    std::fprintf(stderr, "glint: note: %s renders with the %s backend; explaining the raster backend's pixel\n", scenePath.c_str(),
+                 nameOf(backend));
+    backend = Backend::Raster;
+  }
+  PixelExplanation e;
+  try {
+    e = explainPixel(scene, x, y, backend);
+  } catch (const Error& err) {
+    if (!err.file().empty()) throw;
+    throw Error(scenePath, "", err.message());
+  }
+  const std::string text = json ? explanationJson(scene, e) : explanationText(scene, e);
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  return 0;
+}
+
 int cmdCompare(const std::string& a, const std::string& b, const CompareLimits& limits, bool quiet) {
   Progress progress(progressWanted(quiet));
   progress.task("reading " + std::filesystem::path(a).filename().string());
@@ -611,6 +633,18 @@ int main(int argc, char** argv) {
   merge->add_option("PARTS", mergeParts, "Every strip, in any order")->required();
   addQuiet(merge);
 
+  std::string explainPath;
+  int explainX = 0, explainY = 0;
+  bool explainJsonOut = false;
+  SceneOverrides explainOverrides;
+  auto* explain = app.add_subcommand("explain", "Print the fragments and the lighting equation's terms that made pixel (X, Y)");
+  explain->add_option("SCENE", explainPath, "Scene file (JSON)")->required();
+  explain->add_option("X", explainX, "Column, 0 at the left")->required();
+  explain->add_option("Y", explainY, "Row, 0 at the top (as the PNG stores it)")->required();
+  addOverrides(explain, explainOverrides);
+  addBackendOption(explain, explainOverrides, "raster or gl: whose rendered pixel to report (default: the scene's, if one of them)");
+  explain->add_flag("--json", explainJsonOut, "One JSON object (docs/explain.md); its rgba8 is the pixel");
+
   std::string cmpA, cmpB, cmpPreset;
   CompareLimits limits;
   auto* compare = app.add_subcommand("compare", "Compare two PNGs; exit 1 when they differ beyond the limits");
@@ -655,6 +689,7 @@ int main(int argc, char** argv) {
     if (*shaders) return cmdShaders(shadersPath, shadersShading, shadersGlsl, shadersDir, shadersLegacy, quiet);
     if (*exportWeb) return cmdExportWeb(webPath, webDir, webLegacy, quiet);
     if (*viewCmd) return cmdView(viewPath, viewOverrides, viewShots);
+    if (*explain) return cmdExplain(explainPath, explainX, explainY, explainOverrides, explainJsonOut);
     if (*compare) {
       CompareLimits l = cmpPreset == "mesa" ? kMesaLimits : CompareLimits{};
       if (toleranceOption->count()) l.tolerance = limits.tolerance;

@@ -460,6 +460,7 @@ struct RasterRenderer::Impl {
 
   std::function<void(double)> progress;
   std::atomic<int> tilesDone{0};
+  bool probed = false;  // probe() ran the geometry stages
 
   Impl(const Scene& s, const View& v, const RasterOptions& options)
       : scene(sceneHasAlpha(s) ? sceneInDrawOrder(s, v.camera.eyeFromWorld(), &sourceOf) : s), view(v), frame(makeFrame(scene, view)), encoder(encoderFor(scene.image)), lighting(frame.lighting),
@@ -1029,8 +1030,9 @@ struct RasterRenderer::Impl {
   // (mappedGgxInputs) and normal (mappedNormal, the front-facing normal perturbed, then negated
   // for a back face) lit by shade(); out as phongSpan's: clamped primary RGBA, and with
   // `secondary` the clamped secondary RGB apart.
+  // `probe` (n == 1): the fragment's inputs recorded there.
   void mappedSpan(const Tri& t, const ObjectState& st, const ObjectState::Maps& maps, bool useBack, int x, int y, int n,
-                  float xOff, float fy, float* rgba, float* secondary) const {
+                  float xOff, float fy, float* rgba, float* secondary, FragmentProbe* probe = nullptr) const {
     // The face's material, copied once per span (its light vectors keep their storage across
     // spans); per fragment only the values the maps change are set (setGgxInputs). Under colour
     // material a GGX face's colour replaces its base colour or nothing (applyColor).
@@ -1078,6 +1080,14 @@ struct RasterRenderer::Impl {
           nEye = useBack ? -mappedN : mappedN;
         }
         const LitColor c = shade(lighting, fragment, glm::vec3(in.px[j], in.py[j], in.pz[j]), nEye);
+        if (probe) {
+          probe->pEye = glm::vec3(in.px[j], in.py[j], in.pz[j]);
+          probe->nEye = nEye;
+          probe->material = fragment;
+          probe->mapped = true;
+          for (int k = 0; k < 4; ++k) probe->mapTexels[std::size_t(k)] = texel[k];
+          probe->mapInputs = mappedGgxInputs(material, baseColor, texel[0], texel[1], texel[3], maps.occlusionStrength);
+        }
         float* dst = rgba + 4 * (i0 + j);
         if (secondary) {
           for (int k = 0; k < 4; ++k) dst[k] = c.primary[k];
@@ -1096,9 +1106,10 @@ struct RasterRenderer::Impl {
   // fragment's perspective-correct (s, t) and its quad's level of detail, the
   // secondary colour added and the sum clamped (§3.9), then the fog factor from each fragment's
   // perspective-correct fog coordinate.
+  // `probe` (n == 1): each stage's output recorded there.
   template <class Writer>
   void compositeSpan(const Writer& w, const Tri& t, const ObjectState& st, int x, int y, int n, float xOff, float fy,
-                     typename Writer::Pixel* dst) const {
+                     typename Writer::Pixel* dst, FragmentProbe* probe = nullptr) const {
     const bool useBack = t.back && scene.lightModel.twoSide;
     float rgba[4 * kTileSize], secondary[3 * kTileSize];
     const bool split = st.splitSpecular;
@@ -1118,10 +1129,15 @@ struct RasterRenderer::Impl {
       }
     } else if (const ObjectState::Maps& maps = st.maps[t.material];
                maps.on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
-      mappedSpan(t, st, maps, useBack, x, y, n, xOff, fy, rgba, split ? secondary : nullptr);
+      mappedSpan(t, st, maps, useBack, x, y, n, xOff, fy, rgba, split ? secondary : nullptr, probe);
       mapped = true;
     } else {
       phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba, split ? secondary : nullptr);
+    }
+    if (probe) {
+      probe->lit = glm::vec4(rgba[0], rgba[1], rgba[2], rgba[3]);
+      probe->splitSpecular = split;
+      if (split) probe->litSecondary = glm::vec3(secondary[0], secondary[1], secondary[2]);
     }
     // Mapped: the base colour map was an input of the lighting; no texture stage follows.
     const Texture* texture = st.textured && !mapped ? st.textures[t.material] : nullptr;
@@ -1157,17 +1173,35 @@ struct RasterRenderer::Impl {
           const glm::vec4 texel = sampleTexture(*texture, s, tt, lambda);
           const glm::vec4 out = applyTextureEnv(texture->env, glm::vec4(c[0], c[1], c[2], c[3]), texel);
           for (int k = 0; k < 4; ++k) c[k] = out[k];
+          if (probe) {
+            probe->textured = true;
+            probe->texcoord = glm::vec2(s, tt);
+            probe->lod = lambda;
+            probe->texel = texel;
+            probe->env = texture->env;
+            probe->afterTexture = out;
+          }
         }
         if (split)
           for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + secondary[3 * i + k], 0.0f, 1.0f);
         if (emission) {  // Material::emissionTexture: texel x emission, added after the colour sum
           const glm::vec4 e = sampleTexture(*emission, s, tt, emissionLambda);
+          if (probe) {
+            probe->emissionTextured = true;
+            probe->texcoord = glm::vec2(s, tt);
+            probe->emissionTexel = e;
+          }
           for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + e[k] * emissionScale[k], 0.0f, 1.0f);
         }
       } else if (split) {
         for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] + secondary[3 * i + k], 0.0f, 1.0f);
       }
-      if (fog) applyFog(*fog, fogFactor(*fog, std::fabs(fogCoord->at(fx, fy) / invW)), c);
+      if (fog) {
+        const float coordinate = std::fabs(fogCoord->at(fx, fy) / invW), f = fogFactor(*fog, coordinate);
+        applyFog(*fog, f, c);
+        if (probe) probe->fogged = true, probe->fogCoordinate = coordinate, probe->fogFactor = f;
+      }
+      if (probe) probe->color = glm::vec4(c[0], c[1], c[2], c[3]);
       w.put(dst + 4 * i, c[0], c[1], c[2], c[3]);
     }
   }
@@ -1399,6 +1433,134 @@ struct RasterRenderer::Impl {
     run(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
   }
 
+  // One fragment of triangle t at pixel (x, y), shaded as the resolve shades it, with each stage's
+  // values recorded.
+  FragmentProbe probeFragment(const Tri& t, int x, int y) const {
+    const ObjectState& st = objects[t.object];
+    FragmentProbe p;
+    p.item = sourceOf.empty() ? t.source : sourceOf[t.source];
+    p.object = t.object;
+    p.materialIndex = t.material;
+    p.shading = st.shading;
+    p.lighting = st.lit;
+    p.back = t.back;
+    const bool useBack = t.back && scene.lightModel.twoSide;
+    p.backMaterial = useBack;
+    p.kind = FragmentProbe::Kind(t.kind);
+    const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
+    p.depth = t.z.at(float(x) + xOff, fy);
+    float rgba[4];
+    compositeSpan(FilmWriter{}, t, st, x, y, 1, xOff, fy, rgba, &p);
+    // The input triangle's vertices as the vertex stage left them.
+    const Mesh& mesh = *st.mesh;
+    const std::size_t local = t.source - objectFirstTriangle[t.object];
+    const std::size_t nvar = std::size_t(st.varyings);
+    glm::dvec3 rows[3];
+    for (int k = 0; k < 3; ++k) {
+      FragmentProbe::Vertex& v = p.vertices[std::size_t(k)];
+      v.index = mesh.indices[3 * local + std::size_t(k)];
+      v.pEye = glm::vec3(st.eyeFromObject * glm::vec4(mesh.positions[v.index], 1.0f));
+      glm::vec3 n = st.normalFromObject * mesh.normals[v.index];
+      if (st.renormalize) {
+        const float len = glm::length(n);
+        n = len > 0.0f ? n / len : glm::vec3(0.0f);
+      }
+      v.nEye = useBack ? -n : n;
+      if (st.lit) {
+        const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v.index] : 0;
+        if (st.colorMaterial) {
+          PreparedMaterial colored;
+          applyColor((useBack ? st.backTerms : st.frontTerms)[m], st.colorAt(v.index), colored);
+          v.material = std::move(colored);
+        } else {
+          v.material = (useBack ? st.back : st.front)[m];
+        }
+      }
+      if (st.shading != Shading::Phong) {
+        const float* out = &st.var[std::size_t(v.index) * nvar];
+        v.color = glm::vec4(out[useBack ? 4 : 0], out[useBack ? 5 : 1], out[useBack ? 6 : 2], out[useBack ? 7 : 3]);
+        if (st.secondaryVar >= 0) {
+          const float* sec = out + st.secondaryVar + (useBack ? 3 : 0);
+          v.secondary = glm::vec3(sec[0], sec[1], sec[2]);
+        }
+      }
+      const glm::vec4& c = st.clip[v.index];
+      rows[k] = glm::dvec3(c.x, c.y, c.w);
+    }
+    // Perspective-correct weights b (sum 1) with sum b_k clip_k projecting to the pixel centre:
+    // sum b_k (x_k - xn w_k) = 0, sum b_k (y_k - yn w_k) = 0.
+    const double xn = (double(x) + 0.5) / double(width) * 2.0 - 1.0, yn = 1.0 - (double(y) + 0.5) / double(height) * 2.0;
+    glm::dmat3 a;  // columns: the vertices; rows: the two conditions and the sum
+    for (int k = 0; k < 3; ++k) a[k] = glm::dvec3(rows[k].x - xn * rows[k].z, rows[k].y - yn * rows[k].z, 1.0);
+    if (std::fabs(glm::determinant(a)) > 0.0) p.weights = glm::vec3(glm::inverse(a) * glm::dvec3(0.0, 0.0, 1.0));
+    if (st.shading == Shading::Phong) {
+      if (!p.mapped) {
+        SurfaceBatch in;
+        phongInputs(t, x, 1, xOff, fy, useBack, st.renormalize, in);
+        p.pEye = glm::vec3(in.px[0], in.py[0], in.pz[0]);
+        p.nEye = glm::vec3(in.nx[0], in.ny[0], in.nz[0]);
+        if (st.lit) {
+          if (st.colorMaterial) {
+            ColorBatch c;
+            phongColors(t, x, 1, xOff, fy, c);
+            PreparedMaterial colored;
+            applyColor((useBack ? st.backTerms : st.frontTerms)[t.material], glm::vec4(c.r[0], c.g[0], c.b[0], c.a[0]), colored);
+            p.material = std::move(colored);
+          } else {
+            p.material = (useBack ? st.back : st.front)[t.material];
+          }
+        }
+      }
+    } else {
+      const glm::vec3 w = p.weights;
+      p.pEye = w.x * p.vertices[0].pEye + w.y * p.vertices[1].pEye + w.z * p.vertices[2].pEye;
+      const glm::vec3 n = w.x * p.vertices[0].nEye + w.y * p.vertices[1].nEye + w.z * p.vertices[2].nEye;
+      p.nEye = glm::length(n) > 0.0f ? glm::normalize(n) : n;
+    }
+    return p;
+  }
+
+  PixelProbe probe(int x, int y) {
+    GLINT_CHECK(x >= 0 && x < width && y >= 0 && y < height);
+    PixelProbe out;
+    out.x = x;
+    out.y = y;
+    out.background = scene.image.background;
+    if (!probed) geometryStages();  // the same every time: once for every probe
+    probed = true;
+    Scratch s;
+    s.depth.resize(kTileSize * kTileSize);
+    s.id.resize(kTileSize * kTileSize);
+    const int tile = (y / kTileSize) * tilesX + x / kTileSize;
+    const TileRect r = tileRect(tile);
+    visibility(tile, r, s);
+    const std::size_t k = std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0);
+    if (const std::uint32_t tag = s.id[k]; tag != kNoTriangle)
+      out.surface = probeFragment(chunks[tag >> kChunkTagShift].tris[tag & kLocalMask], x, y);
+    for (std::uint32_t tag : s.blend) {  // in order, those covering the pixel and passing LESS
+      const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+      bool covers = false;
+      if (t.kind == Tri::kFill) {
+        int lo, hi;
+        covers = x >= t.minX && x <= t.maxX && y >= t.minY && y <= t.maxY && rowSpan(t, y, x, x, lo, hi);
+      } else {
+        lineFragments(t, x, x, y, y, [&](int, int) { covers = true; });
+      }
+      if (covers && t.z.at(float(x) + 0.5f - t.xRef, float(y) + 0.5f - t.yRef) < s.depth[k]) out.blended.push_back(probeFragment(t, x, y));
+    }
+    out.blendEncoded = !s.blend.empty() && encoder.encoding == Encoding::Srgb;
+    // The pixel as the two render() calls write it: the tile rendered as a frame renders it.
+    std::vector<std::uint8_t> bytes(std::size_t(kTileSize) * kTileSize * 4);
+    std::vector<float> floats(bytes.size());
+    shadeTile(tile, s, ImageWriter{encoder}, [&](int row) { return &bytes[std::size_t(row - r.y0) * kTileSize * 4]; });
+    shadeTile(tile, s, FilmWriter{}, [&](int row) { return &floats[std::size_t(row - r.y0) * kTileSize * 4]; });
+    for (int c = 0; c < 4; ++c) {
+      out.rgba8[std::size_t(c)] = bytes[4 * k + std::size_t(c)];
+      out.linear[c] = floats[4 * k + std::size_t(c)];
+    }
+    return out;
+  }
+
   // The stages up to visibility, then each pixel's tag mapped to its triangle's source index.
   void renderItems(std::vector<std::uint32_t>& items) {
     items.assign(std::size_t(width) * std::size_t(height), RasterRenderer::kNoItem);
@@ -1429,6 +1591,8 @@ RasterRenderer::~RasterRenderer() = default;
 void RasterRenderer::render(Film& film) { impl_->render(film); }
 void RasterRenderer::render(Image& out) { impl_->render(out); }
 void RasterRenderer::renderItems(std::vector<std::uint32_t>& items) { impl_->renderItems(items); }
+PixelProbe RasterRenderer::probe(int x, int y) { return impl_->probe(x, y); }
+const LightingState& RasterRenderer::lighting() const { return impl_->lighting; }
 std::string RasterRenderer::description() const { return "backend=raster threads=" + std::to_string(impl_->threads); }
 
 Image rasterize(const Scene& scene, const RasterOptions& options) {

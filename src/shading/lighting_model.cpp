@@ -61,6 +61,7 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   // With an emission texture the emission is added after texturing instead (emissionFactor).
   pm.sceneColor = (m.emissionTexture ? glm::vec3(0.0f) : glm::vec3(m.emission)) +
                   glm::vec3(m.ambient) * glm::vec3(state.model.ambient);
+  pm.emission = m.emissionTexture ? glm::vec3(0.0f) : glm::vec3(m.emission);
   pm.alpha = m.diffuse.a;  // §2.14.1: the alpha of the result is the material's diffuse alpha
   pm.shininess = m.shininess;
   pm.products.reserve(state.lights.size());
@@ -71,6 +72,7 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
     // ggx_spec.md: the parameters are pbr (PbrMaterial's defaults when absent); GL's terms are unused.
     const PbrMaterial pbr = m.pbr.value_or(PbrMaterial{});
     pm.emissive = m.emissionTexture ? glm::vec3(0.0f) : pbr.emissive;
+    pm.emission = pm.emissive;
     pm.ambient = glm::vec3(state.model.ambient);
     setGgxInputs({pbr.baseColor, pbr.metallic, pbr.roughness, pbr.ao}, pm);
     pm.radiance.reserve(state.lights.size());
@@ -158,6 +160,7 @@ void applyColor(const ColorMaterialTerms& t, const glm::vec4& c, PreparedMateria
   const glm::vec3 rgb(c);
   out.reflection = t.base.reflection;
   out.sceneColor = t.base.sceneColor + rgb * t.unit.sceneColor;
+  out.emission = t.base.emission + rgb * t.unit.emission;
   out.alpha = t.base.alpha + c.a * t.unit.alpha;
   out.shininess = t.base.shininess;
   out.products.resize(t.base.products.size());
@@ -189,8 +192,10 @@ glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye) {
 // ggx() (ggx.cpp) in the same order, except (1 - h.v)^5 as t2 * t2 * t, and values that do not
 // depend on the light taken out of the loop (the same operations on the same operands).
 // lighting_batch.cpp's shadeLanesGgx evaluates this statement by statement.
+// `terms` (null, or one per light) receives each light's terms.
 static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
-                         const glm::vec3& n, const glm::vec3& v, std::span<const glm::vec3> visibility) {
+                         const glm::vec3& n, const glm::vec3& v, std::span<const glm::vec3> visibility,
+                         LightTerm* terms) {
   constexpr float kPi = glm::pi<float>();
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   LightSum out;
@@ -212,14 +217,20 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
       const float dist = glm::length(d);
       dirToLight = d / dist;
       att = 1.0f / (dist * dist);  // inverse square; GL's attenuation coefficients are not used
+      if (terms) terms[i].distance = dist;
     }
+    if (terms) terms[i].attenuation = att;
     float spot = 1.0f;
     if (l.spot) {  // eq. 2.3, as the GL path
       const float t = glm::dot(-dirToLight, l.spotDirection);
-      if (t < l.cosCutoff) continue;
+      if (t < l.cosCutoff) {
+        if (terms) terms[i].inCone = false, terms[i].spot = 0.0f;
+        continue;
+      }
       spot = powUnit(t, l.spotExponent);
     }
     const float nDotL = glm::dot(n, dirToLight);
+    if (terms) terms[i].spot = spot, terms[i].nDotL = nDotL;
     if (!(nDotL > 0.0f)) continue;
     glm::vec3 radiance = m.radiance[i] * att * spot;
     if (!visibility.empty()) radiance = radiance * visibility[i];  // a shadow scales the radiance
@@ -237,6 +248,22 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
     const glm::vec3 f = m.f0 + oneMinusF0 * w;
     const glm::vec3 specular = dTerm * g * f / (4.0f * nDotV * nDotL + kGgxEpsilon);
     const glm::vec3 diffuse = (glm::vec3(1.0f) - f) * oneMinusM * m.baseColor / kPi;
+    if (terms) {
+      LightTerm& r = terms[i];
+      r.specularBase = nDotH;
+      r.d = dTerm;
+      r.g = g;
+      r.f = f;
+      r.radiance = radiance;
+      r.diffuse = diffuse * radiance * nDotL;
+      r.specular = specular * radiance * nDotL;
+      if (separate) {
+        r.primary = r.diffuse;
+        r.secondary = r.specular;
+      } else {
+        r.primary = (diffuse + specular) * radiance * nDotL;
+      }
+    }
     if (separate) {
       out.primary += diffuse * radiance * nDotL;
       out.secondary += specular * radiance * nDotL;
@@ -247,10 +274,11 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
   return out;
 }
 
-LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
-                        const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility) {
+static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
+                        const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility,
+                        LightTerm* terms) {
   GLINT_CHECK(visibility.empty() || visibility.size() == state.lights.size());
-  if (m.reflection == Reflection::Ggx) return shadeGgx(state, m, pEye, nEye, v, visibility);
+  if (m.reflection == Reflection::Ggx) return shadeGgx(state, m, pEye, nEye, v, visibility, terms);
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   // Mesa's _h_inf_norm applies when V is GL's infinite-viewer direction.
   const bool infiniteV = v == glm::vec3(0.0f, 0.0f, 1.0f);
@@ -272,18 +300,26 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
       // Eq. 2.2: att_i = 1 / (k0 + k1 d + k2 d^2), positional lights only.
       if (l.attenuated)
         attSpot = 1.0f / (l.attenuation.x + l.attenuation.y * dist + l.attenuation.z * dist * dist);
+      if (terms) terms[i].distance = dist;
     }
+    if (terms) terms[i].attenuation = attSpot;
     if (l.spot) {
       // Eq. 2.3: spot_i = (P_pli P_V . s_dli)^s_rli inside the cone, 0 outside; Mesa evaluates it
       // for directional lights too.
       float t = glm::dot(-dirToLight, l.spotDirection);
-      if (t < l.cosCutoff) continue;  // att*spot = 0: no ambient, diffuse or specular
-      attSpot *= powUnit(t, l.spotExponent);
+      if (t < l.cosCutoff) {  // att*spot = 0: no ambient, diffuse or specular
+        if (terms) terms[i].inCone = false, terms[i].spot = 0.0f;
+        continue;
+      }
+      const float spot = powUnit(t, l.spotExponent);
+      if (terms) terms[i].spot = spot;
+      attSpot *= spot;
     }
     // A shadowed light keeps its ambient term; 1 * x is exact, so visible lights are unchanged.
     const glm::vec3 vis = visibility.empty() ? glm::vec3(1.0f) : visibility[i];
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
+    if (terms) terms[i].nDotL = nDotL, terms[i].ambient = prod.ambient;
     if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
       c += vis * (nDotL * prod.diffuse);
       float base;
@@ -297,15 +333,37 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
         base = glm::dot(r, v);
       }
       base = base > 0.0f ? base : 0.0f;
-      glm::vec3 spec = vis * (powUnit(base, m.shininess) * prod.specular);
+      const float power = powUnit(base, m.shininess);
+      glm::vec3 spec = vis * (power * prod.specular);
+      if (terms) {
+        LightTerm& r = terms[i];
+        r.diffuse = vis * (nDotL * prod.diffuse);
+        r.specularBase = base;
+        r.specularPower = power;
+        r.specular = spec;
+        if (separate) r.secondary = attSpot * spec;
+      }
       if (separate)
         out.secondary += attSpot * spec;
       else
         c += spec;
     }
+    if (terms) terms[i].primary = attSpot * c;
     out.primary += attSpot * c;
   }
   return out;
+}
+
+LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
+                        const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility) {
+  return shadeGl(state, m, pEye, nEye, v, visibility, nullptr);
+}
+
+LightSum shadeTerms(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye,
+                    const glm::vec3& v, std::span<LightTerm> terms) {
+  GLINT_CHECK(terms.size() == state.lights.size());
+  for (LightTerm& t : terms) t = LightTerm{};
+  return shadeGl(state, m, pEye, nEye, v, {}, terms.data());
 }
 
 LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {

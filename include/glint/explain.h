@@ -1,0 +1,87 @@
+// Explain a pixel (`glint explain`, the viewer's pixel overlay): which fragments made it and the
+// lighting equation's terms at each, as the raster backend computed them, with the final 8-bit
+// value of the backend asked for. docs/explain.md documents the text and the JSON keys.
+#pragma once
+#include <glint/lighting.h>
+#include <glint/image.h>
+#include <glint/raster.h>
+#include <glint/scene.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glint {
+
+// The equation (§2.14.1 eq. 2.1; GGX: docs/scene-format.md#ggx) at one lit point.
+struct LightingExplanation {
+  glm::vec3 pEye{0.0f}, nEye{0.0f}, vEye{0.0f};  // the point, the normal lit with, V
+  bool infiniteViewer = true;                    // V = (0, 0, 1) (GL's default, not GGX)
+  PreparedMaterial material;
+  glm::vec3 emission{0.0f}, sceneAmbient{0.0f};  // e_m and a_m a_cs (GGX: emissive, ambient C ao)
+  std::vector<int> lightIndex;                   // per term: its index in scene.lights
+  std::vector<LightTerm> lights;                 // per enabled light
+  LightSum sum;                                  // before clamping
+  LitColor clamped;                              // each colour clamped to [0, 1]
+  glm::vec4 color{0.0f};                         // the colour sum (§3.9) clamped: combine(clamped)
+};
+
+// The equation at a point, evaluated as the scalar lighting path does (shadeTerms).
+LightingExplanation explainLighting(const Scene& scene, const LightingState& state, const PreparedMaterial& material,
+                                    const glm::vec3& pEye, const glm::vec3& nEye);
+
+struct FragmentExplanation {
+  FragmentProbe probe;
+  int object = -1;              // index into scene.objects
+  std::size_t triangle = 0;     // within the object's mesh
+  Shading shading = Shading::Gouraud;
+  bool lit = true;
+  std::string materialName;     // the mesh material's name, or "" (the object's material)
+  // Phong: the equation at the fragment. Flat and Gouraud: at each of the three vertices (flat
+  // uses the provoking vertex's colour).
+  std::optional<LightingExplanation> fragment;
+  std::array<std::optional<LightingExplanation>, 3> vertices;
+};
+
+struct PixelExplanation {
+  int x = 0, y = 0;
+  Backend backend = Backend::Raster;
+  Encoding encoding = Encoding::Linear;
+  float exposure = 1.0f;
+  glm::vec4 background{0.0f};
+  std::optional<FragmentExplanation> surface;  // the nearest opaque (or alpha-tested) fragment
+  std::vector<FragmentExplanation> blended;    // blended over it, in drawing order
+  bool blendEncoded = false;                   // blended in sRGB-encoded values
+  // The pixel from the fragments' colours: background or surface, each blend, then encoded.
+  std::array<std::uint8_t, 4> fromFragments{};
+  std::array<std::uint8_t, 4> raster{};  // the raster backend's rendered pixel
+  std::array<std::uint8_t, 4> rgba8{};   // the asked backend's rendered pixel
+};
+
+// The pixel (x, y) of the scene's image (row 0 the top, as PNG stores it). backend: Raster or Gl
+// (the gl backend's pixel is read from its render; the terms are the raster backend's, which the
+// suite holds it to). Throws glint::Error naming X or Y when outside the image, and for the ray
+// backends, which do not evaluate this equation per pixel.
+PixelExplanation explainPixel(const Scene& scene, int x, int y, Backend backend = Backend::Raster);
+
+// Many pixels of one scene: the geometry (and the gl backend's frame) computed once. The scene
+// must outlive it.
+class PixelExplainer {
+public:
+  explicit PixelExplainer(const Scene& scene, Backend backend = Backend::Raster);
+  PixelExplanation explain(int x, int y);
+
+private:
+  const Scene& scene_;
+  Backend backend_;
+  RasterRenderer raster_;
+  Image image_;  // the gl backend's frame
+};
+
+// Human-readable lines (docs/explain.md), and one JSON object whose top-level "rgba8" is the pixel.
+std::string explanationText(const Scene& scene, const PixelExplanation& e);
+std::string explanationJson(const Scene& scene, const PixelExplanation& e);
+
+}  // namespace glint
