@@ -138,7 +138,7 @@ if(GLINT_GL)
   add_library(glint_view STATIC src/view/viewer.cpp src/view/tutor_panel.cpp)
   target_include_directories(glint_view PUBLIC include PRIVATE src)
   target_include_directories(glint_view SYSTEM PRIVATE /usr/include/stb ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
-  target_link_libraries(glint_view PUBLIC glint_gl glint_view_state PRIVATE glfw ${IMGUI_LIBRARY} ${IMGUI_STB_LIBRARY} ${CMAKE_DL_LIBS})
+  target_link_libraries(glint_view PUBLIC glint_gl glint_render glint_view_state PRIVATE glfw ${IMGUI_LIBRARY} ${IMGUI_STB_LIBRARY} ${CMAKE_DL_LIBS})
 endif()
 
 # The Embree scene (src/accel/), shared by the ray tracers and radiosity.

@@ -155,6 +155,7 @@ std::string describe(const ViewState& v, const Scene& file) {
 
 const char* helpText() {
   return "mouse drag   orbit the camera\n"
+         "click        explain the pixel (its lighting terms)\n"
          "scroll       zoom\n"
          "1-8          toggle light 1-8\n"
          "f            flat / smooth shading\n"

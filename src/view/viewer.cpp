@@ -1,6 +1,7 @@
 #include "view/viewer.h"
 
 #include <glint/error.h>
+#include <glint/explain.h>
 #include <glint/gl.h>
 #include <glint/io.h>
 
@@ -299,6 +300,7 @@ private:
     drawn_ = false;
     presented_ = false;
     glfwSetWindowTitle(window_, title().c_str());
+    if (explained_) reexplain_ = true;  // the same pixel, once the new frame is drawn
   }
 
   // Draws the scene into the FBO when it changed (the panel's frames reuse the last one).
@@ -308,6 +310,73 @@ private:
     framebuffer_->bind();
     draw_->draw(state_.wireframe);
     drawn_ = true;
+    if (reexplain_) {
+      reexplain_ = false;
+      explain(explained_->first, explained_->second);
+    }
+  }
+
+  // The image pixel under a window point (window coordinates, as the cursor's), if on the picture.
+  std::optional<std::pair<int, int>> pixelAt(double wx, double wy) const {
+    int fw = 0, fh = 0, ww = 0, wh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    glfwGetWindowSize(window_, &ww, &wh);
+    const double dpi = ww > 0 ? double(fw) / double(ww) : 1.0;
+    const auto [px, py, pw, ph] = placePicture(fw, fh);
+    const double fx = wx * dpi - px, fy = wy * dpi - double(fh - py - ph);
+    if (pw <= 0 || ph <= 0 || fx < 0 || fy < 0 || fx >= pw || fy >= ph) return std::nullopt;
+    const int iw = framebuffer_->width(), ih = framebuffer_->height();
+    return std::pair{std::min(iw - 1, int(fx * iw / pw)), std::min(ih - 1, int(fy * ih / ph))};
+  }
+
+  // Explains image pixel (x, y) of the drawn scene (docs/explain.md): the terms from the raster
+  // backend, the pixel the viewer drew (its gl frame) beside the raster one; shown next to the
+  // pointer and said as one line.
+  void explain(int x, int y) {
+    const Scene s = drawn();
+    PixelExplanation e = explainPixel(s, x, y, Backend::Raster);
+    std::uint8_t px[4] = {0, 0, 0, 0};
+    framebuffer_->bind();
+    glReadPixels(x, framebuffer_->height() - 1 - y, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    gl::checkGlError("explain");
+    e.backend = Backend::Gl;
+    e.rgba8 = {px[0], px[1], px[2], px[3]};
+    explained_ = std::pair{x, y};
+    explanation_ = explanationText(s, e);
+    if (state_.wireframe) explanation_ += "(wireframe: the terms are of the filled triangles)\n";
+    char line[128];
+    std::snprintf(line, sizeof line, "explain %d %d gl %d %d %d %d raster %d %d %d %d", x, y, e.rgba8[0], e.rgba8[1], e.rgba8[2],
+                  e.rgba8[3], e.raster[0], e.raster[1], e.raster[2], e.raster[3]);
+    say(line);
+    presented_ = false;
+  }
+
+  // The explanation beside its pixel: a marker on the pixel and a window of the text.
+  void drawExplanation(int fw, int fh) {
+    const auto [px, py, pw, ph] = placePicture(fw, fh);
+    const int iw = framebuffer_->width(), ih = framebuffer_->height();
+    const float top = float(fh - py - ph);
+    const float sx = float(pw) / float(iw), sy = float(ph) / float(ih);
+    const ImVec2 a(float(px) + float(explained_->first) * sx, top + float(explained_->second) * sy);
+    const ImVec2 b(a.x + std::max(sx, 1.0f), a.y + std::max(sy, 1.0f));
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    dl->AddRect(ImVec2(a.x - 3, a.y - 3), ImVec2(b.x + 3, b.y + 3), IM_COL32(255, 255, 0, 255), 0.0f, 0, 2.0f);
+    const ImVec2 size(std::min(560.0f, float(fw) * 0.6f), std::min(440.0f, float(fh) * 0.8f));
+    ImVec2 at(b.x + 12.0f, a.y - 20.0f);
+    if (at.x + size.x > float(fw)) at.x = std::max(0.0f, a.x - 12.0f - size.x);
+    at.y = std::clamp(at.y, 0.0f, std::max(0.0f, float(fh) - size.y));
+    ImGui::SetNextWindowPos(at, ImGuiCond_Always);
+    ImGui::SetNextWindowSize(size, ImGuiCond_Always);
+    ImGui::SetNextWindowBgAlpha(0.88f);
+    bool open = true;
+    const std::string title = "pixel " + std::to_string(explained_->first) + ", " + std::to_string(explained_->second) + "###explain";
+    if (ImGui::Begin(title.c_str(), &open, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_HorizontalScrollbar))
+      ImGui::TextUnformatted(explanation_.c_str());
+    ImGui::End();
+    if (!open) {
+      explained_.reset();
+      presented_ = false;
+    }
   }
 
   // Where the picture goes in a fw x fh framebuffer (GL's y up): the image fitted right of the
@@ -404,10 +473,11 @@ private:
       for (int key : releaseLater_) io.KeysDown[key] = true;
       ImGui::NewFrame();
       actions = runPanel();
-      if (gizmos_) {
+      if (gizmos_ || explained_) {
         int gw = 0, gh = 0;
         glfwGetFramebufferSize(window_, &gw, &gh);
-        drawGizmos(gw, gh);
+        if (gizmos_) drawGizmos(gw, gh);
+        if (explained_) drawExplanation(gw, gh);
       }
       ImGui::Render();
       for (int key : releaseLater_) io.KeysDown[key] = false;
@@ -838,6 +908,12 @@ private:
         glfwGetCursorPos(window_, &dragX_, &dragY_);
       }
     } else if (action == GLFW_RELEASE) {
+      // A click (no drag) on the picture explains the pixel under the pointer.
+      if (dragging_ && haveCursor_ && std::abs(cursorX_ - dragX_) < 3.0 && std::abs(cursorY_ - dragY_) < 3.0)
+        if (const auto p = pixelAt(cursorX_, cursorY_)) {
+          renderScene();
+          explain(p->first, p->second);
+        }
       dragging_ = false;
     }
   }
@@ -890,6 +966,10 @@ private:
   bool dirty_ = false, presented_ = false, reloadFailed_ = false, dragging_ = false;
   double dragX_ = 0, dragY_ = 0, cursorX_ = 0, cursorY_ = 0;
   bool haveCursor_ = false;
+  // The pixel explained (a click on the picture) and its text; re-explained after every change.
+  std::optional<std::pair<int, int>> explained_;
+  std::string explanation_;
+  bool reexplain_ = false;
   std::exception_ptr error_;
 };
 

@@ -10,6 +10,7 @@
 #include <glint/compare.h>
 #include <glint/gl.h>
 #include <glint/io.h>
+#include <glint/raster.h>
 
 #include <gtest/gtest.h>
 
@@ -523,6 +524,51 @@ TEST_F(ViewerWindow, LightGizmosShowInTheWindowButNotInScreenshots) {
   EXPECT_FALSE(sameRgb(shown, original)) << "the gizmos are drawn over the picture";
   writePng((dir / "window_with_gizmos.png").string(), x->capture(window));  // for a look by eye
   EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "and never into screenshots";
+}
+
+// A click on the picture explains the pixel under the pointer (docs/explain.md): the viewer says
+// the pixel it drew and the raster backend's, which must be the gl and raster renders' pixels of
+// the scene as shown; after a key changes the scene the same pixel is explained again.
+TEST_F(ViewerWindow, ClickExplainsThePixelAndFollowsChanges) {
+  start();
+  Scene expected = fileScene();
+  const int px = 59, py = 75;  // on the torus's left side
+  x->moveTo(window.x + picture.x + px, window.y + picture.y + py);
+  std::this_thread::sleep_for(150ms);
+  x->button(1, true);
+  std::this_thread::sleep_for(80ms);
+  x->button(1, false);
+  auto expectExplained = [&](const std::string& line, const Scene& scene, const char* what) {
+    int ex = -1, ey = -1, gl[4], ra[4];
+    ASSERT_EQ(std::sscanf(line.c_str(), "glint view: explain %d %d gl %d %d %d %d raster %d %d %d %d", &ex, &ey, &gl[0], &gl[1],
+                          &gl[2], &gl[3], &ra[0], &ra[1], &ra[2], &ra[3]),
+              10)
+        << line;
+    EXPECT_EQ(ex, px) << what;
+    EXPECT_EQ(ey, py) << what;
+    const Image glImage = renderGl(scene), rasterImage = rasterize(scene);
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_EQ(gl[c], int(glImage.pixel(px, py)[c])) << what << " channel " << c;
+      EXPECT_EQ(ra[c], int(rasterImage.pixel(px, py)[c])) << what << " channel " << c;
+    }
+    EXPECT_NE(std::memcmp(rasterImage.pixel(px, py), rasterImage.pixel(0, 0), 4), 0) << what << ": on the torus, not the background";
+  };
+  expectExplained(readUntil("glint view: explain ", 20s), expected, "click");
+  // The explanation is drawn beside the pixel (in the window, not in screenshots).
+  const Image original = renderGl(expected);
+  Image shown = original;
+  for (int i = 0; i < 100 && sameRgb(shown, original); ++i) {
+    std::this_thread::sleep_for(20ms);
+    shown = crop(x->capture(window), picture);
+  }
+  EXPECT_FALSE(sameRgb(shown, original)) << "the explanation shows over the picture";
+  writePng((dir / "window_with_explanation.png").string(), x->capture(window));  // for a look by eye
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "and never in screenshots";
+  x->key("p");  // per-fragment Phong: the same pixel explained again
+  expected.render.shading = Shading::Phong;
+  expectExplained(readUntil("glint view: explain ", 20s), expected, "after p");
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
 }
 
 // docs/images/tutor.png: GLINT_TUTOR_SCREENSHOT=PATH writes the window with the panel over
