@@ -80,6 +80,24 @@ private:
   Image image_;  // the gl backend's frame
 };
 
+// The teaching views' false colours (docs/explain.md#teaching-views): one term of one light at
+// every pixel, per fragment.
+enum class TermView { NDotL, NDotH, Attenuation, Spot };
+inline constexpr NamedValue<TermView> kTermViewNames[] = {
+    {"n_dot_l", TermView::NDotL}, {"n_dot_h", TermView::NDotH}, {"attenuation", TermView::Attenuation}, {"spot", TermView::Spot}};
+
+// The term's value (n.L in [-1, 1]; n.h (r.v under Phong reflection) clamped at 0, attenuation and
+// spot >= 0; each whether the equation uses it at the point or not) and its colour: [0, 1] along black, red, yellow, white (values over 1 are
+// white); negative n.L in blues; outside a spot cone dark grey.
+float termValue(TermView view, const LightTerm& t);
+glm::vec3 termColor(TermView view, const LightTerm& t);
+
+// The image of `view` for scene.lights[light] (enabled): the scene with every object shaded Phong
+// (the term per fragment at the visible opaque fragment), each pixel termColor's, encoded linearly;
+// the background and unlit objects keep the background colour and mid grey. Throws glint::Error
+// naming the light when it is out of range or disabled.
+Image termImage(const Scene& scene, TermView view, int light);
+
 // Human-readable lines (docs/explain.md), and one JSON object whose top-level "rgba8" is the pixel.
 std::string explanationText(const Scene& scene, const PixelExplanation& e);
 std::string explanationJson(const Scene& scene, const PixelExplanation& e);

@@ -142,7 +142,8 @@ struct LightSum {
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
                         const glm::vec3& nEye, const glm::vec3& vEye, std::span<const glm::vec3> visibility = {});
 
-// One light's part of the sums at a point, as shadeUnclamped adds it (`glint explain`). Values
+// One light's part of the sums at a point, as shadeUnclamped adds it (`glint explain`). The
+// geometry (distance, attenuation, n.L, the specular base) is recorded for every light; the terms
 // that do not apply keep their defaults: a light outside its spot cone has `inCone` false and adds
 // nothing; where n.L <= 0 only the ambient term is added (GGX: nothing).
 struct LightTerm {
@@ -152,7 +153,7 @@ struct LightTerm {
   float spot = 1.0f;           // spot_i
   float nDotL = 0.0f;          // n . L_i, before any clamping
   float specularBase = 0.0f;   // max(n . h_i, 0) (Blinn-Phong, GGX) or max(r . v, 0) (Phong)
-  float specularPower = 0.0f;  // base^shininess, the factor of s_m * s_cli (0 where n.L <= 0)
+  float specularPower = 0.0f;  // base^shininess, the factor of s_m * s_cli (0 where unused: n.L <= 0)
   // Blinn-Phong and Phong: a_m a_cli, (n.L) d_m d_cli and power s_m s_cli, each scaled by the
   // light's visibility, before att_i spot_i. GGX: ambient zero; diffuse and specular the two lobes
   // times radiance times n.L.

@@ -114,6 +114,11 @@ public:
   // The pixel (x, y) (0 <= x < width, 0 <= y < height, row 0 the top) explained: every fragment
   // that reached it with what each stage computed. Runs the geometry stages and that pixel's tile.
   PixelProbe probe(int x, int y);
+  // Per pixel (row-major, row 0 the top), the terms of lighting().lights[light] at the visible
+  // opaque (or alpha-tested) fragment of a lit Phong object, as explain reports them; nullopt for
+  // the background and other fragments. For the teaching views, on a scene whose objects are all
+  // Phong. Does not depend on the thread count.
+  void renderLightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out);
   // The lighting state the frame lit with (the lights enabled, in eye space, in the scene's order).
   const LightingState& lighting() const;
 

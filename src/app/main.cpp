@@ -137,6 +137,8 @@ struct RenderFlags {
   bool quiet = false;
   int threads = 0;
   std::string solution;  // --solution: a radiosity solution to draw instead of solving
+  std::string term;      // --term: a teaching view instead of the picture
+  int termLight = 0;     // --term-light
 };
 
 // glint radiosity's status lines on stderr, unless --quiet.
@@ -186,8 +188,28 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
   if (tiled && *format != ImageFormat::Png && *format != ImageFormat::Exr)
     throw Error(out, "", "--tile writes PNG or OpenEXR strips (for glint merge), not " +
                              std::filesystem::path(out).extension().string());
+  if (!flags.term.empty()) {
+    if (tiled || !flags.solution.empty() || isFloatFormat(*format) || (!o.backend.empty() && o.backend != "raster"))
+      throw Error(out, "", "--term draws a teaching view with the raster backend into an 8-bit image: not with --tile, "
+                           "--solution, --backend other than raster, or a float format");
+  }
   Progress progress(progressWanted(flags.quiet));
   Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
+  if (!flags.term.empty()) {
+    progress.task("rendering " + flags.term);
+    const Image image = namingScene(scenePath, [&] {
+      try {
+        return termImage(scene, *valueNamed(kTermViewNames, flags.term), flags.termLight);
+      } catch (const Error& e) {
+        throw Error("", "", "--term-light " + std::to_string(flags.termLight) + ": " + e.message());
+      }
+    });
+    progress.stop();
+    if (*format == ImageFormat::Jpeg) writeJpeg(out, image);
+    else if (*format == ImageFormat::Ppm) writePpm(out, image);
+    else writePng(out, image);
+    return 0;
+  }
   std::pair<int, int> rows{0, scene.image.height};
   if (tiled) rows = stripRows(scene.image.height, strip.index, strip.count);
   const StripPlacement placement{strip.index, strip.count, rows.first, scene.image.width,
@@ -566,6 +588,11 @@ int main(int argc, char** argv) {
   auto* tileOption = render->add_option("--tile", renderFlags.tile,
                      "Render only strip I of N horizontal strips (1 <= I <= N <= height) into a strip file for glint merge");
   render->add_flag("-q,--quiet", renderFlags.quiet, "No progress bar or progress lines (warnings and errors are still printed)");
+  render->add_option("--term", renderFlags.term,
+                     "Draw a teaching view instead: n_dot_l, n_dot_h, attenuation or spot of one light per fragment, "
+                     "in false colour (docs/explain.md#teaching-views)")
+      ->check(CLI::IsMember(namesOf(kTermViewNames)));
+  render->add_option("--term-light", renderFlags.termLight, "The light of --term: its index in the scene's lights (default 0)");
   render->add_option("--solution", renderFlags.solution,
                      "Draw this radiosity solution (from glint radiosity) with the scene's camera instead of solving");
   addBackendOption(render, overrides,

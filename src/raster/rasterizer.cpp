@@ -1433,6 +1433,65 @@ struct RasterRenderer::Impl {
     run(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
   }
 
+  // A Phong object's fragment at pixel (x, y) as phongSpan lights it: its position, normal and the
+  // material (colour material applied; none for an unlit object). Material maps are not applied.
+  void phongFragment(const Tri& t, int x, int y, glm::vec3& pEye, glm::vec3& nEye, std::optional<PreparedMaterial>& material) const {
+    const ObjectState& st = objects[t.object];
+    const bool useBack = t.back && scene.lightModel.twoSide;
+    const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
+    SurfaceBatch in;
+    phongInputs(t, x, 1, xOff, fy, useBack, st.renormalize, in);
+    pEye = glm::vec3(in.px[0], in.py[0], in.pz[0]);
+    nEye = glm::vec3(in.nx[0], in.ny[0], in.nz[0]);
+    if (!st.lit) return;
+    if (st.colorMaterial) {
+      ColorBatch c;
+      phongColors(t, x, 1, xOff, fy, c);
+      PreparedMaterial colored;
+      applyColor((useBack ? st.backTerms : st.frontTerms)[t.material], glm::vec4(c.r[0], c.g[0], c.b[0], c.a[0]), colored);
+      material = std::move(colored);
+    } else {
+      material = (useBack ? st.back : st.front)[t.material];
+    }
+  }
+
+  // renderLightTerms: the terms at each pixel's visible fragment (Phong objects only: the frame is
+  // the scene with every object Phong).
+  void lightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out) {
+    GLINT_CHECK(light < lighting.lights.size());
+    out.assign(std::size_t(width) * std::size_t(height), std::nullopt);
+    geometryStages();
+    parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
+      Scratch& s = scratchFor(thread);
+      const TileRect r = tileRect(tile);
+      visibility(tile, r, s);
+      std::vector<LightTerm> terms(lighting.lights.size());
+      for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) {
+          const std::uint32_t tag = s.id[std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0)];
+          if (tag == kNoTriangle) continue;
+          const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+          const ObjectState& st = objects[t.object];
+          if (!st.lit || st.shading != Shading::Phong) continue;
+          glm::vec3 p, n;
+          std::optional<PreparedMaterial> material;
+          const bool useBack = t.back && scene.lightModel.twoSide;
+          if (st.maps[t.material].on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
+            const FragmentProbe f = probeFragment(t, x, y);  // the mapped normal and inputs
+            p = f.pEye;
+            n = f.nEye;
+            material = f.material;
+          } else {
+            phongFragment(t, x, y, p, n, material);
+          }
+          const bool ggx = material->reflection == Reflection::Ggx;
+          const glm::vec3 v = ggx ? glm::normalize(-p) : viewVector(lighting, p);
+          shadeTerms(lighting, *material, p, n, v, terms);
+          out[std::size_t(y) * std::size_t(width) + std::size_t(x)] = terms[light];
+        }
+    });
+  }
+
   // One fragment of triangle t at pixel (x, y), shaded as the resolve shades it, with each stage's
   // values recorded.
   FragmentProbe probeFragment(const Tri& t, int x, int y) const {
@@ -1494,23 +1553,7 @@ struct RasterRenderer::Impl {
     for (int k = 0; k < 3; ++k) a[k] = glm::dvec3(rows[k].x - xn * rows[k].z, rows[k].y - yn * rows[k].z, 1.0);
     if (std::fabs(glm::determinant(a)) > 0.0) p.weights = glm::vec3(glm::inverse(a) * glm::dvec3(0.0, 0.0, 1.0));
     if (st.shading == Shading::Phong) {
-      if (!p.mapped) {
-        SurfaceBatch in;
-        phongInputs(t, x, 1, xOff, fy, useBack, st.renormalize, in);
-        p.pEye = glm::vec3(in.px[0], in.py[0], in.pz[0]);
-        p.nEye = glm::vec3(in.nx[0], in.ny[0], in.nz[0]);
-        if (st.lit) {
-          if (st.colorMaterial) {
-            ColorBatch c;
-            phongColors(t, x, 1, xOff, fy, c);
-            PreparedMaterial colored;
-            applyColor((useBack ? st.backTerms : st.frontTerms)[t.material], glm::vec4(c.r[0], c.g[0], c.b[0], c.a[0]), colored);
-            p.material = std::move(colored);
-          } else {
-            p.material = (useBack ? st.back : st.front)[t.material];
-          }
-        }
-      }
+      if (!p.mapped) phongFragment(t, x, y, p.pEye, p.nEye, p.material);
     } else {
       const glm::vec3 w = p.weights;
       p.pEye = w.x * p.vertices[0].pEye + w.y * p.vertices[1].pEye + w.z * p.vertices[2].pEye;
@@ -1592,6 +1635,7 @@ void RasterRenderer::render(Film& film) { impl_->render(film); }
 void RasterRenderer::render(Image& out) { impl_->render(out); }
 void RasterRenderer::renderItems(std::vector<std::uint32_t>& items) { impl_->renderItems(items); }
 PixelProbe RasterRenderer::probe(int x, int y) { return impl_->probe(x, y); }
+void RasterRenderer::renderLightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out) { impl_->lightTerms(light, out); }
 const LightingState& RasterRenderer::lighting() const { return impl_->lighting; }
 std::string RasterRenderer::description() const { return "backend=raster threads=" + std::to_string(impl_->threads); }
 

@@ -153,6 +153,60 @@ PixelExplanation explainPixel(const Scene& scene, int x, int y, Backend backend)
   return PixelExplainer(scene, backend).explain(x, y);
 }
 
+// ---- teaching views ----
+
+float termValue(TermView view, const LightTerm& t) {
+  switch (view) {
+    case TermView::NDotL: return t.nDotL;
+    case TermView::NDotH: return t.specularBase;
+    case TermView::Attenuation: return t.attenuation;
+    case TermView::Spot: return t.spot;
+  }
+  return 0.0f;
+}
+
+glm::vec3 termColor(TermView view, const LightTerm& t) {
+  if (view == TermView::Spot && !t.inCone) return glm::vec3(0.15f);
+  const float v = termValue(view, t);
+  if (v < 0.0f) return glm::vec3(0.0f, 0.0f, 0.25f + 0.75f * std::min(-v, 1.0f));
+  const float u = std::min(v, 1.0f) * 3.0f;  // black -> red -> yellow -> white
+  return glm::clamp(glm::vec3(u, u - 1.0f, u - 2.0f), glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+Image termImage(const Scene& scene, TermView view, int light) {
+  if (light < 0 || std::size_t(light) >= scene.lights.size())
+    throw Error("", "", "light " + std::to_string(light) + " does not exist (the scene has " + std::to_string(scene.lights.size()) +
+                            (scene.lights.size() == 1 ? " light)" : " lights)"));
+  if (!scene.lights[std::size_t(light)].enabled) throw Error("", "", "light " + std::to_string(light) + " is disabled");
+  std::size_t index = 0;  // among the enabled lights
+  for (int i = 0; i < light; ++i) index += scene.lights[std::size_t(i)].enabled;
+  Scene phong = scene;
+  phong.render.shading = Shading::Phong;
+  for (Object& o : phong.objects) o.shading.reset();
+  RasterRenderer raster(phong);
+  std::vector<std::optional<LightTerm>> terms;
+  raster.renderLightTerms(index, terms);
+  std::vector<std::uint32_t> items;
+  raster.renderItems(items);
+  const Encoder encoder = encoderFor(scene.image);
+  Image out(scene.image.width, scene.image.height);
+  const glm::vec4& bg = scene.image.background;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    std::uint8_t* p = &out.rgba[4 * i];
+    if (terms[i]) {
+      const glm::vec3 c = termColor(view, *terms[i]);
+      for (int k = 0; k < 3; ++k) p[k] = toUnorm8(c[k]);
+      p[3] = 255;
+    } else if (items[i] != RasterRenderer::kNoItem) {
+      p[0] = p[1] = p[2] = toUnorm8(0.5f);
+      p[3] = 255;
+    } else {
+      p[0] = encoder.channel(bg.r), p[1] = encoder.channel(bg.g), p[2] = encoder.channel(bg.b), p[3] = Encoder::alpha(bg.a);
+    }
+  }
+  return out;
+}
+
 // ---- text ----
 
 namespace {

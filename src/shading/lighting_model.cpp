@@ -219,7 +219,13 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
       att = 1.0f / (dist * dist);  // inverse square; GL's attenuation coefficients are not used
       if (terms) terms[i].distance = dist;
     }
-    if (terms) terms[i].attenuation = att;
+    if (terms) {  // as the GL path: recorded wherever used or not
+      terms[i].attenuation = att;
+      terms[i].nDotL = glm::dot(n, dirToLight);
+      const glm::vec3 sum = v + dirToLight;
+      const glm::vec3 h = glm::dot(sum, sum) > 0.0f ? glm::normalize(sum) : n;
+      terms[i].specularBase = std::max(glm::dot(n, h), 0.0f);
+    }
     float spot = 1.0f;
     if (l.spot) {  // eq. 2.3, as the GL path
       const float t = glm::dot(-dirToLight, l.spotDirection);
@@ -230,7 +236,7 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
       spot = powUnit(t, l.spotExponent);
     }
     const float nDotL = glm::dot(n, dirToLight);
-    if (terms) terms[i].spot = spot, terms[i].nDotL = nDotL;
+    if (terms) terms[i].spot = spot;
     if (!(nDotL > 0.0f)) continue;
     glm::vec3 radiance = m.radiance[i] * att * spot;
     if (!visibility.empty()) radiance = radiance * visibility[i];  // a shadow scales the radiance
@@ -302,7 +308,21 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
         attSpot = 1.0f / (l.attenuation.x + l.attenuation.y * dist + l.attenuation.z * dist * dist);
       if (terms) terms[i].distance = dist;
     }
-    if (terms) terms[i].attenuation = attSpot;
+    if (terms) {
+      // The geometry of the light at the point, recorded wherever the terms below use it or not
+      // (the teaching views show it everywhere); the same operations as where they are used.
+      terms[i].attenuation = attSpot;
+      const float nl = glm::dot(nEye, dirToLight);
+      float base;
+      if (m.reflection == Reflection::BlinnPhong) {
+        const glm::vec3 h = (l.directional && infiniteV) ? l.halfInfinite : glm::normalize(dirToLight + v);
+        base = glm::dot(nEye, h);
+      } else {
+        base = glm::dot(2.0f * nl * nEye - dirToLight, v);
+      }
+      terms[i].nDotL = nl;
+      terms[i].specularBase = base > 0.0f ? base : 0.0f;
+    }
     if (l.spot) {
       // Eq. 2.3: spot_i = (P_pli P_V . s_dli)^s_rli inside the cone, 0 outside; Mesa evaluates it
       // for directional lights too.
@@ -319,7 +339,7 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
     const glm::vec3 vis = visibility.empty() ? glm::vec3(1.0f) : visibility[i];
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
-    if (terms) terms[i].nDotL = nDotL, terms[i].ambient = prod.ambient;
+    if (terms) terms[i].ambient = prod.ambient;
     if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
       c += vis * (nDotL * prod.diffuse);
       float base;

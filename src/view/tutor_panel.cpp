@@ -166,6 +166,24 @@ PanelActions drawPanel(Edits& e, const PanelInput& in) {
     if (sceneTab) {
       if (in.gizmos) ImGui::Checkbox("light gizmos (over the picture)", in.gizmos);
       trace("model.gizmos");
+      if (ViewState* v = in.view) {
+        ImGui::Separator();
+        ImGui::TextDisabled("teaching views (n, o, v)");
+        ImGui::Checkbox("vertex normals", &v->vertexNormals);
+        trace("model.vertex_normals");
+        ImGui::SameLine();
+        ImGui::Checkbox("face normals", &v->faceNormals);
+        ImGui::Checkbox("wireframe over the picture", &v->wireOverlay);
+        trace("model.wire_overlay");
+        int term = v->term ? int(*v->term) + 1 : 0;
+        if (ImGui::Combo("false colour", &term, "off\0n.L\0n.h\0attenuation\0spot\0"))
+          v->term = term == 0 ? std::nullopt : std::optional<TermView>(TermView(term - 1));
+        trace("model.false_colour");
+        if (in.lights > 1) {
+          int light = v->termLight + 1;
+          if (ImGui::SliderInt("of light", &light, 1, in.lights, "%d", ImGuiSliderFlags_AlwaysClamp)) v->termLight = light - 1;
+        }
+      }
       ImGui::Separator();
       ImGui::TextDisabled("light model");
       color("global ambient", e.lightModel.ambient);

@@ -3,6 +3,7 @@
 // and the state as GL calls and as the generated GLSL. The viewer owns ImGui and the window.
 #pragma once
 #include "view/tutor.h"
+#include "view/view_state.h"
 
 #include <functional>
 #include <string>
@@ -30,6 +31,8 @@ struct PanelInput {
   // place changes, for the window tests to find them (GLINT_VIEW_TRACE_WIDGETS=1).
   bool traceWidgets = false;
   bool* gizmos = nullptr;  // the "light gizmos" checkbox's value (window only, never in screenshots)
+  ViewState* view = nullptr;  // the teaching views' switches (the keys n, o, v)
+  int lights = 0;             // the scene's lights, for the false colour's light
 };
 
 // Draws the panel at the window's left edge; edits `e` in place (within clampEdits' ranges).

@@ -132,6 +132,61 @@ void zoom(ViewState& v, double notches) {
   v.zoom = std::clamp(v.zoom * float(std::pow(double(kZoomPerNotch), notches)), 0.05f, 20.0f);
 }
 
+void cycleNormals(ViewState& v) {
+  // off -> vertex -> face -> both -> off
+  const int state = (v.vertexNormals ? 1 : 0) + (v.faceNormals ? 2 : 0);
+  const int next = state == 0 ? 1 : state == 1 ? 2 : state == 2 ? 3 : 0;
+  v.vertexNormals = next & 1;
+  v.faceNormals = next & 2;
+}
+
+void cycleTerm(ViewState& v) {
+  if (!v.term) v.term = TermView::NDotL;
+  else if (*v.term == TermView::NDotL) v.term = TermView::NDotH;
+  else if (*v.term == TermView::NDotH) v.term = TermView::Attenuation;
+  else if (*v.term == TermView::Attenuation) v.term = TermView::Spot;
+  else v.term.reset();
+}
+
+TeachingLines teachingLines(const Scene& scene, bool vertexNormals, bool faceNormals, bool edges, float length) {
+  TeachingLines out;
+  for (const Object& o : scene.objects) {
+    if (!o.mesh) continue;
+    const Mesh& m = *o.mesh;
+    const glm::mat4& M = o.worldFromObject;
+    const glm::mat3 N = glm::transpose(glm::inverse(glm::mat3(M)));
+    auto world = [&](std::uint32_t i) { return glm::vec3(M * glm::vec4(m.positions[i], 1.0f)); };
+    if (vertexNormals && m.normals.size() == m.positions.size())
+      for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3 n = N * m.normals[i];
+        const float len = glm::length(n);
+        if (!(len > 0.0f)) continue;
+        const glm::vec3 p = world(std::uint32_t(i));
+        out.vertexNormals.push_back(p);
+        out.vertexNormals.push_back(p + n / len * length);
+      }
+    for (std::size_t t = 0; t < m.triangleCount() && (faceNormals || edges); ++t) {
+      const glm::vec3 a = world(m.indices[3 * t]), b = world(m.indices[3 * t + 1]), c = world(m.indices[3 * t + 2]);
+      if (faceNormals) {
+        const glm::vec3 n = glm::cross(b - a, c - a);
+        const float len = glm::length(n);
+        if (len > 0.0f) {
+          const glm::vec3 centre = (a + b + c) / 3.0f;
+          out.faceNormals.push_back(centre);
+          out.faceNormals.push_back(centre + n / len * length);
+        }
+      }
+      if (edges) out.edges.insert(out.edges.end(), {a, b, b, c, c, a});
+    }
+  }
+  return out;
+}
+
+float normalLength(const Scene& scene) {
+  const float r = sceneBoundingSphere(scene).radius;
+  return r > 0.0f ? 0.04f * r : 1.0f;
+}
+
 std::string describe(const ViewState& v, const Scene& file) {
   const Scene s = applyView(file, v);
   const bool perObject = !v.flat && !v.perFragment &&
@@ -149,6 +204,10 @@ std::string describe(const ViewState& v, const Scene& file) {
     if (s.lights.size() > std::size_t(kToggleLights)) text += " +" + std::to_string(s.lights.size() - kToggleLights);
   }
   if (v.wireframe) text += ", wireframe";
+  if (v.vertexNormals) text += ", vertex normals";
+  if (v.faceNormals) text += ", face normals";
+  if (v.wireOverlay) text += ", wireframe overlay";
+  if (v.term) text += std::string(", ") + kTermViewNames[int(*v.term)].name + " of light " + std::to_string(v.termLight + 1);
   if (v.animate) text += ", animating";
   return text;
 }
@@ -164,6 +223,9 @@ const char* helpText() {
          "l            local / infinite viewer\n"
          "t            two-sided / one-sided lighting\n"
          "w            wireframe\n"
+         "n            normals: vertex, face, both, none\n"
+         "o            wireframe over the shaded picture\n"
+         "v            false colour: n.L, n.h, attenuation, spot\n"
          "a            animate rotation\n"
          "arrow keys   spin the objects\n"
          "r            reset to the scene file\n"

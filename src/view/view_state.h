@@ -2,11 +2,13 @@
 // camera orbit and zoom, and the objects' spin, applied to the scene as loaded from its file.
 // Pure data and functions (no window, no GL), so every key's meaning is testable on its own.
 #pragma once
+#include <glint/explain.h>
 #include <glint/scene.h>
 
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace glint::view {
 
@@ -28,6 +30,13 @@ struct ViewState {
   bool wireframe = false;                // 'w'
   bool animate = false;                  // 'a'
   bool help = false;                     // 'h'
+  // The teaching views (drawn into the picture, screenshots included): normals as short lines
+  // ('n' cycles vertex normals, face normals, both, none), the wireframe over the shaded picture
+  // ('o'), and a term of one light per pixel in false colour instead of the picture ('v' cycles
+  // n.L, n.h, attenuation, spot, none; termLight is the index into the scene's lights).
+  bool vertexNormals = false, faceNormals = false, wireOverlay = false;
+  std::optional<TermView> term;
+  int termLight = 0;
   // The camera orbits its target (Camera::center): yaw about the camera's up vector, then pitch
   // (elevation, degrees, positive: from above) about its right vector; zoom scales the distance
   // (the orthographic window for an orthographic camera).
@@ -54,6 +63,19 @@ void reset(ViewState& v);
 // above. Pitch is kept within 89 degrees of the poles of the camera's up axis.
 void orbit(ViewState& v, const ViewState& start, const Scene& file, double dx, double dy);
 void zoom(ViewState& v, double notches);  // scroll: positive is in (closer); 0.05x .. 20x
+
+void cycleNormals(ViewState& v);  // 'n'
+void cycleTerm(ViewState& v);     // 'v'
+
+// The teaching views' lines in world space, two points per segment: each vertex's normal from the
+// vertex (the object's normal matrix applied, unit length, times `length`), each triangle's face
+// normal from its centroid (the counter-clockwise front's side), and each triangle's three edges.
+struct TeachingLines {
+  std::vector<glm::vec3> vertexNormals, faceNormals, edges;
+};
+TeachingLines teachingLines(const Scene& scene, bool vertexNormals, bool faceNormals, bool edges, float length);
+// The normals' length: 4% of the scene's bounding sphere's radius (1 without triangles).
+float normalLength(const Scene& scene);
 
 // The shading every object gets once 'f' or 'p' has been pressed (the file's otherwise).
 Shading effectiveShading(const ViewState& v, const Scene& file);

@@ -181,6 +181,112 @@ private:
   GLint viewport_ = -1;
 };
 
+// The teaching views in the picture's framebuffer (docs/explain.md#teaching-views): a false-colour
+// image (termImage) replacing the drawn colours, and lines (normals, the wireframe) depth-tested
+// against the scene's depth, pulled towards the eye by 2^-12 of w so that lines on a surface win.
+class TeachingDraw {
+public:
+  TeachingDraw() {
+    const char* lineVs =
+        "#version 330 core\n"
+        "layout(location = 0) in vec3 position;  // world space\n"
+        "uniform mat4 clipFromWorld;\n"
+        "void main() {\n"
+        "  gl_Position = clipFromWorld * vec4(position, 1.0);\n"
+        "  gl_Position.z -= gl_Position.w * (1.0 / 4096.0);\n"
+        "}\n";
+    const char* lineFs =
+        "#version 330 core\n"
+        "uniform vec4 color;\n"
+        "out vec4 fragColor;\n"
+        "void main() { fragColor = color; }\n";
+    lines_ = gl::linkProgram("teaching lines", lineVs, lineFs);
+    clipFromWorld_ = glGetUniformLocation(lines_, "clipFromWorld");
+    color_ = glGetUniformLocation(lines_, "color");
+    const char* quadVs =
+        "#version 330 core\n"
+        "void main() {\n"
+        "  vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);\n"
+        "  gl_Position = vec4(p, 0.0, 1.0);\n"
+        "}\n";
+    const char* quadFs =
+        "#version 330 core\n"
+        "uniform sampler2D image;  // rows bottom-up, one texel per pixel\n"
+        "out vec4 fragColor;\n"
+        "void main() { fragColor = texelFetch(image, ivec2(gl_FragCoord.xy), 0); }\n";
+    quad_ = gl::linkProgram("teaching false colour", quadVs, quadFs);
+    glGenVertexArrays(1, &vao_);
+    glGenBuffers(1, &vbo_);
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+    glEnableVertexAttribArray(0);
+    glBindVertexArray(0);
+    glGenVertexArrays(1, &emptyVao_);
+    glGenTextures(1, &texture_);
+    gl::checkGlError("teaching views set-up");
+  }
+  ~TeachingDraw() {
+    glDeleteProgram(lines_);
+    glDeleteProgram(quad_);
+    glDeleteBuffers(1, &vbo_);
+    glDeleteVertexArrays(1, &vao_);
+    glDeleteVertexArrays(1, &emptyVao_);
+    glDeleteTextures(1, &texture_);
+  }
+  TeachingDraw(const TeachingDraw&) = delete;
+  TeachingDraw& operator=(const TeachingDraw&) = delete;
+
+  // The bound framebuffer's colours replaced by `image` (its size), depth kept.
+  void drawImage(const Image& image) {
+    bottomUp_.resize(image.rgba.size());
+    const std::size_t row = std::size_t(image.width) * 4;
+    for (int y = 0; y < image.height; ++y)
+      std::memcpy(&bottomUp_[std::size_t(image.height - 1 - y) * row], image.pixel(0, y), row);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp_.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glUseProgram(quad_);
+    glUniform1i(glGetUniformLocation(quad_, "image"), 0);
+    glBindVertexArray(emptyVao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    gl::checkGlError("teaching false colour");
+  }
+
+  // Segments (two world points each) in `color`, depth-tested (LEQUAL, no depth writes).
+  void drawLines(const std::vector<glm::vec3>& points, const glm::mat4& clipFromWorld, const glm::vec4& color) {
+    if (points.empty()) return;
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(glm::vec3)), points.data(), GL_STREAM_DRAW);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_BLEND);
+    glUseProgram(lines_);
+    glUniformMatrix4fv(clipFromWorld_, 1, GL_FALSE, &clipFromWorld[0][0]);
+    glUniform4fv(color_, 1, &color[0]);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_LINES, 0, GLsizei(points.size()));
+    glBindVertexArray(0);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    gl::checkGlError("teaching lines");
+  }
+
+private:
+  unsigned lines_ = 0, quad_ = 0, vao_ = 0, vbo_ = 0, emptyVao_ = 0, texture_ = 0;
+  int clipFromWorld_ = -1, color_ = -1;
+  std::vector<std::uint8_t> bottomUp_;
+};
+
 class Viewer {
 public:
   explicit Viewer(const ViewerOptions& options) : options_(options) {
@@ -226,6 +332,7 @@ public:
     framebuffer_ = std::make_unique<gl::Framebuffer>(file_.image.width, file_.image.height);
     draw_ = std::make_unique<gl::SceneDraw>(applyView(file_, state_));
     overlay_ = std::make_unique<Overlay>();
+    teaching_ = std::make_unique<TeachingDraw>();
   }
 
   ~Viewer() {
@@ -237,6 +344,7 @@ public:
       }
       if (ImGui::GetCurrentContext()) ImGui::DestroyContext();
       overlay_.reset();
+      teaching_.reset();
       draw_.reset();
       framebuffer_.reset();
       glfwDestroyWindow(window_);
@@ -309,11 +417,32 @@ private:
     if (drawn_) return;
     framebuffer_->bind();
     draw_->draw(state_.wireframe);
+    drawTeaching();
     drawn_ = true;
     if (reexplain_) {
       reexplain_ = false;
       explain(explained_->first, explained_->second);
     }
+  }
+
+  // The teaching views over the drawn picture (in the framebuffer, so screenshots have them).
+  void drawTeaching() {
+    const ViewState& v = state_;
+    if (!v.term && !v.vertexNormals && !v.faceNormals && !v.wireOverlay) return;
+    const Scene s = drawn();
+    if (v.term) {
+      try {
+        teaching_->drawImage(termImage(s, *v.term, v.termLight));
+      } catch (const Error& e) {
+        state_.term.reset();
+        report(std::string("false colour: ") + e.message(), true);
+      }
+    }
+    const TeachingLines lines = teachingLines(s, v.vertexNormals, v.faceNormals, v.wireOverlay, normalLength(s));
+    const glm::mat4 clipFromWorld = s.camera.clipFromEye(s.image.width, s.image.height) * s.camera.eyeFromWorld();
+    teaching_->drawLines(lines.edges, clipFromWorld, glm::vec4(0.85f, 0.85f, 0.85f, 1.0f));
+    teaching_->drawLines(lines.vertexNormals, clipFromWorld, glm::vec4(0.0f, 1.0f, 1.0f, 1.0f));
+    teaching_->drawLines(lines.faceNormals, clipFromWorld, glm::vec4(1.0f, 0.0f, 1.0f, 1.0f));
   }
 
   // The image pixel under a window point (window coordinates, as the cursor's), if on the picture.
@@ -585,7 +714,15 @@ private:
     in.height = fh;
     in.traceWidgets = traceWidgets_;
     in.gizmos = &gizmos_;
+    ViewState view = state_;
+    in.view = &view;
+    in.lights = int(file_.lights.size());
     PanelActions actions = drawPanel(edits_, in);
+    if (view.vertexNormals != state_.vertexNormals || view.faceNormals != state_.faceNormals ||
+        view.wireOverlay != state_.wireOverlay || view.term != state_.term || view.termLight != state_.termLight) {
+      state_ = view;
+      dirty_ = true;
+    }
     if (!sameEdits(before, edits_)) {
       dropOverrides(before, edits_);
       editsChanged();
@@ -858,6 +995,9 @@ private:
       case GLFW_KEY_L: toggleLocalViewer(state_, file_); break;
       case GLFW_KEY_T: toggleTwoSide(state_, file_); break;
       case GLFW_KEY_W: state_.wireframe = !state_.wireframe; break;
+      case GLFW_KEY_N: cycleNormals(state_); break;
+      case GLFW_KEY_O: state_.wireOverlay = !state_.wireOverlay; break;
+      case GLFW_KEY_V: cycleTerm(state_); break;
       case GLFW_KEY_A: state_.animate = !state_.animate; break;
       case GLFW_KEY_LEFT: state_.spinYaw = std::remainder(state_.spinYaw - kSpinStep, 360.0f); break;
       case GLFW_KEY_RIGHT: state_.spinYaw = std::remainder(state_.spinYaw + kSpinStep, 360.0f); break;
@@ -963,6 +1103,7 @@ private:
   std::unique_ptr<gl::Framebuffer> framebuffer_;
   std::unique_ptr<gl::SceneDraw> draw_;
   std::unique_ptr<Overlay> overlay_;
+  std::unique_ptr<TeachingDraw> teaching_;
   bool dirty_ = false, presented_ = false, reloadFailed_ = false, dragging_ = false;
   double dragX_ = 0, dragY_ = 0, cursorX_ = 0, cursorY_ = 0;
   bool haveCursor_ = false;

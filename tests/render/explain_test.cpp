@@ -293,3 +293,78 @@ TEST(ExplainCli, JsonPixelEqualsTheRenderedPng) {
   EXPECT_NE(missing.code, 0);
   EXPECT_NE(missing.err.find("none.json"), std::string::npos) << missing.err;
 }
+
+// The teaching views' false colours at the hand-computed quad: n.L = cos 60 = 0.5 along the ramp
+// (3 x 0.5 = 1.5: red full, green half), n.h = cos 30, attenuation and spot 1 (white), and the
+// background as it is.
+TEST(TermImage, FalseColoursByHand) {
+  const Scene s = quadScene(R"({"position": [0.8660254, 0, 0.5, 0]})", "gouraud");
+  auto at = [&](TermView v, int x, int y) { return pixelOf(termImage(s, v, 0), x, y); };
+  EXPECT_EQ(at(TermView::NDotL, 32, 32), (std::array<std::uint8_t, 4>{255, 128, 0, 255}));
+  const float nh = float(1.5 / std::sqrt(3.0));
+  EXPECT_EQ(at(TermView::NDotH, 32, 32), (std::array<std::uint8_t, 4>{255, 255, toUnorm8(3.0f * nh - 2.0f), 255}));
+  EXPECT_EQ(at(TermView::Attenuation, 32, 32), (std::array<std::uint8_t, 4>{255, 255, 255, 255}));
+  EXPECT_EQ(at(TermView::Spot, 32, 32), (std::array<std::uint8_t, 4>{255, 255, 255, 255}));
+  EXPECT_EQ(at(TermView::NDotL, 0, 0), (std::array<std::uint8_t, 4>{0, 0, 0, 255}));
+  // A light from behind the quad: n.L = -0.5 in blue; a spot missing it: dark grey.
+  const Scene behind = quadScene(R"({"position": [0.8660254, 0, -0.5, 0]},
+      {"position": [0, 0, 0, 1], "spot_direction": [0, 1, 0], "spot_cutoff": 30})", "phong");
+  EXPECT_EQ(pixelOf(termImage(behind, TermView::NDotL, 0), 32, 32), (std::array<std::uint8_t, 4>{0, 0, toUnorm8(0.25f + 0.75f * 0.5f), 255}));
+  EXPECT_EQ(pixelOf(termImage(behind, TermView::Spot, 1), 32, 32), (std::array<std::uint8_t, 4>{38, 38, 38, 255}));
+  EXPECT_THROW(termImage(s, TermView::NDotL, 1), Error);
+}
+
+// The false colours are the terms `explain` reports at the same pixels under Phong shading, on
+// scenes with spots, attenuation, GGX and material maps.
+TEST(TermImage, AgreesWithExplain) {
+  for (const char* file : {"spotlights.json", "ggx.json", "material_maps.json", "two_sided.json"}) {
+    Scene s = smaller(loadScene(fs::path(GLINT_SOURCE_DIR) / "scenes" / file));
+    s.render.shading = Shading::Phong;
+    for (Object& o : s.objects) o.shading.reset();
+    PixelExplainer explainer(s);
+    for (int light = 0; light < int(s.lights.size()); ++light) {
+      if (!s.lights[std::size_t(light)].enabled) continue;
+      int index = 0;
+      for (int i = 0; i < light; ++i) index += s.lights[std::size_t(i)].enabled;
+      for (TermView view : {TermView::NDotL, TermView::NDotH, TermView::Attenuation, TermView::Spot}) {
+        const Image image = termImage(s, view, light);
+        int compared = 0;
+        for (int y = 1; y < s.image.height; y += s.image.height / 5)
+          for (int x = 1; x < s.image.width; x += s.image.width / 5) {
+            const PixelExplanation e = explainer.explain(x, y);
+            if (!e.surface || !e.surface->fragment || !e.blended.empty()) continue;
+            const glm::vec3 c = termColor(view, e.surface->fragment->lights[std::size_t(index)]);
+            const std::uint8_t* p = image.pixel(x, y);
+            for (int k = 0; k < 3; ++k) EXPECT_EQ(int(p[k]), int(toUnorm8(c[k]))) << file << " light " << light << " (" << x << ", " << y << ")";
+            ++compared;
+          }
+        EXPECT_GT(compared, 3) << file;
+      }
+    }
+  }
+}
+
+TEST(ExplainCli, TermWritesTheFalseColourImage) {
+  const fs::path dir = freshDir();
+  const std::string glint = GLINT_BINARY;
+  const std::string scene = (fs::path(GLINT_SOURCE_DIR) / "scenes" / "spotlights.json").string();
+  const CommandResult r = runShell(glint + " render -q " + shellQuote(scene) + " --width 80 --height 60 --term n_dot_l --term-light 1 -o " +
+                                       shellQuote((dir / "t.png").string()),
+                                   dir / "o", dir / "e");
+  ASSERT_EQ(r.code, 0) << r.err;
+  Scene s = loadScene(scene);
+  s.image.width = 80;
+  s.image.height = 60;
+  EXPECT_EQ(readPng(dir / "t.png").rgba, termImage(s, TermView::NDotL, 1).rgba);
+  const CommandResult exr = runShell(glint + " render -q " + shellQuote(scene) + " --term spot -o " + shellQuote((dir / "t.exr").string()),
+                                     dir / "o", dir / "e");
+  EXPECT_EQ(exr.code, 2);
+  EXPECT_NE(exr.err.find("--term"), std::string::npos) << exr.err;
+  EXPECT_FALSE(fs::exists(dir / "t.exr"));
+  const CommandResult light = runShell(glint + " render -q " + shellQuote(scene) + " --term spot --term-light 7 -o " +
+                                           shellQuote((dir / "u.png").string()),
+                                       dir / "o", dir / "e");
+  EXPECT_EQ(light.code, 2);
+  EXPECT_NE(light.err.find("light 7 does not exist"), std::string::npos) << light.err;
+  EXPECT_FALSE(fs::exists(dir / "u.png"));
+}

@@ -157,5 +157,52 @@ TEST(ViewState, DegenerateCameraIsLeftAlone) {
   EXPECT_EQ(s.objects[0].worldFromObject, glm::mat4(1.0f));
 }
 
+// The teaching lines of one triangle in the z = 0 plane, scaled by 2 along x and moved by
+// (1, 0, 0): the vertex normal through the inverse transpose (unit length, then `length`), the
+// face normal from the centroid along the counter-clockwise side, the three edges.
+TEST(ViewState, TeachingLinesByHand) {
+  auto mesh = std::make_shared<Mesh>();
+  mesh->positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh->normals = {{0, 0, 1}, {1, 0, 1}, {0, 0, 1}};
+  mesh->indices = {0, 1, 2};
+  Scene s;
+  Object o;
+  o.mesh = mesh;
+  o.worldFromObject = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)), glm::vec3(2, 1, 1));
+  s.objects.push_back(o);
+  const TeachingLines l = teachingLines(s, true, true, true, 0.5f);
+  ASSERT_EQ(l.vertexNormals.size(), 6u);
+  ASSERT_EQ(l.faceNormals.size(), 2u);
+  ASSERT_EQ(l.edges.size(), 6u);
+  expectNear(l.vertexNormals[2], {3, 0, 0});
+  // (1, 0, 1) through diag(1/2, 1, 1): (0.5, 0, 1) / |.| x 0.5.
+  const glm::vec3 n = glm::normalize(glm::vec3(0.5f, 0.0f, 1.0f)) * 0.5f;
+  expectNear(l.vertexNormals[3], glm::vec3(3, 0, 0) + n);
+  expectNear(l.faceNormals[0], {1.0f + 2.0f / 3.0f, 1.0f / 3.0f, 0.0f});
+  expectNear(l.faceNormals[1], {1.0f + 2.0f / 3.0f, 1.0f / 3.0f, 0.5f});
+  expectNear(l.edges[0], {1, 0, 0});
+  expectNear(l.edges[1], {3, 0, 0});
+  expectNear(l.edges[5], {1, 0, 0});
+  EXPECT_TRUE(teachingLines(s, false, false, false, 1.0f).edges.empty());
+}
+
+TEST(ViewState, TeachingKeysCycle) {
+  ViewState v;
+  cycleNormals(v);
+  EXPECT_TRUE(v.vertexNormals && !v.faceNormals);
+  cycleNormals(v);
+  EXPECT_TRUE(!v.vertexNormals && v.faceNormals);
+  cycleNormals(v);
+  EXPECT_TRUE(v.vertexNormals && v.faceNormals);
+  cycleNormals(v);
+  EXPECT_TRUE(!v.vertexNormals && !v.faceNormals);
+  for (TermView t : {TermView::NDotL, TermView::NDotH, TermView::Attenuation, TermView::Spot}) {
+    cycleTerm(v);
+    EXPECT_EQ(v.term, t);
+  }
+  cycleTerm(v);
+  EXPECT_FALSE(v.term);
+}
+
 }  // namespace
 }  // namespace glint::view

@@ -8,6 +8,7 @@
 #include "../test_util.h"
 
 #include <glint/compare.h>
+#include <glint/explain.h>
 #include <glint/gl.h>
 #include <glint/io.h>
 #include <glint/raster.h>
@@ -567,6 +568,44 @@ TEST_F(ViewerWindow, ClickExplainsThePixelAndFollowsChanges) {
   x->key("p");  // per-fragment Phong: the same pixel explained again
   expected.render.shading = Shading::Phong;
   expectExplained(readUntil("glint view: explain ", 20s), expected, "after p");
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
+}
+
+// The teaching views (keys v, n, o): the false colours are termImage's of the scene as shown,
+// byte for byte; the normals and the wireframe overlay draw their colours over the picture.
+TEST_F(ViewerWindow, TeachingViewsKeys) {
+  start();
+  const Scene file = fileScene();
+  const Image original = renderGl(file);
+  x->key("v");
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), termImage(file, TermView::NDotL, 0))) << "v: n.L of light 1";
+  x->key("v");
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), termImage(file, TermView::NDotH, 0))) << "v v: n.h";
+  for (int i = 0; i < 3; ++i) x->key("v");  // attenuation, spot, off
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "five presses: the picture again";
+  auto count = [](const Image& img, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    int n = 0;
+    for (std::size_t i = 0; i < img.rgba.size(); i += 4) n += img.rgba[i] == r && img.rgba[i + 1] == g && img.rgba[i + 2] == b;
+    return n;
+  };
+  x->key("n");  // vertex normals, cyan
+  const Image normals = screenshot(*x, *viewer);
+  EXPECT_GT(count(normals, 0, 255, 255), 100);
+  EXPECT_EQ(count(original, 0, 255, 255), 0);
+  x->key("n");  // face normals, magenta
+  const Image faces = screenshot(*x, *viewer);
+  EXPECT_GT(count(faces, 255, 0, 255), 50);
+  EXPECT_EQ(count(faces, 0, 255, 255), 0);
+  x->key("n");
+  x->key("n");  // none
+  x->key("o");  // the wireframe over the shaded picture: grey 0.85 edges, the shading between them
+  const Image wire = screenshot(*x, *viewer);
+  EXPECT_GT(count(wire, 217, 217, 217), 300);
+  int shadedKept = 0;
+  for (std::size_t i = 0; i < wire.rgba.size(); i += 4) shadedKept += std::memcmp(&wire.rgba[i], &original.rgba[i], 4) == 0;
+  EXPECT_GT(shadedKept, int(wire.rgba.size() / 4) / 2) << "most pixels are the shaded picture's";
+  writePng((dir / "teaching_wire.png").string(), wire);
   x->key("Escape");
   EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
 }
