@@ -287,7 +287,7 @@ void fragmentText(std::string& out, const Scene& scene, const FragmentExplanatio
   static const char* kKinds[] = {"triangle", "line (polygon mode)", "point (polygon mode)"};
   out += fmt("%s: object %d \"%s\", %s %zu, %s face", role, f.object, o.name.c_str(), kKinds[p.kind], f.triangle,
              p.back ? "back" : "front");
-  out += fmt(", %s shading", nameOf(f.shading));
+  out += fmt("\n  %s shading", nameOf(f.shading));
   if (!f.lit) out += ", unlit";
   if (!f.materialName.empty()) out += ", material \"" + f.materialName + "\"";
   if (f.lit) out += p.backMaterial ? ", back material" : ", front material";
@@ -337,7 +337,7 @@ std::string explanationText(const Scene& scene, const PixelExplanation& e) {
     out += std::string("blending: source alpha, one minus source alpha, in ") + (e.blendEncoded ? "sRGB-encoded" : "linear") + " values\n";
   out += fmt("encoded: %s, exposure %g -> %s", e.encoding == Encoding::Srgb ? "sRGB" : "linear", double(e.exposure),
              b4(e.fromFragments).c_str());
-  if (e.backend != Backend::Raster) out += " (raster " + b4(e.raster) + ", " + nameOf(e.backend) + " " + b4(e.rgba8) + ")";
+  if (e.backend != Backend::Raster) out += std::string("\n") + nameOf(e.backend) + " backend's pixel " + b4(e.rgba8) + ", raster " + b4(e.raster);
   out += "\n";
   return out;
 }

@@ -647,6 +647,55 @@ TEST(ViewerDocs, TutorScreenshot) {
   writePng(out, x.capture(w));
 }
 
+// docs/images/teaching-views.png's parts and docs/images/explain-viewer.png:
+// GLINT_TEACHING_SCREENSHOTS=DIR writes DIR/teaching-{ndotl,ndoth,normals,wire}.png (screenshots
+// of scenes/light_torus.json at 400 x 300 after v, v, n and o) and DIR/explain.png (the window at
+// the scene's size after a click on the torus) (skipped otherwise).
+TEST(ViewerDocs, TeachingScreenshots) {
+  const char* out = std::getenv("GLINT_TEACHING_SCREENSHOTS");
+  if (!out) GTEST_SKIP() << "GLINT_TEACHING_SCREENSHOTS not set";
+  const fs::path dir = testing::freshDir(), outDir = out;
+  fs::copy_file(fs::path(GLINT_SOURCE_DIR) / "scenes" / "light_torus.json", dir / "light_torus.json");
+  Xvfb xvfb(1280, 800, dir / "xvfb.log");
+  XClient x(xvfb.display());
+  ViewerProcess viewer(xvfb.display(),
+                       {(dir / "light_torus.json").string(), "--width", "400", "--height", "300", "--screenshot-dir", dir.string()},
+                       dir / "stderr.txt");
+  viewer.waitLine("glint view: ready", 60s);
+  const XClient::Window w = x.findWindow("glint view", 10s);
+  x.moveTo(w.x + 340 + 200, w.y + 150);
+  x.sync();
+  auto shot = [&](const char* name) {
+    x.key("s");
+    const std::string line = viewer.waitLine("glint view: screenshot ", 20s);
+    fs::copy_file(line.substr(std::string("glint view: screenshot ").size()), outDir / name, fs::copy_options::overwrite_existing);
+  };
+  x.key("v");
+  shot("teaching-ndotl.png");
+  x.key("v");
+  shot("teaching-ndoth.png");
+  for (int i = 0; i < 3; ++i) x.key("v");
+  x.key("n");
+  shot("teaching-normals.png");
+  for (int i = 0; i < 3; ++i) x.key("n");
+  x.key("o");
+  shot("teaching-wire.png");
+  x.key("q");
+  viewer.wait(20s);
+  // The explanation at the scene's own size (800 x 600): a click on the torus's left side.
+  ViewerProcess big(xvfb.display(), {(dir / "light_torus.json").string()}, dir / "stderr2.txt");
+  big.waitLine("glint view: ready", 60s);
+  const XClient::Window bw = x.findWindow("glint view", 10s);
+  x.moveTo(bw.x + 340 + 270, bw.y + 300);
+  std::this_thread::sleep_for(150ms);
+  x.button(1, true);
+  std::this_thread::sleep_for(80ms);
+  x.button(1, false);
+  big.waitLine("glint view: explain ", 20s);
+  std::this_thread::sleep_for(500ms);
+  writePng((outDir / "explain.png").string(), x.capture(bw));
+}
+
 TEST(ViewerWithoutGlx, ExitsWithOneErrorLine) {
   // A display without the GLX extension: no OpenGL window can be had.
   const fs::path dir = testing::freshDir();
