@@ -187,6 +187,59 @@ float normalLength(const Scene& scene) {
   return r > 0.0f ? 0.04f * r : 1.0f;
 }
 
+namespace {
+glm::mat4 eyeFromLight(const Scene& s, const Light& l) {
+  return (l.frame == LightFrame::World ? s.camera.eyeFromWorld() : glm::mat4(1.0f)) * l.transform;
+}
+float discRadius(const PictureRect& r) { return 0.4f * std::min(r.w, r.h); }
+}  // namespace
+
+std::optional<glm::vec2> lightMarker(const Scene& drawn, std::size_t index, const PictureRect& r) {
+  const Light& l = drawn.lights.at(index);
+  const glm::vec4 eye = eyeFromLight(drawn, l) * l.position;
+  if (eye.w == 0.0f) {
+    const glm::vec3 d = glm::vec3(eye);
+    if (!(glm::length(d) > 0.0f)) return std::nullopt;
+    const glm::vec3 u = glm::normalize(d);
+    const float rad = discRadius(r);
+    return glm::vec2(r.x + r.w * 0.5f + u.x * rad, r.y + r.h * 0.5f - u.y * rad);
+  }
+  const glm::vec4 c = drawn.camera.clipFromEye(drawn.image.width, drawn.image.height) * eye;
+  if (!(c.w > 1e-6f * std::fabs(eye.w))) return std::nullopt;
+  return glm::vec2(r.x + (c.x / c.w * 0.5f + 0.5f) * r.w, r.y + (0.5f - c.y / c.w * 0.5f) * r.h);
+}
+
+Light dragLight(const Scene& drawn, std::size_t index, const PictureRect& r, glm::vec2 pointer) {
+  Light l = drawn.lights.at(index);
+  if (!lightMarker(drawn, index, r)) return l;
+  const glm::mat4 toEye = eyeFromLight(drawn, l);
+  const glm::vec4 eye = toEye * l.position;
+  glm::vec4 eyeNew;
+  if (eye.w == 0.0f) {
+    const float rad = discRadius(r);
+    glm::vec2 q((pointer.x - (r.x + r.w * 0.5f)) / rad, -(pointer.y - (r.y + r.h * 0.5f)) / rad);
+    const float len = glm::length(q);
+    if (len > 1.0f) q /= len;
+    const float z = std::sqrt(std::max(0.0f, 1.0f - glm::dot(q, q)));
+    eyeNew = glm::vec4(q.x, q.y, eye.z < 0.0f ? -z : z, 0.0f);
+  } else {
+    // The eye-space point at the light's clip w (its depth) under the pointer.
+    const glm::mat4 clipFromEye = drawn.camera.clipFromEye(drawn.image.width, drawn.image.height);
+    const glm::vec4 c = clipFromEye * (eye / eye.w);
+    const float nx = (pointer.x - r.x) / r.w * 2.0f - 1.0f, ny = 1.0f - (pointer.y - r.y) / r.h * 2.0f;
+    const glm::vec4 e = glm::inverse(clipFromEye) * glm::vec4(nx * c.w, ny * c.w, c.z, c.w);
+    eyeNew = glm::vec4(glm::vec3(e) / e.w, 1.0f);
+  }
+  glm::vec4 p = glm::inverse(toEye) * eyeNew;
+  if (eye.w != 0.0f && p.w != 0.0f) p = p / p.w * l.position.w;  // the file's w kept
+  if (eye.w == 0.0f) {
+    const float len = glm::length(glm::vec3(p)), was = glm::length(glm::vec3(l.position));
+    if (len > 0.0f) p = glm::vec4(glm::vec3(p) / len * was, 0.0f);  // the file's length kept
+  }
+  l.position = p;
+  return l;
+}
+
 std::string describe(const ViewState& v, const Scene& file) {
   const Scene s = applyView(file, v);
   const bool perObject = !v.flat && !v.perFragment &&

@@ -77,6 +77,22 @@ TeachingLines teachingLines(const Scene& scene, bool vertexNormals, bool faceNor
 // The normals' length: 4% of the scene's bounding sphere's radius (1 without triangles).
 float normalLength(const Scene& scene);
 
+// The light gizmos (drawn over the picture; a marker dragged moves its light). `PictureRect` is
+// where the picture is in the window: left, top, width, height in pixels, y down.
+struct PictureRect {
+  float x = 0, y = 0, w = 1, h = 1;
+};
+// Where light `index`'s marker is: a positional light's eye position projected (nullopt when it is
+// not in front of the eye), a directional light's at the picture's centre plus (d.x, -d.y) times
+// 40% of the smaller side, d its unit direction in eye space (so the centre is a light from the
+// eye's direction; the rim, from the side).
+std::optional<glm::vec2> lightMarker(const Scene& drawn, std::size_t index, const PictureRect& r);
+// Light `index` moved so that its marker is at `pointer`, in its own frame (eye or world, through
+// its transform): a positional light keeps its eye-space depth (and its w); a directional one
+// takes the direction under the pointer on that disc (clamped to its rim), on the side of the
+// eye it was on. A light whose marker is not shown is returned as it is.
+Light dragLight(const Scene& drawn, std::size_t index, const PictureRect& r, glm::vec2 pointer);
+
 // The shading every object gets once 'f' or 'p' has been pressed (the file's otherwise).
 Shading effectiveShading(const ViewState& v, const Scene& file);
 

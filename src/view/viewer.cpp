@@ -520,49 +520,53 @@ private:
     return {left + (aw - w) / 2, (fh - h) / 2, w, h};
   }
 
-  // Light gizmos over the picture (window only, never in screenshots): a disc at each positional
-  // light in its diffuse colour, the spot cone as lines, an arrow towards the scene for a
-  // directional light.
-  void drawGizmos(int fw, int fh) {
+  // Where the picture is in the window, as the gizmos' functions take it (framebuffer pixels, y down).
+  PictureRect pictureRect(int fw, int fh) const {
     const auto [px, py, pw, ph] = placePicture(fw, fh);
-    if (pw <= 0 || ph <= 0) return;
-    const float top = float(fh - py - ph);
+    return {float(px), float(fh - py - ph), float(pw), float(ph)};
+  }
+
+  // Light gizmos over the picture (window only, never in screenshots): a disc at each positional
+  // light in its diffuse colour with the spot cone as lines; for a directional light a disc on the
+  // circle of directions (lightMarker: the centre is a light from the eye, the rim from the side;
+  // hollow when it shines from behind the scene) joined to the centre. Dragging a disc moves its
+  // light (dragLight).
+  void drawGizmos(int fw, int fh) {
+    const PictureRect pr = pictureRect(fw, fh);
+    if (pr.w <= 0 || pr.h <= 0) return;
     const Scene s = drawn();
     const glm::mat4 eyeFromWorld = s.camera.eyeFromWorld();
     const glm::mat4 clipFromEye = s.camera.clipFromEye(s.image.width, s.image.height);
     ImDrawList* dl = ImGui::GetForegroundDrawList();
-    dl->PushClipRect(ImVec2(float(px), top), ImVec2(float(px + pw), top + float(ph)));
+    dl->PushClipRect(ImVec2(pr.x, pr.y), ImVec2(pr.x + pr.w, pr.y + pr.h));
     auto toPixel = [&](const glm::vec4& eye, ImVec2& out) {
       const glm::vec4 c = clipFromEye * eye;
       if (!(c.w > 1e-6f)) return false;
-      out = ImVec2(float(px) + (c.x / c.w * 0.5f + 0.5f) * float(pw), top + (0.5f - c.y / c.w * 0.5f) * float(ph));
+      out = ImVec2(pr.x + (c.x / c.w * 0.5f + 0.5f) * pr.w, pr.y + (0.5f - c.y / c.w * 0.5f) * pr.h);
       return true;
     };
+    const ImVec2 centre(pr.x + pr.w * 0.5f, pr.y + pr.h * 0.5f);
+    bool directional = false;
+    for (std::size_t i = 0; i < s.lights.size(); ++i) directional = directional || s.lights[i].position.w == 0.0f;
+    if (directional) dl->AddCircle(centre, 0.4f * std::min(pr.w, pr.h), IM_COL32(255, 255, 255, 60), 64, 1.0f);
     for (std::size_t i = 0; i < s.lights.size(); ++i) {
       const Light& l = s.lights[i];
+      const std::optional<glm::vec2> m = lightMarker(s, i, pr);
+      if (!m) continue;
+      const ImVec2 at(m->x, m->y);
       const glm::mat4 toEye = (l.frame == LightFrame::World ? eyeFromWorld : glm::mat4(1.0f)) * l.transform;
       const glm::vec4 pos = toEye * l.position;
       const glm::vec4 c = glm::clamp(l.diffuse, 0.0f, 1.0f);
       const ImU32 fill = ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, l.enabled ? 1.0f : 0.35f));
-      const ImU32 edge = IM_COL32(255, 255, 255, l.enabled ? 220 : 90);
+      const ImU32 edge = IM_COL32(255, 255, 255, lightDrag_ && lightDrag_->index == i ? 255 : l.enabled ? 220 : 90);
       const std::string label = std::to_string(i + 1);
       if (pos.w == 0.0f) {
-        // Directional: an arrow from the picture's edge towards its centre, along the light.
-        const glm::vec3 d = glm::normalize(glm::vec3(pos));
-        const glm::vec2 dir = glm::length(glm::vec2(d)) > 1e-4f ? glm::normalize(glm::vec2(d.x, -d.y)) : glm::vec2(0, 0);
-        const ImVec2 centre(float(px) + float(pw) * 0.5f, top + float(ph) * 0.5f);
-        const float r = 0.4f * float(std::min(pw, ph));
-        const ImVec2 from(centre.x + dir.x * r, centre.y + dir.y * r), to(centre.x + dir.x * r * 0.5f, centre.y + dir.y * r * 0.5f);
-        dl->AddLine(from, to, edge, 2.0f);
-        const glm::vec2 n(-dir.y, dir.x);
-        dl->AddTriangleFilled(to, ImVec2(to.x + dir.x * 10 + n.x * 5, to.y + dir.y * 10 + n.y * 5),
-                              ImVec2(to.x + dir.x * 10 - n.x * 5, to.y + dir.y * 10 - n.y * 5), edge);
-        dl->AddCircleFilled(from, 6.0f, fill);
-        dl->AddText(ImVec2(from.x + 8, from.y - 7), edge, label.c_str());
+        dl->AddLine(centre, at, edge, 1.5f);
+        if (pos.z < 0.0f) dl->AddCircle(at, 6.0f, fill, 0, 2.0f);
+        else dl->AddCircleFilled(at, 6.0f, fill);
+        dl->AddText(ImVec2(at.x + 8, at.y - 7), edge, label.c_str());
         continue;
       }
-      ImVec2 at;
-      if (!toPixel(pos, at)) continue;
       if (l.spotCutoff != 180.0f) {
         // The cone: eight lines from the light, one unit long, at the cutoff angle.
         const glm::vec3 apex = glm::vec3(pos) / pos.w;
@@ -586,6 +590,44 @@ private:
       dl->AddText(ImVec2(at.x + 8, at.y - 7), edge, label.c_str());
     }
     dl->PopClipRect();
+  }
+
+  // The window point (cursor coordinates) in framebuffer pixels.
+  glm::vec2 framebufferPoint(double wx, double wy) const {
+    int fw = 0, fh = 0, ww = 0, wh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    glfwGetWindowSize(window_, &ww, &wh);
+    const double dpi = ww > 0 ? double(fw) / double(ww) : 1.0;
+    return glm::vec2(float(wx * dpi), float(wy * dpi));
+  }
+
+  // The light whose gizmo marker is within 9 pixels of a window point, the nearest (gizmos shown).
+  std::optional<std::size_t> gizmoAt(double wx, double wy) const {
+    if (!gizmos_ || !panel_) return std::nullopt;
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    const PictureRect pr = pictureRect(fw, fh);
+    const glm::vec2 p = framebufferPoint(wx, wy);
+    const Scene s = drawn();
+    std::optional<std::size_t> best;
+    float bestDistance = 9.0f;
+    for (std::size_t i = 0; i < s.lights.size() && i < edits_.lights.size(); ++i)
+      if (const auto m = lightMarker(s, i, pr);
+          m && m->x >= pr.x && m->y >= pr.y && m->x <= pr.x + pr.w && m->y <= pr.y + pr.h && glm::length(*m - p) <= bestDistance) {
+        bestDistance = glm::length(*m - p);
+        best = i;
+      }
+    return best;
+  }
+
+  // A gizmo drag: the light moved under the pointer (an edit, as the panel's; one undo step).
+  void dragGizmo(double wx, double wy) {
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    const Light moved = dragLight(drawn(), lightDrag_->index, pictureRect(fw, fh), framebufferPoint(wx, wy));
+    edits_.lights[lightDrag_->index].position = moved.position;
+    clampEdits(edits_);
+    editsChanged();
   }
 
   void present() {
@@ -728,7 +770,7 @@ private:
       editsChanged();
     }
     // One undo step per finished edit: recorded once no control is held (a drag's end).
-    if (!ImGui::IsAnyItemActive()) commitEdit();
+    if (!ImGui::IsAnyItemActive() && !lightDrag_) commitEdit();
     return actions;
   }
 
@@ -1036,6 +1078,22 @@ private:
     wake_ = 3;
     if (button != GLFW_MOUSE_BUTTON_LEFT) return;
     if (action == GLFW_PRESS && overPanel()) return;  // the panel's
+    if (action == GLFW_PRESS && haveCursor_)
+      if (const auto light = gizmoAt(cursorX_, cursorY_)) {
+        lightDrag_ = LightDrag{*light};
+        return;
+      }
+    if (action == GLFW_RELEASE && lightDrag_) {
+      const std::size_t i = lightDrag_->index;
+      lightDrag_.reset();
+      commitEdit();
+      const glm::vec4& p = edits_.lights[i].position;
+      char line[160];
+      std::snprintf(line, sizeof line, "moved light %zu to %.9g %.9g %.9g %.9g", i + 1, double(p.x), double(p.y), double(p.z), double(p.w));
+      say(line);
+      presented_ = false;
+      return;
+    }
     if (action == GLFW_PRESS) {
       dragging_ = true;
       dragStart_ = state_;
@@ -1063,6 +1121,10 @@ private:
     cursorY_ = y;
     haveCursor_ = true;
     if (panel_) wake_ = 3;
+    if (lightDrag_) {
+      dragGizmo(x, y);
+      return;
+    }
     if (!dragging_) return;
     orbit(state_, dragStart_, file_, x - dragX_, y - dragY_);
     dirty_ = true;
@@ -1108,6 +1170,10 @@ private:
   double dragX_ = 0, dragY_ = 0, cursorX_ = 0, cursorY_ = 0;
   bool haveCursor_ = false;
   // The pixel explained (a click on the picture) and its text; re-explained after every change.
+  struct LightDrag {
+    std::size_t index;  // the light whose gizmo is dragged
+  };
+  std::optional<LightDrag> lightDrag_;
   std::optional<std::pair<int, int>> explained_;
   std::string explanation_;
   bool reexplain_ = false;

@@ -9,7 +9,7 @@ add_executable(glint_view_tests
   x11_session.cpp
   ../gl/gl_test_util.cpp
   ../mesa/mesa_test_util.cpp)
-target_link_libraries(glint_view_tests PRIVATE glint_render glint_gl glint_lib X11::X11 X11::Xtst GTest::gtest_main)
+target_link_libraries(glint_view_tests PRIVATE glint_render glint_gl glint_view_state glint_lib X11::X11 X11::Xtst GTest::gtest_main)
 target_include_directories(glint_view_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(glint_view_tests PRIVATE
   GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

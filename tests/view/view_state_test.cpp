@@ -204,5 +204,64 @@ TEST(ViewState, TeachingKeysCycle) {
   EXPECT_FALSE(v.term);
 }
 
+// Light gizmos: a camera at the origin looking down -z with a 90 degree field of view over a
+// 100 x 100 picture, so a point at depth 5 on the picture's right edge is at x = 5.
+Scene gizmoScene() {
+  Scene s;
+  s.image.width = s.image.height = 100;
+  s.camera.eye = {0, 0, 0};
+  s.camera.center = {0, 0, -1};
+  s.camera.up = {0, 1, 0};
+  s.camera.fovy = 90.0f;
+  Light eyeFrame;
+  eyeFrame.position = {0, 0, -5, 1};
+  s.lights.push_back(eyeFrame);
+  Light world;  // world frame, moved by its transform, w = 2
+  world.frame = LightFrame::World;
+  world.transform = glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0));
+  world.position = {0, 2, -8, 2};
+  s.lights.push_back(world);
+  Light directional;
+  directional.position = {0, 0, 2, 0};
+  s.lights.push_back(directional);
+  return s;
+}
+
+TEST(ViewState, PositionalGizmoDragsByHand) {
+  const Scene s = gizmoScene();
+  const PictureRect r{0, 0, 100, 100};
+  expectNear(glm::vec3(*lightMarker(s, 0, r), 0), {50, 50, 0});
+  const Light moved = dragLight(s, 0, r, {100, 50});
+  expectNear(glm::vec3(moved.position), {5, 0, -5}, 1e-4f);
+  EXPECT_FLOAT_EQ(moved.position.w, 1.0f);
+  const Light up = dragLight(s, 0, r, {50, 25});  // a quarter of the way down: y = 5 tan(45) / 2
+  expectNear(glm::vec3(up.position), {0, 2.5f, -5}, 1e-4f);
+}
+
+TEST(ViewState, WorldFrameGizmoKeepsDepthAndW) {
+  Scene s = gizmoScene();
+  s.camera.eye = {0, 1, 4};  // the world frame is not the eye's
+  const PictureRect r{20, 10, 100, 100};
+  const glm::vec2 to(70, 40);
+  Light moved = dragLight(s, 1, r, to);
+  EXPECT_FLOAT_EQ(moved.position.w, 2.0f);
+  const glm::mat4 toEye = s.camera.eyeFromWorld() * s.lights[1].transform;
+  const glm::vec4 before = toEye * s.lights[1].position, after = toEye * moved.position;
+  EXPECT_NEAR(after.z / after.w, before.z / before.w, 1e-4f) << "the eye-space depth is kept";
+  s.lights[1] = moved;
+  expectNear(glm::vec3(*lightMarker(s, 1, r), 0), glm::vec3(to, 0), 1e-3f);
+}
+
+TEST(ViewState, DirectionalGizmoOnTheDiscOfDirections) {
+  const Scene s = gizmoScene();
+  const PictureRect r{0, 0, 100, 100};
+  expectNear(glm::vec3(*lightMarker(s, 2, r), 0), {50, 50, 0});  // towards the eye: the centre
+  const Light moved = dragLight(s, 2, r, {50 + 0.6f * 40, 50});   // the disc's radius is 40
+  expectNear(glm::vec3(moved.position), glm::vec3(0.6f, 0, 0.8f) * 2.0f, 1e-5f);  // its length kept
+  EXPECT_EQ(moved.position.w, 0.0f);
+  const Light rim = dragLight(s, 2, r, {50, 0});  // beyond the rim: from straight above
+  expectNear(glm::vec3(rim.position), {0, 2, 0}, 1e-5f);
+}
+
 }  // namespace
 }  // namespace glint::view

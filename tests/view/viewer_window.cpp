@@ -6,6 +6,7 @@
 
 #include "../gl/gl_test_util.h"
 #include "../test_util.h"
+#include "view/view_state.h"
 
 #include <glint/compare.h>
 #include <glint/explain.h>
@@ -606,6 +607,57 @@ TEST_F(ViewerWindow, TeachingViewsKeys) {
   for (std::size_t i = 0; i < wire.rgba.size(); i += 4) shadedKept += std::memcmp(&wire.rgba[i], &original.rgba[i], 4) == 0;
   EXPECT_GT(shadedKept, int(wire.rgba.size() / 4) / 2) << "most pixels are the shaded picture's";
   writePng((dir / "teaching_wire.png").string(), wire);
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
+}
+
+// Dragging a light's gizmo moves the light in its own frame: light 2 (directional, eye frame) is
+// dragged from its marker; the saved file holds dragLight's position for the pointer's end, the
+// viewer shows its render, and one undo brings the original back.
+TEST_F(ViewerWindow, DraggingAGizmoMovesItsLight) {
+  start();
+  const Scene file = fileScene();
+  const Image original = renderGl(file);
+  auto click = [&](const Rect& r) {
+    x->moveTo(window.x + r.x + 8, window.y + r.y + r.h / 2);
+    std::this_thread::sleep_for(150ms);
+    x->button(1, true);
+    std::this_thread::sleep_for(80ms);
+    x->button(1, false);
+    std::this_thread::sleep_for(150ms);
+  };
+  click(widget("tab.model"));
+  click(widget("model.gizmos"));
+  const view::PictureRect rect{float(picture.x), float(picture.y), float(picture.w), float(picture.h)};
+  const glm::vec2 marker = *view::lightMarker(file, 1, rect);
+  const int fromX = window.x + int(std::lround(marker.x)), fromY = window.y + int(std::lround(marker.y));
+  x->moveTo(fromX, fromY);
+  std::this_thread::sleep_for(150ms);
+  x->button(1, true);
+  std::this_thread::sleep_for(150ms);
+  for (int i = 1; i <= 10; ++i) {
+    x->moveTo(fromX + 3 * i, fromY + 2 * i);
+    std::this_thread::sleep_for(40ms);
+  }
+  std::this_thread::sleep_for(150ms);
+  x->button(1, false);
+  const std::string line = readUntil("glint view: moved light 2 to ", 20s);
+  const glm::vec2 end(float(fromX + 30 - window.x), float(fromY + 20 - window.y));
+  const Light expected = view::dragLight(file, 1, rect, end);
+  glm::vec4 said;
+  ASSERT_EQ(std::sscanf(line.c_str(), "glint view: moved light 2 to %f %f %f %f", &said.x, &said.y, &said.z, &said.w), 4) << line;
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(said[k], expected.position[k], 1e-5f) << line;
+  EXPECT_GT(glm::length(glm::vec3(said) - glm::vec3(file.lights[1].position)), 0.05f) << "the light moved";
+  x->moveTo(window.x + picture.x + 5, window.y + picture.y + 5);  // off the gizmos
+  x->chord("Control_L", "s");
+  viewer->waitLine("glint view: saved ", 20s);
+  const Scene saved = fileScene();
+  EXPECT_EQ(saved.lights[1].position, said);
+  EXPECT_EQ(saved.lights[0].position, file.lights[0].position);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(saved))) << "the viewer shows the saved file";
+  x->chord("Control_L", "z");
+  viewer->waitLine("glint view: undo", 20s);
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), original)) << "one undo step for the whole drag";
   x->key("Escape");
   EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
 }
