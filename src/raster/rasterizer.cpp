@@ -1460,35 +1460,25 @@ struct RasterRenderer::Impl {
   void lightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out) {
     GLINT_CHECK(light < lighting.lights.size());
     out.assign(std::size_t(width) * std::size_t(height), std::nullopt);
-    geometryStages();
-    parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
-      Scratch& s = scratchFor(thread);
-      const TileRect r = tileRect(tile);
-      visibility(tile, r, s);
-      std::vector<LightTerm> terms(lighting.lights.size());
-      for (int y = r.y0; y < r.y1; ++y)
-        for (int x = r.x0; x < r.x1; ++x) {
-          const std::uint32_t tag = s.id[std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0)];
-          if (tag == kNoTriangle) continue;
-          const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
-          const ObjectState& st = objects[t.object];
-          if (!st.lit || st.shading != Shading::Phong) continue;
-          glm::vec3 p, n;
-          std::optional<PreparedMaterial> material;
-          const bool useBack = t.back && scene.lightModel.twoSide;
-          if (st.maps[t.material].on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
-            const FragmentProbe f = probeFragment(t, x, y);  // the mapped normal and inputs
-            p = f.pEye;
-            n = f.nEye;
-            material = f.material;
-          } else {
-            phongFragment(t, x, y, p, n, material);
-          }
-          const bool ggx = material->reflection == Reflection::Ggx;
-          const glm::vec3 v = ggx ? glm::normalize(-p) : viewVector(lighting, p);
-          shadeTerms(lighting, *material, p, n, v, terms);
-          out[std::size_t(y) * std::size_t(width) + std::size_t(x)] = terms[light];
-        }
+    forEachVisible([&](int x, int y, const Tri& t) {
+      const ObjectState& st = objects[t.object];
+      if (!st.lit || st.shading != Shading::Phong) return;
+      glm::vec3 p, n;
+      std::optional<PreparedMaterial> material;
+      const bool useBack = t.back && scene.lightModel.twoSide;
+      if (st.maps[t.material].on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
+        const FragmentProbe f = probeFragment(t, x, y);  // the mapped normal and inputs
+        p = f.pEye;
+        n = f.nEye;
+        material = f.material;
+      } else {
+        phongFragment(t, x, y, p, n, material);
+      }
+      const glm::vec3 v = material->reflection == Reflection::Ggx ? glm::normalize(-p) : viewVector(lighting, p);
+      thread_local std::vector<LightTerm> terms;
+      terms.resize(lighting.lights.size());
+      shadeTerms(lighting, *material, p, n, v, terms);
+      out[std::size_t(y) * std::size_t(width) + std::size_t(x)] = terms[light];
     });
   }
 
@@ -1604,9 +1594,10 @@ struct RasterRenderer::Impl {
     return out;
   }
 
-  // The stages up to visibility, then each pixel's tag mapped to its triangle's source index.
-  void renderItems(std::vector<std::uint32_t>& items) {
-    items.assign(std::size_t(width) * std::size_t(height), RasterRenderer::kNoItem);
+  // The stages up to visibility, then f(x, y, triangle, scratch) for every pixel a triangle is
+  // visible at (from the worker threads, each tile's pixels by one).
+  template <class F>
+  void forEachVisible(F f) {
     geometryStages();
     parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
       Scratch& s = scratchFor(thread);
@@ -1614,14 +1605,17 @@ struct RasterRenderer::Impl {
       visibility(tile, r, s);
       for (int y = r.y0; y < r.y1; ++y) {
         const std::uint32_t* idRow = &s.id[std::size_t(y - r.y0) * kTileSize];
-        std::uint32_t* out = &items[std::size_t(y) * std::size_t(width)];
-        for (int x = r.x0; x < r.x1; ++x) {
-          const std::uint32_t tag = idRow[x - r.x0];
-          if (tag == kNoTriangle) continue;
-          const std::uint32_t source = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask].source;
-          out[x] = sourceOf.empty() ? source : sourceOf[source];
-        }
+        for (int x = r.x0; x < r.x1; ++x)
+          if (const std::uint32_t tag = idRow[x - r.x0]; tag != kNoTriangle) f(x, y, chunks[tag >> kChunkTagShift].tris[tag & kLocalMask]);
       }
+    });
+  }
+
+  // Each pixel's visible triangle's source index.
+  void renderItems(std::vector<std::uint32_t>& items) {
+    items.assign(std::size_t(width) * std::size_t(height), RasterRenderer::kNoItem);
+    forEachVisible([&](int x, int y, const Tri& t) {
+      items[std::size_t(y) * std::size_t(width) + std::size_t(x)] = sourceOf.empty() ? t.source : sourceOf[t.source];
     });
   }
 };

@@ -150,6 +150,16 @@ protected:
     }
   }
 
+  // A click 8 pixels into a panel control (or any window rectangle), at its middle height.
+  void click(const Rect& r) {
+    x->moveTo(window.x + r.x + 8, window.y + r.y + r.h / 2);
+    std::this_thread::sleep_for(150ms);
+    x->button(1, true);
+    std::this_thread::sleep_for(80ms);
+    x->button(1, false);
+    std::this_thread::sleep_for(150ms);
+  }
+
   // A panel control's rectangle in window pixels (waiting for the viewer to draw it).
   Rect widget(const std::string& name) {
     if (!widgets.count(name)) readUntil("glint view: widget " + name + " ", 20s);
@@ -508,14 +518,6 @@ TEST_F(ViewerWindow, TypingIntoThePanelLeavesTheViewersKeysAlone) {
 TEST_F(ViewerWindow, LightGizmosShowInTheWindowButNotInScreenshots) {
   start();
   const Image original = renderGl(fileScene());
-  auto click = [&](const Rect& r) {
-    x->moveTo(window.x + r.x + 8, window.y + r.y + r.h / 2);
-    std::this_thread::sleep_for(150ms);
-    x->button(1, true);
-    std::this_thread::sleep_for(80ms);
-    x->button(1, false);
-    std::this_thread::sleep_for(150ms);
-  };
   click(widget("tab.model"));
   click(widget("model.gizmos"));
   Image shown = original;
@@ -618,14 +620,6 @@ TEST_F(ViewerWindow, DraggingAGizmoMovesItsLight) {
   start();
   const Scene file = fileScene();
   const Image original = renderGl(file);
-  auto click = [&](const Rect& r) {
-    x->moveTo(window.x + r.x + 8, window.y + r.y + r.h / 2);
-    std::this_thread::sleep_for(150ms);
-    x->button(1, true);
-    std::this_thread::sleep_for(80ms);
-    x->button(1, false);
-    std::this_thread::sleep_for(150ms);
-  };
   click(widget("tab.model"));
   click(widget("model.gizmos"));
   const view::PictureRect rect{float(picture.x), float(picture.y), float(picture.w), float(picture.h)};
