@@ -74,6 +74,16 @@ struct PreparedMaterial {
   glm::vec3 emissive{0.0f}, ambient{0.0f};
   float ao = 1.0f;
   std::vector<glm::vec3> radiance;  // per light: l.diffuse.rgb * l.intensity
+
+  // Toon only (reflection == Toon, ToonMaterial): the band thresholds padded with 2 (above any
+  // n.L), their count, the specular step's threshold, and for two colours the threshold and the
+  // colours below and at or above it.
+  float toonBands[kMaxToonBands] = {2.0f, 2.0f, 2.0f, 2.0f};
+  float toonBandCount = 1.0f;
+  float toonSpecularThreshold = 0.5f;
+  bool toonTwoColor = false;
+  float toonThreshold = 0.5f;
+  glm::vec3 toonColors[2] = {glm::vec3(0.0f), glm::vec3(1.0f)};
 };
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);

@@ -14,9 +14,9 @@ namespace glint {
 
 enum class Shading { Flat, Gouraud, Phong };
 // How a surface reflects each light: OpenGL's Blinn-Phong (GL_LIGHT_MODEL's default), the
-// Phong r.v variant, or Cook-Torrance GGX with glTF's metallic-roughness (issue 11 §4,
-// docs/scene-format.md#ggx).
-enum class Reflection { BlinnPhong, Phong, Ggx };
+// Phong r.v variant, Cook-Torrance GGX with glTF's metallic-roughness (issue 11 §4,
+// docs/scene-format.md#ggx), or toon (cel) shading on the Blinn-Phong terms (ToonMaterial).
+enum class Reflection { BlinnPhong, Phong, Ggx, Toon };
 enum class Cull { None, Back, Front };
 // glPolygonMode (OpenGL 2.1 §3.5.4): how a polygon of each facing is rasterized.
 enum class PolygonMode { Fill, Line, Point };
@@ -115,6 +115,24 @@ struct PbrMaterial {
   TextureRef baseColorTexture, metallicRoughnessTexture, normalTexture, occlusionTexture, emissiveTexture;
 };
 
+// Toon (cel) shading, `reflection: "toon"` (docs/scene-format.md#toon): the Blinn-Phong equation with
+// each light's diffuse factor n.L quantised and its specular a hard step.
+//   bands (the default): n.L replaced by q = (thresholds t_j <= n.L) / (number of thresholds), so
+//     [0.2, 0.5, 0.8] gives the levels 0, 1/3, 2/3, 1; the diffuse term q d_m d_l where n.L > 0;
+//   two colours (Angel's example, `colors` given): the diffuse term colors[1] where
+//     n.L >= threshold, else colors[0], on both sides of the terminator (neither d_m nor the
+//     light's colour: with one white light and no ambient the surface shows the two colours);
+//   specular: s_m s_l where n.L > 0 and (n.h)^shininess >= specularThreshold, else nothing.
+// Ambient, emission, attenuation and spot cones are GL's.
+constexpr std::size_t kMaxToonBands = 4;
+struct ToonMaterial {
+  std::vector<float> bands{0.2f, 0.5f, 0.8f};  // 1..kMaxToonBands ascending thresholds in (0, 1]
+  float specularThreshold = 0.5f;              // [0, 1]; above 1: no highlight
+  bool twoColor = false;
+  glm::vec3 colors[2] = {glm::vec3(0.0f), glm::vec3(1.0f)};  // below, at or above threshold
+  float threshold = 0.5f;                                      // [-1, 1]
+};
+
 // How light leaves a surface. The GL terms are glMaterial's state (OpenGL 2.1 Table 6.8
 // defaults), used by every backend's local lighting. The optics are what ray backends add:
 // a perfect mirror weighted per channel by `reflective`, a perfect refraction weighted by
@@ -132,6 +150,7 @@ struct Material {
   float ior = 1.0f;              // index of refraction (>= 1; 1: no bending)
 
   std::optional<PbrMaterial> pbr;
+  std::optional<ToonMaterial> toon;  // reflection "toon"'s parameters (their defaults when absent)
   // The reflection model of this material; none: the scene's render.reflection. Ggx shades with
   // `pbr` (PbrMaterial's defaults when absent) and ignores the GL terms above.
   std::optional<Reflection> reflection;
@@ -488,7 +507,7 @@ struct NamedValue {
 inline constexpr NamedValue<Shading> kShadingNames[] = {
     {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}};
 inline constexpr NamedValue<Reflection> kReflectionNames[] = {
-    {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}, {"ggx", Reflection::Ggx}};
+    {"blinn-phong", Reflection::BlinnPhong}, {"phong", Reflection::Phong}, {"ggx", Reflection::Ggx}, {"toon", Reflection::Toon}};
 inline constexpr NamedValue<Backend> kBackendNames[] = {
     {"raster", Backend::Raster}, {"gl", Backend::Gl}, {"trace", Backend::Trace}, {"path", Backend::Path},
     {"radiosity", Backend::Radiosity}};

@@ -72,6 +72,14 @@ std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSid
 ModelRows modelRows(const LightingState& state, const Material& material, Reflection reflection) {
   ModelRows r;
   r.pbr.w = modelCode(reflection);
+  if (reflection == Reflection::Toon) {  // glShadeFunction's toon rows (lighting_glsl.cpp), as setToon prepares them
+    const ToonMaterial t = material.toon.value_or(ToonMaterial{});
+    for (std::size_t i = 0; i < kMaxToonBands; ++i) r.baseColor[int(i)] = i < t.bands.size() ? t.bands[i] : 2.0f;
+    r.pbr = glm::vec4(float(std::max<std::size_t>(1, t.bands.size())), t.specularThreshold, t.threshold, modelCode(reflection));
+    r.emissive = glm::vec4(t.colors[0], t.twoColor ? 1.0f : 0.0f);
+    r.ambient = glm::vec4(t.colors[1], 0.0f);
+    return r;
+  }
   if (reflection != Reflection::Ggx) return r;
   const PbrMaterial pbr = material.pbr.value_or(PbrMaterial{});
   r.baseColor = pbr.baseColor;
@@ -132,11 +140,13 @@ std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, in
   if (n > 0) s += "  LightProducts products[" + num(n) + "];\n";
   if (shape.modelRows())
     s += "  // The material's reflection model and GGX's values (glTF metallic-roughness); a GGX material's products[i]\n"
-         "  // are (0, d_l * intensity, 0): the light's radiance.\n"
-         "  vec4 baseColor;   // GGX: linear base colour, rgb and alpha\n"
-         "  vec4 pbr;         // x: metallic; y: roughness; z: ao; w: reflection (0 Blinn-Phong, 1 Phong, 2 GGX)\n"
-         "  vec4 emissive;    // rgb: GGX emissive radiance\n"
-         "  vec4 ambient;     // rgb: the light model's ambient (GGX: times base colour and ao)\n";
+         "  // are (0, d_l * intensity, 0): the light's radiance. Toon: the band thresholds, their count, the\n"
+         "  // specular step's threshold, the two colours' threshold and colours.\n"
+         "  vec4 baseColor;   // GGX: linear base colour, rgb and alpha; toon: the n.L thresholds (2: unused)\n"
+         "  vec4 pbr;         // x: metallic (toon: thresholds); y: roughness (toon: specular step); z: ao (toon: two-colour\n"
+         "                    // threshold); w: reflection (0 Blinn-Phong, 1 Phong, 2 GGX, 3 toon)\n"
+         "  vec4 emissive;    // rgb: GGX emissive radiance; toon: the colour below the threshold (w 1: two colours)\n"
+         "  vec4 ambient;     // rgb: the light model's ambient (GGX: times base colour and ao); toon: the colour above\n";
   s += "};\n";
   const std::string m = num(std::size_t(materials));
   std::vector<std::string> arrays = {"frontMaterial"};

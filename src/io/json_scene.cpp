@@ -272,7 +272,7 @@ public:
     allowKeys(j, path,
               {"ambient", "diffuse", "specular", "emission", "shininess", "reflective", "transmissive", "ior", "pbr", "texture", "emission_texture", "alpha_mode", "alpha_cutoff",
                "reflection", "base_color", "metallic", "roughness", "emissive", "ao", "normal_scale", "occlusion_strength",
-               "metallic_roughness_texture", "normal_texture", "occlusion_texture"});
+               "metallic_roughness_texture", "normal_texture", "occlusion_texture", "toon"});
     Material m;
     if (j.contains("ambient")) m.ambient = color(j["ambient"], path + "/ambient");
     if (j.contains("diffuse")) m.diffuse = color(j["diffuse"], path + "/diffuse");
@@ -293,6 +293,7 @@ public:
     } else if (flat || m.reflection == Reflection::Ggx) {
       m.pbr = pbr(j, path, true);
     }
+    if (j.contains("toon")) m.toon = toon(j["toon"], path + "/toon");
     if (j.contains("texture")) m.texture = texture(j["texture"], path + "/texture");
     if (j.contains("emission_texture")) {
       const json& e = j["emission_texture"];
@@ -372,6 +373,35 @@ public:
       }
     }
     t.image = it->second;
+    return t;
+  }
+
+  // Toon shading's parameters (docs/scene-format.md#toon).
+  ToonMaterial toon(const json& j, const std::string& path) const {
+    requireObject(j, path);
+    allowKeys(j, path, {"bands", "specular_threshold", "colors", "threshold"});
+    ToonMaterial t;
+    if (j.contains("bands")) {
+      t.bands = floats(j["bands"], path + "/bands", 1, kMaxToonBands);
+      for (std::size_t i = 0; i < t.bands.size(); ++i) {
+        const std::string at = path + "/bands/" + std::to_string(i);
+        if (!(t.bands[i] > 0.0f && t.bands[i] <= 1.0f)) fail(at, "a band threshold on n.L is in (0, 1]");
+        if (i > 0 && !(t.bands[i] > t.bands[i - 1])) fail(at, "the band thresholds ascend");
+      }
+    }
+    if (j.contains("specular_threshold"))
+      t.specularThreshold = numberIn(j["specular_threshold"], path + "/specular_threshold", 0, 2);
+    if (j.contains("colors")) {
+      const json& c = j["colors"];
+      if (!c.is_array() || c.size() != 2) fail(path + "/colors", "expected two colours: below and at or above the threshold");
+      t.twoColor = true;
+      for (int k = 0; k < 2; ++k) t.colors[k] = glm::vec3(color(c[std::size_t(k)], path + "/colors/" + std::to_string(k)));
+      if (j.contains("bands")) fail(path + "/bands", "give bands or colors, not both");
+    }
+    if (j.contains("threshold")) {
+      if (!t.twoColor) fail(path + "/threshold", "the threshold goes with colors (two-colour toon shading)");
+      t.threshold = numberIn(j["threshold"], path + "/threshold", -1, 1);
+    }
     return t;
   }
 

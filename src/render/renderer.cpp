@@ -37,16 +37,19 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
                             (backend == Backend::Gl ? " (it was configured with -DGLINT_GL=OFF)" : ""), ErrorKind::Io);
   // GGX (issue 11 §4) is a local lighting model: Whitted's local term evaluates it; the path
   // tracer and radiosity have BRDFs of their own, built from the GL terms.
+  // Toon shading likewise: a local model of the GL terms.
   if (backend == Backend::Path || backend == Backend::Radiosity)
-    for (const Object& o : scene.objects) {
-      auto ggx = [&](const Material& m) { return m.reflection.value_or(scene.render.reflection) == Reflection::Ggx; };
-      bool any = ggx(o.material);
-      if (o.useMeshMaterials && o.mesh)
-        for (const Material& m : o.mesh->materials) any = any || ggx(m);
-      if (any) {
-        printWarning(std::string("the ") + nameOf(backend) + " backend ignores reflection \"ggx\" (object \"" + o.name +
-                     "\" and any others): it lights their GL terms (ambient, diffuse, specular, shininess)");
-        break;
+    for (Reflection local : {Reflection::Ggx, Reflection::Toon}) {
+      for (const Object& o : scene.objects) {
+        auto uses = [&](const Material& m) { return m.reflection.value_or(scene.render.reflection) == local; };
+        bool any = uses(o.material);
+        if (o.useMeshMaterials && o.mesh)
+          for (const Material& m : o.mesh->materials) any = any || uses(m);
+        if (any) {
+          printWarning(std::string("the ") + nameOf(backend) + " backend ignores reflection \"" + nameOf(local) + "\" (object \"" +
+                       o.name + "\" and any others): it lights their GL terms (ambient, diffuse, specular, shininess)");
+          break;
+        }
       }
     }
   // Fog (§3.10) is fixed-function GL state: the ray and radiosity backends draw without it.

@@ -405,8 +405,22 @@ void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, con
 }
 }  // namespace
 
+// Toon shading (Reflection::Toon) lane by lane through the scalar shade(): its steps make the
+// vector path's last bits matter no more than the scalar one's, and it is a teaching model.
+static void shadeScalarLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, int lane,
+                             ColorBatch& out, ColorBatch* secondary) {
+  const LitColor c = shade(state, m, glm::vec3(in.px[lane], in.py[lane], in.pz[lane]), glm::vec3(in.nx[lane], in.ny[lane], in.nz[lane]));
+  const glm::vec4 p = secondary ? c.primary : combine(c);
+  out.r[lane] = p.r, out.g[lane] = p.g, out.b[lane] = p.b, out.a[lane] = p.a;
+  if (secondary) secondary->r[lane] = c.secondary.r, secondary->g[lane] = c.secondary.g, secondary->b[lane] = c.secondary.b, secondary->a[lane] = 0.0f;
+}
+
 void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
                 ColorBatch* secondary) {
+  if (m.reflection == Reflection::Toon) {
+    for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary);
+    return;
+  }
   if (secondary) {
     (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary);
     return;
@@ -416,6 +430,14 @@ void shadeBatch(const LightingState& state, const PreparedMaterial& m, const Sur
 
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
                 const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary) {
+  if (terms.base.reflection == Reflection::Toon) {
+    thread_local PreparedMaterial m;
+    for (int j = 0; j < kBatch; ++j) {
+      applyColor(terms, glm::vec4(colors.r[j], colors.g[j], colors.b[j], colors.a[j]), m);
+      shadeScalarLanes(state, m, in, j, out, secondary);
+    }
+    return;
+  }
   (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary);
 }
 

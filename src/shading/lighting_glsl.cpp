@@ -31,7 +31,9 @@ LightingShape shapeOf(const LightingState& state) {
   return s;
 }
 
-float modelCode(Reflection r) { return r == Reflection::Ggx ? 2.0f : r == Reflection::Phong ? 1.0f : 0.0f; }
+float modelCode(Reflection r) {
+  return r == Reflection::Toon ? 3.0f : r == Reflection::Ggx ? 2.0f : r == Reflection::Phong ? 1.0f : 0.0f;
+}
 
 std::string litColorDeclaration() {
   return "// glint::LitColor: the primary colour and, with separate specular, the secondary (specular) colour.\n"
@@ -60,15 +62,20 @@ std::string srgbFunction() {
 
 namespace {
 
-// The OpenGL equation as function `name`: Blinn-Phong, Phong, or both picked by m.pbr.w.
-std::string glShadeFunction(const LightingShape& shape, const std::string& name) {
+// The OpenGL equation as function `name`: Blinn-Phong, Phong, or both picked by m.pbr.w; with
+// `toon`, toon shading on the Blinn-Phong terms (ToonMaterial; its values in the model rows:
+// baseColor the band thresholds, pbr.x their count, pbr.y the specular threshold, pbr.z the
+// two-colour threshold, emissive the colour below it (w 1: two colours), ambient the one above).
+std::string glShadeFunction(const LightingShape& shape, const std::string& name, bool toon = false) {
   const bool separate = shape.separateSpecular;
-  const bool both = shape.blinnPhong && shape.phong;
-  const bool blinn = shape.blinnPhong && !shape.phong;
+  const bool both = !toon && shape.blinnPhong && shape.phong;
+  const bool blinn = toon || (shape.blinnPhong && !shape.phong);
   std::string s;
-  s += "// glint::shade() (src/shading/lighting_model.cpp): the OpenGL 2.1 lighting equation (§2.14.1,\n"
-       "// eq. 2.1-2.3) at eye-space point pEye with unit normal nEye, unrolled per light.\n"
-       "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
+  s += toon ? "// glint::shade() (src/shading/lighting_model.cpp) for toon materials: the OpenGL 2.1 lighting\n"
+              "// equation with n.L quantised (or two colours) and a hard specular step, unrolled per light.\n"
+            : "// glint::shade() (src/shading/lighting_model.cpp): the OpenGL 2.1 lighting equation (§2.14.1,\n"
+              "// eq. 2.1-2.3) at eye-space point pEye with unit normal nEye, unrolled per light.\n";
+  s += "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
   // shade(): const glm::vec3 v = localViewer ? normalize(-pEye) : (0,0,1);
   s += shape.localViewer ? "  vec3 v = normalize(-pEye);  // local viewer: unit vector to the eye\n"
                          : "  vec3 v = vec3(0.0, 0.0, 1.0);  // infinite viewer\n";
@@ -112,10 +119,21 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name)
     // shade(): glm::vec3 c = prod.ambient; float nDotL = glm::dot(nEye, dirToLight); if (nDotL > 0.0f) {
     s += in + "vec3 c = " + P + ".ambient.rgb;\n";
     s += in + "float nDotL = dot(nEye, dirToLight);\n";
+    if (toon)  // shade(): if (toon && m.toonTwoColor) c += vis * (nDotL >= threshold ? colors[1] : colors[0]);
+      s += in + "if (m.emissive.w > 0.5) c += nDotL >= m.pbr.z ? m.ambient.rgb : m.emissive.rgb;  // two colours\n";
     s += in + "if (nDotL > 0.0) {  // f_i = 1 only when n.L > 0\n";
     const std::string in2 = in + "  ";
-    // shade(): c += nDotL * prod.diffuse;
-    s += in2 + "c += nDotL * " + P + ".diffuse.rgb;\n";
+    if (toon) {
+      // shade(): q = ((n.L >= t0) + (n.L >= t1)) + ((n.L >= t2) + (n.L >= t3)) / count; c += q * prod.diffuse;
+      s += in2 + "if (!(m.emissive.w > 0.5)) {  // bands: n.L quantised\n";
+      s += in2 + "  float q = ((step(m.baseColor.x, nDotL) + step(m.baseColor.y, nDotL)) + (step(m.baseColor.z, nDotL) + "
+                 "step(m.baseColor.w, nDotL))) / m.pbr.x;\n";
+      s += in2 + "  c += q * " + P + ".diffuse.rgb;\n";
+      s += in2 + "}\n";
+    } else {
+      // shade(): c += nDotL * prod.diffuse;
+      s += in2 + "c += nDotL * " + P + ".diffuse.rgb;\n";
+    }
     // shade(): h = (l.directional && !localViewer) ? l.halfInfinite : normalize(dirToLight + v); base = dot(nEye, h);
     // or, Phong: glm::vec3 r = 2.0f * nDotL * nEye - dirToLight; base = glm::dot(r, v);
     const std::string halfBase = l.directional && !shape.localViewer
@@ -137,7 +155,10 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name)
     }
     // shade(): base = base > 0.0f ? base : 0.0f; glm::vec3 spec = powUnit(base, m.shininess) * prod.specular;
     s += in2 + "base = base > 0.0 ? base : 0.0;\n";
-    s += in2 + "vec3 spec = powUnit(base, m.shininess.x) * " + P + ".specular.rgb;\n";
+    if (toon)  // shade(): factor = powUnit(base, shininess) >= specularThreshold ? 1 : 0
+      s += in2 + "vec3 spec = (powUnit(base, m.shininess.x) >= m.pbr.y ? 1.0 : 0.0) * " + P + ".specular.rgb;  // a hard step\n";
+    else
+      s += in2 + "vec3 spec = powUnit(base, m.shininess.x) * " + P + ".specular.rgb;\n";
     // shade(): if (separate) secondary += attSpot * spec; else c += spec;  (attSpot = 1 is left out)
     if (separate)
       s += in2 + (hasAttSpot ? "secondary += attSpot * spec;\n" : "secondary += spec;\n");
@@ -246,14 +267,20 @@ std::string shadeFunction(const LightingShape& shape) {
        "  return exp2(y * log2(x));\n"
        "}\n\n";
   const bool gl = shape.blinnPhong || shape.phong;
-  if (!shape.ggx) return s + glShadeFunction(shape, "shade");
-  if (!gl) return s + ggxShadeFunction(shape, "shade");
-  s += glShadeFunction(shape, "shadeGl") + "\n" + ggxShadeFunction(shape, "shadeGgx") + "\n";
-  s += "// Each material with its own reflection model: Material.pbr.w 2 GGX, else the OpenGL equation.\n"
-       "LitColor shade(Material m, vec3 pEye, vec3 nEye) {\n"
-       "  if (m.pbr.w > 1.5) return shadeGgx(m, pEye, nEye);\n"
-       "  return shadeGl(m, pEye, nEye);\n"
-       "}\n";
+  if (int(gl) + int(shape.ggx) + int(shape.toon) == 1) {
+    if (gl) return s + glShadeFunction(shape, "shade");
+    if (shape.ggx) return s + ggxShadeFunction(shape, "shade");
+    return s + glShadeFunction(shape, "shade", true);
+  }
+  if (gl) s += glShadeFunction(shape, "shadeGl") + "\n";
+  if (shape.ggx) s += ggxShadeFunction(shape, "shadeGgx") + "\n";
+  if (shape.toon) s += glShadeFunction(shape, "shadeToon", true) + "\n";
+  s += "// Each material with its own reflection model: Material.pbr.w 3 toon, 2 GGX, else the OpenGL equation.\n"
+       "LitColor shade(Material m, vec3 pEye, vec3 nEye) {\n";
+  if (shape.toon) s += std::string("  ") + (gl || shape.ggx ? "if (m.pbr.w > 2.5) " : "") + "return shadeToon(m, pEye, nEye);\n";
+  if (shape.ggx) s += std::string("  ") + (gl ? "if (m.pbr.w > 1.5) " : "") + "return shadeGgx(m, pEye, nEye);\n";
+  if (gl) s += "  return shadeGl(m, pEye, nEye);\n";
+  s += "}\n";
   return s;
 }
 

@@ -23,22 +23,24 @@ struct LightingShape {
   Reflection reflection = Reflection::BlinnPhong;  // the state's (render.reflection)
   // The reflection models of the program's materials (PreparedMaterial::reflection, per material):
   // shade() evaluates each model used, picked per material by Material.pbr.w when there are several.
-  bool blinnPhong = true, phong = false, ggx = false;
-  // Whether struct Material carries the rows baseColor, pbr, emissive, ambient (GGX's values and
-  // the model selector): with a GGX material, or with both Blinn-Phong and Phong ones.
-  bool modelRows() const { return ggx || (blinnPhong && phong); }
-  int modelCount() const { return int(blinnPhong) + int(phong) + int(ggx); }
+  bool blinnPhong = true, phong = false, ggx = false, toon = false;
+  // Whether struct Material carries the rows baseColor, pbr, emissive, ambient (GGX's or toon's
+  // values and the model selector): with a GGX or toon material, or with both Blinn-Phong and
+  // Phong ones.
+  bool modelRows() const { return ggx || toon || (blinnPhong && phong); }
+  int modelCount() const { return int(blinnPhong) + int(phong) + int(ggx) + int(toon); }
   void useOnly(Reflection r) {
-    blinnPhong = r == Reflection::BlinnPhong, phong = r == Reflection::Phong, ggx = r == Reflection::Ggx;
+    blinnPhong = r == Reflection::BlinnPhong, phong = r == Reflection::Phong, ggx = r == Reflection::Ggx, toon = r == Reflection::Toon;
   }
   void use(Reflection r) {
     blinnPhong = blinnPhong || r == Reflection::BlinnPhong, phong = phong || r == Reflection::Phong, ggx = ggx || r == Reflection::Ggx;
+    toon = toon || r == Reflection::Toon;
   }
 };
 // The state's shape, its materials all of the state's reflection model.
 LightingShape shapeOf(const LightingState& state);
 // Material.pbr.w: the reflection model of a material where a program holds several.
-float modelCode(Reflection r);  // Blinn-Phong 0, Phong 1, GGX 2
+float modelCode(Reflection r);  // Blinn-Phong 0, Phong 1, GGX 2, toon 3
 
 // struct LitColor and combine(): needed by fragment shaders that only sum interpolated colours.
 std::string litColorDeclaration();

@@ -54,6 +54,17 @@ LightingState makeLightingState(const Scene& scene, const glm::mat4& eyeFromWorl
   return s;
 }
 
+// ToonMaterial's values into the prepared material (reflection Toon).
+static void setToon(const ToonMaterial& t, PreparedMaterial& pm) {
+  for (std::size_t i = 0; i < kMaxToonBands; ++i) pm.toonBands[i] = i < t.bands.size() ? t.bands[i] : 2.0f;
+  pm.toonBandCount = float(std::max<std::size_t>(1, t.bands.size()));
+  pm.toonSpecularThreshold = t.specularThreshold;
+  pm.toonTwoColor = t.twoColor;
+  pm.toonThreshold = t.threshold;
+  pm.toonColors[0] = t.colors[0];
+  pm.toonColors[1] = t.colors[1];
+}
+
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) {
   PreparedMaterial pm;
   pm.reflection = m.reflection.value_or(state.reflection);
@@ -68,6 +79,7 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   for (const EyeLight& l : state.lights)
     pm.products.push_back({glm::vec3(m.ambient) * glm::vec3(l.ambient), glm::vec3(m.diffuse) * glm::vec3(l.diffuse),
                            glm::vec3(m.specular) * glm::vec3(l.specular)});
+  if (pm.reflection == Reflection::Toon) setToon(m.toon.value_or(ToonMaterial{}), pm);
   if (pm.reflection == Reflection::Ggx) {
     // ggx_spec.md: the parameters are pbr (PbrMaterial's defaults when absent); GL's terms are unused.
     const PbrMaterial pbr = m.pbr.value_or(PbrMaterial{});
@@ -159,6 +171,13 @@ void applyColor(const ColorMaterialTerms& t, const glm::vec4& c, PreparedMateria
   }
   const glm::vec3 rgb(c);
   out.reflection = t.base.reflection;
+  std::copy(std::begin(t.base.toonBands), std::end(t.base.toonBands), std::begin(out.toonBands));
+  out.toonBandCount = t.base.toonBandCount;
+  out.toonSpecularThreshold = t.base.toonSpecularThreshold;
+  out.toonTwoColor = t.base.toonTwoColor;
+  out.toonThreshold = t.base.toonThreshold;
+  out.toonColors[0] = t.base.toonColors[0];
+  out.toonColors[1] = t.base.toonColors[1];
   out.sceneColor = t.base.sceneColor + rgb * t.unit.sceneColor;
   out.emission = t.base.emission + rgb * t.unit.emission;
   out.alpha = t.base.alpha + c.a * t.unit.alpha;
@@ -314,7 +333,7 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
       terms[i].attenuation = attSpot;
       const float nl = glm::dot(nEye, dirToLight);
       float base;
-      if (m.reflection == Reflection::BlinnPhong) {
+      if (m.reflection != Reflection::Phong) {  // Blinn-Phong and toon
         const glm::vec3 h = (l.directional && infiniteV) ? l.halfInfinite : glm::normalize(dirToLight + v);
         base = glm::dot(nEye, h);
       } else {
@@ -340,10 +359,23 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
     if (terms) terms[i].ambient = prod.ambient;
+    const bool toon = m.reflection == Reflection::Toon;
+    if (toon && m.toonTwoColor) {  // Angel's two colours, on both sides of the terminator
+      const glm::vec3 d = vis * (nDotL >= m.toonThreshold ? m.toonColors[1] : m.toonColors[0]);
+      c += d;
+      if (terms) terms[i].diffuse = d;
+    }
     if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
-      c += vis * (nDotL * prod.diffuse);
+      if (!toon) {
+        c += vis * (nDotL * prod.diffuse);
+      } else if (!m.toonTwoColor) {  // n.L quantised: the share of the thresholds at or below it
+        const float q = ((float(nDotL >= m.toonBands[0]) + float(nDotL >= m.toonBands[1])) +
+                         (float(nDotL >= m.toonBands[2]) + float(nDotL >= m.toonBands[3]))) / m.toonBandCount;
+        c += vis * (q * prod.diffuse);
+        if (terms) terms[i].diffuse = vis * (q * prod.diffuse);
+      }
       float base;
-      if (m.reflection == Reflection::BlinnPhong) {
+      if (m.reflection != Reflection::Phong) {  // Blinn-Phong and toon
         // Eq. 2.1: h_i = P_pli P_V + V normalized (Blinn 1977).
         glm::vec3 h = (l.directional && infiniteV) ? l.halfInfinite : glm::normalize(dirToLight + v);
         base = glm::dot(nEye, h);
@@ -354,12 +386,14 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
       }
       base = base > 0.0f ? base : 0.0f;
       const float power = powUnit(base, m.shininess);
-      glm::vec3 spec = vis * (power * prod.specular);
+      // Toon: a hard step on the Blinn term.
+      const float factor = !toon ? power : power >= m.toonSpecularThreshold ? 1.0f : 0.0f;
+      glm::vec3 spec = vis * (factor * prod.specular);
       if (terms) {
         LightTerm& r = terms[i];
-        r.diffuse = vis * (nDotL * prod.diffuse);
+        if (!toon) r.diffuse = vis * (nDotL * prod.diffuse);
         r.specularBase = base;
-        r.specularPower = power;
+        r.specularPower = factor;
         r.specular = spec;
         if (separate) r.secondary = attSpot * spec;
       }

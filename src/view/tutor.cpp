@@ -209,6 +209,8 @@ void materialCalls(std::string& out, const char* face, const Material& m, Reflec
            cFloat(p.ao) + " (uniforms of the GLSL tab) */\n";
     return;
   }
+  if (m.reflection.value_or(sceneReflection) == Reflection::Toon)
+    out += "/* " + f + ": toon (n.L quantised, a hard specular step; the GLSL tab's uniforms), on these GL terms: */\n";
   out += "glMaterialfv(" + f + ", GL_AMBIENT, " + cFloats(glm::value_ptr(m.ambient), 4) + ");\n";
   out += "glMaterialfv(" + f + ", GL_DIFFUSE, " + cFloats(glm::value_ptr(m.diffuse), 4) + ");\n";
   out += "glMaterialfv(" + f + ", GL_SPECULAR, " + cFloats(glm::value_ptr(m.specular), 4) + ");\n";
@@ -368,6 +370,9 @@ std::string glCallsText(const Scene& scene, const std::string& name) {
   if (scene.render.reflection == Reflection::Ggx)
     out += "/* reflection \"ggx\": Cook-Torrance with metallic-roughness materials, a shader model that no GL call sets\n"
            "   (see the GLSL tab); the calls below are the state GL would hold, which GGX reads only in part */\n";
+  if (scene.render.reflection == Reflection::Toon)
+    out += "/* reflection \"toon\": the equation below with n.L quantised and a hard specular step, a shader model\n"
+           "   that no GL call sets (see the GLSL tab) */\n";
   out += "glEnable(GL_LIGHTING);\n";
   const LightModel& m = scene.lightModel;
   out += "glLightModelfv(GL_LIGHT_MODEL_AMBIENT, " + cFloats(glm::value_ptr(m.ambient), 4) + ");\n";

@@ -198,7 +198,7 @@ PanelActions drawPanel(Edits& e, const PanelInput& in) {
       if (ImGui::Combo("shading", &shading, "flat\0gouraud\0phong\0")) e.shading = Shading(shading);
       trace("model.shading");
       int reflection = int(e.reflection);
-      if (ImGui::Combo("reflection", &reflection, "blinn-phong\0phong\0ggx\0")) e.reflection = Reflection(reflection);
+      if (ImGui::Combo("reflection", &reflection, "blinn-phong\0phong\0ggx\0toon\0")) e.reflection = Reflection(reflection);
       ImGui::Separator();
       ImGui::TextDisabled("camera");
       ImGui::DragFloat3("eye", glm::value_ptr(e.camera.eye), 0.05f);

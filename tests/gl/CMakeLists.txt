@@ -19,6 +19,7 @@ add_executable(glint_gl_tests
   gltf_samples_test.cpp
   web_export_test.cpp
   explain_gl_test.cpp
+  toon_test.cpp
   exported_program.cpp
   gl_test_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../mesa/mesa_test_util.cpp)

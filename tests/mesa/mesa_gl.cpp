@@ -183,6 +183,15 @@ void checkRepresentable(const Scene& scene, int maxLights) {
       if (m.emissionTexture && glm::vec3(m.emission) != glm::vec3(1.0f))
         fail("object '" + o.name + "': an emission texture scaled by an emission other than 1 has no fixed-function form");
     }
+    // A material's own reflection model (Phong's r.v, GGX, toon) has none either.
+    std::vector<const Material*> lit;
+    if (mesh)
+      for (const Material& m : o.mesh->materials) lit.push_back(&m);
+    else
+      lit = {&o.material, &o.back()};
+    for (const Material* m : lit)
+      if (o.lighting && m->reflection.value_or(scene.render.reflection) != Reflection::BlinnPhong)
+        fail("object '" + o.name + "': " + nameOf(*m->reflection) + " reflection has no fixed-function form");
   }
 }
 
