@@ -264,10 +264,18 @@ void lightingText(std::string& out, const Scene& scene, const LightingExplanatio
     } else {
       out += in + "ambient a_m a_cl         " + v3(t.ambient) + "\n";
       if (t.nDotL > 0.0f) {
-        out += in + fmt("diffuse n.L %.4f x d    ", double(t.nDotL)) + v3(t.diffuse) + "\n";
-        out += in + fmt("specular %s %.4f^%g = %.4f x s  ", e.material.reflection == Reflection::Phong ? "r.v" : "n.h",
-                        double(t.specularBase), double(e.material.shininess), double(t.specularPower)) +
-               v3(t.specular) + "\n";
+        if (e.material.reflection == Reflection::Toon) {
+          out += in + fmt(e.material.toonTwoColor ? "diffuse: n.L %.4f, two colours  " : "diffuse: n.L %.4f in bands   ", double(t.nDotL)) +
+                 v3(t.diffuse) + "\n";
+          out += in + fmt("specular step: n.h %.4f^%g %s %.4f -> %g x s  ", double(t.specularBase), double(e.material.shininess),
+                          t.specularPower > 0.0f ? ">=" : "<", double(e.material.toonSpecularThreshold), double(t.specularPower)) +
+                 v3(t.specular) + "\n";
+        } else {
+          out += in + fmt("diffuse n.L %.4f x d    ", double(t.nDotL)) + v3(t.diffuse) + "\n";
+          out += in + fmt("specular %s %.4f^%g = %.4f x s  ", e.material.reflection == Reflection::Phong ? "r.v" : "n.h",
+                          double(t.specularBase), double(e.material.shininess), double(t.specularPower)) +
+                 v3(t.specular) + "\n";
+        }
       } else {
         out += in + fmt("n.L %.4f <= 0: no diffuse or specular\n", double(t.nDotL));
       }
