@@ -529,7 +529,7 @@ private:
   // Light gizmos over the picture (window only, never in screenshots): a disc at each positional
   // light in its diffuse colour with the spot cone as lines; for a directional light a disc on the
   // circle of directions (lightMarker: the centre is a light from the eye, the rim from the side;
-  // hollow when it shines from behind the scene) joined to the centre. Dragging a disc moves its
+  // hollow when it shines from behind the scene) with an arrow to the centre. Dragging a disc moves its
   // light (dragLight).
   void drawGizmos(int fw, int fh) {
     const PictureRect pr = pictureRect(fw, fh);
@@ -561,7 +561,15 @@ private:
       const ImU32 edge = IM_COL32(255, 255, 255, lightDrag_ && lightDrag_->index == i ? 255 : l.enabled ? 220 : 90);
       const std::string label = std::to_string(i + 1);
       if (pos.w == 0.0f) {
+        // An arrow from the disc towards the centre: the way the light travels.
         dl->AddLine(centre, at, edge, 1.5f);
+        const glm::vec2 along(centre.x - at.x, centre.y - at.y);
+        if (glm::length(along) > 16.0f) {
+          const glm::vec2 d = glm::normalize(along), n(-d.y, d.x);
+          const glm::vec2 tip = glm::vec2(at.x, at.y) + along * 0.5f + d * 5.0f;
+          dl->AddTriangleFilled(ImVec2(tip.x, tip.y), ImVec2(tip.x - d.x * 10 + n.x * 5, tip.y - d.y * 10 + n.y * 5),
+                                ImVec2(tip.x - d.x * 10 - n.x * 5, tip.y - d.y * 10 - n.y * 5), edge);
+        }
         if (pos.z < 0.0f) dl->AddCircle(at, 6.0f, fill, 0, 2.0f);
         else dl->AddCircleFilled(at, 6.0f, fill);
         dl->AddText(ImVec2(at.x + 8, at.y - 7), edge, label.c_str());
