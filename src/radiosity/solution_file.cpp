@@ -16,6 +16,7 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -90,14 +91,42 @@ RadiositySolution fromJson(const std::string& text, const std::string& path) {
   if (!j.is_object() || !j.contains("glint_radiosity_solution")) fail(path, "", "not a glint radiosity solution (no \"glint_radiosity_solution\")");
   if (j["glint_radiosity_solution"] != kVersion) fail(path, "glint_radiosity_solution", "only version 1 is known");
   RadiositySolution s;
+  // Numbers are checked before they are converted: a float or an integer out of the target's
+  // range has no defined conversion (the fuzzer's 5e44 as an index).
+  auto unsignedOf = [&](const nlohmann::json& v, const std::string& key) {
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() > 0xFFFFFFFFull)
+      fail(path, key, "expected an integer in 0..4294967295");
+    return std::uint32_t(v.get<std::uint64_t>());
+  };
+  auto unsignedArray = [&](const char* key) {
+    const nlohmann::json& a = j.at(key);
+    if (!a.is_array()) fail(path, key, "expected an array of integers");
+    std::vector<std::uint32_t> out;
+    out.reserve(a.size());
+    for (const nlohmann::json& v : a) out.push_back(unsignedOf(v, key));
+    return out;
+  };
   try {
     s.method = j.value("method", std::string());
-    s.iterations = j.value("iterations", 0);
+    if (j.contains("iterations")) {
+      const nlohmann::json& it = j["iterations"];
+      if (!it.is_number_integer() || it.get<std::int64_t>() < 0 || it.get<std::int64_t>() > 2147483647)
+        fail(path, "iterations", "expected an integer in 0..2147483647");
+      s.iterations = int(it.get<std::int64_t>());
+    }
     s.remainingFraction = j.value("remaining", 0.0);
     s.converged = j.value("converged", false);
-    s.elements = j.at("elements").get<std::uint32_t>();
+    s.elements = unsignedOf(j.at("elements"), "elements");
     auto points = [&](const char* key) {
-      const std::vector<float> flat = j.at(key).get<std::vector<float>>();
+      const nlohmann::json& a = j.at(key);
+      if (!a.is_array()) fail(path, key, "expected an array of numbers");
+      std::vector<float> flat;
+      flat.reserve(a.size());
+      for (const nlohmann::json& v : a) {
+        if (!v.is_number() || !(std::fabs(v.get<double>()) <= double(std::numeric_limits<float>::max())))
+          fail(path, key, "expected finite numbers within a float's range");
+        flat.push_back(float(v.get<double>()));
+      }
       if (flat.size() % 3 != 0) fail(path, key, "the count is not a multiple of 3");
       std::vector<glm::vec3> v(flat.size() / 3);
       for (std::size_t i = 0; i < v.size(); ++i) v[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
@@ -105,8 +134,8 @@ RadiositySolution fromJson(const std::string& text, const std::string& path) {
     };
     s.positions = points("positions");
     s.radiance = points("radiance");
-    s.indices = j.at("indices").get<std::vector<std::uint32_t>>();
-    s.element = j.at("element").get<std::vector<std::uint32_t>>();
+    s.indices = unsignedArray("indices");
+    s.element = unsignedArray("element");
   } catch (const nlohmann::json::exception& e) {
     fail(path, "", std::string("malformed solution: ") + e.what());
   }

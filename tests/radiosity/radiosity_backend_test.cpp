@@ -190,6 +190,25 @@ TEST(RadiositySolutionFile, DamagedFilesAreErrorsNamingTheFile) {
   } catch (const Error& e) {
     EXPECT_EQ(e.file(), huge.string());
   }
+  // Numbers that fit a double but not their field (found by the fuzzer too: converting them was
+  // undefined behaviour): errors naming the file and the field.
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"glint_radiosity_solution": 1, "elements": 1, "positions": [], "radiance": [], "indices": [5.1e44], "element": []})", "indices"},
+      {R"({"glint_radiosity_solution": 1, "elements": -1, "positions": [], "radiance": [], "indices": [], "element": []})", "elements"},
+      {R"({"glint_radiosity_solution": 1, "elements": 1, "positions": [1e300, 0, 0], "radiance": [], "indices": [], "element": []})", "positions"},
+      {R"({"glint_radiosity_solution": 1, "iterations": 1e30, "elements": 1, "positions": [], "radiance": [], "indices": [], "element": []})", "iterations"},
+      {R"({"glint_radiosity_solution": 1, "elements": 1, "positions": [], "radiance": [], "indices": [], "element": [4294967296]})", "element"}};
+  for (const auto& [text, field] : cases) {
+    const fs::path f = fs::path(::testing::TempDir()) / "field.json";
+    { std::ofstream(f) << text; }
+    try {
+      readRadiositySolution(f.string());
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.file(), f.string());
+      EXPECT_EQ(e.where(), field) << e.message();
+    }
+  }
 }
 
 // A solution drawn with the rasterizer is the radiance interpolated between vertices: a pixel on
