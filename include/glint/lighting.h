@@ -49,6 +49,19 @@ struct LightProducts {
   glm::vec3 ambient, diffuse, specular;
 };
 
+// ToonMaterial as the equation and the GLSL read it (toonTerms): the band thresholds padded with 2
+// (above any n.L), their count, the specular step's threshold, and for two colours the threshold
+// and the colours below and at or above it.
+struct ToonTerms {
+  float bands[kMaxToonBands] = {2.0f, 2.0f, 2.0f, 2.0f};
+  float bandCount = 1.0f;
+  float specularThreshold = 0.5f;
+  bool twoColor = false;
+  float threshold = 0.5f;
+  glm::vec3 colors[2] = {glm::vec3(0.0f), glm::vec3(1.0f)};
+};
+ToonTerms toonTerms(const ToonMaterial& toon);
+
 // A material prepared against a lighting state: e_m + a_m*a_global and the per-light products.
 // Under Reflection::Ggx (/work/notes/ggx_spec.md) shininess and products are not used (products is
 // still filled, one per light): sceneColor is the constant term emissive + ambient * C * ao, alpha
@@ -75,15 +88,7 @@ struct PreparedMaterial {
   float ao = 1.0f;
   std::vector<glm::vec3> radiance;  // per light: l.diffuse.rgb * l.intensity
 
-  // Toon only (reflection == Toon, ToonMaterial): the band thresholds padded with 2 (above any
-  // n.L), their count, the specular step's threshold, and for two colours the threshold and the
-  // colours below and at or above it.
-  float toonBands[kMaxToonBands] = {2.0f, 2.0f, 2.0f, 2.0f};
-  float toonBandCount = 1.0f;
-  float toonSpecularThreshold = 0.5f;
-  bool toonTwoColor = false;
-  float toonThreshold = 0.5f;
-  glm::vec3 toonColors[2] = {glm::vec3(0.0f), glm::vec3(1.0f)};
+  ToonTerms toon;  // Toon only (reflection == Toon)
 };
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& material);
@@ -182,6 +187,9 @@ LightSum shadeTerms(const LightingState& state, const PreparedMaterial& material
 // OpenGL's V (§2.14.1): the unit vector from pEye to the eye under a local viewer, (0, 0, 1) under
 // the infinite one.
 glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye);
+// The V a material is lit with at pEye by shade(): viewVector's, or normalize(-pEye) for GGX,
+// which sees along the true view direction whatever the viewer model (ggx_spec.md).
+glm::vec3 viewVector(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye);
 
 // Lights a surface point as OpenGL does (the raster and gl paths): shadeUnclamped with
 // viewVector (GGX: normalize(-pEye), ggx_spec.md) and every light visible, each colour clamped to

@@ -72,10 +72,10 @@ std::size_t materialBlockSize(int materials, std::size_t lightCount, bool twoSid
 ModelRows modelRows(const LightingState& state, const Material& material, Reflection reflection) {
   ModelRows r;
   r.pbr.w = modelCode(reflection);
-  if (reflection == Reflection::Toon) {  // glShadeFunction's toon rows (lighting_glsl.cpp), as setToon prepares them
-    const ToonMaterial t = material.toon.value_or(ToonMaterial{});
-    for (std::size_t i = 0; i < kMaxToonBands; ++i) r.baseColor[int(i)] = i < t.bands.size() ? t.bands[i] : 2.0f;
-    r.pbr = glm::vec4(float(std::max<std::size_t>(1, t.bands.size())), t.specularThreshold, t.threshold, modelCode(reflection));
+  if (reflection == Reflection::Toon) {  // glShadeFunction's toon rows (lighting_glsl.cpp)
+    const ToonTerms t = toonTerms(material.toon.value_or(ToonMaterial{}));
+    r.baseColor = glm::vec4(t.bands[0], t.bands[1], t.bands[2], t.bands[3]);
+    r.pbr = glm::vec4(t.bandCount, t.specularThreshold, t.threshold, modelCode(reflection));
     r.emissive = glm::vec4(t.colors[0], t.twoColor ? 1.0f : 0.0f);
     r.ambient = glm::vec4(t.colors[1], 0.0f);
     return r;

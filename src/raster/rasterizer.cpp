@@ -540,6 +540,31 @@ struct RasterRenderer::Impl {
     scratch.resize(std::size_t(threads));
   }
 
+  // §2.11.3: a normal by the inverse transpose (rescaled, render.normalize "rescale"), then
+  // renormalized unless render.normalize is "off" or "rescale" (GL_NORMALIZE).
+  static glm::vec3 eyeNormal(const ObjectState& st, const glm::vec3& nObject) {
+    glm::vec3 n = st.normalFromObject * nObject;
+    if (st.renormalize) {
+      const float len = glm::length(n);
+      n = len > 0.0f ? n / len : glm::vec3(0.0f);
+    }
+    return n;
+  }
+
+  // Material m of a face (front or back) as lit with current colour c: the prepared one, or under
+  // colour material (§2.14.3) the colour replacing the tracked properties, in `scratch`.
+  static const PreparedMaterial& litMaterial(const ObjectState& st, std::size_t m, bool back, const glm::vec4& c,
+                                             PreparedMaterial& scratch) {
+    if (!st.colorMaterial) return (back ? st.back : st.front)[m];
+    applyColor((back ? st.backTerms : st.frontTerms)[m], c, scratch);
+    return scratch;
+  }
+
+  // Whether triangle t's face takes GGX's inputs from its material maps (mappedSpan).
+  static bool mappedFace(const Tri& t, const ObjectState& st, bool useBack) {
+    return st.maps[t.material].on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx;
+  }
+
   void vertexStage(const VertexItem& item) {
     ObjectState& st = objects[std::size_t(item.object)];
     const Mesh& mesh = *st.mesh;
@@ -553,13 +578,7 @@ struct RasterRenderer::Impl {
       const glm::vec4 clip = st.clipFromObject * pObj;
       st.clip[v] = clip;
       st.outcodes[v] = outcode(clip);
-      // §2.11.3: normals by the inverse transpose (rescaled, render.normalize "rescale"), then
-      // renormalized unless render.normalize is "off" or "rescale" (GL_NORMALIZE).
-      glm::vec3 n = st.normalFromObject * mesh.normals[v];
-      if (st.renormalize) {
-        float len = glm::length(n);
-        n = len > 0.0f ? n / len : glm::vec3(0.0f);
-      }
+      const glm::vec3 n = eyeNormal(st, mesh.normals[v]);
       float* out = &st.var[v * std::size_t(nvar)];
       if (st.fogVar >= 0) out[st.fogVar] = fogCoordinate(pEye);  // per vertex, interpolated (§3.10)
       if (st.texVar >= 0) {  // a mesh without texture coordinates: GL's current (0, 0)
@@ -610,19 +629,9 @@ struct RasterRenderer::Impl {
       };
       float* secondary = st.secondaryVar >= 0 ? out + st.secondaryVar : nullptr;
       const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
-      const PreparedMaterial* front = &st.front[m];
-      const PreparedMaterial* back = &st.back[m];
-      if (st.colorMaterial) {  // §2.14.3: the vertex's colour replaces the tracked properties
-        const glm::vec4 c = st.colorAt(v);
-        applyColor(st.frontTerms[m], c, colored[0]);
-        front = &colored[0];
-        if (twoSide) {
-          applyColor(st.backTerms[m], c, colored[1]);
-          back = &colored[1];
-        }
-      }
-      store(shade(lighting, *front, pEye, n), out, secondary);
-      if (twoSide) store(shade(lighting, *back, pEye, -n), out + 4, secondary ? secondary + 3 : nullptr);
+      const glm::vec4 c = st.colorAt(v);
+      store(shade(lighting, litMaterial(st, m, false, c, colored[0]), pEye, n), out, secondary);
+      if (twoSide) store(shade(lighting, litMaterial(st, m, true, c, colored[1]), pEye, -n), out + 4, secondary ? secondary + 3 : nullptr);
     }
   }
 
@@ -1127,9 +1136,8 @@ struct RasterRenderer::Impl {
           for (int k = 0; k < 3; ++k) secondary[3 * i + k] = sp[k].at(fx, fy) * iw;
         }
       }
-    } else if (const ObjectState::Maps& maps = st.maps[t.material];
-               maps.on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
-      mappedSpan(t, st, maps, useBack, x, y, n, xOff, fy, rgba, split ? secondary : nullptr, probe);
+    } else if (mappedFace(t, st, useBack)) {
+      mappedSpan(t, st, st.maps[t.material], useBack, x, y, n, xOff, fy, rgba, split ? secondary : nullptr, probe);
       mapped = true;
     } else {
       phongSpan(FilmWriter{}, t, st, useBack, x, n, xOff, fy, rgba, split ? secondary : nullptr);
@@ -1444,15 +1452,10 @@ struct RasterRenderer::Impl {
     pEye = glm::vec3(in.px[0], in.py[0], in.pz[0]);
     nEye = glm::vec3(in.nx[0], in.ny[0], in.nz[0]);
     if (!st.lit) return;
-    if (st.colorMaterial) {
-      ColorBatch c;
-      phongColors(t, x, 1, xOff, fy, c);
-      PreparedMaterial colored;
-      applyColor((useBack ? st.backTerms : st.frontTerms)[t.material], glm::vec4(c.r[0], c.g[0], c.b[0], c.a[0]), colored);
-      material = std::move(colored);
-    } else {
-      material = (useBack ? st.back : st.front)[t.material];
-    }
+    ColorBatch c{};
+    if (st.colorMaterial) phongColors(t, x, 1, xOff, fy, c);
+    PreparedMaterial colored;
+    material = litMaterial(st, t.material, useBack, glm::vec4(c.r[0], c.g[0], c.b[0], c.a[0]), colored);
   }
 
   // renderLightTerms: the terms at each pixel's visible fragment (Phong objects only: the frame is
@@ -1465,8 +1468,7 @@ struct RasterRenderer::Impl {
       if (!st.lit || st.shading != Shading::Phong) return;
       glm::vec3 p, n;
       std::optional<PreparedMaterial> material;
-      const bool useBack = t.back && scene.lightModel.twoSide;
-      if (st.maps[t.material].on && (useBack ? st.back : st.front)[t.material].reflection == Reflection::Ggx) {
+      if (mappedFace(t, st, t.back && scene.lightModel.twoSide)) {
         const FragmentProbe f = probeFragment(t, x, y);  // the mapped normal and inputs
         p = f.pEye;
         n = f.nEye;
@@ -1474,7 +1476,7 @@ struct RasterRenderer::Impl {
       } else {
         phongFragment(t, x, y, p, n, material);
       }
-      const glm::vec3 v = material->reflection == Reflection::Ggx ? glm::normalize(-p) : viewVector(lighting, p);
+      const glm::vec3 v = viewVector(lighting, *material, p);
       thread_local std::vector<LightTerm> terms;
       terms.resize(lighting.lights.size());
       shadeTerms(lighting, *material, p, n, v, terms);
@@ -1509,21 +1511,11 @@ struct RasterRenderer::Impl {
       FragmentProbe::Vertex& v = p.vertices[std::size_t(k)];
       v.index = mesh.indices[3 * local + std::size_t(k)];
       v.pEye = glm::vec3(st.eyeFromObject * glm::vec4(mesh.positions[v.index], 1.0f));
-      glm::vec3 n = st.normalFromObject * mesh.normals[v.index];
-      if (st.renormalize) {
-        const float len = glm::length(n);
-        n = len > 0.0f ? n / len : glm::vec3(0.0f);
-      }
+      const glm::vec3 n = eyeNormal(st, mesh.normals[v.index]);
       v.nEye = useBack ? -n : n;
       if (st.lit) {
-        const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v.index] : 0;
-        if (st.colorMaterial) {
-          PreparedMaterial colored;
-          applyColor((useBack ? st.backTerms : st.frontTerms)[m], st.colorAt(v.index), colored);
-          v.material = std::move(colored);
-        } else {
-          v.material = (useBack ? st.back : st.front)[m];
-        }
+        PreparedMaterial colored;
+        v.material = litMaterial(st, st.vertexMaterial ? st.vertexMaterial[v.index] : 0, useBack, st.colorAt(v.index), colored);
       }
       if (st.shading != Shading::Phong) {
         const float* out = &st.var[std::size_t(v.index) * nvar];

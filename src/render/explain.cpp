@@ -85,8 +85,7 @@ LightingExplanation explainLighting(const Scene& scene, const LightingState& sta
   e.nEye = nEye;
   e.material = material;
   const bool ggx = material.reflection == Reflection::Ggx;
-  // As shade(): GGX sees along normalize(-p) whatever the viewer model.
-  e.vEye = ggx ? glm::normalize(-pEye) : viewVector(state, pEye);
+  e.vEye = viewVector(state, material, pEye);  // as shade()
   e.infiniteViewer = !ggx && !state.model.localViewer;
   e.emission = material.emission;
   e.sceneAmbient = ggx ? material.ambient * material.baseColor * material.ao : material.sceneColor - material.emission;
@@ -265,10 +264,10 @@ void lightingText(std::string& out, const Scene& scene, const LightingExplanatio
       out += in + "ambient a_m a_cl         " + v3(t.ambient) + "\n";
       if (t.nDotL > 0.0f) {
         if (e.material.reflection == Reflection::Toon) {
-          out += in + fmt(e.material.toonTwoColor ? "diffuse: n.L %.4f, two colours  " : "diffuse: n.L %.4f in bands   ", double(t.nDotL)) +
+          out += in + fmt(e.material.toon.twoColor ? "diffuse: n.L %.4f, two colours  " : "diffuse: n.L %.4f in bands   ", double(t.nDotL)) +
                  v3(t.diffuse) + "\n";
           out += in + fmt("specular step: n.h %.4f^%g %s %.4f -> %g x s  ", double(t.specularBase), double(e.material.shininess),
-                          t.specularPower > 0.0f ? ">=" : "<", double(e.material.toonSpecularThreshold), double(t.specularPower)) +
+                          t.specularPower > 0.0f ? ">=" : "<", double(e.material.toon.specularThreshold), double(t.specularPower)) +
                  v3(t.specular) + "\n";
         } else {
           out += in + fmt("diffuse n.L %.4f x d    ", double(t.nDotL)) + v3(t.diffuse) + "\n";

@@ -119,7 +119,7 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
     // shade(): glm::vec3 c = prod.ambient; float nDotL = glm::dot(nEye, dirToLight); if (nDotL > 0.0f) {
     s += in + "vec3 c = " + P + ".ambient.rgb;\n";
     s += in + "float nDotL = dot(nEye, dirToLight);\n";
-    if (toon)  // shade(): if (toon && m.toonTwoColor) c += vis * (nDotL >= threshold ? colors[1] : colors[0]);
+    if (toon)  // shade(): if (toon && m.toon.twoColor) c += vis * (nDotL >= threshold ? colors[1] : colors[0]);
       s += in + "if (m.emissive.w > 0.5) c += nDotL >= m.pbr.z ? m.ambient.rgb : m.emissive.rgb;  // two colours\n";
     s += in + "if (nDotL > 0.0) {  // f_i = 1 only when n.L > 0\n";
     const std::string in2 = in + "  ";

@@ -54,15 +54,16 @@ LightingState makeLightingState(const Scene& scene, const glm::mat4& eyeFromWorl
   return s;
 }
 
-// ToonMaterial's values into the prepared material (reflection Toon).
-static void setToon(const ToonMaterial& t, PreparedMaterial& pm) {
-  for (std::size_t i = 0; i < kMaxToonBands; ++i) pm.toonBands[i] = i < t.bands.size() ? t.bands[i] : 2.0f;
-  pm.toonBandCount = float(std::max<std::size_t>(1, t.bands.size()));
-  pm.toonSpecularThreshold = t.specularThreshold;
-  pm.toonTwoColor = t.twoColor;
-  pm.toonThreshold = t.threshold;
-  pm.toonColors[0] = t.colors[0];
-  pm.toonColors[1] = t.colors[1];
+ToonTerms toonTerms(const ToonMaterial& t) {
+  ToonTerms r;
+  for (std::size_t i = 0; i < kMaxToonBands; ++i) r.bands[i] = i < t.bands.size() ? t.bands[i] : 2.0f;
+  r.bandCount = float(std::max<std::size_t>(1, t.bands.size()));
+  r.specularThreshold = t.specularThreshold;
+  r.twoColor = t.twoColor;
+  r.threshold = t.threshold;
+  r.colors[0] = t.colors[0];
+  r.colors[1] = t.colors[1];
+  return r;
 }
 
 PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) {
@@ -79,7 +80,7 @@ PreparedMaterial prepareMaterial(const LightingState& state, const Material& m) 
   for (const EyeLight& l : state.lights)
     pm.products.push_back({glm::vec3(m.ambient) * glm::vec3(l.ambient), glm::vec3(m.diffuse) * glm::vec3(l.diffuse),
                            glm::vec3(m.specular) * glm::vec3(l.specular)});
-  if (pm.reflection == Reflection::Toon) setToon(m.toon.value_or(ToonMaterial{}), pm);
+  if (pm.reflection == Reflection::Toon) pm.toon = toonTerms(m.toon.value_or(ToonMaterial{}));
   if (pm.reflection == Reflection::Ggx) {
     // ggx_spec.md: the parameters are pbr (PbrMaterial's defaults when absent); GL's terms are unused.
     const PbrMaterial pbr = m.pbr.value_or(PbrMaterial{});
@@ -171,13 +172,7 @@ void applyColor(const ColorMaterialTerms& t, const glm::vec4& c, PreparedMateria
   }
   const glm::vec3 rgb(c);
   out.reflection = t.base.reflection;
-  std::copy(std::begin(t.base.toonBands), std::end(t.base.toonBands), std::begin(out.toonBands));
-  out.toonBandCount = t.base.toonBandCount;
-  out.toonSpecularThreshold = t.base.toonSpecularThreshold;
-  out.toonTwoColor = t.base.toonTwoColor;
-  out.toonThreshold = t.base.toonThreshold;
-  out.toonColors[0] = t.base.toonColors[0];
-  out.toonColors[1] = t.base.toonColors[1];
+  out.toon = t.base.toon;
   out.sceneColor = t.base.sceneColor + rgb * t.unit.sceneColor;
   out.emission = t.base.emission + rgb * t.unit.emission;
   out.alpha = t.base.alpha + c.a * t.unit.alpha;
@@ -360,17 +355,17 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
     float nDotL = glm::dot(nEye, dirToLight);
     if (terms) terms[i].ambient = prod.ambient;
     const bool toon = m.reflection == Reflection::Toon;
-    if (toon && m.toonTwoColor) {  // Angel's two colours, on both sides of the terminator
-      const glm::vec3 d = vis * (nDotL >= m.toonThreshold ? m.toonColors[1] : m.toonColors[0]);
+    if (toon && m.toon.twoColor) {  // Angel's two colours, on both sides of the terminator
+      const glm::vec3 d = vis * (nDotL >= m.toon.threshold ? m.toon.colors[1] : m.toon.colors[0]);
       c += d;
       if (terms) terms[i].diffuse = d;
     }
     if (nDotL > 0.0f && (vis.r > 0.0f || vis.g > 0.0f || vis.b > 0.0f)) {  // f_i = 1 only when n.L > 0
       if (!toon) {
         c += vis * (nDotL * prod.diffuse);
-      } else if (!m.toonTwoColor) {  // n.L quantised: the share of the thresholds at or below it
-        const float q = ((float(nDotL >= m.toonBands[0]) + float(nDotL >= m.toonBands[1])) +
-                         (float(nDotL >= m.toonBands[2]) + float(nDotL >= m.toonBands[3]))) / m.toonBandCount;
+      } else if (!m.toon.twoColor) {  // n.L quantised: the share of the thresholds at or below it
+        const float q = ((float(nDotL >= m.toon.bands[0]) + float(nDotL >= m.toon.bands[1])) +
+                         (float(nDotL >= m.toon.bands[2]) + float(nDotL >= m.toon.bands[3]))) / m.toon.bandCount;
         c += vis * (q * prod.diffuse);
         if (terms) terms[i].diffuse = vis * (q * prod.diffuse);
       }
@@ -387,7 +382,7 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
       base = base > 0.0f ? base : 0.0f;
       const float power = powUnit(base, m.shininess);
       // Toon: a hard step on the Blinn term.
-      const float factor = !toon ? power : power >= m.toonSpecularThreshold ? 1.0f : 0.0f;
+      const float factor = !toon ? power : power >= m.toon.specularThreshold ? 1.0f : 0.0f;
       glm::vec3 spec = vis * (factor * prod.specular);
       if (terms) {
         LightTerm& r = terms[i];
@@ -408,6 +403,10 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
   return out;
 }
 
+glm::vec3 viewVector(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye) {
+  return m.reflection == Reflection::Ggx ? glm::normalize(-pEye) : viewVector(state, pEye);
+}
+
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
                         const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility) {
   return shadeGl(state, m, pEye, nEye, v, visibility, nullptr);
@@ -421,8 +420,7 @@ LightSum shadeTerms(const LightingState& state, const PreparedMaterial& m, const
 }
 
 LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
-  // GGX sees along v = normalize(-p) whatever the viewer model (ggx_spec.md).
-  const glm::vec3 v = m.reflection == Reflection::Ggx ? glm::normalize(-pEye) : viewVector(state, pEye);
+  const glm::vec3 v = viewVector(state, m, pEye);
   const LightSum sum = shadeUnclamped(state, m, pEye, nEye, v);
   LitColor out;
   out.primary = glm::vec4(clamp01(sum.primary), glm::clamp(sum.alpha, 0.0f, 1.0f));

@@ -242,9 +242,7 @@ struct TraceRenderer::Impl {
     l.nEye = glm::normalize(eyeFromWorld3 * n);
     // GGX sees along normalize(-pEye) as the raster path does (ggx_spec.md), whatever the viewer model.
     const PreparedMaterial& pm = l.back ? of.back[l.slot] : of.front[l.slot];
-    l.vEye = !primary                             ? -glm::normalize(eyeFromWorld3 * ray.direction)
-             : pm.reflection == Reflection::Ggx ? glm::normalize(-l.pEye)
-                                                : viewVector(frame.lighting, l.pEye);
+    l.vEye = !primary ? -glm::normalize(eyeFromWorld3 * ray.direction) : viewVector(frame.lighting, pm, l.pEye);
     return l;
   }
 
