@@ -68,6 +68,7 @@ add_library(glint_lib STATIC
   src/shading/ggx.cpp
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
+  src/raster/outline.cpp
   src/io/input_file.cpp
   src/io/json_models.cpp
   src/io/json_reader.cpp
@@ -117,6 +118,7 @@ if(GLINT_GL)
     src/gl/glsl_program.cpp
     src/gl/gl_program.cpp
     src/gl/scene_draw.cpp
+    src/gl/outline_pass.cpp
     src/gl/gl_renderer.cpp
     src/gl/shader_export.cpp
     src/gl/web_export.cpp

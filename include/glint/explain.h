@@ -54,7 +54,12 @@ struct PixelExplanation {
   std::optional<FragmentExplanation> surface;  // the nearest opaque (or alpha-tested) fragment
   std::vector<FragmentExplanation> blended;    // blended over it, in drawing order
   bool blendEncoded = false;                   // blended in sRGB-encoded values
-  // The pixel from the fragments' colours: background or surface, each blend, then encoded.
+  // render.outline: why the pixel is on the outline (None: not on it) and the surface the rule
+  // saw there (unit eye normal, eye depth).
+  OutlineEdge outline = OutlineEdge::None;
+  glm::vec4 outlineSurface{0.0f};
+  // The pixel from the fragments' colours: background or surface, each blend, then encoded (then
+  // the outline's colour mixed in).
   std::array<std::uint8_t, 4> fromFragments{};
   std::array<std::uint8_t, 4> raster{};  // the raster backend's rendered pixel
   std::array<std::uint8_t, 4> rgba8{};   // the asked backend's rendered pixel

@@ -3,6 +3,7 @@
 #include <glint/film.h>
 #include <glint/image.h>
 #include <glint/lighting.h>
+#include <glint/outline.h>
 #include <glint/renderer.h>
 #include <glint/scene.h>
 
@@ -78,7 +79,11 @@ struct PixelProbe {
   std::optional<FragmentProbe> surface;
   std::vector<FragmentProbe> blended;  // in drawing order, those passing the depth test
   bool blendEncoded = false;           // blended in the encoded (sRGB) values, as GL's framebuffer
-  glm::vec4 linear{0.0f};              // render(Film&)'s value
+  // render.outline: why the pixel is on the outline (None: it is not, or there is no outline) and
+  // the surface the rule saw there (SurfaceBuffer's value).
+  OutlineEdge outline = OutlineEdge::None;
+  glm::vec4 outlineSurface{0.0f, 0.0f, 0.0f, kNoSurface};
+  glm::vec4 linear{0.0f};              // render(Film&)'s value (the outline applied)
   std::array<std::uint8_t, 4> rgba8{};  // render(Image&)'s value
 };
 

@@ -397,6 +397,24 @@ struct RadiositySettings {
 // f = 1 / |third row of the modelview's inverse upper 3x3|, exact for uniform scales); Off: neither.
 enum class NormalizeMode { Always, Rescale, Off };
 
+// render.outline (docs/scene-format.md#outline): lines drawn over the finished frame where the
+// visible opaque (and alpha-tested) surfaces have edges. Image: a pixel is on the outline when a
+// pixel within `width` of it (a disc) shows the background, a surface farther by more than
+// depthThreshold of its own eye depth, or (that neighbour not nearer) a normal turned by more than
+// creaseAngle: the outline lies on the nearer object's side. Object (Angel's): a pixel whose
+// interpolated normal n and view vector v have |n.v| < threshold. Both backends compute the
+// surface's eye depth and unit interpolated normal per pixel and apply the same rule.
+enum class OutlineMode { Image, Object };
+struct Outline {
+  OutlineMode mode = OutlineMode::Image;
+  float width = 1.0f;                    // image: pixels, in [1, kMaxOutlineWidth]
+  glm::vec4 color{0.0f, 0.0f, 0.0f, 1.0f};  // linear RGBA; alpha mixes it over the pixel
+  float depthThreshold = 0.05f;          // image: a relative jump in eye depth
+  float creaseAngle = 45.0f;             // image: degrees between neighbouring normals
+  float threshold = 0.25f;               // object: |n.v| below it is outline
+};
+constexpr float kMaxOutlineWidth = 16.0f;
+
 struct RenderSettings {
   Backend backend = Backend::Raster;
   Shading shading = Shading::Gouraud;
@@ -409,6 +427,7 @@ struct RenderSettings {
   // render.sort_transparent: each blend object's triangles drawn back to front by the eye-space
   // depth of their centroids (stable), instead of in file order (drawOrder).
   bool sortTransparent = false;
+  std::optional<Outline> outline;  // absent: none
   RasterSettings raster;
   GlSettings gl;
   TraceSettings trace;

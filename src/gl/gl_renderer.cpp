@@ -6,6 +6,7 @@
 
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
+#include "gl/outline_pass.h"
 #include "gl/scene_draw.h"
 
 namespace glint {
@@ -14,6 +15,7 @@ struct GlRenderer::Impl {
   gl::EglContext context;
   std::unique_ptr<gl::Framebuffer> framebuffer;
   std::unique_ptr<gl::SceneDraw> draw;
+  std::unique_ptr<gl::OutlinePass> outline;  // render.outline
 
   explicit Impl(const Scene& scene)
       : context(gl::Api::GlCore33,
@@ -22,19 +24,30 @@ struct GlRenderer::Impl {
     if (scene.image.width <= 0 || scene.image.height <= 0)
       throw Error("", "", "gl: image size must be positive", ErrorKind::Io);
     framebuffer = std::make_unique<gl::Framebuffer>(scene.image.width, scene.image.height);
-    draw = std::make_unique<gl::SceneDraw>(scene);
+    draw = std::make_unique<gl::SceneDraw>(scene, scene.render.outline.has_value());
+    if (scene.render.outline)
+      outline = std::make_unique<gl::OutlinePass>(scene.image.width, scene.image.height, *scene.render.outline,
+                                                  scene.camera.clipFromEye(scene.image.width, scene.image.height),
+                                                  scene.image.encoding, draw->framebufferExposure());
   }
 
   ~Impl() {
     context.makeCurrent();
     draw.reset();
+    outline.reset();
     framebuffer.reset();
   }
 
   void render(Image& out) {
     context.makeCurrent();
-    framebuffer->bind();
-    draw->draw();
+    if (outline) {
+      outline->bindScene();
+      draw->draw();
+      outline->resolve(*framebuffer);
+    } else {
+      framebuffer->bind();
+      draw->draw();
+    }
     glFinish();
     framebuffer->read(out);
     gl::checkGlError("read-back");

@@ -156,6 +156,16 @@ std::string fragmentOutput(Dialect d, bool srgb, bool alphaTest) {
   return test + (srgb ? "  " + target + " = vec4(linearToSrgb(color.rgb), color.a);\n" : "  " + target + " = color;\n");
 }
 
+// render.outline (gl/outline_pass.cpp): the surface an outline sees, written to colour attachment 1
+// (RGBA32F) — the unit interpolated eye normal (zero for unlit objects) and the eye depth -z_eye —
+// as the rasterizer's surfaceAt computes it.
+const char* const kSurfaceDeclaration =
+    "layout(location = 1) out vec4 surface;  // render.outline: unit eye normal, eye depth -z_eye\n"
+    "vec4 surfaceOf(vec3 n, float zEye) {\n"
+    "  float len = length(n);\n"
+    "  return vec4(len > 0.0 ? n / len : vec3(0.0), -zEye);\n"
+    "}\n";
+
 std::string fragmentDeclaration(Dialect d, bool alphaTest) {
   return std::string(d == Dialect::Essl100 ? "" : "layout(location = 0) out vec4 fragColor;\n") +
          (alphaTest ? "uniform float alphaCutoff;  // mask materials: alpha_cutoff; others: -1 (never discards)\n" : "");
@@ -292,7 +302,7 @@ MaterialUse materialUse(const char* array, const std::string& k, bool colorMater
 }
 
 ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect d, Shading shading, int materials,
-                        bool colorMaterial, bool textured, bool mapped) {
+                        bool colorMaterial, bool textured, bool mapped, bool surface) {
   ProgramText p;
   p.mapped = mapped = mapped && shading == Shading::Phong && textured;
   p.shading = shading;
@@ -348,7 +358,8 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     if (cm) fs += std::string(w.fragIn) + " vec4 vColor;\n";
     if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
     if (mapped) fs += std::string(w.fragIn) + " vec4 vTangent;\n";
-    fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + lighting + "\n" + glsl::combineFunction();
+    fs += fragmentDeclaration(d, sceneHasMask(scene)) + (surface ? kSurfaceDeclaration : "") + "\n" + lighting + "\n" +
+          glsl::combineFunction();
     if (textured) fs += "\n" + textureFunctions(d);
     if (mapped) fs += "\n" + mapsFunctions(d, twoSide);
     if (textured) fs += combineTexturedFunction(d, mapped);
@@ -396,6 +407,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     fs += textured ? "  vec4 color = combineTextured(lit, vTexcoord);  // textured, then the colour sum (§3.9)\n"
                    : "  vec4 color = combine(lit);\n";
     if (scene.fog) fs += fogStatement("abs(vPosEye.z)");  // the fog coordinate |z_eye|
+    if (surface) fs += "  surface = surfaceOf(vNormalEye, vPosEye.z);\n";
     fs += fragmentOutput(d, srgb, sceneHasMask(scene)) + "}\n";
     return p;
   }
@@ -415,7 +427,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   if (scene.fog) vs += std::string(w.out) + " float vFogCoord;  // |z_eye|\n";
   // Texture coordinates are interpolated perspective-correctly, flat shading or not (§3.8).
   if (textured) vs += std::string(w.out) + " vec2 vTexcoord;\n";
+  if (surface) vs += std::string(w.out) + " vec3 vSurfaceNormal;  // render.outline: interpolated, never flat\n" + w.out + " float vSurfaceZ;\n";
   vs += "\nvoid main() {\n" + vertexPrologue(scene.render.normalize);
+  if (surface) vs += "  vSurfaceNormal = n;\n  vSurfaceZ = pEye.z;\n";
   if (scene.fog) vs += "  vFogCoord = abs(pEye.z);\n";
   if (textured) vs += kTexcoordStatement;
   const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
@@ -433,7 +447,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   for (const std::string& o : outs) fs += q + w.fragIn + " vec4 " + o + ";\n";
   if (scene.fog) fs += std::string(w.fragIn) + " float vFogCoord;\n";
   if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
-  fs += fragmentDeclaration(d, sceneHasMask(scene)) + "\n" + glsl::litColorDeclaration() + glsl::combineFunction();
+  if (surface) fs += std::string(w.fragIn) + " vec3 vSurfaceNormal;\n" + w.fragIn + " float vSurfaceZ;\n";
+  fs += fragmentDeclaration(d, sceneHasMask(scene)) + (surface ? kSurfaceDeclaration : "") + "\n" + glsl::litColorDeclaration() +
+        glsl::combineFunction();
   if (textured) fs += "\n" + textureFunctions(d) + combineTexturedFunction(d, false);
   if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
@@ -454,6 +470,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     fs += std::string("  vec4 color = combine(lit);") + (separate ? "  // separate specular: summed per fragment (§3.9)" : "") +
           "\n";
   if (scene.fog) fs += fogStatement("vFogCoord");
+  if (surface) fs += "  surface = surfaceOf(vSurfaceNormal, vSurfaceZ);\n";
   fs += fragmentOutput(d, srgb, sceneHasMask(scene)) + "}\n";
   return p;
 }
@@ -462,7 +479,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
 // on both sides, interpolated (Gouraud) or the provoking vertex's (flat) — the rasterizer's
 // `!st.lit` vertex stage. The colours are not clamped before `exposure` scales them, so that a
 // radiance over 1 can be exposed into range before the 8-bit colour buffer clamps it.
-ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading, bool textured) {
+ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading, bool textured, bool surface) {
   ProgramText p;
   p.shading = shading;
   p.lit = false;
@@ -482,18 +499,21 @@ ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading, boo
        attribute(d, kColorLocation, "vec4", "color", "linear RGBA, unclamped (objects without vertex colours: a constant)") +
        (textured ? attribute(d, kTexcoordLocation, "vec2", "texcoord", "(s, t) (meshes without texture coordinates: (0, 0))") : "") +
        "\nuniform mat4 clipFromObject;  // projection * modelview\n" + (textured ? kTextureMatrixDeclaration : "") +
-       (scene.fog ? "uniform mat4 eyeFromObject;   // modelview (for the fog coordinate)\n" : "") + "\n" + q + w.out +
-       " vec4 vColor;\n" + (scene.fog ? std::string(w.out) + " float vFogCoord;  // |z_eye|\n" : std::string()) +
+       (scene.fog || surface ? "uniform mat4 eyeFromObject;   // modelview (for the fog coordinate, the outline's depth)\n" : "") +
+       "\n" + q + w.out + " vec4 vColor;\n" + (scene.fog ? std::string(w.out) + " float vFogCoord;  // |z_eye|\n" : std::string()) +
+       (surface ? std::string(w.out) + " float vSurfaceZ;  // render.outline\n" : std::string()) +
        (textured ? std::string(w.out) + " vec2 vTexcoord;  // perspective-correct\n" : std::string()) +
        "\nvoid main() {\n"
        "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
        "  vColor = color;  // no lighting: the same colour on both sides\n" +
        (textured ? kTexcoordStatement : "") +
-       (scene.fog ? "  vFogCoord = abs((eyeFromObject * vec4(position, 1.0)).z);\n" : "") + "}\n";
+       (scene.fog ? "  vFogCoord = abs((eyeFromObject * vec4(position, 1.0)).z);\n" : "") +
+       (surface ? "  vSurfaceZ = (eyeFromObject * vec4(position, 1.0)).z;\n" : "") + "}\n";
   fs = glsl::versionHeader(d, true) + head + "\n" + q + w.fragIn + " vec4 vColor;\n" +
        (scene.fog ? std::string(w.fragIn) + " float vFogCoord;\n" : std::string()) +
-       (textured ? std::string(w.fragIn) + " vec2 vTexcoord;\n" : std::string()) + fragmentDeclaration(d, sceneHasMask(scene)) +
-       "\nuniform vec4 exposure;  // (e, e, e, 1): image.exposure when every object is unlit, else (1, 1, 1, 1)\n";
+       (textured ? std::string(w.fragIn) + " vec2 vTexcoord;\n" : std::string()) +
+       (surface ? std::string(w.fragIn) + " float vSurfaceZ;\n" : std::string()) + fragmentDeclaration(d, sceneHasMask(scene)) +
+       (surface ? kSurfaceDeclaration : "") + "\nuniform vec4 exposure;  // (e, e, e, 1): image.exposure when every object is unlit, else (1, 1, 1, 1)\n";
   if (textured) fs += "\n" + textureFunctions(d);
   if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
   if (srgb) fs += "\n" + glsl::srgbFunction();
@@ -509,6 +529,7 @@ ProgramText makeUnlitProgram(const Scene& scene, Dialect d, Shading shading, boo
   else
     fs += "  // Exposed first, then clamped as the 8-bit colour buffer (and glint's encoder) clamps.\n"
           "  vec4 color = clamp(" + base + " * exposure, 0.0, 1.0);\n";
+  if (surface) fs += "  surface = vec4(0.0, 0.0, 0.0, -vSurfaceZ);  // unlit: no normal\n";
   fs += fragmentOutput(d, srgb, sceneHasMask(scene)) + "}\n";
   return p;
 }
@@ -662,7 +683,7 @@ bool objectMapped(const ObjectFrame& o) {
 
 }  // namespace
 
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface) {
   SceneShaders out;
   out.dialect = dialect;
   // The rasterizer's set-up (shading/frame.h): the same matrices and prepared materials.
@@ -713,13 +734,13 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
           if (it == materialsPerShading.end()) continue;
           programIndex[key] = out.programs.size();
           shapeOfProgram.push_back(programShapes.at(key));
-          out.programs.push_back(makeProgram(scene, shapeOfProgram.back(), dialect, s, it->second, cm, tex, mp));
+          out.programs.push_back(makeProgram(scene, shapeOfProgram.back(), dialect, s, it->second, cm, tex, mp, surface));
         }
   for (bool tex : {false, true})
     for (Shading s : {Shading::Flat, Shading::Gouraud}) {
       if (!unlitShadings.count({s, tex})) continue;
       unlitProgramIndex[{s, tex}] = out.programs.size();
-      out.programs.push_back(makeUnlitProgram(scene, dialect, s, tex));
+      out.programs.push_back(makeUnlitProgram(scene, dialect, s, tex, surface));
     }
   // Without a lit program nothing reads the lights: none are listed (no block to fill).
   if (materialsPerShading.empty() && !unlitShadings.empty()) out.lights.clear();
@@ -734,7 +755,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect) {
       u.meshColors = o.mesh && !o.mesh->colors.empty() && o.mesh->colors.size() == o.mesh->positions.size();
       u.color = o.object->material.diffuse;  // the rasterizer's colour for a mesh without (matching) colours
       u.uniforms.push_back({"clipFromObject", "mat4", matrixValue(o.clipFromObject), "", 0});
-      if (scene.fog) u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(o.eyeFromObject), "", 0});
+      if (scene.fog || surface) u.uniforms.push_back({"eyeFromObject", "mat4", matrixValue(o.eyeFromObject), "", 0});
       u.uniforms.push_back({"exposure", "vec4", {e, e, e, 1.0f}, "", 0});
       out.objects.push_back(std::move(u));
       continue;

@@ -82,8 +82,9 @@ struct SceneShaders {
 };
 
 // Throws glint::Error (ErrorKind::Scene) for flat shading in GLSL ES 1.00, which has no flat
-// interpolation qualifier.
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect);
+// interpolation qualifier. `surface` (GLSL 3.30, the gl backend with render.outline): every
+// fragment shader also writes the surface an outline sees to colour attachment 1 (surfaceOf).
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface = false);
 
 
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the

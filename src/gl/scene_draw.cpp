@@ -83,7 +83,7 @@ void setTextureParameters(const Texture& t) {
 
 }  // namespace
 
-SceneDraw::SceneDraw(const Scene& scene) : scene_(scene) { build(); }
+SceneDraw::SceneDraw(const Scene& scene, bool surface) : scene_(scene), surface_(surface) { build(); }
 
 SceneDraw::~SceneDraw() {
   for (auto& [text, prog] : programCache_) glDeleteProgram(prog);
@@ -107,7 +107,7 @@ void SceneDraw::build() {
          std::to_string(enabled) + ": use --backend raster");
   // Alpha (docs/scene-format.md#alpha): drawn in drawOrder, blend parts last, back to front.
   drawn_ = sceneHasAlpha(scene_) ? sceneInDrawOrder(scene_, scene_.camera.eyeFromWorld()) : scene_;
-  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330);
+  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_);
 
   GLint maxBlock = 0, alignment = 1;
   glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
@@ -389,6 +389,10 @@ void SceneDraw::draw(bool wireframe) {
   glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (surface_) {
+    const float none[4] = {0.0f, 0.0f, 0.0f, -1e30f};  // glint::kNoSurface
+    glClearBufferfv(GL_COLOR, 1, none);
+  }
   if (lightsUbo_) glBindBufferBase(GL_UNIFORM_BUFFER, kLightsBinding, lightsUbo_);
 
   // render.polygon_mode (§3.5.4), or the viewer's wireframe (lines on both faces). The core
@@ -444,6 +448,8 @@ void SceneDraw::drawObjects() {
       else
         glDisable(GL_BLEND);
       glDepthMask(blending ? GL_FALSE : GL_TRUE);
+      // The outline sees the opaque and alpha-tested surfaces only.
+      if (surface_) glColorMaski(1, !blending, !blending, !blending, !blending);
     }
     if (d.program != current) {
       glUseProgram(programs_[d.program]);
@@ -506,6 +512,7 @@ void SceneDraw::drawObjects() {
   if (blending) {
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
+    if (surface_) glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   }
   for (int unit : {kEmissionTextureUnit, kMetallicRoughnessTextureUnit, kNormalTextureUnit, kOcclusionTextureUnit}) {
     glActiveTexture(GL_TEXTURE0 + GLenum(unit));

@@ -20,7 +20,9 @@ class SceneDraw {
 public:
   // Generates, compiles and uploads everything in the current context. Throws glint::Error (Io)
   // when a program fails to compile or link or a uniform block is over GL's limit.
-  explicit SceneDraw(const Scene& scene);
+  // `surface` (render.outline, gl/outline_pass.h): the programs also write the surface an outline
+  // sees to colour attachment 1, which draw() clears to "none" and the blend pass leaves alone.
+  explicit SceneDraw(const Scene& scene, bool surface = false);
   ~SceneDraw();
   SceneDraw(const SceneDraw&) = delete;
   SceneDraw& operator=(const SceneDraw&) = delete;
@@ -106,6 +108,7 @@ private:
   static void release(MeshBuffers& m);
 
   Scene scene_;
+  bool surface_ = false;
   Scene drawn_;  // scene_ in drawOrder (scene.h): what build() uploads and draw() draws
   SceneShaders shaders_;
   std::map<std::string, unsigned> programCache_;  // vertex + "\n//--\n" + fragment -> program

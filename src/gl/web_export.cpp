@@ -202,6 +202,7 @@ std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::pa
   // WebGL 2 has no glPolygonMode: the page draws every polygon filled.
   if (!scene.render.polygonMode.fill())
     printWarning("the web page ignores render.polygon_mode (WebGL has no glPolygonMode)");
+  if (scene.render.outline) printWarning("the web page ignores render.outline (a post pass of the raster and gl backends)");
   // Its orbit camera would need the blend objects sorted again each frame: left for later.
   bool blend = false;
   for (const DrawPart& p : sceneHasAlpha(scene) ? drawOrder(scene, scene.camera.eyeFromWorld()) : std::vector<DrawPart>{})

@@ -127,7 +127,7 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "raster", "gl", "trace", "path", "radiosity"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "outline", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
@@ -136,6 +136,7 @@ public:
     if (j.contains("normalize")) r.normalize = choice(j["normalize"], path + "/normalize", kNormalizeNames);
     if (j.contains("polygon_mode")) r.polygonMode = polygonModes(j["polygon_mode"], path + "/polygon_mode");
     if (j.contains("sort_transparent")) r.sortTransparent = boolean(j["sort_transparent"], path + "/sort_transparent");
+    if (j.contains("outline")) r.outline = outline(j["outline"], path + "/outline");
     // Each backend's own section.
     if (j.contains("raster")) {
       const std::string p = path + "/raster";
@@ -165,6 +166,34 @@ public:
       if (t.contains("max_depth")) r.path.maxDepth = integer(t["max_depth"], p + "/max_depth", 1, 1024);
     }
     if (j.contains("radiosity")) radiosity(j["radiosity"], path + "/radiosity", r.radiosity);
+  }
+
+  // render.outline (docs/scene-format.md#outline): each mode takes only its own parameters.
+  Outline outline(const json& j, const std::string& path) const {
+    requireObject(j, path);
+    allowKeys(j, path, {"mode", "width", "color", "depth_threshold", "crease_angle", "threshold"});
+    Outline o;
+    if (j.contains("mode"))
+      o.mode = choice<OutlineMode>(j["mode"], path + "/mode", {{"image", OutlineMode::Image}, {"object", OutlineMode::Object}});
+    const bool image = o.mode == OutlineMode::Image;
+    for (const char* key : {"width", "depth_threshold", "crease_angle"})
+      if (!image && j.contains(key)) fail(path + "/" + key, "applies to mode \"image\" (mode \"object\" takes threshold)");
+    if (image && j.contains("threshold"))
+      fail(path + "/threshold", "applies to mode \"object\" (mode \"image\" takes width, depth_threshold and crease_angle)");
+    if (j.contains("width")) o.width = numberIn(j["width"], path + "/width", 1, kMaxOutlineWidth);
+    if (j.contains("color")) {
+      o.color = color(j["color"], path + "/color");
+      for (int k = 0; k < 4; ++k)
+        if (!(o.color[k] >= 0.0f && o.color[k] <= 1.0f))
+          fail(path + "/color/" + std::to_string(k), fmtNumber(o.color[k]) + " is outside [0, 1]");
+    }
+    if (j.contains("depth_threshold")) {
+      o.depthThreshold = numberIn(j["depth_threshold"], path + "/depth_threshold", 0, 1000);
+      if (!(o.depthThreshold > 0.0f)) fail(path + "/depth_threshold", "must be positive (a relative jump in eye depth)");
+    }
+    if (j.contains("crease_angle")) o.creaseAngle = numberIn(j["crease_angle"], path + "/crease_angle", 0, 180);
+    if (j.contains("threshold")) o.threshold = numberIn(j["threshold"], path + "/threshold", 0, 1);
+    return o;
   }
 
   // glPolygonMode: one mode for both faces ("line"), or {"front": ..., "back": ...}, each fill by default.

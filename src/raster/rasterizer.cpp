@@ -19,6 +19,7 @@
 
 #include <glint/error.h>
 #include <glint/lighting.h>
+#include <glint/outline.h>
 
 #include "core/parallel.h"
 #include "raster/clip.h"
@@ -461,6 +462,10 @@ struct RasterRenderer::Impl {
   std::function<void(double)> progress;
   std::atomic<int> tilesDone{0};
   bool probed = false;  // probe() ran the geometry stages
+  // render.outline: each tile's visible surface (eye depth and normal) captured during the frame,
+  // then the outline rule applied over the finished frame.
+  SurfaceBuffer surface;
+  bool capturing = false;
 
   Impl(const Scene& s, const View& v, const RasterOptions& options)
       : scene(sceneHasAlpha(s) ? sceneInDrawOrder(s, v.camera.eyeFromWorld(), &sourceOf) : s), view(v), frame(makeFrame(scene, view)), encoder(encoderFor(scene.image)), lighting(frame.lighting),
@@ -1336,6 +1341,7 @@ struct RasterRenderer::Impl {
   void shadeTile(int tile, Scratch& s, const Writer& w, Rows rows) {
     const TileRect r = tileRect(tile);
     visibility(tile, r, s);
+    if (capturing) captureSurface(r, s);
     if (s.blend.empty()) {
       resolve(r, s, w, rows);
       return;
@@ -1429,16 +1435,109 @@ struct RasterRenderer::Impl {
     });
   }
 
+  // The frame, capturing the visible surface when the scene has an outline.
+  template <class Writer, class Rows>
+  void frameWithSurface(const Writer& w, Rows rows) {
+    capturing = scene.render.outline.has_value();
+    if (capturing) {
+      surface.width = width;
+      surface.height = height;
+      surface.pixels.resize(std::size_t(width) * std::size_t(height));
+    }
+    run(w, rows);
+    capturing = false;
+  }
+
   void render(Film& out) {
     if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
       out = Film(width, height);
-    run(FilmWriter{}, [&](int x, int y) { return out.pixel(x, y); });
+    frameWithSurface(FilmWriter{}, [&](int x, int y) { return out.pixel(x, y); });
+    if (scene.render.outline) applyOutline(*scene.render.outline, surface, frame.clipFromEye, out, threads);
   }
 
   void render(Image& out) {
     if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
       out = Image(width, height);
-    run(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
+    frameWithSurface(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
+    if (scene.render.outline)
+      applyOutline(*scene.render.outline, surface, frame.clipFromEye, out, encoder.encoding, encoder.exposure, threads);
+  }
+
+  // The surface an outline sees at pixel (x, y) of triangle t (SurfaceBuffer): the perspective-
+  // correct weights of the input triangle's vertices at the pixel centre (solved in double from
+  // their clip coordinates, as probeFragment does), interpolating the vertices' eye normals (as
+  // the vertex stage transforms them; zero for unlit objects) and eye positions.
+  glm::vec4 surfaceAt(const Tri& t, int x, int y) const {
+    const ObjectState& st = objects[t.object];
+    const Mesh& mesh = *st.mesh;
+    const std::size_t local = t.source - objectFirstTriangle[t.object];
+    const bool normals = st.lit && mesh.normals.size() == mesh.positions.size();
+    const double xn = (double(x) + 0.5) / double(width) * 2.0 - 1.0, yn = 1.0 - (double(y) + 0.5) / double(height) * 2.0;
+    glm::dmat3 a;
+    std::uint32_t index[3];
+    for (int k = 0; k < 3; ++k) {
+      index[k] = mesh.indices[3 * local + std::size_t(k)];
+      const glm::vec4& c = st.clip[index[k]];
+      a[k] = glm::dvec3(double(c.x) - xn * double(c.w), double(c.y) - yn * double(c.w), 1.0);
+    }
+    if (!(std::fabs(glm::determinant(a)) > 0.0)) return glm::vec4(0.0f, 0.0f, 0.0f, kNoSurface);
+    const glm::dvec3 b = glm::inverse(a) * glm::dvec3(0.0, 0.0, 1.0);
+    glm::dvec3 p(0.0), n(0.0);
+    for (int k = 0; k < 3; ++k) {
+      p += b[k] * glm::dvec3(st.eyeFromObject * glm::vec4(mesh.positions[index[k]], 1.0f));
+      if (normals) n += b[k] * glm::dvec3(eyeNormal(st, mesh.normals[index[k]]));
+    }
+    const double len = glm::length(n);
+    const glm::vec3 unit = len > 0.0 ? glm::vec3(n / len) : glm::vec3(0.0f);
+    return glm::vec4(unit, float(-p.z));
+  }
+
+  glm::vec4 surfaceOf(const Scratch& s, const TileRect& r, int x, int y) const {
+    const std::uint32_t tag = s.id[std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0)];
+    return tag == kNoTriangle ? glm::vec4(0.0f, 0.0f, 0.0f, kNoSurface) : surfaceAt(chunks[tag >> kChunkTagShift].tris[tag & kLocalMask], x, y);
+  }
+
+  void captureSurface(const TileRect& r, const Scratch& s) {
+    for (int y = r.y0; y < r.y1; ++y)
+      for (int x = r.x0; x < r.x1; ++x) surface.pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)] = surfaceOf(s, r, x, y);
+  }
+
+  // probe(): the outline rule at (x, y), from the surface of the pixels within its width (their
+  // tiles' visibility run again), in a window of the image clipped to its edges.
+  void probeOutline(int x, int y, PixelProbe& out) {
+    const Outline& o = *scene.render.outline;
+    const int rad = o.mode == OutlineMode::Image ? int(std::floor(o.width)) : 0;
+    const int wx0 = std::max(0, x - rad), wy0 = std::max(0, y - rad);
+    const int wx1 = std::min(width - 1, x + rad), wy1 = std::min(height - 1, y + rad);
+    SurfaceBuffer window;
+    window.width = wx1 - wx0 + 1;
+    window.height = wy1 - wy0 + 1;
+    window.pixels.resize(std::size_t(window.width) * std::size_t(window.height));
+    Scratch s;
+    s.depth.resize(kTileSize * kTileSize);
+    s.id.resize(kTileSize * kTileSize);
+    for (int ty = wy0 / kTileSize; ty <= wy1 / kTileSize; ++ty)
+      for (int tx = wx0 / kTileSize; tx <= wx1 / kTileSize; ++tx) {
+        const TileRect r = tileRect(ty * tilesX + tx);
+        visibility(ty * tilesX + tx, r, s);
+        for (int py = std::max(r.y0, wy0); py < std::min(r.y1, wy1 + 1); ++py)
+          for (int px = std::max(r.x0, wx0); px < std::min(r.x1, wx1 + 1); ++px)
+            window.pixels[std::size_t(py - wy0) * std::size_t(window.width) + std::size_t(px - wx0)] = surfaceOf(s, r, px, py);
+      }
+    const glm::vec4 here = window.at(x - wx0, y - wy0);
+    out.outlineSurface = here;
+    if (o.mode == OutlineMode::Object) {
+      // outlineEdge's object rule with the full image's view vector.
+      const glm::vec3 n(here);
+      if (covered(here) && n != glm::vec3(0.0f) &&
+          std::fabs(glm::dot(n, pixelViewVector(frame.clipFromEye, width, height, x, y))) < o.threshold)
+        out.outline = OutlineEdge::Grazing;
+    } else {
+      out.outline = outlineEdge(o, window, frame.clipFromEye, x - wx0, y - wy0);
+    }
+    if (out.outline == OutlineEdge::None) return;
+    outlinePixel(o, &out.linear[0]);
+    outlinePixel(o, out.rgba8.data(), encoder.encoding, encoder.exposure);
   }
 
   // A Phong object's fragment at pixel (x, y) as phongSpan lights it: its position, normal and the
@@ -1583,6 +1682,7 @@ struct RasterRenderer::Impl {
       out.rgba8[std::size_t(c)] = bytes[4 * k + std::size_t(c)];
       out.linear[c] = floats[4 * k + std::size_t(c)];
     }
+    if (scene.render.outline) probeOutline(x, y, out);
     return out;
   }
 

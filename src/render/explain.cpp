@@ -55,6 +55,13 @@ std::array<std::uint8_t, 4> rebuild(const Scene& scene, const PixelExplanation& 
   return {out.channel(c.r), out.channel(c.g), out.channel(c.b), Encoder::alpha(c.a)};
 }
 
+// Then the outline's colour over it (rasterizer.cpp: applyOutline after the frame).
+std::array<std::uint8_t, 4> rebuildOutlined(const Scene& scene, const PixelExplanation& e) {
+  std::array<std::uint8_t, 4> bytes = rebuild(scene, e);
+  if (e.outline != OutlineEdge::None) outlinePixel(*scene.render.outline, bytes.data(), scene.image.encoding, scene.image.exposure);
+  return bytes;
+}
+
 FragmentExplanation explainFragment(const Scene& scene, const LightingState& state, const FragmentProbe& p) {
   FragmentExplanation f;
   f.probe = p;
@@ -138,10 +145,12 @@ PixelExplanation PixelExplainer::explain(int x, int y) {
   const PixelProbe probe = raster_.probe(x, y);
   e.background = probe.background;
   e.blendEncoded = probe.blendEncoded;
+  e.outline = probe.outline;
+  e.outlineSurface = probe.outlineSurface;
   if (probe.surface) e.surface = explainFragment(scene_, raster_.lighting(), *probe.surface);
   for (const FragmentProbe& f : probe.blended) e.blended.push_back(explainFragment(scene_, raster_.lighting(), f));
   e.raster = probe.rgba8;
-  e.fromFragments = rebuild(scene_, e);
+  e.fromFragments = rebuildOutlined(scene_, e);
   e.rgba8 = backend_ == Backend::Gl ? bytesOf(image_.pixel(x, y)) : e.raster;
   return e;
 }
@@ -342,6 +351,19 @@ std::string explanationText(const Scene& scene, const PixelExplanation& e) {
   for (const FragmentExplanation& f : e.blended) fragmentText(out, scene, f, "blended over it");
   if (!e.blended.empty())
     out += std::string("blending: source alpha, one minus source alpha, in ") + (e.blendEncoded ? "sRGB-encoded" : "linear") + " values\n";
+  if (scene.render.outline) {
+    const Outline& o = *scene.render.outline;
+    const glm::vec4& s = e.outlineSurface;
+    const std::string seen = covered(s) ? fmt("the surface there: normal %s, eye depth %.4f", v3(glm::vec3(s)).c_str(), double(s.w))
+                                        : std::string("no surface there");
+    static const char* const why[] = {"", "a neighbour shows the background", "a neighbour is farther by more than depth_threshold",
+                                      "a neighbour's normal turns by more than crease_angle", "|n.v| is below threshold"};
+    if (e.outline == OutlineEdge::None)
+      out += "outline (" + std::string(o.mode == OutlineMode::Image ? "image" : "object") + "): not on it; " + seen + "\n";
+    else
+      out += std::string("outline (") + nameOf(e.outline) + "): " + why[int(e.outline)] + "; " + seen + "; mixed with " +
+             v4(o.color) + "\n";
+  }
   out += fmt("encoded: %s, exposure %g -> %s", e.encoding == Encoding::Srgb ? "sRGB" : "linear", double(e.exposure),
              b4(e.fromFragments).c_str());
   if (e.backend != Backend::Raster) out += std::string("\n") + nameOf(e.backend) + " backend's pixel " + b4(e.rgba8) + ", raster " + b4(e.raster);
@@ -494,6 +516,13 @@ std::string explanationJson(const Scene& scene, const PixelExplanation& e) {
   for (const FragmentExplanation& f : e.blended) blended.push_back(fragmentJson(scene, f));
   j["blended"] = std::move(blended);
   if (!e.blended.empty()) j["blend_space"] = e.blendEncoded ? "srgb" : "linear";
+  if (scene.render.outline) {
+    Json o;
+    o["edge"] = nameOf(e.outline);
+    o["normal"] = covered(e.outlineSurface) ? j3(glm::vec3(e.outlineSurface)) : Json(nullptr);
+    o["eye_depth"] = covered(e.outlineSurface) ? Json(jf(e.outlineSurface.w)) : Json(nullptr);
+    j["outline"] = std::move(o);
+  }
   return j.dump(2) + "\n";
 }
 

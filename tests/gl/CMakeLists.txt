@@ -20,6 +20,7 @@ add_executable(glint_gl_tests
   web_export_test.cpp
   explain_gl_test.cpp
   toon_test.cpp
+  outline_gl_test.cpp
   exported_program.cpp
   gl_test_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../mesa/mesa_test_util.cpp)

@@ -62,6 +62,8 @@ TEST_P(ShaderExport, RoundTripRendersTheGlBackendsImage) {
   // OpenGL ES has no glPolygonMode: its programs are held against the gl backend drawing filled.
   Scene drawn = scene;
   if (c.version != GlslVersion::Glsl330) drawn.render.polygonMode = {};
+  // Outlines are the backends' post pass over the finished frame, not part of the exported programs.
+  drawn.render.outline.reset();
   const Image backend = renderGl(drawn);
   gl::EglContext context(apiFor(c.version));
   const Image exported = renderExported(dir, scene, apiFor(c.version), /*checkOffsets=*/true);
