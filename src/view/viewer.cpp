@@ -8,6 +8,7 @@
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
 #include "gl/gl_program.h"
+#include "gl/outline_pass.h"
 #include "gl/scene_draw.h"
 #include "io/atomic_file.h"
 #include "view/tutor.h"
@@ -330,7 +331,7 @@ public:
     glfwSetWindowRefreshCallback(window_, [](GLFWwindow* w) { self(w)->presented_ = false; });
 
     framebuffer_ = std::make_unique<gl::Framebuffer>(file_.image.width, file_.image.height);
-    draw_ = std::make_unique<gl::SceneDraw>(applyView(file_, state_));
+    draw_ = std::make_unique<gl::SceneDraw>(applyView(file_, state_), /*surface=*/true);  // for render.outline
     overlay_ = std::make_unique<Overlay>();
     teaching_ = std::make_unique<TeachingDraw>();
   }
@@ -346,6 +347,7 @@ public:
       overlay_.reset();
       teaching_.reset();
       draw_.reset();
+      outline_.reset();
       framebuffer_.reset();
       glfwDestroyWindow(window_);
     }
@@ -415,14 +417,41 @@ private:
   void renderScene() {
     sync();
     if (drawn_) return;
-    framebuffer_->bind();
-    draw_->draw(state_.wireframe);
+    const Scene s = drawn();
+    if (s.render.outline && !state_.wireframe) {  // as the gl backend draws it
+      outlinePass(s).bindScene();
+      draw_->draw(false);
+      outline_->resolve(*framebuffer_);
+    } else {
+      framebuffer_->bind();
+      draw_->draw(state_.wireframe);
+    }
     drawTeaching();
     drawn_ = true;
     if (reexplain_) {
       reexplain_ = false;
       explain(explained_->first, explained_->second);
     }
+  }
+
+  // render.outline's pass for the scene drawn, made again only when what it reads changes (the
+  // outline, the projection, the size, the encoding; not the camera's place, so orbiting is cheap).
+  gl::OutlinePass& outlinePass(const Scene& s) {
+    const int w = framebuffer_->width(), h = framebuffer_->height();
+    const glm::mat4 clip = s.camera.clipFromEye(w, h);
+    const Outline& o = *s.render.outline;
+    std::ostringstream key;
+    key.precision(9);
+    key << w << ' ' << h << ' ' << int(o.mode) << ' ' << o.width << ' ' << o.depthThreshold << ' ' << o.creaseAngle << ' '
+        << o.threshold << ' ' << int(s.image.encoding) << ' ' << draw_->framebufferExposure();
+    for (int k = 0; k < 4; ++k) key << ' ' << o.color[k];
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) key << ' ' << clip[c][r];
+    if (!outline_ || outlineKey_ != key.str()) {
+      outline_ = std::make_unique<gl::OutlinePass>(w, h, o, clip, s.image.encoding, draw_->framebufferExposure());
+      outlineKey_ = key.str();
+    }
+    return *outline_;
   }
 
   // The teaching views over the drawn picture (in the framebuffer, so screenshots have them).
@@ -1172,6 +1201,8 @@ private:
   GLFWwindow* window_ = nullptr;
   std::unique_ptr<gl::Framebuffer> framebuffer_;
   std::unique_ptr<gl::SceneDraw> draw_;
+  std::unique_ptr<gl::OutlinePass> outline_;  // render.outline (outlinePass)
+  std::string outlineKey_;
   std::unique_ptr<Overlay> overlay_;
   std::unique_ptr<TeachingDraw> teaching_;
   bool dirty_ = false, presented_ = false, reloadFailed_ = false, dragging_ = false;

@@ -200,6 +200,28 @@ TEST_F(ViewerWindow, ShowsTheGlBackendsImageAndScreenshotsIt) {
   EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
 }
 
+TEST_F(ViewerWindow, DrawsTheScenesOutlineAsTheGlBackend) {
+  // render.outline drawn by the viewer as `glint render --backend gl` draws it, after keys too; the
+  // wireframe view leaves it out.
+  std::string text = kScene;
+  text.replace(text.find("\"camera\""), 0, "\"render\": {\"outline\": {\"width\": 2, \"color\": [1, 1, 0.2]}},\n  ");
+  testing::writeFile(scenePath, text);
+  start();
+  const Scene file = fileScene();
+  ASSERT_TRUE(file.render.outline.has_value());
+  const Image expected = renderGl(file);
+  Scene plain = file;
+  plain.render.outline.reset();
+  EXPECT_FALSE(sameBytes(expected, renderGl(plain))) << "the outline shows";
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), expected));
+  x->key("p");
+  Scene phong = file;
+  phong.render.shading = Shading::Phong;
+  EXPECT_TRUE(sameBytes(screenshot(*x, *viewer), renderGl(phong))) << "p";
+  x->key("Escape");
+  EXPECT_EQ(viewer->wait(20s), 0) << viewer->stderrText();
+}
+
 TEST_F(ViewerWindow, LightingKeysMatchTheGlBackend) {
   start();
   const Scene file = fileScene();
