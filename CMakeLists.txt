@@ -69,6 +69,7 @@ add_library(glint_lib STATIC
   src/raster/rasterizer.cpp
   src/raster/clip.cpp
   src/raster/outline.cpp
+  src/raster/shadow_maps.cpp
   src/io/input_file.cpp
   src/io/json_models.cpp
   src/io/json_reader.cpp

@@ -26,11 +26,13 @@ struct LightingExplanation {
   LightSum sum;                                  // before clamping
   LitColor clamped;                              // each colour clamped to [0, 1]
   glm::vec4 color{0.0f};                         // the colour sum (§3.9) clamped: combine(clamped)
+  bool shadowed = false;  // render.shadows "map": lit with each light's visibility (LightTerm::visibility)
 };
 
-// The equation at a point, evaluated as the scalar lighting path does (shadeTerms).
+// The equation at a point, evaluated as the scalar lighting path does (shadeTerms), with the
+// lights' shadow-map visibility where given.
 LightingExplanation explainLighting(const Scene& scene, const LightingState& state, const PreparedMaterial& material,
-                                    const glm::vec3& pEye, const glm::vec3& nEye);
+                                    const glm::vec3& pEye, const glm::vec3& nEye, std::span<const glm::vec3> visibility = {});
 
 struct FragmentExplanation {
   FragmentProbe probe;

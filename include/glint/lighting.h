@@ -177,12 +177,14 @@ struct LightTerm {
   // GGX only: D, G, F at the point and the light's radiance there (colour x intensity x att x spot).
   float d = 0.0f, g = 0.0f;
   glm::vec3 f{0.0f}, radiance{0.0f};
+  glm::vec3 visibility{1.0f};  // the light's visibility as given (a shadow map's lit fraction)
 };
 
 // shadeUnclamped, with each light's terms written to terms[i] (terms.size() == state.lights.size()).
 // The sums are the same floats shadeUnclamped returns.
 LightSum shadeTerms(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
-                    const glm::vec3& nEye, const glm::vec3& vEye, std::span<LightTerm> terms);
+                    const glm::vec3& nEye, const glm::vec3& vEye, std::span<LightTerm> terms,
+                    std::span<const glm::vec3> visibility = {});
 
 // OpenGL's V (§2.14.1): the unit vector from pEye to the eye under a local viewer, (0, 0, 1) under
 // the infinite one.
@@ -192,10 +194,10 @@ glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye);
 glm::vec3 viewVector(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye);
 
 // Lights a surface point as OpenGL does (the raster and gl paths): shadeUnclamped with
-// viewVector (GGX: normalize(-pEye), ggx_spec.md) and every light visible, each colour clamped to
-// [0, 1].
+// viewVector (GGX: normalize(-pEye), ggx_spec.md) and the lights' visibility (empty: every light
+// visible; a shadow map's lit fraction per light), each colour clamped to [0, 1].
 LitColor shade(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
-               const glm::vec3& nEye);
+               const glm::vec3& nEye, std::span<const glm::vec3> visibility = {});
 
 // Convenience for tests: prepares the material on every call.
 LitColor shade(const LightingState& state, const Material& material, const glm::vec3& pEye,

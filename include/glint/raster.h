@@ -35,6 +35,7 @@ struct FragmentProbe {
   // position and normal interpolated from the vertices for reference (the vertices were lit).
   glm::vec3 pEye{0.0f}, nEye{0.0f};
   std::optional<PreparedMaterial> material;  // Phong, lit objects
+  std::vector<glm::vec3> visibility;  // render.shadows "map" (Phong): each light's shadow-map visibility
   // GGX material maps (Phong): the texels of base colour, metallic-roughness, normal and occlusion
   // maps ((1, 1, 1, 1) where absent) and the inputs they gave.
   bool mapped = false;
@@ -49,6 +50,7 @@ struct FragmentProbe {
     std::optional<PreparedMaterial> material;  // lit objects
     glm::vec4 color{0.0f};
     glm::vec3 secondary{0.0f};
+    std::vector<glm::vec3> visibility;  // render.shadows "map": each light's, as the vertex was lit
   };
   std::array<Vertex, 3> vertices{};
   int provoking = 2;  // flat shading's vertex (§2.14.7: the last)
@@ -115,6 +117,12 @@ public:
   // thread count; `items` is resized to width x height.
   static constexpr std::uint32_t kNoItem = 0xFFFFFFFFu;
   void renderItems(std::vector<std::uint32_t>& items);
+
+  // A depth pass (a shadow map): per pixel (row-major, row 0 the top) the view depth -z_eye of
+  // the visible opaque or alpha-tested surface at the pixel centre, +infinity where there is none.
+  // Perspective: 1 / (the interpolated 1/w); orthographic: from the window depth. The same
+  // visibility as renderItems; does not depend on the thread count.
+  void renderViewDepth(std::vector<float>& depth);
 
   // The pixel (x, y) (0 <= x < width, 0 <= y < height, row 0 the top) explained: every fragment
   // that reached it with what each stage computed. Runs the geometry stages and that pixel's tile.

@@ -201,6 +201,10 @@ struct Light {
   // The path tracer's physical reading: radiant intensity (point, spot) or irradiance
   // (directional) is diffuse * intensity. The GL backends ignore it.
   float intensity = 1.0f;
+  // render.shadows "map": the raster backend renders a shadow map from this light (spot:
+  // perspective; point, and a spot wider than 80 degrees: a cube; directional: orthographic,
+  // fitted to the view) and a fragment it does not see gets only the light's ambient term.
+  bool shadow = false;
 };
 
 // glLightModel state.
@@ -415,6 +419,19 @@ struct Outline {
 };
 constexpr float kMaxOutlineWidth = 16.0f;
 
+// render.shadows (docs/scene-format.md#shadow-maps): "none", or shadow maps from the lights with
+// `shadow` (the raster backend). The ray backends cast shadow rays of their own (render.trace).
+enum class Shadows { None, Map };
+// render.shadow_map. The depth a fragment is compared with is lowered by
+// texel x (bias + slope_bias x (pcf / 2 + 1/2) x tan(theta)), texel the map texel's size in scene
+// units at the fragment and theta the angle between its normal and the light.
+struct ShadowMapSettings {
+  int resolution = 2048;   // texels along each side (each face of a cube)
+  float bias = 1.0f;       // in texels
+  float slopeBias = 1.5f;  // in texels per unit of tan(theta) and of the kernel's radius
+  int pcf = 1;             // percentage-closer filtering over pcf x pcf texels: 1 (hard), 3 or 5
+};
+
 struct RenderSettings {
   Backend backend = Backend::Raster;
   Shading shading = Shading::Gouraud;
@@ -428,6 +445,8 @@ struct RenderSettings {
   // depth of their centroids (stable), instead of in file order (drawOrder).
   bool sortTransparent = false;
   std::optional<Outline> outline;  // absent: none
+  Shadows shadows = Shadows::None;
+  ShadowMapSettings shadowMap;
   RasterSettings raster;
   GlSettings gl;
   TraceSettings trace;

@@ -127,7 +127,7 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "outline", "raster", "gl", "trace", "path", "radiosity"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "outline", "shadows", "shadow_map", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
@@ -137,6 +137,21 @@ public:
     if (j.contains("polygon_mode")) r.polygonMode = polygonModes(j["polygon_mode"], path + "/polygon_mode");
     if (j.contains("sort_transparent")) r.sortTransparent = boolean(j["sort_transparent"], path + "/sort_transparent");
     if (j.contains("outline")) r.outline = outline(j["outline"], path + "/outline");
+    if (j.contains("shadows"))
+      r.shadows = choice<Shadows>(j["shadows"], path + "/shadows", {{"none", Shadows::None}, {"map", Shadows::Map}});
+    if (j.contains("shadow_map")) {
+      const std::string p = path + "/shadow_map";
+      const json& m = j["shadow_map"];
+      requireObject(m, p);
+      allowKeys(m, p, {"resolution", "bias", "slope_bias", "pcf"});
+      if (m.contains("resolution")) r.shadowMap.resolution = integer(m["resolution"], p + "/resolution", 16, 8192);
+      if (m.contains("bias")) r.shadowMap.bias = numberIn(m["bias"], p + "/bias", 0, 100);
+      if (m.contains("slope_bias")) r.shadowMap.slopeBias = numberIn(m["slope_bias"], p + "/slope_bias", 0, 100);
+      if (m.contains("pcf")) {
+        r.shadowMap.pcf = integer(m["pcf"], p + "/pcf", 1, 5);
+        if (r.shadowMap.pcf % 2 == 0) fail(p + "/pcf", std::to_string(r.shadowMap.pcf) + " must be 1, 3 or 5 (an odd kernel centred on the texel)");
+      }
+    }
     // Each backend's own section.
     if (j.contains("raster")) {
       const std::string p = path + "/raster";
@@ -461,7 +476,7 @@ public:
 
   Light light(const json& j, const std::string& path) const {
     allowKeys(j, path, {"enabled", "position", "frame", "transform", "ambient", "diffuse", "specular", "spot_direction",
-                        "spot_exponent", "spot_cutoff", "attenuation", "radius", "intensity"});
+                        "spot_exponent", "spot_cutoff", "attenuation", "radius", "intensity", "shadow"});
     Light l;
     if (j.contains("enabled")) l.enabled = boolean(j["enabled"], path + "/enabled");
     if (j.contains("position")) l.position = vec4(j["position"], path + "/position");
@@ -494,6 +509,7 @@ public:
       l.attenuation = {a[0], a[1], a[2]};
     }
     if (j.contains("intensity")) l.intensity = numberIn(j["intensity"], path + "/intensity", 0, 1e30);
+    if (j.contains("shadow")) l.shadow = boolean(j["shadow"], path + "/shadow");
     if (j.contains("radius")) {
       l.radius = numberIn(j["radius"], path + "/radius", 0, 1e30);
       if (l.position.w == 0.0f && l.radius > 0.0f)

@@ -23,6 +23,7 @@
 
 #include "core/parallel.h"
 #include "raster/clip.h"
+#include "raster/shadow_maps.h"
 #include "shading/fog.h"
 #include "shading/frame.h"
 #include "shading/lighting_batch.h"
@@ -34,6 +35,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 namespace glint {
@@ -466,6 +468,13 @@ struct RasterRenderer::Impl {
   // then the outline rule applied over the finished frame.
   SurfaceBuffer surface;
   bool capturing = false;
+  // render.shadows "map": the lights' shadow maps, rendered once (the scene and view are fixed).
+  std::unique_ptr<ShadowMaps> shadows;
+  const std::vector<glm::vec3>& visibilityAt(const glm::vec3& p, const glm::vec3& n) const {
+    thread_local std::vector<glm::vec3> v;
+    shadows->visibilities(lighting, p, n, v);
+    return v;
+  }
 
   Impl(const Scene& s, const View& v, const RasterOptions& options)
       : scene(sceneHasAlpha(s) ? sceneInDrawOrder(s, v.camera.eyeFromWorld(), &sourceOf) : s), view(v), frame(makeFrame(scene, view)), encoder(encoderFor(scene.image)), lighting(frame.lighting),
@@ -543,6 +552,10 @@ struct RasterRenderer::Impl {
     GLINT_CHECK(objects.size() < 65536);
     GLINT_CHECK(totalTriangles < RasterRenderer::kNoItem);  // every source index fits Tri::source
     scratch.resize(std::size_t(threads));
+    if (scene.render.shadows == Shadows::Map) {
+      shadows = std::make_unique<ShadowMaps>(scene, view, threads);
+      if (!shadows->any()) shadows.reset();
+    }
   }
 
   // §2.11.3: a normal by the inverse transpose (rescaled, render.normalize "rescale"), then
@@ -635,8 +648,14 @@ struct RasterRenderer::Impl {
       float* secondary = st.secondaryVar >= 0 ? out + st.secondaryVar : nullptr;
       const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
       const glm::vec4 c = st.colorAt(v);
-      store(shade(lighting, litMaterial(st, m, false, c, colored[0]), pEye, n), out, secondary);
-      if (twoSide) store(shade(lighting, litMaterial(st, m, true, c, colored[1]), pEye, -n), out + 4, secondary ? secondary + 3 : nullptr);
+      // Shadow maps are looked up where the lighting is evaluated: here, at the vertex.
+      std::span<const glm::vec3> vis, backVis;
+      if (shadows) vis = visibilityAt(pEye, n);
+      store(shade(lighting, litMaterial(st, m, false, c, colored[0]), pEye, n, vis), out, secondary);
+      if (twoSide) {
+        if (shadows) backVis = visibilityAt(pEye, -n);
+        store(shade(lighting, litMaterial(st, m, true, c, colored[1]), pEye, -n, backVis), out + 4, secondary ? secondary + 3 : nullptr);
+      }
     }
   }
 
@@ -994,7 +1013,22 @@ struct RasterRenderer::Impl {
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
-      if (st.colorMaterial) {
+      if (shadows) {
+        // Shadowed: each fragment through the scalar equation with its lights' visibility.
+        if (st.colorMaterial) phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
+        for (int j = 0; j < lanes; ++j) {
+          const glm::vec3 p(in.px[j], in.py[j], in.pz[j]), nEye(in.nx[j], in.ny[j], in.nz[j]);
+          PreparedMaterial colored;
+          const PreparedMaterial& m =
+              st.colorMaterial ? litMaterial(st, t.material, useBack,
+                                             glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j]), colored)
+                               : material;
+          const LitColor lc = shade(lighting, m, p, nEye, visibilityAt(p, nEye));
+          const glm::vec4 out = secondary ? lc.primary : combine(lc);
+          c.r[j] = out.r, c.g[j] = out.g, c.b[j] = out.b, c.a[j] = out.a;
+          sec.r[j] = lc.secondary.r, sec.g[j] = lc.secondary.g, sec.b[j] = lc.secondary.b, sec.a[j] = 0.0f;
+        }
+      } else if (st.colorMaterial) {
         phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
         shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut);
       } else {
@@ -1093,7 +1127,9 @@ struct RasterRenderer::Impl {
           const glm::vec3 mappedN = mappedNormal(front, tangent, w, texel[2], maps.normalScale);
           nEye = useBack ? -mappedN : mappedN;
         }
-        const LitColor c = shade(lighting, fragment, glm::vec3(in.px[j], in.py[j], in.pz[j]), nEye);
+        const glm::vec3 pFrag(in.px[j], in.py[j], in.pz[j]);
+        const LitColor c = shade(lighting, fragment, pFrag, nEye, shadows ? std::span<const glm::vec3>(visibilityAt(pFrag, nEye))
+                                                                          : std::span<const glm::vec3>());
         if (probe) {
           probe->pEye = glm::vec3(in.px[j], in.py[j], in.pz[j]);
           probe->nEye = nEye;
@@ -1578,7 +1614,7 @@ struct RasterRenderer::Impl {
       const glm::vec3 v = viewVector(lighting, *material, p);
       thread_local std::vector<LightTerm> terms;
       terms.resize(lighting.lights.size());
-      shadeTerms(lighting, *material, p, n, v, terms);
+      shadeTerms(lighting, *material, p, n, v, terms, shadows ? std::span<const glm::vec3>(visibilityAt(p, n)) : std::span<const glm::vec3>());
       out[std::size_t(y) * std::size_t(width) + std::size_t(x)] = terms[light];
     });
   }
@@ -1633,8 +1669,11 @@ struct RasterRenderer::Impl {
     glm::dmat3 a;  // columns: the vertices; rows: the two conditions and the sum
     for (int k = 0; k < 3; ++k) a[k] = glm::dvec3(rows[k].x - xn * rows[k].z, rows[k].y - yn * rows[k].z, 1.0);
     if (std::fabs(glm::determinant(a)) > 0.0) p.weights = glm::vec3(glm::inverse(a) * glm::dvec3(0.0, 0.0, 1.0));
+    if (shadows && st.lit)
+      for (FragmentProbe::Vertex& v : p.vertices) v.visibility = visibilityAt(v.pEye, v.nEye);
     if (st.shading == Shading::Phong) {
       if (!p.mapped) phongFragment(t, x, y, p.pEye, p.nEye, p.material);
+      if (shadows && st.lit) p.visibility = visibilityAt(p.pEye, p.nEye);
     } else {
       const glm::vec3 w = p.weights;
       p.pEye = w.x * p.vertices[0].pEye + w.y * p.vertices[1].pEye + w.z * p.vertices[2].pEye;
@@ -1703,6 +1742,17 @@ struct RasterRenderer::Impl {
     });
   }
 
+  void renderViewDepth(std::vector<float>& out) {
+    out.assign(std::size_t(width) * std::size_t(height), std::numeric_limits<float>::infinity());
+    const bool ortho = view.camera.projection == Projection::Orthographic;
+    const float n = view.camera.near, f = view.camera.far;
+    forEachVisible([&](int x, int y, const Tri& t) {
+      const float px = float(x) + 0.5f - t.xRef, py = float(y) + 0.5f - t.yRef;
+      // Window z = (z_ndc + 1) / 2 is linear in z_eye under glOrtho: -z_eye = n + z (f - n).
+      out[std::size_t(y) * std::size_t(width) + std::size_t(x)] = ortho ? n + t.z.at(px, py) * (f - n) : 1.0f / t.invW.at(px, py);
+    });
+  }
+
   // Each pixel's visible triangle's source index.
   void renderItems(std::vector<std::uint32_t>& items) {
     items.assign(std::size_t(width) * std::size_t(height), RasterRenderer::kNoItem);
@@ -1720,6 +1770,7 @@ RasterRenderer::~RasterRenderer() = default;
 void RasterRenderer::render(Film& film) { impl_->render(film); }
 void RasterRenderer::render(Image& out) { impl_->render(out); }
 void RasterRenderer::renderItems(std::vector<std::uint32_t>& items) { impl_->renderItems(items); }
+void RasterRenderer::renderViewDepth(std::vector<float>& depth) { impl_->renderViewDepth(depth); }
 PixelProbe RasterRenderer::probe(int x, int y) { return impl_->probe(x, y); }
 void RasterRenderer::renderLightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out) { impl_->lightTerms(light, out); }
 const LightingState& RasterRenderer::lighting() const { return impl_->lighting; }

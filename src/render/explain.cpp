@@ -73,11 +73,11 @@ FragmentExplanation explainFragment(const Scene& scene, const LightingState& sta
     f.materialName = object.mesh->materialNames[p.materialIndex];
   if (!p.lighting) return f;
   if (p.shading == Shading::Phong) {
-    if (p.material) f.fragment = explainLighting(scene, state, *p.material, p.pEye, p.nEye);
+    if (p.material) f.fragment = explainLighting(scene, state, *p.material, p.pEye, p.nEye, p.visibility);
   } else {
     for (int k = 0; k < 3; ++k) {
       const FragmentProbe::Vertex& v = p.vertices[std::size_t(k)];
-      if (v.material) f.vertices[std::size_t(k)] = explainLighting(scene, state, *v.material, v.pEye, v.nEye);
+      if (v.material) f.vertices[std::size_t(k)] = explainLighting(scene, state, *v.material, v.pEye, v.nEye, v.visibility);
     }
   }
   return f;
@@ -86,7 +86,7 @@ FragmentExplanation explainFragment(const Scene& scene, const LightingState& sta
 }  // namespace
 
 LightingExplanation explainLighting(const Scene& scene, const LightingState& state, const PreparedMaterial& material,
-                                    const glm::vec3& pEye, const glm::vec3& nEye) {
+                                    const glm::vec3& pEye, const glm::vec3& nEye, std::span<const glm::vec3> visibility) {
   LightingExplanation e;
   e.pEye = pEye;
   e.nEye = nEye;
@@ -100,7 +100,8 @@ LightingExplanation explainLighting(const Scene& scene, const LightingState& sta
     if (scene.lights[i].enabled) e.lightIndex.push_back(int(i));
   GLINT_CHECK(e.lightIndex.size() == state.lights.size());
   e.lights.resize(state.lights.size());
-  e.sum = shadeTerms(state, material, pEye, nEye, e.vEye, e.lights);
+  e.sum = shadeTerms(state, material, pEye, nEye, e.vEye, e.lights, visibility);
+  e.shadowed = !visibility.empty();
   const auto clamp01 = [](const glm::vec3& c) { return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f)); };
   e.clamped.primary = glm::vec4(clamp01(e.sum.primary), std::clamp(e.sum.alpha, 0.0f, 1.0f));
   e.clamped.secondary = glm::vec4(clamp01(e.sum.secondary), 0.0f);
@@ -253,6 +254,10 @@ void lightingText(std::string& out, const Scene& scene, const LightingExplanatio
     std::string head = indent + fmt("light %d (%s", e.lightIndex[i], lightKind(l));
     if (l.position.w != 0.0f) head += fmt(", d %.4f", double(t.distance));
     head += fmt("): att %.4f  spot %.4f", double(t.attenuation), double(t.spot));
+    if (e.shadowed && l.shadow)
+      head += t.visibility.x >= 1.0f   ? "  shadow map: lit"
+              : t.visibility.x <= 0.0f ? "  shadow map: in shadow (only its ambient term)"
+                                       : fmt("  shadow map: %.4f lit (diffuse and specular scaled)", double(t.visibility.x));
     out += head + "\n";
     const std::string in = indent + "    ";
     if (!t.inCone) {
@@ -414,6 +419,7 @@ Json lightingJson(const Scene& scene, const LightingExplanation& e) {
     lj["light"] = e.lightIndex[i];
     lj["type"] = lightKind(l);
     lj["in_cone"] = t.inCone;
+    if (e.shadowed && l.shadow) lj["visibility"] = jf(t.visibility.x);
     if (l.position.w != 0.0f) lj["distance"] = jf(t.distance);
     lj["attenuation"] = jf(t.attenuation);
     lj["spot"] = jf(t.spot);

@@ -254,6 +254,7 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
     if (!(nDotL > 0.0f)) continue;
     glm::vec3 radiance = m.radiance[i] * att * spot;
     if (!visibility.empty()) radiance = radiance * visibility[i];  // a shadow scales the radiance
+    if (terms && !visibility.empty()) terms[i].visibility = visibility[i];
     const glm::vec3 sum = v + dirToLight;
     const glm::vec3 h = glm::dot(sum, sum) > 0.0f ? glm::normalize(sum) : n;
     const float nDotH = std::max(glm::dot(n, h), 0.0f);
@@ -351,6 +352,7 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
     }
     // A shadowed light keeps its ambient term; 1 * x is exact, so visible lights are unchanged.
     const glm::vec3 vis = visibility.empty() ? glm::vec3(1.0f) : visibility[i];
+    if (terms) terms[i].visibility = vis;
     glm::vec3 c = prod.ambient;
     float nDotL = glm::dot(nEye, dirToLight);
     if (terms) terms[i].ambient = prod.ambient;
@@ -413,15 +415,18 @@ LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, c
 }
 
 LightSum shadeTerms(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye,
-                    const glm::vec3& v, std::span<LightTerm> terms) {
+                    const glm::vec3& v, std::span<LightTerm> terms, std::span<const glm::vec3> visibility) {
   GLINT_CHECK(terms.size() == state.lights.size());
   for (LightTerm& t : terms) t = LightTerm{};
-  return shadeGl(state, m, pEye, nEye, v, {}, terms.data());
+  if (!visibility.empty())
+    for (std::size_t i = 0; i < terms.size(); ++i) terms[i].visibility = visibility[i];
+  return shadeGl(state, m, pEye, nEye, v, visibility, terms.data());
 }
 
-LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye) {
+LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye,
+               std::span<const glm::vec3> visibility) {
   const glm::vec3 v = viewVector(state, m, pEye);
-  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, v);
+  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, v, visibility);
   LitColor out;
   out.primary = glm::vec4(clamp01(sum.primary), glm::clamp(sum.alpha, 0.0f, 1.0f));
   out.secondary = glm::vec4(clamp01(sum.secondary), 0.0f);

@@ -165,6 +165,7 @@ void checkRepresentable(const Scene& scene, int maxLights) {
   if (scene.image.encoding != Encoding::Linear) fail("only linear encoding is comparable with OpenGL");
   if (scene.render.reflection != Reflection::BlinnPhong)
     fail("fixed-function OpenGL has only Blinn-Phong reflection");
+  if (scene.render.shadows != Shadows::None) fail("render.shadows is not fixed-function state");
   if (scene.render.outline) fail("render.outline is a post pass of glint's backends, not fixed-function state");
   int enabled = 0;
   for (const Light& l : scene.lights) enabled += l.enabled ? 1 : 0;
