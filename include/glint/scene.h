@@ -423,12 +423,13 @@ constexpr float kMaxOutlineWidth = 16.0f;
 // `shadow` (the raster backend). The ray backends cast shadow rays of their own (render.trace).
 enum class Shadows { None, Map };
 // render.shadow_map. The depth a fragment is compared with is lowered by
-// texel x (bias + slope_bias x (pcf / 2 + 1/2) x tan(theta)), texel the map texel's size in scene
-// units at the fragment and theta the angle between its normal and the light.
+// texel x (bias + slope_bias x (pcf / 2 + 1/2) x slope), texel the map texel's size in scene
+// units at the fragment and slope = sin(n, a) / (n.L), at most 20: the depth change per texel of
+// the fragment's plane (a the light view's axis; tan(theta) for a directional light).
 struct ShadowMapSettings {
   int resolution = 2048;   // texels along each side (each face of a cube)
   float bias = 1.0f;       // in texels
-  float slopeBias = 1.5f;  // in texels per unit of tan(theta) and of the kernel's radius
+  float slopeBias = 2.0f;  // in texels per unit of tan(theta) and of the kernel's radius
   int pcf = 1;             // percentage-closer filtering over pcf x pcf texels: 1 (hard), 3 or 5
 };
 

@@ -44,6 +44,7 @@ ShadowView renderView(const Scene& depth, const Camera& camera, int size, const 
   v.near = camera.near;
   v.far = camera.far;
   v.viewFromEye = camera.eyeFromWorld() * worldFromEye;
+  v.axisEye = glm::normalize(glm::transpose(glm::mat3(v.viewFromEye)) * glm::vec3(0.0f, 0.0f, -1.0f));
   v.clipFromView = camera.clipFromEye(size, size);
   v.texel = v.ortho ? std::max(camera.right - camera.left, camera.top - camera.bottom) / float(size)
                     : 2.0f * std::tan(glm::radians(camera.fovy) * 0.5f) / float(size);
@@ -183,8 +184,12 @@ float ShadowMaps::visibility(std::size_t i, const EyeLight& l, const glm::vec3& 
   const float xn = clip.x / clip.w, yn = clip.y / clip.w;
   if (!(xn >= -1.0f && xn <= 1.0f && yn >= -1.0f && yn <= 1.0f) || !(depth <= v->far)) return 1.0f;
   // The bias (ShadowMapSettings): the texel's size at the point times the slope the kernel spans.
-  const float c = std::clamp(glm::dot(n, toLight), 0.05f, 1.0f);
-  const float tanTheta = std::sqrt(std::max(0.0f, 1.0f - c * c)) / c;
+  // A plane with normal n seen along rays d = -L changes its view depth (measured along the
+  // view's axis a) by at most texel x sin(n, a) / cos(n, L) per texel: tan(theta) for an
+  // orthographic view, where a = -L. Capped at 20 (about 87 degrees).
+  const float c = std::max(glm::dot(n, toLight), 0.05f);
+  const float na = glm::dot(n, v->axisEye);
+  const float tanTheta = std::min(std::sqrt(std::max(0.0f, 1.0f - na * na)) / c, 20.0f);
   const int r = settings_.pcf / 2;
   const float texel = v->ortho ? v->texel : v->texel * depth;
   const float lowered = depth - texel * (settings_.bias + settings_.slopeBias * (float(r) + 0.5f) * tanTheta);

@@ -13,6 +13,7 @@ namespace glint {
 struct ShadowView {
   glm::mat4 viewFromEye{1.0f};   // the light camera's eye space from the frame's
   glm::mat4 clipFromView{1.0f};  // its projection
+  glm::vec3 axisEye{0.0f, 0.0f, -1.0f};  // the view's direction (into the scene) in the frame's eye space
   bool ortho = false;
   float near = 0.1f, far = 100.0f;
   // A texel's size in scene units: ortho, the larger of the window's extents over the resolution;

@@ -107,7 +107,7 @@ MaskDiff compareShadows(const Scene& s) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
       if (getenv("GLINT_DEBUG_SHADOWS") && ((map[i] && !near(rays, x, y)) || (!grazing[i] && rays[i] && !near(map, x, y))))
-        std::printf("%s %d %d: %d vs %d\n", map[i] ? "stray" : "missed", x, y, t.pixel(x, y)[0], tp.pixel(x, y)[0]);
+        std::printf("%s %d %d: %d vs %d%s\n", map[i] ? "stray" : "missed", x, y, t.pixel(x, y)[0], tp.pixel(x, y)[0], grazing[i] ? " (grazing)" : "");
       if (grazing[i]) continue;
       d.strayDark += map[i] && !near(rays, x, y);
       d.shadowPixels += rays[i];
@@ -158,6 +158,20 @@ TEST(ShadowMap, NoAcneOnALitFloorOrTorus) {
     s.objects[2].worldFromObject = s.objects[2].worldFromObject * glm::mat4(glm::mat3(1, 0, 0, 0, 0, 1, 0, -1, 0));
     const MaskDiff d = compareShadows(s);
     EXPECT_EQ(d.strayDark, 0) << resolution;
+  }
+}
+
+TEST(ShadowMap, WideKernelUnderAnOffAxisSpotHasNoAcne) {
+  // scenes/shadows.json's spot points 26 degrees off the floor's normal: the floor's depth along
+  // the light's axis changes across the 5 x 5 kernel though n.L is near 1 below the light. The
+  // bias follows the axis (sin(n, a) / n.L), so no floor pixel darkens.
+  for (int pcf : {1, 5}) {
+    Scene s = loadScene(GLINT_SOURCE_DIR "/scenes/shadows.json");
+    for (Object& o : s.objects) o.sphere.reset();
+    s.render.shadowMap.pcf = pcf;
+    const MaskDiff d = compareShadows(s);
+    EXPECT_EQ(d.strayDark, 0) << "pcf " << pcf;
+    EXPECT_EQ(d.missed, 0) << "pcf " << pcf;
   }
 }
 
