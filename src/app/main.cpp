@@ -421,6 +421,8 @@ int cmdShaders(const std::string& scenePath, const std::string& shading, const s
   const GlslVersion version = glsl == "300es" ? GlslVersion::Essl300 : glsl == "100" ? GlslVersion::Essl100 : GlslVersion::Glsl330;
   // render.outline is a post pass of the raster and gl backends over their finished frames.
   if (scene.render.outline) printWarning("the exported shaders draw the scene without render.outline (a post pass of the raster and gl backends)");
+  if (scene.render.shadows == Shadows::Map)
+    printWarning("the exported shaders draw the scene without render.shadows \"map\" (the backends render the depth passes)");
   for (const auto& path : writeShaderFiles(exportShaders(scene, version), dir)) std::printf("%s\n", path.string().c_str());
   return 0;
 #endif

@@ -7,6 +7,8 @@
 // objects get programs of their own (unlit_flat, unlit_gouraud) that pass a colour attribute through.
 #include "gl/glsl_program.h"
 
+#include "raster/shadow_maps.h"
+
 #include <glint/error.h>
 #include <glint/image.h>
 #include <glint/lighting.h>
@@ -683,13 +685,26 @@ bool objectMapped(const ObjectFrame& o) {
 
 }  // namespace
 
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface) {
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface, const ShadowMaps* shadows) {
   SceneShaders out;
   out.dialect = dialect;
   // The rasterizer's set-up (shading/frame.h): the same matrices and prepared materials.
   const Frame frame = makeFrame(scene, sceneView(scene));
   const LightingState& lighting = frame.lighting;
-  const LightingShape shape = glsl::shapeOf(lighting);
+  LightingShape shape = glsl::shapeOf(lighting);
+  if (shadows) {
+    GLINT_CHECK(shadows->lightCount() == shape.lights.size());
+    int view = 0;
+    for (std::size_t i = 0; i < shape.lights.size(); ++i) {
+      const LightShadow& ls = shadows->light(i);
+      if (!ls.on) continue;
+      shape.lights[i].shadowView = view;
+      shape.lights[i].shadowCube = ls.cube;
+      view += int(ls.views.size());
+    }
+    shape.shadowViews = view;
+    shape.shadowMap = shadows->settings();
+  }
   const bool twoSide = scene.lightModel.twoSide;
   out.lights = glsl::lightUniforms(lighting, dialect);
 

@@ -11,6 +11,10 @@
 #include <string>
 #include <vector>
 
+namespace glint {
+class ShadowMaps;  // raster/shadow_maps.h
+}
+
 namespace glint::gl {
 
 using glsl::Dialect;
@@ -31,6 +35,7 @@ constexpr int kEmissionTextureUnit = 1;  // Material::emissionTexture (sampler e
 constexpr int kMetallicRoughnessTextureUnit = 2;  // sampler metallicRoughnessTex
 constexpr int kNormalTextureUnit = 3;             // sampler normalTex
 constexpr int kOcclusionTextureUnit = 4;          // sampler occlusionTex
+constexpr int kShadowTextureUnit = 5;             // sampler2DArray shadowMaps (render.shadows "map")
 // uniform float textureEnv: what a textured program does with its texel, per material run.
 constexpr float kTextureEnvOff = 0.0f;  // no texture (GL_TEXTURE_2D disabled)
 float textureEnvValue(TextureEnv env);
@@ -84,7 +89,9 @@ struct SceneShaders {
 // Throws glint::Error (ErrorKind::Scene) for flat shading in GLSL ES 1.00, which has no flat
 // interpolation qualifier. `surface` (GLSL 3.30, the gl backend with render.outline): every
 // fragment shader also writes the surface an outline sees to colour attachment 1 (surfaceOf).
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface = false);
+// `shadows` (the gl backend with render.shadows "map"): the lights' shadow-map views, which the
+// lighting then looks up (glsl::LightingShape::shadowView; the uniforms SceneDraw sets).
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface = false, const ShadowMaps* shadows = nullptr);
 
 
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the

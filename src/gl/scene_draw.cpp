@@ -8,8 +8,10 @@
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
 #include "gl/gl_program.h"
+#include "raster/shadow_maps.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cstring>
 
 namespace glint::gl {
@@ -91,6 +93,10 @@ SceneDraw::~SceneDraw() {
   for (auto& [key, t] : textures_) glDeleteTextures(1, &t.id);
   if (lightsUbo_) glDeleteBuffers(1, &lightsUbo_);
   if (materialsUbo_) glDeleteBuffers(1, &materialsUbo_);
+  if (shadowTexture_) glDeleteTextures(1, &shadowTexture_);
+  if (shadowFbo_) glDeleteFramebuffers(1, &shadowFbo_);
+  if (shadowDepth_) glDeleteRenderbuffers(1, &shadowDepth_);
+  if (depthProgram_) glDeleteProgram(depthProgram_);
 }
 
 void SceneDraw::update(const Scene& scene) {
@@ -107,7 +113,12 @@ void SceneDraw::build() {
          std::to_string(enabled) + ": use --backend raster");
   // Alpha (docs/scene-format.md#alpha): drawn in drawOrder, blend parts last, back to front.
   drawn_ = sceneHasAlpha(scene_) ? sceneInDrawOrder(scene_, scene_.camera.eyeFromWorld()) : scene_;
-  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_);
+  shadows_.reset();
+  if (scene_.render.shadows == Shadows::Map) {
+    shadows_ = std::make_unique<ShadowMaps>(drawn_, sceneView(drawn_), 1, /*render=*/false);
+    if (!shadows_->any()) shadows_.reset();
+  }
+  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_, shadows_.get());
 
   GLint maxBlock = 0, alignment = 1;
   glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
@@ -177,6 +188,7 @@ void SceneDraw::build() {
     const bool colorMaterial = shaders_.programs[u.program].colorMaterial;
     d.constantColor = (!lit || colorMaterial) && !u.meshColors;
     d.color = u.color;
+    d.eyeFromObject = drawn_.camera.eyeFromWorld() * o.worldFromObject;
     const bool colors = colorMaterial && u.meshColors;
     const MeshLayout layout = lit ? (u.meshMaterials ? (colors ? MeshLayout::LitMaterialsColors : MeshLayout::LitMaterials)
                                                      : (colors ? MeshLayout::LitColors : MeshLayout::Lit))
@@ -258,6 +270,7 @@ void SceneDraw::build() {
   for (auto& [key, t] : textures_) glDeleteTextures(1, &t.id);
   textures_ = std::move(textures);
   uploadUniformBuffer(materialsUbo_, materialData);
+  if (shadows_) renderShadowMaps();
 
   glm::vec4 bg = scene_.image.background;
   // The shaders encode their output; the clear colour is encoded the same way (the rasterizer's
@@ -268,6 +281,107 @@ void SceneDraw::build() {
   const glm::vec4 c = srgb ? glm::vec4(linearToSrgb(bg.r), linearToSrgb(bg.g), linearToSrgb(bg.b), bg.a) : bg;
   for (int k = 0; k < 4; ++k) clearColor_[k] = c[k];
   checkGlError("set-up");
+}
+
+void SceneDraw::renderShadowMaps() {
+  std::vector<const ShadowView*> views;
+  for (std::size_t i = 0; i < shadows_->lightCount(); ++i)
+    for (const ShadowView& v : shadows_->light(i).views) views.push_back(&v);
+  const int size = shadows_->settings().resolution, layers = int(views.size());
+  GLint maxSize = 0, maxLayers = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &maxLayers);
+  if (size > maxSize) fail("render.shadow_map.resolution " + std::to_string(size) + " is over this GL's GL_MAX_TEXTURE_SIZE " + std::to_string(maxSize));
+  if (layers > maxLayers) fail(std::to_string(layers) + " shadow-map views are over this GL's GL_MAX_ARRAY_TEXTURE_LAYERS");
+  if (!depthProgram_) {
+    const char* vs =
+        "#version 330 core\n"
+        "// glint: a shadow map's depth pass (RasterRenderer::renderViewDepth): -z of the light camera.\n"
+        "layout(location = 0) in vec3 position;\n"
+        "uniform mat4 clipFromObject;\n"
+        "uniform mat4 viewFromObject;\n"
+        "out float vDepth;\n"
+        "void main() {\n"
+        "  gl_Position = clipFromObject * vec4(position, 1.0);\n"
+        "  vDepth = -(viewFromObject * vec4(position, 1.0)).z;\n"
+        "}\n";
+    const char* fs =
+        "#version 330 core\n"
+        "in float vDepth;\n"
+        "layout(location = 0) out float depth;\n"
+        "void main() { depth = vDepth; }\n";
+    depthProgram_ = linkProgram("shadow depth", vs, fs);
+    glGenFramebuffers(1, &shadowFbo_);
+  }
+  if (size != shadowSize_ || layers != shadowLayers_) {
+    if (shadowTexture_) glDeleteTextures(1, &shadowTexture_);
+    if (shadowDepth_) glDeleteRenderbuffers(1, &shadowDepth_);
+    glGenTextures(1, &shadowTexture_);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, shadowTexture_);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_R32F, size, size, layers, 0, GL_RED, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    glGenRenderbuffers(1, &shadowDepth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, shadowDepth_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, size, size);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    shadowSize_ = size;
+    shadowLayers_ = layers;
+  }
+  GLint previous = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+  glBindFramebuffer(GL_FRAMEBUFFER, shadowFbo_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, shadowDepth_);
+  glViewport(0, 0, size, size);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);  // both faces cast
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glUseProgram(depthProgram_);
+  const GLint clipLoc = glGetUniformLocation(depthProgram_, "clipFromObject"), viewLoc = glGetUniformLocation(depthProgram_, "viewFromObject");
+  for (int layer = 0; layer < layers; ++layer) {
+    const ShadowView& v = *views[std::size_t(layer)];
+    glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, shadowTexture_, 0, layer);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) fail("the shadow map's framebuffer (R32F + DEPTH_COMPONENT24) is incomplete");
+    const float none[4] = {FLT_MAX, FLT_MAX, FLT_MAX, FLT_MAX};  // no surface: lit
+    glClearBufferfv(GL_COLOR, 0, none);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    for (const ObjectDraw& d : draws_) {
+      if (d.blend) continue;  // blended surfaces cast nothing (they write no depth)
+      const glm::mat4 view = v.viewFromEye * d.eyeFromObject, clip = v.clipFromView * view;
+      glUniformMatrix4fv(clipLoc, 1, GL_FALSE, &clip[0][0]);
+      glUniformMatrix4fv(viewLoc, 1, GL_FALSE, &view[0][0]);
+      glBindVertexArray(d.vao);
+      glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, nullptr);
+    }
+  }
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+  // The lookup's uniforms (glsl shadowFunctions), the same for every program.
+  std::vector<float> viewFromEye, clipFromView, info, axis;
+  for (const ShadowView* v : views) {
+    viewFromEye.insert(viewFromEye.end(), &v->viewFromEye[0][0], &v->viewFromEye[0][0] + 16);
+    clipFromView.insert(clipFromView.end(), &v->clipFromView[0][0], &v->clipFromView[0][0] + 16);
+    info.insert(info.end(), {v->texel, v->ortho ? 1.0f : 0.0f, v->far, float(v->size)});
+    axis.insert(axis.end(), {v->axisEye.x, v->axisEye.y, v->axisEye.z, 0.0f});
+  }
+  const glm::mat3 worldFromEye = glm::mat3(glm::inverse(drawn_.camera.eyeFromWorld()));
+  for (unsigned prog : programs_) {
+    glUseProgram(prog);
+    auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
+    if (const GLint l = loc("shadowMaps"); l >= 0) glUniform1i(l, kShadowTextureUnit);
+    if (const GLint l = loc("shadowViewFromEye"); l >= 0) glUniformMatrix4fv(l, layers, GL_FALSE, viewFromEye.data());
+    if (const GLint l = loc("shadowClipFromView"); l >= 0) glUniformMatrix4fv(l, layers, GL_FALSE, clipFromView.data());
+    if (const GLint l = loc("shadowInfo"); l >= 0) glUniform4fv(l, layers, info.data());
+    if (const GLint l = loc("shadowAxis"); l >= 0) glUniform4fv(l, layers, axis.data());
+    if (const GLint l = loc("shadowWorldFromEye"); l >= 0) glUniformMatrix3fv(l, 1, GL_FALSE, &worldFromEye[0][0]);
+  }
+  glUseProgram(0);
+  checkGlError("shadow maps");
 }
 
 // A texture image with every level it carries (GL_TEXTURE_MAX_LEVEL = levels - 1), RGBA8 from
@@ -384,6 +498,10 @@ void SceneDraw::draw(bool wireframe) {
   glVertexAttrib1f(kMaterialIndexLocation, 0.0f);  // objects without mesh materials: material 0
   glVertexAttrib2f(kTexcoordLocation, 0.0f, 0.0f);  // meshes without texture coordinates: GL's current (0, 0)
   glVertexAttrib4f(kTangentLocation, 0.0f, 0.0f, 0.0f, 1.0f);  // meshes without tangents: no normal map
+  if (shadows_) {
+    glActiveTexture(GL_TEXTURE0 + kShadowTextureUnit);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, shadowTexture_);
+  }
   glActiveTexture(GL_TEXTURE0 + kTextureUnit);
 
   glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);

@@ -77,6 +77,7 @@ private:
     std::vector<PlainUniform> uniforms;
     bool constantColor = false;  // unlit or colour material without mesh colours: the colour attribute's constant value
     glm::vec4 color{0.0f};
+    glm::mat4 eyeFromObject{1.0f};  // the depth passes of shadow maps
   };
   struct MeshBuffers {
     unsigned vao = 0;
@@ -100,6 +101,9 @@ private:
   };
 
   void build();
+  // render.shadows "map": every view's depth into the layers of shadowTexture_, and the lookup's
+  // uniforms set on every program.
+  void renderShadowMaps();
   static void setCull(Cull cull);
   void drawObjects();  // one glDrawElements per object, under the current polygon mode and culling
   MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout, bool texcoords, bool tangents);
@@ -117,6 +121,9 @@ private:
   std::map<const TextureImage*, TextureObject> textures_;  // each image uploaded once, all its levels
   std::vector<ObjectDraw> draws_;
   unsigned lightsUbo_ = 0, materialsUbo_ = 0;
+  std::unique_ptr<ShadowMaps> shadows_;  // the views (their depth rendered here, not by the rasterizer)
+  unsigned shadowTexture_ = 0, shadowFbo_ = 0, shadowDepth_ = 0, depthProgram_ = 0;
+  int shadowSize_ = 0, shadowLayers_ = 0;
   float clearColor_[4] = {0, 0, 0, 1};
 };
 

@@ -203,6 +203,7 @@ std::filesystem::path writeWebPage(const Scene& scene, const std::filesystem::pa
   if (!scene.render.polygonMode.fill())
     printWarning("the web page ignores render.polygon_mode (WebGL has no glPolygonMode)");
   if (scene.render.outline) printWarning("the web page ignores render.outline (a post pass of the raster and gl backends)");
+  if (scene.render.shadows == Shadows::Map) printWarning("the web page ignores render.shadows \"map\" (the backends render the depth passes)");
   // Its orbit camera would need the blend objects sorted again each frame: left for later.
   bool blend = false;
   for (const DrawPart& p : sceneHasAlpha(scene) ? drawOrder(scene, scene.camera.eyeFromWorld()) : std::vector<DrawPart>{})

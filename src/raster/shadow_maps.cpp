@@ -37,7 +37,7 @@ void clipPlanes(const BoundingSphere& b, const glm::vec3& eye, const glm::vec3& 
   near = std::max(d - b.radius, far * 1e-3f) * 0.999f;
 }
 
-ShadowView renderView(const Scene& depth, const Camera& camera, int size, const glm::mat4& worldFromEye, int threads) {
+ShadowView renderView(const Scene& depth, const Camera& camera, int size, const glm::mat4& worldFromEye, int threads, bool render) {
   ShadowView v;
   v.size = size;
   v.ortho = camera.projection == Projection::Orthographic;
@@ -48,6 +48,7 @@ ShadowView renderView(const Scene& depth, const Camera& camera, int size, const 
   v.clipFromView = camera.clipFromEye(size, size);
   v.texel = v.ortho ? std::max(camera.right - camera.left, camera.top - camera.bottom) / float(size)
                     : 2.0f * std::tan(glm::radians(camera.fovy) * 0.5f) / float(size);
+  if (!render) return v;
   View view;
   view.camera = camera;
   view.width = view.height = size;
@@ -65,7 +66,7 @@ glm::vec3 upFor(const glm::vec3& dir) {
 
 }  // namespace
 
-ShadowMaps::ShadowMaps(const Scene& scene, const View& frameView, int threads) : settings_(scene.render.shadowMap) {
+ShadowMaps::ShadowMaps(const Scene& scene, const View& frameView, int threads, bool render) : settings_(scene.render.shadowMap) {
   const glm::mat4 eyeFromWorld = frameView.camera.eyeFromWorld();
   const glm::mat4 worldFromEye = glm::inverse(eyeFromWorld);
   const BoundingSphere bounds = sceneBoundingSphere(scene);
@@ -125,7 +126,7 @@ ShadowMaps::ShadowMaps(const Scene& scene, const View& frameView, int threads) :
       c.top = hi.y;
       c.near = bounds.radius * 0.999f;
       c.far = bounds.radius * 3.001f;
-      ls.views.push_back(renderView(depth, c, size, worldFromEye, threads));
+      ls.views.push_back(renderView(depth, c, size, worldFromEye, threads, render));
     } else {
       ls.positionEye = e.position;
       const glm::vec3 at = glm::vec3(worldFromEye * glm::vec4(e.position, 1.0f));
@@ -151,7 +152,7 @@ ShadowMaps::ShadowMaps(const Scene& scene, const View& frameView, int threads) :
           c.far = std::max(c.far, (glm::distance(at, bounds.center) + bounds.radius) * 1.001f);
           c.near = std::max(c.far * 1e-3f, 1e-6f);
         }
-        ls.views.push_back(renderView(depth, c, size, worldFromEye, threads));
+        ls.views.push_back(renderView(depth, c, size, worldFromEye, threads, render));
       }
     }
     lights_.push_back(std::move(ls));

@@ -35,7 +35,9 @@ class ShadowMaps {
 public:
   // Renders the maps of `scene` (whose render.shadows is "map") for the frame seen from `view`,
   // one per enabled light in LightingState order (makeLightingState: the scene's order).
-  ShadowMaps(const Scene& scene, const View& view, int threads);
+  // `render` false: the views only (their depth left empty), for a backend that renders them.
+  ShadowMaps(const Scene& scene, const View& view, int threads, bool render = true);
+  const ShadowMapSettings& settings() const { return settings_; }
 
   bool any() const { return any_; }
   std::size_t lightCount() const { return lights_.size(); }

@@ -52,10 +52,8 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
         }
       }
     }
-  // Shadow maps are the raster backend's (issue 13 §1: the gl backend's are still to come); the
-  // ray backends cast shadow rays of their own (render.trace.shadows).
-  if (scene.render.shadows == Shadows::Map && backend == Backend::Gl)
-    printWarning("the gl backend does not draw render.shadows \"map\" yet: the frame has no shadows (the raster backend draws them)");
+  // Shadow maps are the raster and gl backends'; trace casts shadow rays of its own
+  // (render.trace.shadows).
   if (scene.render.shadows == Shadows::Map && (backend == Backend::Path || backend == Backend::Radiosity))
     printWarning(std::string("the ") + nameOf(backend) + " backend ignores render.shadows \"map\" (it computes visibility itself)");
   // Fog (§3.10) is fixed-function GL state: the ray and radiosity backends draw without it.

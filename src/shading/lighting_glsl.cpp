@@ -66,6 +66,59 @@ namespace {
 // `toon`, toon shading on the Blinn-Phong terms (ToonMaterial; its values in the model rows:
 // baseColor the band thresholds, pbr.x their count, pbr.y the specular threshold, pbr.z the
 // two-colour threshold, emissive the colour below it (w 1: two colours), ambient the one above).
+// A shadowing light's visibility at the fragment (ShadowMaps::visibility).
+std::string shadowStatement(const LightingShape::LightShape& l, const std::string& L) {
+  if (l.directional) return "float vis = shadowLookup(" + std::to_string(l.shadowView) + ", pEye, nEye, dirToLight);  // shadow map\n";
+  if (!l.shadowCube) return "float vis = shadowLookup(" + std::to_string(l.shadowView) + ", pEye, nEye, dirToLight);  // shadow map\n";
+  return "float vis = shadowLookup(" + std::to_string(l.shadowView) + " + cubeFace(-dirToLight), pEye, nEye, dirToLight);  // cube shadow map\n";
+}
+
+// glint::ShadowMaps::visibility (src/raster/shadow_maps.cpp) in GLSL: a change there is a change here.
+std::string shadowFunctions(const LightingShape& shape) {
+  const ShadowMapSettings& m = shape.shadowMap;
+  const int r = m.pcf / 2;
+  return "// Shadow maps (render.shadows \"map\"; glint::ShadowMaps::visibility): per view, the light camera's\n"
+         "// eye space from the frame's, its projection, (texel size, orthographic, far, size) and its axis.\n"
+         "uniform highp sampler2DArray shadowMaps;  // the views' depths (-z of the light camera), one layer each\n"
+         "uniform mat4 shadowViewFromEye[" + std::to_string(shape.shadowViews) + "];\n"
+         "uniform mat4 shadowClipFromView[" + std::to_string(shape.shadowViews) + "];\n"
+         "uniform vec4 shadowInfo[" + std::to_string(shape.shadowViews) + "];\n"
+         "uniform vec4 shadowAxis[" + std::to_string(shape.shadowViews) + "];  // xyz: the view's direction in eye space\n"
+         "uniform mat3 shadowWorldFromEye;\n"
+         "// The cube face of a direction from the light: its largest world component, + then -.\n"
+         "int cubeFace(vec3 dirEye) {\n"
+         "  vec3 w = shadowWorldFromEye * dirEye;\n"
+         "  vec3 a = abs(w);\n"
+         "  int axis = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);\n"
+         "  return 2 * axis + (w[axis] < 0.0 ? 1 : 0);\n"
+         "}\n"
+         "float shadowLookup(int view, vec3 pEye, vec3 nEye, vec3 toLight) {\n"
+         "  vec4 q = shadowViewFromEye[view] * vec4(pEye, 1.0);\n"
+         "  float depth = -q.z;\n"
+         "  vec4 clip = shadowClipFromView[view] * q;\n"
+         "  if (!(clip.w > 0.0)) return 1.0;\n"
+         "  vec2 ndc = clip.xy / clip.w;\n"
+         "  vec4 info = shadowInfo[view];\n"
+         "  if (!(ndc.x >= -1.0 && ndc.x <= 1.0 && ndc.y >= -1.0 && ndc.y <= 1.0) || !(depth <= info.z)) return 1.0;\n"
+         "  float c = max(dot(nEye, toLight), 0.05);\n"
+         "  float na = dot(nEye, shadowAxis[view].xyz);\n"
+         "  float slope = min(sqrt(max(0.0, 1.0 - na * na)) / c, 20.0);\n"
+         "  float texel = info.y > 0.5 ? info.x : info.x * depth;\n"
+         "  float lowered = depth - texel * (" + literal(m.bias) + " + " + literal(m.slopeBias) + " * " + literal(float(r) + 0.5f) +
+         " * slope);\n"
+         "  int size = int(info.w);\n"
+         "  int ix = clamp(int(floor((ndc.x * 0.5 + 0.5) * info.w)), 0, size - 1);\n"
+         "  int iy = clamp(int(floor((ndc.y * 0.5 + 0.5) * info.w)), 0, size - 1);  // texture rows from the bottom\n"
+         "  float lit = 0.0;\n"
+         "  for (int dy = -" + std::to_string(r) + "; dy <= " + std::to_string(r) + "; ++dy)\n"
+         "    for (int dx = -" + std::to_string(r) + "; dx <= " + std::to_string(r) + "; ++dx) {\n"
+         "      ivec2 t = clamp(ivec2(ix + dx, iy + dy), ivec2(0), ivec2(size - 1));\n"
+         "      lit += lowered <= texelFetch(shadowMaps, ivec3(t, view), 0).r ? 1.0 : 0.0;\n"
+         "    }\n"
+         "  return lit / " + literal(float((2 * r + 1) * (2 * r + 1))) + ";\n"
+         "}\n";
+}
+
 std::string glShadeFunction(const LightingShape& shape, const std::string& name, bool toon = false) {
   const bool separate = shape.separateSpecular;
   const bool both = !toon && shape.blinnPhong && shape.phong;
@@ -119,8 +172,11 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
     // shade(): glm::vec3 c = prod.ambient; float nDotL = glm::dot(nEye, dirToLight); if (nDotL > 0.0f) {
     s += in + "vec3 c = " + P + ".ambient.rgb;\n";
     s += in + "float nDotL = dot(nEye, dirToLight);\n";
+    const bool shadowed = l.shadowView >= 0;
+    const std::string vis = shadowed ? "vis * " : "";
+    if (shadowed) s += in + shadowStatement(l, L);
     if (toon)  // shade(): if (toon && m.toon.twoColor) c += vis * (nDotL >= threshold ? colors[1] : colors[0]);
-      s += in + "if (m.emissive.w > 0.5) c += nDotL >= m.pbr.z ? m.ambient.rgb : m.emissive.rgb;  // two colours\n";
+      s += in + "if (m.emissive.w > 0.5) c += " + vis + "(nDotL >= m.pbr.z ? m.ambient.rgb : m.emissive.rgb);  // two colours\n";
     s += in + "if (nDotL > 0.0) {  // f_i = 1 only when n.L > 0\n";
     const std::string in2 = in + "  ";
     if (toon) {
@@ -128,11 +184,11 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
       s += in2 + "if (!(m.emissive.w > 0.5)) {  // bands: n.L quantised\n";
       s += in2 + "  float q = ((step(m.baseColor.x, nDotL) + step(m.baseColor.y, nDotL)) + (step(m.baseColor.z, nDotL) + "
                  "step(m.baseColor.w, nDotL))) / m.pbr.x;\n";
-      s += in2 + "  c += q * " + P + ".diffuse.rgb;\n";
+      s += in2 + "  c += " + vis + "(q * " + P + ".diffuse.rgb);\n";
       s += in2 + "}\n";
     } else {
       // shade(): c += nDotL * prod.diffuse;
-      s += in2 + "c += nDotL * " + P + ".diffuse.rgb;\n";
+      s += in2 + "c += " + vis + "(nDotL * " + P + ".diffuse.rgb);\n";
     }
     // shade(): h = (l.directional && !localViewer) ? l.halfInfinite : normalize(dirToLight + v); base = dot(nEye, h);
     // or, Phong: glm::vec3 r = 2.0f * nDotL * nEye - dirToLight; base = glm::dot(r, v);
@@ -159,6 +215,7 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
       s += in2 + "vec3 spec = (powUnit(base, m.shininess.x) >= m.pbr.y ? 1.0 : 0.0) * " + P + ".specular.rgb;  // a hard step\n";
     else
       s += in2 + "vec3 spec = powUnit(base, m.shininess.x) * " + P + ".specular.rgb;\n";
+    if (shadowed) s += in2 + "spec = vis * spec;  // a shadow keeps only the ambient term\n";
     // shade(): if (separate) secondary += attSpot * spec; else c += spec;  (attSpot = 1 is left out)
     if (separate)
       s += in2 + (hasAttSpot ? "secondary += attSpot * spec;\n" : "secondary += spec;\n");
@@ -222,6 +279,7 @@ std::string ggxShadeFunction(const LightingShape& shape, const std::string& name
       s += in + "radiance = radiance * powUnit(t, " + L + ".spotDirection.w);\n";
     }
     s += in + "float nDotL = dot(nEye, dirToLight);\n";
+    if (l.shadowView >= 0) s += in + shadowStatement(l, L) + in + "radiance = radiance * vis;  // a shadow scales the radiance\n";
     s += in + "if (nDotL > 0.0) {\n";
     const std::string in2 = in + "  ";
     s += in2 + "float nDotV = max(dot(nEye, v), 0.0);\n";
@@ -259,6 +317,7 @@ std::string ggxShadeFunction(const LightingShape& shape, const std::string& name
 
 std::string shadeFunction(const LightingShape& shape) {
   std::string s;
+  if (shape.shadowViews > 0) s += shadowFunctions(shape) + "\n";
   // powUnit() in lighting_model.cpp: x^y = exp2(y log2 x) for x in [0,1], x^0 = 1 also for x = 0.
   s += "// glint::powUnit(): x^y for x in [0, 1], y in [0, 128]; x^0 = 1 also for x = 0.\n"
        "float powUnit(float x, float y) {\n"

@@ -16,8 +16,15 @@ namespace glint::glsl {
 struct LightingShape {
   struct LightShape {
     bool directional, spot, attenuated;
+    // Shadow maps (the gl backend with render.shadows "map"): the light's first view in the
+    // shadow uniforms (shadowLookup), -1 for none; a cube's six views follow it.
+    int shadowView = -1;
+    bool shadowCube = false;
   };
   std::vector<LightShape> lights;
+  // Shadow maps: how many views the shadow uniforms hold, and the lookup's settings.
+  int shadowViews = 0;
+  ShadowMapSettings shadowMap;
   bool localViewer = false;
   bool separateSpecular = false;
   Reflection reflection = Reflection::BlinnPhong;  // the state's (render.reflection)

@@ -332,8 +332,6 @@ public:
 
     framebuffer_ = std::make_unique<gl::Framebuffer>(file_.image.width, file_.image.height);
     draw_ = std::make_unique<gl::SceneDraw>(applyView(file_, state_), /*surface=*/true);  // for render.outline
-    if (file_.render.shadows == Shadows::Map)
-      printWarning("the viewer draws with the gl backend, which does not draw render.shadows \"map\" yet: no shadows");
     overlay_ = std::make_unique<Overlay>();
     teaching_ = std::make_unique<TeachingDraw>();
   }

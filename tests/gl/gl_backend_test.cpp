@@ -47,8 +47,6 @@ class GlVsRaster : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GlVsRaster, ImagesAgree) {
   const Scene scene = withShading(loadScene(GetParam().file), GetParam().shading);
-  // Issue 13 §1: the gl backend's shadow maps are still to be built (it warns and draws none).
-  if (scene.render.shadows != Shadows::None) GTEST_SKIP() << "the gl backend does not draw shadow maps yet";
   const Image gl = renderGl(scene);
   const Image raster = rasterize(scene);
   expectAgree(gl, raster, sceneName(GetParam().file) + "_" + shadingName(GetParam().shading), "gl", "raster");

@@ -64,6 +64,7 @@ TEST_P(ShaderExport, RoundTripRendersTheGlBackendsImage) {
   if (c.version != GlslVersion::Glsl330) drawn.render.polygonMode = {};
   // Outlines are the backends' post pass over the finished frame, not part of the exported programs.
   drawn.render.outline.reset();
+  drawn.render.shadows = Shadows::None;  // nor are the shadow maps (the backend renders them)
   const Image backend = renderGl(drawn);
   gl::EglContext context(apiFor(c.version));
   const Image exported = renderExported(dir, scene, apiFor(c.version), /*checkOffsets=*/true);
