@@ -432,6 +432,9 @@ struct ShadowMapSettings {
   float slopeBias = 2.0f;  // in texels per unit of tan(theta) and of the kernel's radius
   int pcf = 1;             // percentage-closer filtering over pcf x pcf texels: 1 (hard), 3 or 5
 };
+// All shadow-map views together hold at most this many texels (1 GiB of float depths); the reader
+// refuses more, naming render.shadow_map.resolution.
+constexpr std::uint64_t kMaxShadowTexels = std::uint64_t(1) << 28;
 
 struct RenderSettings {
   Backend backend = Backend::Raster;

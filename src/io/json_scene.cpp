@@ -685,6 +685,18 @@ public:
       if (l.size() > kMaxLights) fail("/lights", std::to_string(l.size()) + " lights is more than the limit of " + std::to_string(kMaxLights));
       for (std::size_t i = 0; i < l.size(); ++i) s.lights.push_back(light(l[i], "/lights/" + std::to_string(i)));
     }
+    // Shadow maps' memory: every shadowing light's views (a cube has six), enabled or not.
+    if (s.render.shadows == Shadows::Map) {
+      std::uint64_t views = 0;
+      for (const Light& l : s.lights)
+        if (l.shadow) views += l.position.w == 0.0f || l.spotCutoff <= 80.0f ? 1 : 6;
+      const std::uint64_t side = std::uint64_t(s.render.shadowMap.resolution);
+      if (views * side * side > kMaxShadowTexels)
+        fail("/render/shadow_map/resolution", std::to_string(views) + " shadow-map views of " + std::to_string(side) + " x " +
+                                                  std::to_string(side) + " texels are " + std::to_string(views * side * side * 4 >> 20) +
+                                                  " MiB of depth, over the limit of " + std::to_string(kMaxShadowTexels * 4 >> 20) +
+                                                  " MiB: a lower resolution or fewer shadowing lights");
+    }
     if (root.contains("objects")) objects(root["objects"], s);
     colorsUnused(s);
     addTangents(s);

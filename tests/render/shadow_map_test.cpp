@@ -245,6 +245,18 @@ TEST(ShadowMap, SceneFormatChecksItsFields) {
   EXPECT_NE(errorOf(R"({"shadow_map": {"resolution": 100000}})").find("/render/shadow_map/resolution"), std::string::npos);
   EXPECT_NE(errorOf(R"({"shadow_map": {"bias": -1}})").find("/render/shadow_map/bias"), std::string::npos);
   EXPECT_NE(errorOf(R"({"shadow_map": {"size": 4}})").find("/render/shadow_map"), std::string::npos);
+  // Memory: five point lights' cubes at 4096^2 are 30 views of 16M texels (1920 MiB): refused.
+  std::string five;
+  for (int i = 0; i < 5; ++i) five += std::string(i ? ", " : "") + R"({"position": [0, 1, 0, 1], "shadow": true})";
+  try {
+    parseScene(R"({"render": {"shadows": "map", "shadow_map": {"resolution": 4096}}, "lights": [)" + five + "]}", "s.json", ".");
+    ADD_FAILURE() << "30 views of 4096^2";
+  } catch (const Error& e) {
+    EXPECT_NE(e.text().find("s.json: /render/shadow_map/resolution: 30 shadow-map views of 4096 x 4096 texels are 1920 MiB"),
+              std::string::npos)
+        << e.text();
+  }
+  EXPECT_NO_THROW(parseScene(R"({"render": {"shadows": "map", "shadow_map": {"resolution": 2048}}, "lights": [)" + five + "]}", "s.json", "."));
   try {
     parseScene(R"({"lights": [{"shadow": 1}]})", "s.json", ".");
     ADD_FAILURE() << "a number for shadow";
