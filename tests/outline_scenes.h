@@ -47,6 +47,14 @@ inline Object quad(float x0, float y0, float x1, float y1, float z, bool lit = f
   return o;
 }
 
+// The square of `quad` as a blended surface (alpha 0.5), which an outline does not see.
+inline Object glassQuad() {
+  Object glass = quad(-0.5f, -0.5f, 0.5f, 0.5f, 0.0f);
+  glass.material.alphaMode = AlphaMode::Blend;
+  glass.material.diffuse.a = 0.5f;
+  return glass;
+}
+
 inline bool isRed(const Image& img, int x, int y) {
   const std::uint8_t* p = img.pixel(x, y);
   return p[0] == kRed[0] && p[1] == kRed[1] && p[2] == kRed[2] && p[3] == kRed[3];

@@ -1010,6 +1010,7 @@ struct RasterRenderer::Impl {
     ColorBatch c, vertexColor, sec;
     ColorBatch* secOut = secondary ? &sec : nullptr;
     const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
+    PreparedMaterial colored;  // shadowed colour material: applyColor reuses its storage per fragment
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
@@ -1018,7 +1019,6 @@ struct RasterRenderer::Impl {
         if (st.colorMaterial) phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
         for (int j = 0; j < lanes; ++j) {
           const glm::vec3 p(in.px[j], in.py[j], in.pz[j]), nEye(in.nx[j], in.ny[j], in.nz[j]);
-          PreparedMaterial colored;
           const PreparedMaterial& m =
               st.colorMaterial ? litMaterial(st, t.material, useBack,
                                              glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j]), colored)

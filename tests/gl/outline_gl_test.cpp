@@ -43,10 +43,7 @@ TEST(OutlineGl, SquareRingDepthAndFoldAsWorkedOut) {
 
 TEST(OutlineGl, BlendedSurfacesDrawNone) {
   Scene s = orthoScene(32);
-  Object glass = quad(-0.5f, -0.5f, 0.5f, 0.5f, 0.0f);
-  glass.material.alphaMode = AlphaMode::Blend;
-  glass.material.diffuse.a = 0.5f;
-  s.objects.push_back(glass);
+  s.objects.push_back(glassQuad());
   EXPECT_TRUE(redPixels(renderGl(s)).empty());
 }
 

@@ -179,10 +179,7 @@ TEST(Outline, ColourMixesByItsAlpha) {
 
 TEST(Outline, BlendedSurfacesDrawNone) {
   Scene s = orthoScene(32);
-  Object glass = quad(-0.5f, -0.5f, 0.5f, 0.5f, 0.0f);
-  glass.material.alphaMode = AlphaMode::Blend;
-  glass.material.diffuse.a = 0.5f;
-  s.objects.push_back(glass);
+  s.objects.push_back(glassQuad());
   EXPECT_TRUE(redPixels(rasterize(s)).empty());
 }
 

@@ -119,32 +119,20 @@ MaskDiff compareShadows(const Scene& s) {
   return d;
 }
 
-TEST(ShadowMap, SpotLightAgreesWithShadowRays) {
-  const MaskDiff d = compareShadows(shadowScene(kSpot));
+// The light's shadows against the rays': at least `minShadowed` of the pixels shadowed (the
+// comparison is not empty), at most 0.5% differing, none stray or missed.
+void expectAgreesWithRays(const char* light, int minShadowed) {
+  const MaskDiff d = compareShadows(shadowScene(light));
   const int pixels = 240 * 180;
-  EXPECT_GT(d.shadowPixels, pixels / 20) << "the scene has shadows to compare";
+  EXPECT_GT(d.shadowPixels, minShadowed) << "the scene has shadows to compare";
   EXPECT_LE(d.differ, pixels / 200) << "at most 0.5% of the pixels";
   EXPECT_EQ(d.strayDark, 0);
   EXPECT_EQ(d.missed, 0);
 }
 
-TEST(ShadowMap, PointLightCubeMapAgreesWithShadowRays) {
-  const MaskDiff d = compareShadows(shadowScene(kPoint));
-  const int pixels = 240 * 180;
-  EXPECT_GT(d.shadowPixels, pixels / 20);
-  EXPECT_LE(d.differ, pixels / 200);
-  EXPECT_EQ(d.strayDark, 0);
-  EXPECT_EQ(d.missed, 0);
-}
-
-TEST(ShadowMap, DirectionalLightAgreesWithShadowRays) {
-  const MaskDiff d = compareShadows(shadowScene(kSun));
-  const int pixels = 240 * 180;
-  EXPECT_GT(d.shadowPixels, pixels / 40);
-  EXPECT_LE(d.differ, pixels / 200);
-  EXPECT_EQ(d.strayDark, 0);
-  EXPECT_EQ(d.missed, 0);
-}
+TEST(ShadowMap, SpotLightAgreesWithShadowRays) { expectAgreesWithRays(kSpot, 240 * 180 / 20); }
+TEST(ShadowMap, PointLightCubeMapAgreesWithShadowRays) { expectAgreesWithRays(kPoint, 240 * 180 / 20); }
+TEST(ShadowMap, DirectionalLightAgreesWithShadowRays) { expectAgreesWithRays(kSun, 240 * 180 / 40); }
 
 TEST(ShadowMap, NoAcneOnALitFloorOrTorus) {
   // The light straight above: nothing shadows the floor but the two objects, and the torus lying
