@@ -3,6 +3,7 @@
 #pragma once
 #include <glint/scene.h>
 #include <glm/glm.hpp>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -21,6 +22,27 @@ struct EyeLight {
   glm::vec3 attenuation{1, 0, 0};
   glm::vec4 ambient{0, 0, 0, 1}, diffuse{1, 1, 1, 1}, specular{1, 1, 1, 1};
   float intensity = 1.0f;  // Light::intensity: GGX's radiance is diffuse * intensity (/ d^2 if positional)
+  float range = 0.0f;      // Light::range (positional lights): > 0 multiplies att_i by rangeWindow
+};
+
+// Light::range's window: max(1 - (d / range)^4, 0)^2, 1 at the light, falling smoothly (zero
+// slope at both ends) to exactly 0 at d = range and beyond, so a light culled where d >= range
+// would have added exactly zero. Every backend evaluates it in this order of operations.
+inline float rangeWindow(float d, float range) {
+  const float x = d / range, x2 = x * x, t = 1.0f - x2 * x2;
+  return t > 0.0f ? t * t : 0.0f;
+}
+
+// The lights a shading call evaluates: all of LightingState::lights, or (light culling) only
+// those in `indices`, ascending. The lights left out must be ones whose window is zero at the
+// points shaded; then both give the same sums, bit for bit (the sums add the same non-zero
+// terms in the same order).
+struct LightSet {
+  std::span<const std::uint32_t> indices;
+  bool all = true;
+  static LightSet only(std::span<const std::uint32_t> list) { return {list, false}; }
+  std::size_t size(std::size_t lightCount) const { return all ? lightCount : indices.size(); }
+  std::size_t operator[](std::size_t k) const { return all ? k : indices[k]; }
 };
 
 // Transforms a scene light into eye space given the viewing transform (eyeFromWorld).
@@ -154,8 +176,10 @@ struct LightSum {
 // per state.lights (empty: every light fully visible) scaling that light's diffuse and specular
 // terms: a blocked light (0) leaves only its ambient term, as a shadow does. Spot cones and
 // attenuation act on all three terms, as in eq. 2.1.
+// `lights`: the lights evaluated (LightSet's rule); visibility is still indexed by light.
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
-                        const glm::vec3& nEye, const glm::vec3& vEye, std::span<const glm::vec3> visibility = {});
+                        const glm::vec3& nEye, const glm::vec3& vEye, std::span<const glm::vec3> visibility = {},
+                        LightSet lights = {});
 
 // One light's part of the sums at a point, as shadeUnclamped adds it (`glint explain`). The
 // geometry (distance, attenuation, n.L, the specular base) is recorded for every light; the terms
@@ -197,7 +221,7 @@ glm::vec3 viewVector(const LightingState& state, const PreparedMaterial& materia
 // viewVector (GGX: normalize(-pEye), ggx_spec.md) and the lights' visibility (empty: every light
 // visible; a shadow map's lit fraction per light), each colour clamped to [0, 1].
 LitColor shade(const LightingState& state, const PreparedMaterial& material, const glm::vec3& pEye,
-               const glm::vec3& nEye, std::span<const glm::vec3> visibility = {});
+               const glm::vec3& nEye, std::span<const glm::vec3> visibility = {}, LightSet lights = {});
 
 // Convenience for tests: prepares the material on every call.
 LitColor shade(const LightingState& state, const Material& material, const glm::vec3& pEye,

@@ -205,6 +205,13 @@ struct Light {
   // perspective; point, and a spot wider than 80 degrees: a cube; directional: orthographic,
   // fitted to the view) and a fragment it does not see gets only the light's ambient term.
   bool shadow = false;
+  // > 0: the light's reach (point and spot lights; world units, or eye units for an eye-frame
+  // light, not scaled by its transform). Every term of the light (ambient, diffuse, specular) is
+  // multiplied by the window rangeWindow(d, range) = max(1 - (d / range)^4, 0)^2 (lighting.h) of
+  // its distance d, which falls smoothly to exactly zero at d = range, so culling the light where
+  // it cannot reach changes nothing. 0: unbounded, as in OpenGL. The raster, gl and trace
+  // backends apply it; the path tracer and radiosity read lights physically and ignore it.
+  float range = 0.0f;
 };
 
 // glLightModel state.
@@ -354,10 +361,17 @@ struct RasterSettings {
 
 // render.gl: the OpenGL backend's settings.
 enum class GlDisplay { Best, Mesa };
+// render.gl.lighting: how the gl backend evaluates many lights. forward: every light in
+// straight-line code per program (at most kMaxGlLights); clustered: the view frustum cut into a
+// grid of clusters, each with the list of lights whose range reaches it, the shader looping over
+// its fragment's (or vertex's) cluster; deferred: a G-buffer pass, then one lighting pass per
+// pixel over the pixel's cluster list.
+enum class GlLighting { Forward, Clustered, Deferred };
 struct GlSettings {
   // best: a GPU's driver where one exists, else Mesa (llvmpipe); mesa: Mesa's surfaceless
   // platform only, the same renderer on every machine.
   GlDisplay display = GlDisplay::Best;
+  GlLighting lighting = GlLighting::Forward;
 };
 
 // render.trace: the Whitted ray tracer (docs/scene-format.md#trace gives the exact semantics).
@@ -451,6 +465,11 @@ struct RenderSettings {
   std::optional<Outline> outline;  // absent: none
   Shadows shadows = Shadows::None;
   ShadowMapSettings shadowMap;
+  // render.light_culling: lights with a range are skipped where their window is zero (raster:
+  // per screen tile and per block of vertices; gl clustered and deferred: per cluster). The image
+  // is the same either way (the skipped lights add exactly zero); false evaluates every light
+  // everywhere, the brute-force reference.
+  bool lightCulling = true;
   RasterSettings raster;
   GlSettings gl;
   TraceSettings trace;

@@ -24,8 +24,8 @@ struct LightRow {
 const LightRow kLightRows[] = {
     {"position", "xyz: eye-space point (w 1) or unit direction to the light (w 0)",
      [](const EyeLight& l) { return glm::vec4(l.position, l.directional ? 0.0f : 1.0f); }},
-    {"halfInfinite", "xyz: normalize(direction + (0,0,1)), Mesa's _h_inf_norm",
-     [](const EyeLight& l) { return glm::vec4(l.halfInfinite, 0.0f); }},
+    {"halfInfinite", "xyz: normalize(direction + (0,0,1)), Mesa's _h_inf_norm; w: range (0: unbounded)",
+     [](const EyeLight& l) { return glm::vec4(l.halfInfinite, l.range); }},
     {"spotDirection", "xyz: unit eye-space spot direction; w: spot exponent",
      [](const EyeLight& l) { return glm::vec4(l.spotDirection, l.spotExponent); }},
     {"attenuation", "xyz: constant, linear, quadratic factors; w: cos(spot cutoff)",

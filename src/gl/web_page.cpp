@@ -282,7 +282,7 @@ pre { color: #f66; margin: 8px; }
         if (m[2] === "halfInfinite") {
           const position = U.uniforms.find(function (q) { return q.name === "lights[" + m[1] + "].position"; }).value;
           const l = transform(M, position);
-          return {block: u.block, offset: u.offset, value: normalize([l[0], l[1], l[2] + 1]).concat([0])};
+          return {block: u.block, offset: u.offset, value: normalize([l[0], l[1], l[2] + 1]).concat([v[3]])};
         }
         return u;
       });

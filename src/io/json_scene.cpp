@@ -127,7 +127,7 @@ public:
   }
 
   void render(const json& j, const std::string& path, RenderSettings& r) const {
-    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "outline", "shadows", "shadow_map", "raster", "gl", "trace", "path", "radiosity"});
+    allowKeys(j, path, {"backend", "shading", "reflection", "cull", "normalize", "polygon_mode", "sort_transparent", "outline", "shadows", "shadow_map", "light_culling", "raster", "gl", "trace", "path", "radiosity"});
     if (j.contains("backend")) r.backend = choice(j["backend"], path + "/backend", kBackendNames);
     if (j.contains("shading")) r.shading = shading(j["shading"], path + "/shading");
     if (j.contains("reflection")) r.reflection = choice(j["reflection"], path + "/reflection", kReflectionNames);
@@ -137,6 +137,7 @@ public:
     if (j.contains("polygon_mode")) r.polygonMode = polygonModes(j["polygon_mode"], path + "/polygon_mode");
     if (j.contains("sort_transparent")) r.sortTransparent = boolean(j["sort_transparent"], path + "/sort_transparent");
     if (j.contains("outline")) r.outline = outline(j["outline"], path + "/outline");
+    if (j.contains("light_culling")) r.lightCulling = boolean(j["light_culling"], path + "/light_culling");
     if (j.contains("shadows"))
       r.shadows = choice<Shadows>(j["shadows"], path + "/shadows", {{"none", Shadows::None}, {"map", Shadows::Map}});
     if (j.contains("shadow_map")) {
@@ -160,9 +161,12 @@ public:
     }
     if (j.contains("gl")) {
       const std::string p = path + "/gl";
-      allowKeys(j["gl"], p, {"display"});
+      allowKeys(j["gl"], p, {"display", "lighting"});
       if (j["gl"].contains("display"))
         r.gl.display = choice<GlDisplay>(j["gl"]["display"], p + "/display", {{"best", GlDisplay::Best}, {"mesa", GlDisplay::Mesa}});
+      if (j["gl"].contains("lighting"))
+        r.gl.lighting = choice<GlLighting>(j["gl"]["lighting"], p + "/lighting",
+                                           {{"forward", GlLighting::Forward}, {"clustered", GlLighting::Clustered}, {"deferred", GlLighting::Deferred}});
     }
     if (j.contains("trace")) {
       const std::string p = path + "/trace";
@@ -476,7 +480,7 @@ public:
 
   Light light(const json& j, const std::string& path) const {
     allowKeys(j, path, {"enabled", "position", "frame", "transform", "ambient", "diffuse", "specular", "spot_direction",
-                        "spot_exponent", "spot_cutoff", "attenuation", "radius", "intensity", "shadow"});
+                        "spot_exponent", "spot_cutoff", "attenuation", "radius", "intensity", "shadow", "range"});
     Light l;
     if (j.contains("enabled")) l.enabled = boolean(j["enabled"], path + "/enabled");
     if (j.contains("position")) l.position = vec4(j["position"], path + "/position");
@@ -514,6 +518,11 @@ public:
       l.radius = numberIn(j["radius"], path + "/radius", 0, 1e30);
       if (l.position.w == 0.0f && l.radius > 0.0f)
         fail(path + "/radius", "a directional light (w = 0) has no size: radius applies to point and spot lights");
+    }
+    if (j.contains("range")) {
+      l.range = positive(j["range"], path + "/range");
+      if (l.position.w == 0.0f)
+        fail(path + "/range", "a directional light (w = 0) is at no distance: range applies to point and spot lights");
     }
     return l;
   }

@@ -56,6 +56,14 @@ std::unique_ptr<Renderer> makeRenderer(Backend backend, const Scene& scene, cons
   // (render.trace.shadows).
   if (scene.render.shadows == Shadows::Map && (backend == Backend::Path || backend == Backend::Radiosity))
     printWarning(std::string("the ") + nameOf(backend) + " backend ignores render.shadows \"map\" (it computes visibility itself)");
+  // Light::range is a window on GL's attenuation; the physical backends light by the inverse square.
+  if (backend == Backend::Path || backend == Backend::Radiosity)
+    for (std::size_t i = 0; i < scene.lights.size(); ++i)
+      if (scene.lights[i].enabled && scene.lights[i].range > 0.0f) {
+        printWarning(std::string("the ") + nameOf(backend) + " backend ignores light.range (light " + std::to_string(i) +
+                     " and any others): it lights by the inverse square, without the range's window");
+        break;
+      }
   // Fog (§3.10) is fixed-function GL state: the ray and radiosity backends draw without it.
   if (scene.fog && (backend == Backend::Trace || backend == Backend::Path || backend == Backend::Radiosity))
     printWarning(std::string("the ") + nameOf(backend) + " backend ignores fog (only raster and gl apply it)");

@@ -161,12 +161,19 @@ GLINT_INLINE F max0(F x) {  // std::max(x, 0.0f) = (x < 0) ? 0 : x
   return select(x < 0.0f, splat<F>(0.0f), x);
 }
 
+template <class F>
+GLINT_INLINE F rangeWindow(F dist, float range) {  // rangeWindow() of lighting.h
+  const F x = dist / range, x2 = x * x, t = 1.0f - x2 * x2;
+  return select(t > 0.0f, t * t, splat<F>(0.0f));
+}
+
 // Cook-Torrance GGX: shadeGgx() of lighting_model.cpp statement by statement, with its `continue`s
 // per lane turned into selects. Colour material (col not null): each lane's base colour is its
 // colour (rgb and alpha), and what derives from it is derived per lane as setGgxBaseColor does.
 template <class F>
 GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                                ColorBatch& out, int lane0, const ColorBatch* col, ColorBatch* secondaryOut) {
+                                ColorBatch& out, int lane0, const ColorBatch* col, ColorBatch* secondaryOut,
+                                LightSet set) {
   using I = typename LaneTraits<F>::I;
   using V = V3<F>;
   constexpr float kPi = 3.14159265358979323846f;  // glm::pi<float>()
@@ -192,7 +199,9 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
   const V oneMinusF0{1.0f - f0.x, 1.0f - f0.y, 1.0f - f0.z};
   const F g1V = nDotV / (nDotV * oneMinusK + m.k);
 
-  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+  const std::size_t count = set.size(state.lights.size());
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = set[k];
     const EyeLight& l = state.lights[i];
     V L;
     F att = splat<F>(1.0f);
@@ -203,6 +212,7 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
       const F dist = vsqrt(dot(d, d));  // glm::length
       L = {d.x / dist, d.y / dist, d.z / dist};
       att = 1.0f / (dist * dist);
+      if (l.range > 0.0f) att = att * rangeWindow(dist, l.range);
     }
     I inside = I{} - 1;  // every lane
     F spot = splat<F>(1.0f);
@@ -261,11 +271,11 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
 // m being the base; without, the material is the same for every lane.
 template <class F>
 GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                             ColorBatch& out, int lane0, const PreparedMaterial* unit = nullptr,
+                             ColorBatch& out, int lane0, LightSet set, const PreparedMaterial* unit = nullptr,
                              const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr) {
   using I = typename LaneTraits<F>::I;
   if (m.reflection == Reflection::Ggx) {  // once per batch; colour material's GGX branch is in shadeColor*
-    shadeLanesGgx<F>(state, m, in, out, lane0, nullptr, secondaryOut);
+    shadeLanesGgx<F>(state, m, in, out, lane0, nullptr, secondaryOut, set);
     return;
   }
   F cr{}, cg{}, cb{};
@@ -288,7 +298,9 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
   V primary = term(m.sceneColor, unit ? unit->sceneColor : glm::vec3(0.0f));
   V secondary = splat3<F>(glm::vec3(0.0f));
 
-  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+  const std::size_t count = set.size(state.lights.size());
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = set[k];
     const EyeLight& l = state.lights[i];
     const LightProducts& prod = m.products[i];
     static const LightProducts kZero{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
@@ -304,6 +316,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       L = {d.x / dist, d.y / dist, d.z / dist};
       if (l.attenuated)  // eq. 2.2
         attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
+      if (l.range > 0.0f) attSpot = attSpot * rangeWindow(dist, l.range);  // Light::range
     }
     I inside = I{} - 1;  // every lane
     if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light
@@ -358,14 +371,14 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
 }  // namespace
 
 __attribute__((target("avx2"))) void detail::shadeBatchAvx2(const LightingState& state, const PreparedMaterial& m,
-                                               const SurfaceBatch& in, ColorBatch& out) {
-  shadeLanes<F8>(state, m, in, out, 0);
+                                               const SurfaceBatch& in, ColorBatch& out, LightSet set) {
+  shadeLanes<F8>(state, m, in, out, 0, set);
 }
 
 void detail::shadeBatchSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                            ColorBatch& out) {
-  shadeLanes<F4>(state, m, in, out, 0);
-  shadeLanes<F4>(state, m, in, out, 4);
+                            ColorBatch& out, LightSet set) {
+  shadeLanes<F4>(state, m, in, out, 0, set);
+  shadeLanes<F4>(state, m, in, out, 4, set);
 }
 
 bool detail::haveAvx2() {
@@ -375,70 +388,71 @@ bool detail::haveAvx2() {
 
 namespace {
 __attribute__((target("avx2"))) void shadeSplitAvx2(const LightingState& state, const PreparedMaterial& m,
-                                                    const SurfaceBatch& in, ColorBatch& out, ColorBatch* secondary) {
-  shadeLanes<F8>(state, m, in, out, 0, nullptr, nullptr, secondary);
+                                                    const SurfaceBatch& in, ColorBatch& out, ColorBatch* secondary,
+                                                    LightSet set) {
+  shadeLanes<F8>(state, m, in, out, 0, set, nullptr, nullptr, secondary);
 }
 void shadeSplitSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
-                    ColorBatch* secondary) {
-  shadeLanes<F4>(state, m, in, out, 0, nullptr, nullptr, secondary);
-  shadeLanes<F4>(state, m, in, out, 4, nullptr, nullptr, secondary);
+                    ColorBatch* secondary, LightSet set) {
+  shadeLanes<F4>(state, m, in, out, 0, set, nullptr, nullptr, secondary);
+  shadeLanes<F4>(state, m, in, out, 4, set, nullptr, nullptr, secondary);
 }
 __attribute__((target("avx2"))) void shadeColorAvx2(const LightingState& state, const ColorMaterialTerms& t,
                                                     const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
-                                                    ColorBatch* secondary) {
+                                                    ColorBatch* secondary, LightSet set) {
   if (t.base.reflection == Reflection::Ggx) {
-    shadeLanesGgx<F8>(state, t.base, in, out, 0, t.ggxTracksBaseColor ? &colors : nullptr, secondary);
+    shadeLanesGgx<F8>(state, t.base, in, out, 0, t.ggxTracksBaseColor ? &colors : nullptr, secondary, set);
     return;
   }
-  shadeLanes<F8>(state, t.base, in, out, 0, &t.unit, &colors, secondary);
+  shadeLanes<F8>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary);
 }
 void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
-                    const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary) {
+                    const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set) {
   if (t.base.reflection == Reflection::Ggx) {
     const ColorBatch* col = t.ggxTracksBaseColor ? &colors : nullptr;
-    shadeLanesGgx<F4>(state, t.base, in, out, 0, col, secondary);
-    shadeLanesGgx<F4>(state, t.base, in, out, 4, col, secondary);
+    shadeLanesGgx<F4>(state, t.base, in, out, 0, col, secondary, set);
+    shadeLanesGgx<F4>(state, t.base, in, out, 4, col, secondary, set);
     return;
   }
-  shadeLanes<F4>(state, t.base, in, out, 0, &t.unit, &colors, secondary);
-  shadeLanes<F4>(state, t.base, in, out, 4, &t.unit, &colors, secondary);
+  shadeLanes<F4>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary);
+  shadeLanes<F4>(state, t.base, in, out, 4, set, &t.unit, &colors, secondary);
 }
 }  // namespace
 
 // Toon shading (Reflection::Toon) lane by lane through the scalar shade(): its steps make the
 // vector path's last bits matter no more than the scalar one's, and it is a teaching model.
 static void shadeScalarLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, int lane,
-                             ColorBatch& out, ColorBatch* secondary) {
-  const LitColor c = shade(state, m, glm::vec3(in.px[lane], in.py[lane], in.pz[lane]), glm::vec3(in.nx[lane], in.ny[lane], in.nz[lane]));
+                             ColorBatch& out, ColorBatch* secondary, LightSet set) {
+  const LitColor c = shade(state, m, glm::vec3(in.px[lane], in.py[lane], in.pz[lane]), glm::vec3(in.nx[lane], in.ny[lane], in.nz[lane]), {}, set);
   const glm::vec4 p = secondary ? c.primary : combine(c);
   out.r[lane] = p.r, out.g[lane] = p.g, out.b[lane] = p.b, out.a[lane] = p.a;
   if (secondary) secondary->r[lane] = c.secondary.r, secondary->g[lane] = c.secondary.g, secondary->b[lane] = c.secondary.b, secondary->a[lane] = 0.0f;
 }
 
 void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
-                ColorBatch* secondary) {
+                ColorBatch* secondary, LightSet set) {
   if (m.reflection == Reflection::Toon) {
-    for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary);
+    for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary, set);
     return;
   }
   if (secondary) {
-    (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary);
+    (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary, set);
     return;
   }
-  (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out);
+  (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out, set);
 }
 
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
-                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary) {
+                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set) {
   if (terms.base.reflection == Reflection::Toon) {
     thread_local PreparedMaterial m;
     for (int j = 0; j < kBatch; ++j) {
       applyColor(terms, glm::vec4(colors.r[j], colors.g[j], colors.b[j], colors.a[j]), m);
-      shadeScalarLanes(state, m, in, j, out, secondary);
+      shadeScalarLanes(state, m, in, j, out, secondary, set);
     }
     return;
   }
-  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary);
+  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary, set);
 }
 
 }  // namespace glint

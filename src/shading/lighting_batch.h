@@ -24,20 +24,21 @@ struct ColorBatch {
 
 // With `secondary`, the colour sum is left to the caller (texturing comes between, §3.9): `out`
 // gets clamp01(primary) and its alpha, *secondary clamp01(secondary) (alpha 0).
+// `lights`: the lights evaluated (LightSet's rule, lighting.h).
 void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out,
-                ColorBatch* secondary = nullptr);
+                ColorBatch* secondary = nullptr, LightSet lights = {});
 // Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
 // operations, per lane).
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
-                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary = nullptr);
+                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary = nullptr, LightSet lights = {});
 
 namespace detail {
 // The two paths shadeBatch chooses between (AVX2: 8 lanes; SSE2: two halves of 4), exposed so
 // that the tests can hold them to the same bits.
 void shadeBatchAvx2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
-                    ColorBatch& out);
+                    ColorBatch& out, LightSet lights = {});
 void shadeBatchSse2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
-                    ColorBatch& out);
+                    ColorBatch& out, LightSet lights = {});
 bool haveAvx2();
 }  // namespace detail
 

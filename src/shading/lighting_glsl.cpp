@@ -23,7 +23,10 @@ std::string literal(float f);
 
 LightingShape shapeOf(const LightingState& state) {
   LightingShape s;
-  for (const EyeLight& l : state.lights) s.lights.push_back({l.directional, l.spot, l.attenuated});
+  for (const EyeLight& l : state.lights) {
+    s.lights.push_back({l.directional, l.spot, l.attenuated});
+    s.lights.back().ranged = l.range > 0.0f;
+  }
   s.localViewer = state.model.localViewer;
   s.separateSpecular = state.model.colorControl == ColorControl::SeparateSpecular;
   s.reflection = state.reflection;
@@ -141,10 +144,11 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
     const std::string P = "m.products[" + num(i) + "]";
     std::string kind = l.directional ? "directional" : "positional";
     if (l.attenuated) kind += ", attenuated";
+    if (l.ranged) kind += ", ranged";
     if (l.spot) kind += ", spot";
     s += "  {  // light " + num(i) + ": " + kind + "\n";
     std::string in = "    ";
-    const bool hasAttSpot = l.attenuated || l.spot;
+    const bool hasAttSpot = l.attenuated || l.spot || l.ranged;
     if (l.directional) {
       // shade(): if (l.directional) dirToLight = l.position;
       s += in + "vec3 dirToLight = " + L + ".position.xyz;  // L_i, unit\n";
@@ -161,6 +165,7 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
              ".attenuation.z * dist * dist);  // eq. 2.2\n";
       else
         s += in + "float attSpot = 1.0;\n";
+      if (l.ranged) s += in + "attSpot = attSpot * rangeWindow(dist, " + L + ".halfInfinite.w);  // Light::range\n";
     }
     if (l.spot) {
       // shade(): if (t < cosCutoff) continue; attSpot *= powUnit(t, spotExponent);
@@ -270,7 +275,11 @@ std::string ggxShadeFunction(const LightingShape& shape, const std::string& name
       s += in + "vec3 d = " + L + ".position.xyz - pEye;\n";
       s += in + "float dist = length(d);\n";
       s += in + "vec3 dirToLight = d / dist;  // L, unit\n";
-      s += in + "vec3 radiance = " + P + ".diffuse.rgb * (1.0 / (dist * dist));  // d_l * intensity / d^2\n";
+      if (l.ranged)
+        s += in + "vec3 radiance = " + P + ".diffuse.rgb * ((1.0 / (dist * dist)) * rangeWindow(dist, " + L +
+             ".halfInfinite.w));  // d_l * intensity / d^2, windowed by Light::range\n";
+      else
+        s += in + "vec3 radiance = " + P + ".diffuse.rgb * (1.0 / (dist * dist));  // d_l * intensity / d^2\n";
     }
     if (l.spot) {
       s += in + "float t = dot(-dirToLight, " + L + ".spotDirection.xyz);  // eq. 2.3\n";
@@ -325,6 +334,16 @@ std::string shadeFunction(const LightingShape& shape) {
        "  if (!(x > 0.0)) return 0.0;\n"
        "  return exp2(y * log2(x));\n"
        "}\n\n";
+  bool ranged = false;
+  for (const LightingShape::LightShape& l : shape.lights) ranged = ranged || l.ranged;
+  if (ranged)  // rangeWindow() of lighting.h
+    s += "// glint::rangeWindow(): max(1 - (d / range)^4, 0)^2, Light::range's window.\n"
+         "float rangeWindow(float d, float range) {\n"
+         "  float x = d / range;\n"
+         "  float x2 = x * x;\n"
+         "  float t = 1.0 - x2 * x2;\n"
+         "  return t > 0.0 ? t * t : 0.0;\n"
+         "}\n\n";
   const bool gl = shape.blinnPhong || shape.phong;
   if (int(gl) + int(shape.ggx) + int(shape.toon) == 1) {
     if (gl) return s + glShadeFunction(shape, "shade");

@@ -20,6 +20,7 @@ struct LightingShape {
     // shadow uniforms (shadowLookup), -1 for none; a cube's six views follow it.
     int shadowView = -1;
     bool shadowCube = false;
+    bool ranged = false;  // Light::range > 0: att_i times rangeWindow(dist, halfInfinite.w)
   };
   std::vector<LightShape> lights;
   // Shadow maps: how many views the shadow uniforms hold, and the lookup's settings.

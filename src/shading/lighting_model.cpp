@@ -42,6 +42,7 @@ EyeLight resolveLight(const Light& light, const glm::mat4& eyeFromWorld) {
   e.diffuse = light.diffuse;
   e.specular = light.specular;
   e.intensity = light.intensity;
+  e.range = e.directional ? 0.0f : light.range;
   return e;
 }
 
@@ -209,7 +210,7 @@ glm::vec3 viewVector(const LightingState& state, const glm::vec3& pEye) {
 // `terms` (null, or one per light) receives each light's terms.
 static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
                          const glm::vec3& n, const glm::vec3& v, std::span<const glm::vec3> visibility,
-                         LightTerm* terms) {
+                         LightTerm* terms, LightSet set) {
   constexpr float kPi = glm::pi<float>();
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   LightSum out;
@@ -220,7 +221,9 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
   const glm::vec3 oneMinusF0 = glm::vec3(1.0f) - m.f0;
   // Smith-Schlick G1(x) = x / (x (1 - k) + k).
   const float g1V = nDotV / (nDotV * oneMinusK + m.k);
-  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+  const std::size_t count = set.size(state.lights.size());
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = set[k];
     const EyeLight& l = state.lights[i];
     glm::vec3 dirToLight;
     float att = 1.0f;
@@ -231,6 +234,7 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
       const float dist = glm::length(d);
       dirToLight = d / dist;
       att = 1.0f / (dist * dist);  // inverse square; GL's attenuation coefficients are not used
+      if (l.range > 0.0f) att = att * rangeWindow(dist, l.range);
       if (terms) terms[i].distance = dist;
     }
     if (terms) {  // as the GL path: recorded wherever used or not
@@ -297,9 +301,9 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
 
 static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
                         const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility,
-                        LightTerm* terms) {
+                        LightTerm* terms, LightSet set) {
   GLINT_CHECK(visibility.empty() || visibility.size() == state.lights.size());
-  if (m.reflection == Reflection::Ggx) return shadeGgx(state, m, pEye, nEye, v, visibility, terms);
+  if (m.reflection == Reflection::Ggx) return shadeGgx(state, m, pEye, nEye, v, visibility, terms, set);
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   // Mesa's _h_inf_norm applies when V is GL's infinite-viewer direction.
   const bool infiniteV = v == glm::vec3(0.0f, 0.0f, 1.0f);
@@ -307,7 +311,9 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
   out.primary = m.sceneColor;
   out.alpha = m.alpha;  // §2.14.1: the alpha of the result is the material's diffuse alpha
 
-  for (std::size_t i = 0; i < state.lights.size(); ++i) {
+  const std::size_t count = set.size(state.lights.size());
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = set[k];
     const EyeLight& l = state.lights[i];
     const LightProducts& prod = m.products[i];
     glm::vec3 dirToLight;  // L_i, unit
@@ -321,6 +327,7 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
       // Eq. 2.2: att_i = 1 / (k0 + k1 d + k2 d^2), positional lights only.
       if (l.attenuated)
         attSpot = 1.0f / (l.attenuation.x + l.attenuation.y * dist + l.attenuation.z * dist * dist);
+      if (l.range > 0.0f) attSpot = attSpot * rangeWindow(dist, l.range);  // Light::range
       if (terms) terms[i].distance = dist;
     }
     if (terms) {
@@ -410,8 +417,8 @@ glm::vec3 viewVector(const LightingState& state, const PreparedMaterial& m, cons
 }
 
 LightSum shadeUnclamped(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye,
-                        const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility) {
-  return shadeGl(state, m, pEye, nEye, v, visibility, nullptr);
+                        const glm::vec3& nEye, const glm::vec3& v, std::span<const glm::vec3> visibility, LightSet lights) {
+  return shadeGl(state, m, pEye, nEye, v, visibility, nullptr, lights);
 }
 
 LightSum shadeTerms(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye,
@@ -420,13 +427,13 @@ LightSum shadeTerms(const LightingState& state, const PreparedMaterial& m, const
   for (LightTerm& t : terms) t = LightTerm{};
   if (!visibility.empty())
     for (std::size_t i = 0; i < terms.size(); ++i) terms[i].visibility = visibility[i];
-  return shadeGl(state, m, pEye, nEye, v, visibility, terms.data());
+  return shadeGl(state, m, pEye, nEye, v, visibility, terms.data(), LightSet{});
 }
 
 LitColor shade(const LightingState& state, const PreparedMaterial& m, const glm::vec3& pEye, const glm::vec3& nEye,
-               std::span<const glm::vec3> visibility) {
+               std::span<const glm::vec3> visibility, LightSet lights) {
   const glm::vec3 v = viewVector(state, m, pEye);
-  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, v, visibility);
+  const LightSum sum = shadeUnclamped(state, m, pEye, nEye, v, visibility, lights);
   LitColor out;
   out.primary = glm::vec4(clamp01(sum.primary), glm::clamp(sum.alpha, 0.0f, 1.0f));
   out.secondary = glm::vec4(clamp01(sum.secondary), 0.0f);

@@ -168,7 +168,10 @@ void checkRepresentable(const Scene& scene, int maxLights) {
   if (scene.render.shadows != Shadows::None) fail("render.shadows is not fixed-function state");
   if (scene.render.outline) fail("render.outline is a post pass of glint's backends, not fixed-function state");
   int enabled = 0;
-  for (const Light& l : scene.lights) enabled += l.enabled ? 1 : 0;
+  for (const Light& l : scene.lights) {
+    enabled += l.enabled ? 1 : 0;
+    if (l.enabled && l.range > 0.0f) fail("light.range's window is glint's, not fixed-function state");
+  }
   if (enabled > maxLights)
     fail(std::to_string(enabled) + " enabled lights exceed GL_MAX_LIGHTS = " + std::to_string(maxLights));
   for (const Object& o : scene.objects) {
