@@ -134,6 +134,14 @@ public:
   void renderLightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out);
   // The lighting state the frame lit with (the lights enabled, in eye space, in the scene's order).
   const LightingState& lighting() const;
+  // Light culling (render.light_culling, Light::range): after a frame, how many lights the
+  // per-fragment (Phong) lighting of each cell of kCullCell x kCullCell pixels evaluated, cells
+  // row by row (the right and bottom ones clipped to the image); empty when nothing was culled
+  // (no light has a range, or culling is off). Each kTileSize tile's list holds the lights that
+  // reach the part of the tile's frustum its fragments lie in; each cell's, those of the tile's
+  // that reach the cell's part (a tile with blended fragments uses the tile's list throughout).
+  static constexpr int kTileSize = 64, kCullCell = 16;
+  const std::vector<std::uint32_t>& lightListCounts() const;
 
 private:
   struct Impl;

@@ -36,13 +36,17 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <utility>
 
 namespace glint {
 
 namespace {
 
-constexpr int kTileSize = 64;
+constexpr int kTileSize = RasterRenderer::kTileSize;
+constexpr int kCullCell = RasterRenderer::kCullCell;
+constexpr int kCellsPerTile = kTileSize / kCullCell;
+static_assert(kTileSize % kCullCell == 0 && kCullCell % 8 == 0);
 constexpr int kSubPixelBits = 8;  // 8 bits of sub-pixel precision, as Mesa's rasterizers
 constexpr std::int64_t kSubPixel = 1 << kSubPixelBits;
 constexpr std::int64_t kHalfPixel = kSubPixel / 2;
@@ -458,6 +462,12 @@ struct RasterRenderer::Impl {
     std::vector<std::uint32_t> id;
     std::vector<std::uint32_t> blend;  // the tile's blend primitives' tags, in order
     std::vector<float> color;          // a tile with blend primitives: its colours, RGBA per pixel
+    // Light culling: the tile's lights, and each of its cells' (kCullCell pixels square, row by
+    // row) as cellLights[cellBegin[c], cellBegin[c + 1]); a tile with blend primitives uses its
+    // own list everywhere (cellsOn false).
+    std::vector<std::uint32_t> lights, cellLights;
+    std::uint32_t cellBegin[kCellsPerTile * kCellsPerTile + 1] = {};
+    bool cellsOn = false;
   };
   std::vector<Scratch> scratch;
 
@@ -470,6 +480,120 @@ struct RasterRenderer::Impl {
   bool capturing = false;
   // render.shadows "map": the lights' shadow maps, rendered once (the scene and view are fixed).
   std::unique_ptr<ShadowMaps> shadows;
+  // Light culling (render.light_culling with some light's range set): each tile's fragments and
+  // each block of vertices are lit only by the lights whose range reaches the region they lie in
+  // (lightsReaching); the lights left out have a window of exactly zero there, so the image is
+  // the same as with every light. tileLights is the list in force on this thread: the tile's
+  // while shadeTile resolves it, every light elsewhere (the alpha test, explain's probe).
+  // A tile's pixel rectangle [x0, x1) x [y0, y1).
+  struct TileRect {
+    int x0, y0, x1, y1;
+  };
+  bool culling = false;
+  glm::dmat4 eyeFromClip{1.0};
+  std::vector<std::uint32_t> lightListCounts;  // RasterRenderer::lightListCounts
+  static inline thread_local LightSet tileLights{};
+  struct ScopedLights {
+    LightSet saved;
+    explicit ScopedLights(LightSet set) : saved(tileLights) { tileLights = set; }
+    ~ScopedLights() { tileLights = saved; }
+    ScopedLights(const ScopedLights&) = delete;
+    ScopedLights& operator=(const ScopedLights&) = delete;
+  };
+  // A region of eye space that holds every point a list is used for: a box and (tiles) the
+  // tile's four side planes, n . p + w >= 0 inside.
+  struct CullRegion {
+    bool empty = false;  // no point: only the lights without a range
+    glm::vec3 lo, hi;
+    glm::vec4 planes[4];
+    int planeCount = 0;
+  };
+  // The enabled lights, ascending, that can reach a point of `region`: every light without a
+  // range, and each one with a range whose sphere meets the box and lies on the inner side of each
+  // plane. The sphere is widened by a margin far above the rounding of the points' coordinates
+  // (1e-4 of the distances involved), so that no light with a non-zero window is left out.
+  void lightsReaching(const CullRegion& region, LightSet candidates, std::vector<std::uint32_t>& out, bool append = false) const {
+    if (!append) out.clear();
+    const std::size_t count = candidates.size(lighting.lights.size());
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = candidates[k];
+      const EyeLight& l = lighting.lights[i];
+      if (!(l.range > 0.0f)) {
+        out.push_back(std::uint32_t(i));
+        continue;
+      }
+      if (region.empty) continue;
+      const glm::vec3 c = l.position;
+      const float margin = 1e-4f * (glm::length(c) + l.range + glm::length(region.hi - region.lo)) + 1e-6f;
+      const float r = l.range + margin;
+      const glm::vec3 nearest = glm::clamp(c, region.lo, region.hi);
+      const glm::vec3 d = c - nearest;
+      if (glm::dot(d, d) > r * r) continue;
+      bool inside = true;
+      for (int k = 0; k < region.planeCount && inside; ++k)
+        inside = glm::dot(glm::vec3(region.planes[k]), c) + region.planes[k].w >= -r;
+      if (inside) out.push_back(std::uint32_t(i));
+    }
+  }
+  // The region of a tile's visible fragments: the part of the tile's frustum between the
+  // nearest and farthest depths its visibility pass kept (widened by 4e-6 of the depth range, a
+  // few times the rounding of the depth planes), from the near plane when it has blend
+  // primitives (they lie in front of the opaque depth) and to the far plane where it shows the
+  // background under them. Eye points from window coordinates through inverse(clipFromEye).
+  // `r`: the pixels (a tile, or a cell of the tile `tile`), whose visibility is in `s`.
+  CullRegion tileRegion(const TileRect& r, const TileRect& tile, const Scratch& s) const {
+    float dmin = 1.0f, dmax = 0.0f;
+    bool background = false;
+    for (int y = r.y0; y < r.y1; ++y)
+      for (int x = r.x0; x < r.x1; ++x) {
+        const std::size_t k = std::size_t(y - tile.y0) * kTileSize + std::size_t(x - tile.x0);
+        if (s.id[k] == kNoTriangle) {
+          background = true;
+          continue;
+        }
+        dmin = std::min(dmin, s.depth[k]);
+        dmax = std::max(dmax, s.depth[k]);
+      }
+    if (!s.blend.empty()) {
+      dmin = 0.0f;
+      if (background) dmax = 1.0f;
+    }
+    CullRegion region;
+    if (dmin > dmax) {  // nothing is shaded here
+      region.empty = true;
+      return region;
+    }
+    const double zlo = 2.0 * std::max(0.0, double(dmin) - 4e-6) - 1.0, zhi = 2.0 * std::min(1.0, double(dmax) + 4e-6) - 1.0;
+    const double xl = 2.0 * r.x0 / width - 1.0, xr = 2.0 * r.x1 / width - 1.0;
+    const double yt = 1.0 - 2.0 * r.y0 / height, yb = 1.0 - 2.0 * r.y1 / height;  // image rows run top-down
+    auto eyeAt = [&](double x, double y, double z) {
+      const glm::dvec4 p = eyeFromClip * glm::dvec4(x, y, z, 1.0);
+      return glm::dvec3(p) / p.w;
+    };
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (double x : {xl, xr})
+      for (double y : {yb, yt})
+        for (double z : {zlo, zhi}) {
+          const glm::dvec3 p = eyeAt(x, y, z);
+          lo = glm::min(lo, p);
+          hi = glm::max(hi, p);
+        }
+    region.lo = glm::vec3(lo);
+    region.hi = glm::vec3(hi);
+    // The side planes, through the tile's edges from the near to the far plane, facing inwards.
+    const glm::dvec3 centre = eyeAt(0.5 * (xl + xr), 0.5 * (yb + yt), 0.0);
+    const double edges[4][4] = {{xl, yb, xl, yt}, {xr, yb, xr, yt}, {xl, yb, xr, yb}, {xl, yt, xr, yt}};
+    for (const auto& e : edges) {
+      const glm::dvec3 a = eyeAt(e[0], e[1], -1.0), b = eyeAt(e[2], e[3], -1.0), c = eyeAt(e[0], e[1], 1.0);
+      glm::dvec3 n = glm::cross(b - a, c - a);
+      const double len = glm::length(n);
+      if (!(len > 0.0)) continue;
+      n /= len;
+      if (glm::dot(n, centre - a) < 0.0) n = -n;
+      region.planes[region.planeCount++] = glm::vec4(glm::vec3(n), float(-glm::dot(n, a)));
+    }
+    return region;
+  }
   const std::vector<glm::vec3>& visibilityAt(const glm::vec3& p, const glm::vec3& n) const {
     thread_local std::vector<glm::vec3> v;
     shadows->visibilities(lighting, p, n, v);
@@ -556,6 +680,11 @@ struct RasterRenderer::Impl {
       shadows = std::make_unique<ShadowMaps>(scene, view, threads);
       if (!shadows->any()) shadows.reset();
     }
+    if (scene.render.lightCulling)
+      for (const EyeLight& l : lighting.lights) culling = culling || l.range > 0.0f;
+    eyeFromClip = glm::inverse(glm::dmat4(frame.clipFromEye));
+    if (culling)
+      lightListCounts.assign(std::size_t((width + kCullCell - 1) / kCullCell) * std::size_t((height + kCullCell - 1) / kCullCell), 0);
   }
 
   // §2.11.3: a normal by the inverse transpose (rescaled, render.normalize "rescale"), then
@@ -589,6 +718,21 @@ struct RasterRenderer::Impl {
     const int nvar = st.varyings;
     const bool twoSide = scene.lightModel.twoSide;
     PreparedMaterial colored[2];  // colour material: the vertex's front and back materials
+    // Light culling: the block's eye-space box (the positions computed as below), and its lights.
+    thread_local std::vector<std::uint32_t> blockLights;
+    std::optional<ScopedLights> scoped;
+    if (culling && st.lit && st.shading != Shading::Phong) {
+      CullRegion region;
+      region.lo = glm::vec3(std::numeric_limits<float>::infinity());
+      region.hi = -region.lo;
+      for (std::size_t v = item.begin; v < item.end; ++v) {
+        const glm::vec3 pEye(st.eyeFromObject * glm::vec4(mesh.positions[v], 1.0f));
+        region.lo = glm::min(region.lo, pEye);
+        region.hi = glm::max(region.hi, pEye);
+      }
+      lightsReaching(region, LightSet{}, blockLights);
+      scoped.emplace(LightSet::only(blockLights));
+    }
     for (std::size_t v = item.begin; v < item.end; ++v) {
       const glm::vec4 pObj(mesh.positions[v], 1.0f);
       const glm::vec4 pEye4 = st.eyeFromObject * pObj;
@@ -651,10 +795,11 @@ struct RasterRenderer::Impl {
       // Shadow maps are looked up where the lighting is evaluated: here, at the vertex.
       std::span<const glm::vec3> vis, backVis;
       if (shadows) vis = visibilityAt(pEye, n);
-      store(shade(lighting, litMaterial(st, m, false, c, colored[0]), pEye, n, vis), out, secondary);
+      store(shade(lighting, litMaterial(st, m, false, c, colored[0]), pEye, n, vis, tileLights), out, secondary);
       if (twoSide) {
         if (shadows) backVis = visibilityAt(pEye, -n);
-        store(shade(lighting, litMaterial(st, m, true, c, colored[1]), pEye, -n, backVis), out + 4, secondary ? secondary + 3 : nullptr);
+        store(shade(lighting, litMaterial(st, m, true, c, colored[1]), pEye, -n, backVis, tileLights), out + 4,
+              secondary ? secondary + 3 : nullptr);
       }
     }
   }
@@ -1023,16 +1168,17 @@ struct RasterRenderer::Impl {
               st.colorMaterial ? litMaterial(st, t.material, useBack,
                                              glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j]), colored)
                                : material;
-          const LitColor lc = shade(lighting, m, p, nEye, visibilityAt(p, nEye));
+          const LitColor lc = shade(lighting, m, p, nEye, visibilityAt(p, nEye), tileLights);
           const glm::vec4 out = secondary ? lc.primary : combine(lc);
           c.r[j] = out.r, c.g[j] = out.g, c.b[j] = out.b, c.a[j] = out.a;
           sec.r[j] = lc.secondary.r, sec.g[j] = lc.secondary.g, sec.b[j] = lc.secondary.b, sec.a[j] = 0.0f;
         }
       } else if (st.colorMaterial) {
         phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
-        shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut);
+        shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut,
+                   tileLights);
       } else {
-        shadeBatch(lighting, material, in, c, secOut);
+        shadeBatch(lighting, material, in, c, secOut, tileLights);
       }
       for (int j = 0; j < lanes; ++j, dst += 4) w.put(dst, c.r[j], c.g[j], c.b[j], c.a[j]);
       if (secondary)
@@ -1128,8 +1274,9 @@ struct RasterRenderer::Impl {
           nEye = useBack ? -mappedN : mappedN;
         }
         const glm::vec3 pFrag(in.px[j], in.py[j], in.pz[j]);
-        const LitColor c = shade(lighting, fragment, pFrag, nEye, shadows ? std::span<const glm::vec3>(visibilityAt(pFrag, nEye))
-                                                                          : std::span<const glm::vec3>());
+        const LitColor c = shade(lighting, fragment, pFrag, nEye,
+                                 shadows ? std::span<const glm::vec3>(visibilityAt(pFrag, nEye)) : std::span<const glm::vec3>(),
+                                 tileLights);
         if (probe) {
           probe->pEye = glm::vec3(in.px[j], in.py[j], in.pz[j]);
           probe->nEye = nEye;
@@ -1255,10 +1402,6 @@ struct RasterRenderer::Impl {
     }
   }
 
-  // A tile's pixel rectangle [x0, x1) x [y0, y1).
-  struct TileRect {
-    int x0, y0, x1, y1;
-  };
   TileRect tileRect(int tile) const {
     const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
     return {x0, y0, std::min(width, x0 + kTileSize), std::min(height, y0 + kTileSize)};
@@ -1378,6 +1521,8 @@ struct RasterRenderer::Impl {
     const TileRect r = tileRect(tile);
     visibility(tile, r, s);
     if (capturing) captureSurface(r, s);
+    std::optional<ScopedLights> scoped;
+    if (culling) cullLights(tile, r, s), scoped.emplace(LightSet::only(s.lights));
     if (s.blend.empty()) {
       resolve(r, s, w, rows);
       return;
@@ -1405,7 +1550,29 @@ struct RasterRenderer::Impl {
     }
   }
 
-  // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle.
+  // Light culling for a tile: its list from every light, then each cell's from the tile's
+  // (a tile with blend primitives keeps the tile's for all its fragments); the counts recorded.
+  void cullLights(int tile, const TileRect& r, Scratch& s) {
+    lightsReaching(tileRegion(r, r, s), LightSet{}, s.lights);
+    s.cellsOn = s.blend.empty();
+    s.cellLights.clear();
+    const int cellsX = (width + kCullCell - 1) / kCullCell;
+    for (int cy = 0; cy < kCellsPerTile; ++cy)
+      for (int cx = 0; cx < kCellsPerTile; ++cx) {
+        const int c = cy * kCellsPerTile + cx;
+        s.cellBegin[c] = std::uint32_t(s.cellLights.size());
+        const TileRect cell{r.x0 + cx * kCullCell, r.y0 + cy * kCullCell, std::min(r.x1, r.x0 + (cx + 1) * kCullCell),
+                            std::min(r.y1, r.y0 + (cy + 1) * kCullCell)};
+        if (cell.x0 >= cell.x1 || cell.y0 >= cell.y1) continue;
+        if (s.cellsOn) lightsReaching(tileRegion(cell, r, s), LightSet::only(s.lights), s.cellLights, true);
+        const std::size_t n = s.cellsOn ? s.cellLights.size() - s.cellBegin[c] : s.lights.size();
+        lightListCounts[std::size_t(cell.y0 / kCullCell) * std::size_t(cellsX) + std::size_t(cell.x0 / kCullCell)] = std::uint32_t(n);
+      }
+    s.cellBegin[kCellsPerTile * kCellsPerTile] = std::uint32_t(s.cellLights.size());
+  }
+
+  // Resolve: shade each visible pixel once, in runs of pixels that show the same triangle (and,
+  // under light culling, lie in one cell).
   template <class Writer, class Rows>
   void resolve(const TileRect& r, const Scratch& s, const Writer& w, Rows rows) const {
     const int x0 = r.x0, y0 = r.y0, x1 = r.x1, y1 = r.y1;
@@ -1420,6 +1587,12 @@ struct RasterRenderer::Impl {
         const std::uint32_t tag = idRow[x - x0];
         int end = x + 1;
         while (end < x1 && idRow[end - x0] == tag) ++end;
+        std::optional<ScopedLights> cellScope;
+        if (culling && s.cellsOn && tag != kNoTriangle) {
+          end = std::min(end, x0 + ((x - x0) / kCullCell + 1) * kCullCell);
+          const int c = ((y - y0) / kCullCell) * kCellsPerTile + (x - x0) / kCullCell;
+          cellScope.emplace(LightSet::only(std::span<const std::uint32_t>(s.cellLights).subspan(s.cellBegin[c], s.cellBegin[c + 1] - s.cellBegin[c])));
+        }
         const int n = end - x;
         typename Writer::Pixel* dst = rowOut + std::size_t(x - x0) * 4;
         if (tag == kNoTriangle) {
@@ -1774,6 +1947,7 @@ void RasterRenderer::renderViewDepth(std::vector<float>& depth) { impl_->renderV
 PixelProbe RasterRenderer::probe(int x, int y) { return impl_->probe(x, y); }
 void RasterRenderer::renderLightTerms(std::size_t light, std::vector<std::optional<LightTerm>>& out) { impl_->lightTerms(light, out); }
 const LightingState& RasterRenderer::lighting() const { return impl_->lighting; }
+const std::vector<std::uint32_t>& RasterRenderer::lightListCounts() const { return impl_->lightListCounts; }
 std::string RasterRenderer::description() const { return "backend=raster threads=" + std::to_string(impl_->threads); }
 
 Image rasterize(const Scene& scene, const RasterOptions& options) {

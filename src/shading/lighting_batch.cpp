@@ -166,6 +166,14 @@ GLINT_INLINE F rangeWindow(F dist, float range) {  // rangeWindow() of lighting.
   const F x = dist / range, x2 = x * x, t = 1.0f - x2 * x2;
   return select(t > 0.0f, t * t, splat<F>(0.0f));
 }
+template <class F>
+GLINT_INLINE bool allZero(F x) {
+  using I = typename LaneTraits<F>::I;
+  const I z = x == 0.0f;
+  for (int i = 0; i < LaneTraits<F>::n; ++i)
+    if (!z[i]) return false;
+  return true;
+}
 
 // Cook-Torrance GGX: shadeGgx() of lighting_model.cpp statement by statement, with its `continue`s
 // per lane turned into selects. Colour material (col not null): each lane's base colour is its
@@ -212,7 +220,13 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
       const F dist = vsqrt(dot(d, d));  // glm::length
       L = {d.x / dist, d.y / dist, d.z / dist};
       att = 1.0f / (dist * dist);
-      if (l.range > 0.0f) att = att * rangeWindow(dist, l.range);
+      if (l.range > 0.0f) {
+        const F w = rangeWindow(dist, l.range);
+        // Out of range in every lane: the light would add radiance * 0 = +0 to sums of
+        // non-negative terms, which leaves them as they are; skip the rest of it.
+        if (allZero(w)) continue;
+        att = att * w;
+      }
     }
     I inside = I{} - 1;  // every lane
     F spot = splat<F>(1.0f);
@@ -316,7 +330,13 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       L = {d.x / dist, d.y / dist, d.z / dist};
       if (l.attenuated)  // eq. 2.2
         attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
-      if (l.range > 0.0f) attSpot = attSpot * rangeWindow(dist, l.range);  // Light::range
+      if (l.range > 0.0f) {  // Light::range
+        const F w = rangeWindow(dist, l.range);
+        // Out of range in every lane: the light would add attSpot * c = +0 (c >= 0) to sums of
+        // non-negative terms, which leaves them as they are; skip the rest of it.
+        if (allZero(w)) continue;
+        attSpot = attSpot * w;
+      }
     }
     I inside = I{} - 1;  // every lane
     if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light

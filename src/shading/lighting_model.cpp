@@ -235,6 +235,7 @@ static LightSum shadeGgx(const LightingState& state, const PreparedMaterial& m, 
       dirToLight = d / dist;
       att = 1.0f / (dist * dist);  // inverse square; GL's attenuation coefficients are not used
       if (l.range > 0.0f) att = att * rangeWindow(dist, l.range);
+      if (!terms && att == 0.0f) continue;  // out of range: it would add +0 to non-negative sums
       if (terms) terms[i].distance = dist;
     }
     if (terms) {  // as the GL path: recorded wherever used or not
@@ -328,6 +329,7 @@ static LightSum shadeGl(const LightingState& state, const PreparedMaterial& m, c
       if (l.attenuated)
         attSpot = 1.0f / (l.attenuation.x + l.attenuation.y * dist + l.attenuation.z * dist * dist);
       if (l.range > 0.0f) attSpot = attSpot * rangeWindow(dist, l.range);  // Light::range
+      if (!terms && attSpot == 0.0f) continue;  // out of range: it would add +0 to non-negative sums
       if (terms) terms[i].distance = dist;
     }
     if (terms) {
