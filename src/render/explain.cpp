@@ -248,11 +248,18 @@ void lightingText(std::string& out, const Scene& scene, const LightingExplanatio
   }
   out += indent + (ggx ? "emissive                 " : "emission e_m             ") + v3(e.emission) + "\n";
   out += indent + (ggx ? "ambient x C x ao         " : "global ambient a_m a_cs  ") + v3(e.sceneAmbient) + "\n";
+  int outOfRange = 0;  // lights whose range ends before the point: listed together
   for (std::size_t i = 0; i < e.lights.size(); ++i) {
     const LightTerm& t = e.lights[i];
     const Light& l = scene.lights[std::size_t(e.lightIndex[i])];
+    const bool ranged = l.range > 0.0f && l.position.w != 0.0f;
+    if (ranged && rangeWindow(t.distance, l.range) == 0.0f) {
+      ++outOfRange;
+      continue;
+    }
     std::string head = indent + fmt("light %d (%s", e.lightIndex[i], lightKind(l));
     if (l.position.w != 0.0f) head += fmt(", d %.4f", double(t.distance));
+    if (ranged) head += fmt(", range %.4f, window %.4f", double(l.range), double(rangeWindow(t.distance, l.range)));
     head += fmt("): att %.4f  spot %.4f", double(t.attenuation), double(t.spot));
     if (e.shadowed && l.shadow)
       head += t.visibility.x >= 1.0f   ? "  shadow map: lit"
@@ -296,6 +303,8 @@ void lightingText(std::string& out, const Scene& scene, const LightingExplanatio
     out += in + (separate ? "adds to primary          " : "adds att spot (a + d + s) ") + v3(t.primary) + "\n";
     if (separate) out += in + "adds to secondary        " + v3(t.secondary) + "\n";
   }
+  if (outOfRange > 0)
+    out += indent + fmt("%d light%s out of range (d >= range, window 0): add nothing\n", outOfRange, outOfRange == 1 ? "" : "s");
   out += indent + "sum                      " + v3(e.sum.primary) + fmt("  alpha %.4f", double(e.sum.alpha)) + "\n";
   if (separate) out += indent + "secondary sum            " + v3(e.sum.secondary) + "\n";
   out += indent + "clamped                  " + v4(e.clamped.primary) + "\n";
@@ -421,6 +430,10 @@ Json lightingJson(const Scene& scene, const LightingExplanation& e) {
     lj["in_cone"] = t.inCone;
     if (e.shadowed && l.shadow) lj["visibility"] = jf(t.visibility.x);
     if (l.position.w != 0.0f) lj["distance"] = jf(t.distance);
+    if (l.range > 0.0f && l.position.w != 0.0f) {
+      lj["range"] = jf(l.range);
+      lj["window"] = jf(rangeWindow(t.distance, l.range));
+    }
     lj["attenuation"] = jf(t.attenuation);
     lj["spot"] = jf(t.spot);
     lj["n_dot_l"] = jf(t.nDotL);

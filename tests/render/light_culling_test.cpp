@@ -5,6 +5,7 @@
 // with the rest of the equation (spots, two-sided lighting, GGX, toon, separate specular,
 // colour material, blending, shadow maps); the scene format's checks.
 #include <glint/error.h>
+#include <glint/explain.h>
 #include <glint/io.h>
 #include <glint/lighting.h>
 #include <glint/raster.h>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -359,6 +361,33 @@ TEST(LightCulling, ALightThatJustReachesTheWallIsListed) {
   for (int j : {7, 8})
     for (int i : {7, 8}) EXPECT_EQ(c.counts[std::size_t(j * 16 + i)], 1u) << i << ", " << j;
   EXPECT_EQ(differingPixels(c.culled, c.plain), 0);
+}
+
+// glint explain at the wall's centre: light 0 (about 0.502 from the fragment, within its range)
+// shows its range and window, the light whose range ends 0.3 short of the wall is summed up as out
+// of range, and the pixel is the frame's.
+TEST(LightRange, ExplainShowsTheWindowAndSumsUpTheLightsOutOfRange) {
+  const std::string json = R"({"image": {"width": 64, "height": 64},
+    "camera": {"eye": [0, 0, 0], "center": [0, 0, -1], "fovy": 90},
+    "render": {"shading": "phong"},
+    "lights": [{"position": [0, 0, -1.5, 1], "range": 0.6}, {"position": [1, 1, -1.5, 1], "range": 0.3},
+               {"position": [0.1, 0, -1.7, 1], "range": 2, "attenuation": [1, 0.5, 0]}],
+    "objects": [{"name": "wall", "shape": {"type": "plane", "size": [8, 8], "segments": 2}, "transform": [{"translate": [0, 0, -2]}]}]})";
+  const Scene s = parseScene(json, "wall.json", ".");
+  const PixelExplanation e = explainPixel(s, 32, 32);
+  const std::string text = explanationText(s, e);
+  // The fragment at pixel (32, 32) is at (1/32, -1/32, -2): d = sqrt(2/1024 + 1/4).
+  const double d = std::sqrt(2.0 / 1024.0 + 0.25), x = d / 0.6, w = (1 - x * x * x * x) * (1 - x * x * x * x);
+  char expect[96];
+  std::snprintf(expect, sizeof expect, "light 0 (point, d %.4f, range 0.6000, window %.4f)", d, w);
+  EXPECT_NE(text.find(expect), std::string::npos) << text;
+  EXPECT_NE(text.find("1 light out of range (d >= range, window 0): add nothing"), std::string::npos) << text;
+  EXPECT_EQ(text.find("light 1 ("), std::string::npos) << text;
+  const std::string j = explanationJson(s, e);
+  EXPECT_NE(j.find("\"window\""), std::string::npos);
+  EXPECT_NE(j.find("\"range\""), std::string::npos);
+  Image frame = rasterize(s);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(e.rgba8[std::size_t(k)], frame.pixel(32, 32)[k]) << k;
 }
 
 TEST(LightRange, SceneFormat) {
