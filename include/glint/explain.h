@@ -105,6 +105,19 @@ glm::vec3 termColor(TermView view, const LightTerm& t);
 // naming the light when it is out of range or disabled.
 Image termImage(const Scene& scene, TermView view, int light);
 
+// The light-count view (`glint render --term light_count`): the scene shaded Phong by the raster
+// backend with light culling on, each covered pixel coloured by how many lights its 16-pixel
+// cell's list holds (RasterRenderer::lightListCounts), count / most along termColor's scale
+// (black, red, yellow, white at `most`); the background keeps its colour. `most` and `mean`
+// (over cells with a covered pixel) are returned; without any ranged light every count is the
+// light count.
+struct LightCountView {
+  Image image;
+  std::uint32_t most = 0;
+  double mean = 0.0;
+};
+LightCountView lightCountImage(const Scene& scene);
+
 // Human-readable lines (docs/explain.md), and one JSON object whose top-level "rgba8" is the pixel.
 std::string explanationText(const Scene& scene, const PixelExplanation& e);
 std::string explanationJson(const Scene& scene, const PixelExplanation& e);

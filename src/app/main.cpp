@@ -195,6 +195,17 @@ int cmdRender(const std::string& scenePath, const std::string& out, const SceneO
   }
   Progress progress(progressWanted(flags.quiet));
   Scene scene = loadWithOverrides(scenePath, o, nullptr, &progress);
+  if (flags.term == "light_count") {  // the cells' light lists, not one light's term
+    progress.task("rendering light_count");
+    const LightCountView v = namingScene(scenePath, [&] { return lightCountImage(scene); });
+    progress.stop();
+    if (*format == ImageFormat::Jpeg) writeJpeg(out, v.image);
+    else if (*format == ImageFormat::Ppm) writePpm(out, v.image);
+    else writePng(out, v.image);
+    std::printf("light_count: %u lights at most in a %d-pixel cell (white), %.1f on average over the cells that show the scene\n",
+                v.most, RasterRenderer::kCullCell, v.mean);
+    return 0;
+  }
   if (!flags.term.empty()) {
     progress.task("rendering " + flags.term);
     const Image image = namingScene(scenePath, [&] {
@@ -594,8 +605,13 @@ int main(int argc, char** argv) {
   render->add_flag("-q,--quiet", renderFlags.quiet, "No progress bar or progress lines (warnings and errors are still printed)");
   render->add_option("--term", renderFlags.term,
                      "Draw a teaching view instead: n_dot_l, n_dot_h, attenuation or spot of one light per fragment, "
-                     "in false colour (docs/explain.md#teaching-views)")
-      ->check(CLI::IsMember(namesOf(kTermViewNames)));
+                     "in false colour, or light_count: how many lights light culling kept per 16-pixel cell "
+                     "(docs/explain.md#teaching-views)")
+      ->check(CLI::IsMember([] {
+        auto names = namesOf(kTermViewNames);
+        names.push_back("light_count");
+        return names;
+      }()));
   render->add_option("--term-light", renderFlags.termLight, "The light of --term: its index in the scene's lights (default 0)");
   render->add_option("--solution", renderFlags.solution,
                      "Draw this radiosity solution (from glint radiosity) with the scene's camera instead of solving");

@@ -216,6 +216,53 @@ Image termImage(const Scene& scene, TermView view, int light) {
   return out;
 }
 
+LightCountView lightCountImage(const Scene& scene) {
+  Scene phong = scene;
+  phong.render.shading = Shading::Phong;
+  phong.render.lightCulling = true;
+  for (Object& o : phong.objects) o.shading.reset();
+  RasterRenderer raster(phong);
+  Image frame(scene.image.width, scene.image.height);
+  raster.render(frame);  // the lists are made while a frame shades
+  std::vector<std::uint32_t> items;
+  raster.renderItems(items);
+  const int w = scene.image.width, h = scene.image.height, cell = RasterRenderer::kCullCell;
+  const int cellsX = (w + cell - 1) / cell;
+  std::uint32_t enabled = 0;
+  for (const Light& l : scene.lights) enabled += l.enabled ? 1u : 0u;
+  std::vector<std::uint32_t> counts = raster.lightListCounts();
+  if (counts.empty()) counts.assign(std::size_t(cellsX) * std::size_t((h + cell - 1) / cell), enabled);  // nothing culled
+  LightCountView v;
+  std::vector<bool> covered(counts.size(), false);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (items[std::size_t(y) * std::size_t(w) + std::size_t(x)] != RasterRenderer::kNoItem)
+        covered[std::size_t(y / cell) * std::size_t(cellsX) + std::size_t(x / cell)] = true;
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < counts.size(); ++c)
+    if (covered[c]) v.most = std::max(v.most, counts[c]), v.mean += counts[c], ++n;
+  if (n) v.mean /= double(n);
+  const Encoder encoder = encoderFor(scene.image);
+  const glm::vec4& bg = scene.image.background;
+  v.image = Image(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      std::uint8_t* p = &v.image.rgba[4 * i];
+      if (items[i] == RasterRenderer::kNoItem) {
+        p[0] = encoder.channel(bg.r), p[1] = encoder.channel(bg.g), p[2] = encoder.channel(bg.b), p[3] = Encoder::alpha(bg.a);
+        continue;
+      }
+      const std::uint32_t k = counts[std::size_t(y / cell) * std::size_t(cellsX) + std::size_t(x / cell)];
+      LightTerm t;
+      t.attenuation = v.most ? float(k) / float(v.most) : 0.0f;
+      const glm::vec3 c = termColor(TermView::Attenuation, t);
+      for (int j = 0; j < 3; ++j) p[j] = toUnorm8(c[j]);
+      p[3] = 255;
+    }
+  return v;
+}
+
 // ---- text ----
 
 namespace {

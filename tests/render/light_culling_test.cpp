@@ -11,18 +11,22 @@
 #include <glint/raster.h>
 
 #include "../../src/shading/lighting_batch.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 namespace {
 
 using namespace glint;
+using namespace glint::testing;
 
 TEST(RangeWindow, ValuesByHand) {
   EXPECT_EQ(rangeWindow(0.0f, 2.0f), 1.0f);
@@ -388,6 +392,36 @@ TEST(LightRange, ExplainShowsTheWindowAndSumsUpTheLightsOutOfRange) {
   EXPECT_NE(j.find("\"range\""), std::string::npos);
   Image frame = rasterize(s);
   for (int k = 0; k < 4; ++k) EXPECT_EQ(e.rgba8[std::size_t(k)], frame.pixel(32, 32)[k]) << k;
+}
+
+// The light-count view of the wall (12 cells list the light: white; the rest none: black) and
+// `glint render --term light_count`, which writes the same bytes and prints the most and mean.
+TEST(LightCulling, LightCountViewByHand) {
+  const std::string json = R"({"image": {"width": 256, "height": 256},
+    "camera": {"eye": [0, 0, 0], "center": [0, 0, -1], "fovy": 90},
+    "render": {"shading": "gouraud"},
+    "lights": [{"position": [0, 0, -1.5, 1], "range": 0.6}],
+    "objects": [{"name": "wall", "shape": {"type": "plane", "size": [8, 8], "segments": 2}, "transform": [{"translate": [0, 0, -2]}]}]})";
+  const LightCountView v = lightCountImage(parseScene(json, "wall.json", "."));
+  EXPECT_EQ(v.most, 1u);
+  EXPECT_DOUBLE_EQ(v.mean, 12.0 / 256.0);
+  auto at = [&](int x, int y) { return glm::ivec3(v.image.pixel(x, y)[0], v.image.pixel(x, y)[1], v.image.pixel(x, y)[2]); };
+  EXPECT_EQ(at(128, 128), glm::ivec3(255));  // cell (8, 8)
+  EXPECT_EQ(at(100, 120), glm::ivec3(255));  // cell (6, 7), beside the centre
+  EXPECT_EQ(at(100, 100), glm::ivec3(0));    // cell (6, 6), diagonal: its patch is 0.61 away
+  EXPECT_EQ(at(5, 5), glm::ivec3(0));
+
+  const std::filesystem::path dir = freshDir();
+  {
+    std::ofstream f(dir / "wall.json");
+    f << json;
+  }
+  const CommandResult r = runShell(std::string(GLINT_BINARY) + " render -q " + shellQuote((dir / "wall.json").string()) +
+                                       " --term light_count -o " + shellQuote((dir / "n.png").string()),
+                                   dir / "o", dir / "e");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(readPng(dir / "n.png").rgba, v.image.rgba);
+  EXPECT_NE(r.out.find("light_count: 1 lights at most in a 16-pixel cell (white), 0.0 on average"), std::string::npos) << r.out;
 }
 
 TEST(LightRange, SceneFormat) {
