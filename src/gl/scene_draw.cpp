@@ -642,4 +642,11 @@ void SceneDraw::drawObjects() {
   glUseProgram(0);
 }
 
+void requireForwardLightCount(const Scene& scene, const std::string& who) {
+  const auto enabled = std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; });
+  if (std::size_t(enabled) > kMaxGlLights)
+    throw Error("", "", who + " writes forward programs, specialised per light, for at most " + std::to_string(kMaxGlLights) +
+                            " enabled lights; this scene has " + std::to_string(enabled));
+}
+
 }  // namespace glint::gl

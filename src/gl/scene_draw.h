@@ -15,6 +15,9 @@
 namespace glint::gl {
 
 constexpr std::size_t kMaxGlLights = 64;
+// Throws glint::Error when `scene` has more than kMaxGlLights enabled lights: forward programs
+// are straight-line code per light (`who` names the command or backend in the message).
+void requireForwardLightCount(const Scene& scene, const std::string& who);
 
 class SceneDraw {
 public:

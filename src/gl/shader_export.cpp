@@ -4,6 +4,7 @@
 #include <glint/error.h>
 
 #include "gl/glsl_program.h"
+#include "gl/scene_draw.h"
 #include "io/atomic_file.h"
 
 #include <system_error>
@@ -18,6 +19,7 @@ std::vector<ShaderFile> exportShaders(const Scene& scene, GlslVersion version) {
   // triangle order and blend state).
   const std::vector<DrawPart> parts = sceneHasAlpha(scene) ? drawOrder(scene, scene.camera.eyeFromWorld()) : std::vector<DrawPart>{};
   const Scene drawn = parts.empty() ? scene : sceneInDrawOrder(scene, scene.camera.eyeFromWorld());
+  gl::requireForwardLightCount(scene, "glint shaders");
   const gl::SceneShaders shaders = gl::generateSceneShaders(drawn, dialect);
   std::vector<ShaderFile> files;
   for (const gl::ProgramText& p : shaders.programs) {

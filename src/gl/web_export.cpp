@@ -6,6 +6,7 @@
 #include <glint/error.h>
 
 #include "gl/glsl_program.h"
+#include "gl/scene_draw.h"
 #include "gl/web_page.h"
 #include "io/atomic_file.h"
 
@@ -80,6 +81,7 @@ std::string exportWebPage(const Scene& input) {
   // Alpha: the objects in the first frame's drawOrder (the page does not sort again as it orbits).
   const std::vector<DrawPart> parts = sceneHasAlpha(input) ? drawOrder(input, input.camera.eyeFromWorld()) : std::vector<DrawPart>{};
   const Scene scene = parts.empty() ? input : sceneInDrawOrder(input, input.camera.eyeFromWorld());
+  gl::requireForwardLightCount(scene, "export-web");
   const gl::SceneShaders shaders = gl::generateSceneShaders(scene, gl::Dialect::Essl300);
   const View view = sceneView(scene);
 

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cstdio>
@@ -47,6 +49,11 @@ class GlVsRaster : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GlVsRaster, ImagesAgree) {
   const Scene scene = withShading(loadScene(GetParam().file), GetParam().shading);
+  if (scene.render.gl.lighting == GlLighting::Forward &&
+      std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; }) > 64) {
+    EXPECT_THROW(renderGl(scene), Error);  // forward programs hold at most 64 lights
+    return;
+  }
   const Image gl = renderGl(scene);
   const Image raster = rasterize(scene);
   expectAgree(gl, raster, sceneName(GetParam().file) + "_" + shadingName(GetParam().shading), "gl", "raster");

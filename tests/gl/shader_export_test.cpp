@@ -8,12 +8,15 @@
 #include "../mesa/mesa_test_util.h"
 #include "../test_util.h"
 
+#include <glint/error.h>
 #include <glint/gl.h>
 #include <glint/io.h>
 
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+
+#include <algorithm>
 
 namespace glint::gltest {
 namespace {
@@ -57,6 +60,11 @@ class ShaderExport : public ::testing::TestWithParam<Case> {};
 TEST_P(ShaderExport, RoundTripRendersTheGlBackendsImage) {
   const Case& c = GetParam();
   const Scene scene = withShading(loadScene(c.file), c.shading);
+  if (std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.enabled; }) > 64) {
+    // glint shaders exports forward programs only: past 64 lights it refuses (tested below).
+    EXPECT_THROW(exportShaders(scene, c.version), Error);
+    return;
+  }
   const fs::path dir = glint::testing::freshDir();
   writeShaderFiles(exportShaders(scene, c.version), dir);
   // OpenGL ES has no glPolygonMode: its programs are held against the gl backend drawing filled.
@@ -78,6 +86,23 @@ TEST_P(ShaderExport, RoundTripRendersTheGlBackendsImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ShaderExport, ::testing::ValuesIn(cases()), caseName);
+
+// Exported programs are forward programs, straight-line code per light: 64 lights export, 65 are
+// refused by glint shaders and export-web, naming the limit.
+TEST(ShaderExportLimits, MoreThan64LightsAreRefused) {
+  Scene s = meshMaterialScene();
+  s.lights.assign(64, Light{});
+  EXPECT_NO_THROW(exportShaders(s, GlslVersion::Glsl330));
+  s.lights.push_back(Light{});
+  for (auto f : {+[](const Scene& x) { exportShaders(x, GlslVersion::Essl300); }, +[](const Scene& x) { exportWebPage(x); }}) {
+    try {
+      f(s);
+      ADD_FAILURE() << "65 lights exported";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("at most 64 enabled lights; this scene has 65"), std::string::npos) << e.what();
+    }
+  }
+}
 
 }  // namespace
 }  // namespace glint::gltest
