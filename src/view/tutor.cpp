@@ -17,7 +17,7 @@ bool sameLight(const Light& a, const Light& b) {
   return a.enabled == b.enabled && a.position == b.position && a.frame == b.frame && a.transform == b.transform &&
          a.ambient == b.ambient && a.diffuse == b.diffuse && a.specular == b.specular && a.spotDirection == b.spotDirection &&
          a.spotExponent == b.spotExponent && a.spotCutoff == b.spotCutoff && a.attenuation == b.attenuation &&
-         a.radius == b.radius && a.intensity == b.intensity;
+         a.radius == b.radius && a.intensity == b.intensity && a.range == b.range;
 }
 
 // The metallic-roughness values the panel edits (PbrMaterial's defaults when the material has none).
@@ -135,6 +135,12 @@ void patchLight(Document& doc, const std::string& p, const Light& was, const Lig
   if (now.spotCutoff != was.spotCutoff) put(doc, p + "/spot_cutoff", number(now.spotCutoff));
   if (now.attenuation != was.attenuation) put(doc, p + "/attenuation", numbers<3>(now.attenuation));
   if (now.intensity != was.intensity) put(doc, p + "/intensity", number(now.intensity));
+  if (now.range != was.range) {  // 0 is "unbounded": the key is left out then
+    if (now.range > 0.0f)
+      put(doc, p + "/range", number(now.range));
+    else if (Document* light = &doc[Document::json_pointer(p)]; light->is_object())
+      light->erase("range");
+  }
 }
 
 bool flatArray(const Document& j) {
@@ -478,7 +484,11 @@ void clampEdits(Edits& e) {
       m.pbr->ao = std::clamp(m.pbr->ao, 0.0f, 1.0f);
     }
   }
-  for (Light& l : e.lights) l.intensity = std::max(l.intensity, 0.0f);
+  for (Light& l : e.lights) {
+    l.intensity = std::max(l.intensity, 0.0f);
+    // A range is positive, on a positional light; anything else is "unbounded" (0).
+    if (!(l.range > 0.0f) || l.position.w == 0.0f) l.range = 0.0f;
+  }
   if (!(e.camera.fovy > 0.0f && e.camera.fovy < 180.0f)) e.camera.fovy = std::clamp(e.camera.fovy, 0.01f, 179.9f);
 }
 

@@ -66,6 +66,9 @@ void lightControls(Light& l, std::size_t i, Tracer& trace) {
     if (spot) ImGui::DragFloat("spot cutoff", &l.spotCutoff, 0.25f, 0.0f, 90.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
     ImGui::DragFloat3("attenuation", glm::value_ptr(l.attenuation), 0.005f, 0.0f, 100.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
     ImGui::TextDisabled("constant, linear, quadratic");
+    // Light::range: 0 is unbounded; the window max(1 - (d/range)^4, 0)^2 ends the light there.
+    ImGui::DragFloat("range", &l.range, 0.05f, 0.0f, 1e6f, l.range > 0.0f ? "%.2f" : "unbounded", ImGuiSliderFlags_AlwaysClamp);
+    trace(n + "range");
   }
   // The radiance of GGX and the path backend: diffuse x intensity (over d^2 when positional).
   ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_AlwaysClamp);

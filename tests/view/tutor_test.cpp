@@ -299,5 +299,31 @@ TEST(Tutor, GgxValuesAndIntensityArePatchedWhereTheFileKeepsThem) {
   EXPECT_EQ(now.lights[0].intensity, 0.0f);
 }
 
+// Light::range from the panel: set, written as "range", read back; 0 takes the key out again
+// (unbounded); clamping keeps it non-negative and off directional lights.
+TEST(Tutor, LightRangeIsPatchedAndRemoved) {
+  const std::string text = R"({"lights": [{"position": [0, 0, 5, 1]}, {"position": [0, 1, 0, 0]}], "objects": []})";
+  const Scene scene = parseScene(text, "r.json", ".");
+  Document doc = Document::parse(text);
+  const auto slots = materialSlots(scene, &doc);
+  const Edits was = editsOf(scene, slots);
+  Edits now = was;
+  now.lights[0].range = 2.5f;
+  EXPECT_FALSE(sameEdits(was, now));
+  patchDocument(doc, slots, was, now);
+  EXPECT_NE(sceneText(doc).find(R"("range": 2.5)"), std::string::npos) << sceneText(doc);
+  EXPECT_EQ(parseScene(sceneText(doc), "r.json", ".").lights[0].range, 2.5f);
+  Edits unbounded = now;
+  unbounded.lights[0].range = 0.0f;
+  patchDocument(doc, slots, now, unbounded);
+  EXPECT_EQ(sceneText(doc).find("range"), std::string::npos) << sceneText(doc);
+  Edits bad = was;
+  bad.lights[0].range = -1.0f;
+  bad.lights[1].range = 3.0f;  // directional
+  clampEdits(bad);
+  EXPECT_EQ(bad.lights[0].range, 0.0f);
+  EXPECT_EQ(bad.lights[1].range, 0.0f);
+}
+
 }  // namespace
 }  // namespace glint::view
