@@ -119,6 +119,7 @@ if(GLINT_GL)
     src/gl/glsl_program.cpp
     src/gl/gl_program.cpp
     src/gl/scene_draw.cpp
+    src/gl/light_clusters.cpp
     src/gl/outline_pass.cpp
     src/gl/gl_renderer.cpp
     src/gl/shader_export.cpp

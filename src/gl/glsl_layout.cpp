@@ -115,10 +115,20 @@ ColorModelRows colorModelRows(const ModelRows& rows, bool ggx, ColorMaterialMode
 
 std::string lightingDeclarations(const LightingShape& shape, Dialect dialect, int materials, bool twoSide,
                                  bool colorMaterial) {
-  const std::size_t n = shape.lights.size();
+  // Clustered: one products entry, the material's own colours (LightingShape::clustered).
+  const std::size_t n = shape.clustered ? 1 : shape.lights.size();
   const bool blocks = hasUniformBlocks(dialect);
   std::string s;
-  if (n > 0) {
+  if (shape.clustered) {
+    s += clusterLightDeclarations() +
+         "\n// The material's colours a_m, d_m, s_m (glint::LightProducts of a white light): the loop multiplies them\n"
+         "// by each light's a_l, d_l, s_l.\n"
+         "struct LightProducts {\n"
+         "  vec4 ambient;   // rgb: a_m\n"
+         "  vec4 diffuse;   // rgb: d_m\n"
+         "  vec4 specular;  // rgb: s_m\n"
+         "};\n";
+  } else if (n > 0) {
     s += "// A light in eye space: glint::EyeLight (src/shading/lighting.h).\nstruct Light {\n";
     for (const LightRow& r : kLightRows) {
       const std::string name = std::string(r.name) + ";";

@@ -77,7 +77,8 @@ std::string describe(const Scene& scene, const LightingShape& shape, Shading sha
   s += ".\n// Generated from the scene's lighting state; the lighting code mirrors glint::shade()\n"
        "// (src/shading/lighting_model.cpp)" + std::string(shape.ggx ? " and glint::ggx() (src/shading/ggx.cpp)" : "") +
        ". Uniform values, in eye space: uniforms.json.\n";
-  s += "// " + std::to_string(shape.lights.size()) + " light(s); " + reflectionName(shape) + "; " +
+  s += "// " + std::to_string(shape.lights.size()) + " light(s)" +
+       (shape.clustered ? std::string(", clustered (a loop over the cluster's lights, render.gl.lighting)") : std::string()) + "; " + reflectionName(shape) + "; " +
        (!gl ? "local viewer (GGX's always)" : std::string(shape.localViewer ? "local" : "infinite") + " viewer" +
                                                   (shape.ggx && !shape.localViewer ? " (GGX: local)" : "")) + "; " + (scene.lightModel.twoSide ? "two-sided" : "one-sided") +
        "; " + (shape.separateSpecular ? "separate specular" : "single colour") + "; " +
@@ -320,8 +321,9 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   const bool srgb = scene.image.encoding == Encoding::Srgb;
   const bool blocks = glsl::hasUniformBlocks(d);
   if (blocks) {
-    p.lightsBlockSize = shape.lights.size() * glsl::lightStride();
-    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.lights.size(), twoSide, cm, shape.modelRows());
+    // Clustered: the lights are in the light table, and a material holds its own colours (one products entry).
+    p.lightsBlockSize = shape.clustered ? 0 : shape.lights.size() * glsl::lightStride();
+    p.materialsBlockSize = glsl::materialBlockSize(materials, shape.clustered ? 1 : shape.lights.size(), twoSide, cm, shape.modelRows());
   }
   const Words w = words(d);
   std::string head = describe(scene, shape, shading);
@@ -361,7 +363,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     if (textured) fs += std::string(w.fragIn) + " vec2 vTexcoord;\n";
     if (mapped) fs += std::string(w.fragIn) + " vec4 vTangent;\n";
     fs += fragmentDeclaration(d, sceneHasMask(scene)) + (surface ? kSurfaceDeclaration : "") + "\n" + lighting + "\n" +
-          glsl::combineFunction();
+          (shape.clustered ? glsl::clusterSelectFunction(true) + "\n" : "") + glsl::combineFunction();
     if (textured) fs += "\n" + textureFunctions(d);
     if (mapped) fs += "\n" + mapsFunctions(d, twoSide);
     if (textured) fs += combineTexturedFunction(d, mapped);
@@ -388,6 +390,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     }
     const std::string tail = cm && p.materialIndex && d == Dialect::Essl100 ? ", vColor)" : ")";
     fs += "\nvoid main() {\n" + prep;
+    if (shape.clustered) fs += "  lightList = fragmentLights(-vPosEye.z);  // this fragment's cluster\n";
     if (mapped) fs += "  sampleMaps(vTexcoord);\n";
     if (renormalize)
       fs += "  // Phong: light the fragment with the interpolated, renormalized normal.\n"
@@ -423,7 +426,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     outs.push_back("vBackPrimary");
     if (separate) outs.push_back("vBackSecondary");
   }
-  vs += lighting + "\n";
+  vs += lighting + "\n" + (shape.clustered ? glsl::clusterSelectFunction(false) + "\n" : "");
   for (const std::string& o : outs) vs += q + w.out + " vec4 " + o + ";\n";
   // The fog coordinate is interpolated (never flat: every fragment gets its own), §3.10.
   if (scene.fog) vs += std::string(w.out) + " float vFogCoord;  // |z_eye|\n";
@@ -434,6 +437,7 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   if (surface) vs += "  vSurfaceNormal = n;\n  vSurfaceZ = pEye.z;\n";
   if (scene.fog) vs += "  vFogCoord = abs(pEye.z);\n";
   if (textured) vs += kTexcoordStatement;
+  if (shape.clustered) vs += "  lightList = vertexLights(gl_Position, -pEye.z);  // this vertex's cluster, or every light\n";
   const std::string k = p.materialIndex ? "int(materialIndex)" : "0";
   const MaterialUse fm = materialUse("frontMaterial", k, cm, "color", "frontM");
   vs += fm.prep + "  LitColor front = shade(" + fm.expr + ", pEye, n);\n  vFrontPrimary = front.primary;\n";
@@ -685,13 +689,35 @@ bool objectMapped(const ObjectFrame& o) {
 
 }  // namespace
 
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface, const ShadowMaps* shadows) {
+namespace {
+
+// A scene whose one light is white in all three colours: its prepared materials' products[0] are
+// the materials' own a_m, d_m, s_m (x * 1 is exact), which the clustered shade() multiplies by each
+// light's colours; everything else prepared (scene colour, shininess, GGX and toon rows, colour
+// material's base and unit terms) does not depend on the lights.
+Scene withWhiteLight(const Scene& scene) {
+  Scene s = scene;
+  Light white;
+  white.ambient = white.diffuse = white.specular = glm::vec4(1.0f);
+  s.lights = {white};
+  return s;
+}
+
+}  // namespace
+
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface, const ShadowMaps* shadows, bool clustered) {
   SceneShaders out;
   out.dialect = dialect;
+  out.clustered = clustered;
   // The rasterizer's set-up (shading/frame.h): the same matrices and prepared materials.
-  const Frame frame = makeFrame(scene, sceneView(scene));
+  const Scene white = clustered ? withWhiteLight(scene) : Scene{};
+  const Frame frame = makeFrame(clustered ? white : scene, sceneView(scene));
+  const LightingState sceneLighting = clustered ? makeLightingState(scene, frame.eyeFromWorld) : LightingState{};
+  // The materials are prepared against `lighting`; the lights themselves are sceneLighting's.
   const LightingState& lighting = frame.lighting;
-  LightingShape shape = glsl::shapeOf(lighting);
+  const LightingState& lights = clustered ? sceneLighting : lighting;
+  LightingShape shape = glsl::shapeOf(lights);
+  shape.clustered = clustered;
   if (shadows) {
     GLINT_CHECK(shadows->lightCount() == shape.lights.size());
     int view = 0;
@@ -706,7 +732,12 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surf
     shape.shadowMap = shadows->settings();
   }
   const bool twoSide = scene.lightModel.twoSide;
-  out.lights = glsl::lightUniforms(lighting, dialect);
+  if (clustered) {
+    for (std::size_t i = 0; i < lights.lights.size(); ++i) glsl::appendClusterLight(out.lightTable, lights.lights[i], shape.lights[i]);
+    out.eyeLights = lights.lights;
+  } else {
+    out.lights = glsl::lightUniforms(lighting, dialect);
+  }
 
   // Lit programs per shading and colour material: the largest material count among their objects.
   // (shading, colour material, textured, mapped)

@@ -77,7 +77,12 @@ struct ObjectUniforms {
 struct SceneShaders {
   Dialect dialect = Dialect::Glsl330;
   std::vector<ProgramText> programs;
-  std::vector<UniformValue> lights;     // shared by every program
+  std::vector<UniformValue> lights;     // shared by every program (forward)
+  // Clustered: the light table (glsl::appendClusterLight, kClusterLightRows RGBA texels per light)
+  // and the lights it came from, in eye space, for the cluster lists.
+  bool clustered = false;
+  std::vector<float> lightTable;
+  std::vector<EyeLight> eyeLights;
   std::vector<ObjectUniforms> objects;  // one per scene.objects, in order
   // The image.exposure already applied in the framebuffer: when every object is unlit (radiosity's
   // display) the unlit programs scale by it, so that radiances over 1 are exposed before the 8-bit
@@ -91,7 +96,12 @@ struct SceneShaders {
 // fragment shader also writes the surface an outline sees to colour attachment 1 (surfaceOf).
 // `shadows` (the gl backend with render.shadows "map"): the lights' shadow-map views, which the
 // lighting then looks up (glsl::LightingShape::shadowView; the uniforms SceneDraw sets).
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface = false, const ShadowMaps* shadows = nullptr);
+// `clustered` (the gl backend with render.gl.lighting "clustered" or "deferred"): the lit programs
+// loop over their point's cluster (glsl::LightingShape::clustered); the lights go to lightTable, not
+// to a uniform block, and the materials hold their own colours (SceneDraw uploads the table and
+// the cluster lists, gl/light_clusters.h).
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface = false, const ShadowMaps* shadows = nullptr,
+                                  bool clustered = false);
 
 
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the

@@ -8,6 +8,7 @@
 #include "gl/egl_context.h"
 #include "gl/gl_api.h"
 #include "gl/gl_program.h"
+#include "gl/light_clusters.h"
 #include "raster/shadow_maps.h"
 
 #include <algorithm>
@@ -97,6 +98,8 @@ SceneDraw::~SceneDraw() {
   if (shadowFbo_) glDeleteFramebuffers(1, &shadowFbo_);
   if (shadowDepth_) glDeleteRenderbuffers(1, &shadowDepth_);
   if (depthProgram_) glDeleteProgram(depthProgram_);
+  glDeleteTextures(3, clusterTextures_);
+  glDeleteBuffers(3, clusterBuffers_);
 }
 
 void SceneDraw::update(const Scene& scene) {
@@ -107,10 +110,13 @@ void SceneDraw::update(const Scene& scene) {
 void SceneDraw::build() {
   // The generated shade() is straight-line code per light: its compile time grows with the light
   // count (llvmpipe: 6 s for 100 lights), so past kMaxGlLights a scene is refused, not hung.
+  // Clustered and deferred loop over a light table instead (any number, up to the format's limit).
   const auto enabled = std::count_if(scene_.lights.begin(), scene_.lights.end(), [](const Light& l) { return l.enabled; });
-  if (std::size_t(enabled) > kMaxGlLights)
-    fail("the gl backend draws at most " + std::to_string(kMaxGlLights) + " enabled lights (its shaders are specialised per light); this scene has " +
-         std::to_string(enabled) + ": use --backend raster");
+  const bool clustered = scene_.render.gl.lighting != GlLighting::Forward;
+  if (!clustered && std::size_t(enabled) > kMaxGlLights)
+    fail("render.gl.lighting \"forward\" draws at most " + std::to_string(kMaxGlLights) +
+         " enabled lights (its shaders are specialised per light); this scene has " + std::to_string(enabled) +
+         ": set render.gl.lighting \"clustered\" (or \"deferred\"), or use --backend raster");
   // Alpha (docs/scene-format.md#alpha): drawn in drawOrder, blend parts last, back to front.
   drawn_ = sceneHasAlpha(scene_) ? sceneInDrawOrder(scene_, scene_.camera.eyeFromWorld()) : scene_;
   shadows_.reset();
@@ -118,7 +124,7 @@ void SceneDraw::build() {
     shadows_ = std::make_unique<ShadowMaps>(drawn_, sceneView(drawn_), 1, /*render=*/false);
     if (!shadows_->any()) shadows_.reset();
   }
-  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_, shadows_.get());
+  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_, shadows_.get(), clustered);
 
   GLint maxBlock = 0, alignment = 1;
   glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
@@ -149,6 +155,8 @@ void SceneDraw::build() {
   }
   for (auto& [text, prog] : programCache_) glDeleteProgram(prog);
   programCache_ = std::move(cache);
+
+  if (clustered) uploadClusters();
 
   // The lights: one block shared by every program.
   // (A scene with lights but nothing to draw has no programs, and needs no block.)
@@ -384,6 +392,48 @@ void SceneDraw::renderShadowMaps() {
   checkGlError("shadow maps");
 }
 
+void SceneDraw::uploadClusters() {
+  const ClusterGrid grid = clusterGrid(drawn_.camera, scene_.image.width, scene_.image.height);
+  const ClusterLists lists = buildClusterLists(grid, shaders_.eyeLights, scene_.render.lightCulling);
+  GLint maxTexels = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+  if (lists.indices.size() > std::size_t(maxTexels))
+    fail("the cluster lists hold " + std::to_string(lists.indices.size()) + " entries; this GL's texture buffers hold " +
+         std::to_string(maxTexels) + " (GL_MAX_TEXTURE_BUFFER_SIZE): fewer lights or smaller ranges");
+  // An empty buffer cannot back a texture: one texel of zeros stands for no lights.
+  std::vector<float> table = shaders_.lightTable;
+  if (table.empty()) table.assign(4, 0.0f);
+  const void* data[3] = {table.data(), lists.cells.data(), lists.indices.data()};
+  const std::size_t bytes[3] = {table.size() * sizeof(float), lists.cells.size() * sizeof(std::uint32_t),
+                                lists.indices.empty() ? sizeof(std::uint32_t) : lists.indices.size() * sizeof(std::uint32_t)};
+  const std::uint32_t zero = 0;
+  const GLenum formats[3] = {GL_RGBA32F, GL_RG32UI, GL_R32UI};
+  const int units[3] = {kLightTableTextureUnit, kClusterCellsTextureUnit, kClusterListsTextureUnit};
+  for (int k = 0; k < 3; ++k) {
+    if (!clusterBuffers_[k]) glGenBuffers(1, &clusterBuffers_[k]);
+    if (!clusterTextures_[k]) glGenTextures(1, &clusterTextures_[k]);
+    glBindBuffer(GL_TEXTURE_BUFFER, clusterBuffers_[k]);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(bytes[k]), k == 2 && lists.indices.empty() ? &zero : data[k], GL_DYNAMIC_DRAW);
+    glActiveTexture(GL_TEXTURE0 + GLenum(units[k]));
+    glBindTexture(GL_TEXTURE_BUFFER, clusterTextures_[k]);
+    glTexBuffer(GL_TEXTURE_BUFFER, formats[k], clusterBuffers_[k]);
+  }
+  glBindBuffer(GL_TEXTURE_BUFFER, 0);
+  glActiveTexture(GL_TEXTURE0 + kTextureUnit);
+  for (unsigned prog : programs_) {
+    glUseProgram(prog);
+    auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
+    if (const GLint l = loc("lightTable"); l >= 0) glUniform1i(l, kLightTableTextureUnit);
+    if (const GLint l = loc("clusterCells"); l >= 0) glUniform1i(l, kClusterCellsTextureUnit);
+    if (const GLint l = loc("clusterLists"); l >= 0) glUniform1i(l, kClusterListsTextureUnit);
+    if (const GLint l = loc("clusterGrid"); l >= 0) glUniform4i(l, grid.tilesX, grid.tilesY, grid.slices, grid.tileSize);
+    if (const GLint l = loc("clusterDepth"); l >= 0) glUniform4f(l, grid.near, grid.scale, grid.far, grid.linear ? 1.0f : 0.0f);
+    if (const GLint l = loc("clusterScreen"); l >= 0) glUniform2f(l, float(grid.width), float(grid.height));
+  }
+  glUseProgram(0);
+  checkGlError("cluster lists");
+}
+
 // A texture image with every level it carries (GL_TEXTURE_MAX_LEVEL = levels - 1), RGBA8 from
 // tightly packed bytes; never glGenerateMipmap, so that GL samples glint's own mipmaps.
 unsigned SceneDraw::textureObject(const std::shared_ptr<const TextureImage>& image,
@@ -502,6 +552,12 @@ void SceneDraw::draw(bool wireframe) {
     glActiveTexture(GL_TEXTURE0 + kShadowTextureUnit);
     glBindTexture(GL_TEXTURE_2D_ARRAY, shadowTexture_);
   }
+  const int clusterUnits[3] = {kLightTableTextureUnit, kClusterCellsTextureUnit, kClusterListsTextureUnit};
+  for (int k = 0; k < 3; ++k)
+    if (clusterTextures_[k]) {
+      glActiveTexture(GL_TEXTURE0 + GLenum(clusterUnits[k]));
+      glBindTexture(GL_TEXTURE_BUFFER, clusterTextures_[k]);
+    }
   glActiveTexture(GL_TEXTURE0 + kTextureUnit);
 
   glClearColor(clearColor_[0], clearColor_[1], clearColor_[2], clearColor_[3]);

@@ -14,7 +14,14 @@
 
 namespace glint::gl {
 
+// render.gl.lighting "forward": every light is straight-line code in every lit program, so their
+// number is limited; "clustered" and "deferred" loop over the lights in a table and take up to the
+// scene format's kMaxLights.
 constexpr std::size_t kMaxGlLights = 64;
+// Clustered lighting's texture buffers (light table, cluster cells, cluster lists).
+constexpr int kLightTableTextureUnit = 6;
+constexpr int kClusterCellsTextureUnit = 7;
+constexpr int kClusterListsTextureUnit = 8;
 
 class SceneDraw {
 public:
@@ -101,6 +108,9 @@ private:
   };
 
   void build();
+  // render.gl.lighting clustered or deferred: the light table and the cluster lists for the
+  // current camera and image size in texture buffers, and the grid's uniforms on every program.
+  void uploadClusters();
   // render.shadows "map": every view's depth into the layers of shadowTexture_, and the lookup's
   // uniforms set on every program.
   void renderShadowMaps();
@@ -121,6 +131,8 @@ private:
   std::map<const TextureImage*, TextureObject> textures_;  // each image uploaded once, all its levels
   std::vector<ObjectDraw> draws_;
   unsigned lightsUbo_ = 0, materialsUbo_ = 0;
+  // Clustered: each texture buffer's buffer and texture object (light table, cells, lists).
+  unsigned clusterBuffers_[3] = {0, 0, 0}, clusterTextures_[3] = {0, 0, 0};
   std::unique_ptr<ShadowMaps> shadows_;  // the views (their depth rendered here, not by the rasterizer)
   unsigned shadowTexture_ = 0, shadowFbo_ = 0, shadowDepth_ = 0, depthProgram_ = 0;
   int shadowSize_ = 0, shadowLayers_ = 0;

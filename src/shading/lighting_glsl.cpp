@@ -324,6 +324,242 @@ std::string ggxShadeFunction(const LightingShape& shape, const std::string& name
 
 }  // namespace
 
+// Clustered lighting: the light table (one RGBA32F texel row per EyeLight row, kClusterLightRows per
+// light) and the cluster lists in texture buffers (UBOs hold 64 KiB on llvmpipe: not 4096 lights).
+std::string clusterLightDeclarations() {
+  return "// A light in eye space as the light table holds it: glint::EyeLight (glsl::appendClusterLight).\n"
+         "struct Light {\n"
+         "  vec4 position;       // xyz: eye-space point (w 1) or unit direction to the light (w 0)\n"
+         "  vec4 halfInfinite;   // xyz: normalize(direction + (0,0,1)); w: range (0: unbounded)\n"
+         "  vec4 spotDirection;  // xyz: unit eye-space spot direction; w: spot exponent\n"
+         "  vec4 attenuation;    // xyz: constant, linear, quadratic factors; w: cos(spot cutoff)\n"
+         "  vec4 ambient;        // rgb: a_l; w: 1 for a spot light\n"
+         "  vec4 diffuse;        // rgb: d_l; w: 1 when attenuated\n"
+         "  vec4 specular;       // rgb: s_l; w: its first shadow-map view, -1 for none\n"
+         "  vec4 radiance;       // rgb: d_l * intensity (GGX); w: 1 for a cube shadow\n"
+         "};\n"
+         "// render.gl.lighting clustered/deferred: the lights and, per cluster of the view's grid, the lights\n"
+         "// whose range reaches it (src/gl/light_clusters.h).\n"
+         "uniform samplerBuffer lightTable;     // " + std::to_string(kClusterLightRows) + " RGBA32F texels per light\n"
+         "uniform usamplerBuffer clusterCells;  // RG32UI per cluster: (first, count) into clusterLists; last: every light\n"
+         "uniform usamplerBuffer clusterLists;  // R32UI light indices, ascending per cluster\n"
+         "uniform ivec4 clusterGrid;   // tiles across, tiles up, depth slices, tile size in pixels\n"
+         "uniform vec4 clusterDepth;   // near, slices per unit of log(z / near) (linear: per unit of z - near), far, 1 linear\n"
+         "uniform vec2 clusterScreen;  // the viewport's width and height\n"
+         "ivec2 lightList;  // the lights shade() evaluates: (first, count) in clusterLists, set by main\n"
+         "Light fetchLight(int i) {\n"
+         "  int t = " + std::to_string(kClusterLightRows) + " * i;\n"
+         "  return Light(texelFetch(lightTable, t), texelFetch(lightTable, t + 1), texelFetch(lightTable, t + 2),\n"
+         "               texelFetch(lightTable, t + 3), texelFetch(lightTable, t + 4), texelFetch(lightTable, t + 5),\n"
+         "               texelFetch(lightTable, t + 6), texelFetch(lightTable, t + 7));\n"
+         "}\n"
+         "ivec2 clusterList(int cluster) {\n"
+         "  return ivec2(texelFetch(clusterCells, cluster).rg);\n"
+         "}\n"
+         "ivec2 everyLight() {\n"
+         "  return clusterList(clusterGrid.x * clusterGrid.y * clusterGrid.z);\n"
+         "}\n"
+         "// The depth slice of eye depth z (-z_eye), as glint::gl::ClusterGrid::slice computes it.\n"
+         "int clusterSlice(float z) {\n"
+         "  float s = clusterDepth.w > 0.5 ? (z - clusterDepth.x) * clusterDepth.y\n"
+         "                                 : (z > clusterDepth.x ? log(z / clusterDepth.x) * clusterDepth.y : 0.0);\n"
+         "  return clamp(int(floor(s)), 0, clusterGrid.z - 1);\n"
+         "}\n"
+         "int clusterOf(vec2 window, float z) {\n"
+         "  ivec2 t = clamp(ivec2(floor(window / float(clusterGrid.w))), ivec2(0), clusterGrid.xy - 1);\n"
+         "  return (clusterSlice(z) * clusterGrid.y + t.y) * clusterGrid.x + t.x;\n"
+         "}\n";
+}
+
+std::string clusterSelectFunction(bool fragment) {
+  if (fragment)
+    return "// A fragment's cluster: its pixel's tile and its eye depth's slice.\n"
+           "ivec2 fragmentLights(float zEye) {\n"
+           "  return clusterList(clusterOf(gl_FragCoord.xy, zEye));\n"
+           "}\n";
+  return "// A vertex's cluster when it lies in the view's frustum; outside it (its colour still reaches\n"
+         "// pixels through interpolation) every light, so that culling stays exact.\n"
+         "ivec2 vertexLights(vec4 clip, float zEye) {\n"
+         "  if (!(clip.w > 0.0) || !(zEye >= clusterDepth.x && zEye <= clusterDepth.z)) return everyLight();\n"
+         "  vec2 ndc = clip.xy / clip.w;\n"
+         "  if (!(abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0)) return everyLight();\n"
+         "  return clusterList(clusterOf((ndc * 0.5 + 0.5) * clusterScreen, zEye));\n"
+         "}\n";
+}
+
+void appendClusterLight(std::vector<float>& table, const EyeLight& l, const LightingShape::LightShape& shape) {
+  const glm::vec4 rows[kClusterLightRows] = {
+      glm::vec4(l.position, l.directional ? 0.0f : 1.0f),
+      glm::vec4(l.halfInfinite, l.range),
+      glm::vec4(l.spotDirection, l.spotExponent),
+      glm::vec4(l.attenuation, l.cosCutoff),
+      glm::vec4(glm::vec3(l.ambient), l.spot ? 1.0f : 0.0f),
+      glm::vec4(glm::vec3(l.diffuse), l.attenuated ? 1.0f : 0.0f),
+      glm::vec4(glm::vec3(l.specular), float(shape.shadowView)),
+      glm::vec4(glm::vec3(l.diffuse) * l.intensity, shape.shadowCube ? 1.0f : 0.0f),
+  };
+  for (const glm::vec4& r : rows) table.insert(table.end(), {r.x, r.y, r.z, r.w});
+}
+
+namespace {
+
+// The loop head of the clustered shade functions: each light of lightList, its rows, L_i and the
+// distance, as the unrolled code computes them for a light of that kind.
+std::string clusterLoopHead() {
+  return "  for (int k = 0; k < lightList.y; ++k) {\n"
+         "    Light l = fetchLight(int(texelFetch(clusterLists, lightList.x + k).r));\n"
+         "    vec3 dirToLight;  // L_i, unit\n"
+         "    float dist = 0.0;\n"
+         "    if (l.position.w == 0.0) {\n"
+         "      dirToLight = l.position.xyz;\n"
+         "    } else {\n"
+         "      vec3 d = l.position.xyz - pEye;\n"
+         "      dist = length(d);\n"
+         "      dirToLight = d / dist;\n"
+         "    }\n";
+}
+
+std::string clusterShadowStatement() {
+  return "    float vis = l.specular.w < 0.0 ? 1.0 : shadowLookup(int(l.specular.w) + (l.radiance.w > 0.5 ? cubeFace(-dirToLight) : 0), "
+         "pEye, nEye, dirToLight);  // shadow map\n";
+}
+
+// glShadeFunction as one loop over lightList: the light's kind read from its rows, each statement
+// the unrolled one's (an absent attenuation, range or spot leaves attSpot 1, and 1 * x is exact).
+std::string glClusteredShadeFunction(const LightingShape& shape, const std::string& name, bool toon = false) {
+  const bool separate = shape.separateSpecular;
+  const bool both = !toon && shape.blinnPhong && shape.phong;
+  const bool blinn = toon || (shape.blinnPhong && !shape.phong);
+  const bool shadows = shape.shadowViews > 0;
+  const std::string vis = shadows ? "vis * " : "";
+  std::string s;
+  s += toon ? "// glint::shade() for toon materials, looping over the cluster's lights (lightList).\n"
+            : "// glint::shade() (src/shading/lighting_model.cpp): the OpenGL 2.1 lighting equation (§2.14.1,\n"
+              "// eq. 2.1-2.3) at eye-space point pEye with unit normal nEye, looping over the cluster's lights.\n";
+  s += "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
+  s += shape.localViewer ? "  vec3 v = normalize(-pEye);  // local viewer: unit vector to the eye\n"
+                         : "  vec3 v = vec3(0.0, 0.0, 1.0);  // infinite viewer\n";
+  s += "  vec3 primary = m.sceneColor.rgb;  // e_m + a_m * a_global\n";
+  if (separate) s += "  vec3 secondary = vec3(0.0);\n";
+  s += clusterLoopHead();
+  s += "    float attSpot = 1.0;\n"
+       "    if (l.diffuse.w > 0.5) attSpot = 1.0 / (l.attenuation.x + l.attenuation.y * dist + l.attenuation.z * dist * dist);  // eq. 2.2\n"
+       "    if (l.halfInfinite.w > 0.0) attSpot = attSpot * rangeWindow(dist, l.halfInfinite.w);  // Light::range\n"
+       "    if (l.ambient.w > 0.5) {  // a spot light, eq. 2.3\n"
+       "      float t = dot(-dirToLight, l.spotDirection.xyz);\n"
+       "      if (t < l.attenuation.w) continue;  // outside the cone, att*spot = 0\n"
+       "      attSpot *= powUnit(t, l.spotDirection.w);\n"
+       "    }\n";
+  // The products a_m * a_l, d_m * d_l, s_m * s_l (Mesa's STATE_LIGHTPROD), here per light.
+  s += "    vec3 c = m.products[0].ambient.rgb * l.ambient.rgb;  // a_m * a_l\n";
+  s += "    float nDotL = dot(nEye, dirToLight);\n";
+  if (shadows) s += clusterShadowStatement();
+  if (toon)
+    s += "    if (m.emissive.w > 0.5) c += " + vis + "(nDotL >= m.pbr.z ? m.ambient.rgb : m.emissive.rgb);  // two colours\n";
+  s += "    if (nDotL > 0.0) {  // f_i = 1 only when n.L > 0\n";
+  const std::string in2 = "      ";
+  if (toon) {
+    s += in2 + "if (!(m.emissive.w > 0.5)) {  // bands: n.L quantised\n";
+    s += in2 + "  float q = ((step(m.baseColor.x, nDotL) + step(m.baseColor.y, nDotL)) + (step(m.baseColor.z, nDotL) + "
+               "step(m.baseColor.w, nDotL))) / m.pbr.x;\n";
+    s += in2 + "  c += " + vis + "(q * (m.products[0].diffuse.rgb * l.diffuse.rgb));\n";
+    s += in2 + "}\n";
+  } else {
+    s += in2 + "c += " + vis + "(nDotL * (m.products[0].diffuse.rgb * l.diffuse.rgb));\n";
+  }
+  const std::string halfBase =
+      shape.localViewer ? "dot(nEye, normalize(dirToLight + v));  // h_i = L_i + V normalized (Blinn 1977)\n"
+                        : "l.position.w == 0.0 ? dot(nEye, l.halfInfinite.xyz) : dot(nEye, normalize(dirToLight + v));  // h_i (Blinn 1977)\n";
+  if (both) {
+    s += in2 + "float base;\n";
+    s += in2 + "if (m.pbr.w > 0.5) {\n";
+    s += in2 + "  vec3 r = 2.0 * nDotL * nEye - dirToLight;  // Phong 1975: mirror direction\n";
+    s += in2 + "  base = dot(r, v);\n";
+    s += in2 + "} else {\n";
+    s += in2 + "  base = " + halfBase;
+    s += in2 + "}\n";
+  } else if (blinn) {
+    s += in2 + "float base = " + halfBase;
+  } else {
+    s += in2 + "vec3 r = 2.0 * nDotL * nEye - dirToLight;  // Phong 1975: mirror direction\n";
+    s += in2 + "float base = dot(r, v);\n";
+  }
+  s += in2 + "base = base > 0.0 ? base : 0.0;\n";
+  if (toon)
+    s += in2 + "vec3 spec = (powUnit(base, m.shininess.x) >= m.pbr.y ? 1.0 : 0.0) * (m.products[0].specular.rgb * l.specular.rgb);  // a hard step\n";
+  else
+    s += in2 + "vec3 spec = powUnit(base, m.shininess.x) * (m.products[0].specular.rgb * l.specular.rgb);\n";
+  if (shadows) s += in2 + "spec = vis * spec;  // a shadow keeps only the ambient term\n";
+  s += in2 + (separate ? "secondary += attSpot * spec;\n" : "c += spec;\n");
+  s += "    }\n";
+  s += "    primary += attSpot * c;\n";
+  s += "  }\n";
+  s += "  return LitColor(vec4(clamp(primary, 0.0, 1.0), clamp(m.sceneColor.a, 0.0, 1.0)),\n";
+  s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n" : "                  vec4(0.0));\n";
+  s += "}\n";
+  return s;
+}
+
+// ggxShadeFunction as one loop over lightList.
+std::string ggxClusteredShadeFunction(const LightingShape& shape, const std::string& name) {
+  const bool separate = shape.separateSpecular;
+  const std::string pi = literal(3.14159265358979323846f);
+  std::string s;
+  s += "// glint GGX (glint::ggx() in src/shading/ggx.cpp per light), looping over the cluster's lights.\n"
+       "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
+  s += "  vec3 v = normalize(-pEye);  // GGX: always the unit vector to the eye\n";
+  s += "  vec3 C = m.baseColor.rgb;\n";
+  s += "  float metallic = m.pbr.x;\n";
+  s += "  float r = max(m.pbr.y, " + literal(kGgxMinRoughness) + ");  // kGgxMinRoughness\n";
+  s += "  float a = r * r;\n  float a2 = a * a;\n";
+  s += "  float k = (r + 1.0) * (r + 1.0) / 8.0;  // Schlick-GGX for direct light\n";
+  s += "  vec3 F0 = mix(vec3(0.04), C, metallic);\n";
+  s += "  vec3 primary = m.emissive.rgb + m.ambient.rgb * C * m.pbr.z;  // emissive + a_global * C * ao\n";
+  if (separate) s += "  vec3 secondary = vec3(0.0);\n";
+  s += clusterLoopHead();
+  s += "    vec3 radiance;\n"
+       "    if (l.position.w == 0.0) radiance = l.radiance.rgb;  // d_l * intensity\n"
+       "    else if (l.halfInfinite.w > 0.0) radiance = l.radiance.rgb * ((1.0 / (dist * dist)) * rangeWindow(dist, l.halfInfinite.w));\n"
+       "    else radiance = l.radiance.rgb * (1.0 / (dist * dist));  // d_l * intensity / d^2\n"
+       "    if (l.ambient.w > 0.5) {  // a spot light, eq. 2.3\n"
+       "      float t = dot(-dirToLight, l.spotDirection.xyz);\n"
+       "      if (t < l.attenuation.w) continue;  // outside the cone, spot = 0\n"
+       "      radiance = radiance * powUnit(t, l.spotDirection.w);\n"
+       "    }\n"
+       "    float nDotL = dot(nEye, dirToLight);\n";
+  if (shape.shadowViews > 0) s += clusterShadowStatement() + "    radiance = radiance * vis;  // a shadow scales the radiance\n";
+  s += "    if (nDotL > 0.0) {\n";
+  const std::string in2 = "      ";
+  s += in2 + "float nDotV = max(dot(nEye, v), 0.0);\n";
+  s += in2 + "vec3 sum = v + dirToLight;\n";
+  s += in2 + "vec3 h = dot(sum, sum) > 0.0 ? normalize(sum) : nEye;\n";
+  s += in2 + "float nDotH = max(dot(nEye, h), 0.0);\n";
+  s += in2 + "float hDotV = max(dot(h, v), 0.0);\n";
+  s += in2 + "float nDotH2 = nDotH * nDotH;\n";
+  s += in2 + "float q = nDotH2 * a2 + (1.0 - nDotH2);\n";
+  s += in2 + "float D = a2 / (" + pi + " * q * q);  // GGX / Trowbridge-Reitz\n";
+  s += in2 + "float G = nDotV / (nDotV * (1.0 - k) + k) * (nDotL / (nDotL * (1.0 - k) + k));  // Smith\n";
+  s += in2 + "float t1 = 1.0 - hDotV;\n";
+  s += in2 + "float t2 = t1 * t1;\n";
+  s += in2 + "float w = t2 * t2 * t1;  // (1 - h.v)^5\n";
+  s += in2 + "vec3 F = F0 + (vec3(1.0) - F0) * w;  // Schlick 1994\n";
+  s += in2 + "vec3 specular = D * G * F / (4.0 * nDotV * nDotL + " + literal(kGgxEpsilon) + ");\n";
+  s += in2 + "vec3 diffuse = (vec3(1.0) - F) * (1.0 - metallic) * C / " + pi + ";\n";
+  if (separate) {
+    s += in2 + "primary += diffuse * radiance * nDotL;\n";
+    s += in2 + "secondary += specular * radiance * nDotL;\n";
+  } else {
+    s += in2 + "primary += (diffuse + specular) * radiance * nDotL;\n";
+  }
+  s += "    }\n  }\n";
+  s += "  return LitColor(vec4(clamp(primary, 0.0, 1.0), clamp(m.baseColor.a, 0.0, 1.0)),\n";
+  s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n" : "                  vec4(0.0));\n";
+  s += "}\n";
+  return s;
+}
+
+}  // namespace
+
 std::string shadeFunction(const LightingShape& shape) {
   std::string s;
   if (shape.shadowViews > 0) s += shadowFunctions(shape) + "\n";
@@ -334,7 +570,7 @@ std::string shadeFunction(const LightingShape& shape) {
        "  if (!(x > 0.0)) return 0.0;\n"
        "  return exp2(y * log2(x));\n"
        "}\n\n";
-  bool ranged = false;
+  bool ranged = shape.clustered;
   for (const LightingShape::LightShape& l : shape.lights) ranged = ranged || l.ranged;
   if (ranged)  // rangeWindow() of lighting.h
     s += "// glint::rangeWindow(): max(1 - (d / range)^4, 0)^2, Light::range's window.\n"
@@ -345,14 +581,20 @@ std::string shadeFunction(const LightingShape& shape) {
          "  return t > 0.0 ? t * t : 0.0;\n"
          "}\n\n";
   const bool gl = shape.blinnPhong || shape.phong;
+  auto glShade = [&](const std::string& name, bool toon) {
+    return shape.clustered ? glClusteredShadeFunction(shape, name, toon) : glShadeFunction(shape, name, toon);
+  };
+  auto ggxShade = [&](const std::string& name) {
+    return shape.clustered ? ggxClusteredShadeFunction(shape, name) : ggxShadeFunction(shape, name);
+  };
   if (int(gl) + int(shape.ggx) + int(shape.toon) == 1) {
-    if (gl) return s + glShadeFunction(shape, "shade");
-    if (shape.ggx) return s + ggxShadeFunction(shape, "shade");
-    return s + glShadeFunction(shape, "shade", true);
+    if (gl) return s + glShade("shade", false);
+    if (shape.ggx) return s + ggxShade("shade");
+    return s + glShade("shade", true);
   }
-  if (gl) s += glShadeFunction(shape, "shadeGl") + "\n";
-  if (shape.ggx) s += ggxShadeFunction(shape, "shadeGgx") + "\n";
-  if (shape.toon) s += glShadeFunction(shape, "shadeToon", true) + "\n";
+  if (gl) s += glShade("shadeGl", false) + "\n";
+  if (shape.ggx) s += ggxShade("shadeGgx") + "\n";
+  if (shape.toon) s += glShade("shadeToon", true) + "\n";
   s += "// Each material with its own reflection model: Material.pbr.w 3 toon, 2 GGX, else the OpenGL equation.\n"
        "LitColor shade(Material m, vec3 pEye, vec3 nEye) {\n";
   if (shape.toon) s += std::string("  ") + (gl || shape.ggx ? "if (m.pbr.w > 2.5) " : "") + "return shadeToon(m, pEye, nEye);\n";

@@ -23,6 +23,12 @@ struct LightingShape {
     bool ranged = false;  // Light::range > 0: att_i times rangeWindow(dist, halfInfinite.w)
   };
   std::vector<LightShape> lights;
+  // render.gl.lighting "clustered" or "deferred": shade() is one loop over the lights of the point's
+  // cluster (the global ivec2 lightList, set by main), each light's rows read from the light table
+  // (clusterLightDeclarations), not straight-line code per light; `lights` only says which shadow
+  // views exist. struct Material's products[] then has one entry: the material's own a_m, d_m, s_m,
+  // multiplied by each light's colours in the loop.
+  bool clustered = false;
   // Shadow maps: how many views the shadow uniforms hold, and the lookup's settings.
   int shadowViews = 0;
   ShadowMapSettings shadowMap;
@@ -57,6 +63,17 @@ std::string combineFunction();
 // models and the GGX equation of issue 11 §4 (ggx() of src/shading/ggx.cpp per light). It reads
 // lights[i] and struct Material as glsl::lightingDeclarations() (src/gl/glsl_layout.h) declares them.
 std::string shadeFunction(const LightingShape& shape);
+// Clustered lighting: struct Light as the light table holds it (kClusterLightRows texels per light),
+// the table and cluster samplers, the grid uniforms, lightList and fetchLight(); then, per stage,
+// the function that picks the cluster: fragmentLights(zEye) from gl_FragCoord, vertexLights(clip,
+// zEye) from the clip position (every light for a vertex outside the grid).
+constexpr int kClusterLightRows = 8;
+std::string clusterLightDeclarations();
+std::string clusterSelectFunction(bool fragment);
+// The rows of one light in the table (EyeLight): position, halfInfinite (w range), spotDirection
+// (w exponent), attenuation (w cos cutoff), ambient (w 1: spot), diffuse (w 1: attenuated),
+// specular (w: first shadow view, -1 none), radiance d_l * intensity (w 1: cube shadow).
+void appendClusterLight(std::vector<float>& table, const EyeLight& light, const LightingShape::LightShape& shape);
 // linearToSrgb() of src/core/image.cpp, for Encoding::Srgb.
 std::string srgbFunction();
 
