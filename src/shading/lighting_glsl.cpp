@@ -406,8 +406,8 @@ namespace {
 // The loop head of the clustered shade functions: each light of lightList, its rows, L_i and the
 // distance, as the unrolled code computes them for a light of that kind.
 std::string clusterLoopHead() {
-  return "  for (int k = 0; k < lightList.y; ++k) {\n"
-         "    Light l = fetchLight(int(texelFetch(clusterLists, lightList.x + k).r));\n"
+  return "  for (int li = 0; li < lightList.y; ++li) {  // li: GGX names its Schlick factor k\n"
+         "    Light l = fetchLight(int(texelFetch(clusterLists, lightList.x + li).r));\n"
          "    vec3 dirToLight;  // L_i, unit\n"
          "    float dist = 0.0;\n"
          "    if (l.position.w == 0.0) {\n"

@@ -22,6 +22,7 @@ add_executable(glint_gl_tests
   toon_test.cpp
   outline_gl_test.cpp
   shadow_gl_test.cpp
+  clustered_gl_test.cpp
   exported_program.cpp
   gl_test_util.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../mesa/mesa_test_util.cpp)

@@ -236,8 +236,8 @@ TEST_F(GlCli, LightsWithoutObjectsAndTooManyLights) {
                                      << R"(], "objects": [{"shape": {"type": "cube"}}]})";
   r = glint("render many.json --backend gl -o m.png");
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, "glint: error: gl: the gl backend draws at most 64 enabled lights (its shaders are specialised per light); "
-                   "this scene has 1000: use --backend raster\n");
+  EXPECT_EQ(r.err, "glint: error: gl: render.gl.lighting \"forward\" draws at most 64 enabled lights (its shaders are specialised "
+                   "per light); this scene has 1000: set render.gl.lighting \"clustered\" (or \"deferred\"), or use --backend raster\n");
   EXPECT_FALSE(fs::exists(work_ / "m.png"));
   EXPECT_EQ(glint("render many.json -o m.png").code, 0);  // the rasterizer takes any number
 }
