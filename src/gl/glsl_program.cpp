@@ -320,6 +320,8 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
   const bool separate = shape.separateSpecular;
   const bool srgb = scene.image.encoding == Encoding::Srgb;
   const bool blocks = glsl::hasUniformBlocks(d);
+  p.modelRows = shape.modelRows();
+  p.modelCode = shape.phong && !shape.blinnPhong ? glsl::modelCode(Reflection::Phong) : 0.0f;
   if (blocks) {
     // Clustered: the lights are in the light table, and a material holds its own colours (one products entry).
     p.lightsBlockSize = shape.clustered ? 0 : shape.lights.size() * glsl::lightStride();
@@ -357,6 +359,24 @@ ProgramText makeProgram(const Scene& scene, const LightingShape& shape, Dialect 
     if (textured) vs += kTexcoordStatement;
     vs += "}\n";
 
+    if (shape.deferred && !textured && !mapped) {
+      std::string& g = p.gbufferFragment;
+      g = glsl::versionHeader(d, true) + "// glint: the G-buffer pass of render.gl.lighting \"deferred\" for " + p.name +
+          " objects: what the\n// lighting pass (deferred.frag) needs to light the fragment as " + p.name + ".frag would.\n\n"
+          "in vec3 vPosEye;\nin vec3 vNormalEye;\n";
+      if (p.materialIndex) g += "flat in float vMaterial;\n";
+      if (cm) g += "in vec4 vColor;\n";
+      g += "layout(location = 0) out vec4 gPosition;  // xyz: eye position; w: window depth\n"
+           "layout(location = 1) out vec4 gNormal;    // xyz: the interpolated normal as it is; w: 1 front face, 0 back\n"
+           "layout(location = 2) out vec4 gColor;     // colour material's colour\n"
+           "layout(location = 3) out vec4 gMaterial;  // x: the object's first texel in materialTable; y: material index; w: 1\n"
+           "uniform float materialBase;\n\n"
+           "void main() {\n"
+           "  gPosition = vec4(vPosEye, gl_FragCoord.z);\n"
+           "  gNormal = vec4(vNormalEye, gl_FrontFacing ? 1.0 : 0.0);\n";
+      g += cm ? "  gColor = vColor;\n" : "  gColor = vec4(0.0);\n";
+      g += std::string("  gMaterial = vec4(materialBase, ") + (p.materialIndex ? "vMaterial" : "0.0") + ", 0.0, 1.0);\n}\n";
+    }
     fs += std::string(w.fragIn) + " vec3 vPosEye;\n" + w.fragIn + " vec3 vNormalEye;\n";
     if (p.materialIndex) fs += std::string(flatInt) + w.fragIn + " float vMaterial;\n";
     if (cm) fs += std::string(w.fragIn) + " vec4 vColor;\n";
@@ -705,7 +725,93 @@ Scene withWhiteLight(const Scene& scene) {
 
 }  // namespace
 
-SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface, const ShadowMaps* shadows, bool clustered) {
+namespace {
+
+// render.gl.lighting "deferred": the lighting pass over the G-buffer, one full-screen triangle. Per
+// pixel it reads what the G-buffer stage wrote, the object's material from the material table (its
+// Materials block as texels, after a header: material count, colour material, model rows, model
+// code), and then does what the Phong fragment stage does after interpolation: colour material,
+// the renormalized normal, two-sided lighting, shade() over the pixel's cluster, the colour sum,
+// fog, the surface for outlines, the encoding. The depth it writes is the G-buffer's.
+void makeDeferredProgram(const Scene& scene, const LightingShape& shape, bool surface, SceneShaders& out) {
+  const Dialect d = Dialect::Glsl330;
+  const bool twoSide = scene.lightModel.twoSide;
+  const bool srgb = scene.image.encoding == Encoding::Srgb;
+  const bool rows = shape.modelRows();
+  out.deferredVertex = glsl::versionHeader(d, false) +
+                       "// glint: render.gl.lighting \"deferred\", the lighting pass: one triangle covering the viewport.\n"
+                       "void main() {\n"
+                       "  vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);\n"
+                       "  gl_Position = vec4(p, 0.0, 1.0);\n"
+                       "}\n";
+  std::string& fs = out.deferredFragment;
+  fs = glsl::versionHeader(d, true) + describe(scene, shape, Shading::Phong) +
+       "// Deferred: the lighting pass over the G-buffer (the Phong objects without textures drew it).\n\n";
+  fs += "uniform sampler2D gPosition;  // xyz: eye position; w: window depth\n"
+        "uniform sampler2D gNormal;    // xyz: interpolated normal; w: 1 front face\n"
+        "uniform sampler2D gColor;     // colour material's colour\n"
+        "uniform sampler2D gMaterial;  // x: the object's first texel in materialTable; y: material index; w: 1 where covered\n"
+        "uniform samplerBuffer materialTable;  // per object: (materials, colour material, model rows, model code), then its Materials block\n";
+  fs += fragmentDeclaration(d, false) + (surface ? kSurfaceDeclaration : "") + "\n" +
+        glsl::lightingDeclarations(shape, d, 1, twoSide, true) + "\n" + glsl::shadeFunction(shape) + "\n" +
+        glsl::clusterSelectFunction(true) + "\n" + glsl::combineFunction();
+  if (scene.fog) fs += "\n" + glsl::fogFunctions(*scene.fog);
+  if (srgb) fs += "\n" + glsl::srgbFunction();
+  // A struct Material from the table: its rows in declaration order; a program without model rows
+  // has one reflection model (the header's code) and no GGX or toon values.
+  fs += "\nMaterial readMaterial(int at, bool withRows, float code, bool unit) {\n"
+        "  Material m;\n"
+        "  m.sceneColor = texelFetch(materialTable, at);\n"
+        "  m.shininess = texelFetch(materialTable, at + 1);\n"
+        "  m.products[0].ambient = texelFetch(materialTable, at + 2);\n"
+        "  m.products[0].diffuse = texelFetch(materialTable, at + 3);\n"
+        "  m.products[0].specular = texelFetch(materialTable, at + 4);\n";
+  if (rows)
+    fs += "  if (withRows) {\n"
+          "    m.baseColor = texelFetch(materialTable, at + 5);\n"
+          "    m.pbr = texelFetch(materialTable, at + 6);\n"
+          "    m.emissive = texelFetch(materialTable, at + 7);\n"
+          "    m.ambient = texelFetch(materialTable, at + 8);\n"
+          "  } else {\n"
+          "    m.baseColor = unit ? vec4(0.0) : vec4(1.0);\n"
+          "    m.pbr = unit ? vec4(0.0) : vec4(0.0, 0.5, 1.0, code);\n"
+          "    m.emissive = vec4(0.0);\n"
+          "    m.ambient = vec4(0.0);\n"
+          "  }\n";
+  fs += "  return m;\n}\n";
+  fs += "\nvoid main() {\n"
+        "  ivec2 px = ivec2(gl_FragCoord.xy);\n"
+        "  vec4 gm = texelFetch(gMaterial, px, 0);\n"
+        "  if (gm.w < 0.5) discard;  // no deferred surface here\n"
+        "  vec4 gp = texelFetch(gPosition, px, 0), gn = texelFetch(gNormal, px, 0), gc = texelFetch(gColor, px, 0);\n"
+        "  int base = int(gm.x), k = int(gm.y);\n"
+        "  vec4 head = texelFetch(materialTable, base);\n"
+        "  int count = int(head.x);\n"
+        "  bool withRows = head.z > 0.5;\n"
+        "  int stride = withRows ? 9 : 5;\n";
+  fs += twoSide ? "  bool front = gn.w > 0.5;  // two-sided: back faces take the back material and the negated normal\n"
+                  "  int side = front ? 0 : count;\n"
+                  "  int sides = 2;\n"
+                : "  bool front = true;\n  int side = 0;\n  int sides = 1;\n";
+  fs += "  Material m = readMaterial(base + 1 + (side + k) * stride, withRows, head.w, false);\n"
+        "  if (head.y > 0.5) applyColor(m, readMaterial(base + 1 + (count * sides + side + k) * stride, withRows, 0.0, true), gc);  // §2.14.3\n"
+        "  lightList = fragmentLights(-gp.z);  // this pixel's cluster\n";
+  if (scene.render.normalize == NormalizeMode::Always)
+    fs += "  vec3 n = gn.xyz;\n  float len = length(n);\n  n = len > 0.0 ? n / len : vec3(0.0);\n";
+  else
+    fs += "  vec3 n = gn.xyz;\n";
+  fs += "  LitColor lit = shade(m, gp.xyz, front ? n : -n);\n"
+        "  vec4 color = combine(lit);\n";
+  if (scene.fog) fs += fogStatement("abs(gp.z)");
+  if (surface) fs += "  surface = surfaceOf(gn.xyz, gp.z);\n";
+  fs += "  gl_FragDepth = gp.w;  // the surface's own depth, for the objects drawn forward after\n";
+  fs += fragmentOutput(d, srgb, false) + "}\n";
+}
+
+}  // namespace
+
+SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface, const ShadowMaps* shadows, GlLighting mode) {
+  const bool clustered = mode != GlLighting::Forward;
   SceneShaders out;
   out.dialect = dialect;
   out.clustered = clustered;
@@ -718,6 +824,7 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surf
   const LightingState& lights = clustered ? sceneLighting : lighting;
   LightingShape shape = glsl::shapeOf(lights);
   shape.clustered = clustered;
+  shape.deferred = mode == GlLighting::Deferred;
   if (shadows) {
     GLINT_CHECK(shadows->lightCount() == shape.lights.size());
     int view = 0;
@@ -788,6 +895,19 @@ SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surf
       unlitProgramIndex[{s, tex}] = out.programs.size();
       out.programs.push_back(makeUnlitProgram(scene, dialect, s, tex, surface));
     }
+  // Deferred: one lighting pass for every G-buffer program, with each reflection model they use.
+  if (shape.deferred) {
+    LightingShape deferredShape = shape;
+    deferredShape.blinnPhong = deferredShape.phong = deferredShape.ggx = deferredShape.toon = false;
+    bool any = false;
+    for (std::size_t i = 0; i < shapeOfProgram.size(); ++i) {
+      if (out.programs[i].gbufferFragment.empty()) continue;
+      const LightingShape& ps = shapeOfProgram[i];
+      deferredShape.blinnPhong |= ps.blinnPhong, deferredShape.phong |= ps.phong, deferredShape.ggx |= ps.ggx, deferredShape.toon |= ps.toon;
+      any = true;
+    }
+    if (any) makeDeferredProgram(scene, deferredShape, surface, out);
+  }
   // Without a lit program nothing reads the lights: none are listed (no block to fill).
   if (materialsPerShading.empty() && !unlitShadings.empty()) out.lights.clear();
   const bool allUnlit = !frame.objects.empty() && unlitShadings.size() > 0 && materialsPerShading.empty();

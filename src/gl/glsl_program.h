@@ -58,6 +58,11 @@ struct ProgramText {
   // uniforms mapFlags and mapScales (per material run); a GGX face takes its inputs from them.
   bool mapped = false;
   std::string vertex, fragment;
+  // render.gl.lighting "deferred", Phong programs without textures: the fragment stage of the
+  // G-buffer pass (with `vertex`), writing what the lighting pass reads (SceneShaders::deferred*).
+  std::string gbufferFragment;
+  bool modelRows = false;  // struct Material has the model rows (LightingShape::modelRows())
+  float modelCode = 0.0f;  // without them: its one reflection model (glsl::modelCode)
   std::size_t lightsBlockSize = 0;     // std140 bytes of block Lights (0: no block)
   std::size_t materialsBlockSize = 0;  // std140 bytes of block Materials (0: no block)
 };
@@ -83,6 +88,8 @@ struct SceneShaders {
   bool clustered = false;
   std::vector<float> lightTable;
   std::vector<EyeLight> eyeLights;
+  // Deferred: the lighting pass, one full-screen triangle (empty without a deferred program).
+  std::string deferredVertex, deferredFragment;
   std::vector<ObjectUniforms> objects;  // one per scene.objects, in order
   // The image.exposure already applied in the framebuffer: when every object is unlit (radiosity's
   // display) the unlit programs scale by it, so that radiances over 1 are exposed before the 8-bit
@@ -100,8 +107,17 @@ struct SceneShaders {
 // loop over their point's cluster (glsl::LightingShape::clustered); the lights go to lightTable, not
 // to a uniform block, and the materials hold their own colours (SceneDraw uploads the table and
 // the cluster lists, gl/light_clusters.h).
+// `lighting` deferred: also the G-buffer fragment stages (ProgramText::gbufferFragment) and the
+// full-screen lighting pass (SceneShaders::deferredVertex, deferredFragment).
 SceneShaders generateSceneShaders(const Scene& scene, Dialect dialect, bool surface = false, const ShadowMaps* shadows = nullptr,
-                                  bool clustered = false);
+                                  GlLighting lighting = GlLighting::Forward);
+
+// The deferred G-buffer (GLSL names and colour attachments): eye position and window depth,
+// the interpolated normal as it is and whether the face is the front, colour material's colour,
+// and (the object's first texel in the material table, its material index, 0, 1 where covered).
+constexpr int kGbufferTargets = 4;
+constexpr int kGbufferTextureUnit = 9;      // units 9 to 12: the four targets
+constexpr int kMaterialTableTextureUnit = 13;  // samplerBuffer materialTable
 
 
 // The texture (or none) of an object's material `material`: Mesh::materials[material] when the

@@ -100,6 +100,12 @@ SceneDraw::~SceneDraw() {
   if (depthProgram_) glDeleteProgram(depthProgram_);
   glDeleteTextures(3, clusterTextures_);
   glDeleteBuffers(3, clusterBuffers_);
+  if (materialTable_) glDeleteTextures(1, &materialTable_);
+  if (materialTableBuffer_) glDeleteBuffers(1, &materialTableBuffer_);
+  if (gbufferFbo_) glDeleteFramebuffers(1, &gbufferFbo_);
+  glDeleteTextures(4, gbufferTargets_);
+  if (gbufferDepth_) glDeleteRenderbuffers(1, &gbufferDepth_);
+  if (emptyVao_) glDeleteVertexArrays(1, &emptyVao_);
 }
 
 void SceneDraw::update(const Scene& scene) {
@@ -124,7 +130,7 @@ void SceneDraw::build() {
     shadows_ = std::make_unique<ShadowMaps>(drawn_, sceneView(drawn_), 1, /*render=*/false);
     if (!shadows_->any()) shadows_.reset();
   }
-  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_, shadows_.get(), clustered);
+  shaders_ = generateSceneShaders(drawn_, Dialect::Glsl330, surface_, shadows_.get(), scene_.render.gl.lighting);
 
   GLint maxBlock = 0, alignment = 1;
   glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
@@ -153,6 +159,37 @@ void SceneDraw::build() {
     cache.emplace(std::move(key), id);
     programs_.push_back(id);
   }
+  // Deferred: each G-buffer stage (with its program's vertex stage), and the lighting pass, which
+  // goes last in programs_ so that the cluster and shadow uniforms reach it too.
+  std::vector<unsigned> gbufferPrograms(shaders_.programs.size(), 0);
+  auto linked = [&](const std::string& name, const std::string& vertex, const std::string& fragment) {
+    std::string key = vertex + "\n//--\n" + fragment;
+    unsigned id = 0;
+    if (auto it = programCache_.find(key); it != programCache_.end()) {
+      id = it->second;
+      programCache_.erase(it);
+    } else if (auto jt = cache.find(key); jt != cache.end()) {
+      id = jt->second;
+    } else {
+      id = linkProgram(name, vertex, fragment);
+    }
+    cache.emplace(std::move(key), id);
+    return id;
+  };
+  for (std::size_t i = 0; i < shaders_.programs.size(); ++i)
+    if (!shaders_.programs[i].gbufferFragment.empty())
+      gbufferPrograms[i] = linked(shaders_.programs[i].name + "_gbuffer", shaders_.programs[i].vertex, shaders_.programs[i].gbufferFragment);
+  deferredProgram_ = 0;
+  if (!shaders_.deferredFragment.empty()) {
+    deferredProgram_ = linked("deferred", shaders_.deferredVertex, shaders_.deferredFragment);
+    programs_.push_back(deferredProgram_);
+    glUseProgram(deferredProgram_);
+    const char* targets[kGbufferTargets] = {"gPosition", "gNormal", "gColor", "gMaterial"};
+    for (int k = 0; k < kGbufferTargets; ++k)
+      if (const GLint l = glGetUniformLocation(deferredProgram_, targets[k]); l >= 0) glUniform1i(l, kGbufferTextureUnit + k);
+    if (const GLint l = glGetUniformLocation(deferredProgram_, "materialTable"); l >= 0) glUniform1i(l, kMaterialTableTextureUnit);
+    glUseProgram(0);
+  }
   for (auto& [text, prog] : programCache_) glDeleteProgram(prog);
   programCache_ = std::move(cache);
 
@@ -172,6 +209,7 @@ void SceneDraw::build() {
   // Materials: one Materials block per object, at aligned offsets of one buffer; meshes uploaded
   // once, kept while some object draws them.
   std::vector<std::uint8_t> materialData;
+  std::vector<float> materialTable;  // deferred
   std::map<MeshKey, MeshBuffers> meshes;
   std::map<const TextureImage*, TextureObject> textures;
   draws_.clear();
@@ -271,7 +309,39 @@ void SceneDraw::build() {
         addRun(0, d.count, 0);
       }
     }
+    // Deferred: opaque (no blend, no alpha test) Phong objects without textures light in the
+    // lighting pass; the rest are drawn forward (clustered) after it.
+    const ProgramText& program = shaders_.programs[u.program];
+    d.deferred = gbufferPrograms[u.program] != 0 && !d.blend &&
+                 std::all_of(d.runs.begin(), d.runs.end(), [](const TextureRun& r) { return r.alphaCutoff == kNoAlphaTest; });
+    if (d.deferred) {
+      d.gbufferProgram = gbufferPrograms[u.program];
+      for (const glsl::UniformValue& v : u.uniforms)
+        if (v.block.empty()) d.gbufferUniforms.push_back({glGetUniformLocation(d.gbufferProgram, v.name.c_str()), &v});
+      d.materialBaseLocation = glGetUniformLocation(d.gbufferProgram, "materialBase");
+      // The table: a header (materials, colour material, model rows, model code), then the object's block.
+      d.materialBase = float(materialTable.size() / 4);
+      materialTable.insert(materialTable.end(), {float(program.materials), program.colorMaterial ? 1.0f : 0.0f,
+                                                 program.modelRows ? 1.0f : 0.0f, program.modelCode});
+      const std::size_t floats = program.materialsBlockSize / sizeof(float);
+      const std::size_t first = materialTable.size();
+      materialTable.resize(first + floats);
+      std::memcpy(&materialTable[first], &materialData[std::size_t(d.materialsOffset)], program.materialsBlockSize);
+    }
     draws_.push_back(std::move(d));
+  }
+  anyDeferred_ = std::any_of(draws_.begin(), draws_.end(), [](const ObjectDraw& d) { return d.deferred; });
+  if (anyDeferred_) {
+    if (materialTable.size() / 4 >= (1u << 24)) fail("the deferred material table is over 2^24 texels: fewer objects or mesh materials");
+    if (!materialTableBuffer_) glGenBuffers(1, &materialTableBuffer_);
+    if (!materialTable_) glGenTextures(1, &materialTable_);
+    glBindBuffer(GL_TEXTURE_BUFFER, materialTableBuffer_);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(materialTable.size() * sizeof(float)), materialTable.data(), GL_DYNAMIC_DRAW);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    glActiveTexture(GL_TEXTURE0 + kMaterialTableTextureUnit);
+    glBindTexture(GL_TEXTURE_BUFFER, materialTable_);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, materialTableBuffer_);
+    glActiveTexture(GL_TEXTURE0 + kTextureUnit);
   }
   for (auto& [key, m] : meshes_) release(m);
   meshes_ = std::move(meshes);
@@ -569,6 +639,13 @@ void SceneDraw::draw(bool wireframe) {
   }
   if (lightsUbo_) glBindBufferBase(GL_UNIFORM_BUFFER, kLightsBinding, lightsUbo_);
 
+  if (anyDeferred_) drawDeferred(wireframe);
+  drawPasses(wireframe, false);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  checkGlError("draw");
+}
+
+void SceneDraw::drawPasses(bool wireframe, bool gbuffer) {
   // render.polygon_mode (§3.5.4), or the viewer's wireframe (lines on both faces). The core
   // profile's glPolygonMode takes GL_FRONT_AND_BACK only, so different modes for the two faces
   // are two passes, each culling the other face: the same fragments as one compatibility-profile
@@ -580,21 +657,79 @@ void SceneDraw::draw(bool wireframe) {
   if (modes.front == modes.back) {
     glPolygonMode(GL_FRONT_AND_BACK, glMode(modes.front));
     setCull(cull);
-    drawObjects();
+    drawObjects(gbuffer);
   } else {
     if (cull != Cull::Front) {
       glPolygonMode(GL_FRONT_AND_BACK, glMode(modes.front));
       setCull(Cull::Back);
-      drawObjects();
+      drawObjects(gbuffer);
     }
     if (cull != Cull::Back) {
       glPolygonMode(GL_FRONT_AND_BACK, glMode(modes.back));
       setCull(Cull::Front);
-      drawObjects();
+      drawObjects(gbuffer);
     }
   }
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-  checkGlError("draw");
+}
+
+void SceneDraw::drawDeferred(bool wireframe) {
+  const int w = scene_.image.width, h = scene_.image.height;
+  GLint previous = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+  if (!gbufferFbo_) glGenFramebuffers(1, &gbufferFbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, gbufferFbo_);
+  if (w != gbufferWidth_ || h != gbufferHeight_) {
+    glDeleteTextures(4, gbufferTargets_);
+    if (gbufferDepth_) glDeleteRenderbuffers(1, &gbufferDepth_);
+    glGenTextures(4, gbufferTargets_);
+    for (int k = 0; k < kGbufferTargets; ++k) {
+      glBindTexture(GL_TEXTURE_2D, gbufferTargets_[k]);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + GLenum(k), GL_TEXTURE_2D, gbufferTargets_[k], 0);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenRenderbuffers(1, &gbufferDepth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, gbufferDepth_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, gbufferDepth_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) fail("the deferred G-buffer (4 x RGBA32F + DEPTH_COMPONENT24) is incomplete");
+    gbufferWidth_ = w;
+    gbufferHeight_ = h;
+  }
+  const GLenum targets[kGbufferTargets] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+  glDrawBuffers(kGbufferTargets, targets);
+  const float zero[4] = {0, 0, 0, 0};  // gMaterial.w 0: no deferred surface
+  for (int k = 0; k < kGbufferTargets; ++k) glClearBufferfv(GL_COLOR, k, zero);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  drawPasses(wireframe, true);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+
+  // The lighting pass: every covered pixel, its colour and the G-buffer's depth (the forward
+  // objects drawn after are depth-tested against it).
+  glDisable(GL_CULL_FACE);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glDepthFunc(GL_ALWAYS);
+  glDepthMask(GL_TRUE);
+  for (int k = 0; k < kGbufferTargets; ++k) {
+    glActiveTexture(GL_TEXTURE0 + GLenum(kGbufferTextureUnit + k));
+    glBindTexture(GL_TEXTURE_2D, gbufferTargets_[k]);
+  }
+  glActiveTexture(GL_TEXTURE0 + kMaterialTableTextureUnit);
+  glBindTexture(GL_TEXTURE_BUFFER, materialTable_);
+  glActiveTexture(GL_TEXTURE0 + kTextureUnit);
+  if (!emptyVao_) glGenVertexArrays(1, &emptyVao_);
+  glBindVertexArray(emptyVao_);
+  glUseProgram(deferredProgram_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glUseProgram(0);
+  glBindVertexArray(0);
+  glDepthFunc(GL_LESS);
+  checkGlError("deferred lighting");
 }
 
 void SceneDraw::setCull(Cull cull) {
@@ -611,10 +746,26 @@ void SceneDraw::setCull(Cull cull) {
   }
 }
 
-void SceneDraw::drawObjects() {
+void SceneDraw::drawObjects(bool gbuffer) {
   std::size_t current = SIZE_MAX;
   bool blending = false;
   for (const ObjectDraw& d : draws_) {
+    if (d.deferred != gbuffer) continue;
+    if (gbuffer) {  // the G-buffer stage: matrices and the material table's offset; no blending, no runs
+      glUseProgram(d.gbufferProgram);
+      current = SIZE_MAX;
+      for (const PlainUniform& u : d.gbufferUniforms) {
+        if (u.location < 0) continue;
+        const float* v = u.value->value.data();
+        if (u.value->type == "mat4") glUniformMatrix4fv(u.location, 1, GL_FALSE, v);
+        else if (u.value->type == "mat3") glUniformMatrix3fv(u.location, 1, GL_FALSE, v);
+      }
+      if (d.materialBaseLocation >= 0) glUniform1f(d.materialBaseLocation, d.materialBase);
+      if (d.constantColor) glVertexAttrib4fv(kColorLocation, &d.color[0]);
+      glBindVertexArray(d.vao);
+      glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, nullptr);
+      continue;
+    }
     if (d.blend != blending) {  // the blend pass: blending on, depth tested but not written
       blending = d.blend;
       if (blending)

@@ -85,6 +85,13 @@ private:
     bool constantColor = false;  // unlit or colour material without mesh colours: the colour attribute's constant value
     glm::vec4 color{0.0f};
     glm::mat4 eyeFromObject{1.0f};  // the depth passes of shadow maps
+    // render.gl.lighting "deferred": drawn into the G-buffer (opaque Phong objects without
+    // textures), with this program, its uniforms' locations and its first material-table texel.
+    bool deferred = false;
+    unsigned gbufferProgram = 0;
+    std::vector<PlainUniform> gbufferUniforms;
+    int materialBaseLocation = -1;
+    float materialBase = 0.0f;
   };
   struct MeshBuffers {
     unsigned vao = 0;
@@ -115,7 +122,14 @@ private:
   // uniforms set on every program.
   void renderShadowMaps();
   static void setCull(Cull cull);
-  void drawObjects();  // one glDrawElements per object, under the current polygon mode and culling
+  // One glDrawElements per object, under the current polygon mode and culling: the forward ones,
+  // or (gbuffer) the deferred ones with their G-buffer programs.
+  void drawObjects(bool gbuffer = false);
+  // The polygon-mode passes of draw() (two for different front and back modes), each drawObjects.
+  void drawPasses(bool wireframe, bool gbuffer);
+  // Deferred: the G-buffer's textures for the image size, its pass, then the lighting pass into
+  // the bound framebuffer (colour and depth).
+  void drawDeferred(bool wireframe);
   MeshBuffers upload(const std::shared_ptr<const Mesh>& mesh, MeshLayout layout, bool texcoords, bool tangents);
   unsigned textureObject(const std::shared_ptr<const TextureImage>& image,
                          std::map<const TextureImage*, TextureObject>& textures);
@@ -133,6 +147,12 @@ private:
   unsigned lightsUbo_ = 0, materialsUbo_ = 0;
   // Clustered: each texture buffer's buffer and texture object (light table, cells, lists).
   unsigned clusterBuffers_[3] = {0, 0, 0}, clusterTextures_[3] = {0, 0, 0};
+  // Deferred: the lighting pass's program, the material table (buffer, texture), the G-buffer
+  // (framebuffer, its targets, depth) and the empty vertex array the full-screen triangle needs.
+  unsigned deferredProgram_ = 0, materialTableBuffer_ = 0, materialTable_ = 0;
+  unsigned gbufferFbo_ = 0, gbufferTargets_[4] = {0, 0, 0, 0}, gbufferDepth_ = 0, emptyVao_ = 0;
+  int gbufferWidth_ = 0, gbufferHeight_ = 0;
+  bool anyDeferred_ = false;
   std::unique_ptr<ShadowMaps> shadows_;  // the views (their depth rendered here, not by the rasterizer)
   unsigned shadowTexture_ = 0, shadowFbo_ = 0, shadowDepth_ = 0, depthProgram_ = 0;
   int shadowSize_ = 0, shadowLayers_ = 0;

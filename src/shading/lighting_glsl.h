@@ -29,6 +29,7 @@ struct LightingShape {
   // views exist. struct Material's products[] then has one entry: the material's own a_m, d_m, s_m,
   // multiplied by each light's colours in the loop.
   bool clustered = false;
+  bool deferred = false;  // render.gl.lighting "deferred": Phong programs also get a G-buffer stage
   // Shadow maps: how many views the shadow uniforms hold, and the lookup's settings.
   int shadowViews = 0;
   ShadowMapSettings shadowMap;
