@@ -17,4 +17,8 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # (seconds of rendering under a pseudo-terminal), paths the other CLI tests run under the sanitizers.
 skip='Cli.BenchShowsItsTasksOnATerminalAndNothingWithQuiet|Cli.RenderOnATerminalNamesItsTasksAndKeepsWarningsOnTheirOwnLines'
 ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build-asan --output-on-failure -j2 -LE 'mesa|gl|view' -E "$skip"
-ASAN_OPTIONS=detect_leaks=0 ctest --test-dir build-asan --output-on-failure -j2 -L 'mesa|gl|view'
+# Clustered and deferred lighting over every scene file: the as-written and Phong cases run all of
+# their C++ (cluster lists, tables, G-buffer) under the sanitizers; the flat and Gouraud ones run
+# the same C++ again, differing only in the generated GLSL, which the sanitizers do not see.
+ASAN_OPTIONS=detect_leaks=0 ctest --test-dir build-asan --output-on-failure -j2 -L 'mesa|gl|view' \
+  -E 'ClusteredVsForward.ImagesAgree/.*_(flat|gouraud)_'

@@ -55,7 +55,10 @@ std::vector<Case> cases() {
   for (const fs::path& f : allSceneFiles())
     for (std::optional<Shading> s : {std::optional<Shading>(), std::optional<Shading>(Shading::Flat),
                                      std::optional<Shading>(Shading::Gouraud), std::optional<Shading>(Shading::Phong)})
-      for (GlLighting m : {GlLighting::Clustered, GlLighting::Deferred}) out.push_back({f, s, m});
+      for (GlLighting m : {GlLighting::Clustered, GlLighting::Deferred})
+        // Deferred draws flat and Gouraud objects by the clustered path: those cases are the
+        // clustered ones again.
+        if (!(m == GlLighting::Deferred && s && *s != Shading::Phong)) out.push_back({f, s, m});
   return out;
 }
 std::string caseName(const ::testing::TestParamInfo<Case>& info) {
