@@ -80,12 +80,12 @@ def main():
 
 
 def write_svg(series, path):
-    w, h, m = 600, 400, 64
+    w, h, m, left = 600, 400, 64, 88
     ns = [n for pts in series.values() for n, _ in pts]
     ts = [t for pts in series.values() for _, t in pts]
     x0, x1 = math.floor(math.log10(min(ns))), math.ceil(math.log10(max(ns)))
     y0, y1 = math.floor(math.log10(min(ts))), math.ceil(math.log10(max(ts)))
-    X = lambda n: m + (math.log10(n) - x0) / (x1 - x0) * (w - 2 * m)
+    X = lambda n: left + (math.log10(n) - x0) / (x1 - x0) * (w - left - m)
     Y = lambda t: h - m - (math.log10(t) - y0) / (y1 - y0) * (h - 2 * m)
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
            f'<rect width="{w}" height="{h}" fill="white"/>']
@@ -93,8 +93,8 @@ def write_svg(series, path):
         out.append(f'<line x1="{X(10**k):.1f}" y1="{m}" x2="{X(10**k):.1f}" y2="{h-m}" stroke="#ddd"/>')
         out.append(f'<text x="{X(10**k):.1f}" y="{h-m+18}" text-anchor="middle">{10**k:g}</text>')
     for k in range(y0, y1 + 1):
-        out.append(f'<line x1="{m}" y1="{Y(10**k):.1f}" x2="{w-m}" y2="{Y(10**k):.1f}" stroke="#ddd"/>')
-        out.append(f'<text x="{m-8}" y="{Y(10**k)+4:.1f}" text-anchor="end">{10**k:g} ms</text>')
+        out.append(f'<line x1="{left}" y1="{Y(10**k):.1f}" x2="{w-m}" y2="{Y(10**k):.1f}" stroke="#ddd"/>')
+        out.append(f'<text x="{left-8}" y="{Y(10**k)+4:.1f}" text-anchor="end">{10**k:g} ms</text>')
     out.append(f'<text x="{w/2}" y="{h-18}" text-anchor="middle">ranged lights (log)</text>')
     out.append(f'<text x="{w/2}" y="22" text-anchor="middle">16 spheres, 1024 x 1024, Phong: ms per frame, 2 cores (gl: llvmpipe)</text>')
     legend = 0
@@ -106,7 +106,7 @@ def write_svg(series, path):
         for n, t in pts:
             out.append(f'<circle cx="{X(n):.1f}" cy="{Y(t):.1f}" r="3" fill="{colour}"/>')
         k = f", k = {slope(pts):.2f}" if len(pts) > 1 else ""
-        out.append(f'<text x="{m+8}" y="{m+14+15*legend}" fill="{colour}">{name}{k}</text>')
+        out.append(f'<text x="{left+8}" y="{m+14+15*legend}" fill="{colour}">{name}{k}</text>')
         legend += 1
     out.append("</svg>")
     with open(path, "w") as f:
