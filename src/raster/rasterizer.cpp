@@ -1155,30 +1155,31 @@ struct RasterRenderer::Impl {
     ColorBatch c, vertexColor, sec;
     ColorBatch* secOut = secondary ? &sec : nullptr;
     const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
-    PreparedMaterial colored;  // shadowed colour material: applyColor reuses its storage per fragment
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
+      const ColorBatch* vis = nullptr;
       if (shadows) {
-        // Shadowed: each fragment through the scalar equation with its lights' visibility.
-        if (st.colorMaterial) phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
-        for (int j = 0; j < lanes; ++j) {
-          const glm::vec3 p(in.px[j], in.py[j], in.pz[j]), nEye(in.nx[j], in.ny[j], in.nz[j]);
-          const PreparedMaterial& m =
-              st.colorMaterial ? litMaterial(st, t.material, useBack,
-                                             glm::vec4(vertexColor.r[j], vertexColor.g[j], vertexColor.b[j], vertexColor.a[j]), colored)
-                               : material;
-          const LitColor lc = shade(lighting, m, p, nEye, visibilityAt(p, nEye), tileLights);
-          const glm::vec4 out = secondary ? lc.primary : combine(lc);
-          c.r[j] = out.r, c.g[j] = out.g, c.b[j] = out.b, c.a[j] = out.a;
-          sec.r[j] = lc.secondary.r, sec.g[j] = lc.secondary.g, sec.b[j] = lc.secondary.b, sec.a[j] = 0.0f;
+        // Shadowed: each lane's lights' visibility from the maps, then the 8 lanes with it.
+        thread_local std::vector<ColorBatch> laneVis;
+        laneVis.resize(lighting.lights.size());
+        for (int j = 0; j < kBatch; ++j) {
+          const std::vector<glm::vec3>* v = j < lanes ? &visibilityAt(glm::vec3(in.px[j], in.py[j], in.pz[j]),
+                                                                      glm::vec3(in.nx[j], in.ny[j], in.nz[j]))
+                                                      : nullptr;
+          for (std::size_t i = 0; i < laneVis.size(); ++i) {
+            const glm::vec3 l = v ? (*v)[i] : glm::vec3(1.0f);  // unused lanes: anything finite
+            laneVis[i].r[j] = l.r, laneVis[i].g[j] = l.g, laneVis[i].b[j] = l.b;
+          }
         }
-      } else if (st.colorMaterial) {
+        vis = laneVis.data();
+      }
+      if (st.colorMaterial) {
         phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
         shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut,
-                   tileLights);
+                   tileLights, vis);
       } else {
-        shadeBatch(lighting, material, in, c, secOut, tileLights);
+        shadeBatch(lighting, material, in, c, secOut, tileLights, vis);
       }
       for (int j = 0; j < lanes; ++j, dst += 4) w.put(dst, c.r[j], c.g[j], c.b[j], c.a[j]);
       if (secondary)
@@ -1522,7 +1523,7 @@ struct RasterRenderer::Impl {
     visibility(tile, r, s);
     if (capturing) captureSurface(r, s);
     std::optional<ScopedLights> scoped;
-    if (culling) cullLights(tile, r, s), scoped.emplace(LightSet::only(s.lights));
+    if (culling) cullLights(r, s), scoped.emplace(LightSet::only(s.lights));
     if (s.blend.empty()) {
       resolve(r, s, w, rows);
       return;
@@ -1552,7 +1553,7 @@ struct RasterRenderer::Impl {
 
   // Light culling for a tile: its list from every light, then each cell's from the tile's
   // (a tile with blend primitives keeps the tile's for all its fragments); the counts recorded.
-  void cullLights(int tile, const TileRect& r, Scratch& s) {
+  void cullLights(const TileRect& r, Scratch& s) {
     lightsReaching(tileRegion(r, r, s), LightSet{}, s.lights);
     s.cellsOn = s.blend.empty();
     s.cellLights.clear();

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 namespace glint {
 
@@ -181,7 +182,7 @@ GLINT_INLINE bool allZero(F x) {
 template <class F>
 GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
                                 ColorBatch& out, int lane0, const ColorBatch* col, ColorBatch* secondaryOut,
-                                LightSet set) {
+                                LightSet set, const ColorBatch* vis) {
   using I = typename LaneTraits<F>::I;
   using V = V3<F>;
   constexpr float kPi = 3.14159265358979323846f;  // glm::pi<float>()
@@ -239,7 +240,9 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
     const F nDotL = dot(n, L);
     const I add = (nDotL > 0.0f) & inside;  // scalar: `if (!(nDotL > 0)) continue`
     const glm::vec3& lr = m.radiance[i];
-    const V radiance{lr.x * att * spot, lr.y * att * spot, lr.z * att * spot};
+    V radiance{lr.x * att * spot, lr.y * att * spot, lr.z * att * spot};
+    if (vis)  // a shadow scales the radiance
+      radiance = {radiance.x * load<F>(vis[i].r + lane0), radiance.y * load<F>(vis[i].g + lane0), radiance.z * load<F>(vis[i].b + lane0)};
     const V sum{v.x + L.x, v.y + L.y, v.z + L.z};
     const I nonZero = dot(sum, sum) > 0.0f;
     const V hn = normalize(sum);
@@ -286,10 +289,10 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
 template <class F>
 GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
                              ColorBatch& out, int lane0, LightSet set, const PreparedMaterial* unit = nullptr,
-                             const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr) {
+                             const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr, const ColorBatch* vis = nullptr) {
   using I = typename LaneTraits<F>::I;
   if (m.reflection == Reflection::Ggx) {  // once per batch; colour material's GGX branch is in shadeColor*
-    shadeLanesGgx<F>(state, m, in, out, lane0, nullptr, secondaryOut, set);
+    shadeLanesGgx<F>(state, m, in, out, lane0, nullptr, secondaryOut, set, vis);
     return;
   }
   F cr{}, cg{}, cb{};
@@ -348,7 +351,12 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
     V c = term(prod.ambient, uprod.ambient);
     const F nDotL = dot(n, L);
     const I lit = nDotL > 0.0f;  // f_i
-    V cLit{c.x + nDotL * prodDiffuse.x, c.y + nDotL * prodDiffuse.y, c.z + nDotL * prodDiffuse.z};
+    // A shadowed light keeps its ambient term: shade()'s vis * (n.L d) and vis * (power s), lane by
+    // lane (where vis is 0 they add +0, as shade() adds nothing).
+    V lv{};
+    if (vis) lv = {load<F>(vis[i].r + lane0), load<F>(vis[i].g + lane0), load<F>(vis[i].b + lane0)};
+    V cLit = vis ? V{c.x + lv.x * (nDotL * prodDiffuse.x), c.y + lv.y * (nDotL * prodDiffuse.y), c.z + lv.z * (nDotL * prodDiffuse.z)}
+                 : V{c.x + nDotL * prodDiffuse.x, c.y + nDotL * prodDiffuse.y, c.z + nDotL * prodDiffuse.z};
     F base;
     if (m.reflection == Reflection::BlinnPhong) {
       V h;
@@ -364,7 +372,8 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
     }
     base = select(base > 0.0f, base, splat<F>(0.0f));
     const F power = powUnit(base, m.shininess);
-    const V spec{power * prodSpecular.x, power * prodSpecular.y, power * prodSpecular.z};
+    V spec{power * prodSpecular.x, power * prodSpecular.y, power * prodSpecular.z};
+    if (vis) spec = {lv.x * spec.x, lv.y * spec.y, lv.z * spec.z};
     if (separate) {
       const I add = lit & inside;
       secondary = {select(add, secondary.x + attSpot * spec.x, secondary.x),
@@ -409,70 +418,76 @@ bool detail::haveAvx2() {
 namespace {
 __attribute__((target("avx2"))) void shadeSplitAvx2(const LightingState& state, const PreparedMaterial& m,
                                                     const SurfaceBatch& in, ColorBatch& out, ColorBatch* secondary,
-                                                    LightSet set) {
-  shadeLanes<F8>(state, m, in, out, 0, set, nullptr, nullptr, secondary);
+                                                    LightSet set, const ColorBatch* vis) {
+  shadeLanes<F8>(state, m, in, out, 0, set, nullptr, nullptr, secondary, vis);
 }
 void shadeSplitSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
-                    ColorBatch* secondary, LightSet set) {
-  shadeLanes<F4>(state, m, in, out, 0, set, nullptr, nullptr, secondary);
-  shadeLanes<F4>(state, m, in, out, 4, set, nullptr, nullptr, secondary);
+                    ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  shadeLanes<F4>(state, m, in, out, 0, set, nullptr, nullptr, secondary, vis);
+  shadeLanes<F4>(state, m, in, out, 4, set, nullptr, nullptr, secondary, vis);
 }
 __attribute__((target("avx2"))) void shadeColorAvx2(const LightingState& state, const ColorMaterialTerms& t,
                                                     const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
-                                                    ColorBatch* secondary, LightSet set) {
+                                                    ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   if (t.base.reflection == Reflection::Ggx) {
-    shadeLanesGgx<F8>(state, t.base, in, out, 0, t.ggxTracksBaseColor ? &colors : nullptr, secondary, set);
+    shadeLanesGgx<F8>(state, t.base, in, out, 0, t.ggxTracksBaseColor ? &colors : nullptr, secondary, set, vis);
     return;
   }
-  shadeLanes<F8>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary);
+  shadeLanes<F8>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary, vis);
 }
 void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
-                    const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set) {
+                    const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   if (t.base.reflection == Reflection::Ggx) {
     const ColorBatch* col = t.ggxTracksBaseColor ? &colors : nullptr;
-    shadeLanesGgx<F4>(state, t.base, in, out, 0, col, secondary, set);
-    shadeLanesGgx<F4>(state, t.base, in, out, 4, col, secondary, set);
+    shadeLanesGgx<F4>(state, t.base, in, out, 0, col, secondary, set, vis);
+    shadeLanesGgx<F4>(state, t.base, in, out, 4, col, secondary, set, vis);
     return;
   }
-  shadeLanes<F4>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary);
-  shadeLanes<F4>(state, t.base, in, out, 4, set, &t.unit, &colors, secondary);
+  shadeLanes<F4>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary, vis);
+  shadeLanes<F4>(state, t.base, in, out, 4, set, &t.unit, &colors, secondary, vis);
 }
 }  // namespace
 
 // Toon shading (Reflection::Toon) lane by lane through the scalar shade(): its steps make the
 // vector path's last bits matter no more than the scalar one's, and it is a teaching model.
 static void shadeScalarLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, int lane,
-                             ColorBatch& out, ColorBatch* secondary, LightSet set) {
-  const LitColor c = shade(state, m, glm::vec3(in.px[lane], in.py[lane], in.pz[lane]), glm::vec3(in.nx[lane], in.ny[lane], in.nz[lane]), {}, set);
+                             ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  thread_local std::vector<glm::vec3> laneVis;
+  if (vis) {
+    laneVis.resize(state.lights.size());
+    for (std::size_t i = 0; i < laneVis.size(); ++i) laneVis[i] = glm::vec3(vis[i].r[lane], vis[i].g[lane], vis[i].b[lane]);
+  }
+  const LitColor c = shade(state, m, glm::vec3(in.px[lane], in.py[lane], in.pz[lane]), glm::vec3(in.nx[lane], in.ny[lane], in.nz[lane]),
+                           vis ? std::span<const glm::vec3>(laneVis) : std::span<const glm::vec3>(), set);
   const glm::vec4 p = secondary ? c.primary : combine(c);
   out.r[lane] = p.r, out.g[lane] = p.g, out.b[lane] = p.b, out.a[lane] = p.a;
   if (secondary) secondary->r[lane] = c.secondary.r, secondary->g[lane] = c.secondary.g, secondary->b[lane] = c.secondary.b, secondary->a[lane] = 0.0f;
 }
 
 void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
-                ColorBatch* secondary, LightSet set) {
+                ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   if (m.reflection == Reflection::Toon) {
-    for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary, set);
+    for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary, set, vis);
     return;
   }
-  if (secondary) {
-    (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary, set);
+  if (secondary || vis) {
+    (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary, set, vis);
     return;
   }
   (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out, set);
 }
 
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
-                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set) {
+                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   if (terms.base.reflection == Reflection::Toon) {
     thread_local PreparedMaterial m;
     for (int j = 0; j < kBatch; ++j) {
       applyColor(terms, glm::vec4(colors.r[j], colors.g[j], colors.b[j], colors.a[j]), m);
-      shadeScalarLanes(state, m, in, j, out, secondary, set);
+      shadeScalarLanes(state, m, in, j, out, secondary, set, vis);
     }
     return;
   }
-  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary, set);
+  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary, set, vis);
 }
 
 }  // namespace glint

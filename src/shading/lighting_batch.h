@@ -24,13 +24,16 @@ struct ColorBatch {
 
 // With `secondary`, the colour sum is left to the caller (texturing comes between, §3.9): `out`
 // gets clamp01(primary) and its alpha, *secondary clamp01(secondary) (alpha 0).
-// `lights`: the lights evaluated (LightSet's rule, lighting.h).
+// `lights`: the lights evaluated (LightSet's rule, lighting.h). `visibility` (null: every light
+// visible): one batch per LightingState::lights, each lane's RGB visibility of that light (a
+// shadow map's lit fraction), as shade()'s `visibility` lane by lane.
 void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out,
-                ColorBatch* secondary = nullptr, LightSet lights = {});
+                ColorBatch* secondary = nullptr, LightSet lights = {}, const ColorBatch* visibility = nullptr);
 // Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
 // operations, per lane).
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
-                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary = nullptr, LightSet lights = {});
+                const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary = nullptr, LightSet lights = {},
+                const ColorBatch* visibility = nullptr);
 
 namespace detail {
 // The two paths shadeBatch chooses between (AVX2: 8 lanes; SSE2: two halves of 4), exposed so

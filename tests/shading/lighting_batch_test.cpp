@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <vector>
 
 namespace glint {
 namespace {
@@ -89,6 +90,77 @@ TEST(LightingBatch, EveryLaneIsShadeOfItsPoint) {
     }
   }
   std::printf("[ batch    ] %d points, worst difference from shade() %.3g\n", compared, double(worst));
+}
+
+// Shadowed lanes: each lane's per-light visibility (0, 1 and fractions, RGB apart) as shade()'s
+// `visibility`, for Blinn-Phong, Phong and GGX, single colour and separate specular (apart, as
+// texturing asks), with colour material; the SSE2 halves and AVX2 the same bits.
+TEST(LightingBatch, VisibilityPerLaneIsShadeWithItsVisibility) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
+  int compared = 0;
+  for (int config = 0; config < 12; ++config) {
+    const Reflection r = config % 3 == 0 ? Reflection::BlinnPhong : config % 3 == 1 ? Reflection::Phong : Reflection::Ggx;
+    const LightingState state = randomState(rng, config & 4, r, config & 8);
+    Material m;
+    m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.diffuse = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.shininess = 40.0f * pos(rng);
+    m.reflection = r;
+    const PreparedMaterial pm = prepareMaterial(state, m);
+    const ColorMaterialTerms terms = prepareColorMaterial(state, m, ColorMaterialMode::AmbientAndDiffuse);
+    for (int batch = 0; batch < 100; ++batch) {
+      SurfaceBatch in;
+      ColorBatch colors;
+      std::vector<ColorBatch> vis(state.lights.size());
+      glm::vec3 p[kBatch], n[kBatch];
+      std::vector<glm::vec3> laneVis[kBatch];
+      for (int j = 0; j < kBatch; ++j) {
+        p[j] = {2 * u(rng), 2 * u(rng), -3 - 2 * pos(rng)};
+        n[j] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0, 0, 0.5f));
+        in.px[j] = p[j].x, in.py[j] = p[j].y, in.pz[j] = p[j].z;
+        in.nx[j] = n[j].x, in.ny[j] = n[j].y, in.nz[j] = n[j].z;
+        colors.r[j] = pos(rng), colors.g[j] = pos(rng), colors.b[j] = pos(rng), colors.a[j] = 1.0f;
+        for (std::size_t i = 0; i < state.lights.size(); ++i) {
+          const int kind = int(4 * pos(rng));  // shadowed, lit, a PCF fraction, coloured
+          const glm::vec3 v = kind == 0 ? glm::vec3(0.0f) : kind == 1 ? glm::vec3(1.0f) : kind == 2 ? glm::vec3(pos(rng)) : glm::vec3(pos(rng), pos(rng), pos(rng));
+          vis[i].r[j] = v.r, vis[i].g[j] = v.g, vis[i].b[j] = v.b;
+          laneVis[j].push_back(v);
+        }
+      }
+      for (bool split : {false, true})
+        for (bool colour : {false, true}) {
+          ColorBatch out, sec;
+          if (colour)
+            shadeBatch(state, terms, in, colors, out, split ? &sec : nullptr, {}, vis.data());
+          else
+            shadeBatch(state, pm, in, out, split ? &sec : nullptr, {}, vis.data());
+          PreparedMaterial lit;
+          for (int j = 0; j < kBatch; ++j) {
+            if (colour) applyColor(terms, glm::vec4(colors.r[j], colors.g[j], colors.b[j], colors.a[j]), lit);
+            const LitColor c = shade(state, colour ? lit : pm, p[j], n[j], laneVis[j]);
+            const glm::vec4 want = split ? c.primary : combine(c);
+            const glm::vec4 got{out.r[j], out.g[j], out.b[j], out.a[j]};
+            for (int k = 0; k < 4; ++k)
+              ASSERT_NEAR(got[k], want[k], 2e-6f) << "config " << config << " batch " << batch << " lane " << j << " channel " << k;
+            if (split)
+              for (int k = 0; k < 3; ++k)
+                ASSERT_NEAR((&sec.r[0])[k * kBatch + j], c.secondary[k], 2e-6f) << "secondary, config " << config << " lane " << j;
+            ++compared;
+          }
+        }
+      // Every light fully visible is the unshadowed batch, bit for bit.
+      std::vector<ColorBatch> ones(state.lights.size());
+      for (ColorBatch& o : ones)
+        for (int j = 0; j < kBatch; ++j) o.r[j] = o.g[j] = o.b[j] = 1.0f;
+      ColorBatch a, b;
+      shadeBatch(state, pm, in, a);
+      shadeBatch(state, pm, in, b, nullptr, {}, ones.data());
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "config " << config;
+    }
+  }
+  EXPECT_EQ(compared, 12 * 100 * 4 * kBatch);
 }
 
 }  // namespace
