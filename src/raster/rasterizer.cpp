@@ -717,7 +717,7 @@ struct RasterRenderer::Impl {
     const Mesh& mesh = *st.mesh;
     const int nvar = st.varyings;
     const bool twoSide = scene.lightModel.twoSide;
-    PreparedMaterial colored[2];  // colour material: the vertex's front and back materials
+    PendingVertices pending;
     // Light culling: the block's eye-space box (the positions computed as below), and its lights.
     thread_local std::vector<std::uint32_t> blockLights;
     std::optional<ScopedLights> scoped;
@@ -777,29 +777,81 @@ struct RasterRenderer::Impl {
         for (int side = 0; side < (twoSide ? 2 : 1); ++side) std::memcpy(out + 4 * side, &c[0], 4 * sizeof(float));
         continue;
       }
-      auto store = [&](const LitColor& c, float* dst, float* secondary) {
-        if (secondary) {  // apart: texturing comes before the colour sum
-          for (int k = 0; k < 4; ++k) dst[k] = c.primary[k];
-          for (int k = 0; k < 3; ++k) secondary[k] = c.secondary[k];
-          return;
-        }
-        // Unclamped sum of the separately clamped colours; the fragment clamps (§3.9 colour sum).
-        dst[0] = c.primary.r + c.secondary.r;
-        dst[1] = c.primary.g + c.secondary.g;
-        dst[2] = c.primary.b + c.secondary.b;
-        dst[3] = c.primary.a;
-      };
-      float* secondary = st.secondaryVar >= 0 ? out + st.secondaryVar : nullptr;
+      // Lit: lit 8 vertices at a time, in runs of one material (flushLit).
       const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
-      const glm::vec4 c = st.colorAt(v);
-      // Shadow maps are looked up where the lighting is evaluated: here, at the vertex.
-      std::span<const glm::vec3> vis, backVis;
-      if (shadows) vis = visibilityAt(pEye, n);
-      store(shade(lighting, litMaterial(st, m, false, c, colored[0]), pEye, n, vis, tileLights), out, secondary);
-      if (twoSide) {
-        if (shadows) backVis = visibilityAt(pEye, -n);
-        store(shade(lighting, litMaterial(st, m, true, c, colored[1]), pEye, -n, backVis, tileLights), out + 4,
-              secondary ? secondary + 3 : nullptr);
+      if (pending.count > 0 && (pending.material != m || pending.count == kBatch)) flushLit(st, pending);
+      const int j = pending.count++;
+      pending.material = m;
+      pending.vertex[j] = v;
+      pending.in.px[j] = pEye.x, pending.in.py[j] = pEye.y, pending.in.pz[j] = pEye.z;
+      pending.in.nx[j] = n.x, pending.in.ny[j] = n.y, pending.in.nz[j] = n.z;
+      if (st.colorMaterial) {
+        const glm::vec4 c = st.colorAt(v);
+        pending.colors.r[j] = c.r, pending.colors.g[j] = c.g, pending.colors.b[j] = c.b, pending.colors.a[j] = c.a;
+      }
+    }
+    if (pending.count > 0) flushLit(st, pending);
+  }
+
+  // Up to 8 lit vertices of one material waiting for the lighting (vertexStage).
+  struct PendingVertices {
+    int count = 0;
+    std::size_t material = 0;
+    std::size_t vertex[kBatch];
+    SurfaceBatch in;
+    ColorBatch colors;
+  };
+  // The lighting of the pending vertices, front (and back, with the normals negated, under
+  // two-sided lighting) through shadeBatch with the block's lights and, with shadow maps, each
+  // vertex's visibility (looked up where the lighting is evaluated: at the vertex). Stored as
+  // the fragment stage reads it: the two colours apart (texturing comes between), or their
+  // unclamped sum, each clamped, which the fragment clamps (§3.9 colour sum).
+  void flushLit(ObjectState& st, PendingVertices& p) const {
+    const int lanes = p.count;
+    p.count = 0;
+    for (int j = lanes; j < kBatch; ++j) {  // unused lanes: the first lane's (finite) values
+      p.in.px[j] = p.in.px[0], p.in.py[j] = p.in.py[0], p.in.pz[j] = p.in.pz[0];
+      p.in.nx[j] = p.in.nx[0], p.in.ny[j] = p.in.ny[0], p.in.nz[j] = p.in.nz[0];
+      p.colors.r[j] = p.colors.r[0], p.colors.g[j] = p.colors.g[0], p.colors.b[j] = p.colors.b[0], p.colors.a[j] = p.colors.a[0];
+    }
+    const int nvar = st.varyings;
+    const bool twoSide = scene.lightModel.twoSide;
+    thread_local std::vector<ColorBatch> laneVis;
+    for (int side = 0; side < (twoSide ? 2 : 1); ++side) {
+      const bool back = side == 1;
+      SurfaceBatch in = p.in;
+      if (back)
+        for (int j = 0; j < kBatch; ++j) in.nx[j] = -in.nx[j], in.ny[j] = -in.ny[j], in.nz[j] = -in.nz[j];
+      const ColorBatch* vis = nullptr;
+      if (shadows) {
+        laneVis.resize(lighting.lights.size());
+        for (int j = 0; j < kBatch; ++j) {
+          // Unused lanes: the first lane's visibility (anything finite).
+          const int from = j < lanes ? j : 0;
+          const std::vector<glm::vec3>& lv =
+              visibilityAt(glm::vec3(in.px[from], in.py[from], in.pz[from]), glm::vec3(in.nx[from], in.ny[from], in.nz[from]));
+          for (std::size_t i = 0; i < laneVis.size(); ++i) laneVis[i].r[j] = lv[i].r, laneVis[i].g[j] = lv[i].g, laneVis[i].b[j] = lv[i].b;
+        }
+        vis = laneVis.data();
+      }
+      ColorBatch primary, secondary;
+      if (st.colorMaterial)
+        shadeBatch(lighting, (back ? st.backTerms : st.frontTerms)[p.material], in, p.colors, primary, &secondary, tileLights, vis);
+      else
+        shadeBatch(lighting, (back ? st.back : st.front)[p.material], in, primary, &secondary, tileLights, vis);
+      for (int j = 0; j < lanes; ++j) {
+        float* out = &st.var[p.vertex[j] * std::size_t(nvar)];
+        float* dst = out + 4 * side;
+        if (st.secondaryVar >= 0) {  // apart: texturing comes before the colour sum
+          float* sec = out + st.secondaryVar + 3 * side;
+          dst[0] = primary.r[j], dst[1] = primary.g[j], dst[2] = primary.b[j], dst[3] = primary.a[j];
+          sec[0] = secondary.r[j], sec[1] = secondary.g[j], sec[2] = secondary.b[j];
+        } else {
+          dst[0] = primary.r[j] + secondary.r[j];
+          dst[1] = primary.g[j] + secondary.g[j];
+          dst[2] = primary.b[j] + secondary.b[j];
+          dst[3] = primary.a[j];
+        }
       }
     }
   }

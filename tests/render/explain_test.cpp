@@ -48,13 +48,15 @@ void expectTermsMatch(const FragmentExplanation& f, const std::string& where) {
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(f.fragment->clamped.secondary[k], p.litSecondary[k], 2e-5f) << where;
     return;
   }
-  // Flat and Gouraud: the vertex stage lit each vertex with the same scalar code: exact.
+  // Flat and Gouraud: the vertex stage lights 8 vertices at a time with the same polynomials for
+  // x^y as the per-fragment path; the terms use std::exp2/log2: a few units in the 6th digit.
   for (int k = 0; k < 3; ++k) {
     ASSERT_TRUE(f.vertices[std::size_t(k)]) << where;
     const FragmentProbe::Vertex& v = p.vertices[std::size_t(k)];
     const glm::vec4 stored = storedColor(*f.vertices[std::size_t(k)], p.splitSpecular);
-    EXPECT_EQ(stored, v.color) << where << " vertex " << k;
-    if (p.splitSpecular) EXPECT_EQ(glm::vec3(f.vertices[std::size_t(k)]->clamped.secondary), v.secondary) << where;
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(stored[c], v.color[c], 2e-5f) << where << " vertex " << k << " channel " << c;
+    if (p.splitSpecular)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.vertices[std::size_t(k)]->clamped.secondary[c], v.secondary[c], 2e-5f) << where;
   }
   if (f.shading == Shading::Flat) {
     EXPECT_EQ(p.lit, p.vertices[std::size_t(p.provoking)].color) << where;
