@@ -12,6 +12,7 @@
 
 #include "app/progress.h"
 #include "core/parallel.h"
+#include "shading/lighting_batch.h"
 #ifdef GLINT_HAVE_GL
 #include "view/viewer.h"
 #endif
@@ -39,7 +40,7 @@ constexpr int kExitFailure = 1;  // render or I/O failure
 constexpr int kExitUsage = 2;    // usage or scene errors
 
 struct SceneOverrides {
-  std::string shading, backend;
+  std::string shading, backend, simd;
   int width = 0, height = 0;
   bool fit = false;
   bool legacyMaterials = false;
@@ -61,6 +62,14 @@ void addLegacyMaterialsFlag(CLI::App* cmd, bool& legacy) {
 
 void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   addShadingOption(cmd, o.shading);
+  cmd->add_option("--simd", o.simd,
+                  "Instruction set of the raster backend's 8-wide lighting: sse2, avx2 or avx2-fma (default: the best "
+                  "this CPU has; avx2-fma moves last bits, by at most 1/255 in an image)")
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (SimdPath p : kSimdPaths) names.push_back(simdName(p));
+        return names;
+      }()));
   cmd->add_option("--width", o.width, "Image width in pixels (1..16384)")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Image height in pixels (1..16384)")->check(CLI::Range(1, 16384));
   cmd->add_flag("--fit", o.fit,
@@ -98,6 +107,7 @@ Scene loadWithOverrides(const std::string& path, const SceneOverrides& o, Import
     for (auto& obj : scene.objects) obj.shading.reset();
   }
   if (!o.backend.empty()) scene.render.backend = *valueNamed(kBackendNames, o.backend);
+  if (!o.simd.empty()) setSimdPath(*parseSimd(o.simd));
   if (o.width) scene.image.width = o.width;
   if (o.height) scene.image.height = o.height;
   // A fitted camera depends on the image's aspect: fit again for the final size.
@@ -409,9 +419,9 @@ int cmdBench(const std::string& scenePath, int frames, int threads, const SceneO
   const int used = backend == Backend::Gl
                        ? 1
                        : resolveThreadCount(threads ? threads : backend == Backend::Raster ? scene.render.raster.threads : 0);
-  std::printf("scene=%s size=%dx%d triangles=%zu threads=%d frames=%d min_ms=%.3f max_ms=%.3f\n",
+  std::printf("scene=%s size=%dx%d triangles=%zu threads=%d frames=%d min_ms=%.3f max_ms=%.3f simd=%s\n",
               scenePath.empty() ? "<default>" : scenePath.c_str(), scene.image.width, scene.image.height,
-              scene.triangleCount(), used, frames, sorted.front(), sorted.back());
+              scene.triangleCount(), used, frames, sorted.front(), sorted.back(), simdName(simdPath()));
   std::printf("ms_per_frame=%.3f fps=%.2f\n", median, 1000.0 / median);
   return 0;
 }

@@ -3,6 +3,9 @@
 // the same for every lane (the light's kind, the reflection and viewer models) stay branches.
 #include "shading/lighting_batch.h"
 
+#include <glint/error.h>
+
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -74,23 +77,53 @@ template <class F>
 struct V3 {
   F x, y, z;
 };
-template <class F>
+// a * b + c: rounded twice, or once (fused) on the FMA path.
+template <bool Fma = false, class F>
+GLINT_INLINE F madd(F a, F b, F c) {
+  if constexpr (Fma) {
+    F r;
+    for (int i = 0; i < LaneTraits<F>::n; ++i) r[i] = __builtin_fmaf(a[i], b[i], c[i]);  // vfmadd
+    return r;
+  } else {
+    return a * b + c;
+  }
+}
+template <bool Fma = false, class F>
+GLINT_INLINE F madd(F a, float b, float c) {
+  return madd<Fma>(a, splat<F>(b), splat<F>(c));
+}
+
+template <bool Fma = false, class F>
 GLINT_INLINE F dot(const V3<F>& a, const V3<F>& b) {
+  if constexpr (Fma) return madd<Fma>(a.z, b.z, madd<Fma>(a.y, b.y, a.x * b.x));
   return (a.x * b.x + a.y * b.y) + a.z * b.z;  // glm's order
 }
-template <class F>
+template <bool Fma = false, class F>
 GLINT_INLINE V3<F> normalize(const V3<F>& v) {  // glm: v * inversesqrt(dot(v, v))
-  const F s = 1.0f / vsqrt(dot(v, v));
+  const F s = 1.0f / vsqrt(dot<Fma>(v, v));
   return {v.x * s, v.y * s, v.z * s};
+}
+// v / s, as shade() divides (each component); the FMA path divides once and multiplies.
+template <bool Fma = false, class F>
+GLINT_INLINE V3<F> over(const V3<F>& v, F s) {
+  if constexpr (Fma) {
+    const F inv = 1.0f / s;
+    return {v.x * inv, v.y * inv, v.z * inv};
+  }
+  return {v.x / s, v.y / s, v.z / s};
 }
 template <class F>
 GLINT_INLINE V3<F> splat3(const glm::vec3& v) {
   return {splat<F>(v.x), splat<F>(v.y), splat<F>(v.z)};
 }
 
+// The polynomials of x^y below are evaluated by Estrin's scheme (pairs of terms combined in a
+// tree), not Horner's: the same terms, but the dependency chain is about half as long, which is
+// what bounds their speed (a batch's lights are evaluated one after another).
+
 // log2(x) for normal x > 0: x = m 2^e with m in [sqrt(1/2), sqrt(2)), log2 m = (2 / ln 2)
 // atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172, by its series to s^9 (truncation below 4e-10).
-template <class F>
+template <bool Fma = false, class F>
 GLINT_INLINE F log2Positive(F x) {
   using I = typename LaneTraits<F>::I;
   const I bits = asInt(x);
@@ -100,35 +133,39 @@ GLINT_INLINE F log2Positive(F x) {
   m = select(big, m * 0.5f, m);
   e = e + (big & 1);
   const F s = (m - 1.0f) / (m + 1.0f);
-  const F s2 = s * s;
+  const F s2 = s * s, s4 = s2 * s2;
   constexpr float c1 = 2.88539008177792681f;  // 2 / ln 2
-  const F series = s * (c1 + s2 * (c1 / 3.0f + s2 * (c1 / 5.0f + s2 * (c1 / 7.0f + s2 * (c1 / 9.0f)))));
-  return __builtin_convertvector(e, F) + series;
+  // c1 + c3 s2 + c5 s4 + c7 s6 + c9 s8 = (c1 + c3 s2) + s4 ((c5 + c7 s2) + c9 s4)
+  const F low = madd<Fma>(s2, c1 / 3.0f, c1);
+  const F high = madd<Fma>(s4, splat<F>(c1 / 9.0f), madd<Fma>(s2, c1 / 7.0f, c1 / 5.0f));
+  return madd<Fma>(s, madd<Fma>(s4, high, low), __builtin_convertvector(e, F));
 }
 
 // 2^t: t = n + f with n = round(t), |f| <= 1/2; 2^f = e^g, g = f ln 2, by Taylor to g^7
 // (truncation below 6e-9); 2^n from the exponent bits. t is clamped to [-126, 126].
-template <class F>
+template <bool Fma = false, class F>
 GLINT_INLINE F exp2Clamped(F t) {
   using I = typename LaneTraits<F>::I;
   t = select(t < -126.0f, splat<F>(-126.0f), t);
   t = select(t > 126.0f, splat<F>(126.0f), t);
   const F n = (t + 12582912.0f) - 12582912.0f;  // round to nearest (1.5 * 2^23)
   const F g = (t - n) * 0.693147180559945309f;
-  const F p =
-      1.0f +
-      g * (1.0f + g * (0.5f + g * (1.0f / 6.0f + g * (1.0f / 24.0f + g * (1.0f / 120.0f + g * (1.0f / 720.0f + g * (1.0f / 5040.0f)))))));
+  const F g2 = g * g, g4 = g2 * g2;
+  // (1 + g + g2/2 + g3/6) + g4 (1/24 + g/120 + g2/720 + g3/5040), each half in pairs
+  const F low = madd<Fma>(g2, madd<Fma>(g, 1.0f / 6.0f, 0.5f), g + 1.0f);
+  const F high = madd<Fma>(g2, madd<Fma>(g, 1.0f / 5040.0f, 1.0f / 720.0f), madd<Fma>(g, 1.0f / 120.0f, 1.0f / 24.0f));
+  const F p = madd<Fma>(g4, high, low);
   const I scale = (__builtin_convertvector(n, I) + 127) << 23;
   return p * asFloat<F>(scale);
 }
 
 // powUnit(x, y) of lighting_model.cpp: x^0 = 1, also for x = 0; 0 for x <= 0 (or NaN).
-template <class F>
+template <bool Fma = false, class F>
 GLINT_INLINE F powUnit(F x, float y) {
   if (y == 0.0f) return splat<F>(1.0f);
   const auto positive = x > 0.0f;
   const F safe = select(positive, x, splat<F>(1.0f));
-  return select(positive, exp2Clamped(y * log2Positive(safe)), splat<F>(0.0f));
+  return select(positive, exp2Clamped<Fma>(y * log2Positive<Fma>(safe)), splat<F>(0.0f));
 }
 
 template <class F>
@@ -162,9 +199,9 @@ GLINT_INLINE F max0(F x) {  // std::max(x, 0.0f) = (x < 0) ? 0 : x
   return select(x < 0.0f, splat<F>(0.0f), x);
 }
 
-template <class F>
+template <bool Fma = false, class F>
 GLINT_INLINE F rangeWindow(F dist, float range) {  // rangeWindow() of lighting.h
-  const F x = dist / range, x2 = x * x, t = 1.0f - x2 * x2;
+  const F x = Fma ? dist * (1.0f / range) : dist / range, x2 = x * x, t = 1.0f - x2 * x2;
   return select(t > 0.0f, t * t, splat<F>(0.0f));
 }
 template <class F>
@@ -179,7 +216,7 @@ GLINT_INLINE bool allZero(F x) {
 // Cook-Torrance GGX: shadeGgx() of lighting_model.cpp statement by statement, with its `continue`s
 // per lane turned into selects. Colour material (col not null): each lane's base colour is its
 // colour (rgb and alpha), and what derives from it is derived per lane as setGgxBaseColor does.
-template <class F>
+template <class F, bool Fma = false>
 GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
                                 ColorBatch& out, int lane0, const ColorBatch* col, ColorBatch* secondaryOut,
                                 LightSet set, const ColorBatch* vis) {
@@ -189,7 +226,7 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
   const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
-  const V v = normalize(V{-p.x, -p.y, -p.z});  // shade(): GGX sees along normalize(-pEye)
+  const V v = normalize<Fma>(V{-p.x, -p.y, -p.z});  // shade(): GGX sees along normalize(-pEye)
   V baseColor, f0, primary;
   if (col) {  // setGgxBaseColor per lane
     baseColor = {load<F>(col->r + lane0), load<F>(col->g + lane0), load<F>(col->b + lane0)};
@@ -203,7 +240,7 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
     primary = splat3<F>(m.sceneColor);
   }
   V secondary = splat3<F>(glm::vec3(0.0f));
-  const F nDotV = max0(dot(n, v));
+  const F nDotV = max0(dot<Fma>(n, v));
   const float oneMinusK = 1.0f - m.k, oneMinusM = 1.0f - m.metallic;
   const V oneMinusF0{1.0f - f0.x, 1.0f - f0.y, 1.0f - f0.z};
   const F g1V = nDotV / (nDotV * oneMinusK + m.k);
@@ -218,11 +255,11 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
       L = splat3<F>(l.position);
     } else {
       const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
-      const F dist = vsqrt(dot(d, d));  // glm::length
-      L = {d.x / dist, d.y / dist, d.z / dist};
+      const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
+      L = over<Fma>(d, dist);
       att = 1.0f / (dist * dist);
       if (l.range > 0.0f) {
-        const F w = rangeWindow(dist, l.range);
+        const F w = rangeWindow<Fma>(dist, l.range);
         // Out of range in every lane: the light would add radiance * 0 = +0 to sums of
         // non-negative terms, which leaves them as they are; skip the rest of it.
         if (allZero(w)) continue;
@@ -233,22 +270,22 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
     F spot = splat<F>(1.0f);
     if (l.spot) {
       const V minusL{-L.x, -L.y, -L.z};
-      const F t = dot(minusL, splat3<F>(l.spotDirection));
+      const F t = dot<Fma>(minusL, splat3<F>(l.spotDirection));
       inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
-      spot = powUnit(t, l.spotExponent);
+      spot = powUnit<Fma>(t, l.spotExponent);
     }
-    const F nDotL = dot(n, L);
+    const F nDotL = dot<Fma>(n, L);
     const I add = (nDotL > 0.0f) & inside;  // scalar: `if (!(nDotL > 0)) continue`
     const glm::vec3& lr = m.radiance[i];
     V radiance{lr.x * att * spot, lr.y * att * spot, lr.z * att * spot};
     if (vis)  // a shadow scales the radiance
       radiance = {radiance.x * load<F>(vis[i].r + lane0), radiance.y * load<F>(vis[i].g + lane0), radiance.z * load<F>(vis[i].b + lane0)};
     const V sum{v.x + L.x, v.y + L.y, v.z + L.z};
-    const I nonZero = dot(sum, sum) > 0.0f;
-    const V hn = normalize(sum);
+    const I nonZero = dot<Fma>(sum, sum) > 0.0f;
+    const V hn = normalize<Fma>(sum);
     const V h{select(nonZero, hn.x, n.x), select(nonZero, hn.y, n.y), select(nonZero, hn.z, n.z)};
-    const F nDotH = max0(dot(n, h));
-    const F hDotV = max0(dot(h, v));
+    const F nDotH = max0(dot<Fma>(n, h));
+    const F hDotV = max0(dot<Fma>(h, v));
     const F nDotH2 = nDotH * nDotH;
     const F q = nDotH2 * m.a2 + (1.0f - nDotH2);
     const F dTerm = m.a2 / (kPi * q * q);
@@ -257,9 +294,17 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
     const V f{f0.x + oneMinusF0.x * w, f0.y + oneMinusF0.y * w, f0.z + oneMinusF0.z * w};
     const F dg = dTerm * g;
     const F denom = 4.0f * nDotV * nDotL + 1e-4f;  // kGgxEpsilon
-    const V specular{dg * f.x / denom, dg * f.y / denom, dg * f.z / denom};
-    const V diffuse{(1.0f - f.x) * oneMinusM * baseColor.x / kPi, (1.0f - f.y) * oneMinusM * baseColor.y / kPi,
-                    (1.0f - f.z) * oneMinusM * baseColor.z / kPi};
+    V specular, diffuse;
+    if constexpr (Fma) {  // one division for the three, 1 / pi folded into the constant
+      const F dgOverDenom = dg / denom;
+      const float scale = oneMinusM * (1.0f / kPi);
+      specular = {dgOverDenom * f.x, dgOverDenom * f.y, dgOverDenom * f.z};
+      diffuse = {(1.0f - f.x) * scale * baseColor.x, (1.0f - f.y) * scale * baseColor.y, (1.0f - f.z) * scale * baseColor.z};
+    } else {
+      specular = {dg * f.x / denom, dg * f.y / denom, dg * f.z / denom};
+      diffuse = {(1.0f - f.x) * oneMinusM * baseColor.x / kPi, (1.0f - f.y) * oneMinusM * baseColor.y / kPi,
+                 (1.0f - f.z) * oneMinusM * baseColor.z / kPi};
+    }
     if (separate) {
       primary = {select(add, primary.x + diffuse.x * radiance.x * nDotL, primary.x),
                  select(add, primary.y + diffuse.y * radiance.y * nDotL, primary.y),
@@ -286,13 +331,13 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
 // Lanes lane0 .. lane0 + LaneTraits<F>::n - 1 of the batch.
 // Colour material (unit and col not null): each lane's material is applyColor()'s base + c * unit,
 // m being the base; without, the material is the same for every lane.
-template <class F>
+template <class F, bool Fma = false>
 GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
                              ColorBatch& out, int lane0, LightSet set, const PreparedMaterial* unit = nullptr,
                              const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr, const ColorBatch* vis = nullptr) {
   using I = typename LaneTraits<F>::I;
   if (m.reflection == Reflection::Ggx) {  // once per batch; colour material's GGX branch is in shadeColor*
-    shadeLanesGgx<F>(state, m, in, out, lane0, nullptr, secondaryOut, set, vis);
+    shadeLanesGgx<F, Fma>(state, m, in, out, lane0, nullptr, secondaryOut, set, vis);
     return;
   }
   F cr{}, cg{}, cb{};
@@ -311,7 +356,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
   const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
   const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
   // V: normalize(-pEye) for the local viewer, else (0, 0, 1).
-  const V v = state.model.localViewer ? normalize(V{-p.x, -p.y, -p.z}) : splat3<F>(glm::vec3(0.0f, 0.0f, 1.0f));
+  const V v = state.model.localViewer ? normalize<Fma>(V{-p.x, -p.y, -p.z}) : splat3<F>(glm::vec3(0.0f, 0.0f, 1.0f));
   V primary = term(m.sceneColor, unit ? unit->sceneColor : glm::vec3(0.0f));
   V secondary = splat3<F>(glm::vec3(0.0f));
 
@@ -329,12 +374,12 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       L = splat3<F>(l.position);
     } else {
       const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
-      const F dist = vsqrt(dot(d, d));  // glm::length
-      L = {d.x / dist, d.y / dist, d.z / dist};
+      const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
+      L = over<Fma>(d, dist);
       if (l.attenuated)  // eq. 2.2
         attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
       if (l.range > 0.0f) {  // Light::range
-        const F w = rangeWindow(dist, l.range);
+        const F w = rangeWindow<Fma>(dist, l.range);
         // Out of range in every lane: the light would add attSpot * c = +0 (c >= 0) to sums of
         // non-negative terms, which leaves them as they are; skip the rest of it.
         if (allZero(w)) continue;
@@ -344,12 +389,12 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
     I inside = I{} - 1;  // every lane
     if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light
       const V minusL{-L.x, -L.y, -L.z};
-      const F t = dot(minusL, splat3<F>(l.spotDirection));
+      const F t = dot<Fma>(minusL, splat3<F>(l.spotDirection));
       inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
-      attSpot = attSpot * powUnit(t, l.spotExponent);
+      attSpot = attSpot * powUnit<Fma>(t, l.spotExponent);
     }
     V c = term(prod.ambient, uprod.ambient);
-    const F nDotL = dot(n, L);
+    const F nDotL = dot<Fma>(n, L);
     const I lit = nDotL > 0.0f;  // f_i
     // A shadowed light keeps its ambient term: shade()'s vis * (n.L d) and vis * (power s), lane by
     // lane (where vis is 0 they add +0, as shade() adds nothing).
@@ -363,15 +408,15 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       if (l.directional && !state.model.localViewer)
         h = splat3<F>(l.halfInfinite);
       else
-        h = normalize(V{L.x + v.x, L.y + v.y, L.z + v.z});
-      base = dot(n, h);
+        h = normalize<Fma>(V{L.x + v.x, L.y + v.y, L.z + v.z});
+      base = dot<Fma>(n, h);
     } else {
       const F twoNDotL = 2.0f * nDotL;
       const V r{twoNDotL * n.x - L.x, twoNDotL * n.y - L.y, twoNDotL * n.z - L.z};
-      base = dot(r, v);
+      base = dot<Fma>(r, v);
     }
     base = select(base > 0.0f, base, splat<F>(0.0f));
-    const F power = powUnit(base, m.shininess);
+    const F power = powUnit<Fma>(base, m.shininess);
     V spec{power * prodSpecular.x, power * prodSpecular.y, power * prodSpecular.z};
     if (vis) spec = {lv.x * spec.x, lv.y * spec.y, lv.z * spec.z};
     if (separate) {
@@ -383,8 +428,8 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       cLit = {cLit.x + spec.x, cLit.y + spec.y, cLit.z + spec.z};
     }
     c = {select(lit, cLit.x, c.x), select(lit, cLit.y, c.y), select(lit, cLit.z, c.z)};
-    primary = {select(inside, primary.x + attSpot * c.x, primary.x), select(inside, primary.y + attSpot * c.y, primary.y),
-               select(inside, primary.z + attSpot * c.z, primary.z)};
+    primary = {select(inside, madd<Fma>(attSpot, c.x, primary.x), primary.x), select(inside, madd<Fma>(attSpot, c.y, primary.y), primary.y),
+               select(inside, madd<Fma>(attSpot, c.z, primary.z), primary.z)};
   }
 
   storeLit(primary, secondary, out, lane0, secondaryOut);
@@ -399,54 +444,124 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
 
 }  // namespace
 
-__attribute__((target("avx2"))) void detail::shadeBatchAvx2(const LightingState& state, const PreparedMaterial& m,
-                                               const SurfaceBatch& in, ColorBatch& out, LightSet set) {
-  shadeLanes<F8>(state, m, in, out, 0, set);
-}
-
-void detail::shadeBatchSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                            ColorBatch& out, LightSet set) {
-  shadeLanes<F4>(state, m, in, out, 0, set);
-  shadeLanes<F4>(state, m, in, out, 4, set);
-}
-
-bool detail::haveAvx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-}
-
 namespace {
-__attribute__((target("avx2"))) void shadeSplitAvx2(const LightingState& state, const PreparedMaterial& m,
+
+// One entry per instruction set: F the lane type, Fma whether multiply-adds fuse. The AVX2
+// entries are compiled for AVX2 (and FMA) alone and only called where the CPU has them.
+template <class F, bool Fma>
+GLINT_INLINE void litLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
+                           ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  for (int lane0 = 0; lane0 < kBatch; lane0 += LaneTraits<F>::n)
+    shadeLanes<F, Fma>(state, m, in, out, lane0, set, nullptr, nullptr, secondary, vis);
+}
+template <class F, bool Fma>
+GLINT_INLINE void colorLanes(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
+                             const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set,
+                             const ColorBatch* vis) {
+  for (int lane0 = 0; lane0 < kBatch; lane0 += LaneTraits<F>::n) {
+    if (t.base.reflection == Reflection::Ggx)
+      shadeLanesGgx<F, Fma>(state, t.base, in, out, lane0, t.ggxTracksBaseColor ? &colors : nullptr, secondary, set, vis);
+    else
+      shadeLanes<F, Fma>(state, t.base, in, out, lane0, set, &t.unit, &colors, secondary, vis);
+  }
+}
+
+void litSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
+             ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  litLanes<F4, false>(state, m, in, out, secondary, set, vis);
+}
+__attribute__((target("avx2"))) void litAvx2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                                             ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  litLanes<F8, false>(state, m, in, out, secondary, set, vis);
+}
+__attribute__((target("avx2,fma"))) void litAvx2Fma(const LightingState& state, const PreparedMaterial& m,
                                                     const SurfaceBatch& in, ColorBatch& out, ColorBatch* secondary,
                                                     LightSet set, const ColorBatch* vis) {
-  shadeLanes<F8>(state, m, in, out, 0, set, nullptr, nullptr, secondary, vis);
+  litLanes<F8, true>(state, m, in, out, secondary, set, vis);
 }
-void shadeSplitSse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
-                    ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
-  shadeLanes<F4>(state, m, in, out, 0, set, nullptr, nullptr, secondary, vis);
-  shadeLanes<F4>(state, m, in, out, 4, set, nullptr, nullptr, secondary, vis);
+void colorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in, const ColorBatch& colors,
+               ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  colorLanes<F4, false>(state, t, in, colors, out, secondary, set, vis);
 }
-__attribute__((target("avx2"))) void shadeColorAvx2(const LightingState& state, const ColorMaterialTerms& t,
-                                                    const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
-                                                    ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
-  if (t.base.reflection == Reflection::Ggx) {
-    shadeLanesGgx<F8>(state, t.base, in, out, 0, t.ggxTracksBaseColor ? &colors : nullptr, secondary, set, vis);
-    return;
-  }
-  shadeLanes<F8>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary, vis);
+__attribute__((target("avx2"))) void colorAvx2(const LightingState& state, const ColorMaterialTerms& t,
+                                               const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
+                                               ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  colorLanes<F8, false>(state, t, in, colors, out, secondary, set, vis);
 }
-void shadeColorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
-                    const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
-  if (t.base.reflection == Reflection::Ggx) {
-    const ColorBatch* col = t.ggxTracksBaseColor ? &colors : nullptr;
-    shadeLanesGgx<F4>(state, t.base, in, out, 0, col, secondary, set, vis);
-    shadeLanesGgx<F4>(state, t.base, in, out, 4, col, secondary, set, vis);
-    return;
-  }
-  shadeLanes<F4>(state, t.base, in, out, 0, set, &t.unit, &colors, secondary, vis);
-  shadeLanes<F4>(state, t.base, in, out, 4, set, &t.unit, &colors, secondary, vis);
+__attribute__((target("avx2,fma"))) void colorAvx2Fma(const LightingState& state, const ColorMaterialTerms& t,
+                                                      const SurfaceBatch& in, const ColorBatch& colors, ColorBatch& out,
+                                                      ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  colorLanes<F8, true>(state, t, in, colors, out, secondary, set, vis);
 }
+
+__attribute__((target("avx2,fma"))) void powAvx2Fma(const float* x, float y, float* out) {
+  store(out, powUnit<true>(load<F8>(x), y));
+}
+__attribute__((target("avx2"))) void powAvx2(const float* x, float y, float* out) {
+  store(out, powUnit<false>(load<F8>(x), y));
+}
+void powSse2(const float* x, float y, float* out) {
+  store(out, powUnit<false>(load<F4>(x), y));
+  store(out + 4, powUnit<false>(load<F4>(x + 4), y));
+}
+
+std::atomic<int> gSimd{-1};  // SimdPath, or -1 before the first use
+
 }  // namespace
+
+bool simdSupported(SimdPath path) {
+  switch (path) {
+    case SimdPath::Sse2: return true;  // x86-64's baseline
+    case SimdPath::Avx2: return __builtin_cpu_supports("avx2");
+    case SimdPath::Avx2Fma: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }
+  return false;
+}
+
+SimdPath bestSimd() {
+  for (SimdPath p : {SimdPath::Avx2Fma, SimdPath::Avx2})
+    if (simdSupported(p)) return p;
+  return SimdPath::Sse2;
+}
+
+SimdPath simdPath() {
+  int p = gSimd.load(std::memory_order_relaxed);
+  if (p < 0) {
+    p = int(bestSimd());
+    gSimd.store(p, std::memory_order_relaxed);
+  }
+  return SimdPath(p);
+}
+
+void setSimdPath(SimdPath path) {
+  if (!simdSupported(path))
+    throw Error("", "--simd", std::string("this CPU has no ") + simdName(path) + " (its best is " + simdName(bestSimd()) + ")");
+  gSimd.store(int(path), std::memory_order_relaxed);
+}
+
+const char* simdName(SimdPath path) {
+  switch (path) {
+    case SimdPath::Sse2: return "sse2";
+    case SimdPath::Avx2: return "avx2";
+    case SimdPath::Avx2Fma: return "avx2-fma";
+  }
+  return "?";
+}
+
+std::optional<SimdPath> parseSimd(std::string_view name) {
+  for (SimdPath p : kSimdPaths)
+    if (name == simdName(p)) return p;
+  return std::nullopt;
+}
+
+void detail::powBatch(SimdPath path, const float* x, float y, float* out) {
+  (path == SimdPath::Avx2Fma ? powAvx2Fma : path == SimdPath::Avx2 ? powAvx2 : powSse2)(x, y, out);
+}
+
+void detail::shadeBatchOn(SimdPath path, const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                          ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  (path == SimdPath::Avx2Fma ? litAvx2Fma : path == SimdPath::Avx2 ? litAvx2 : litSse2)(state, m, in, out, secondary, set, vis);
+}
 
 // Toon shading (Reflection::Toon) lane by lane through the scalar shade(): its steps make the
 // vector path's last bits matter no more than the scalar one's, and it is a teaching model.
@@ -470,11 +585,7 @@ void shadeBatch(const LightingState& state, const PreparedMaterial& m, const Sur
     for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary, set, vis);
     return;
   }
-  if (secondary || vis) {
-    (detail::haveAvx2() ? shadeSplitAvx2 : shadeSplitSse2)(state, m, in, out, secondary, set, vis);
-    return;
-  }
-  (detail::haveAvx2() ? detail::shadeBatchAvx2 : detail::shadeBatchSse2)(state, m, in, out, set);
+  detail::shadeBatchOn(simdPath(), state, m, in, out, secondary, set, vis);
 }
 
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,
@@ -487,7 +598,8 @@ void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, con
     }
     return;
   }
-  (detail::haveAvx2() ? shadeColorAvx2 : shadeColorSse2)(state, terms, in, colors, out, secondary, set, vis);
+  const SimdPath path = simdPath();
+  (path == SimdPath::Avx2Fma ? colorAvx2Fma : path == SimdPath::Avx2 ? colorAvx2 : colorSse2)(state, terms, in, colors, out, secondary, set, vis);
 }
 
 }  // namespace glint

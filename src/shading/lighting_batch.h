@@ -6,6 +6,9 @@
 #pragma once
 #include <glint/lighting.h>
 
+#include <optional>
+#include <string_view>
+
 namespace glint {
 
 constexpr int kBatch = 8;
@@ -35,14 +38,29 @@ void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, con
                 const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary = nullptr, LightSet lights = {},
                 const ColorBatch* visibility = nullptr);
 
+// The instruction sets the lanes run on, chosen once per process: the best the CPU has, unless
+// set (glint render/bench --simd, the tests). SSE2 (two halves of 4 lanes) and AVX2 compute every
+// lane with the same IEEE operations, so they give the same bits. AVX2 with FMA fuses the
+// multiply-adds (the dot products, x^y's polynomials, the sums of light terms) and divides once
+// where the scalar equation divides three times, which moves the last bits: within the bounds that
+// tests/shading/lighting_batch_test.cpp derives, and 1/255 on every image (tests/render).
+// Whatever the path, the bytes do not depend on the thread count.
+enum class SimdPath { Sse2, Avx2, Avx2Fma };
+inline constexpr SimdPath kSimdPaths[] = {SimdPath::Sse2, SimdPath::Avx2, SimdPath::Avx2Fma};
+bool simdSupported(SimdPath path);
+SimdPath bestSimd();
+SimdPath simdPath();                 // the path in use
+void setSimdPath(SimdPath path);     // throws glint::Error naming --simd if the CPU lacks it
+const char* simdName(SimdPath path);  // "sse2", "avx2", "avx2-fma"
+std::optional<SimdPath> parseSimd(std::string_view name);
+
 namespace detail {
-// The two paths shadeBatch chooses between (AVX2: 8 lanes; SSE2: two halves of 4), exposed so
-// that the tests can hold them to the same bits.
-void shadeBatchAvx2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
-                    ColorBatch& out, LightSet lights = {});
-void shadeBatchSse2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
-                    ColorBatch& out, LightSet lights = {});
-bool haveAvx2();
+// shadeBatch on a given path (tests hold the paths to each other and to shade()).
+void shadeBatchOn(SimdPath path, const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
+                  ColorBatch& out, ColorBatch* secondary = nullptr, LightSet lights = {},
+                  const ColorBatch* visibility = nullptr);
+// powUnit(x[j], y) for 8 values, as the lanes compute x^y (tests bound it against std::pow).
+void powBatch(SimdPath path, const float* x, float y, float* out);
 }  // namespace detail
 
 }  // namespace glint

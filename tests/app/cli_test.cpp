@@ -9,6 +9,7 @@
 
 #include "../exr_read.h"
 #include "../test_util.h"
+#include "shading/lighting_batch.h"
 
 #include <fcntl.h>
 #include <stdlib.h>
@@ -605,6 +606,26 @@ TEST_F(Cli, BenchPrintsTheThreadsItUsed) {
   EXPECT_NE(three.out.find(" threads=3 frames=1"), std::string::npos) << three.out;
   Result two = glint("bench " + s + " --frames 1 --threads 2");
   EXPECT_NE(two.out.find(" threads=2 frames=1"), std::string::npos) << two.out;
+}
+
+// --simd picks the lanes' instruction set (default: the best this CPU has), bench names it, a
+// name it does not know is a usage error, and SSE2 and AVX2 render the same bytes.
+TEST_F(Cli, SimdPicksTheLanesInstructionSet) {
+  Result def = glint("bench --frames 1 --width 8 --height 8");
+  ASSERT_EQ(def.code, 0) << def.err;
+  EXPECT_NE(def.out.find(std::string(" simd=") + glint::simdName(glint::bestSimd()) + "\n"), std::string::npos) << def.out;
+  Result sse2 = glint("bench --frames 1 --width 8 --height 8 --simd sse2");
+  ASSERT_EQ(sse2.code, 0) << sse2.err;
+  EXPECT_NE(sse2.out.find(" simd=sse2\n"), std::string::npos) << sse2.out;
+  Result bad = glint("render --simd avx9 -o bad.png");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(OneErrorLine(bad));
+  EXPECT_NE(bad.err.find("--simd"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(work_ / "bad.png"));
+  if (!glint::simdSupported(glint::SimdPath::Avx2)) GTEST_SKIP() << "no AVX2 to compare with";
+  ASSERT_EQ(glint("render --shading phong --width 96 --height 64 --simd sse2 -q -o a.png").code, 0);
+  ASSERT_EQ(glint("render --shading phong --width 96 --height 64 --simd avx2 -q -o b.png").code, 0);
+  EXPECT_EQ(readFile(work_ / "a.png"), readFile(work_ / "b.png"));
 }
 
 TEST_F(Cli, BenchEndsWithMsPerFrameLine) {

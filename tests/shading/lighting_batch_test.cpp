@@ -2,6 +2,7 @@
 // branch of the equation: directional, positional, attenuated and spot lights, Blinn-Phong and
 // Phong reflection, local and infinite viewer, single colour and separate specular, shininess 0.
 #include "shading/lighting_batch.h"
+#include "simd_guard.h"
 
 #include <gtest/gtest.h>
 
@@ -40,7 +41,37 @@ LightingState randomState(std::mt19937& rng, bool localViewer, Reflection reflec
   return s;
 }
 
+// Eight random surface points facing the eye more or less, with colours (alpha 1) and each light's
+// visibility per lane: shadowed, lit, a PCF fraction or coloured; for the batch and for shade().
+struct RandomLanes {
+  SurfaceBatch in;
+  ColorBatch colors;
+  std::vector<ColorBatch> vis;
+  glm::vec3 p[kBatch], n[kBatch];
+  std::vector<glm::vec3> laneVis[kBatch];
+};
+RandomLanes randomLanes(std::mt19937& rng, std::size_t lights) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
+  RandomLanes r;
+  r.vis.resize(lights);
+  for (int j = 0; j < kBatch; ++j) {
+    r.p[j] = {2 * u(rng), 2 * u(rng), -3 - 2 * pos(rng)};
+    r.n[j] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0, 0, 0.5f));
+    r.in.px[j] = r.p[j].x, r.in.py[j] = r.p[j].y, r.in.pz[j] = r.p[j].z;
+    r.in.nx[j] = r.n[j].x, r.in.ny[j] = r.n[j].y, r.in.nz[j] = r.n[j].z;
+    r.colors.r[j] = pos(rng), r.colors.g[j] = pos(rng), r.colors.b[j] = pos(rng), r.colors.a[j] = 1.0f;
+    for (std::size_t i = 0; i < lights; ++i) {
+      const int kind = int(4 * pos(rng));
+      const glm::vec3 v = kind == 0 ? glm::vec3(0.0f) : kind == 1 ? glm::vec3(1.0f) : kind == 2 ? glm::vec3(pos(rng)) : glm::vec3(pos(rng), pos(rng), pos(rng));
+      r.vis[i].r[j] = v.r, r.vis[i].g[j] = v.g, r.vis[i].b[j] = v.b;
+      r.laneVis[j].push_back(v);
+    }
+  }
+  return r;
+}
+
 TEST(LightingBatch, EveryLaneIsShadeOfItsPoint) {
+  const ScopedSimd exact(SimdPath::Sse2);  // the exact path (AVX2 gives its bits)
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
   int compared = 0;
@@ -69,11 +100,11 @@ TEST(LightingBatch, EveryLaneIsShadeOfItsPoint) {
       shadeBatch(state, pm, in, out);
       // Both paths, the same bits: an image does not depend on the CPU it was rendered on.
       ColorBatch sse2;
-      detail::shadeBatchSse2(state, pm, in, sse2);
+      detail::shadeBatchOn(SimdPath::Sse2, state, pm, in, sse2);
       ASSERT_EQ(std::memcmp(&sse2, &out, sizeof out), 0) << "config " << config << " batch " << batch;
-      if (detail::haveAvx2()) {
+      if (simdSupported(SimdPath::Avx2)) {
         ColorBatch avx2;
-        detail::shadeBatchAvx2(state, pm, in, avx2);
+        detail::shadeBatchOn(SimdPath::Avx2, state, pm, in, avx2);
         ASSERT_EQ(std::memcmp(&avx2, &out, sizeof out), 0) << "config " << config << " batch " << batch;
       }
       for (int j = 0; j < kBatch; ++j) {
@@ -96,6 +127,7 @@ TEST(LightingBatch, EveryLaneIsShadeOfItsPoint) {
 // `visibility`, for Blinn-Phong, Phong and GGX, single colour and separate specular (apart, as
 // texturing asks), with colour material; the SSE2 halves and AVX2 the same bits.
 TEST(LightingBatch, VisibilityPerLaneIsShadeWithItsVisibility) {
+  const ScopedSimd exact(SimdPath::Sse2);  // the exact path (AVX2 gives its bits)
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
   int compared = 0;
@@ -111,24 +143,13 @@ TEST(LightingBatch, VisibilityPerLaneIsShadeWithItsVisibility) {
     const PreparedMaterial pm = prepareMaterial(state, m);
     const ColorMaterialTerms terms = prepareColorMaterial(state, m, ColorMaterialMode::AmbientAndDiffuse);
     for (int batch = 0; batch < 100; ++batch) {
-      SurfaceBatch in;
-      ColorBatch colors;
-      std::vector<ColorBatch> vis(state.lights.size());
-      glm::vec3 p[kBatch], n[kBatch];
-      std::vector<glm::vec3> laneVis[kBatch];
-      for (int j = 0; j < kBatch; ++j) {
-        p[j] = {2 * u(rng), 2 * u(rng), -3 - 2 * pos(rng)};
-        n[j] = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + glm::vec3(0, 0, 0.5f));
-        in.px[j] = p[j].x, in.py[j] = p[j].y, in.pz[j] = p[j].z;
-        in.nx[j] = n[j].x, in.ny[j] = n[j].y, in.nz[j] = n[j].z;
-        colors.r[j] = pos(rng), colors.g[j] = pos(rng), colors.b[j] = pos(rng), colors.a[j] = 1.0f;
-        for (std::size_t i = 0; i < state.lights.size(); ++i) {
-          const int kind = int(4 * pos(rng));  // shadowed, lit, a PCF fraction, coloured
-          const glm::vec3 v = kind == 0 ? glm::vec3(0.0f) : kind == 1 ? glm::vec3(1.0f) : kind == 2 ? glm::vec3(pos(rng)) : glm::vec3(pos(rng), pos(rng), pos(rng));
-          vis[i].r[j] = v.r, vis[i].g[j] = v.g, vis[i].b[j] = v.b;
-          laneVis[j].push_back(v);
-        }
-      }
+      const RandomLanes lanes = randomLanes(rng, state.lights.size());
+      const SurfaceBatch& in = lanes.in;
+      const ColorBatch& colors = lanes.colors;
+      const std::vector<ColorBatch>& vis = lanes.vis;
+      const glm::vec3* p = lanes.p;
+      const glm::vec3* n = lanes.n;
+      const std::vector<glm::vec3>* laneVis = lanes.laneVis;
       for (bool split : {false, true})
         for (bool colour : {false, true}) {
           ColorBatch out, sec;
@@ -161,6 +182,111 @@ TEST(LightingBatch, VisibilityPerLaneIsShadeWithItsVisibility) {
     }
   }
   EXPECT_EQ(compared, 12 * 100 * 4 * kBatch);
+}
+
+// x^y as the lanes compute it, on every path this CPU has, against std::pow in double over x in
+// (0, 1] (logarithmically spaced down to 1e-30, and the neighbours of 1) and the exponents of
+// lighting (specular up to 128, fractional spot exponents). The error grows with |t| = |y log2 x|
+// (a relative error of log2 x becomes an absolute one of t, hence a relative one of 2^t):
+// |x^y - pow| <= (3e-7 + 1.2e-7 |t|) pow; at t = -8 (1/256 and less, a level of 8 bits) that is
+// 1.3e-6. Zero for x <= 0, 1 for y = 0.
+TEST(LightingBatch, PowLanesAgainstStdPow) {
+  std::vector<float> xs;
+  for (int i = 0; i <= 3000; ++i) xs.push_back(float(std::pow(10.0, -30.0 * i / 3000.0)));
+  for (int k = 1; k <= 200; ++k) xs.push_back(std::nextafter(1.0f, 0.0f) - float(k) * 1e-7f);
+  xs.push_back(std::sqrt(0.5f)), xs.push_back(std::nextafter(std::sqrt(0.5f), 1.0f));  // the mantissa's split
+  while (xs.size() % kBatch) xs.push_back(0.5f);
+  const float ys[] = {0.0f, 0.37f, 1.0f, 2.5f, 10.0f, 32.0f, 50.0f, 77.7f, 128.0f};
+  for (SimdPath path : kSimdPaths) {
+    if (!simdSupported(path)) continue;
+    double worst = 0.0;
+    for (float y : ys)
+      for (std::size_t i = 0; i < xs.size(); i += kBatch) {
+        float got[kBatch];
+        detail::powBatch(path, &xs[i], y, got);
+        for (int j = 0; j < kBatch; ++j) {
+          const double x = xs[i + std::size_t(j)];
+          const double want = y == 0.0f ? 1.0 : std::pow(x, double(y));
+          const double t = std::abs(double(y) * std::log2(x));
+          if (t > 125.5) {  // 2^t clamped at 2^-126 (lighting_model.cpp's powUnit does the same)
+            ASSERT_LE(got[j], 1.7e-38f) << simdName(path) << " x " << x << " y " << y;
+            continue;
+          }
+          const double err = std::abs(double(got[j]) - want) / want;
+          worst = std::max(worst, err / (3e-7 + 1.2e-7 * t));
+          ASSERT_LE(err, 3e-7 + 1.2e-7 * t) << simdName(path) << " x " << x << " y " << y << ": " << got[j] << " vs " << want;
+        }
+      }
+    const float zeros[kBatch] = {0.0f, -0.0f, -1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    float got[kBatch];
+    detail::powBatch(path, zeros, 5.0f, got);
+    for (int j = 0; j < kBatch; ++j) EXPECT_EQ(got[j], 0.0f) << simdName(path);
+    detail::powBatch(path, zeros, 0.0f, got);
+    for (int j = 0; j < kBatch; ++j) EXPECT_EQ(got[j], 1.0f) << simdName(path);
+    std::printf("[ pow      ] %s: worst error %.2f of the bound\n", simdName(path), worst);
+  }
+}
+
+// The FMA path (AVX2 with FMA) against shade(), lane by lane, within fmaBound (simd_guard.h):
+// every branch of EveryLaneIsShadeOfItsPoint, GGX, shadow visibility, colour material and the two
+// colours apart. Skipped where the CPU has no FMA.
+TEST(LightingBatch, FmaLanesAreShadeWithinTheirBound) {
+  if (!simdSupported(SimdPath::Avx2Fma)) GTEST_SKIP() << "no AVX2 with FMA on this CPU";
+  const ScopedSimd fma(SimdPath::Avx2Fma);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
+  int compared = 0;
+  double worstOfBound = 0.0;
+  for (int config = 0; config < 48; ++config) {
+    const Reflection r = config % 3 == 0 ? Reflection::BlinnPhong : config % 3 == 1 ? Reflection::Phong : Reflection::Ggx;
+    const LightingState state = randomState(rng, config & 4, r, config & 8);
+    Material m;
+    m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
+    m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+    m.emission = {0.1f * pos(rng), 0.0f, 0.1f * pos(rng), 1.0f};
+    m.shininess = (config & 16) ? 0.0f : 128.0f * pos(rng);
+    m.reflection = r;
+    float spotExponent = 0.0f;
+    for (const EyeLight& l : state.lights) spotExponent = std::max(spotExponent, l.spot ? l.spotExponent : 0.0f);
+    const float bound = fmaBound(m.shininess, spotExponent);
+    const PreparedMaterial pm = prepareMaterial(state, m);
+    const ColorMaterialTerms terms = prepareColorMaterial(state, m, ColorMaterialMode::AmbientAndDiffuse);
+    for (int batch = 0; batch < 60; ++batch) {
+      const RandomLanes lanes = randomLanes(rng, state.lights.size());
+      const SurfaceBatch& in = lanes.in;
+      const ColorBatch& colors = lanes.colors;
+      const glm::vec3* p = lanes.p;
+      const glm::vec3* n = lanes.n;
+      for (bool split : {false, true})
+        for (bool colour : {false, true}) {
+          ColorBatch out, sec;
+          const ColorBatch* v = (config & 32) ? lanes.vis.data() : nullptr;
+          if (colour)
+            shadeBatch(state, terms, in, colors, out, split ? &sec : nullptr, {}, v);
+          else
+            shadeBatch(state, pm, in, out, split ? &sec : nullptr, {}, v);
+          PreparedMaterial lit;
+          for (int j = 0; j < kBatch; ++j) {
+            if (colour) applyColor(terms, glm::vec4(colors.r[j], colors.g[j], colors.b[j], colors.a[j]), lit);
+            const LitColor c = shade(state, colour ? lit : pm, p[j], n[j],
+                                     v ? std::span<const glm::vec3>(lanes.laneVis[j]) : std::span<const glm::vec3>());
+            const glm::vec4 want = split ? c.primary : combine(c);
+            for (int k = 0; k < 4; ++k) {
+              const float d = std::abs((&out.r[0])[k * kBatch + j] - want[k]);
+              worstOfBound = std::max(worstOfBound, double(d / bound));
+              ASSERT_LE(d, bound) << "config " << config << " batch " << batch << " lane " << j << " channel " << k;
+            }
+            if (split)
+              for (int k = 0; k < 3; ++k)
+                ASSERT_NEAR((&sec.r[0])[k * kBatch + j], c.secondary[k], bound) << "secondary, config " << config << " lane " << j;
+            ++compared;
+          }
+        }
+    }
+  }
+  std::printf("[ fma      ] %d points, worst difference %.2f of the bound\n", compared, worstOfBound);
+  EXPECT_EQ(compared, 48 * 60 * 4 * kBatch);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "shading/ggx.h"
 #include "shading/lighting_batch.h"
+#include "simd_guard.h"
 
 #include <gtest/gtest.h>
 
@@ -295,6 +296,7 @@ void expectLanes(const ColorBatch& got, const glm::vec4* want, float tol, const 
 }
 
 TEST(LightingGgx, BatchLanesAreShadeOfTheirPoints) {
+  const ScopedSimd exact(SimdPath::Sse2);  // the exact path (AVX2 gives its bits)
   std::mt19937 rng(17);
   float worst = 0.0f;
   int compared = 0;
@@ -335,11 +337,11 @@ TEST(LightingGgx, BatchLanesAreShadeOfTheirPoints) {
       }
       ColorBatch out, sse2, prim, sec, colorOut, colorPrim, colorSec;
       shadeBatch(s, pm, in, out);
-      detail::shadeBatchSse2(s, pm, in, sse2);
+      detail::shadeBatchOn(SimdPath::Sse2, s, pm, in, sse2);
       ASSERT_EQ(std::memcmp(&sse2, &out, sizeof out), 0) << "config " << config << " batch " << batch;
-      if (detail::haveAvx2()) {
+      if (simdSupported(SimdPath::Avx2)) {
         ColorBatch avx2;
-        detail::shadeBatchAvx2(s, pm, in, avx2);
+        detail::shadeBatchOn(SimdPath::Avx2, s, pm, in, avx2);
         ASSERT_EQ(std::memcmp(&avx2, &out, sizeof out), 0) << "config " << config << " batch " << batch;
       }
       shadeBatch(s, pm, in, prim, &sec);
@@ -361,6 +363,7 @@ TEST(LightingGgx, BatchLanesAreShadeOfTheirPoints) {
 }
 
 TEST(LightingGgx, BatchWithoutSpotsIsBitIdentical) {
+  const ScopedSimd exact(SimdPath::Sse2);  // the exact path (AVX2 gives its bits)
   std::mt19937 rng(23);
   for (int config = 0; config < 8; ++config) {
     LightingState s = randomState(rng, 4, config & 1, false);
