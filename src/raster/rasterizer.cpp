@@ -1243,6 +1243,98 @@ struct RasterRenderer::Impl {
     }
   }
 
+  // Phong fragments gathered across runs of pixels for the lanes: a small triangle's run leaves
+  // most of its last batch empty, so resolve() fills the lanes from successive runs while the
+  // material and the light list stay the same, and lights them 8 at a time. A lane's colour does
+  // not depend on the other lanes, so the bytes are those of lighting each run alone.
+  template <class Writer>
+  struct PendingFragments {
+    SurfaceBatch in;
+    ColorBatch colors;  // colour material: each lane's interpolated colour
+    typename Writer::Pixel* dst[kBatch];
+    int count = 0;
+    const PreparedMaterial* material = nullptr;  // or, under colour material, terms
+    const ColorMaterialTerms* terms = nullptr;
+    LightSet lights;
+  };
+  static bool sameLights(const LightSet& a, const LightSet& b) {
+    if (a.all || b.all) return a.all == b.all;
+    return a.indices.size() == b.indices.size() &&
+           (a.indices.data() == b.indices.data() || std::equal(a.indices.begin(), a.indices.end(), b.indices.begin()));
+  }
+
+  template <class Writer>
+  void flushFragments(const Writer& w, PendingFragments<Writer>& p) const {
+    if (!p.count) return;
+    for (int j = p.count; j < kBatch; ++j) {  // unused lanes: lane 0 again (finite, never stored)
+      p.in.px[j] = p.in.px[0], p.in.py[j] = p.in.py[0], p.in.pz[j] = p.in.pz[0];
+      p.in.nx[j] = p.in.nx[0], p.in.ny[j] = p.in.ny[0], p.in.nz[j] = p.in.nz[0];
+      p.colors.r[j] = p.colors.r[0], p.colors.g[j] = p.colors.g[0], p.colors.b[j] = p.colors.b[0], p.colors.a[j] = p.colors.a[0];
+    }
+    litFragments(w, p.in, p.colors, p.dst, p.count, p.material, p.terms, p.lights);
+    p.count = 0;
+  }
+
+  // `count` fragments lit (unused lanes hold lane 0's point) and written to dst[j].
+  template <class Writer>
+  void litFragments(const Writer& w, const SurfaceBatch& in, const ColorBatch& colors, typename Writer::Pixel* const* dst,
+                    int count, const PreparedMaterial* material, const ColorMaterialTerms* terms, LightSet lights) const {
+    const ColorBatch* vis = nullptr;
+    if (shadows) {  // each lane's lights' visibility from the maps
+      thread_local std::vector<ColorBatch> laneVis;
+      laneVis.resize(lighting.lights.size());
+      for (int j = 0; j < kBatch; ++j) {
+        const std::vector<glm::vec3>& v =
+            visibilityAt(glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
+        for (std::size_t i = 0; i < laneVis.size(); ++i) laneVis[i].r[j] = v[i].r, laneVis[i].g[j] = v[i].g, laneVis[i].b[j] = v[i].b;
+        if (j + 1 == count) {  // the unused lanes repeat lane 0's point: its visibility
+          for (int k = j + 1; k < kBatch; ++k)
+            for (std::size_t i = 0; i < laneVis.size(); ++i)
+              laneVis[i].r[k] = laneVis[i].r[0], laneVis[i].g[k] = laneVis[i].g[0], laneVis[i].b[k] = laneVis[i].b[0];
+          break;
+        }
+      }
+      vis = laneVis.data();
+    }
+    ColorBatch c;
+    if (terms)
+      shadeBatch(lighting, *terms, in, colors, c, nullptr, lights, vis);
+    else
+      shadeBatch(lighting, *material, in, c, nullptr, lights, vis);
+    for (int j = 0; j < count; ++j) w.put(dst[j], c.r[j], c.g[j], c.b[j], c.a[j]);
+  }
+
+  // phongSpan's fragments (without `secondary`) queued on p, lit as its lanes fill.
+  template <class Writer>
+  void queuePhong(const Writer& w, PendingFragments<Writer>& p, const Tri& t, const ObjectState& st, bool useBack, int x,
+                  int n, float xOff, float fy, typename Writer::Pixel* dst) const {
+    const PreparedMaterial* material = st.colorMaterial ? nullptr : &(useBack ? st.back : st.front)[t.material];
+    const ColorMaterialTerms* terms = st.colorMaterial ? &(useBack ? st.backTerms : st.frontTerms)[t.material] : nullptr;
+    if (p.count && (p.material != material || p.terms != terms || !sameLights(p.lights, tileLights))) flushFragments(w, p);
+    p.material = material, p.terms = terms, p.lights = tileLights;
+    SurfaceBatch in;
+    ColorBatch colors;
+    for (int i0 = 0; i0 < n; i0 += kBatch) {
+      const int lanes = std::min(kBatch, n - i0);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
+      if (terms) phongColors(t, x + i0, lanes, xOff, fy, colors);
+      if (lanes == kBatch && p.count == 0) {  // a whole batch of this run: lit as it is
+        typename Writer::Pixel* out[kBatch];
+        for (int j = 0; j < kBatch; ++j) out[j] = dst + 4 * std::size_t(i0 + j);
+        litFragments(w, in, colors, out, kBatch, material, terms, tileLights);
+        continue;
+      }
+      for (int j = 0; j < lanes; ++j) {
+        const int k = p.count;
+        p.in.px[k] = in.px[j], p.in.py[k] = in.py[j], p.in.pz[k] = in.pz[j];
+        p.in.nx[k] = in.nx[j], p.in.ny[k] = in.ny[j], p.in.nz[k] = in.nz[j];
+        if (terms) p.colors.r[k] = colors.r[j], p.colors.g[k] = colors.g[j], p.colors.b[k] = colors.b[j], p.colors.a[k] = colors.a[j];
+        p.dst[k] = dst + 4 * std::size_t(i0 + j);
+        if (++p.count == kBatch) flushFragments(w, p);
+      }
+    }
+  }
+
   // The level of detail's quad for image row y: the plane coordinate of its GL row pair's lower
   // row (GL window rows count from the bottom).
   float quadRow(const Tri& t, int y) const {
@@ -1633,6 +1725,7 @@ struct RasterRenderer::Impl {
     const float bgColor[4] = {bg.r, bg.g, bg.b, bg.a};
     const auto background = w.prepare(bgColor);
     const bool twoSide = scene.lightModel.twoSide;
+    PendingFragments<Writer> pending;
     for (int y = y0; y < y1; ++y) {
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
       typename Writer::Pixel* rowOut = rows(y);
@@ -1661,12 +1754,13 @@ struct RasterRenderer::Impl {
           } else if (st.shading == Shading::Gouraud) {
             w.gouraud(t.invW, &t.var[(t.back && twoSide) ? 4 : 0], x, n, xOff, fy, dst);
           } else {
-            phongSpan(w, t, st, t.back && twoSide, x, n, xOff, fy, dst);
+            queuePhong(w, pending, t, st, t.back && twoSide, x, n, xOff, fy, dst);
           }
         }
         x = end;
       }
     }
+    flushFragments(w, pending);
   }
 
   // The vertex and primitive stages: every chunk's triangles set up and binned.

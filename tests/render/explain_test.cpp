@@ -142,6 +142,30 @@ TEST(Explain, EveryScenePixelIsTheRenderedPixel) {
   EXPECT_GT(mappedSeen, 0);
 }
 
+// Phong lanes are filled from successive runs of pixels (small triangles, several materials, the
+// cells of light culling, colour material, shadow maps): every pixel of the frame, not only a
+// sample, equals the pixel rebuilt from its fragments, each lit alone as explain lights it.
+TEST(Explain, EveryPhongPixelIsItsFragmentLitAlone) {
+  int checked = 0;
+  for (const char* file : {"teapots.json", "color_material.json", "shadows.json", "many_lights.json", "two_sided.json", "materials.json"}) {
+    Scene s = loadScene(fs::path(GLINT_SOURCE_DIR) / "scenes" / file);
+    const int w = 40, h = std::max(8, int(std::lround(40.0 * s.image.height / s.image.width)));
+    s.image.width = w, s.image.height = h;
+    if (s.camera.fit) fitSceneCamera(s);
+    s.render.shading = Shading::Phong;
+    for (Object& o : s.objects) o.shading.reset();
+    const Image frame = rasterize(s);
+    PixelExplainer explainer(s);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const PixelExplanation e = explainer.explain(x, y);
+        ASSERT_EQ(e.fromFragments, pixelOf(frame, x, y)) << file << " (" << x << ", " << y << ")";
+        checked += e.surface.has_value();
+      }
+  }
+  EXPECT_GT(checked, 2000);
+}
+
 namespace {
 
 // A 2 x 2 quad facing the eye at z = -3 (world = eye: the camera at the origin looking down -z),
