@@ -165,9 +165,10 @@ TEST(LightingBatch, VisibilityPerLaneIsShadeWithItsVisibility) {
             const glm::vec4 got{out.r[j], out.g[j], out.b[j], out.a[j]};
             for (int k = 0; k < 4; ++k)
               ASSERT_NEAR(got[k], want[k], 2e-6f) << "config " << config << " batch " << batch << " lane " << j << " channel " << k;
-            if (split)
+            if (split) {
               for (int k = 0; k < 3; ++k)
                 ASSERT_NEAR((&sec.r[0])[k * kBatch + j], c.secondary[k], 2e-6f) << "secondary, config " << config << " lane " << j;
+            }
             ++compared;
           }
         }
@@ -277,9 +278,10 @@ TEST(LightingBatch, FmaLanesAreShadeWithinTheirBound) {
               worstOfBound = std::max(worstOfBound, double(d / bound));
               ASSERT_LE(d, bound) << "config " << config << " batch " << batch << " lane " << j << " channel " << k;
             }
-            if (split)
+            if (split) {
               for (int k = 0; k < 3; ++k)
                 ASSERT_NEAR((&sec.r[0])[k * kBatch + j], c.secondary[k], bound) << "secondary, config " << config << " lane " << j;
+            }
             ++compared;
           }
         }
