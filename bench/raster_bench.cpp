@@ -7,6 +7,10 @@
 #include <glint/shapes.h>
 
 #include "raster/clip.h"
+#include "shading/lighting_batch.h"
+
+#include <immintrin.h>
+#include <random>
 
 #include <benchmark/benchmark.h>
 
@@ -47,6 +51,66 @@ void BM_ShadeVertex(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ShadeVertex)->Args({1, 0})->Args({3, 0})->Args({8, 0})->Args({8, 1});
+
+// The lanes alone (shadeBatch, per-fragment lighting) on bench/scenes/torus.json's lights and
+// material (two positional lights and a directional one, Blinn-Phong, shininess 50, infinite
+// viewer): 64 batches of points on the torus's side facing the eye, lit again and again. Arg: the
+// SimdPath. "flops" counts, per fragment, the adds, multiplies, divisions and square roots (a
+// fused multiply-add as 2) of that configuration as lighting_batch.cpp writes it: 91 per
+// positional light, 65 for the directional one, 3 for the colour sum, 250 in all
+// (docs/PERFORMANCE.md spells the count out).
+void BM_ShadeBatch(benchmark::State& state) {
+  const SimdPath path = SimdPath(state.range(0));
+  if (!simdSupported(path)) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const Scene scene = loadScene(std::filesystem::path(GLINT_SOURCE_DIR) / "bench/scenes/torus.json");
+  const glm::mat4 view = scene.camera.eyeFromWorld();
+  const LightingState ls = makeLightingState(scene, view);
+  const PreparedMaterial pm = prepareMaterial(ls, scene.objects[0].material);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<SurfaceBatch> in(64);
+  for (SurfaceBatch& b : in)
+    for (int j = 0; j < kBatch; ++j) {
+      const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), 1.2f));
+      const glm::vec3 p = glm::vec3(0.0f, 0.0f, -4.2f) + 1.4f * n;
+      b.px[j] = p.x, b.py[j] = p.y, b.pz[j] = p.z, b.nx[j] = n.x, b.ny[j] = n.y, b.nz[j] = n.z;
+    }
+  ColorBatch out;
+  for (auto _ : state)
+    for (const SurfaceBatch& b : in) {
+      detail::shadeBatchOn(path, ls, pm, b, out);
+      benchmark::DoNotOptimize(out);
+    }
+  const double fragments = double(state.iterations()) * double(in.size()) * kBatch;
+  state.SetItemsProcessed(std::int64_t(fragments));
+  state.counters["flops"] = benchmark::Counter(250.0 * fragments, benchmark::Counter::kIsRate);
+  state.SetLabel(simdName(path));
+}
+BENCHMARK(BM_ShadeBatch)->DenseRange(0, 3);
+
+// The machine's peak for the FLOP fraction: AVX2 fused multiply-adds on 8 lanes, 12 independent
+// chains (more than the FMA units' latency times their count), 2 FLOPs per lane per FMA, one thread.
+__attribute__((target("avx2,fma"))) void BM_FmaPeakAvx2(benchmark::State& state) {
+  if (!simdSupported(SimdPath::Avx2Fma)) {
+    state.SkipWithError("no FMA");
+    return;
+  }
+  constexpr int kChains = 12;
+  __m256 acc[kChains];
+  for (int i = 0; i < kChains; ++i) acc[i] = _mm256_set1_ps(float(i));
+  const __m256 a = _mm256_set1_ps(0.999999f), b = _mm256_set1_ps(1e-7f);
+  constexpr int kSteps = 1024;
+  for (auto _ : state) {
+    for (int k = 0; k < kSteps; ++k)
+      for (int i = 0; i < kChains; ++i) acc[i] = _mm256_fmadd_ps(acc[i], a, b);
+    benchmark::DoNotOptimize(acc);
+  }
+  state.counters["flops"] = benchmark::Counter(double(state.iterations()) * kSteps * kChains * 8 * 2, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FmaPeakAvx2);
 
 void BM_ClipTriangleNearPlane(benchmark::State& state) {
   ClipVertex in[3];

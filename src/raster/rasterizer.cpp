@@ -820,6 +820,7 @@ struct RasterRenderer::Impl {
     for (int side = 0; side < (twoSide ? 2 : 1); ++side) {
       const bool back = side == 1;
       SurfaceBatch in = p.in;
+      in.lanes = lanes;
       if (back)
         for (int j = 0; j < kBatch; ++j) in.nx[j] = -in.nx[j], in.ny[j] = -in.ny[j], in.nz[j] = -in.nz[j];
       const ColorBatch* vis = nullptr;
@@ -1195,7 +1196,7 @@ struct RasterRenderer::Impl {
   }
 
   // Phong: each fragment lit with its interpolated position and normal (renormalized unless
-  // render.normalize says otherwise), eight at a time (lighting_batch.h; a span's last batch has
+  // render.normalize says otherwise), kBatch at a time (lighting_batch.h; a span's last batch has
   // unused lanes).
   // Colour material: the fragment's interpolated colour replaces the tracked properties.
   // secondary (not null): the primary colours go to dst and the secondary RGB to secondary, 3
@@ -1210,9 +1211,10 @@ struct RasterRenderer::Impl {
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
+      in.lanes = lanes;
       const ColorBatch* vis = nullptr;
       if (shadows) {
-        // Shadowed: each lane's lights' visibility from the maps, then the 8 lanes with it.
+        // Shadowed: each lane's lights' visibility from the maps, then the lanes with it.
         thread_local std::vector<ColorBatch> laneVis;
         laneVis.resize(lighting.lights.size());
         for (int j = 0; j < kBatch; ++j) {
@@ -1245,7 +1247,7 @@ struct RasterRenderer::Impl {
 
   // Phong fragments gathered across runs of pixels for the lanes: a small triangle's run leaves
   // most of its last batch empty, so resolve() fills the lanes from successive runs while the
-  // material and the light list stay the same, and lights them 8 at a time. A lane's colour does
+  // material and the light list stay the same, and lights them kBatch at a time. A lane's colour does
   // not depend on the other lanes, so the bytes are those of lighting each run alone.
   template <class Writer>
   struct PendingFragments {
@@ -1271,6 +1273,7 @@ struct RasterRenderer::Impl {
       p.in.nx[j] = p.in.nx[0], p.in.ny[j] = p.in.ny[0], p.in.nz[j] = p.in.nz[0];
       p.colors.r[j] = p.colors.r[0], p.colors.g[j] = p.colors.g[0], p.colors.b[j] = p.colors.b[0], p.colors.a[j] = p.colors.a[0];
     }
+    p.in.lanes = p.count;
     litFragments(w, p.in, p.colors, p.dst, p.count, p.material, p.terms, p.lights);
     p.count = 0;
   }
@@ -1321,6 +1324,7 @@ struct RasterRenderer::Impl {
       if (lanes == kBatch && p.count == 0) {  // a whole batch of this run: lit as it is
         typename Writer::Pixel* out[kBatch];
         for (int j = 0; j < kBatch; ++j) out[j] = dst + 4 * std::size_t(i0 + j);
+        in.lanes = kBatch;
         litFragments(w, in, colors, out, kBatch, material, terms, tileLights);
         continue;
       }

@@ -18,9 +18,12 @@ using F4 = float __attribute__((vector_size(16)));
 using I4 = std::int32_t __attribute__((vector_size(16)));
 using F8 = float __attribute__((vector_size(32)));
 using I8 = std::int32_t __attribute__((vector_size(32)));
+using F16 = float __attribute__((vector_size(64)));
+using I16 = std::int32_t __attribute__((vector_size(64)));
 
-// The lane types: 8 lanes where AVX2 is available, two halves of 4 lanes (SSE2) elsewhere. Both
-// compute every lane with the same IEEE operations, so the results are the same bits.
+// The lane types: 16 lanes (AVX-512), groups of 8 (AVX2) or of 4 (SSE2). Each path computes
+// every lane with the same operations as the others of its kind (fused or not), so their results
+// are the same bits.
 template <class F>
 struct LaneTraits;
 template <>
@@ -32,6 +35,11 @@ template <>
 struct LaneTraits<F8> {
   using I = I8;
   static constexpr int n = 8;
+};
+template <>
+struct LaneTraits<F16> {
+  using I = I16;
+  static constexpr int n = 16;
 };
 
 #define GLINT_INLINE inline __attribute__((always_inline))
@@ -451,14 +459,18 @@ namespace {
 template <class F, bool Fma>
 GLINT_INLINE void litLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
                            ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
-  for (int lane0 = 0; lane0 < kBatch; lane0 += LaneTraits<F>::n)
-    shadeLanes<F, Fma>(state, m, in, out, lane0, set, nullptr, nullptr, secondary, vis);
+  if constexpr (LaneTraits<F>::n == kBatch) {
+    shadeLanes<F, Fma>(state, m, in, out, 0, set, nullptr, nullptr, secondary, vis);
+  } else {
+    for (int lane0 = 0; lane0 < in.lanes; lane0 += LaneTraits<F>::n)
+      shadeLanes<F, Fma>(state, m, in, out, lane0, set, nullptr, nullptr, secondary, vis);
+  }
 }
 template <class F, bool Fma>
 GLINT_INLINE void colorLanes(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
                              const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set,
                              const ColorBatch* vis) {
-  for (int lane0 = 0; lane0 < kBatch; lane0 += LaneTraits<F>::n) {
+  for (int lane0 = 0; lane0 < in.lanes; lane0 += LaneTraits<F>::n) {
     if (t.base.reflection == Reflection::Ggx)
       shadeLanesGgx<F, Fma>(state, t.base, in, out, lane0, t.ggxTracksBaseColor ? &colors : nullptr, secondary, set, vis);
     else
@@ -479,6 +491,11 @@ __attribute__((target("avx2,fma"))) void litAvx2Fma(const LightingState& state, 
                                                     LightSet set, const ColorBatch* vis) {
   litLanes<F8, true>(state, m, in, out, secondary, set, vis);
 }
+#define GLINT_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,fma")))
+GLINT_AVX512 void litAvx512(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                            ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
+  litLanes<F16, true>(state, m, in, out, secondary, set, vis);
+}
 void colorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in, const ColorBatch& colors,
                ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   colorLanes<F4, false>(state, t, in, colors, out, secondary, set, vis);
@@ -494,15 +511,21 @@ __attribute__((target("avx2,fma"))) void colorAvx2Fma(const LightingState& state
   colorLanes<F8, true>(state, t, in, colors, out, secondary, set, vis);
 }
 
+GLINT_AVX512 void colorAvx512(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in,
+                              const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set,
+                              const ColorBatch* vis) {
+  colorLanes<F16, true>(state, t, in, colors, out, secondary, set, vis);
+}
+
+GLINT_AVX512 void powAvx512(const float* x, float y, float* out) { store(out, powUnit<true>(load<F16>(x), y)); }
 __attribute__((target("avx2,fma"))) void powAvx2Fma(const float* x, float y, float* out) {
-  store(out, powUnit<true>(load<F8>(x), y));
+  for (int i = 0; i < kBatch; i += 8) store(out + i, powUnit<true>(load<F8>(x + i), y));
 }
 __attribute__((target("avx2"))) void powAvx2(const float* x, float y, float* out) {
-  store(out, powUnit<false>(load<F8>(x), y));
+  for (int i = 0; i < kBatch; i += 8) store(out + i, powUnit<false>(load<F8>(x + i), y));
 }
 void powSse2(const float* x, float y, float* out) {
-  store(out, powUnit<false>(load<F4>(x), y));
-  store(out + 4, powUnit<false>(load<F4>(x + 4), y));
+  for (int i = 0; i < kBatch; i += 4) store(out + i, powUnit<false>(load<F4>(x + i), y));
 }
 
 std::atomic<int> gSimd{-1};  // SimdPath, or -1 before the first use
@@ -514,12 +537,15 @@ bool simdSupported(SimdPath path) {
     case SimdPath::Sse2: return true;  // x86-64's baseline
     case SimdPath::Avx2: return __builtin_cpu_supports("avx2");
     case SimdPath::Avx2Fma: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case SimdPath::Avx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("fma");
   }
   return false;
 }
 
 SimdPath bestSimd() {
-  for (SimdPath p : {SimdPath::Avx2Fma, SimdPath::Avx2})
+  for (SimdPath p : {SimdPath::Avx512, SimdPath::Avx2Fma, SimdPath::Avx2})
     if (simdSupported(p)) return p;
   return SimdPath::Sse2;
 }
@@ -544,6 +570,7 @@ const char* simdName(SimdPath path) {
     case SimdPath::Sse2: return "sse2";
     case SimdPath::Avx2: return "avx2";
     case SimdPath::Avx2Fma: return "avx2-fma";
+    case SimdPath::Avx512: return "avx512";
   }
   return "?";
 }
@@ -555,12 +582,22 @@ std::optional<SimdPath> parseSimd(std::string_view name) {
 }
 
 void detail::powBatch(SimdPath path, const float* x, float y, float* out) {
-  (path == SimdPath::Avx2Fma ? powAvx2Fma : path == SimdPath::Avx2 ? powAvx2 : powSse2)(x, y, out);
+  switch (path) {
+    case SimdPath::Avx512: return powAvx512(x, y, out);
+    case SimdPath::Avx2Fma: return powAvx2Fma(x, y, out);
+    case SimdPath::Avx2: return powAvx2(x, y, out);
+    case SimdPath::Sse2: return powSse2(x, y, out);
+  }
 }
 
 void detail::shadeBatchOn(SimdPath path, const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
                           ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
-  (path == SimdPath::Avx2Fma ? litAvx2Fma : path == SimdPath::Avx2 ? litAvx2 : litSse2)(state, m, in, out, secondary, set, vis);
+  switch (path) {
+    case SimdPath::Avx512: return litAvx512(state, m, in, out, secondary, set, vis);
+    case SimdPath::Avx2Fma: return litAvx2Fma(state, m, in, out, secondary, set, vis);
+    case SimdPath::Avx2: return litAvx2(state, m, in, out, secondary, set, vis);
+    case SimdPath::Sse2: return litSse2(state, m, in, out, secondary, set, vis);
+  }
 }
 
 // Toon shading (Reflection::Toon) lane by lane through the scalar shade(): its steps make the
@@ -582,7 +619,7 @@ static void shadeScalarLanes(const LightingState& state, const PreparedMaterial&
 void shadeBatch(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, ColorBatch& out,
                 ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   if (m.reflection == Reflection::Toon) {
-    for (int j = 0; j < kBatch; ++j) shadeScalarLanes(state, m, in, j, out, secondary, set, vis);
+    for (int j = 0; j < in.lanes; ++j) shadeScalarLanes(state, m, in, j, out, secondary, set, vis);
     return;
   }
   detail::shadeBatchOn(simdPath(), state, m, in, out, secondary, set, vis);
@@ -592,14 +629,18 @@ void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, con
                 const ColorBatch& colors, ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   if (terms.base.reflection == Reflection::Toon) {
     thread_local PreparedMaterial m;
-    for (int j = 0; j < kBatch; ++j) {
+    for (int j = 0; j < in.lanes; ++j) {
       applyColor(terms, glm::vec4(colors.r[j], colors.g[j], colors.b[j], colors.a[j]), m);
       shadeScalarLanes(state, m, in, j, out, secondary, set, vis);
     }
     return;
   }
-  const SimdPath path = simdPath();
-  (path == SimdPath::Avx2Fma ? colorAvx2Fma : path == SimdPath::Avx2 ? colorAvx2 : colorSse2)(state, terms, in, colors, out, secondary, set, vis);
+  switch (simdPath()) {
+    case SimdPath::Avx512: return colorAvx512(state, terms, in, colors, out, secondary, set, vis);
+    case SimdPath::Avx2Fma: return colorAvx2Fma(state, terms, in, colors, out, secondary, set, vis);
+    case SimdPath::Avx2: return colorAvx2(state, terms, in, colors, out, secondary, set, vis);
+    case SimdPath::Sse2: return colorSse2(state, terms, in, colors, out, secondary, set, vis);
+  }
 }
 
 }  // namespace glint

@@ -1,8 +1,8 @@
-// The lighting equation of lighting_model.cpp for eight surface points at once (SIMD lanes), for
-// per-fragment (Phong) shading. Each lane computes what shade() + combine() compute for its point,
-// in the same order of operations; x^y is exp2(y log2 x) as there, with log2 and exp2 evaluated
-// by polynomials (relative error below 1e-6, tests/shading/lighting_batch_test.cpp holds every
-// lane against shade()).
+// The lighting equation of lighting_model.cpp for sixteen surface points at once (SIMD lanes), for
+// per-fragment (Phong) and per-vertex lighting. Each lane computes what shade() + combine() compute
+// for its point, in the same order of operations; x^y is exp2(y log2 x) as there, with log2 and
+// exp2 evaluated by polynomials (relative error below 1e-6, tests/shading/lighting_batch_test.cpp
+// holds every lane against shade() and x^y against std::pow).
 #pragma once
 #include <glint/lighting.h>
 
@@ -11,18 +11,21 @@
 
 namespace glint {
 
-constexpr int kBatch = 8;
+constexpr int kBatch = 16;
 
 // Surface points in eye space, structure of arrays; normals unit length (zero allowed) and
 // already flipped for back faces under two-sided lighting. Unused lanes may hold anything finite.
+// `lanes`: how many are in use, from lane 0; paths narrower than the batch (SSE2, AVX2) skip the
+// groups of 4 or 8 past them, whose outputs are then left as they were.
 struct SurfaceBatch {
-  alignas(32) float px[kBatch], py[kBatch], pz[kBatch];
-  alignas(32) float nx[kBatch], ny[kBatch], nz[kBatch];
+  alignas(64) float px[kBatch], py[kBatch], pz[kBatch];
+  alignas(64) float nx[kBatch], ny[kBatch], nz[kBatch];
+  int lanes = kBatch;
 };
 
 // combine(shade(...)) per lane: RGBA in [0, 1].
 struct ColorBatch {
-  alignas(32) float r[kBatch], g[kBatch], b[kBatch], a[kBatch];
+  alignas(64) float r[kBatch], g[kBatch], b[kBatch], a[kBatch];
 };
 
 // With `secondary`, the colour sum is left to the caller (texturing comes between, §3.9): `out`
@@ -39,19 +42,21 @@ void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, con
                 const ColorBatch* visibility = nullptr);
 
 // The instruction sets the lanes run on, chosen once per process: the best the CPU has, unless
-// set (glint render/bench --simd, the tests). SSE2 (two halves of 4 lanes) and AVX2 compute every
-// lane with the same IEEE operations, so they give the same bits. AVX2 with FMA fuses the
-// multiply-adds (the dot products, x^y's polynomials, the sums of light terms) and divides once
-// where the scalar equation divides three times, which moves the last bits: within the bounds that
-// tests/shading/lighting_batch_test.cpp derives, and 1/255 on every image (tests/render).
-// Whatever the path, the bytes do not depend on the thread count.
-enum class SimdPath { Sse2, Avx2, Avx2Fma };
-inline constexpr SimdPath kSimdPaths[] = {SimdPath::Sse2, SimdPath::Avx2, SimdPath::Avx2Fma};
+// set (glint render/bench --simd, the tests). SSE2 (four groups of 4 lanes) and AVX2 (two of 8)
+// compute every lane with the same IEEE operations, so they give the same bits. AVX2 with FMA (two
+// groups of 8) and AVX-512 (16 lanes in one register) fuse the multiply-adds (the dot products,
+// x^y's polynomials, the sums of light terms) and divide once where the scalar equation divides
+// three times, which moves the last bits: within the bounds that
+// tests/shading/lighting_batch_test.cpp derives, and 1/255 on every image (tests/render). The two
+// fused paths run the same operations, so they give the same bits. Whatever the path, the bytes do
+// not depend on the thread count.
+enum class SimdPath { Sse2, Avx2, Avx2Fma, Avx512 };
+inline constexpr SimdPath kSimdPaths[] = {SimdPath::Sse2, SimdPath::Avx2, SimdPath::Avx2Fma, SimdPath::Avx512};
 bool simdSupported(SimdPath path);
 SimdPath bestSimd();
 SimdPath simdPath();                 // the path in use
 void setSimdPath(SimdPath path);     // throws glint::Error naming --simd if the CPU lacks it
-const char* simdName(SimdPath path);  // "sse2", "avx2", "avx2-fma"
+const char* simdName(SimdPath path);  // "sse2", "avx2", "avx2-fma", "avx512"
 std::optional<SimdPath> parseSimd(std::string_view name);
 
 namespace detail {
@@ -59,7 +64,7 @@ namespace detail {
 void shadeBatchOn(SimdPath path, const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in,
                   ColorBatch& out, ColorBatch* secondary = nullptr, LightSet lights = {},
                   const ColorBatch* visibility = nullptr);
-// powUnit(x[j], y) for 8 values, as the lanes compute x^y (tests bound it against std::pow).
+// powUnit(x[j], y) for kBatch values, as the lanes compute x^y (tests bound it against std::pow).
 void powBatch(SimdPath path, const float* x, float y, float* out);
 }  // namespace detail
 

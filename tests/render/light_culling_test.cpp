@@ -306,8 +306,12 @@ TEST(LightCulling, CellListsByHandForALightBeforeAWall) {
       const double dx = x + 0.5 - 128.0, dy = y + 0.5 - 128.0, r = std::sqrt(dx * dx + dy * dy);
       const bool any = c.culled.pixel(x, y)[0] > 0;
       lit += any ? 1 : 0;
-      if (r > 22.0) EXPECT_FALSE(any) << x << ", " << y;
-      if (r < 19.0) EXPECT_TRUE(any) << x << ", " << y;
+      if (r > 22.0) {
+        EXPECT_FALSE(any) << x << ", " << y;
+      }
+      if (r < 19.0) {
+        EXPECT_TRUE(any) << x << ", " << y;
+      }
     }
   EXPECT_GT(lit, 1000);
 }

@@ -1,8 +1,8 @@
 // The lanes' instruction sets (lighting_batch.h) on whole images: every scene in scenes/, in every
 // shading, rendered by the raster backend on each path this CPU has. SSE2 and AVX2 compute the
-// same IEEE operations, so their bytes are the same; AVX2 with FMA moves the last bits of the
-// lighting (fused roundings), which may change a channel by at most 1 level of 255. The FMA
-// path's bytes do not depend on the thread count either.
+// same IEEE operations, so their bytes are the same; the fused paths (AVX2 with FMA, AVX-512) move
+// the last bits of the lighting, which may change a channel by at most 1 level of 255, and agree
+// with each other byte for byte. Their bytes do not depend on the thread count either.
 #include <glint/raster.h>
 #include <glint/io.h>
 #include <glint/scene.h>
@@ -36,7 +36,8 @@ TEST(SimdPaths, EverySceneOnEveryPathWithinOneLevel) {
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 20u);
-  const bool avx2 = simdSupported(SimdPath::Avx2), fma = simdSupported(SimdPath::Avx2Fma);
+  const bool avx2 = simdSupported(SimdPath::Avx2), fma = simdSupported(SimdPath::Avx2Fma),
+             avx512 = simdSupported(SimdPath::Avx512);
   if (!avx2) GTEST_SKIP() << "this CPU has SSE2 only: one path, nothing to compare";
   std::size_t pixels = 0, changed = 0;
   int images = 0;
@@ -71,11 +72,16 @@ TEST(SimdPaths, EverySceneOnEveryPathWithinOneLevel) {
       }
       pixels += fused.rgba.size() / 4;
       EXPECT_LE(worst, 1) << where << ": the FMA path is more than 1/255 from SSE2's image";
-      if (shading == Shading::Phong)
-        ASSERT_EQ(renderOn(SimdPath::Avx2Fma, s, 1).rgba, fused.rgba) << where << ": 1 thread against 2";
+      if (avx512) {
+        ASSERT_EQ(renderOn(SimdPath::Avx512, s).rgba, fused.rgba) << where << ": AVX-512 is not AVX2 with FMA's bytes";
+      }
+      if (shading == Shading::Phong) {
+        ASSERT_EQ(renderOn(bestSimd(), s, 1).rgba, renderOn(bestSimd(), s, 3).rgba) << where << ": 1 thread against 3";
+      }
     }
   }
-  std::printf("[ simd     ] %d images on SSE2 = AVX2; FMA: %zu of %zu pixels moved by one level\n", images, changed, pixels);
+  std::printf("[ simd     ] %d images on SSE2 = AVX2%s; fused: %zu of %zu pixels moved by one level\n", images,
+              avx512 ? ", AVX2 with FMA = AVX-512" : "", changed, pixels);
 }
 
 }  // namespace

@@ -228,12 +228,21 @@ TEST(LightingBatch, PowLanesAgainstStdPow) {
   }
 }
 
-// The FMA path (AVX2 with FMA) against shade(), lane by lane, within fmaBound (simd_guard.h):
-// every branch of EveryLaneIsShadeOfItsPoint, GGX, shadow visibility, colour material and the two
-// colours apart. Skipped where the CPU has no FMA.
-TEST(LightingBatch, FmaLanesAreShadeWithinTheirBound) {
-  if (!simdSupported(SimdPath::Avx2Fma)) GTEST_SKIP() << "no AVX2 with FMA on this CPU";
-  const ScopedSimd fma(SimdPath::Avx2Fma);
+// The fused paths (AVX2 with FMA, AVX-512) against shade(), lane by lane, within fmaBound
+// (simd_guard.h): every branch of EveryLaneIsShadeOfItsPoint, GGX, shadow visibility, colour
+// material and the two colours apart; each path the CPU has.
+void fusedLanesWithinBound(SimdPath path);
+
+TEST(LightingBatch, FusedLanesAreShadeWithinTheirBound) {
+  for (SimdPath path : {SimdPath::Avx2Fma, SimdPath::Avx512}) {
+    if (!simdSupported(path)) continue;
+    SCOPED_TRACE(simdName(path));
+    fusedLanesWithinBound(path);
+  }
+}
+
+void fusedLanesWithinBound(SimdPath path) {
+  const ScopedSimd fused(path);
   std::mt19937 rng(23);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.0f, 1.0f);
   int compared = 0;
@@ -287,7 +296,7 @@ TEST(LightingBatch, FmaLanesAreShadeWithinTheirBound) {
         }
     }
   }
-  std::printf("[ fma      ] %d points, worst difference %.2f of the bound\n", compared, worstOfBound);
+  std::printf("[ fused    ] %s: %d points, worst difference %.2f of the bound\n", simdName(path), compared, worstOfBound);
   EXPECT_EQ(compared, 48 * 60 * 4 * kBatch);
 }
 
