@@ -13,11 +13,14 @@ time ∝ lights^k per configuration, and writes a log-log SVG plot.
 A configuration slower than --slow seconds a frame is timed over one frame from there on.
 """
 import argparse
-import math
 import os
 import re
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import loglog_svg  # noqa: E402
+from loglog_svg import slope  # noqa: E402
 
 COUNTS = [8, 64, 256, 1024, 4096]
 # name, backend, the scene file's mode suffix, the largest light count it takes, colour
@@ -29,14 +32,6 @@ CONFIGS = [
     ("gl clustered", "gl", "clustered", 4096, "#2471a3"),
     ("gl deferred", "gl", "deferred", 4096, "#229954"),
 ]
-
-
-def slope(points):
-    xs = [math.log(n) for n, _ in points]
-    ys = [math.log(t) for _, t in points]
-    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-    sxx = sum((x - mx) ** 2 for x in xs)
-    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else float("nan")
 
 
 def bench(glint, scene, backend, frames):
@@ -80,37 +75,15 @@ def main():
 
 
 def write_svg(series, path):
-    w, h, m, left = 600, 400, 64, 88
-    ns = [n for pts in series.values() for n, _ in pts]
-    ts = [t for pts in series.values() for _, t in pts]
-    x0, x1 = math.floor(math.log10(min(ns))), math.ceil(math.log10(max(ns)))
-    y0, y1 = math.floor(math.log10(min(ts))), math.ceil(math.log10(max(ts)))
-    X = lambda n: left + (math.log10(n) - x0) / (x1 - x0) * (w - left - m)
-    Y = lambda t: h - m - (math.log10(t) - y0) / (y1 - y0) * (h - 2 * m)
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
-           f'<rect width="{w}" height="{h}" fill="white"/>']
-    for k in range(x0, x1 + 1):
-        out.append(f'<line x1="{X(10**k):.1f}" y1="{m}" x2="{X(10**k):.1f}" y2="{h-m}" stroke="#ddd"/>')
-        out.append(f'<text x="{X(10**k):.1f}" y="{h-m+18}" text-anchor="middle">{10**k:g}</text>')
-    for k in range(y0, y1 + 1):
-        out.append(f'<line x1="{left}" y1="{Y(10**k):.1f}" x2="{w-m}" y2="{Y(10**k):.1f}" stroke="#ddd"/>')
-        out.append(f'<text x="{left-8}" y="{Y(10**k)+4:.1f}" text-anchor="end">{10**k:g} ms</text>')
-    out.append(f'<text x="{w/2}" y="{h-18}" text-anchor="middle">ranged lights (log)</text>')
-    out.append(f'<text x="{w/2}" y="22" text-anchor="middle">16 spheres, 1024 x 1024, Phong: ms per frame, 2 cores (gl: llvmpipe)</text>')
-    legend = 0
+    lines = []
     for name, _, _, _, colour in CONFIGS:
-        pts = sorted(series.get(name, []))
-        if not pts:
-            continue
-        out.append('<polyline fill="none" stroke="%s" stroke-width="2" points="%s"/>' % (colour, " ".join(f"{X(n):.1f},{Y(t):.1f}" for n, t in pts)))
-        for n, t in pts:
-            out.append(f'<circle cx="{X(n):.1f}" cy="{Y(t):.1f}" r="3" fill="{colour}"/>')
-        k = f", k = {slope(pts):.2f}" if len(pts) > 1 else ""
-        out.append(f'<text x="{left+8}" y="{m+14+15*legend}" fill="{colour}">{name}{k}</text>')
-        legend += 1
-    out.append("</svg>")
-    with open(path, "w") as f:
-        f.write("\n".join(out) + "\n")
+        pts = series.get(name, [])
+        if pts:
+            k = f", k = {slope(pts):.2f}" if len(pts) > 1 else ""
+            lines.append((name + k, colour, pts))
+    loglog_svg.write(path, 600, 400, [loglog_svg.panel(
+        lines, (0, 0, 600, 400), "16 spheres, 1024 x 1024, Phong: ms per frame, 2 cores (gl: llvmpipe)",
+        "ranged lights (log)", lambda k: f"{10**k:g}", lambda k: f"{10**k:g} ms")])
 
 
 if __name__ == "__main__":
