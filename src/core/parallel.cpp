@@ -90,15 +90,18 @@ public:
       }
       loop_ = &loop;
       helpers_ = std::min(helpers, int(threads_.size()));
-      running_ = helpers_;
+      active_ = 0;
       ++generation_;
     }
     wake_.notify_all();
     loop.work(0);
     {
+      // Every item is claimed now: wait for the workers still running theirs, not for those that
+      // have not woken yet (under a competing load a worker may wait a whole time slice for a
+      // core); those find the loop closed and go back to sleep.
       std::unique_lock<std::mutex> lock(mutex_);
-      finished_.wait(lock, [this] { return running_ == 0; });
       loop_ = nullptr;
+      finished_.wait(lock, [this] { return active_ == 0; });
     }
     busy_.store(false, std::memory_order_release);
     return true;
@@ -113,21 +116,21 @@ private:
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
-      if (index >= helpers_) continue;  // not needed for this loop
+      if (index >= helpers_ || !loop_) continue;  // not needed, or woken after the loop closed
       Loop* loop = loop_;
+      ++active_;
       lock.unlock();
       loop->work(index + 1);
       lock.lock();
-      if (--running_ == 0) finished_.notify_one();
+      if (--active_ == 0) finished_.notify_one();
     }
   }
-
   std::atomic<bool> busy_{false};
   std::mutex mutex_;
   std::condition_variable wake_, finished_;
   std::vector<std::thread> threads_;
   Loop* loop_ = nullptr;
-  int helpers_ = 0, running_ = 0;
+  int helpers_ = 0, active_ = 0;  // active_: workers inside the open loop
   std::uint64_t generation_ = 0;
   bool stop_ = false;
 };

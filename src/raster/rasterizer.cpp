@@ -330,6 +330,15 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
   });
 }
 
+// A batch of lit colours encoded for 8-bit output, linear encoding, one RGBA word per lane: the
+// bytes Encoder::channel() and alpha() give, written out so that the loop vectorizes.
+__attribute__((target_clones("avx2", "default"))) void encodeLanesLinear8(const ColorBatch& c, float exposure,
+                                                                         std::uint32_t* out) {
+  for (int j = 0; j < kBatch; ++j)
+    out[j] = std::uint32_t(toUnorm8(exposure * c.r[j])) | std::uint32_t(toUnorm8(exposure * c.g[j])) << 8 |
+             std::uint32_t(toUnorm8(exposure * c.b[j])) << 16 | std::uint32_t(toUnorm8(c.a[j])) << 24;
+}
+
 // Where the tile stage writes: the film's linear floats, or the image's bytes encoded by the
 // scene's Encoder (the one encoding; the 8-bit path encodes as it goes instead of keeping floats).
 struct FilmWriter {
@@ -350,6 +359,10 @@ struct FilmWriter {
     dst[1] = g;
     dst[2] = b;
     dst[3] = a;
+  }
+  // Lanes 0 .. count - 1 of c, lane j to dst[j].
+  static void putLanes(float* const* dst, const ColorBatch& c, int count) {
+    for (int j = 0; j < count; ++j) put(dst[j], c.r[j], c.g[j], c.b[j], c.a[j]);
   }
 };
 
@@ -386,6 +399,15 @@ struct ImageWriter {
     dst[1] = encoder.channel(g);
     dst[2] = encoder.channel(b);
     dst[3] = Encoder::alpha(a);
+  }
+  void putLanes(std::uint8_t* const* dst, const ColorBatch& c, int count) const {
+    if (encoder.encoding != Encoding::Linear) {
+      for (int j = 0; j < count; ++j) put(dst[j], c.r[j], c.g[j], c.b[j], c.a[j]);
+      return;
+    }
+    std::uint32_t v[kBatch];
+    encodeLanesLinear8(c, encoder.exposure, v);
+    for (int j = 0; j < count; ++j) std::memcpy(dst[j], &v[j], 4);
   }
 };
 
@@ -1304,7 +1326,7 @@ struct RasterRenderer::Impl {
       shadeBatch(lighting, *terms, in, colors, c, nullptr, lights, vis);
     else
       shadeBatch(lighting, *material, in, c, nullptr, lights, vis);
-    for (int j = 0; j < count; ++j) w.put(dst[j], c.r[j], c.g[j], c.b[j], c.a[j]);
+    w.putLanes(dst, c, count);
   }
 
   // phongSpan's fragments (without `secondary`) queued on p, lit as its lanes fill.
