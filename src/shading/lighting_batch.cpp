@@ -368,76 +368,99 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
   V primary = term(m.sceneColor, unit ? unit->sceneColor : glm::vec3(0.0f));
   V secondary = splat3<F>(glm::vec3(0.0f));
 
+  // The lights in groups of kGroup: first what each light needs before its x^y, then the powers
+  // of the group (independent of each other, so they overlap in the pipeline instead of each
+  // waiting for the light before it), then the sums, light by light in their order as before.
+  constexpr int kGroup = 4;
+  struct Partial {
+    I inside, lit;
+    F attSpot, base;
+    V c, cLit, prodSpecular, lv;
+  };
   const std::size_t count = set.size(state.lights.size());
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::size_t i = set[k];
-    const EyeLight& l = state.lights[i];
-    const LightProducts& prod = m.products[i];
-    static const LightProducts kZero{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
-    const LightProducts& uprod = unit ? unit->products[i] : kZero;
-    const V prodDiffuse = term(prod.diffuse, uprod.diffuse), prodSpecular = term(prod.specular, uprod.specular);
-    V L;
-    F attSpot = splat<F>(1.0f);
-    if (l.directional) {
-      L = splat3<F>(l.position);
-    } else {
-      const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
-      const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
-      L = over<Fma>(d, dist);
-      if (l.attenuated)  // eq. 2.2
-        attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
-      if (l.range > 0.0f) {  // Light::range
-        const F w = rangeWindow<Fma>(dist, l.range);
-        // Out of range in every lane: the light would add attSpot * c = +0 (c >= 0) to sums of
-        // non-negative terms, which leaves them as they are; skip the rest of it.
-        if (allZero(w)) continue;
-        attSpot = attSpot * w;
+  for (std::size_t k0 = 0; k0 < count; k0 += kGroup) {
+    Partial part[kGroup];
+    int used = 0;
+    for (std::size_t k = k0; k < std::min(count, k0 + kGroup); ++k) {
+      const std::size_t i = set[k];
+      const EyeLight& l = state.lights[i];
+      const LightProducts& prod = m.products[i];
+      static const LightProducts kZero{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+      const LightProducts& uprod = unit ? unit->products[i] : kZero;
+      const V prodDiffuse = term(prod.diffuse, uprod.diffuse);
+      V L;
+      F attSpot = splat<F>(1.0f);
+      if (l.directional) {
+        L = splat3<F>(l.position);
+      } else {
+        const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
+        const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
+        L = over<Fma>(d, dist);
+        if (l.attenuated)  // eq. 2.2
+          attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
+        if (l.range > 0.0f) {  // Light::range
+          const F w = rangeWindow<Fma>(dist, l.range);
+          // Out of range in every lane: the light would add attSpot * c = +0 (c >= 0) to sums of
+          // non-negative terms, which leaves them as they are; skip the rest of it.
+          if (allZero(w)) continue;
+          attSpot = attSpot * w;
+        }
       }
+      Partial& q = part[used++];
+      q.prodSpecular = term(prod.specular, uprod.specular);
+      q.inside = I{} - 1;  // every lane
+      if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light
+        const V minusL{-L.x, -L.y, -L.z};
+        const F t = dot<Fma>(minusL, splat3<F>(l.spotDirection));
+        q.inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
+        attSpot = attSpot * powUnit<Fma>(t, l.spotExponent);
+      }
+      q.attSpot = attSpot;
+      q.c = term(prod.ambient, uprod.ambient);
+      const F nDotL = dot<Fma>(n, L);
+      q.lit = nDotL > 0.0f;  // f_i
+      // A shadowed light keeps its ambient term: shade()'s vis * (n.L d) and vis * (power s), lane by
+      // lane (where vis is 0 they add +0, as shade() adds nothing).
+      if (vis) q.lv = {load<F>(vis[i].r + lane0), load<F>(vis[i].g + lane0), load<F>(vis[i].b + lane0)};
+      const V& c = q.c;
+      const V& lv = q.lv;
+      q.cLit = vis ? V{c.x + lv.x * (nDotL * prodDiffuse.x), c.y + lv.y * (nDotL * prodDiffuse.y), c.z + lv.z * (nDotL * prodDiffuse.z)}
+                   : V{c.x + nDotL * prodDiffuse.x, c.y + nDotL * prodDiffuse.y, c.z + nDotL * prodDiffuse.z};
+      F base;
+      if (m.reflection == Reflection::BlinnPhong) {
+        V h;
+        if (l.directional && !state.model.localViewer)
+          h = splat3<F>(l.halfInfinite);
+        else
+          h = normalize<Fma>(V{L.x + v.x, L.y + v.y, L.z + v.z});
+        base = dot<Fma>(n, h);
+      } else {
+        const F twoNDotL = 2.0f * nDotL;
+        const V r{twoNDotL * n.x - L.x, twoNDotL * n.y - L.y, twoNDotL * n.z - L.z};
+        base = dot<Fma>(r, v);
+      }
+      q.base = select(base > 0.0f, base, splat<F>(0.0f));
     }
-    I inside = I{} - 1;  // every lane
-    if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light
-      const V minusL{-L.x, -L.y, -L.z};
-      const F t = dot<Fma>(minusL, splat3<F>(l.spotDirection));
-      inside = ~(t < l.cosCutoff);  // scalar: `if (t < cosCutoff) continue`
-      attSpot = attSpot * powUnit<Fma>(t, l.spotExponent);
+    F power[kGroup];
+    for (int g = 0; g < used; ++g) power[g] = powUnit<Fma>(part[g].base, m.shininess);
+    for (int g = 0; g < used; ++g) {
+      const Partial& q = part[g];
+      V spec{power[g] * q.prodSpecular.x, power[g] * q.prodSpecular.y, power[g] * q.prodSpecular.z};
+      if (vis) spec = {q.lv.x * spec.x, q.lv.y * spec.y, q.lv.z * spec.z};
+      V cLit = q.cLit;
+      if (separate) {
+        const I add = q.lit & q.inside;
+        secondary = {select(add, secondary.x + q.attSpot * spec.x, secondary.x),
+                     select(add, secondary.y + q.attSpot * spec.y, secondary.y),
+                     select(add, secondary.z + q.attSpot * spec.z, secondary.z)};
+      } else {
+        cLit = {cLit.x + spec.x, cLit.y + spec.y, cLit.z + spec.z};
+      }
+      const V c{select(q.lit, cLit.x, q.c.x), select(q.lit, cLit.y, q.c.y), select(q.lit, cLit.z, q.c.z)};
+      primary = {select(q.inside, madd<Fma>(q.attSpot, c.x, primary.x), primary.x),
+                 select(q.inside, madd<Fma>(q.attSpot, c.y, primary.y), primary.y),
+                 select(q.inside, madd<Fma>(q.attSpot, c.z, primary.z), primary.z)};
     }
-    V c = term(prod.ambient, uprod.ambient);
-    const F nDotL = dot<Fma>(n, L);
-    const I lit = nDotL > 0.0f;  // f_i
-    // A shadowed light keeps its ambient term: shade()'s vis * (n.L d) and vis * (power s), lane by
-    // lane (where vis is 0 they add +0, as shade() adds nothing).
-    V lv{};
-    if (vis) lv = {load<F>(vis[i].r + lane0), load<F>(vis[i].g + lane0), load<F>(vis[i].b + lane0)};
-    V cLit = vis ? V{c.x + lv.x * (nDotL * prodDiffuse.x), c.y + lv.y * (nDotL * prodDiffuse.y), c.z + lv.z * (nDotL * prodDiffuse.z)}
-                 : V{c.x + nDotL * prodDiffuse.x, c.y + nDotL * prodDiffuse.y, c.z + nDotL * prodDiffuse.z};
-    F base;
-    if (m.reflection == Reflection::BlinnPhong) {
-      V h;
-      if (l.directional && !state.model.localViewer)
-        h = splat3<F>(l.halfInfinite);
-      else
-        h = normalize<Fma>(V{L.x + v.x, L.y + v.y, L.z + v.z});
-      base = dot<Fma>(n, h);
-    } else {
-      const F twoNDotL = 2.0f * nDotL;
-      const V r{twoNDotL * n.x - L.x, twoNDotL * n.y - L.y, twoNDotL * n.z - L.z};
-      base = dot<Fma>(r, v);
-    }
-    base = select(base > 0.0f, base, splat<F>(0.0f));
-    const F power = powUnit<Fma>(base, m.shininess);
-    V spec{power * prodSpecular.x, power * prodSpecular.y, power * prodSpecular.z};
-    if (vis) spec = {lv.x * spec.x, lv.y * spec.y, lv.z * spec.z};
-    if (separate) {
-      const I add = lit & inside;
-      secondary = {select(add, secondary.x + attSpot * spec.x, secondary.x),
-                   select(add, secondary.y + attSpot * spec.y, secondary.y),
-                   select(add, secondary.z + attSpot * spec.z, secondary.z)};
-    } else {
-      cLit = {cLit.x + spec.x, cLit.y + spec.y, cLit.z + spec.z};
-    }
-    c = {select(lit, cLit.x, c.x), select(lit, cLit.y, c.y), select(lit, cLit.z, c.z)};
-    primary = {select(inside, madd<Fma>(attSpot, c.x, primary.x), primary.x), select(inside, madd<Fma>(attSpot, c.y, primary.y), primary.y),
-               select(inside, madd<Fma>(attSpot, c.z, primary.z), primary.z)};
   }
 
   storeLit(primary, secondary, out, lane0, secondaryOut);
