@@ -120,6 +120,14 @@ GLINT_INLINE V3<F> over(const V3<F>& v, F s) {
   }
   return {v.x / s, v.y / s, v.z / s};
 }
+// A positional light seen from p: L the unit vector toward it, and the distance returned.
+template <bool Fma, class F>
+GLINT_INLINE F towardLight(const EyeLight& l, const V3<F>& p, V3<F>& L) {
+  const V3<F> d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
+  const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
+  L = over<Fma>(d, dist);
+  return dist;
+}
 template <class F>
 GLINT_INLINE V3<F> splat3(const glm::vec3& v) {
   return {splat<F>(v.x), splat<F>(v.y), splat<F>(v.z)};
@@ -262,9 +270,7 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
     if (l.directional) {
       L = splat3<F>(l.position);
     } else {
-      const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
-      const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
-      L = over<Fma>(d, dist);
+      const F dist = towardLight<Fma>(l, p, L);
       att = 1.0f / (dist * dist);
       if (l.range > 0.0f) {
         const F w = rangeWindow<Fma>(dist, l.range);
@@ -393,9 +399,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       if (l.directional) {
         L = splat3<F>(l.position);
       } else {
-        const V d{l.position.x - p.x, l.position.y - p.y, l.position.z - p.z};
-        const F dist = vsqrt(dot<Fma>(d, d));  // glm::length
-        L = over<Fma>(d, dist);
+        const F dist = towardLight<Fma>(l, p, L);
         if (l.attenuated)  // eq. 2.2
           attSpot = 1.0f / ((l.attenuation.x + l.attenuation.y * dist) + (l.attenuation.z * dist) * dist);
         if (l.range > 0.0f) {  // Light::range
