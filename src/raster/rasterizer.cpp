@@ -331,8 +331,9 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
 }
 
 // A batch of lit colours encoded for 8-bit output, linear encoding, one RGBA word per lane: the
-// bytes Encoder::channel() and alpha() give, written out so that the loop vectorizes.
-__attribute__((target_clones("avx2", "default"))) void encodeLanesLinear8(const ColorBatch& c, float exposure,
+// bytes Encoder::channel() and alpha() give, written out so that the loop vectorizes (16 lanes in
+// one register on x86-64-v4, AVX-512; the same IEEE operations on every clone, so the same bytes).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void encodeLanesLinear8(const ColorBatch& c, float exposure,
                                                                          std::uint32_t* out) {
   for (int j = 0; j < kBatch; ++j)
     out[j] = std::uint32_t(toUnorm8(exposure * c.r[j])) | std::uint32_t(toUnorm8(exposure * c.g[j])) << 8 |
@@ -411,11 +412,12 @@ struct ImageWriter {
   }
 };
 
-// Phong's inputs for `lanes` (1..8) pixels of a row from x on: eye position and eye normal (negated
+// Phong's inputs for `lanes` (1..kBatch) pixels of a row from x on: eye position and eye normal (negated
 // for a back face), perspective-correct; unused lanes repeat the last pixel. The interpolated normal
 // is renormalized for render.normalize "always" and used as it is for "rescale" and "off" (no
-// normalization anywhere, as a per-fragment shader without normalize() does).
-__attribute__((target_clones("avx2", "default"))) void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy,
+// normalization anywhere, as a per-fragment shader without normalize() does). The AVX-512 clone
+// computes the 16 lanes in one register, the same IEEE operations as the others.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy,
                                                                   bool negate, bool renormalize, SurfaceBatch& in) {
   float fx[kBatch], w[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
   for (int j = 0; j < kBatch; ++j) fx[j] = float(x + std::min(j, lanes - 1)) + xOff;

@@ -544,16 +544,16 @@ GLINT_AVX512 void colorAvx512(const LightingState& state, const ColorMaterialTer
   colorLanes<F16, true>(state, t, in, colors, out, secondary, set, vis);
 }
 
-GLINT_AVX512 void powAvx512(const float* x, float y, float* out) { store(out, powUnit<true>(load<F16>(x), y)); }
-__attribute__((target("avx2,fma"))) void powAvx2Fma(const float* x, float y, float* out) {
-  for (int i = 0; i < kBatch; i += 8) store(out + i, powUnit<true>(load<F8>(x + i), y));
+// x^y for a batch (vectors pass by value only inside the templates, which clang requires of
+// functions that differ in their target features).
+template <class F, bool Fma>
+GLINT_INLINE void powLanes(const float* x, float y, float* out) {
+  for (int i = 0; i < kBatch; i += LaneTraits<F>::n) store(out + i, powUnit<Fma>(load<F>(x + i), y));
 }
-__attribute__((target("avx2"))) void powAvx2(const float* x, float y, float* out) {
-  for (int i = 0; i < kBatch; i += 8) store(out + i, powUnit<false>(load<F8>(x + i), y));
-}
-void powSse2(const float* x, float y, float* out) {
-  for (int i = 0; i < kBatch; i += 4) store(out + i, powUnit<false>(load<F4>(x + i), y));
-}
+GLINT_AVX512 void powAvx512(const float* x, float y, float* out) { powLanes<F16, true>(x, y, out); }
+__attribute__((target("avx2,fma"))) void powAvx2Fma(const float* x, float y, float* out) { powLanes<F8, true>(x, y, out); }
+__attribute__((target("avx2"))) void powAvx2(const float* x, float y, float* out) { powLanes<F8, false>(x, y, out); }
+void powSse2(const float* x, float y, float* out) { powLanes<F4, false>(x, y, out); }
 
 std::atomic<int> gSimd{-1};  // SimdPath, or -1 before the first use
 
