@@ -136,35 +136,15 @@ void SceneDraw::build() {
   glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &maxBlock);
   glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &alignment);
 
-  // Programs: reuse those whose text is unchanged, link the new ones, drop the rest.
+  // Programs: reuse those whose text is unchanged, link the new ones, drop the rest. `linked`
+  // gives the program of a text: the one kept from the last build, one linked earlier in this
+  // build, or a new link (then *fresh is set, for the caller to bind its blocks).
   std::map<std::string, unsigned> cache;
-  programs_.clear();
-  for (const ProgramText& p : shaders_.programs) {
-    for (std::size_t size : {p.lightsBlockSize, p.materialsBlockSize})
-      if (size > std::size_t(maxBlock))
-        fail("the " + p.name + " program needs a " + std::to_string(size) + "-byte uniform block; this GL allows " +
-             std::to_string(maxBlock) + " (GL_MAX_UNIFORM_BLOCK_SIZE): fewer lights or mesh materials");
-    std::string key = p.vertex + "\n//--\n" + p.fragment;
-    unsigned id = 0;
-    if (auto it = programCache_.find(key); it != programCache_.end()) {
-      id = it->second;
-      programCache_.erase(it);
-    } else if (auto jt = cache.find(key); jt != cache.end()) {
-      id = jt->second;
-    } else {
-      id = linkProgram(p.name, p.vertex, p.fragment);
-      bindBlock(id, "Lights", kLightsBinding, p.lightsBlockSize);
-      bindBlock(id, "Materials", kMaterialsBinding, p.materialsBlockSize);
-    }
-    cache.emplace(std::move(key), id);
-    programs_.push_back(id);
-  }
-  // Deferred: each G-buffer stage (with its program's vertex stage), and the lighting pass, which
-  // goes last in programs_ so that the cluster and shadow uniforms reach it too.
-  std::vector<unsigned> gbufferPrograms(shaders_.programs.size(), 0);
-  auto linked = [&](const std::string& name, const std::string& vertex, const std::string& fragment) {
+  auto linked = [&](const std::string& name, const std::string& vertex, const std::string& fragment,
+                    bool* fresh = nullptr) {
     std::string key = vertex + "\n//--\n" + fragment;
     unsigned id = 0;
+    if (fresh) *fresh = false;
     if (auto it = programCache_.find(key); it != programCache_.end()) {
       id = it->second;
       programCache_.erase(it);
@@ -172,10 +152,28 @@ void SceneDraw::build() {
       id = jt->second;
     } else {
       id = linkProgram(name, vertex, fragment);
+      if (fresh) *fresh = true;
     }
     cache.emplace(std::move(key), id);
     return id;
   };
+  programs_.clear();
+  for (const ProgramText& p : shaders_.programs) {
+    for (std::size_t size : {p.lightsBlockSize, p.materialsBlockSize})
+      if (size > std::size_t(maxBlock))
+        fail("the " + p.name + " program needs a " + std::to_string(size) + "-byte uniform block; this GL allows " +
+             std::to_string(maxBlock) + " (GL_MAX_UNIFORM_BLOCK_SIZE): fewer lights or mesh materials");
+    bool fresh = false;
+    const unsigned id = linked(p.name, p.vertex, p.fragment, &fresh);
+    if (fresh) {
+      bindBlock(id, "Lights", kLightsBinding, p.lightsBlockSize);
+      bindBlock(id, "Materials", kMaterialsBinding, p.materialsBlockSize);
+    }
+    programs_.push_back(id);
+  }
+  // Deferred: each G-buffer stage (with its program's vertex stage), and the lighting pass, which
+  // goes last in programs_ so that the cluster and shadow uniforms reach it too.
+  std::vector<unsigned> gbufferPrograms(shaders_.programs.size(), 0);
   for (std::size_t i = 0; i < shaders_.programs.size(); ++i)
     if (!shaders_.programs[i].gbufferFragment.empty())
       gbufferPrograms[i] = linked(shaders_.programs[i].name + "_gbuffer", shaders_.programs[i].vertex, shaders_.programs[i].gbufferFragment);

@@ -70,9 +70,8 @@ namespace {
 // baseColor the band thresholds, pbr.x their count, pbr.y the specular threshold, pbr.z the
 // two-colour threshold, emissive the colour below it (w 1: two colours), ambient the one above).
 // A shadowing light's visibility at the fragment (ShadowMaps::visibility).
-std::string shadowStatement(const LightingShape::LightShape& l, const std::string& L) {
-  if (l.directional) return "float vis = shadowLookup(" + std::to_string(l.shadowView) + ", pEye, nEye, dirToLight);  // shadow map\n";
-  if (!l.shadowCube) return "float vis = shadowLookup(" + std::to_string(l.shadowView) + ", pEye, nEye, dirToLight);  // shadow map\n";
+std::string shadowStatement(const LightingShape::LightShape& l) {
+  if (l.directional || !l.shadowCube) return "float vis = shadowLookup(" + std::to_string(l.shadowView) + ", pEye, nEye, dirToLight);  // shadow map\n";
   return "float vis = shadowLookup(" + std::to_string(l.shadowView) + " + cubeFace(-dirToLight), pEye, nEye, dirToLight);  // cube shadow map\n";
 }
 
@@ -179,7 +178,7 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
     s += in + "float nDotL = dot(nEye, dirToLight);\n";
     const bool shadowed = l.shadowView >= 0;
     const std::string vis = shadowed ? "vis * " : "";
-    if (shadowed) s += in + shadowStatement(l, L);
+    if (shadowed) s += in + shadowStatement(l);
     if (toon)  // shade(): if (toon && m.toon.twoColor) c += vis * (nDotL >= threshold ? colors[1] : colors[0]);
       s += in + "if (m.emissive.w > 0.5) c += " + vis + "(nDotL >= m.pbr.z ? m.ambient.rgb : m.emissive.rgb);  // two colours\n";
     s += in + "if (nDotL > 0.0) {  // f_i = 1 only when n.L > 0\n";
@@ -240,11 +239,40 @@ std::string glShadeFunction(const LightingShape& shape, const std::string& name,
   return s;
 }
 
+// One light's GGX lobe once n.L > 0 (radiance, dirToLight, v, a2, k, F0, C and metallic in scope),
+// added to primary (and secondary): shadeGgx() of lighting_model.cpp, for the forward programs'
+// per-light code and the clustered loop alike.
+static std::string ggxLobe(const std::string& in, bool separate) {
+  const std::string pi = literal(3.14159265358979323846f);
+  std::string s;
+  s += in + "float nDotV = max(dot(nEye, v), 0.0);\n";
+  s += in + "vec3 sum = v + dirToLight;\n";
+  s += in + "vec3 h = dot(sum, sum) > 0.0 ? normalize(sum) : nEye;\n";
+  s += in + "float nDotH = max(dot(nEye, h), 0.0);\n";
+  s += in + "float hDotV = max(dot(h, v), 0.0);\n";
+  s += in + "float nDotH2 = nDotH * nDotH;\n";
+  s += in + "float q = nDotH2 * a2 + (1.0 - nDotH2);  // (n.h)^2 (a2 - 1) + 1 without the cancellation\n";
+  s += in + "float D = a2 / (" + pi + " * q * q);  // GGX / Trowbridge-Reitz\n";
+  s += in + "float G = nDotV / (nDotV * (1.0 - k) + k) * (nDotL / (nDotL * (1.0 - k) + k));  // Smith: G1(n.v) G1(n.l)\n";
+  s += in + "float t1 = 1.0 - hDotV;\n";
+  s += in + "float t2 = t1 * t1;\n";
+  s += in + "float w = t2 * t2 * t1;  // (1 - h.v)^5\n";
+  s += in + "vec3 F = F0 + (vec3(1.0) - F0) * w;  // Schlick 1994\n";
+  s += in + "vec3 specular = D * G * F / (4.0 * nDotV * nDotL + " + literal(kGgxEpsilon) + ");\n";
+  s += in + "vec3 diffuse = (vec3(1.0) - F) * (1.0 - metallic) * C / " + pi + ";\n";
+  if (separate) {
+    s += in + "primary += diffuse * radiance * nDotL;\n";
+    s += in + "secondary += specular * radiance * nDotL;\n";
+  } else {
+    s += in + "primary += (diffuse + specular) * radiance * nDotL;\n";
+  }
+  return s;
+}
+
 // Cook-Torrance with GGX (issue 11 §4): ggx() of src/shading/ggx.cpp per light, statement by
 // statement, with GL's spot factor and 1/d^2 for positional lights.
 std::string ggxShadeFunction(const LightingShape& shape, const std::string& name) {
   const bool separate = shape.separateSpecular;
-  const std::string pi = literal(3.14159265358979323846f);
   std::string s;
   s += "// glint GGX (glint::ggx() in src/shading/ggx.cpp per light): Cook-Torrance with the GGX\n"
        "// distribution (Walter et al. 2007), Smith-Schlick G with k = (r + 1)^2 / 8 and Schlick's Fresnel\n"
@@ -288,30 +316,10 @@ std::string ggxShadeFunction(const LightingShape& shape, const std::string& name
       s += in + "radiance = radiance * powUnit(t, " + L + ".spotDirection.w);\n";
     }
     s += in + "float nDotL = dot(nEye, dirToLight);\n";
-    if (l.shadowView >= 0) s += in + shadowStatement(l, L) + in + "radiance = radiance * vis;  // a shadow scales the radiance\n";
+    if (l.shadowView >= 0) s += in + shadowStatement(l) + in + "radiance = radiance * vis;  // a shadow scales the radiance\n";
     s += in + "if (nDotL > 0.0) {\n";
     const std::string in2 = in + "  ";
-    s += in2 + "float nDotV = max(dot(nEye, v), 0.0);\n";
-    s += in2 + "vec3 sum = v + dirToLight;\n";
-    s += in2 + "vec3 h = dot(sum, sum) > 0.0 ? normalize(sum) : nEye;\n";
-    s += in2 + "float nDotH = max(dot(nEye, h), 0.0);\n";
-    s += in2 + "float hDotV = max(dot(h, v), 0.0);\n";
-    s += in2 + "float nDotH2 = nDotH * nDotH;\n";
-    s += in2 + "float q = nDotH2 * a2 + (1.0 - nDotH2);  // (n.h)^2 (a2 - 1) + 1 without the cancellation\n";
-    s += in2 + "float D = a2 / (" + pi + " * q * q);  // GGX / Trowbridge-Reitz\n";
-    s += in2 + "float G = nDotV / (nDotV * (1.0 - k) + k) * (nDotL / (nDotL * (1.0 - k) + k));  // Smith: G1(n.v) G1(n.l)\n";
-    s += in2 + "float t1 = 1.0 - hDotV;\n";
-    s += in2 + "float t2 = t1 * t1;\n";
-    s += in2 + "float w = t2 * t2 * t1;  // (1 - h.v)^5\n";
-    s += in2 + "vec3 F = F0 + (vec3(1.0) - F0) * w;  // Schlick 1994\n";
-    s += in2 + "vec3 specular = D * G * F / (4.0 * nDotV * nDotL + " + literal(kGgxEpsilon) + ");\n";
-    s += in2 + "vec3 diffuse = (vec3(1.0) - F) * (1.0 - metallic) * C / " + pi + ";\n";
-    if (separate) {
-      s += in2 + "primary += diffuse * radiance * nDotL;\n";
-      s += in2 + "secondary += specular * radiance * nDotL;\n";
-    } else {
-      s += in2 + "primary += (diffuse + specular) * radiance * nDotL;\n";
-    }
+    s += ggxLobe(in2, separate);
     s += in + "}\n";
     if (l.spot) s += "    }\n";
     s += "  }\n";
@@ -503,7 +511,6 @@ std::string glClusteredShadeFunction(const LightingShape& shape, const std::stri
 // ggxShadeFunction as one loop over lightList.
 std::string ggxClusteredShadeFunction(const LightingShape& shape, const std::string& name) {
   const bool separate = shape.separateSpecular;
-  const std::string pi = literal(3.14159265358979323846f);
   std::string s;
   s += "// glint GGX (glint::ggx() in src/shading/ggx.cpp per light), looping over the cluster's lights.\n"
        "LitColor " + name + "(Material m, vec3 pEye, vec3 nEye) {\n";
@@ -530,27 +537,7 @@ std::string ggxClusteredShadeFunction(const LightingShape& shape, const std::str
   if (shape.shadowViews > 0) s += clusterShadowStatement() + "    radiance = radiance * vis;  // a shadow scales the radiance\n";
   s += "    if (nDotL > 0.0) {\n";
   const std::string in2 = "      ";
-  s += in2 + "float nDotV = max(dot(nEye, v), 0.0);\n";
-  s += in2 + "vec3 sum = v + dirToLight;\n";
-  s += in2 + "vec3 h = dot(sum, sum) > 0.0 ? normalize(sum) : nEye;\n";
-  s += in2 + "float nDotH = max(dot(nEye, h), 0.0);\n";
-  s += in2 + "float hDotV = max(dot(h, v), 0.0);\n";
-  s += in2 + "float nDotH2 = nDotH * nDotH;\n";
-  s += in2 + "float q = nDotH2 * a2 + (1.0 - nDotH2);\n";
-  s += in2 + "float D = a2 / (" + pi + " * q * q);  // GGX / Trowbridge-Reitz\n";
-  s += in2 + "float G = nDotV / (nDotV * (1.0 - k) + k) * (nDotL / (nDotL * (1.0 - k) + k));  // Smith\n";
-  s += in2 + "float t1 = 1.0 - hDotV;\n";
-  s += in2 + "float t2 = t1 * t1;\n";
-  s += in2 + "float w = t2 * t2 * t1;  // (1 - h.v)^5\n";
-  s += in2 + "vec3 F = F0 + (vec3(1.0) - F0) * w;  // Schlick 1994\n";
-  s += in2 + "vec3 specular = D * G * F / (4.0 * nDotV * nDotL + " + literal(kGgxEpsilon) + ");\n";
-  s += in2 + "vec3 diffuse = (vec3(1.0) - F) * (1.0 - metallic) * C / " + pi + ";\n";
-  if (separate) {
-    s += in2 + "primary += diffuse * radiance * nDotL;\n";
-    s += in2 + "secondary += specular * radiance * nDotL;\n";
-  } else {
-    s += in2 + "primary += (diffuse + specular) * radiance * nDotL;\n";
-  }
+  s += ggxLobe(in2, separate);
   s += "    }\n  }\n";
   s += "  return LitColor(vec4(clamp(primary, 0.0, 1.0), clamp(m.baseColor.a, 0.0, 1.0)),\n";
   s += separate ? "                  vec4(clamp(secondary, 0.0, 1.0), 0.0));\n" : "                  vec4(0.0));\n";

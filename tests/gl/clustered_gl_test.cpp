@@ -172,14 +172,20 @@ TEST(ClusteredGl, RangedLightsAgreeWithForwardAndRaster) {
 // 100^(k/16) to 100^((k+1)/16)). A light of range 0.3 at (2, 2, -7) (slice 6: 5.62 to 7.50) sits
 // in the upper right tile only; one at (-2, -2, -7.5) (the boundary of slices 6 and 7), in the
 // lower left tile of both; a directional light in all 64 clusters.
-TEST(ClusteredGl, ListsByHand) {
+// The grid of a 64 x 64 view from the origin down -z, 90° field of view, near 1 and far 100: 2 x 2
+// tiles of 32 pixels, 16 slices with boundaries at 100^(s/16).
+gl::ClusterGrid squareGrid() {
   Camera c;
   c.eye = glm::vec3(0.0f);
   c.center = glm::vec3(0.0f, 0.0f, -1.0f);
   c.fovy = 90.0f;
   c.near = 1.0f;
   c.far = 100.0f;
-  const gl::ClusterGrid g = gl::clusterGrid(c, 64, 64);
+  return gl::clusterGrid(c, 64, 64);
+}
+
+TEST(ClusteredGl, ListsByHand) {
+  const gl::ClusterGrid g = squareGrid();
   ASSERT_EQ(g.tilesX, 2);
   ASSERT_EQ(g.tilesY, 2);
   ASSERT_EQ(g.clusterCount(), 64);
@@ -219,13 +225,7 @@ TEST(ClusteredGl, ListsByHand) {
 // (and slice 6, which holds the light's centre). A light farther by a hundredth of its range
 // reaches slice 6 but not slice 7.
 TEST(ClusteredGl, FloatMarginAtAClusterBoundary) {
-  Camera c;
-  c.eye = glm::vec3(0.0f);
-  c.center = glm::vec3(0.0f, 0.0f, -1.0f);
-  c.fovy = 90.0f;
-  c.near = 1.0f;
-  c.far = 100.0f;
-  const gl::ClusterGrid g = gl::clusterGrid(c, 64, 64);
+  const gl::ClusterGrid g = squareGrid();
   const float boundary = std::pow(100.0f, 7.0f / 16.0f);
   const glm::vec3 p(0.5f, 0.5f, -boundary);
   const float range = 2.0f;
