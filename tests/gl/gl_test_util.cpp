@@ -1,6 +1,7 @@
 #include "gl_test_util.h"
 
 #include "../mesa/mesa_test_util.h"
+#include "../test_util.h"
 
 #include <glint/io.h>
 
@@ -18,10 +19,7 @@ namespace fs = std::filesystem;
 std::vector<fs::path> allSceneFiles() {
   std::vector<fs::path> files;
   for (const fs::path& dir : {fs::path(GLINT_SOURCE_DIR) / "tests" / "mesa" / "scenes", fs::path(GLINT_SOURCE_DIR) / "scenes"}) {
-    std::vector<fs::path> here;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_regular_file() && e.path().extension() == ".json") here.push_back(e.path());
-    std::sort(here.begin(), here.end());
+    const std::vector<fs::path> here = glint::testing::sceneFiles(dir);
     files.insert(files.end(), here.begin(), here.end());
   }
   return files;

@@ -1,4 +1,5 @@
 #include "mesa_test_util.h"
+#include "../test_util.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -7,13 +8,7 @@ namespace glint::mesa::test {
 
 std::filesystem::path sceneDir() { return std::filesystem::path(GLINT_SOURCE_DIR) / "tests" / "mesa" / "scenes"; }
 
-std::vector<std::filesystem::path> sceneFiles() {
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(sceneDir()))
-    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
+std::vector<std::filesystem::path> sceneFiles() { return glint::testing::sceneFiles(sceneDir()); }
 
 std::string testName(const std::filesystem::path& file) {
   std::string s = file.stem().string();

@@ -85,10 +85,7 @@ Scene smaller(Scene s) {
 // background pixel, the reported pixel equals the frame rendered apart, the pixel rebuilt from the
 // fragments' colours equals it too, and the terms add up to the lighting stage's colour.
 TEST(Explain, EveryScenePixelIsTheRenderedPixel) {
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(fs::path(GLINT_SOURCE_DIR) / "scenes"))
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = glint::testing::sceneFiles(fs::path(GLINT_SOURCE_DIR) / "scenes");
   ASSERT_GE(files.size(), 20u);
   int checked = 0, blendedSeen = 0, texturedSeen = 0, mappedSeen = 0;
   for (const fs::path& file : files) {

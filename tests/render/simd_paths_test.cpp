@@ -8,6 +8,7 @@
 #include <glint/scene.h>
 
 #include "simd_guard.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -31,10 +32,7 @@ Image renderOn(SimdPath path, const Scene& s, int threads = 2) {
 }
 
 TEST(SimdPaths, EverySceneOnEveryPathWithinOneLevel) {
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(fs::path(GLINT_SOURCE_DIR) / "scenes"))
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = glint::testing::sceneFiles(fs::path(GLINT_SOURCE_DIR) / "scenes");
   ASSERT_GE(files.size(), 20u);
   const bool avx2 = simdSupported(SimdPath::Avx2), fma = simdSupported(SimdPath::Avx2Fma),
              avx512 = simdSupported(SimdPath::Avx512);
