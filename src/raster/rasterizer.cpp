@@ -801,7 +801,7 @@ struct RasterRenderer::Impl {
         for (int side = 0; side < (twoSide ? 2 : 1); ++side) std::memcpy(out + 4 * side, &c[0], 4 * sizeof(float));
         continue;
       }
-      // Lit: lit 8 vertices at a time, in runs of one material (flushLit).
+      // Lit: kBatch vertices at a time, in runs of one material (flushLit).
       const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
       if (pending.count > 0 && (pending.material != m || pending.count == kBatch)) flushLit(st, pending);
       const int j = pending.count++;
@@ -817,7 +817,36 @@ struct RasterRenderer::Impl {
     if (pending.count > 0) flushLit(st, pending);
   }
 
-  // Up to 8 lit vertices of one material waiting for the lighting (vertexStage).
+  // Lanes count .. kBatch - 1 of a gathered batch (vertices or fragments) made lane 0's again:
+  // finite inputs for lanes whose results are never stored.
+  static void repeatLaneZero(SurfaceBatch& in, ColorBatch& colors, int count) {
+    for (int j = count; j < kBatch; ++j) {
+      in.px[j] = in.px[0], in.py[j] = in.py[0], in.pz[j] = in.pz[0];
+      in.nx[j] = in.nx[0], in.ny[j] = in.ny[0], in.nz[j] = in.nz[0];
+      colors.r[j] = colors.r[0], colors.g[j] = colors.g[0], colors.b[j] = colors.b[0], colors.a[j] = colors.a[0];
+    }
+  }
+
+  // Shadow maps for a batch: each of the first `lanes` lanes' visibility of every light
+  // (visibilityAt at its point and normal), one batch per light of LightingState::lights, as
+  // shadeBatch takes it. The unused lanes get lane 0's values (their results are never stored), in
+  // the same loop: a separate fill of the lanes past `lanes` over these arrays is what GCC 12 -O3
+  // once stored with misaligned movaps (issue 13's note).
+  const ColorBatch* laneVisibility(const SurfaceBatch& in, int lanes) const {
+    thread_local std::vector<ColorBatch> vis;
+    vis.resize(lighting.lights.size());
+    for (int j = 0; j < lanes; ++j) {
+      const std::vector<glm::vec3>& v =
+          visibilityAt(glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
+      for (std::size_t i = 0; i < vis.size(); ++i) vis[i].r[j] = v[i].r, vis[i].g[j] = v[i].g, vis[i].b[j] = v[i].b;
+      if (j + 1 == lanes)
+        for (int k = lanes; k < kBatch; ++k)
+          for (std::size_t i = 0; i < vis.size(); ++i) vis[i].r[k] = vis[i].r[0], vis[i].g[k] = vis[i].g[0], vis[i].b[k] = vis[i].b[0];
+    }
+    return vis.data();
+  }
+
+  // Up to kBatch lit vertices of one material waiting for the lighting (vertexStage).
   struct PendingVertices {
     int count = 0;
     std::size_t material = 0;
@@ -833,32 +862,16 @@ struct RasterRenderer::Impl {
   void flushLit(ObjectState& st, PendingVertices& p) const {
     const int lanes = p.count;
     p.count = 0;
-    for (int j = lanes; j < kBatch; ++j) {  // unused lanes: the first lane's (finite) values
-      p.in.px[j] = p.in.px[0], p.in.py[j] = p.in.py[0], p.in.pz[j] = p.in.pz[0];
-      p.in.nx[j] = p.in.nx[0], p.in.ny[j] = p.in.ny[0], p.in.nz[j] = p.in.nz[0];
-      p.colors.r[j] = p.colors.r[0], p.colors.g[j] = p.colors.g[0], p.colors.b[j] = p.colors.b[0], p.colors.a[j] = p.colors.a[0];
-    }
+    repeatLaneZero(p.in, p.colors, lanes);
     const int nvar = st.varyings;
     const bool twoSide = scene.lightModel.twoSide;
-    thread_local std::vector<ColorBatch> laneVis;
     for (int side = 0; side < (twoSide ? 2 : 1); ++side) {
       const bool back = side == 1;
       SurfaceBatch in = p.in;
       in.lanes = lanes;
       if (back)
         for (int j = 0; j < kBatch; ++j) in.nx[j] = -in.nx[j], in.ny[j] = -in.ny[j], in.nz[j] = -in.nz[j];
-      const ColorBatch* vis = nullptr;
-      if (shadows) {
-        laneVis.resize(lighting.lights.size());
-        for (int j = 0; j < kBatch; ++j) {
-          // Unused lanes: the first lane's visibility (anything finite).
-          const int from = j < lanes ? j : 0;
-          const std::vector<glm::vec3>& lv =
-              visibilityAt(glm::vec3(in.px[from], in.py[from], in.pz[from]), glm::vec3(in.nx[from], in.ny[from], in.nz[from]));
-          for (std::size_t i = 0; i < laneVis.size(); ++i) laneVis[i].r[j] = lv[i].r, laneVis[i].g[j] = lv[i].g, laneVis[i].b[j] = lv[i].b;
-        }
-        vis = laneVis.data();
-      }
+      const ColorBatch* vis = shadows ? laneVisibility(in, lanes) : nullptr;  // looked up at the vertex
       ColorBatch primary, secondary;
       if (st.colorMaterial)
         shadeBatch(lighting, (back ? st.backTerms : st.frontTerms)[p.material], in, p.colors, primary, &secondary, tileLights, vis);
@@ -1236,22 +1249,7 @@ struct RasterRenderer::Impl {
       const int lanes = std::min(kBatch, n - i0);
       phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
       in.lanes = lanes;
-      const ColorBatch* vis = nullptr;
-      if (shadows) {
-        // Shadowed: each lane's lights' visibility from the maps, then the lanes with it.
-        thread_local std::vector<ColorBatch> laneVis;
-        laneVis.resize(lighting.lights.size());
-        for (int j = 0; j < kBatch; ++j) {
-          const std::vector<glm::vec3>* v = j < lanes ? &visibilityAt(glm::vec3(in.px[j], in.py[j], in.pz[j]),
-                                                                      glm::vec3(in.nx[j], in.ny[j], in.nz[j]))
-                                                      : nullptr;
-          for (std::size_t i = 0; i < laneVis.size(); ++i) {
-            const glm::vec3 l = v ? (*v)[i] : glm::vec3(1.0f);  // unused lanes: anything finite
-            laneVis[i].r[j] = l.r, laneVis[i].g[j] = l.g, laneVis[i].b[j] = l.b;
-          }
-        }
-        vis = laneVis.data();
-      }
+      const ColorBatch* vis = shadows ? laneVisibility(in, lanes) : nullptr;  // each lane's, from the maps
       if (st.colorMaterial) {
         phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
         shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut,
@@ -1292,11 +1290,7 @@ struct RasterRenderer::Impl {
   template <class Writer>
   void flushFragments(const Writer& w, PendingFragments<Writer>& p) const {
     if (!p.count) return;
-    for (int j = p.count; j < kBatch; ++j) {  // unused lanes: lane 0 again (finite, never stored)
-      p.in.px[j] = p.in.px[0], p.in.py[j] = p.in.py[0], p.in.pz[j] = p.in.pz[0];
-      p.in.nx[j] = p.in.nx[0], p.in.ny[j] = p.in.ny[0], p.in.nz[j] = p.in.nz[0];
-      p.colors.r[j] = p.colors.r[0], p.colors.g[j] = p.colors.g[0], p.colors.b[j] = p.colors.b[0], p.colors.a[j] = p.colors.a[0];
-    }
+    repeatLaneZero(p.in, p.colors, p.count);
     p.in.lanes = p.count;
     litFragments(w, p.in, p.colors, p.dst, p.count, p.material, p.terms, p.lights);
     p.count = 0;
@@ -1306,23 +1300,7 @@ struct RasterRenderer::Impl {
   template <class Writer>
   void litFragments(const Writer& w, const SurfaceBatch& in, const ColorBatch& colors, typename Writer::Pixel* const* dst,
                     int count, const PreparedMaterial* material, const ColorMaterialTerms* terms, LightSet lights) const {
-    const ColorBatch* vis = nullptr;
-    if (shadows) {  // each lane's lights' visibility from the maps
-      thread_local std::vector<ColorBatch> laneVis;
-      laneVis.resize(lighting.lights.size());
-      for (int j = 0; j < kBatch; ++j) {
-        const std::vector<glm::vec3>& v =
-            visibilityAt(glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
-        for (std::size_t i = 0; i < laneVis.size(); ++i) laneVis[i].r[j] = v[i].r, laneVis[i].g[j] = v[i].g, laneVis[i].b[j] = v[i].b;
-        if (j + 1 == count) {  // the unused lanes repeat lane 0's point: its visibility
-          for (int k = j + 1; k < kBatch; ++k)
-            for (std::size_t i = 0; i < laneVis.size(); ++i)
-              laneVis[i].r[k] = laneVis[i].r[0], laneVis[i].g[k] = laneVis[i].g[0], laneVis[i].b[k] = laneVis[i].b[0];
-          break;
-        }
-      }
-      vis = laneVis.data();
-    }
+    const ColorBatch* vis = shadows ? laneVisibility(in, count) : nullptr;
     ColorBatch c;
     if (terms)
       shadeBatch(lighting, *terms, in, colors, c, nullptr, lights, vis);
