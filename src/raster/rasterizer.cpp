@@ -32,9 +32,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <immintrin.h>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -230,6 +232,110 @@ __attribute__((target_clones("avx2", "default"))) void coverSmall(const Tri& t, 
   }
 }
 
+// The same two coverage loops on AVX-512 (F, VL, BW, DQ), 16 pixels per instruction with masked
+// loads and stores, so a row of under 16 pixels is one step and there is no scalar remainder. The
+// same integer edge values and the same IEEE operations per pixel as the loops above, so the same
+// depth and visibility bits; used when the lanes' path (simdPath()) is AVX-512.
+#define GLINT_RASTER_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq")))
+// GCC 12 warns that the intrinsics' own _mm512_undefined_* merge operands are uninitialized
+// (GCC bug 105593, fixed in 13); they are never read.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+GLINT_RASTER_AVX512 inline __mmask16 laneMask16(int n) {  // lanes 0 .. n - 1, n >= 0
+  return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u);
+}
+
+// Depth LESS and the visibility write for pixels [i0, i0 + 16) of a row whose edge test is `inside`.
+GLINT_RASTER_AVX512 inline void depthStep16(float* d, std::uint32_t* ids, __mmask16 inside, __m512 z, __m512i tag) {
+  const __m512 old = _mm512_maskz_loadu_ps(inside, d);
+  const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, old, _CMP_LT_OQ);
+  _mm512_mask_storeu_ps(d, pass, z);
+  _mm512_mask_storeu_epi32(ids, pass, tag);
+}
+
+GLINT_RASTER_AVX512 void coverSmall16(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
+                                      std::uint32_t* id, std::uint32_t tag) {
+  const float xOff = 0.5f - t.xRef;
+  const std::int64_t X0 = std::int64_t(bx0) * kSubPixel + kHalfPixel;
+  const std::int32_t s0 = std::int32_t(t.ea[0] * kSubPixel), s1 = std::int32_t(t.ea[1] * kSubPixel),
+                     s2 = std::int32_t(t.ea[2] * kSubPixel);
+  const int count = bx1 - bx0 + 1;
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i step0 = _mm512_mullo_epi32(lane, _mm512_set1_epi32(s0)), step1 = _mm512_mullo_epi32(lane, _mm512_set1_epi32(s1)),
+                step2 = _mm512_mullo_epi32(lane, _mm512_set1_epi32(s2));
+  const __m512 zdx = _mm512_set1_ps(t.z.dx), off = _mm512_set1_ps(xOff), laneF = _mm512_cvtepi32_ps(lane);
+  const __m512i tagV = _mm512_set1_epi32(int(tag));
+  for (int y = by0; y <= by1; ++y) {
+    const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+    const std::int32_t r0 = std::int32_t(t.ea[0] * X0 + t.eb[0] * Y + t.ec[0]);
+    const std::int32_t r1 = std::int32_t(t.ea[1] * X0 + t.eb[1] * Y + t.ec[1]);
+    const std::int32_t r2 = std::int32_t(t.ea[2] * X0 + t.eb[2] * Y + t.ec[2]);
+    const __m512 zRow = _mm512_set1_ps(t.z.c + t.z.dy * (float(y) + 0.5f - t.yRef));
+    float* d = depth + std::size_t(y - tileY0) * kTileSize + std::size_t(bx0 - tileX0);
+    std::uint32_t* ids = id + std::size_t(y - tileY0) * kTileSize + std::size_t(bx0 - tileX0);
+    for (int i = 0; i < count; i += 16) {
+      // e_k = r_k + i*s_k as the scalar loop's 32-bit values (all below 2^30 in magnitude)
+      const __m512i e0 = _mm512_add_epi32(_mm512_set1_epi32(r0 + i * s0), step0);
+      const __m512i e1 = _mm512_add_epi32(_mm512_set1_epi32(r1 + i * s1), step1);
+      const __m512i e2 = _mm512_add_epi32(_mm512_set1_epi32(r2 + i * s2), step2);
+      const __m512i all = _mm512_or_si512(_mm512_or_si512(e0, e1), e2);
+      const __mmask16 inside = _mm512_mask_cmpge_epi32_mask(laneMask16(count - i), all, _mm512_setzero_si512());
+      if (!inside) continue;
+      const __m512 fx = _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(float(bx0 + i)), laneF), off);
+      depthStep16(d + i, ids + i, inside, _mm512_add_ps(zRow, _mm512_mul_ps(zdx, fx)), tagV);
+    }
+  }
+}
+
+GLINT_RASTER_AVX512 void coverLarge16(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
+                                      std::uint32_t* id, std::uint32_t tag) {
+  const __m512 zdx = _mm512_set1_ps(t.z.dx), off = _mm512_set1_ps(0.5f - t.xRef),
+               laneF = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i tagV = _mm512_set1_epi32(int(tag));
+  for (int y = by0; y <= by1; ++y) {
+    int lo, hi;
+    if (!rowSpan(t, y, bx0, bx1, lo, hi)) continue;
+    const __m512 zRow = _mm512_set1_ps(t.z.c + t.z.dy * (float(y) + 0.5f - t.yRef));
+    float* d = depth + std::size_t(y - tileY0) * kTileSize + std::size_t(lo - tileX0);
+    std::uint32_t* ids = id + std::size_t(y - tileY0) * kTileSize + std::size_t(lo - tileX0);
+    const int count = hi - lo + 1;
+    for (int i = 0; i < count; i += 16) {
+      const __m512 fx = _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(float(lo + i)), laneF), off);
+      depthStep16(d + i, ids + i, laneMask16(count - i), _mm512_add_ps(zRow, _mm512_mul_ps(zdx, fx)), tagV);
+    }
+  }
+}
+
+// Where the runs of a visibility row start (bit i: pixel i shows another triangle than pixel i - 1;
+// bit 0 always), over its first n (1 .. kTileSize) pixels.
+static_assert(kTileSize == 64);
+inline std::uint64_t runStarts(const std::uint32_t* ids, int n) {
+  std::uint64_t starts = 1;
+  for (int i = 1; i < n; ++i) starts |= std::uint64_t(ids[i] != ids[i - 1]) << i;
+  return starts;
+}
+GLINT_RASTER_AVX512 std::uint64_t runStarts16(const std::uint32_t* ids, int n) {
+  std::uint64_t starts = 1;
+  __m512i previous = _mm512_set1_epi32(int(ids[0]));
+  for (int i = 0; i < n; i += 16) {
+    const __m512i row = _mm512_loadu_si512(ids + i);  // the row holds kTileSize ids
+    const __m512i before = _mm512_alignr_epi32(row, previous, 15);  // ids[i - 1 .. i + 14]
+    starts |= std::uint64_t(_mm512_mask_cmpneq_epi32_mask(laneMask16(n - i), row, before)) << i;
+    previous = row;
+  }
+  return starts;
+}
+// The run starts a cell edge adds under light culling.
+constexpr std::uint64_t kCellStarts = [] {
+  std::uint64_t m = 0;
+  for (int i = 0; i < kTileSize; i += kCullCell) m |= std::uint64_t(1) << i;
+  return m;
+}();
+
+#pragma GCC diagnostic pop
+
 // Width-1 lines by the diamond-exit rule (OpenGL 2.1 §3.4.1), exactly, in OpenGL window space
 // (y up) on the snapped 1/256-pixel endpoints. Fragment f (centre c) has the open diamond
 // R_f = {p : |p.x - c.x| + |p.y - c.y| < 1/2}; the segment from pa to pb produces the fragments
@@ -330,6 +436,44 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
   });
 }
 
+// gouraudSpanLinear8 on AVX-512: 16 pixels per step, the tail by a masked store; per pixel the
+// same IEEE operations in the same order (no fused multiply-add), so the same bytes.
+// toUnorm8's clamp is max(c, 0) then min(., 1): MAXPS returns its second operand for NaN and for
+// two zeros, so NaN and -0 become +0 as !(c > 0) makes them.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+GLINT_RASTER_AVX512 inline __m512i unorm8x16(__m512 c) {
+  const __m512 clamped = _mm512_min_ps(_mm512_max_ps(c, _mm512_setzero_ps()), _mm512_set1_ps(1.0f));
+  const __m512 f = _mm512_add_ps(_mm512_mul_ps(clamped, _mm512_set1_ps(255.0f / 256.0f)), _mm512_set1_ps(32768.0f));
+  return _mm512_and_si512(_mm512_castps_si512(f), _mm512_set1_epi32(0xFF));
+}
+
+GLINT_RASTER_AVX512 void gouraudSpanLinear8x16(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy,
+                                               float exposure, std::uint8_t* dst) {
+  const __m512 laneF = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), off = _mm512_set1_ps(xOff);
+  const __m512 wc = _mm512_set1_ps(invW.c), wdx = _mm512_set1_ps(invW.dx), wdyFy = _mm512_set1_ps(invW.dy * fy);
+  __m512 cc[4], cdx[4], cdyFy[4];
+  for (int k = 0; k < 4; ++k) {
+    cc[k] = _mm512_set1_ps(colour[k].c);
+    cdx[k] = _mm512_set1_ps(colour[k].dx);
+    cdyFy[k] = _mm512_set1_ps(colour[k].dy * fy);
+  }
+  const __m512 scale = _mm512_set1_ps(exposure);
+  for (int i = 0; i < n; i += 16) {
+    const __m512 fx = _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(float(x + i)), laneF), off);
+    const __m512 w = _mm512_div_ps(_mm512_set1_ps(1.0f), _mm512_add_ps(_mm512_add_ps(wc, _mm512_mul_ps(wdx, fx)), wdyFy));
+    __m512i v = _mm512_setzero_si512();
+    for (int k = 0; k < 4; ++k) {
+      const __m512 c = _mm512_mul_ps(_mm512_add_ps(_mm512_add_ps(cc[k], _mm512_mul_ps(cdx[k], fx)), cdyFy[k]), w);
+      const __m512i b = unorm8x16(k < 3 ? _mm512_mul_ps(scale, c) : c);
+      v = _mm512_or_si512(v, _mm512_slli_epi32(b, 8 * k));
+    }
+    _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), v);
+  }
+}
+#pragma GCC diagnostic pop
+
 // A batch of lit colours encoded for 8-bit output, linear encoding, one RGBA word per lane: the
 // bytes Encoder::channel() and alpha() give, written out so that the loop vectorizes (16 lanes in
 // one register on x86-64-v4, AVX-512; the same IEEE operations on every clone, so the same bytes).
@@ -371,6 +515,7 @@ struct ImageWriter {
   using Pixel = std::uint8_t;
   static constexpr bool kEncodes = true;  // the image's encoding out
   Encoder encoder;
+  bool wide = false;  // Gouraud spans on AVX-512
   using Prepared = std::uint32_t;  // the encoded pixel
   Prepared prepare(const float* rgba) const {
     std::uint8_t px[4];
@@ -385,7 +530,7 @@ struct ImageWriter {
   static void fillFlat(std::uint8_t* dst, int n, const Tri& t) { fill(dst, n, t.flatEncoded); }
   void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, std::uint8_t* dst) const {
     if (encoder.encoding == Encoding::Linear) {
-      gouraudSpanLinear8(invW, colour, x, n, xOff, fy, encoder.exposure, dst);
+      (wide ? gouraudSpanLinear8x16 : gouraudSpanLinear8)(invW, colour, x, n, xOff, fy, encoder.exposure, dst);
       return;
     }
     float rgba[4 * kTileSize];
@@ -502,6 +647,7 @@ struct RasterRenderer::Impl {
   // then the outline rule applied over the finished frame.
   SurfaceBuffer surface;
   bool capturing = false;
+  bool wide = false;  // this frame's spans on AVX-512 (the lanes' path, simdPath(), is AVX-512)
   // render.shadows "map": the lights' shadow maps, rendered once (the scene and view are fixed).
   std::unique_ptr<ShadowMaps> shadows;
   // Light culling (render.light_culling with some light's range set): each tile's fragments and
@@ -1582,7 +1728,10 @@ struct RasterRenderer::Impl {
           coverLineOrPoint(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
           continue;
         }
-        (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
+        if (wide)
+          (t.small ? coverSmall16 : coverLarge16)(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
+        else
+          (t.small ? coverSmall : coverLarge)(t, bx0, bx1, by0, by1, r.x0, r.y0, s.depth.data(), s.id.data(), tag);
       }
     }
   }
@@ -1732,16 +1881,18 @@ struct RasterRenderer::Impl {
     const auto background = w.prepare(bgColor);
     const bool twoSide = scene.lightModel.twoSide;
     PendingFragments<Writer> pending;
+    // Under light culling a run also ends at each cell's edge (a background run too: the same fill).
+    const std::uint64_t cellStarts = culling && s.cellsOn ? kCellStarts : 0;
     for (int y = y0; y < y1; ++y) {
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
       typename Writer::Pixel* rowOut = rows(y);
+      const std::uint64_t starts = (wide ? runStarts16(idRow, x1 - x0) : runStarts(idRow, x1 - x0)) | cellStarts;
       for (int x = x0; x < x1;) {
         const std::uint32_t tag = idRow[x - x0];
-        int end = x + 1;
-        while (end < x1 && idRow[end - x0] == tag) ++end;
+        const std::uint64_t later = starts & ~((std::uint64_t(2) << (x - x0)) - 1);  // the run starts after x
+        const int end = later ? x0 + std::countr_zero(later) : x1;
         std::optional<ScopedLights> cellScope;
         if (culling && s.cellsOn && tag != kNoTriangle) {
-          end = std::min(end, x0 + ((x - x0) / kCullCell + 1) * kCullCell);
           const int c = ((y - y0) / kCullCell) * kCellsPerTile + (x - x0) / kCullCell;
           cellScope.emplace(LightSet::only(std::span<const std::uint32_t>(s.cellLights).subspan(s.cellBegin[c], s.cellBegin[c + 1] - s.cellBegin[c])));
         }
@@ -1787,6 +1938,7 @@ struct RasterRenderer::Impl {
   // Runs the stages; each tile is written through `w` into `rows`.
   template <class Writer, class Rows>
   void run(const Writer& w, Rows rows) {
+    wide = simdPath() == SimdPath::Avx512;
     geometryStages();
     tilesDone = 0;
     parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {
@@ -1820,7 +1972,7 @@ struct RasterRenderer::Impl {
   void render(Image& out) {
     if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
       out = Image(width, height);
-    frameWithSurface(ImageWriter{encoder}, [&](int x, int y) { return out.pixel(x, y); });
+    frameWithSurface(ImageWriter{encoder, simdPath() == SimdPath::Avx512}, [&](int x, int y) { return out.pixel(x, y); });
     if (scene.render.outline)
       applyOutline(*scene.render.outline, surface, frame.clipFromEye, out, encoder.encoding, encoder.exposure, threads);
   }
