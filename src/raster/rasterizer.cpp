@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <deque>
 #include <immintrin.h>
 #include <limits>
 #include <optional>
@@ -108,45 +109,77 @@ struct ObjectState : ObjectFrame {
 };
 
 // A triangle after clipping and set-up, in image space (y down), its vertices ordered so that the
-// doubled signed area is positive and inside means all E_i >= 0.
+// doubled signed area is positive and inside means all E_i >= 0. Compact (184 bytes): what the
+// visibility pass and the Gouraud resolve read fills its first two cache lines; the varyings'
+// planes (as many as the object has) lie in the chunk's plane arena, a line's endpoints in its
+// line store.
 struct Tri {
   std::int64_t ea[3], eb[3], ec[3];  // E_i(X, Y) = ea*X + eb*Y + ec (X, Y in 1/256 px); fill-rule bias in ec
   int minX, minY, maxX, maxY;        // covered pixel bounds
-  float xRef, yRef;                  // vertex 0 in pixels: the planes below are relative to it
+  // What covers pixels: the triangle's edge functions, or (polygon mode) one edge of a polygon as a
+  // line, or one vertex as a point (the pixel minX, minY). Its planes interpolate along the line.
+  enum Kind : std::uint8_t { kFill, kLine, kPoint };
+  Kind kind = kFill;
+  AlphaMode alpha = AlphaMode::Opaque;  // its material's alpha mode
+  bool back = false;
+  bool small = false;  // extents under kSmallExtent pixels: 32-bit edge evaluation is exact
   // Screen-space planes q(x, y) = c + dx*(x - xRef) + dy*(y - yRef): window depth, then 1/w and
   // each varying divided by w (perspective-correct interpolation, §3.5.1 eq. 3.9).
   struct Plane {
     float c, dx, dy;
     float at(float x, float y) const { return c + dx * x + dy * y; }
   };
-  Plane z, invW;
-  Plane var[kMaxVaryings];
-  float flat[4];  // flat shading: the provoking vertex's colour
-  float flatSecondary[3];  // and its secondary colour, when it is added after texturing
-  std::uint32_t flatEncoded;  // and that colour encoded for 8-bit output (RGBA8)
+  Plane z;
+  float xRef, yRef;  // vertex 0 in pixels: the planes are relative to it
+  Plane invW;
   std::uint16_t object;
   std::uint16_t material;  // index into the object's materials (its provoking vertex's)
-  std::uint32_t source;    // the global input triangle it was clipped from (renderItems' id)
-  // What covers pixels: the triangle's edge functions, or (polygon mode) one edge of a polygon as a
-  // line, or one vertex as a point (the pixel minX, minY). Its planes interpolate along the line.
-  enum Kind : std::uint8_t { kFill, kLine, kPoint };
-  std::uint8_t kind = kFill;
-  AlphaMode alpha = AlphaMode::Opaque;  // its material's alpha mode
+  Plane* var = nullptr;    // the object's `varyings` planes
   // kLine: the endpoints in OpenGL window space (y up), 1/256 px; the pixels (OpenGL column and
   // row) whose diamonds hold the perturbed start and end points, or -1 (§3.4.1).
   struct Line {
     std::int64_t xa, ya, xb, yb;
     int startI, startJ, endI, endJ;
     bool xMajor;
-  } line;
-  bool back;
-  bool small;  // extents under kSmallExtent pixels: 32-bit edge evaluation is exact
+  };
+  const Line* line = nullptr;
+  std::uint32_t source;       // the global input triangle it was clipped from (renderItems' id)
+  std::uint32_t flatEncoded;  // flat shading: the provoking vertex's colour encoded for 8-bit output (RGBA8)
+  float flat[4];              // and as it is
+  float flatSecondary[3];     // and its secondary colour, when it is added after texturing
+};
+static_assert(sizeof(Tri) <= 184 && offsetof(Tri, var) == 128, "the visibility and Gouraud fields fill two cache lines");
+
+// Storage for the triangles' varying planes: blocks that are kept from frame to frame and never
+// move, so a triangle's `var` stays valid while its chunk grows; a triangle's planes are
+// contiguous.
+class PlaneArena {
+ public:
+  void clear() { block_ = used_ = 0; }
+  Tri::Plane* take(int n) {
+    if (n == 0) return nullptr;
+    if (block_ < blocks_.size() && used_ + std::size_t(n) > kBlockPlanes) {  // the next block
+      ++block_;
+      used_ = 0;
+    }
+    if (block_ == blocks_.size()) blocks_.emplace_back(kBlockPlanes);
+    Tri::Plane* p = blocks_[block_].data() + used_;
+    used_ += std::size_t(n);
+    return p;
+  }
+
+ private:
+  static constexpr std::size_t kBlockPlanes = 1 << 16;  // 768 KiB
+  std::vector<std::vector<Tri::Plane>> blocks_;  // each of kBlockPlanes, never resized
+  std::size_t block_ = 0, used_ = 0;
 };
 
 struct Chunk {
   std::size_t firstTriangle, endTriangle;  // global input triangle range
   std::uint64_t binEntries = 0, maxBinEntries = 0;
   std::vector<Tri> tris;
+  PlaneArena planes;              // the tris' varying planes
+  std::deque<Tri::Line> lines;    // the tris' lines (polygon mode)
   std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into tris, in order
 };
 
@@ -1117,6 +1150,7 @@ struct RasterRenderer::Impl {
       t.yRef = float(y0);
       t.z = plane(zw[i0], zw[i1], zw[i2]);
       t.invW = plane(invW[i0], invW[i1], invW[i2]);
+      t.var = chunk.planes.take(st.varyings);
       for (int k = 0; k < st.varyings; ++k)
         t.var[k] = plane(double(vs[i0]->var[k]) * invW[i0], double(vs[i1]->var[k]) * invW[i1],
                          double(vs[i2]->var[k]) * invW[i2]);
@@ -1237,6 +1271,7 @@ struct RasterRenderer::Impl {
     t.yRef = float(t.minY) + 0.5f;
     t.z = {s.zw, 0.0f, 0.0f};
     t.invW = {s.invW, 0.0f, 0.0f};
+    t.var = chunk.planes.take(st.varyings);
     for (int k = 0; k < st.varyings; ++k) t.var[k] = {v.var[k] * s.invW, 0.0f, 0.0f};
     bin(chunk, t);
   }
@@ -1249,7 +1284,7 @@ struct RasterRenderer::Impl {
   void setupLine(Chunk& chunk, const ObjectState& st, Tri t, const ClipVertex& va, const Snapped& a, const ClipVertex& vb,
                  const Snapped& b, bool startRule, bool endRule) const {
     const std::int64_t glH = std::int64_t(height) * kSubPixel;
-    Tri::Line& l = t.line;
+    Tri::Line l;
     l.xa = a.X;
     l.ya = glH - a.Y;
     l.xb = b.X;
@@ -1268,6 +1303,7 @@ struct RasterRenderer::Impl {
     t.minY = int(std::max<std::int64_t>(0, height - 1 - j1));
     t.maxY = int(std::min<std::int64_t>(height - 1, height - 1 - j0));
     if (t.minX > t.maxX || t.minY > t.maxY) return;
+    t.line = &chunk.lines.emplace_back(l);
     // The planes from the endpoint first in (X, Y) order, so that an edge two triangles share gets
     // the same depth at each pixel from both (then the first drawn keeps it, as in Mesa).
     const bool swapped = std::pair(b.X, b.Y) < std::pair(a.X, a.Y);
@@ -1286,6 +1322,7 @@ struct RasterRenderer::Impl {
     t.yRef = float(yp);
     t.z = plane(p.zw, q.zw);
     t.invW = plane(p.invW, q.invW);
+    t.var = chunk.planes.take(st.varyings);
     for (int k = 0; k < st.varyings; ++k) t.var[k] = plane(double(vp.var[k]) * p.invW, double(vq.var[k]) * q.invW);
     bin(chunk, t);
   }
@@ -1314,7 +1351,7 @@ struct RasterRenderer::Impl {
       plot(t.minX, t.minY);
       return;
     }
-    const Tri::Line& l = t.line;
+    const Tri::Line& l = *t.line;
     auto fragment = [&](std::int64_t i, std::int64_t j) {  // OpenGL indices
       if (i == l.endI && j == l.endJ) return;            // the end point's diamond: not drawn
       plot(int(i), height - 1 - int(j));
@@ -1332,6 +1369,8 @@ struct RasterRenderer::Impl {
 
   void primitiveStage(Chunk& chunk) {
     chunk.tris.clear();
+    chunk.planes.clear();
+    chunk.lines.clear();
     chunk.binEntries = 0;
     for (auto& b : chunk.bins) b.clear();
     // The object holding the chunk's first triangle, then the following ones in order.
