@@ -505,6 +505,11 @@ GLINT_RASTER_AVX512 void gouraudSpanLinear8x16(const Tri::Plane& invW, const Tri
     _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), v);
   }
 }
+// n copies of the 32-bit pixel v from dst on, 16 per store.
+GLINT_RASTER_AVX512 void fillWords16(std::uint8_t* dst, int n, std::uint32_t v) {
+  const __m512i words = _mm512_set1_epi32(int(v));
+  for (int i = 0; i < n; i += 16) _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), words);
+}
 #pragma GCC diagnostic pop
 
 // A batch of lit colours encoded for 8-bit output, linear encoding, one RGBA word per lane: the
@@ -557,10 +562,11 @@ struct ImageWriter {
     std::memcpy(&v, px, 4);
     return v;
   }
-  static void fill(std::uint8_t* dst, int n, Prepared v) {
+  void fill(std::uint8_t* dst, int n, Prepared v) const {
+    if (wide) return fillWords16(dst, n, v);
     for (int i = 0; i < n; ++i) std::memcpy(dst + 4 * i, &v, 4);
   }
-  static void fillFlat(std::uint8_t* dst, int n, const Tri& t) { fill(dst, n, t.flatEncoded); }
+  void fillFlat(std::uint8_t* dst, int n, const Tri& t) const { fill(dst, n, t.flatEncoded); }
   void gouraud(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy, std::uint8_t* dst) const {
     if (encoder.encoding == Encoding::Linear) {
       (wide ? gouraudSpanLinear8x16 : gouraudSpanLinear8)(invW, colour, x, n, xOff, fy, encoder.exposure, dst);
