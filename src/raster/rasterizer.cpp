@@ -76,6 +76,14 @@ constexpr std::uint64_t kMaxBinEntries = std::uint64_t(1) << 28;
 constexpr int kPhongPos = 0, kPhongNormal = 3;
 constexpr int kPhongColor = 6;  // colour material: the vertex colour RGBA in 6..9, lit per fragment
 
+// A vertex after the viewport transform and snapping: image space (y down), 1/256 px; window
+// depth and 1/w. X is kUnsnapped for a vertex outside the guard band (or not finite).
+struct Snapped {
+  std::int64_t X, Y;
+  float zw, invW;
+};
+constexpr std::int64_t kUnsnapped = std::numeric_limits<std::int64_t>::min();
+
 // The frame's object set-up (front, back: one prepared material per mesh material, or the
 // object's) and the vertex stage's buffers.
 struct ObjectState : ObjectFrame {
@@ -105,6 +113,7 @@ struct ObjectState : ObjectFrame {
   // Vertex stage output.
   std::vector<glm::vec4> clip;
   std::vector<unsigned> outcodes;
+  std::vector<Snapped> snapped;  // for the vertices inside the view volume (outcode 0)
   std::vector<float> var;  // varyings per vertex, `varyings` floats each
 };
 
@@ -865,6 +874,7 @@ struct RasterRenderer::Impl {
       std::size_t nv = st.mesh ? st.mesh->positions.size() : 0;
       st.clip.resize(nv);
       st.outcodes.resize(nv);
+      st.snapped.resize(nv);
       st.var.resize(nv * std::size_t(st.varyings));
       for (std::size_t b = 0; b < nv; b += kChunkVertices)
         vertexItems.push_back({int(i), b, std::min(nv, b + kChunkVertices)});
@@ -949,6 +959,7 @@ struct RasterRenderer::Impl {
       const glm::vec4 clip = st.clipFromObject * pObj;
       st.clip[v] = clip;
       st.outcodes[v] = outcode(clip);
+      if (st.outcodes[v] == 0 && !snap(clip, st.snapped[v])) st.snapped[v].X = kUnsnapped;
       const glm::vec3 n = eyeNormal(st, mesh.normals[v]);
       float* out = &st.var[v * std::size_t(nvar)];
       if (st.fogVar >= 0) out[st.fogVar] = fogCoordinate(pEye);  // per vertex, interpolated (§3.10)
@@ -1082,24 +1093,18 @@ struct RasterRenderer::Impl {
   // Viewport transform and snapping of one clipped triangle; appends its set-up to the chunk.
   void setupTriangle(Chunk& chunk, const ObjectState& st, std::size_t source, const ClipVertex* v0, const ClipVertex* v1,
                      const ClipVertex* v2, const float* flatFront, const float* flatBack, std::uint16_t material) {
-    const ClipVertex* vs[3] = {v0, v1, v2};
-    std::int64_t X[3], Y[3];
-    float zw[3], invW[3];
-    const float sx = float(width) * 0.5f, sy = -float(height) * 0.5f;  // image rows run top-down
-    const float tx = float(width) * 0.5f, ty = float(height) * 0.5f;
-    for (int k = 0; k < 3; ++k) {
-      const glm::vec4& p = vs[k]->pos;
-      float iw = 1.0f / p.w;
-      float xw = p.x * iw * sx + tx, yw = p.y * iw * sy + ty;
-      // Clipping keeps window coordinates within the viewport; only non-finite input (or a w of
-      // ~0 that clipping could not resolve) leaves them outside this guard band, and such a
-      // triangle is dropped: it would overflow the integer edge functions.
-      if (!(std::fabs(xw) <= kGuardBand && std::fabs(yw) <= kGuardBand)) return;
-      X[k] = std::llrint(double(xw) * double(kSubPixel));
-      Y[k] = std::llrint(double(yw) * double(kSubPixel));
-      zw[k] = p.z * iw * 0.5f + 0.5f;  // glDepthRange(0, 1)
-      invW[k] = iw;
-    }
+    Snapped s[3];
+    if (!snap(v0->pos, s[0]) || !snap(v1->pos, s[1]) || !snap(v2->pos, s[2])) return;
+    setupSnapped(chunk, st, source, s[0], s[1], s[2], v0->var, v1->var, v2->var, flatFront, flatBack, material);
+  }
+
+  // A triangle from its snapped vertices and their varyings.
+  void setupSnapped(Chunk& chunk, const ObjectState& st, std::size_t source, const Snapped& s0, const Snapped& s1,
+                    const Snapped& s2, const float* var0, const float* var1, const float* var2, const float* flatFront,
+                    const float* flatBack, std::uint16_t material) {
+    const float* vars[3] = {var0, var1, var2};
+    const std::int64_t X[3] = {s0.X, s1.X, s2.X}, Y[3] = {s0.Y, s1.Y, s2.Y};
+    const float zw[3] = {s0.zw, s1.zw, s2.zw}, invW[3] = {s0.invW, s1.invW, s2.invW};
     // Doubled signed area in image space (y down). OpenGL's window space has y up, so a
     // counter-clockwise (front-facing, §3.5.1) triangle has a negative area here.
     std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
@@ -1158,8 +1163,7 @@ struct RasterRenderer::Impl {
       t.invW = plane(invW[i0], invW[i1], invW[i2]);
       t.var = chunk.planes.take(st.varyings);
       for (int k = 0; k < st.varyings; ++k)
-        t.var[k] = plane(double(vs[i0]->var[k]) * invW[i0], double(vs[i1]->var[k]) * invW[i1],
-                         double(vs[i2]->var[k]) * invW[i2]);
+        t.var[k] = plane(double(vars[i0][k]) * invW[i0], double(vars[i1][k]) * invW[i1], double(vars[i2][k]) * invW[i2]);
     }
     t.back = back;
     t.object = std::uint16_t(&st - objects.data());
@@ -1196,12 +1200,11 @@ struct RasterRenderer::Impl {
       for (int tx_ = tx0; tx_ <= tx1; ++tx_) chunk.bins[std::size_t(ty_) * std::size_t(tilesX) + std::size_t(tx_)].push_back(local);
   }
 
-  // Polygon mode (§3.5.4): a clipped polygon's vertices after the viewport transform and snapping.
-  struct Snapped {
-    std::int64_t X, Y;  // image space, 1/256 px
-    float zw, invW;
-  };
-  bool snap(const glm::vec4& p, Snapped& out) const {  // as setupTriangle; false outside the guard band
+  // A vertex snapped (the vertex stage's, clipping's and polygon mode's); false outside the guard
+  // band. Clipping keeps window coordinates within the viewport; only non-finite input (or a w of
+  // ~0 that clipping could not resolve) leaves them outside, and a triangle with such a vertex is
+  // dropped: it would overflow the integer edge functions.
+  bool snap(const glm::vec4& p, Snapped& out) const {
     const float sx = float(width) * 0.5f, sy = -float(height) * 0.5f;
     const float tx = float(width) * 0.5f, ty = float(height) * 0.5f;
     const float iw = 1.0f / p.w;
@@ -1395,13 +1398,21 @@ struct RasterRenderer::Impl {
       const std::uint16_t material = st.vertexMaterial ? st.vertexMaterial[i2] : 0;
       const unsigned c0 = st.outcodes[i0], c1 = st.outcodes[i1], c2 = st.outcodes[i2];
       if (c0 & c1 & c2) continue;  // wholly outside one plane
+      const bool polygonMode = !scene.render.polygonMode.fill();
+      if ((c0 | c1 | c2) == 0 && !polygonMode) {  // inside: the vertex stage snapped its vertices
+        const Snapped &s0 = st.snapped[i0], &s1 = st.snapped[i1], &s2 = st.snapped[i2];
+        if (s0.X != kUnsnapped && s1.X != kUnsnapped && s2.X != kUnsnapped)
+          setupSnapped(chunk, st, g, s0, s1, s2, &st.var[std::size_t(i0) * std::size_t(nvar)],
+                       &st.var[std::size_t(i1) * std::size_t(nvar)], &st.var[std::size_t(i2) * std::size_t(nvar)], flatFront,
+                       flatBack, material);
+        continue;
+      }
       ClipVertex in[3];
       const std::uint32_t idx[3] = {i0, i1, i2};
       for (int k = 0; k < 3; ++k) {
         in[k].pos = st.clip[idx[k]];
         std::memcpy(in[k].var, &st.var[std::size_t(idx[k]) * std::size_t(nvar)], sizeof(float) * std::size_t(nvar));
       }
-      const bool polygonMode = !scene.render.polygonMode.fill();
       if ((c0 | c1 | c2) == 0) {
         if (polygonMode) {
           setupPolygon(chunk, st, g, in, 3, nullptr, flatFront, flatBack, material);
