@@ -297,8 +297,47 @@ GLINT_RASTER_AVX512 inline void depthStep16(float* d, std::uint32_t* ids, __mmas
   _mm512_mask_storeu_epi32(ids, pass, tag);
 }
 
+// Boxes at most 8 pixels wide: two rows per step, lanes 0-7 row y and lanes 8-15 row y + 1.
+GLINT_RASTER_AVX512 void coverNarrow16(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
+                                       std::uint32_t* id, std::uint32_t tag) {
+  const std::int64_t X0 = std::int64_t(bx0) * kSubPixel + kHalfPixel;
+  const __m512i laneX = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+  const __mmask16 upper = 0xFF00;
+  __m512i step[3];
+  for (int k = 0; k < 3; ++k) {  // lane (i, row) holds E_k at pixel i of the row
+    const __m512i across = _mm512_mullo_epi32(laneX, _mm512_set1_epi32(std::int32_t(t.ea[k] * kSubPixel)));
+    step[k] = _mm512_mask_add_epi32(across, upper, across, _mm512_set1_epi32(std::int32_t(t.eb[k] * kSubPixel)));
+  }
+  const int count = bx1 - bx0 + 1;
+  const __mmask16 row = laneMask16(count), both = __mmask16(row | (row << 8));
+  const __m512 fx = _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(float(bx0)), _mm512_cvtepi32_ps(laneX)), _mm512_set1_ps(0.5f - t.xRef));
+  const __m512 zdxFx = _mm512_mul_ps(_mm512_set1_ps(t.z.dx), fx);
+  const __m512i tagV = _mm512_set1_epi32(int(tag));
+  for (int y = by0; y <= by1; y += 2) {
+    const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
+    __m512i all = _mm512_setzero_si512();
+    for (int k = 0; k < 3; ++k)
+      all = _mm512_or_si512(all, _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(t.ea[k] * X0 + t.eb[k] * Y + t.ec[k])), step[k]));
+    const __mmask16 inside = _mm512_mask_cmpge_epi32_mask(y < by1 ? both : row, all, _mm512_setzero_si512());
+    if (!inside) continue;
+    const float z0 = t.z.c + t.z.dy * (float(y) + 0.5f - t.yRef), z1 = t.z.c + t.z.dy * (float(y + 1) + 0.5f - t.yRef);
+    const __m512 z = _mm512_add_ps(_mm512_mask_blend_ps(upper, _mm512_set1_ps(z0), _mm512_set1_ps(z1)), zdxFx);
+    float* d = depth + std::size_t(y - tileY0) * kTileSize + std::size_t(bx0 - tileX0);
+    std::uint32_t* ids = id + std::size_t(y - tileY0) * kTileSize + std::size_t(bx0 - tileX0);
+    const __mmask8 in0 = __mmask8(inside), in1 = __mmask8(inside >> 8);
+    const __m512 old = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_maskz_loadu_ps(in0, d)), _mm256_maskz_loadu_ps(in1, d + kTileSize), 1);
+    const __mmask16 pass = _mm512_mask_cmp_ps_mask(inside, z, old, _CMP_LT_OQ);
+    const __mmask8 p0 = __mmask8(pass), p1 = __mmask8(pass >> 8);
+    _mm256_mask_storeu_ps(d, p0, _mm512_castps512_ps256(z));
+    _mm256_mask_storeu_ps(d + kTileSize, p1, _mm512_extractf32x8_ps(z, 1));
+    _mm256_mask_storeu_epi32(ids, p0, _mm512_castsi512_si256(tagV));
+    _mm256_mask_storeu_epi32(ids + kTileSize, p1, _mm512_castsi512_si256(tagV));
+  }
+}
+
 GLINT_RASTER_AVX512 void coverSmall16(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
                                       std::uint32_t* id, std::uint32_t tag) {
+  if (bx1 - bx0 < 8) return coverNarrow16(t, bx0, bx1, by0, by1, tileX0, tileY0, depth, id, tag);
   const float xOff = 0.5f - t.xRef;
   const std::int64_t X0 = std::int64_t(bx0) * kSubPixel + kHalfPixel;
   const std::int32_t s0 = std::int32_t(t.ea[0] * kSubPixel), s1 = std::int32_t(t.ea[1] * kSubPixel),
