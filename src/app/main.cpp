@@ -63,8 +63,9 @@ void addLegacyMaterialsFlag(CLI::App* cmd, bool& legacy) {
 void addOverrides(CLI::App* cmd, SceneOverrides& o) {
   addShadingOption(cmd, o.shading);
   cmd->add_option("--simd", o.simd,
-                  "Instruction set of the raster backend's 8-wide lighting: sse2, avx2 or avx2-fma (default: the best "
-                  "this CPU has; avx2-fma moves last bits, by at most 1/255 in an image)")
+                  "Instruction set of the raster backend's 16-lane lighting and (avx512) its coverage and spans: sse2, "
+                  "avx2, avx2-fma or avx512 (default: the best this CPU has; the fused avx2-fma and avx512 move last "
+                  "bits of the lighting, by at most 1/255 in an image)")
       ->check(CLI::IsMember([] {
         std::vector<std::string> names;
         for (SimdPath p : kSimdPaths) names.push_back(simdName(p));

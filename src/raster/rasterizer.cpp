@@ -1181,6 +1181,19 @@ struct RasterRenderer::Impl {
       t.ec[i] = -(t.ea[i] * X[a] + t.eb[i] * Y[a]) - (owns ? 0 : 1);
     }
     t.small = maxXf - minXf < kSmallExtent * kSubPixel && maxYf - minYf < kSmallExtent * kSubPixel;
+    // A sub-pixel triangle (bounds of at most 2x2 pixel centres) that covers none of them is
+    // dropped here, before its planes: tiny triangles of dense meshes often cover no centre.
+    if (pmaxX - pminX < 2 && pmaxY - pminY < 2) {
+      bool covers = false;
+      for (std::int64_t py = pminY; py <= pmaxY; ++py)
+        for (std::int64_t px = pminX; px <= pmaxX; ++px) {
+          const std::int64_t cx = px * kSubPixel + kHalfPixel, cy = py * kSubPixel + kHalfPixel;
+          bool in = true;
+          for (int e = 0; e < 3; ++e) in &= t.ea[e] * cx + t.eb[e] * cy + t.ec[e] >= 0;
+          covers |= in;
+        }
+      if (!covers) return;
+    }
     t.minX = int(pminX);
     t.maxX = int(pmaxX);
     t.minY = int(pminY);
@@ -1985,7 +1998,7 @@ struct RasterRenderer::Impl {
       for (int x = x0; x < x1;) {
         const std::uint32_t tag = idRow[x - x0];
         const std::uint64_t later = starts & ~((std::uint64_t(2) << (x - x0)) - 1);  // the run starts after x
-        const int end = later ? x0 + std::countr_zero(later) : x1;
+        const int end = later ? std::min(x1, x0 + std::countr_zero(later)) : x1;  // a cell's edge may lie past x1
         std::optional<ScopedLights> cellScope;
         if (culling && s.cellsOn && tag != kNoTriangle) {
           const int c = ((y - y0) / kCullCell) * kCellsPerTile + (x - x0) / kCullCell;
@@ -2015,8 +2028,10 @@ struct RasterRenderer::Impl {
     flushFragments(w, pending);
   }
 
-  // The vertex and primitive stages: every chunk's triangles set up and binned.
+  // The vertex and primitive stages: every chunk's triangles set up and binned (and the frame's
+  // spans on AVX-512 when the lanes' path is AVX-512).
   void geometryStages() {
+    wide = simdPath() == SimdPath::Avx512;
     parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
     parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
   }
@@ -2033,7 +2048,6 @@ struct RasterRenderer::Impl {
   // Runs the stages; each tile is written through `w` into `rows`.
   template <class Writer, class Rows>
   void run(const Writer& w, Rows rows) {
-    wide = simdPath() == SimdPath::Avx512;
     geometryStages();
     tilesDone = 0;
     parallelFor(tilesX * tilesY, threads, [&](int tile, int thread) {

@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace glint {
@@ -80,6 +82,106 @@ TEST(SimdPaths, EverySceneOnEveryPathWithinOneLevel) {
   }
   std::printf("[ simd     ] %d images on SSE2 = AVX2%s; fused: %zu of %zu pixels moved by one level\n", images,
               avx512 ? ", AVX2 with FMA = AVX-512" : "", changed, pixels);
+}
+
+// A mesh of n random triangles inside [-1, 1]^2 x [-0.5, 0.5] (so they overlap in depth and cross
+// tile and cell edges), their sizes spread over three orders of magnitude: sub-pixel slivers and
+// triangles of a pixel or two (many cover no pixel centre), triangles up to 8 pixels wide (two rows
+// per AVX-512 step), small ones up to 64 pixels, and large ones across tiles. Vertex colours
+// random; the normals face the camera.
+std::shared_ptr<Mesh> randomTriangles(int n, unsigned seed) {
+  auto mesh = std::make_shared<Mesh>();
+  std::srand(seed);
+  auto uniform = [](float lo, float hi) { return lo + (hi - lo) * float(std::rand()) / float(RAND_MAX); };
+  const float sizes[] = {0.004f, 0.004f, 0.004f, 0.02f, 0.02f, 0.02f, 0.06f, 0.06f, 0.06f, 0.3f};  // 250 px span 2
+  for (int i = 0; i < n; ++i) {
+    const bool large = i % 100 == 0;  // behind the others, so that they stay visible
+    const float size = large ? 1.2f : sizes[i % 10];
+    const glm::vec3 c(uniform(-1, 1), uniform(-1, 1), large ? -0.6f : uniform(-0.4f, 0.5f));
+    for (int k = 0; k < 3; ++k) {
+      mesh->positions.push_back(c + glm::vec3(uniform(-size, size), uniform(-size, size), uniform(-0.2f, 0.2f)));
+      mesh->normals.push_back(glm::vec3(0, 0, 1));
+      mesh->colors.push_back(glm::vec4(uniform(0, 1), uniform(0, 1), uniform(0, 1), uniform(0.5f, 1)));
+      mesh->indices.push_back(std::uint32_t(3 * i + k));
+    }
+  }
+  return mesh;
+}
+
+// The AVX-512 coverage, Gouraud spans, fills and run search (the raster's own, used when the lanes'
+// path is AVX-512) against the scalar and AVX2 loops, byte for byte: unlit triangles (their colours
+// exact, so no lighting difference between the paths) of every size, flat and Gouraud, to bytes and
+// to linear floats, and the item buffer (visibility alone); then lit ones under light culling (runs
+// split at cell edges), against AVX2 with FMA, whose lighting is AVX-512's bit for bit.
+TEST(SimdPaths, RasterSpansOnAvx512AreTheScalarSpans) {
+  if (!simdSupported(SimdPath::Avx512)) GTEST_SKIP() << "this CPU has no AVX-512";
+  Scene s;
+  s.image.width = 250;
+  s.image.height = 200;  // partial tiles at the right and the bottom
+  s.image.background = {0.1f, 0.2f, 0.3f, 1.0f};
+  s.camera.eye = {0.3f, -0.2f, 3.0f};  // perspective, off axis: 1/w varies across each triangle
+  Object o;
+  o.mesh = randomTriangles(3000, 7);
+  o.lighting = false;
+  s.objects.push_back(o);
+  s.render.cull = Cull::None;
+  for (Shading shading : {Shading::Flat, Shading::Gouraud}) {
+    s.render.shading = shading;
+    const std::string where = std::string("unlit ") + nameOf(shading);
+    const Image scalar = renderOn(SimdPath::Sse2, s), wide = renderOn(SimdPath::Avx512, s);
+    ASSERT_EQ(wide.rgba, scalar.rgba) << where << ": AVX-512 spans are not the scalar bytes";
+    Film a, b;
+    {
+      const ScopedSimd pin(SimdPath::Sse2);
+      RasterRenderer(s).render(a);
+    }
+    {
+      const ScopedSimd pin(SimdPath::Avx512);
+      RasterRenderer(s).render(b);
+    }
+    ASSERT_EQ(a.rgba, b.rgba) << where << ": AVX-512 is not the scalar film";
+  }
+  std::vector<std::uint32_t> itemsScalar, itemsWide;
+  {
+    const ScopedSimd pin(SimdPath::Sse2);
+    RasterRenderer(s).renderItems(itemsScalar);
+  }
+  {
+    const ScopedSimd pin(SimdPath::Avx512);
+    RasterRenderer(s).renderItems(itemsWide);
+  }
+  ASSERT_EQ(itemsWide, itemsScalar) << "AVX-512 coverage is not the scalar coverage";
+  // Some background, and many triangles visible.
+  const auto background = std::count(itemsScalar.begin(), itemsScalar.end(), RasterRenderer::kNoItem);
+  EXPECT_GT(background, 100) << "no background to fill";
+  EXPECT_LT(background, std::ptrdiff_t(itemsScalar.size() / 2)) << "too little covered";
+  std::vector<bool> seen(3000);
+  for (std::uint32_t item : itemsScalar)
+    if (item != RasterRenderer::kNoItem) seen[item] = true;
+  EXPECT_GT(std::count(seen.begin(), seen.end(), true), 1000) << "too few triangles visible to test coverage";
+
+  // Lit, with light culling: every run also ends at a 16-pixel cell's edge.
+  s.objects[0].lighting = true;
+  for (int i = 0; i < 6; ++i) {
+    Light l;
+    l.position = glm::vec4(-1.0f + 0.4f * float(i), 0.3f * float(i % 3) - 0.3f, 0.8f, 1.0f);
+    l.range = 0.9f;
+    s.lights.push_back(l);
+  }
+  for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+    s.render.shading = shading;
+    const Image fused = renderOn(SimdPath::Avx2Fma, s), wide = renderOn(SimdPath::Avx512, s);
+    ASSERT_EQ(wide.rgba, fused.rgba) << "lit, culled " << nameOf(shading) << ": AVX-512 is not AVX2 with FMA's bytes";
+  }
+  {
+    const ScopedSimd pin(SimdPath::Avx512);
+    RasterRenderer r(s);
+    Image im;
+    r.render(im);
+    const std::vector<std::uint32_t>& counts = r.lightListCounts();
+    ASSERT_FALSE(counts.empty()) << "light culling was off";
+    EXPECT_LT(*std::min_element(counts.begin(), counts.end()), 6u) << "no cell culled a light";
+  }
 }
 
 }  // namespace
