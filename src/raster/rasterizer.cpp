@@ -1814,13 +1814,23 @@ struct RasterRenderer::Impl {
 
   // Visibility of one tile into s.depth and s.id: the nearest triangle's chunk tag per pixel,
   // depth test LESS, in submission order.
+  static constexpr std::size_t kVisibilityPrefetch = 16;
   void visibility(int tile, const TileRect& r, Scratch& s) const {
     std::fill(s.depth.begin(), s.depth.end(), 1.0f);
     std::fill(s.id.begin(), s.id.end(), kNoTriangle);
     s.blend.clear();
     for (std::size_t ci = 0; ci < chunks.size(); ++ci) {
       const Chunk& chunk = chunks[ci];
-      for (std::uint32_t local : chunk.bins[std::size_t(tile)]) {
+      const std::vector<std::uint32_t>& bin = chunk.bins[std::size_t(tile)];
+      for (std::size_t b = 0; b < bin.size(); ++b) {
+        // Dense meshes' records are far apart in memory: fetch those a few entries on early.
+        if (b + kVisibilityPrefetch < bin.size()) {
+          const char* ahead = reinterpret_cast<const char*>(&chunk.tris[bin[b + kVisibilityPrefetch]]);
+          __builtin_prefetch(ahead);
+          __builtin_prefetch(ahead + 64);
+          __builtin_prefetch(ahead + 127);
+        }
+        const std::uint32_t local = bin[b];
         const Tri& t = chunk.tris[local];
         const int bx0 = std::max(t.minX, r.x0), bx1 = std::min(t.maxX, r.x1 - 1);
         const int by0 = std::max(t.minY, r.y0), by1 = std::min(t.maxY, r.y1 - 1);
