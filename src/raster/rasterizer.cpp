@@ -283,7 +283,9 @@ __attribute__((target_clones("avx2", "default"))) void coverSmall(const Tri& t, 
 // (GCC bug 105593, fixed in 13); they are never read.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 GLINT_RASTER_AVX512 inline __mmask16 laneMask16(int n) {  // lanes 0 .. n - 1, n >= 0
   return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u);
@@ -523,7 +525,9 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
 // two zeros, so NaN and -0 become +0 as !(c > 0) makes them.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 GLINT_RASTER_AVX512 inline __m512i unorm8x16(__m512 c) {
   const __m512 clamped = _mm512_min_ps(_mm512_max_ps(c, _mm512_setzero_ps()), _mm512_set1_ps(1.0f));
   const __m512 f = _mm512_add_ps(_mm512_mul_ps(clamped, _mm512_set1_ps(255.0f / 256.0f)), _mm512_set1_ps(32768.0f));
