@@ -53,7 +53,9 @@ static_assert(kTileSize % kCullCell == 0 && kCullCell % 8 == 0);
 constexpr int kSubPixelBits = 8;  // 8 bits of sub-pixel precision, as Mesa's rasterizers
 constexpr std::int64_t kSubPixel = 1 << kSubPixelBits;
 constexpr std::int64_t kHalfPixel = kSubPixel / 2;
-constexpr float kGuardBand = float(1 << 22);  // pixels: 2^30 in sub-pixels, so products stay below 2^62
+// Pixels: 2^29 in sub-pixels, so edge coefficients (vertex differences) fit 31 bits and products
+// stay below 2^61. Clipping keeps vertices within the viewport (at most 16384 pixels).
+constexpr float kGuardBand = float(1 << 21);
 constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
 // Primitive-stage work items: runs of at least kChunkTriangles input triangles (across objects),
 // at most kMaxChunks of them, each binning into its own per-tile lists. The tile stage walks the
@@ -118,12 +120,13 @@ struct ObjectState : ObjectFrame {
 };
 
 // A triangle after clipping and set-up, in image space (y down), its vertices ordered so that the
-// doubled signed area is positive and inside means all E_i >= 0. Compact (184 bytes): what the
+// doubled signed area is positive and inside means all E_i >= 0. Compact (160 bytes): what the
 // visibility pass and the Gouraud resolve read fills its first two cache lines; the varyings'
 // planes (as many as the object has) lie in the chunk's plane arena, a line's endpoints in its
 // line store.
 struct Tri {
-  std::int64_t ea[3], eb[3], ec[3];  // E_i(X, Y) = ea*X + eb*Y + ec (X, Y in 1/256 px); fill-rule bias in ec
+  std::int64_t ec[3];                // E_i(X, Y) = ea*X + eb*Y + ec (X, Y in 1/256 px); fill-rule bias in ec
+  std::int32_t ea[3], eb[3];         // vertex differences, within the guard band
   int minX, minY, maxX, maxY;        // covered pixel bounds
   // What covers pixels: the triangle's edge functions, or (polygon mode) one edge of a polygon as a
   // line, or one vertex as a point (the pixel minX, minY). Its planes interpolate along the line.
@@ -157,7 +160,7 @@ struct Tri {
   float flat[4];              // and as it is
   float flatSecondary[3];     // and its secondary colour, when it is added after texturing
 };
-static_assert(sizeof(Tri) <= 184 && offsetof(Tri, var) == 128, "the visibility and Gouraud fields fill two cache lines");
+static_assert(sizeof(Tri) <= 160 && offsetof(Tri, var) <= 128, "the visibility and Gouraud fields in two cache lines");
 
 // Storage for the triangles' varying planes: blocks that are kept from frame to frame and never
 // move, so a triangle's `var` stays valid while its chunk grows; a triangle's planes are
@@ -1174,8 +1177,8 @@ struct RasterRenderer::Impl {
       // Edge i runs from vertex i+1 to i+2 (opposite vertex i), so E_i is vertex i's barycentric weight.
       int a = order[(i + 1) % 3], b = order[(i + 2) % 3];
       std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
-      t.ea[i] = -dy;
-      t.eb[i] = dx;
+      t.ea[i] = std::int32_t(-dy);
+      t.eb[i] = std::int32_t(dx);
       // Fill rule, as Mesa's rasterizers apply it to OpenGL window coordinates (measured by
       // tests/mesa/fill_rule_test.cpp): a pixel centre exactly on an edge belongs to the triangle
       // when the edge is a left edge or a horizontal edge with the interior at larger GL y (below
