@@ -168,13 +168,14 @@ static_assert(sizeof(Tri) <= 160 && offsetof(Tri, var) <= 128, "the visibility a
 class PlaneArena {
  public:
   void clear() { block_ = used_ = 0; }
-  Tri::Plane* take(int n) {
+  __attribute__((always_inline)) Tri::Plane* take(int n) {
     if (n == 0) return nullptr;
     if (block_ < blocks_.size() && used_ + std::size_t(n) > kBlockPlanes) {  // the next block
       ++block_;
       used_ = 0;
     }
-    if (block_ == blocks_.size()) blocks_.emplace_back(kBlockPlanes);
+    if (block_ == blocks_.size()) [[unlikely]]
+      blocks_.emplace_back(kBlockPlanes);
     Tri::Plane* p = blocks_[block_].data() + used_;
     used_ += std::size_t(n);
     return p;
