@@ -182,7 +182,7 @@ class PlaneArena {
   }
 
  private:
-  static constexpr std::size_t kBlockPlanes = 1 << 16;  // 768 KiB
+  static constexpr std::size_t kBlockPlanes = 1 << 13;  // 96 KiB: two for a chunk of 1,024 Gouraud triangles
   std::vector<std::vector<Tri::Plane>> blocks_;  // each of kBlockPlanes, never resized
   std::size_t block_ = 0, used_ = 0;
 };
