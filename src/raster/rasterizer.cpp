@@ -294,6 +294,7 @@ __attribute__((target_clones("avx2", "default"))) void coverSmall(const Tri& t, 
 GLINT_RASTER_AVX512 inline __mmask16 laneMask16(int n) {  // lanes 0 .. n - 1, n >= 0
   return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u);
 }
+GLINT_RASTER_AVX512 inline __m512 laneIndex16() { return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
 
 // Depth LESS and the visibility write for pixels [i0, i0 + 16) of a row whose edge test is `inside`.
 GLINT_RASTER_AVX512 inline void depthStep16(float* d, std::uint32_t* ids, __mmask16 inside, __m512 z, __m512i tag) {
@@ -352,7 +353,7 @@ GLINT_RASTER_AVX512 void coverSmall16(const Tri& t, int bx0, int bx1, int by0, i
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m512i step0 = _mm512_mullo_epi32(lane, _mm512_set1_epi32(s0)), step1 = _mm512_mullo_epi32(lane, _mm512_set1_epi32(s1)),
                 step2 = _mm512_mullo_epi32(lane, _mm512_set1_epi32(s2));
-  const __m512 zdx = _mm512_set1_ps(t.z.dx), off = _mm512_set1_ps(xOff), laneF = _mm512_cvtepi32_ps(lane);
+  const __m512 zdx = _mm512_set1_ps(t.z.dx), off = _mm512_set1_ps(xOff), laneF = laneIndex16();
   const __m512i tagV = _mm512_set1_epi32(int(tag));
   for (int y = by0; y <= by1; ++y) {
     const std::int64_t Y = std::int64_t(y) * kSubPixel + kHalfPixel;
@@ -378,8 +379,7 @@ GLINT_RASTER_AVX512 void coverSmall16(const Tri& t, int bx0, int bx1, int by0, i
 
 GLINT_RASTER_AVX512 void coverLarge16(const Tri& t, int bx0, int bx1, int by0, int by1, int tileX0, int tileY0, float* depth,
                                       std::uint32_t* id, std::uint32_t tag) {
-  const __m512 zdx = _mm512_set1_ps(t.z.dx), off = _mm512_set1_ps(0.5f - t.xRef),
-               laneF = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512 zdx = _mm512_set1_ps(t.z.dx), off = _mm512_set1_ps(0.5f - t.xRef), laneF = laneIndex16();
   const __m512i tagV = _mm512_set1_epi32(int(tag));
   for (int y = by0; y <= by1; ++y) {
     int lo, hi;
@@ -415,12 +415,54 @@ GLINT_RASTER_AVX512 std::uint64_t runStarts16(const std::uint32_t* ids, int n) {
   return starts;
 }
 // The run starts a cell edge adds under light culling.
+// Whether this frame's coverage, spans, fills and run search take the AVX-512 loops: when the
+// lanes' path is AVX-512, so that --simd avx2-fma keeps the other loops (and the same bytes).
+inline bool avx512Spans() { return simdPath() == SimdPath::Avx512; }
+
 constexpr std::uint64_t kCellStarts = [] {
   std::uint64_t m = 0;
   for (int i = 0; i < kTileSize; i += kCullCell) m |= std::uint64_t(1) << i;
   return m;
 }();
 
+// gouraudSpanLinear8 (below) on AVX-512: 16 pixels per step, the tail by a masked store; per pixel the
+// same IEEE operations in the same order (no fused multiply-add), so the same bytes.
+// toUnorm8's clamp is max(c, 0) then min(., 1): MAXPS returns its second operand for NaN and for
+// two zeros, so NaN and -0 become +0 as !(c > 0) makes them.
+GLINT_RASTER_AVX512 inline __m512i unorm8x16(__m512 c) {
+  const __m512 clamped = _mm512_min_ps(_mm512_max_ps(c, _mm512_setzero_ps()), _mm512_set1_ps(1.0f));
+  const __m512 f = _mm512_add_ps(_mm512_mul_ps(clamped, _mm512_set1_ps(255.0f / 256.0f)), _mm512_set1_ps(32768.0f));
+  return _mm512_and_si512(_mm512_castps_si512(f), _mm512_set1_epi32(0xFF));
+}
+
+GLINT_RASTER_AVX512 void gouraudSpanLinear8x16(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy,
+                                               float exposure, std::uint8_t* dst) {
+  const __m512 laneF = laneIndex16(), off = _mm512_set1_ps(xOff);
+  const __m512 wc = _mm512_set1_ps(invW.c), wdx = _mm512_set1_ps(invW.dx), wdyFy = _mm512_set1_ps(invW.dy * fy);
+  __m512 cc[4], cdx[4], cdyFy[4];
+  for (int k = 0; k < 4; ++k) {
+    cc[k] = _mm512_set1_ps(colour[k].c);
+    cdx[k] = _mm512_set1_ps(colour[k].dx);
+    cdyFy[k] = _mm512_set1_ps(colour[k].dy * fy);
+  }
+  const __m512 scale = _mm512_set1_ps(exposure);
+  for (int i = 0; i < n; i += 16) {
+    const __m512 fx = _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(float(x + i)), laneF), off);
+    const __m512 w = _mm512_div_ps(_mm512_set1_ps(1.0f), _mm512_add_ps(_mm512_add_ps(wc, _mm512_mul_ps(wdx, fx)), wdyFy));
+    __m512i v = _mm512_setzero_si512();
+    for (int k = 0; k < 4; ++k) {
+      const __m512 c = _mm512_mul_ps(_mm512_add_ps(_mm512_add_ps(cc[k], _mm512_mul_ps(cdx[k], fx)), cdyFy[k]), w);
+      const __m512i b = unorm8x16(k < 3 ? _mm512_mul_ps(scale, c) : c);
+      v = _mm512_or_si512(v, _mm512_slli_epi32(b, 8 * k));
+    }
+    _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), v);
+  }
+}
+// n copies of the 32-bit pixel v from dst on, 16 per store.
+GLINT_RASTER_AVX512 void fillWords16(std::uint8_t* dst, int n, std::uint32_t v) {
+  const __m512i words = _mm512_set1_epi32(int(v));
+  for (int i = 0; i < n; i += 16) _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), words);
+}
 #pragma GCC diagnostic pop
 
 // Width-1 lines by the diamond-exit rule (OpenGL 2.1 §3.4.1), exactly, in OpenGL window space
@@ -523,51 +565,6 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
   });
 }
 
-// gouraudSpanLinear8 on AVX-512: 16 pixels per step, the tail by a masked store; per pixel the
-// same IEEE operations in the same order (no fused multiply-add), so the same bytes.
-// toUnorm8's clamp is max(c, 0) then min(., 1): MAXPS returns its second operand for NaN and for
-// two zeros, so NaN and -0 become +0 as !(c > 0) makes them.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-GLINT_RASTER_AVX512 inline __m512i unorm8x16(__m512 c) {
-  const __m512 clamped = _mm512_min_ps(_mm512_max_ps(c, _mm512_setzero_ps()), _mm512_set1_ps(1.0f));
-  const __m512 f = _mm512_add_ps(_mm512_mul_ps(clamped, _mm512_set1_ps(255.0f / 256.0f)), _mm512_set1_ps(32768.0f));
-  return _mm512_and_si512(_mm512_castps_si512(f), _mm512_set1_epi32(0xFF));
-}
-
-GLINT_RASTER_AVX512 void gouraudSpanLinear8x16(const Tri::Plane& invW, const Tri::Plane* colour, int x, int n, float xOff, float fy,
-                                               float exposure, std::uint8_t* dst) {
-  const __m512 laneF = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), off = _mm512_set1_ps(xOff);
-  const __m512 wc = _mm512_set1_ps(invW.c), wdx = _mm512_set1_ps(invW.dx), wdyFy = _mm512_set1_ps(invW.dy * fy);
-  __m512 cc[4], cdx[4], cdyFy[4];
-  for (int k = 0; k < 4; ++k) {
-    cc[k] = _mm512_set1_ps(colour[k].c);
-    cdx[k] = _mm512_set1_ps(colour[k].dx);
-    cdyFy[k] = _mm512_set1_ps(colour[k].dy * fy);
-  }
-  const __m512 scale = _mm512_set1_ps(exposure);
-  for (int i = 0; i < n; i += 16) {
-    const __m512 fx = _mm512_add_ps(_mm512_add_ps(_mm512_set1_ps(float(x + i)), laneF), off);
-    const __m512 w = _mm512_div_ps(_mm512_set1_ps(1.0f), _mm512_add_ps(_mm512_add_ps(wc, _mm512_mul_ps(wdx, fx)), wdyFy));
-    __m512i v = _mm512_setzero_si512();
-    for (int k = 0; k < 4; ++k) {
-      const __m512 c = _mm512_mul_ps(_mm512_add_ps(_mm512_add_ps(cc[k], _mm512_mul_ps(cdx[k], fx)), cdyFy[k]), w);
-      const __m512i b = unorm8x16(k < 3 ? _mm512_mul_ps(scale, c) : c);
-      v = _mm512_or_si512(v, _mm512_slli_epi32(b, 8 * k));
-    }
-    _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), v);
-  }
-}
-// n copies of the 32-bit pixel v from dst on, 16 per store.
-GLINT_RASTER_AVX512 void fillWords16(std::uint8_t* dst, int n, std::uint32_t v) {
-  const __m512i words = _mm512_set1_epi32(int(v));
-  for (int i = 0; i < n; i += 16) _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), words);
-}
-#pragma GCC diagnostic pop
-
 // A batch of lit colours encoded for 8-bit output, linear encoding, one RGBA word per lane: the
 // bytes Encoder::channel() and alpha() give, written out so that the loop vectorizes (16 lanes in
 // one register on x86-64-v4, AVX-512; the same IEEE operations on every clone, so the same bytes).
@@ -609,7 +606,7 @@ struct ImageWriter {
   using Pixel = std::uint8_t;
   static constexpr bool kEncodes = true;  // the image's encoding out
   Encoder encoder;
-  bool wide = false;  // Gouraud spans on AVX-512
+  bool wide = false;  // the Gouraud spans and the fills on AVX-512 (avx512Spans())
   using Prepared = std::uint32_t;  // the encoded pixel
   Prepared prepare(const float* rgba) const {
     std::uint8_t px[4];
@@ -742,7 +739,7 @@ struct RasterRenderer::Impl {
   // then the outline rule applied over the finished frame.
   SurfaceBuffer surface;
   bool capturing = false;
-  bool wide = false;  // this frame's spans on AVX-512 (the lanes' path, simdPath(), is AVX-512)
+  bool wide = false;  // this frame's coverage, spans, fills and run search on AVX-512 (avx512Spans())
   // render.shadows "map": the lights' shadow maps, rendered once (the scene and view are fixed).
   std::unique_ptr<ShadowMaps> shadows;
   // Light culling (render.light_culling with some light's range set): each tile's fragments and
@@ -2049,7 +2046,7 @@ struct RasterRenderer::Impl {
   // The vertex and primitive stages: every chunk's triangles set up and binned (and the frame's
   // spans on AVX-512 when the lanes' path is AVX-512).
   void geometryStages() {
-    wide = simdPath() == SimdPath::Avx512;
+    wide = avx512Spans();
     parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
     parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
   }
@@ -2099,7 +2096,7 @@ struct RasterRenderer::Impl {
   void render(Image& out) {
     if (out.width != width || out.height != height || out.rgba.size() != std::size_t(width) * std::size_t(height) * 4)
       out = Image(width, height);
-    frameWithSurface(ImageWriter{encoder, simdPath() == SimdPath::Avx512}, [&](int x, int y) { return out.pixel(x, y); });
+    frameWithSurface(ImageWriter{encoder, avx512Spans()}, [&](int x, int y) { return out.pixel(x, y); });
     if (scene.render.outline)
       applyOutline(*scene.render.outline, surface, frame.clipFromEye, out, encoder.encoding, encoder.exposure, threads);
   }

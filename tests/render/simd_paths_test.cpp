@@ -33,6 +33,20 @@ Image renderOn(SimdPath path, const Scene& s, int threads = 2) {
   return rasterize(s, o);
 }
 
+Film filmOn(SimdPath path, const Scene& s) {
+  const ScopedSimd pin(path);
+  Film film;
+  RasterRenderer(s).render(film);
+  return film;
+}
+
+std::vector<std::uint32_t> itemsOn(SimdPath path, const Scene& s) {
+  const ScopedSimd pin(path);
+  std::vector<std::uint32_t> items;
+  RasterRenderer(s).renderItems(items);
+  return items;
+}
+
 TEST(SimdPaths, EverySceneOnEveryPathWithinOneLevel) {
   const std::vector<fs::path> files = glint::testing::sceneFiles(fs::path(GLINT_SOURCE_DIR) / "scenes");
   ASSERT_GE(files.size(), 20u);
@@ -130,27 +144,10 @@ TEST(SimdPaths, RasterSpansOnAvx512AreTheScalarSpans) {
     const std::string where = std::string("unlit ") + nameOf(shading);
     const Image scalar = renderOn(SimdPath::Sse2, s), wide = renderOn(SimdPath::Avx512, s);
     ASSERT_EQ(wide.rgba, scalar.rgba) << where << ": AVX-512 spans are not the scalar bytes";
-    Film a, b;
-    {
-      const ScopedSimd pin(SimdPath::Sse2);
-      RasterRenderer(s).render(a);
-    }
-    {
-      const ScopedSimd pin(SimdPath::Avx512);
-      RasterRenderer(s).render(b);
-    }
-    ASSERT_EQ(a.rgba, b.rgba) << where << ": AVX-512 is not the scalar film";
+    ASSERT_EQ(filmOn(SimdPath::Sse2, s).rgba, filmOn(SimdPath::Avx512, s).rgba) << where << ": AVX-512 is not the scalar film";
   }
-  std::vector<std::uint32_t> itemsScalar, itemsWide;
-  {
-    const ScopedSimd pin(SimdPath::Sse2);
-    RasterRenderer(s).renderItems(itemsScalar);
-  }
-  {
-    const ScopedSimd pin(SimdPath::Avx512);
-    RasterRenderer(s).renderItems(itemsWide);
-  }
-  ASSERT_EQ(itemsWide, itemsScalar) << "AVX-512 coverage is not the scalar coverage";
+  const std::vector<std::uint32_t> itemsScalar = itemsOn(SimdPath::Sse2, s);
+  ASSERT_EQ(itemsOn(SimdPath::Avx512, s), itemsScalar) << "AVX-512 coverage is not the scalar coverage";
   // Some background, and many triangles visible.
   const auto background = std::count(itemsScalar.begin(), itemsScalar.end(), RasterRenderer::kNoItem);
   EXPECT_GT(background, 100) << "no background to fill";
