@@ -129,5 +129,34 @@ TEST(MesaFillRule, SubPixelTieTrianglesMatchMesa) {
 // Arbitrary sub-pixel positions.
 TEST(MesaFillRule, FineGridTrianglesMatchMesa) { EXPECT_EQ(gridMismatches(1.0f / 1000.0f, 100, 4242), 0) << "of 100 triangles"; }
 
+// Triangles at most about two pixels across, 64 to a window (one per 4x4 cell), on a grid of
+// 1/8 pixel (so edges often pass through pixel centres exactly): most cover no pixel centre or
+// one to four of them, the triangles set-up drops early when they cover none of the at most 2x2
+// centres in their bounds. Returns how many of `windows` windows differ from Mesa.
+int tinyMismatches(int windows, unsigned seed) {
+  constexpr int kGridSize = 32, kCell = 4;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> offset(0, 2 * 8);  // 0 .. 2 px in 1/8 px
+  int mismatches = 0, coveredPixels = 0;
+  for (int trial = 0; trial < windows; ++trial) {
+    Scene s = windowScene(kGridSize, kGridSize);
+    for (int cy = 0; cy < kGridSize; cy += kCell)
+      for (int cx = 0; cx < kGridSize; cx += kCell) {
+        glm::vec2 v[3];
+        for (auto& p : v) p = {float(cx) + 0.5f + float(offset(rng)) / 8.0f, float(cy) + 0.5f + float(offset(rng)) / 8.0f};
+        addTriangle(s, v[0], v[1], v[2], {1, 0, 0, 1});
+      }
+    const Image mesa = renderWithMesa(s), glint = rasterize(s);
+    for (int y = 0; y < kGridSize; ++y)
+      for (int x = 0; x < kGridSize; ++x) coveredPixels += covered(mesa, x, y);
+    if (mesa.rgba != glint.rgba && ++mismatches <= 3)
+      ADD_FAILURE() << "window " << trial << "\nMesa:\n" << picture(mesa) << "glint:\n" << picture(glint);
+  }
+  EXPECT_GT(coveredPixels, windows * 10) << "too few pixels covered to test tiny triangles";
+  return mismatches;
+}
+
+TEST(MesaFillRule, TinyTrianglesMatchMesa) { EXPECT_EQ(tinyMismatches(20, 2026), 0) << "of 20 windows of 64 triangles"; }
+
 }  // namespace
 }  // namespace glint::mesa::test
