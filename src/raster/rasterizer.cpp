@@ -463,6 +463,242 @@ GLINT_RASTER_AVX512 void fillWords16(std::uint8_t* dst, int n, std::uint32_t v) 
   const __m512i words = _mm512_set1_epi32(int(v));
   for (int i = 0; i < n; i += 16) _mm512_mask_storeu_epi32(dst + 4 * std::size_t(i), laneMask16(n - i), words);
 }
+
+// Eight triangles' edge set-up at once, for set-up on AVX-512 (Impl::setupSnapped's integer steps
+// lane by lane, with no branch: tiny triangles of dense meshes make those branches unpredictable).
+// In: the snapped vertices. Out: which lanes survive (area, culling, empty pixel bounds, the
+// sub-pixel rejection), their facing, whether vertices 1 and 2 swap to make the area positive,
+// the small flag, the pixel bounds and the edge functions with the fill rule's bias: the same
+// integers as the scalar steps.
+struct EdgeBatch {
+  alignas(64) std::int64_t X[3][8], Y[3][8];
+  alignas(64) std::int64_t ea[3][8], eb[3][8], ec[3][8];
+  alignas(64) std::int64_t minX[8], minY[8], maxX[8], maxY[8];
+  std::uint8_t keep, back, swap, small;
+  // planeSetup8: in, the vertices' window depth and 1/w and their varyings' indices into the
+  // object's varyings (vertex * varyings); out, the planes (z, 1/w, then the varyings') and the
+  // reference point.
+  alignas(64) float zw[3][8], invW[3][8];
+  alignas(64) std::int64_t varIndex[3][8];
+  alignas(64) float xRef[8], yRef[8];
+  alignas(64) float c[kMaxVaryings + 2][8], dx[kMaxVaryings + 2][8], dy[kMaxVaryings + 2][8];
+};
+GLINT_RASTER_AVX512 void edgeSetup8(EdgeBatch& b, int n, int width, int height, Cull cull) {
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1), half = _mm512_set1_epi64(kHalfPixel);
+  const __m512i x0 = _mm512_load_si512(b.X[0]), x1 = _mm512_load_si512(b.X[1]), x2 = _mm512_load_si512(b.X[2]);
+  const __m512i y0 = _mm512_load_si512(b.Y[0]), y1 = _mm512_load_si512(b.Y[1]), y2 = _mm512_load_si512(b.Y[2]);
+  const __m512i area = _mm512_sub_epi64(_mm512_mullo_epi64(_mm512_sub_epi64(x1, x0), _mm512_sub_epi64(y2, y0)),
+                                        _mm512_mullo_epi64(_mm512_sub_epi64(x2, x0), _mm512_sub_epi64(y1, y0)));
+  __mmask8 keep = _mm512_cmpneq_epi64_mask(area, zero) & __mmask8((1u << n) - 1u);
+  const __mmask8 back = _mm512_cmpgt_epi64_mask(area, zero), swap = _mm512_cmplt_epi64_mask(area, zero);
+  if (cull == Cull::Back) keep &= __mmask8(~back);
+  if (cull == Cull::Front) keep &= back;
+  // Pixel bounds: pixel p covers centre 256p + 128; floor division by 256 is an arithmetic shift.
+  const __m512i minXf = _mm512_min_epi64(x0, _mm512_min_epi64(x1, x2)), maxXf = _mm512_max_epi64(x0, _mm512_max_epi64(x1, x2));
+  const __m512i minYf = _mm512_min_epi64(y0, _mm512_min_epi64(y1, y2)), maxYf = _mm512_max_epi64(y0, _mm512_max_epi64(y1, y2));
+  const __m512i pminX = _mm512_max_epi64(zero, _mm512_sub_epi64(zero, _mm512_srai_epi64(_mm512_sub_epi64(half, minXf), 8)));
+  const __m512i pminY = _mm512_max_epi64(zero, _mm512_sub_epi64(zero, _mm512_srai_epi64(_mm512_sub_epi64(half, minYf), 8)));
+  const __m512i pmaxX = _mm512_min_epi64(_mm512_set1_epi64(width - 1), _mm512_srai_epi64(_mm512_sub_epi64(maxXf, half), 8));
+  const __m512i pmaxY = _mm512_min_epi64(_mm512_set1_epi64(height - 1), _mm512_srai_epi64(_mm512_sub_epi64(maxYf, half), 8));
+  keep &= _mm512_cmple_epi64_mask(pminX, pmaxX) & _mm512_cmple_epi64_mask(pminY, pmaxY);
+  // The vertices in set-up order (1 and 2 swapped where the area is negative); edge i runs from
+  // vertex i+1 to vertex i+2.
+  const __m512i vx[3] = {x0, _mm512_mask_blend_epi64(swap, x1, x2), _mm512_mask_blend_epi64(swap, x2, x1)};
+  const __m512i vy[3] = {y0, _mm512_mask_blend_epi64(swap, y1, y2), _mm512_mask_blend_epi64(swap, y2, y1)};
+  __m512i ea[3], eb[3], ec[3];
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, c = (i + 2) % 3;
+    const __m512i dx = _mm512_sub_epi64(vx[c], vx[a]), dy = _mm512_sub_epi64(vy[c], vy[a]);
+    ea[i] = _mm512_sub_epi64(zero, dy);
+    eb[i] = dx;
+    const __mmask8 owns = _mm512_cmplt_epi64_mask(dy, zero) |
+                          (_mm512_cmpeq_epi64_mask(dy, zero) & _mm512_cmplt_epi64_mask(dx, zero));
+    const __m512i e = _mm512_sub_epi64(zero, _mm512_add_epi64(_mm512_mullo_epi64(ea[i], vx[a]), _mm512_mullo_epi64(eb[i], vy[a])));
+    ec[i] = _mm512_mask_sub_epi64(e, __mmask8(~owns), e, one);
+    _mm512_store_si512(b.ea[i], ea[i]);
+    _mm512_store_si512(b.eb[i], eb[i]);
+    _mm512_store_si512(b.ec[i], ec[i]);
+  }
+  const __m512i smallExtent = _mm512_set1_epi64(kSmallExtent * kSubPixel);
+  b.small = _mm512_cmplt_epi64_mask(_mm512_sub_epi64(maxXf, minXf), smallExtent) &
+            _mm512_cmplt_epi64_mask(_mm512_sub_epi64(maxYf, minYf), smallExtent);
+  // Sub-pixel rejection: bounds of at most 2x2 centres covering none of them.
+  const __m512i two = _mm512_set1_epi64(2);
+  const __mmask8 tiny = _mm512_cmplt_epi64_mask(_mm512_sub_epi64(pmaxX, pminX), two) &
+                        _mm512_cmplt_epi64_mask(_mm512_sub_epi64(pmaxY, pminY), two);
+  if (keep & tiny) {
+    const __m512i cx = _mm512_add_epi64(_mm512_slli_epi64(pminX, 8), half), cy = _mm512_add_epi64(_mm512_slli_epi64(pminY, 8), half);
+    __mmask8 in00 = 0xFF, in10 = 0xFF, in01 = 0xFF, in11 = 0xFF;
+    for (int i = 0; i < 3; ++i) {
+      const __m512i e00 = _mm512_add_epi64(_mm512_add_epi64(_mm512_mullo_epi64(ea[i], cx), _mm512_mullo_epi64(eb[i], cy)), ec[i]);
+      const __m512i e10 = _mm512_add_epi64(e00, _mm512_slli_epi64(ea[i], 8));
+      const __m512i e01 = _mm512_add_epi64(e00, _mm512_slli_epi64(eb[i], 8));
+      const __m512i e11 = _mm512_add_epi64(e10, _mm512_slli_epi64(eb[i], 8));
+      in00 &= _mm512_cmpge_epi64_mask(e00, zero);
+      in10 &= _mm512_cmpge_epi64_mask(e10, zero);
+      in01 &= _mm512_cmpge_epi64_mask(e01, zero);
+      in11 &= _mm512_cmpge_epi64_mask(e11, zero);
+    }
+    const __mmask8 wide2 = _mm512_cmplt_epi64_mask(pminX, pmaxX), tall2 = _mm512_cmplt_epi64_mask(pminY, pmaxY);
+    const __mmask8 covers = in00 | (in10 & wide2) | (in01 & tall2) | (in11 & wide2 & tall2);
+    keep &= __mmask8(~tiny) | covers;
+  }
+  _mm512_store_si512(b.minX, pminX);
+  _mm512_store_si512(b.minY, pminY);
+  _mm512_store_si512(b.maxX, pmaxX);
+  _mm512_store_si512(b.maxY, pmaxY);
+  b.keep = keep;
+  b.back = back;
+  b.swap = swap;
+}
+
+// The kept lanes' planes, as Impl::finishSetup solves them (the same double operations in the
+// same order, lane by lane): around vertex 0 in set-up order, z and 1/w, then each varying
+// divided by w.
+// Vertices 1 and 2 swapped in the lanes where the area was negative (set-up order).
+GLINT_RASTER_AVX512 inline void setupOrder8(__m512d v[3], __mmask8 swap) {
+  const __m512d v1 = v[1];
+  v[1] = _mm512_mask_blend_pd(swap, v1, v[2]);
+  v[2] = _mm512_mask_blend_pd(swap, v[2], v1);
+}
+struct PlaneFrame8 {
+  __m512d x1, y1, x2, y2, invDet;
+};
+GLINT_RASTER_AVX512 inline void storePlane8(EdgeBatch& b, int p, const __m512d q[3], const PlaneFrame8& f) {
+  const __m512d d1 = _mm512_sub_pd(q[1], q[0]), d2 = _mm512_sub_pd(q[2], q[0]);
+  _mm256_store_ps(b.c[p], _mm512_cvtpd_ps(q[0]));
+  _mm256_store_ps(b.dx[p], _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(d1, f.y2), _mm512_mul_pd(d2, f.y1)), f.invDet)));
+  _mm256_store_ps(b.dy[p], _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(f.x1, d2), _mm512_mul_pd(f.x2, d1)), f.invDet)));
+}
+GLINT_RASTER_AVX512 void planeSetup8(EdgeBatch& b, const float* var, int varyings) {
+  const __mmask8 keep = b.keep, swap = b.swap;
+  const __m512d sub = _mm512_set1_pd(1.0 / double(kSubPixel));
+  __m512d X[3], Y[3], zw[3], invW[3];
+  for (int k = 0; k < 3; ++k) {
+    X[k] = _mm512_mul_pd(_mm512_cvtepi64_pd(_mm512_load_si512(b.X[k])), sub);
+    Y[k] = _mm512_mul_pd(_mm512_cvtepi64_pd(_mm512_load_si512(b.Y[k])), sub);
+    zw[k] = _mm512_cvtps_pd(_mm256_load_ps(b.zw[k]));
+    invW[k] = _mm512_cvtps_pd(_mm256_load_ps(b.invW[k]));
+  }
+  const __m512d invWIn[3] = {invW[0], invW[1], invW[2]};  // input order, for the varyings
+  setupOrder8(X, swap);
+  setupOrder8(Y, swap);
+  setupOrder8(zw, swap);
+  setupOrder8(invW, swap);
+  const __m512d x0 = X[0], y0 = Y[0];
+  PlaneFrame8 f;
+  f.x1 = _mm512_sub_pd(X[1], x0), f.y1 = _mm512_sub_pd(Y[1], y0);
+  f.x2 = _mm512_sub_pd(X[2], x0), f.y2 = _mm512_sub_pd(Y[2], y0);
+  f.invDet = _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_sub_pd(_mm512_mul_pd(f.x1, f.y2), _mm512_mul_pd(f.x2, f.y1)));
+  _mm256_store_ps(b.xRef, _mm512_cvtpd_ps(x0));
+  _mm256_store_ps(b.yRef, _mm512_cvtpd_ps(y0));
+  storePlane8(b, 0, zw, f);
+  storePlane8(b, 1, invW, f);
+  __m512i index[3];
+  for (int k = 0; k < 3; ++k) index[k] = _mm512_load_si512(b.varIndex[k]);
+  for (int v = 0; v < varyings; ++v) {
+    __m512d q[3];
+    for (int k = 0; k < 3; ++k) {
+      const __m256 value = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), keep, index[k], var, 4);
+      q[k] = _mm512_mul_pd(_mm512_cvtps_pd(value), invWIn[k]);
+      index[k] = _mm512_add_epi64(index[k], _mm512_set1_epi64(1));
+    }
+    setupOrder8(q, swap);
+    storePlane8(b, 2 + v, q, f);
+  }
+}
+
+// Sixteen vertices' geometry at once, for the vertex stage on AVX-512: the operations of
+// Impl::vertexStage, eyeNormal, outcode() and Impl::snap lane by lane, in the same order (glm's
+// mat4 * vec4 is (m0 x + m1 y) + (m2 z + m3 w); mat3 * vec3 is (m0 x + m1 y) + m2 z), so the same
+// bits. Writes the clip coordinates, outcodes and (for outcode 0) snapped vertices of vertices
+// v .. v + 15, and the eye-space positions and normals into `in`.
+struct VertexFrame16 {
+  const float* eye;     // eyeFromObject, column-major
+  const float* clip;    // clipFromObject
+  const float* normal;  // normalFromObject (3x3)
+  bool renormalize;
+  float sx, sy, tx, ty;  // the viewport transform (Impl::snap)
+};
+GLINT_RASTER_AVX512 inline __m512 transformRow16(const float* m, int stride, int row, __m512 x, __m512 y, __m512 z, bool affine) {
+  const __m512 a = _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[row]), x), _mm512_mul_ps(_mm512_set1_ps(m[stride + row]), y));
+  const __m512 c = _mm512_mul_ps(_mm512_set1_ps(m[2 * stride + row]), z);
+  return affine ? _mm512_add_ps(a, _mm512_add_ps(c, _mm512_set1_ps(m[3 * stride + row]))) : _mm512_add_ps(a, c);
+}
+GLINT_RASTER_AVX512 void vertexGeometry16(const VertexFrame16& f, const glm::vec3* positions, const glm::vec3* normals,
+                                          glm::vec4* clipOut, unsigned* codes, Snapped* snapped, SurfaceBatch& in) {
+  static_assert(sizeof(glm::vec3) == 12 && sizeof(glm::vec4) == 16 && kBatch == 16);
+  const __m512i stride3 = _mm512_mullo_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), _mm512_set1_epi32(3));
+  const float* p = &positions[0].x;
+  const float* q = &normals[0].x;
+  const __m512 px = _mm512_i32gather_ps(stride3, p, 4), py = _mm512_i32gather_ps(stride3, p + 1, 4), pz = _mm512_i32gather_ps(stride3, p + 2, 4);
+  const __m512 nx = _mm512_i32gather_ps(stride3, q, 4), ny = _mm512_i32gather_ps(stride3, q + 1, 4), nz = _mm512_i32gather_ps(stride3, q + 2, 4);
+  // w = 1: m3 * w is m3.
+  _mm512_store_ps(in.px, transformRow16(f.eye, 4, 0, px, py, pz, true));
+  _mm512_store_ps(in.py, transformRow16(f.eye, 4, 1, px, py, pz, true));
+  _mm512_store_ps(in.pz, transformRow16(f.eye, 4, 2, px, py, pz, true));
+  const __m512 cx = transformRow16(f.clip, 4, 0, px, py, pz, true), cy = transformRow16(f.clip, 4, 1, px, py, pz, true);
+  const __m512 cz = transformRow16(f.clip, 4, 2, px, py, pz, true), cw = transformRow16(f.clip, 4, 3, px, py, pz, true);
+  __m512 ex = transformRow16(f.normal, 3, 0, nx, ny, nz, false), ey = transformRow16(f.normal, 3, 1, nx, ny, nz, false);
+  __m512 ez = transformRow16(f.normal, 3, 2, nx, ny, nz, false);
+  if (f.renormalize) {
+    const __m512 len = _mm512_sqrt_ps(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(ex, ex), _mm512_mul_ps(ey, ey)), _mm512_mul_ps(ez, ez)));
+    const __mmask16 positive = _mm512_cmp_ps_mask(len, _mm512_setzero_ps(), _CMP_GT_OQ);
+    ex = _mm512_maskz_div_ps(positive, ex, len);
+    ey = _mm512_maskz_div_ps(positive, ey, len);
+    ez = _mm512_maskz_div_ps(positive, ez, len);
+  }
+  _mm512_store_ps(in.nx, ex);
+  _mm512_store_ps(in.ny, ey);
+  _mm512_store_ps(in.nz, ez);
+  // Outcodes: bit i when !(distance to plane i >= 0) (NaN outside).
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 dist[6] = {_mm512_add_ps(cw, cx), _mm512_sub_ps(cw, cx), _mm512_add_ps(cw, cy),
+                          _mm512_sub_ps(cw, cy), _mm512_add_ps(cw, cz), _mm512_sub_ps(cw, cz)};
+  __m512i code = _mm512_setzero_si512();
+  for (int i = 0; i < 6; ++i)
+    code = _mm512_mask_or_epi32(code, __mmask16(~_mm512_cmp_ps_mask(dist[i], zero, _CMP_GE_OQ)), code, _mm512_set1_epi32(1 << i));
+  _mm512_storeu_si512(codes, code);
+  const __mmask16 inside = _mm512_cmpeq_epi32_mask(code, _mm512_setzero_si512());
+  // Clip coordinates, four vertices per register.
+  {
+    const __m512 xy0 = _mm512_unpacklo_ps(cx, cy), xy1 = _mm512_unpackhi_ps(cx, cy);
+    const __m512 zw0 = _mm512_unpacklo_ps(cz, cw), zw1 = _mm512_unpackhi_ps(cz, cw);
+    const __m512 v0 = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(xy0), _mm512_castps_pd(zw0)));  // vertices 0, 4, 8, 12
+    const __m512 v1 = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(xy0), _mm512_castps_pd(zw0)));  // 1, 5, 9, 13
+    const __m512 v2 = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(xy1), _mm512_castps_pd(zw1)));  // 2, 6, 10, 14
+    const __m512 v3 = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(xy1), _mm512_castps_pd(zw1)));  // 3, 7, 11, 15
+    const __m512 a = _mm512_shuffle_f32x4(v0, v1, 0x44), b = _mm512_shuffle_f32x4(v2, v3, 0x44);  // 0 4 1 5, 2 6 3 7
+    const __m512 c = _mm512_shuffle_f32x4(v0, v1, 0xEE), d = _mm512_shuffle_f32x4(v2, v3, 0xEE);  // 8 12 9 13, 10 14 11 15
+    float* out = &clipOut[0].x;
+    _mm512_storeu_ps(out, _mm512_shuffle_f32x4(a, b, 0x88));       // 0 1 2 3
+    _mm512_storeu_ps(out + 16, _mm512_shuffle_f32x4(a, b, 0xDD));  // 4 5 6 7
+    _mm512_storeu_ps(out + 32, _mm512_shuffle_f32x4(c, d, 0x88));  // 8 9 10 11
+    _mm512_storeu_ps(out + 48, _mm512_shuffle_f32x4(c, d, 0xDD));  // 12 13 14 15
+  }
+  if (!inside) return;
+  // Snapping (Impl::snap) where the outcode is 0.
+  const __m512 iw = _mm512_div_ps(_mm512_set1_ps(1.0f), cw);
+  const __m512 xw = _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(cx, iw), _mm512_set1_ps(f.sx)), _mm512_set1_ps(f.tx));
+  const __m512 yw = _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(cy, iw), _mm512_set1_ps(f.sy)), _mm512_set1_ps(f.ty));
+  const __m512 zw = _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(cz, iw), _mm512_set1_ps(0.5f)), _mm512_set1_ps(0.5f));
+  const __m512 band = _mm512_set1_ps(kGuardBand);
+  const __mmask16 within = _mm512_cmp_ps_mask(_mm512_abs_ps(xw), band, _CMP_LE_OQ) & _mm512_cmp_ps_mask(_mm512_abs_ps(yw), band, _CMP_LE_OQ);
+  const __m512d sub = _mm512_set1_pd(double(kSubPixel));
+  alignas(64) std::int64_t X[16], Y[16];
+  alignas(64) float Z[16], W[16];
+  _mm512_store_si512(X, _mm512_cvtpd_epi64(_mm512_mul_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(xw)), sub)));
+  _mm512_store_si512(X + 8, _mm512_cvtpd_epi64(_mm512_mul_pd(_mm512_cvtps_pd(_mm512_extractf32x8_ps(xw, 1)), sub)));
+  _mm512_store_si512(Y, _mm512_cvtpd_epi64(_mm512_mul_pd(_mm512_cvtps_pd(_mm512_castps512_ps256(yw)), sub)));
+  _mm512_store_si512(Y + 8, _mm512_cvtpd_epi64(_mm512_mul_pd(_mm512_cvtps_pd(_mm512_extractf32x8_ps(yw, 1)), sub)));
+  _mm512_store_ps(Z, zw);
+  _mm512_store_ps(W, iw);
+  for (unsigned m = inside; m != 0; m &= m - 1) {
+    const int j = __builtin_ctz(m);
+    snapped[j] = (within >> j) & 1u ? Snapped{X[j], Y[j], Z[j], W[j]} : Snapped{kUnsnapped, 0, 0.0f, 0.0f};
+  }
+}
+
 #pragma GCC diagnostic pop
 
 // Width-1 lines by the diamond-exit rule (OpenGL 2.1 §3.4.1), exactly, in OpenGL window space
@@ -996,7 +1232,28 @@ struct RasterRenderer::Impl {
       lightsReaching(region, LightSet{}, blockLights);
       scoped.emplace(LightSet::only(blockLights));
     }
+    // On AVX-512, lit Gouraud or flat vertices with no per-vertex extras go 16 at a time
+    // (vertexGeometry16) straight into a lighting batch.
+    const bool blocks = wide && st.lit && st.shading != Shading::Phong && st.fogVar < 0 && st.texVar < 0 &&
+                        st.tangentVar < 0 && !st.colorMaterial;
+    VertexFrame16 frame16{&st.eyeFromObject[0][0], &st.clipFromObject[0][0], &st.normalFromObject[0][0], st.renormalize,
+                          float(width) * 0.5f, -float(height) * 0.5f, float(width) * 0.5f, float(height) * 0.5f};
     for (std::size_t v = item.begin; v < item.end; ++v) {
+      if (blocks && pending.count == 0 && v + kBatch <= item.end) {
+        const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
+        bool one = true;
+        if (st.vertexMaterial)
+          for (std::size_t k = 1; k < std::size_t(kBatch); ++k) one &= st.vertexMaterial[v + k] == m;
+        if (one) {
+          vertexGeometry16(frame16, &mesh.positions[v], &mesh.normals[v], &st.clip[v], &st.outcodes[v], &st.snapped[v], pending.in);
+          pending.count = kBatch;
+          pending.material = m;
+          for (int j = 0; j < kBatch; ++j) pending.vertex[j] = v + std::size_t(j);
+          flushLit(st, pending);
+          v += kBatch - 1;
+          continue;
+        }
+      }
       const glm::vec4 pObj(mesh.positions[v], 1.0f);
       const glm::vec4 pEye4 = st.eyeFromObject * pObj;
       const glm::vec3 pEye(pEye4);
@@ -1148,7 +1405,6 @@ struct RasterRenderer::Impl {
                     const float* flatBack, std::uint16_t material) {
     const float* vars[3] = {var0, var1, var2};
     const std::int64_t X[3] = {s0.X, s1.X, s2.X}, Y[3] = {s0.Y, s1.Y, s2.Y};
-    const float zw[3] = {s0.zw, s1.zw, s2.zw}, invW[3] = {s0.invW, s1.invW, s2.invW};
     // Doubled signed area in image space (y down). OpenGL's window space has y up, so a
     // counter-clockwise (front-facing, §3.5.1) triangle has a negative area here.
     std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
@@ -1203,6 +1459,17 @@ struct RasterRenderer::Impl {
     t.maxX = int(pmaxX);
     t.minY = int(pminY);
     t.maxY = int(pmaxY);
+    const Snapped* sv[3] = {&s0, &s1, &s2};
+    finishSetup(chunk, st, source, t, order, sv, vars, back, flatFront, flatBack, material);
+  }
+
+  // The rest of a triangle's set-up once its edges and bounds are known (`order`: the vertices in
+  // set-up order): its planes, then binning.
+  void finishSetup(Chunk& chunk, const ObjectState& st, std::size_t source, Tri& t, const int order[3],
+                   const Snapped* const sv[3], const float* const vars[3], bool back, const float* flatFront,
+                   const float* flatBack, std::uint16_t material) {
+    const std::int64_t X[3] = {sv[0]->X, sv[1]->X, sv[2]->X}, Y[3] = {sv[0]->Y, sv[1]->Y, sv[2]->Y};
+    const float zw[3] = {sv[0]->zw, sv[1]->zw, sv[2]->zw}, invW[3] = {sv[0]->invW, sv[1]->invW, sv[2]->invW};
     {
       // Planes through the snapped vertices, solved in double around vertex 0.
       const int i0 = order[0], i1 = order[1], i2 = order[2];
@@ -1222,12 +1489,82 @@ struct RasterRenderer::Impl {
       for (int k = 0; k < st.varyings; ++k)
         t.var[k] = plane(double(vars[i0][k]) * invW[i0], double(vars[i1][k]) * invW[i1], double(vars[i2][k]) * invW[i2]);
     }
+    binSetUp(chunk, st, source, t, back, flatFront, flatBack, material);
+  }
+
+  // A set-up triangle's remaining fields, then binning.
+  void binSetUp(Chunk& chunk, const ObjectState& st, std::size_t source, Tri& t, bool back, const float* flatFront,
+                const float* flatBack, std::uint16_t material) {
     t.back = back;
     t.object = std::uint16_t(&st - objects.data());
     t.material = material;
     t.source = std::uint32_t(source);
     if (st.shading == Shading::Flat) setFlat(t, st, back, flatFront, flatBack);
     bin(chunk, t);
+  }
+
+  // Up to eight unclipped triangles of one object waiting for their edge set-up on AVX-512
+  // (edgeSetup8), in submission order.
+  struct SetupBatch {
+    EdgeBatch e;
+    int n = 0;
+    const ObjectState* st = nullptr;
+    std::size_t source[8];
+    std::uint32_t index[3][8];
+  };
+  void addToBatch(Chunk& chunk, SetupBatch& b, const ObjectState& st, std::size_t source, std::uint32_t i0, std::uint32_t i1,
+                  std::uint32_t i2) {
+    if (b.st != &st) {
+      flushBatch(chunk, b);
+      b.st = &st;
+    }
+    const int j = b.n++;
+    const std::uint32_t idx[3] = {i0, i1, i2};
+    for (int k = 0; k < 3; ++k) {
+      b.index[k][j] = idx[k];
+      const Snapped& sv = st.snapped[idx[k]];
+      b.e.X[k][j] = sv.X;
+      b.e.Y[k][j] = sv.Y;
+      b.e.zw[k][j] = sv.zw;
+      b.e.invW[k][j] = sv.invW;
+      b.e.varIndex[k][j] = std::int64_t(idx[k]) * st.varyings;
+    }
+    b.source[j] = source;
+    if (b.n == 8) flushBatch(chunk, b);
+  }
+  void flushBatch(Chunk& chunk, SetupBatch& b) {
+    if (b.n == 0) return;
+    edgeSetup8(b.e, b.n, width, height, scene.render.cull);
+    b.n = 0;
+    if (b.e.keep == 0) return;
+    const ObjectState& st = *b.st;
+    const std::size_t nvar = std::size_t(st.varyings);
+    planeSetup8(b.e, st.var.data(), st.varyings);
+    for (unsigned m = b.e.keep; m != 0; m &= m - 1) {
+      const int j = __builtin_ctz(m);
+      Tri t;
+      for (int i = 0; i < 3; ++i) {
+        t.ea[i] = std::int32_t(b.e.ea[i][j]);
+        t.eb[i] = std::int32_t(b.e.eb[i][j]);
+        t.ec[i] = b.e.ec[i][j];
+      }
+      t.small = (b.e.small >> j) & 1u;
+      t.minX = int(b.e.minX[j]);
+      t.maxX = int(b.e.maxX[j]);
+      t.minY = int(b.e.minY[j]);
+      t.maxY = int(b.e.maxY[j]);
+      t.xRef = b.e.xRef[j];
+      t.yRef = b.e.yRef[j];
+      t.z = Tri::Plane{b.e.c[0][j], b.e.dx[0][j], b.e.dy[0][j]};
+      t.invW = Tri::Plane{b.e.c[1][j], b.e.dx[1][j], b.e.dy[1][j]};
+      t.var = chunk.planes.take(st.varyings);
+      for (int k = 0; k < st.varyings; ++k) t.var[k] = Tri::Plane{b.e.c[2 + k][j], b.e.dx[2 + k][j], b.e.dy[2 + k][j]};
+      const std::uint32_t i2 = b.index[2][j];
+      const float* flatFront = &st.var[i2 * nvar];
+      const float* flatBack = scene.lightModel.twoSide && st.shading != Shading::Phong ? flatFront + 4 : flatFront;
+      const std::uint16_t material = st.vertexMaterial ? st.vertexMaterial[i2] : 0;
+      binSetUp(chunk, st, b.source[j], t, (b.e.back >> j) & 1u, flatFront, flatBack, material);
+    }
   }
 
   // Flat shading: the provoking vertex's colour for the primitive's facing (its varyings start at
@@ -1442,6 +1779,9 @@ struct RasterRenderer::Impl {
     // The object holding the chunk's first triangle, then the following ones in order.
     std::size_t obj = std::size_t(std::upper_bound(objectFirstTriangle.begin(), objectFirstTriangle.end(), chunk.firstTriangle) -
                                   objectFirstTriangle.begin()) - 1;
+    // On AVX-512 the unclipped triangles' edges are set up eight at a time; any other triangle
+    // first flushes the batch, so the chunk keeps the submission order.
+    SetupBatch batch;
     for (std::size_t g = chunk.firstTriangle; g < chunk.endTriangle; ++g) {
       while (obj + 1 < objects.size() && g >= objectFirstTriangle[obj + 1]) ++obj;
       const ObjectState& st = objects[obj];
@@ -1458,12 +1798,16 @@ struct RasterRenderer::Impl {
       const bool polygonMode = !scene.render.polygonMode.fill();
       if ((c0 | c1 | c2) == 0 && !polygonMode) {  // inside: the vertex stage snapped its vertices
         const Snapped &s0 = st.snapped[i0], &s1 = st.snapped[i1], &s2 = st.snapped[i2];
-        if (s0.X != kUnsnapped && s1.X != kUnsnapped && s2.X != kUnsnapped)
+        if (s0.X == kUnsnapped || s1.X == kUnsnapped || s2.X == kUnsnapped) continue;
+        if (wide)
+          addToBatch(chunk, batch, st, g, i0, i1, i2);
+        else
           setupSnapped(chunk, st, g, s0, s1, s2, &st.var[std::size_t(i0) * std::size_t(nvar)],
                        &st.var[std::size_t(i1) * std::size_t(nvar)], &st.var[std::size_t(i2) * std::size_t(nvar)], flatFront,
                        flatBack, material);
         continue;
       }
+      flushBatch(chunk, batch);
       ClipVertex in[3];
       const std::uint32_t idx[3] = {i0, i1, i2};
       for (int k = 0; k < 3; ++k) {
@@ -1489,6 +1833,7 @@ struct RasterRenderer::Impl {
       for (int k = 1; k + 1 < n; ++k)
         setupTriangle(chunk, st, g, &poly[0], &poly[k], &poly[k + 1], flatFront, flatBack, material);
     }
+    flushBatch(chunk, batch);
   }
 
   // Phong: each fragment lit with its interpolated position and normal (renormalized unless

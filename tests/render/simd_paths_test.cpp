@@ -10,6 +10,7 @@
 #include "simd_guard.h"
 #include "test_util.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -179,6 +180,95 @@ TEST(SimdPaths, RasterSpansOnAvx512AreTheScalarSpans) {
     ASSERT_FALSE(counts.empty()) << "light culling was off";
     EXPECT_LT(*std::min_element(counts.begin(), counts.end()), 6u) << "no cell culled a light";
   }
+}
+
+// A lit mesh for the vertex and set-up stages on AVX-512 (16 vertices, then 8 triangles, per
+// step): a wavy grid of n x n vertices, jittered, reaching past the view at the right, the top and
+// the bottom, with a spike through the near plane (clipped triangles among unclipped ones, so the
+// set-up's batches break), its normals
+// of random length and direction (some zero), and two materials, one per vertex block of 16 for
+// most of it and alternating per vertex for a part (blocks of mixed materials); squares of 6 x 6
+// quads alternate their winding, so each facing is culled in a checkerboard.
+std::shared_ptr<Mesh> litGrid(int n, unsigned seed) {
+  auto mesh = std::make_shared<Mesh>();
+  std::srand(seed);
+  auto uniform = [](float lo, float hi) { return lo + (hi - lo) * float(std::rand()) / float(RAND_MAX); };
+  Material red, blue;
+  red.diffuse = {0.9f, 0.2f, 0.1f, 1.0f};
+  red.specular = {0.5f, 0.5f, 0.5f, 1.0f};
+  red.shininess = 20.0f;
+  blue.diffuse = {0.1f, 0.3f, 0.9f, 0.7f};
+  blue.emission = {0.05f, 0.0f, 0.05f, 1.0f};
+  mesh->materials = {red, blue};
+  mesh->materialNames = {"red", "blue"};
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int v = j * n + i;
+      const float x = -0.6f + 3.2f * float(i) / float(n - 1) + uniform(-0.01f, 0.01f);
+      const float y = -1.4f + 2.8f * float(j) / float(n - 1) + uniform(-0.01f, 0.01f);
+      const bool spike = (x - 0.4f) * (x - 0.4f) + (y - 0.2f) * (y - 0.2f) < 0.03f;  // through the near plane
+      const float z = spike ? 4.5f : 0.5f * std::sin(3.0f * x) * std::cos(2.0f * y) + uniform(-0.05f, 0.05f);
+      mesh->positions.push_back({x, y, z});
+      const glm::vec3 nrm = v % 37 == 0 ? glm::vec3(0.0f) : glm::vec3(uniform(-1, 1), uniform(-1, 1), uniform(0.2f, 2.0f));
+      mesh->normals.push_back(nrm);
+      mesh->vertexMaterial.push_back(std::uint16_t(v < n * n / 4 ? v % 2 : (v / 16) % 2));
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const std::uint32_t a = std::uint32_t(j * n + i), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
+      if ((i / 6 + j / 6) % 2 == 0)  // a checkerboard of both windings: each cull mode removes half
+        for (std::uint32_t k : {a, b, d, a, d, c}) mesh->indices.push_back(k);
+      else
+        for (std::uint32_t k : {a, d, b, a, c, d}) mesh->indices.push_back(k);
+    }
+  return mesh;
+}
+
+// The vertex stage 16 vertices at a time and the set-up 8 triangles at a time (AVX-512) against
+// the scalar stages: the item buffer (which triangle covers each pixel: clipping, culling, the
+// edges, the sub-pixel rejection and depth) against SSE2's, and the lit images (vertex lighting of
+// the positions and normals they compute) against AVX2 with FMA, whose lighting is AVX-512's bit
+// for bit; under every normalize mode, one- and two-sided, each cull mode, flat and Gouraud.
+TEST(SimdPaths, GeometryOnAvx512IsTheScalarGeometry) {
+  if (!simdSupported(SimdPath::Avx512)) GTEST_SKIP() << "this CPU has no AVX-512";
+  Scene s;
+  s.image.width = 200;
+  s.image.height = 170;
+  s.camera.eye = {0.2f, -0.3f, 3.0f};  // the grid's spike reaches behind it
+  s.camera.near = 0.05f;
+  Object o;
+  o.mesh = litGrid(120, 11);
+  o.useMeshMaterials = true;
+  o.worldFromObject = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f, 1.3f, 0.8f));  // a normal matrix that is not a rotation
+  s.objects.push_back(o);
+  for (int i = 0; i < 3; ++i) {
+    Light l;
+    l.position = glm::vec4(-0.5f + 1.2f * float(i), 0.5f, 2.0f, i == 2 ? 0.0f : 1.0f);
+    l.diffuse = glm::vec4(0.8f);
+    l.specular = glm::vec4(0.6f);
+    s.lights.push_back(l);
+  }
+  int compared = 0;
+  for (Cull cull : {Cull::None, Cull::Back, Cull::Front}) {
+    s.render.cull = cull;
+    const std::vector<std::uint32_t> items = itemsOn(SimdPath::Sse2, s);
+    ASSERT_EQ(itemsOn(SimdPath::Avx512, s), items) << "cull " << int(cull) << ": AVX-512 geometry is not the scalar geometry";
+    const auto background = std::count(items.begin(), items.end(), RasterRenderer::kNoItem);
+    EXPECT_GT(background, std::ptrdiff_t(items.size() / 20)) << "no background at the left";
+    EXPECT_LT(background, std::ptrdiff_t(items.size() * 3 / 4)) << "too little of the grid is visible";
+    for (NormalizeMode normalize : {NormalizeMode::Always, NormalizeMode::Rescale, NormalizeMode::Off})
+      for (bool twoSide : {false, true})
+        for (Shading shading : {Shading::Flat, Shading::Gouraud}) {
+          s.render.normalize = normalize;
+          s.lightModel.twoSide = twoSide;
+          s.render.shading = shading;
+          const Image fused = renderOn(SimdPath::Avx2Fma, s), wide = renderOn(SimdPath::Avx512, s);
+          ASSERT_EQ(wide.rgba, fused.rgba) << "cull " << int(cull) << ", normalize " << int(normalize) << ", two-sided "
+                                           << twoSide << ", " << nameOf(shading) << ": AVX-512 is not AVX2 with FMA's bytes";
+          ++compared;
+        }
+  }
+  EXPECT_EQ(compared, 36);
 }
 
 }  // namespace
