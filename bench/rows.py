@@ -54,6 +54,7 @@ def main():
         ("torus at 256², Gouraud", torus, "gouraud", 256, 2, "llvmpipe"),
         ("one sphere of 1M tris, 8 lights, Gouraud", sphere, "gouraud", 1024, 2, "llvmpipe"),
         ("12 spheres, Gouraud, 1 thread each", spheres, "gouraud", 1024, 1, "llvmpipe"),
+        ("one sphere of 1M tris, Gouraud, 1 thread each", sphere, "gouraud", 1024, 1, "llvmpipe"),
         ("torus, flat", torus, "flat", 1024, 2, "llvmpipe"),
         ("12 spheres, flat", spheres, "flat", 1024, 2, "llvmpipe"),
         ("torus, Phong (against the gl backend)", torus, "phong", 1024, 2, "gl"),

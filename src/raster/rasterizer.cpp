@@ -594,17 +594,34 @@ GLINT_RASTER_AVX512 void planeSetup8(EdgeBatch& b, const float* var, int varying
   _mm256_store_ps(b.yRef, _mm512_cvtpd_ps(y0));
   storePlane8(b, 0, zw, f);
   storePlane8(b, 1, invW, f);
-  __m512i index[3];
-  for (int k = 0; k < 3; ++k) index[k] = _mm512_load_si512(b.varIndex[k]);
-  for (int v = 0; v < varyings; ++v) {
-    __m512d q[3];
+  // The varyings four at a time: each kept lane's four as one load, then transposed (two
+  // varyings' eight lanes per permutation).
+  const __m512i first = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+  const __m512i second = _mm512_add_epi32(first, _mm512_set1_epi32(2));
+  for (int v = 0; v < varyings; v += 4) {
+    const __mmask8 four = __mmask8((1u << std::min(4, varyings - v)) - 1u);
+    __m256 values[3][4];
     for (int k = 0; k < 3; ++k) {
-      const __m256 value = _mm512_mask_i64gather_ps(_mm256_setzero_ps(), keep, index[k], var, 4);
-      q[k] = _mm512_mul_pd(_mm512_cvtps_pd(value), invWIn[k]);
-      index[k] = _mm512_add_epi64(index[k], _mm512_set1_epi64(1));
+      __m128 lane[8];
+      for (int j = 0; j < 8; ++j)
+        lane[j] = (keep >> j) & 1u ? _mm_maskz_loadu_ps(four, var + b.varIndex[k][j] + v) : _mm_setzero_ps();
+      __m512 lo = _mm512_castps128_ps512(lane[0]), hi = _mm512_castps128_ps512(lane[4]);
+      for (int j = 1; j < 4; ++j) {
+        lo = _mm512_insertf32x4(lo, lane[j], j);
+        hi = _mm512_insertf32x4(hi, lane[4 + j], j);
+      }
+      const __m512 a = _mm512_permutex2var_ps(lo, first, hi), c = _mm512_permutex2var_ps(lo, second, hi);
+      values[k][0] = _mm512_castps512_ps256(a);
+      values[k][1] = _mm512_extractf32x8_ps(a, 1);
+      values[k][2] = _mm512_castps512_ps256(c);
+      values[k][3] = _mm512_extractf32x8_ps(c, 1);
     }
-    setupOrder8(q, swap);
-    storePlane8(b, 2 + v, q, f);
+    for (int u = v; u < std::min(varyings, v + 4); ++u) {
+      __m512d q[3];
+      for (int k = 0; k < 3; ++k) q[k] = _mm512_mul_pd(_mm512_cvtps_pd(values[k][u - v]), invWIn[k]);
+      setupOrder8(q, swap);
+      storePlane8(b, 2 + u, q, f);
+    }
   }
 }
 
