@@ -65,6 +65,11 @@ constexpr std::size_t kMaxChunks = 64;
 constexpr int kChunkTagShift = 26;  // tag = chunk << 26 | index within the chunk
 constexpr std::uint32_t kLocalMask = (1u << kChunkTagShift) - 1;
 constexpr int kChunkVertices = 4096;
+constexpr int kResolvePrefetch = 2;  // rows: the resolve prefetches the planes of the runs this far down,
+// when a frame has more records than this: one Gouraud sphere on one thread, 1024x1024, lost 4-5%
+// to the prefetching at 16k and 65k triangles (12k and 50k records) and gained 3% at 262k
+// (190k records) and 11% at 1M (750k records); the records and planes of 128k records take 27 MB.
+constexpr std::size_t kPrefetchRecords = std::size_t(1) << 17;
 // Binning memory: every (triangle, tile) overlap is a 4-byte entry. Past this many in all (1 GiB),
 // the render fails with an error instead of exhausting memory; each chunk gets its share, so the
 // outcome does not depend on the thread count.
@@ -993,6 +998,7 @@ struct RasterRenderer::Impl {
   SurfaceBuffer surface;
   bool capturing = false;
   bool wide = false;  // this frame's coverage, spans, fills and run search on AVX-512 (avx512Spans())
+  bool prefetchPlanes = false;  // the resolve prefetches the runs' planes (this frame's records exceed kPrefetchRecords)
   // render.shadows "map": the lights' shadow maps, rendered once (the scene and view are fixed).
   std::unique_ptr<ShadowMaps> shadows;
   // Light culling (render.light_culling with some light's range set): each tile's fragments and
@@ -2368,10 +2374,33 @@ struct RasterRenderer::Impl {
     PendingFragments<Writer> pending;
     // Under light culling a run also ends at each cell's edge (a background run too: the same fill).
     const std::uint64_t cellStarts = culling && s.cellsOn ? kCellStarts : 0;
+    // The runs' planes lie in the chunks' arenas, far from cache on a dense mesh (a tile's
+    // triangles come from every chunk): each row prefetches those of the runs kResolvePrefetch
+    // rows down (the two lines of a Gouraud face's four planes), when the frame's records exceed
+    // the cache. Each row's run starts are found there, once.
+    std::uint64_t rowStarts[kTileSize];
+    auto startRow = [&](int y) {
+      if (y >= y1) return;
+      const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
+      const std::uint64_t starts = wide ? runStarts16(idRow, x1 - x0) : runStarts(idRow, x1 - x0);
+      rowStarts[y - y0] = starts;
+      if (!prefetchPlanes) return;
+      for (std::uint64_t m = starts | 1u; m != 0; m &= m - 1) {
+        const std::uint32_t tag = idRow[std::countr_zero(m)];
+        if (tag == kNoTriangle) continue;
+        const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+        if (!t.var) continue;
+        const char* planes = reinterpret_cast<const char*>(t.var + ((t.back && twoSide) ? 4 : 0));
+        __builtin_prefetch(planes);
+        __builtin_prefetch(planes + 4 * sizeof(Tri::Plane) - 1);
+      }
+    };
+    for (int y = y0; y < y0 + kResolvePrefetch; ++y) startRow(y);
     for (int y = y0; y < y1; ++y) {
+      startRow(y + kResolvePrefetch);
       const std::uint32_t* idRow = &s.id[std::size_t(y - y0) * kTileSize];
       typename Writer::Pixel* rowOut = rows(y);
-      const std::uint64_t starts = (wide ? runStarts16(idRow, x1 - x0) : runStarts(idRow, x1 - x0)) | cellStarts;
+      const std::uint64_t starts = rowStarts[y - y0] | cellStarts;
       for (int x = x0; x < x1;) {
         const std::uint32_t tag = idRow[x - x0];
         const std::uint64_t later = starts & ~((std::uint64_t(2) << (x - x0)) - 1);  // the run starts after x
@@ -2411,6 +2440,9 @@ struct RasterRenderer::Impl {
     wide = avx512Spans();
     parallelFor(int(vertexItems.size()), threads, [&](int i, int) { vertexStage(vertexItems[std::size_t(i)]); });
     parallelFor(int(chunks.size()), threads, [&](int i, int) { primitiveStage(chunks[std::size_t(i)]); });
+    std::size_t records = 0;
+    for (const Chunk& c : chunks) records += c.tris.size();
+    prefetchPlanes = records > kPrefetchRecords;
   }
 
   Scratch& scratchFor(int thread) {
