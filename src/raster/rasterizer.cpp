@@ -557,9 +557,6 @@ GLINT_RASTER_AVX512 void edgeSetup8(EdgeBatch& b, int n, int width, int height, 
   b.swap = swap;
 }
 
-// The kept lanes' planes, as Impl::finishSetup solves them (the same double operations in the
-// same order, lane by lane): around vertex 0 in set-up order, z and 1/w, then each varying
-// divided by w.
 // Vertices 1 and 2 swapped in the lanes where the area was negative (set-up order).
 GLINT_RASTER_AVX512 inline void setupOrder8(__m512d v[3], __mmask8 swap) {
   const __m512d v1 = v[1];
@@ -575,6 +572,9 @@ GLINT_RASTER_AVX512 inline void storePlane8(EdgeBatch& b, int p, const __m512d q
   _mm256_store_ps(b.dx[p], _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(d1, f.y2), _mm512_mul_pd(d2, f.y1)), f.invDet)));
   _mm256_store_ps(b.dy[p], _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(f.x1, d2), _mm512_mul_pd(f.x2, d1)), f.invDet)));
 }
+// The kept lanes' planes, as Impl::finishSetup solves them (the same double operations in the
+// same order, lane by lane; its division by 256 is this exact multiplication by 1/256): around
+// vertex 0 in set-up order, z and 1/w, then each varying divided by w.
 GLINT_RASTER_AVX512 void planeSetup8(EdgeBatch& b, const float* var, int varyings) {
   const __mmask8 keep = b.keep, swap = b.swap;
   const __m512d sub = _mm512_set1_pd(1.0 / double(kSubPixel));
@@ -1804,7 +1804,7 @@ struct RasterRenderer::Impl {
                                   objectFirstTriangle.begin()) - 1;
     // On AVX-512 the unclipped triangles' edges are set up eight at a time; any other triangle
     // first flushes the batch, so the chunk keeps the submission order.
-    SetupBatch batch;
+    SetupBatch batch{};  // zeroed: the lanes past a short batch's end hold finite values
     for (std::size_t g = chunk.firstTriangle; g < chunk.endTriangle; ++g) {
       while (obj + 1 < objects.size() && g >= objectFirstTriangle[obj + 1]) ++obj;
       const ObjectState& st = objects[obj];
