@@ -610,11 +610,11 @@ GLINT_RASTER_AVX512 void planeSetup8(EdgeBatch& b, const float* var, int varying
       __m128 lane[8];
       for (int j = 0; j < 8; ++j)
         lane[j] = (keep >> j) & 1u ? _mm_maskz_loadu_ps(four, var + b.varIndex[k][j] + v) : _mm_setzero_ps();
-      __m512 lo = _mm512_castps128_ps512(lane[0]), hi = _mm512_castps128_ps512(lane[4]);
-      for (int j = 1; j < 4; ++j) {
-        lo = _mm512_insertf32x4(lo, lane[j], j);
-        hi = _mm512_insertf32x4(hi, lane[4 + j], j);
-      }
+      // (the lane's position an immediate, as clang requires)
+      const __m512 lo = _mm512_insertf32x4(
+          _mm512_insertf32x4(_mm512_insertf32x4(_mm512_castps128_ps512(lane[0]), lane[1], 1), lane[2], 2), lane[3], 3);
+      const __m512 hi = _mm512_insertf32x4(
+          _mm512_insertf32x4(_mm512_insertf32x4(_mm512_castps128_ps512(lane[4]), lane[5], 1), lane[6], 2), lane[7], 3);
       const __m512 a = _mm512_permutex2var_ps(lo, first, hi), c = _mm512_permutex2var_ps(lo, second, hi);
       values[k][0] = _mm512_castps512_ps256(a);
       values[k][1] = _mm512_extractf32x8_ps(a, 1);
