@@ -65,10 +65,11 @@ constexpr std::size_t kMaxChunks = 64;
 constexpr int kChunkTagShift = 26;  // tag = chunk << 26 | index within the chunk
 constexpr std::uint32_t kLocalMask = (1u << kChunkTagShift) - 1;
 constexpr int kChunkVertices = 4096;
-constexpr int kResolvePrefetch = 2;  // rows: the resolve prefetches the planes of the runs this far down,
-// when a frame has more records than this: one Gouraud sphere on one thread, 1024x1024, lost 4-5%
-// to the prefetching at 16k and 65k triangles (12k and 50k records) and gained 3% at 262k
-// (190k records) and 11% at 1M (750k records); the records and planes of 128k records take 27 MB.
+// The resolve prefetches the planes of the runs kResolvePrefetch rows down, when a frame has more
+// than kPrefetchRecords records: one Gouraud sphere on one thread, 1024x1024, lost 4-5% to the
+// prefetching at 16k and 65k triangles (12k and 50k records) and gained 3% at 262k (190k
+// records) and 11% at 1M (750k records); the records and planes of 128k records take 27 MB.
+constexpr int kResolvePrefetch = 2;
 constexpr std::size_t kPrefetchRecords = std::size_t(1) << 17;
 // Binning memory: every (triangle, tile) overlap is a 4-byte entry. Past this many in all (1 GiB),
 // the render fails with an error instead of exhausting memory; each chunk gets its share, so the
@@ -640,7 +641,7 @@ struct VertexFrame16 {
   const float* clip;    // clipFromObject
   const float* normal;  // normalFromObject (3x3)
   bool renormalize;
-  float sx, sy, tx, ty;  // the viewport transform (Impl::snap)
+  float sx = 0, sy = 0, tx = 0, ty = 0;  // the viewport transform (Impl::viewport)
 };
 GLINT_RASTER_AVX512 inline __m512 transformRow16(const float* m, int stride, int row, __m512 x, __m512 y, __m512 z, bool affine) {
   const __m512 a = _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[row]), x), _mm512_mul_ps(_mm512_set1_ps(m[stride + row]), y));
@@ -1259,8 +1260,8 @@ struct RasterRenderer::Impl {
     // (vertexGeometry16) straight into a lighting batch.
     const bool blocks = wide && st.lit && st.shading != Shading::Phong && st.fogVar < 0 && st.texVar < 0 &&
                         st.tangentVar < 0 && !st.colorMaterial;
-    VertexFrame16 frame16{&st.eyeFromObject[0][0], &st.clipFromObject[0][0], &st.normalFromObject[0][0], st.renormalize,
-                          float(width) * 0.5f, -float(height) * 0.5f, float(width) * 0.5f, float(height) * 0.5f};
+    VertexFrame16 frame16{&st.eyeFromObject[0][0], &st.clipFromObject[0][0], &st.normalFromObject[0][0], st.renormalize};
+    viewport(frame16.sx, frame16.sy, frame16.tx, frame16.ty);
     for (std::size_t v = item.begin; v < item.end; ++v) {
       if (blocks && pending.count == 0 && v + kBatch <= item.end) {
         const std::size_t m = st.vertexMaterial ? st.vertexMaterial[v] : 0;
@@ -1533,7 +1534,7 @@ struct RasterRenderer::Impl {
     int n = 0;
     const ObjectState* st = nullptr;
     std::size_t source[8];
-    std::uint32_t index[3][8];
+    std::uint32_t provoking[8];  // vertex 2 of each triangle
   };
   void addToBatch(Chunk& chunk, SetupBatch& b, const ObjectState& st, std::size_t source, std::uint32_t i0, std::uint32_t i1,
                   std::uint32_t i2) {
@@ -1544,7 +1545,6 @@ struct RasterRenderer::Impl {
     const int j = b.n++;
     const std::uint32_t idx[3] = {i0, i1, i2};
     for (int k = 0; k < 3; ++k) {
-      b.index[k][j] = idx[k];
       const Snapped& sv = st.snapped[idx[k]];
       b.e.X[k][j] = sv.X;
       b.e.Y[k][j] = sv.Y;
@@ -1553,6 +1553,7 @@ struct RasterRenderer::Impl {
       b.e.varIndex[k][j] = std::int64_t(idx[k]) * st.varyings;
     }
     b.source[j] = source;
+    b.provoking[j] = i2;
     if (b.n == 8) flushBatch(chunk, b);
   }
   void flushBatch(Chunk& chunk, SetupBatch& b) {
@@ -1561,7 +1562,6 @@ struct RasterRenderer::Impl {
     b.n = 0;
     if (b.e.keep == 0) return;
     const ObjectState& st = *b.st;
-    const std::size_t nvar = std::size_t(st.varyings);
     planeSetup8(b.e, st.var.data(), st.varyings);
     for (unsigned m = b.e.keep; m != 0; m &= m - 1) {
       const int j = __builtin_ctz(m);
@@ -1582,12 +1582,25 @@ struct RasterRenderer::Impl {
       t.invW = Tri::Plane{b.e.c[1][j], b.e.dx[1][j], b.e.dy[1][j]};
       t.var = chunk.planes.take(st.varyings);
       for (int k = 0; k < st.varyings; ++k) t.var[k] = Tri::Plane{b.e.c[2 + k][j], b.e.dx[2 + k][j], b.e.dy[2 + k][j]};
-      const std::uint32_t i2 = b.index[2][j];
-      const float* flatFront = &st.var[i2 * nvar];
-      const float* flatBack = scene.lightModel.twoSide && st.shading != Shading::Phong ? flatFront + 4 : flatFront;
-      const std::uint16_t material = st.vertexMaterial ? st.vertexMaterial[i2] : 0;
-      binSetUp(chunk, st, b.source[j], t, (b.e.back >> j) & 1u, flatFront, flatBack, material);
+      const Provoking pv = provoking(st, b.provoking[j]);
+      binSetUp(chunk, st, b.source[j], t, (b.e.back >> j) & 1u, pv.flatFront, pv.flatBack, pv.material);
     }
+  }
+
+  // The record a visibility tag names (chunk << kChunkTagShift | index within the chunk).
+  const Tri& record(std::uint32_t tag) const { return chunks[tag >> kChunkTagShift].tris[tag & kLocalMask]; }
+
+  // A triangle's provoking vertex (the last of each independent triangle, §2.14.7): its colours
+  // for flat shading, front and back (the varyings start at flatFront), and its material.
+  struct Provoking {
+    const float* flatFront;
+    const float* flatBack;
+    std::uint16_t material;
+  };
+  Provoking provoking(const ObjectState& st, std::uint32_t i2) const {
+    const float* front = &st.var[std::size_t(i2) * std::size_t(st.varyings)];
+    return {front, scene.lightModel.twoSide && st.shading != Shading::Phong ? front + 4 : front,
+            std::uint16_t(st.vertexMaterial ? st.vertexMaterial[i2] : 0)};
   }
 
   // Flat shading: the provoking vertex's colour for the primitive's facing (its varyings start at
@@ -1621,9 +1634,14 @@ struct RasterRenderer::Impl {
   // band. Clipping keeps window coordinates within the viewport; only non-finite input (or a w of
   // ~0 that clipping could not resolve) leaves them outside, and a triangle with such a vertex is
   // dropped: it would overflow the integer edge functions.
+  // The viewport transform (window x = x_ndc * sx + tx, image y down): snap's and vertexGeometry16's.
+  void viewport(float& sx, float& sy, float& tx, float& ty) const {
+    sx = float(width) * 0.5f, sy = -float(height) * 0.5f;
+    tx = float(width) * 0.5f, ty = float(height) * 0.5f;
+  }
   bool snap(const glm::vec4& p, Snapped& out) const {
-    const float sx = float(width) * 0.5f, sy = -float(height) * 0.5f;
-    const float tx = float(width) * 0.5f, ty = float(height) * 0.5f;
+    float sx, sy, tx, ty;
+    viewport(sx, sy, tx, ty);
     const float iw = 1.0f / p.w;
     const float xw = p.x * iw * sx + tx, yw = p.y * iw * sy + ty;
     if (!(std::fabs(xw) <= kGuardBand && std::fabs(yw) <= kGuardBand)) return false;
@@ -1812,25 +1830,26 @@ struct RasterRenderer::Impl {
       const int nvar = st.varyings;
       const std::size_t t = g - objectFirstTriangle[obj];
       const std::uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
-      // Flat shading: the provoking vertex is the last of each independent triangle (§2.14.7).
-      const float* flatFront = &st.var[std::size_t(i2) * std::size_t(nvar)];
-      const float* flatBack = scene.lightModel.twoSide && st.shading != Shading::Phong ? flatFront + 4 : flatFront;
-      const std::uint16_t material = st.vertexMaterial ? st.vertexMaterial[i2] : 0;
       const unsigned c0 = st.outcodes[i0], c1 = st.outcodes[i1], c2 = st.outcodes[i2];
       if (c0 & c1 & c2) continue;  // wholly outside one plane
       const bool polygonMode = !scene.render.polygonMode.fill();
       if ((c0 | c1 | c2) == 0 && !polygonMode) {  // inside: the vertex stage snapped its vertices
         const Snapped &s0 = st.snapped[i0], &s1 = st.snapped[i1], &s2 = st.snapped[i2];
         if (s0.X == kUnsnapped || s1.X == kUnsnapped || s2.X == kUnsnapped) continue;
-        if (wide)
-          addToBatch(chunk, batch, st, g, i0, i1, i2);
-        else
+        if (wide) {
+          addToBatch(chunk, batch, st, g, i0, i1, i2);  // the batch finds the provoking vertex's data itself
+        } else {
+          const Provoking pv = provoking(st, i2);
           setupSnapped(chunk, st, g, s0, s1, s2, &st.var[std::size_t(i0) * std::size_t(nvar)],
-                       &st.var[std::size_t(i1) * std::size_t(nvar)], &st.var[std::size_t(i2) * std::size_t(nvar)], flatFront,
-                       flatBack, material);
+                       &st.var[std::size_t(i1) * std::size_t(nvar)], &st.var[std::size_t(i2) * std::size_t(nvar)], pv.flatFront,
+                       pv.flatBack, pv.material);
+        }
         continue;
       }
       flushBatch(chunk, batch);
+      const Provoking pv = provoking(st, i2);
+      const float *flatFront = pv.flatFront, *flatBack = pv.flatBack;
+      const std::uint16_t material = pv.material;
       ClipVertex in[3];
       const std::uint32_t idx[3] = {i0, i1, i2};
       for (int k = 0; k < 3; ++k) {
@@ -2280,7 +2299,7 @@ struct RasterRenderer::Impl {
       for (int c = 0; c < 4; ++c) d[c] = src[c] * a + d[c] * (1.0f - a);
     };
     for (std::uint32_t tag : s.blend) {
-      const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+      const Tri& t = record(tag);
       const ObjectState& st = objects[t.object];
       const int bx0 = std::max(t.minX, r.x0), bx1 = std::min(t.maxX, r.x1 - 1);
       const int by0 = std::max(t.minY, r.y0), by1 = std::min(t.maxY, r.y1 - 1);
@@ -2388,7 +2407,7 @@ struct RasterRenderer::Impl {
       for (std::uint64_t m = starts | 1u; m != 0; m &= m - 1) {
         const std::uint32_t tag = idRow[std::countr_zero(m)];
         if (tag == kNoTriangle) continue;
-        const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+        const Tri& t = record(tag);
         if (!t.var) continue;
         const char* planes = reinterpret_cast<const char*>(t.var + ((t.back && twoSide) ? 4 : 0));
         __builtin_prefetch(planes);
@@ -2415,7 +2434,7 @@ struct RasterRenderer::Impl {
         if (tag == kNoTriangle) {
           w.fill(dst, n, background);
         } else {
-          const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+          const Tri& t = record(tag);
           const ObjectState& st = objects[t.object];
           const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
           if (scene.fog || st.textured) {
@@ -2526,7 +2545,7 @@ struct RasterRenderer::Impl {
 
   glm::vec4 surfaceOf(const Scratch& s, const TileRect& r, int x, int y) const {
     const std::uint32_t tag = s.id[std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0)];
-    return tag == kNoTriangle ? glm::vec4(0.0f, 0.0f, 0.0f, kNoSurface) : surfaceAt(chunks[tag >> kChunkTagShift].tris[tag & kLocalMask], x, y);
+    return tag == kNoTriangle ? glm::vec4(0.0f, 0.0f, 0.0f, kNoSurface) : surfaceAt(record(tag), x, y);
   }
 
   void captureSurface(const TileRect& r, const Scratch& s) {
@@ -2695,9 +2714,9 @@ struct RasterRenderer::Impl {
     visibility(tile, r, s);
     const std::size_t k = std::size_t(y - r.y0) * kTileSize + std::size_t(x - r.x0);
     if (const std::uint32_t tag = s.id[k]; tag != kNoTriangle)
-      out.surface = probeFragment(chunks[tag >> kChunkTagShift].tris[tag & kLocalMask], x, y);
+      out.surface = probeFragment(record(tag), x, y);
     for (std::uint32_t tag : s.blend) {  // in order, those covering the pixel and passing LESS
-      const Tri& t = chunks[tag >> kChunkTagShift].tris[tag & kLocalMask];
+      const Tri& t = record(tag);
       bool covers = false;
       if (t.kind == Tri::kFill) {
         int lo, hi;
@@ -2733,7 +2752,7 @@ struct RasterRenderer::Impl {
       for (int y = r.y0; y < r.y1; ++y) {
         const std::uint32_t* idRow = &s.id[std::size_t(y - r.y0) * kTileSize];
         for (int x = r.x0; x < r.x1; ++x)
-          if (const std::uint32_t tag = idRow[x - r.x0]; tag != kNoTriangle) f(x, y, chunks[tag >> kChunkTagShift].tris[tag & kLocalMask]);
+          if (const std::uint32_t tag = idRow[x - r.x0]; tag != kNoTriangle) f(x, y, record(tag));
       }
     });
   }
