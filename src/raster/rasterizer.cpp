@@ -908,25 +908,56 @@ struct ImageWriter {
   }
 };
 
-// Phong's inputs for `lanes` (1..kBatch) pixels of a row from x on: eye position and eye normal (negated
-// for a back face), perspective-correct; unused lanes repeat the last pixel. The interpolated normal
-// is renormalized for render.normalize "always" and used as it is for "rescale" and "off" (no
-// normalization anywhere, as a per-fragment shader without normalize() does). The AVX-512 clone
-// computes the 16 lanes in one register, the same IEEE operations as the others.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy,
-                                                                  bool negate, bool renormalize, SurfaceBatch& in) {
-  float fx[kBatch], w[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
+// Phong's fragments before their perspective division: at each pixel the planes of 1/w, the eye
+// position, the eye normal and, under colour material, the vertex colour. The fragment queue of
+// resolve() keeps its pixels so, up to kBatch lanes plus the run that overflows them, and divides,
+// renormalizes and lights them kBatch at a time: per full batch, not per run.
+struct PhongQueue {
+  static constexpr int kLanes = 2 * kBatch;                   // a run's kBatch lanes start at any count below kBatch
+  static constexpr int kInvW = 0, kPos = 1, kNormal = 4, kColor = 7, kRows = 11;
+  alignas(64) float v[kRows][kLanes];
+};
+
+// The planes at `lanes` (1..kBatch) pixels of a row from x on, into lanes at .. at + kBatch - 1 of
+// q (those past `lanes` repeat the last pixel); the colour's only with `colors`.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongPlanes(const Tri& t, int x, int lanes, float xOff,
+                                                                  float fy, bool colors, PhongQueue& q, int at) {
+  float fx[kBatch];
   for (int j = 0; j < kBatch; ++j) fx[j] = float(x + std::min(j, lanes - 1)) + xOff;
-  for (int j = 0; j < kBatch; ++j) w[j] = 1.0f / t.invW.at(fx[j], fy);
-  const Tri::Plane* pos = &t.var[kPhongPos];
-  const Tri::Plane* nrm = &t.var[kPhongNormal];
+  for (int j = 0; j < kBatch; ++j) q.v[PhongQueue::kInvW][at + j] = t.invW.at(fx[j], fy);
+  for (int k = 0; k < 6; ++k) {  // kPhongPos 0..2, then kPhongNormal 3..5
+    const Tri::Plane& plane = t.var[kPhongPos + k];
+    for (int j = 0; j < kBatch; ++j) q.v[PhongQueue::kPos + k][at + j] = plane.at(fx[j], fy);
+  }
+  if (!colors) return;
+  for (int k = 0; k < 4; ++k) {
+    const Tri::Plane& plane = t.var[kPhongColor + k];
+    for (int j = 0; j < kBatch; ++j) q.v[PhongQueue::kColor + k][at + j] = plane.at(fx[j], fy);
+  }
+}
+
+// Lanes 0 .. kBatch - 1 of q made Phong's inputs: the eye position and eye normal (negated for a
+// back face) perspective-correct, and with `colors` the vertex colour into *colors. The
+// interpolated normal is renormalized for render.normalize "always" and used as it is for
+// "rescale" and "off" (no normalization anywhere, as a per-fragment shader without normalize()
+// does). The AVX-512 clone computes the 16 lanes in one register, the same IEEE operations as the
+// others.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFinish(const PhongQueue& q, bool negate, bool renormalize,
+                                                                  SurfaceBatch& in, ColorBatch* colors) {
+  float w[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
+  for (int j = 0; j < kBatch; ++j) w[j] = 1.0f / q.v[PhongQueue::kInvW][j];
   for (int j = 0; j < kBatch; ++j) {
-    in.px[j] = pos[0].at(fx[j], fy) * w[j];
-    in.py[j] = pos[1].at(fx[j], fy) * w[j];
-    in.pz[j] = pos[2].at(fx[j], fy) * w[j];
-    nx[j] = nrm[0].at(fx[j], fy) * w[j];
-    ny[j] = nrm[1].at(fx[j], fy) * w[j];
-    nz[j] = nrm[2].at(fx[j], fy) * w[j];
+    in.px[j] = q.v[PhongQueue::kPos + 0][j] * w[j];
+    in.py[j] = q.v[PhongQueue::kPos + 1][j] * w[j];
+    in.pz[j] = q.v[PhongQueue::kPos + 2][j] * w[j];
+    nx[j] = q.v[PhongQueue::kNormal + 0][j] * w[j];
+    ny[j] = q.v[PhongQueue::kNormal + 1][j] * w[j];
+    nz[j] = q.v[PhongQueue::kNormal + 2][j] * w[j];
+  }
+  if (colors) {
+    float* dst[4] = {colors->r, colors->g, colors->b, colors->a};
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < kBatch; ++j) dst[k][j] = q.v[PhongQueue::kColor + k][j] * w[j];
   }
   const float sign = negate ? -1.0f : 1.0f;
   if (!renormalize) {
@@ -947,15 +978,13 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongIn
   }
 }
 
-// Colour material under Phong: the vertex colours interpolated perspective-correctly to `lanes`
-// pixels (unused lanes repeat the last), as phongInputs does the position and normal.
-void phongColors(const Tri& t, int x, int lanes, float xOff, float fy, ColorBatch& out) {
-  float* dst[4] = {out.r, out.g, out.b, out.a};
-  for (int j = 0; j < kBatch; ++j) {
-    const float fx = float(x + std::min(j, lanes - 1)) + xOff;
-    const float w = 1.0f / t.invW.at(fx, fy);
-    for (int k = 0; k < 4; ++k) dst[k][j] = t.var[kPhongColor + k].at(fx, fy) * w;
-  }
+// Phong's inputs for `lanes` (1..kBatch) pixels of a row from x on (unused lanes repeat the last),
+// and with `colors` (colour material) the interpolated vertex colours.
+void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy, bool negate, bool renormalize, SurfaceBatch& in,
+                 ColorBatch* colors = nullptr) {
+  PhongQueue q;
+  phongPlanes(t, x, lanes, xOff, fy, colors != nullptr, q, 0);
+  phongFinish(q, negate, renormalize, in, colors);
 }
 
 }  // namespace
@@ -1893,11 +1922,10 @@ struct RasterRenderer::Impl {
     const PreparedMaterial& material = useBack ? st.back[t.material] : st.front[t.material];
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
-      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in, st.colorMaterial ? &vertexColor : nullptr);
       in.lanes = lanes;
       const ColorBatch* vis = shadows ? laneVisibility(in, lanes) : nullptr;  // each lane's, from the maps
       if (st.colorMaterial) {
-        phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
         shadeBatch(lighting, useBack ? st.backTerms[t.material] : st.frontTerms[t.material], in, vertexColor, c, secOut,
                    tileLights, vis);
       } else {
@@ -1919,10 +1947,10 @@ struct RasterRenderer::Impl {
   // not depend on the other lanes, so the bytes are those of lighting each run alone.
   template <class Writer>
   struct PendingFragments {
-    SurfaceBatch in;
-    ColorBatch colors;  // colour material: each lane's interpolated colour
-    typename Writer::Pixel* dst[kBatch];
+    PhongQueue q{};  // lanes 0 .. count - 1 (zeroed: the lanes moved down are always initialized)
+    typename Writer::Pixel* dst[PhongQueue::kLanes];
     int count = 0;
+    bool negate = false, renormalize = false;    // the lanes' face and render.normalize
     const PreparedMaterial* material = nullptr;  // or, under colour material, terms
     const ColorMaterialTerms* terms = nullptr;
     LightSet lights;
@@ -1936,10 +1964,19 @@ struct RasterRenderer::Impl {
   template <class Writer>
   void flushFragments(const Writer& w, PendingFragments<Writer>& p) const {
     if (!p.count) return;
-    repeatLaneZero(p.in, p.colors, p.count);
-    p.in.lanes = p.count;
-    litFragments(w, p.in, p.colors, p.dst, p.count, p.material, p.terms, p.lights);
+    for (auto& row : p.q.v)  // the unused lanes repeat lane 0
+      for (int j = p.count; j < kBatch; ++j) row[j] = row[0];
+    litQueued(w, p, p.count);
     p.count = 0;
+  }
+  // Lanes 0 .. count - 1 of p's queue lit and written.
+  template <class Writer>
+  void litQueued(const Writer& w, PendingFragments<Writer>& p, int count) const {
+    SurfaceBatch in;
+    ColorBatch colors;
+    phongFinish(p.q, p.negate, p.renormalize, in, p.terms ? &colors : nullptr);
+    in.lanes = count;
+    litFragments(w, in, colors, p.dst, count, p.material, p.terms, p.lights);
   }
 
   // `count` fragments lit (unused lanes hold lane 0's point) and written to dst[j].
@@ -1961,29 +1998,23 @@ struct RasterRenderer::Impl {
                   int n, float xOff, float fy, typename Writer::Pixel* dst) const {
     const PreparedMaterial* material = st.colorMaterial ? nullptr : &(useBack ? st.back : st.front)[t.material];
     const ColorMaterialTerms* terms = st.colorMaterial ? &(useBack ? st.backTerms : st.frontTerms)[t.material] : nullptr;
-    if (p.count && (p.material != material || p.terms != terms || !sameLights(p.lights, tileLights))) flushFragments(w, p);
+    if (p.count && (p.material != material || p.terms != terms || p.negate != useBack || p.renormalize != st.renormalize ||
+                    !sameLights(p.lights, tileLights)))
+      flushFragments(w, p);
     p.material = material, p.terms = terms, p.lights = tileLights;
-    SurfaceBatch in;
-    ColorBatch colors;
+    p.negate = useBack, p.renormalize = st.renormalize;
+    const int rows = terms ? PhongQueue::kRows : PhongQueue::kColor;
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
-      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
-      if (terms) phongColors(t, x + i0, lanes, xOff, fy, colors);
-      if (lanes == kBatch && p.count == 0) {  // a whole batch of this run: lit as it is
-        typename Writer::Pixel* out[kBatch];
-        for (int j = 0; j < kBatch; ++j) out[j] = dst + 4 * std::size_t(i0 + j);
-        in.lanes = kBatch;
-        litFragments(w, in, colors, out, kBatch, material, terms, tileLights);
-        continue;
-      }
-      for (int j = 0; j < lanes; ++j) {
-        const int k = p.count;
-        p.in.px[k] = in.px[j], p.in.py[k] = in.py[j], p.in.pz[k] = in.pz[j];
-        p.in.nx[k] = in.nx[j], p.in.ny[k] = in.ny[j], p.in.nz[k] = in.nz[j];
-        if (terms) p.colors.r[k] = colors.r[j], p.colors.g[k] = colors.g[j], p.colors.b[k] = colors.b[j], p.colors.a[k] = colors.a[j];
-        p.dst[k] = dst + 4 * std::size_t(i0 + j);
-        if (++p.count == kBatch) flushFragments(w, p);
-      }
+      phongPlanes(t, x + i0, lanes, xOff, fy, terms != nullptr, p.q, p.count);
+      for (int j = 0; j < lanes; ++j) p.dst[p.count + j] = dst + 4 * std::size_t(i0 + j);
+      p.count += lanes;
+      if (p.count < kBatch) continue;
+      litQueued(w, p, kBatch);
+      p.count -= kBatch;
+      if (!p.count) continue;
+      for (int k = 0; k < rows; ++k) std::memcpy(p.q.v[k], p.q.v[k] + kBatch, sizeof(float) * kBatch);  // the overflow down
+      std::memcpy(p.dst, p.dst + kBatch, sizeof(p.dst[0]) * std::size_t(p.count));
     }
   }
 
@@ -2044,8 +2075,7 @@ struct RasterRenderer::Impl {
     ColorBatch vertexColor;
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
-      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in);
-      if (st.colorMaterial) phongColors(t, x + i0, lanes, xOff, fy, vertexColor);
+      phongInputs(t, x + i0, lanes, xOff, fy, useBack, st.renormalize, in, st.colorMaterial ? &vertexColor : nullptr);
       for (int j = 0; j < lanes; ++j) {
         const int px = x + i0 + j;
         const float fx = float(px) + xOff, wv = 1.0f / t.invW.at(fx, fy);
@@ -2598,12 +2628,11 @@ struct RasterRenderer::Impl {
     const bool useBack = t.back && scene.lightModel.twoSide;
     const float fy = float(y) + 0.5f - t.yRef, xOff = 0.5f - t.xRef;
     SurfaceBatch in;
-    phongInputs(t, x, 1, xOff, fy, useBack, st.renormalize, in);
+    ColorBatch c{};
+    phongInputs(t, x, 1, xOff, fy, useBack, st.renormalize, in, st.colorMaterial ? &c : nullptr);
     pEye = glm::vec3(in.px[0], in.py[0], in.pz[0]);
     nEye = glm::vec3(in.nx[0], in.ny[0], in.nz[0]);
     if (!st.lit) return;
-    ColorBatch c{};
-    if (st.colorMaterial) phongColors(t, x, 1, xOff, fy, c);
     PreparedMaterial colored;
     material = litMaterial(st, t.material, useBack, glm::vec4(c.r[0], c.g[0], c.b[0], c.a[0]), colored);
   }
