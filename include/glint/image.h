@@ -30,6 +30,18 @@ inline std::uint8_t toUnorm8(float c) {
   return static_cast<std::uint8_t>(bits & 0xFFu);
 }
 
+// N colours (planar r, g, b, a) as 8-bit RGBA words, red in the low byte: toUnorm8(exposure * c)
+// for each colour channel and toUnorm8(a), the bytes Encoder gives for Encoding::Linear. Written
+// out so that it vectorizes in the instruction set of its caller (always inlined); the same IEEE
+// operations on every one, so the same bytes.
+template <int N>
+inline __attribute__((always_inline)) void encodeLinear8(const float* r, const float* g, const float* b, const float* a,
+                                                         float exposure, std::uint32_t* out) {
+  for (int j = 0; j < N; ++j)
+    out[j] = std::uint32_t(toUnorm8(exposure * r[j])) | std::uint32_t(toUnorm8(exposure * g[j])) << 8 |
+             std::uint32_t(toUnorm8(exposure * b[j])) << 16 | std::uint32_t(toUnorm8(a[j])) << 24;
+}
+
 // The sRGB transfer function (IEC 61966-2-1) for a linear value in [0,1].
 float linearToSrgb(float c);
 

@@ -829,9 +829,7 @@ __attribute__((target_clones("avx2", "default"))) void gouraudSpanLinear8(const 
 // one register on x86-64-v4, AVX-512; the same IEEE operations on every clone, so the same bytes).
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void encodeLanesLinear8(const ColorBatch& c, float exposure,
                                                                          std::uint32_t* out) {
-  for (int j = 0; j < kBatch; ++j)
-    out[j] = std::uint32_t(toUnorm8(exposure * c.r[j])) | std::uint32_t(toUnorm8(exposure * c.g[j])) << 8 |
-             std::uint32_t(toUnorm8(exposure * c.b[j])) << 16 | std::uint32_t(toUnorm8(c.a[j])) << 24;
+  encodeLinear8<kBatch>(c.r, c.g, c.b, c.a, exposure, out);
 }
 
 // Where the tile stage writes: the film's linear floats, or the image's bytes encoded by the
@@ -1984,6 +1982,14 @@ struct RasterRenderer::Impl {
   void litFragments(const Writer& w, const SurfaceBatch& in, const ColorBatch& colors, typename Writer::Pixel* const* dst,
                     int count, const PreparedMaterial* material, const ColorMaterialTerms* terms, LightSet lights) const {
     const ColorBatch* vis = shadows ? laneVisibility(in, count) : nullptr;
+    if constexpr (Writer::kEncodes) {
+      if (!terms && w.encoder.encoding == Encoding::Linear) {  // lit and encoded in the same registers
+        std::uint32_t v[kBatch];
+        shadeBatchLinear8(lighting, *material, in, w.encoder.exposure, v, lights, vis);
+        for (int j = 0; j < count; ++j) std::memcpy(dst[j], &v[j], 4);
+        return;
+      }
+    }
     ColorBatch c;
     if (terms)
       shadeBatch(lighting, *terms, in, colors, c, nullptr, lights, vis);

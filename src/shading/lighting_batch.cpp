@@ -4,6 +4,7 @@
 #include "shading/lighting_batch.h"
 
 #include <glint/error.h>
+#include <glint/image.h>
 
 #include <atomic>
 #include <cstdint>
@@ -523,6 +524,31 @@ GLINT_AVX512 void litAvx512(const LightingState& state, const PreparedMaterial& 
                             ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   litLanes<F16, true>(state, m, in, out, secondary, set, vis);
 }
+// litLanes' colours encoded in the same function: `out` never leaves the registers.
+template <class F, bool Fma>
+GLINT_INLINE void litLinear8Lanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, float exposure,
+                                  std::uint32_t* words, LightSet set, const ColorBatch* vis) {
+  ColorBatch out;
+  litLanes<F, Fma>(state, m, in, out, nullptr, set, vis);
+  encodeLinear8<kBatch>(out.r, out.g, out.b, out.a, exposure, words);
+}
+void litLinear8Sse2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, float exposure,
+                    std::uint32_t* words, LightSet set, const ColorBatch* vis) {
+  litLinear8Lanes<F4, false>(state, m, in, exposure, words, set, vis);
+}
+__attribute__((target("avx2"))) void litLinear8Avx2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
+                                                    float exposure, std::uint32_t* words, LightSet set, const ColorBatch* vis) {
+  litLinear8Lanes<F8, false>(state, m, in, exposure, words, set, vis);
+}
+__attribute__((target("avx2,fma"))) void litLinear8Avx2Fma(const LightingState& state, const PreparedMaterial& m,
+                                                           const SurfaceBatch& in, float exposure, std::uint32_t* words,
+                                                           LightSet set, const ColorBatch* vis) {
+  litLinear8Lanes<F8, true>(state, m, in, exposure, words, set, vis);
+}
+GLINT_AVX512 void litLinear8Avx512(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, float exposure,
+                                   std::uint32_t* words, LightSet set, const ColorBatch* vis) {
+  litLinear8Lanes<F16, true>(state, m, in, exposure, words, set, vis);
+}
 void colorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in, const ColorBatch& colors,
                ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   colorLanes<F4, false>(state, t, in, colors, out, secondary, set, vis);
@@ -650,6 +676,22 @@ void shadeBatch(const LightingState& state, const PreparedMaterial& m, const Sur
     return;
   }
   detail::shadeBatchOn(simdPath(), state, m, in, out, secondary, set, vis);
+}
+
+void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in, float exposure,
+                       std::uint32_t* words, LightSet set, const ColorBatch* vis) {
+  if (m.reflection == Reflection::Toon) {
+    ColorBatch out{};  // the lanes past in.lanes stay 0
+    shadeBatch(state, m, in, out, nullptr, set, vis);
+    encodeLinear8<kBatch>(out.r, out.g, out.b, out.a, exposure, words);
+    return;
+  }
+  switch (simdPath()) {
+    case SimdPath::Avx512: return litLinear8Avx512(state, m, in, exposure, words, set, vis);
+    case SimdPath::Avx2Fma: return litLinear8Avx2Fma(state, m, in, exposure, words, set, vis);
+    case SimdPath::Avx2: return litLinear8Avx2(state, m, in, exposure, words, set, vis);
+    case SimdPath::Sse2: return litLinear8Sse2(state, m, in, exposure, words, set, vis);
+  }
 }
 
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,

@@ -35,6 +35,11 @@ struct ColorBatch {
 // shadow map's lit fraction), as shade()'s `visibility` lane by lane.
 void shadeBatch(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, ColorBatch& out,
                 ColorBatch* secondary = nullptr, LightSet lights = {}, const ColorBatch* visibility = nullptr);
+// shadeBatch (the colour sum, no `secondary`) encoded for 8-bit linear output: lane j's RGBA word
+// as encodeLinear8 (image.h) makes it of shadeBatch's colours, the bytes of shadeBatch followed by
+// Encoder's Encoding::Linear. The colours are encoded where they are computed, not stored first.
+void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, float exposure,
+                       std::uint32_t* words, LightSet lights = {}, const ColorBatch* visibility = nullptr);
 // Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
 // operations, per lane).
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,

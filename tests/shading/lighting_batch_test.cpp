@@ -4,6 +4,8 @@
 #include "shading/lighting_batch.h"
 #include "simd_guard.h"
 
+#include <glint/film.h>
+
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
@@ -298,6 +300,53 @@ void fusedLanesWithinBound(SimdPath path) {
   }
   std::printf("[ fused    ] %s: %d points, worst difference %.2f of the bound\n", simdName(path), compared, worstOfBound);
   EXPECT_EQ(compared, 48 * 60 * 4 * kBatch);
+}
+
+// shadeBatchLinear8 (the lanes lit and encoded in one function, as the raster backend's Phong
+// fragments are) against shadeBatch's colours through the image's Encoder, byte for byte, on every
+// path this CPU has: Blinn-Phong, Phong, GGX and Toon, exposures 1, 0.37 and 3 (which pushes
+// channels past 1, so the clamp is reached), shadows per lane, all lights and a subset.
+TEST(LightingBatch, EncodedLanesAreShadeBatchThroughTheEncoder) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> pos(0.0f, 1.0f);
+  const std::uint32_t subset[] = {1, 2, 4};
+  int compared = 0;
+  for (SimdPath path : kSimdPaths) {
+    if (!simdSupported(path)) continue;
+    const ScopedSimd pinned(path);
+    for (int config = 0; config < 16; ++config) {
+      const Reflection r = config % 4 == 0 ? Reflection::BlinnPhong : config % 4 == 1 ? Reflection::Phong
+                         : config % 4 == 2 ? Reflection::Ggx : Reflection::Toon;
+      const LightingState state = randomState(rng, config & 4, r == Reflection::Toon ? Reflection::BlinnPhong : r, config & 8);
+      Material m;
+      m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
+      m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
+      m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+      m.shininess = 100.0f * pos(rng);
+      m.reflection = r;
+      const PreparedMaterial pm = prepareMaterial(state, m);
+      for (float exposure : {1.0f, 0.37f, 3.0f})
+        for (int batch = 0; batch < 10; ++batch) {
+          const RandomLanes lanes = randomLanes(rng, state.lights.size());
+          const ColorBatch* vis = (batch & 1) ? lanes.vis.data() : nullptr;
+          const LightSet set = (batch & 2) ? LightSet::only(subset) : LightSet{};
+          ColorBatch c;
+          shadeBatch(state, pm, lanes.in, c, nullptr, set, vis);
+          std::uint32_t words[kBatch];
+          shadeBatchLinear8(state, pm, lanes.in, exposure, words, set, vis);
+          const Encoder encoder{exposure, Encoding::Linear};
+          for (int j = 0; j < kBatch; ++j) {
+            const std::uint8_t want[4] = {encoder.channel(c.r[j]), encoder.channel(c.g[j]), encoder.channel(c.b[j]), Encoder::alpha(c.a[j])};
+            std::uint8_t got[4];
+            std::memcpy(got, &words[j], 4);
+            for (int k = 0; k < 4; ++k)
+              ASSERT_EQ(got[k], want[k]) << simdName(path) << " config " << config << " exposure " << exposure << " lane " << j << " channel " << k;
+            ++compared;
+          }
+        }
+    }
+  }
+  EXPECT_GE(compared, 16 * 3 * 10 * kBatch);  // the SSE2 path at least
 }
 
 }  // namespace
