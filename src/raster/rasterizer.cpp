@@ -908,10 +908,11 @@ struct ImageWriter {
 
 // Phong's fragments before their perspective division: at each pixel the planes of 1/w, the eye
 // position, the eye normal and, under colour material, the vertex colour. The fragment queue of
-// resolve() keeps its pixels so, up to kBatch lanes plus the run that overflows them, and divides,
-// renormalizes and lights them kBatch at a time: per full batch, not per run.
+// resolve() keeps its pixels so, up to a full batch (kBatch lanes, or two batches when it lights
+// them in pairs) plus the run that overflows it, and divides, renormalizes and lights them a full
+// batch at a time: per batch, not per run.
 struct PhongQueue {
-  static constexpr int kLanes = 2 * kBatch;                   // a run's kBatch lanes start at any count below kBatch
+  static constexpr int kLanes = 3 * kBatch;  // a run's kBatch lanes start at any count below 2 kBatch (lit in pairs)
   static constexpr int kInvW = 0, kPos = 1, kNormal = 4, kColor = 7, kRows = 11;
   alignas(64) float v[kRows][kLanes];
 };
@@ -934,17 +935,18 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongPl
   }
 }
 
-// Lanes 0 .. kBatch - 1 of q made Phong's inputs: the eye position and eye normal (negated for a
+// Lanes 0 .. N - 1 of q made Phong's inputs: the eye position and eye normal (negated for a
 // back face) perspective-correct, and with `colors` the vertex colour into *colors. The
 // interpolated normal is renormalized for render.normalize "always" and used as it is for
 // "rescale" and "off" (no normalization anywhere, as a per-fragment shader without normalize()
-// does). The AVX-512 clone computes the 16 lanes in one register, the same IEEE operations as the
+// does). The AVX-512 clone computes 16 lanes in one register, the same IEEE operations as the
 // others.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFinish(const PhongQueue& q, bool negate, bool renormalize,
-                                                                  SurfaceBatch& in, ColorBatch* colors) {
-  float w[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
-  for (int j = 0; j < kBatch; ++j) w[j] = 1.0f / q.v[PhongQueue::kInvW][j];
-  for (int j = 0; j < kBatch; ++j) {
+template <int N, class In>
+inline __attribute__((always_inline)) void phongFinishLanes(const PhongQueue& q, bool negate, bool renormalize, In& in,
+                                                            ColorBatch* colors) {
+  float w[N], nx[N], ny[N], nz[N];
+  for (int j = 0; j < N; ++j) w[j] = 1.0f / q.v[PhongQueue::kInvW][j];
+  for (int j = 0; j < N; ++j) {
     in.px[j] = q.v[PhongQueue::kPos + 0][j] * w[j];
     in.py[j] = q.v[PhongQueue::kPos + 1][j] * w[j];
     in.pz[j] = q.v[PhongQueue::kPos + 2][j] * w[j];
@@ -952,21 +954,23 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFi
     ny[j] = q.v[PhongQueue::kNormal + 1][j] * w[j];
     nz[j] = q.v[PhongQueue::kNormal + 2][j] * w[j];
   }
-  if (colors) {
-    float* dst[4] = {colors->r, colors->g, colors->b, colors->a};
-    for (int k = 0; k < 4; ++k)
-      for (int j = 0; j < kBatch; ++j) dst[k][j] = q.v[PhongQueue::kColor + k][j] * w[j];
+  if constexpr (N == kBatch) {
+    if (colors) {
+      float* dst[4] = {colors->r, colors->g, colors->b, colors->a};
+      for (int k = 0; k < 4; ++k)
+        for (int j = 0; j < kBatch; ++j) dst[k][j] = q.v[PhongQueue::kColor + k][j] * w[j];
+    }
   }
   const float sign = negate ? -1.0f : 1.0f;
   if (!renormalize) {
-    for (int j = 0; j < kBatch; ++j) {
+    for (int j = 0; j < N; ++j) {
       in.nx[j] = nx[j] * sign;
       in.ny[j] = ny[j] * sign;
       in.nz[j] = nz[j] * sign;
     }
     return;
   }
-  for (int j = 0; j < kBatch; ++j) {
+  for (int j = 0; j < N; ++j) {
     const float len = std::sqrt((nx[j] * nx[j] + ny[j] * ny[j]) + nz[j] * nz[j]);  // glm::length
     const bool ok = len > 0.0f;
     const float d = ok ? len : 1.0f;
@@ -974,6 +978,15 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFi
     in.ny[j] = ok ? (ny[j] / d) * sign : 0.0f;
     in.nz[j] = ok ? (nz[j] / d) * sign : 0.0f;
   }
+}
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFinish(const PhongQueue& q, bool negate, bool renormalize,
+                                                                  SurfaceBatch& in, ColorBatch* colors) {
+  phongFinishLanes<kBatch>(q, negate, renormalize, in, colors);
+}
+// Lanes 0 .. 2 kBatch - 1 of q so (no colour material), for the lanes lit in pairs.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFinish2(const PhongQueue& q, bool negate, bool renormalize,
+                                                                   SurfaceBatch2& in) {
+  phongFinishLanes<2 * kBatch>(q, negate, renormalize, in, nullptr);
 }
 
 // Phong's inputs for `lanes` (1..kBatch) pixels of a row from x on (unused lanes repeat the last),
@@ -1948,6 +1961,7 @@ struct RasterRenderer::Impl {
     PhongQueue q{};  // lanes 0 .. count - 1 (zeroed: the lanes moved down are always initialized)
     typename Writer::Pixel* dst[PhongQueue::kLanes];
     int count = 0;
+    bool pairs = false;  // lit 2 kBatch at a time without colour material (pairLanes)
     bool negate = false, renormalize = false;    // the lanes' face and render.normalize
     const PreparedMaterial* material = nullptr;  // or, under colour material, terms
     const ColorMaterialTerms* terms = nullptr;
@@ -1962,14 +1976,35 @@ struct RasterRenderer::Impl {
   template <class Writer>
   void flushFragments(const Writer& w, PendingFragments<Writer>& p) const {
     if (!p.count) return;
+    const int lanes = p.count > kBatch ? 2 * kBatch : kBatch;
     for (auto& row : p.q.v)  // the unused lanes repeat lane 0
-      for (int j = p.count; j < kBatch; ++j) row[j] = row[0];
+      for (int j = p.count; j < lanes; ++j) row[j] = row[0];
     litQueued(w, p, p.count);
     p.count = 0;
   }
-  // Lanes 0 .. count - 1 of p's queue lit and written.
+  // Whether the Phong queue lights its lanes in pairs of batches (shadeBatchLinear8x2, which
+  // interleaves the two on AVX-512): the AVX-512 path, 8-bit linear output, no shadow maps.
+  template <class Writer>
+  bool pairLanes(const Writer& w) const {
+    if constexpr (Writer::kEncodes)
+      return simdPath() == SimdPath::Avx512 && !shadows && w.encoder.encoding == Encoding::Linear;
+    else
+      return false;
+  }
+  // Lanes 0 .. count - 1 of p's queue lit and written (more than kBatch: in a pair).
   template <class Writer>
   void litQueued(const Writer& w, PendingFragments<Writer>& p, int count) const {
+    if constexpr (Writer::kEncodes) {
+      if (count > kBatch) {
+        SurfaceBatch2 in;
+        phongFinish2(p.q, p.negate, p.renormalize, in);
+        in.lanes = count;
+        std::uint32_t v[2 * kBatch];
+        shadeBatchLinear8x2(lighting, *p.material, in, w.encoder.exposure, v, p.lights);
+        for (int j = 0; j < count; ++j) std::memcpy(p.dst[j], &v[j], 4);
+        return;
+      }
+    }
     SurfaceBatch in;
     ColorBatch colors;
     phongFinish(p.q, p.negate, p.renormalize, in, p.terms ? &colors : nullptr);
@@ -2010,17 +2045,18 @@ struct RasterRenderer::Impl {
     p.material = material, p.terms = terms, p.lights = tileLights;
     p.negate = useBack, p.renormalize = st.renormalize;
     const int rows = terms ? PhongQueue::kRows : PhongQueue::kColor;
+    const int full = p.pairs && !terms ? 2 * kBatch : kBatch;  // the lanes lit at once
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongPlanes(t, x + i0, lanes, xOff, fy, terms != nullptr, p.q, p.count);
       for (int j = 0; j < lanes; ++j) p.dst[p.count + j] = dst + 4 * std::size_t(i0 + j);
       p.count += lanes;
-      if (p.count < kBatch) continue;
-      litQueued(w, p, kBatch);
-      p.count -= kBatch;
+      if (p.count < full) continue;
+      litQueued(w, p, full);
+      p.count -= full;
       if (!p.count) continue;
-      for (int k = 0; k < rows; ++k) std::memcpy(p.q.v[k], p.q.v[k] + kBatch, sizeof(float) * kBatch);  // the overflow down
-      std::memcpy(p.dst, p.dst + kBatch, sizeof(p.dst[0]) * std::size_t(p.count));
+      for (int k = 0; k < rows; ++k) std::memcpy(p.q.v[k], p.q.v[k] + full, sizeof(float) * kBatch);  // the overflow down
+      std::memcpy(p.dst, p.dst + full, sizeof(p.dst[0]) * std::size_t(p.count));
     }
   }
 
@@ -2427,6 +2463,7 @@ struct RasterRenderer::Impl {
     const auto background = w.prepare(bgColor);
     const bool twoSide = scene.lightModel.twoSide;
     PendingFragments<Writer> pending;
+    pending.pairs = pairLanes(w);
     // Under light culling a run also ends at each cell's edge (a background run too: the same fill).
     const std::uint64_t cellStarts = culling && s.cellsOn ? kCellStarts : 0;
     // The runs' planes lie in the chunks' arenas, far from cache on a dense mesh (a tile's

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 namespace glint {
@@ -21,6 +22,67 @@ using F8 = float __attribute__((vector_size(32)));
 using I8 = std::int32_t __attribute__((vector_size(32)));
 using F16 = float __attribute__((vector_size(64)));
 using I16 = std::int32_t __attribute__((vector_size(64)));
+
+#define GLINT_INLINE inline __attribute__((always_inline))
+
+// Two registers of lanes computed side by side: every operation on a P2 is the operation on each
+// half, so a half's bits are those of its lanes alone. Lighting two batches at once this way
+// interleaves their dependency chains (x^y's polynomials, the normalizations), which one batch
+// alone leaves waiting on their latency: the AVX-512 path lights 32 lanes as a P2 of F16.
+template <class V>
+struct P2 {
+  V a, b;
+};
+template <class S>
+constexpr bool kScalar = std::is_arithmetic_v<S>;
+#define GLINT_P2_OP(op)                                                                         \
+  template <class V>                                                                            \
+  GLINT_INLINE auto operator op(P2<V> x, P2<V> y) {                                             \
+    return P2<decltype(x.a op y.a)>{x.a op y.a, x.b op y.b};                                    \
+  }                                                                                             \
+  template <class V, class S, std::enable_if_t<kScalar<S>, int> = 0>                            \
+  GLINT_INLINE auto operator op(P2<V> x, S s) {                                                 \
+    return P2<decltype(x.a op s)>{x.a op s, x.b op s};                                          \
+  }                                                                                             \
+  template <class V, class S, std::enable_if_t<kScalar<S>, int> = 0>                            \
+  GLINT_INLINE auto operator op(S s, P2<V> x) {                                                 \
+    return P2<decltype(s op x.a)>{s op x.a, s op x.b};                                          \
+  }
+GLINT_P2_OP(+)
+GLINT_P2_OP(-)
+GLINT_P2_OP(*)
+GLINT_P2_OP(/)
+GLINT_P2_OP(&)
+GLINT_P2_OP(|)
+GLINT_P2_OP(>>)
+GLINT_P2_OP(<<)
+GLINT_P2_OP(<)
+GLINT_P2_OP(>)
+GLINT_P2_OP(==)
+#undef GLINT_P2_OP
+template <class V>
+GLINT_INLINE P2<V> operator-(P2<V> x) {
+  return {-x.a, -x.b};
+}
+template <class V>
+GLINT_INLINE P2<V> operator~(P2<V> x) {
+  return {~x.a, ~x.b};
+}
+// __builtin_convertvector, half by half for a P2.
+template <class To>
+struct Convert {
+  template <class From>
+  static GLINT_INLINE To from(From x) {
+    return __builtin_convertvector(x, To);
+  }
+};
+template <class V>
+struct Convert<P2<V>> {
+  template <class From>
+  static GLINT_INLINE P2<V> from(P2<From> x) {
+    return {__builtin_convertvector(x.a, V), __builtin_convertvector(x.b, V)};
+  }
+};
 
 // The lane types: 16 lanes (AVX-512), groups of 8 (AVX2) or of 4 (SSE2). Each path computes
 // every lane with the same operations as the others of its kind (fused or not), so their results
@@ -42,8 +104,12 @@ struct LaneTraits<F16> {
   using I = I16;
   static constexpr int n = 16;
 };
-
-#define GLINT_INLINE inline __attribute__((always_inline))
+template <>
+struct LaneTraits<P2<F16>> {
+  using I = P2<I16>;
+  static constexpr int n = 32;
+};
+using F16x2 = P2<F16>;
 
 template <class F>
 GLINT_INLINE F load(const float* p) {
@@ -68,6 +134,14 @@ GLINT_INLINE F vsqrt(F x) {
   F r;
   for (int i = 0; i < LaneTraits<F>::n; ++i) r[i] = __builtin_sqrtf(x[i]);
   return r;
+}
+template <class V>
+GLINT_INLINE P2<V> vsqrt(P2<V> x) {
+  return {vsqrt(x.a), vsqrt(x.b)};
+}
+template <class V, class M>
+GLINT_INLINE P2<V> select(P2<M> mask, P2<V> a, P2<V> b) {
+  return {select(mask.a, a.a, b.a), select(mask.b, a.b, b.b)};
 }
 template <class F, class I = typename LaneTraits<F>::I>
 GLINT_INLINE I asInt(F x) {
@@ -96,6 +170,10 @@ GLINT_INLINE F madd(F a, F b, F c) {
   } else {
     return a * b + c;
   }
+}
+template <bool Fma = false, class V>
+GLINT_INLINE P2<V> madd(P2<V> a, P2<V> b, P2<V> c) {
+  return {madd<Fma>(a.a, b.a, c.a), madd<Fma>(a.b, b.b, c.b)};
 }
 template <bool Fma = false, class F>
 GLINT_INLINE F madd(F a, float b, float c) {
@@ -155,7 +233,7 @@ GLINT_INLINE F log2Positive(F x) {
   // c1 + c3 s2 + c5 s4 + c7 s6 + c9 s8 = (c1 + c3 s2) + s4 ((c5 + c7 s2) + c9 s4)
   const F low = madd<Fma>(s2, c1 / 3.0f, c1);
   const F high = madd<Fma>(s4, splat<F>(c1 / 9.0f), madd<Fma>(s2, c1 / 7.0f, c1 / 5.0f));
-  return madd<Fma>(s, madd<Fma>(s4, high, low), __builtin_convertvector(e, F));
+  return madd<Fma>(s, madd<Fma>(s4, high, low), Convert<F>::from(e));
 }
 
 // 2^t: t = n + f with n = round(t), |f| <= 1/2; 2^f = e^g, g = f ln 2, by Taylor to g^7
@@ -172,7 +250,7 @@ GLINT_INLINE F exp2Clamped(F t) {
   const F low = madd<Fma>(g2, madd<Fma>(g, 1.0f / 6.0f, 0.5f), g + 1.0f);
   const F high = madd<Fma>(g2, madd<Fma>(g, 1.0f / 5040.0f, 1.0f / 720.0f), madd<Fma>(g, 1.0f / 120.0f, 1.0f / 24.0f));
   const F p = madd<Fma>(g4, high, low);
-  const I scale = (__builtin_convertvector(n, I) + 127) << 23;
+  const I scale = (Convert<I>::from(n) + 127) << 23;
   return p * asFloat<F>(scale);
 }
 
@@ -192,9 +270,9 @@ GLINT_INLINE F clamp01(F c) {  // glm::clamp(c, 0, 1) = min(max(c, 0), 1) with g
 }
 
 // The colour sum and alpha of shade() + combine() (or the two colours apart, secondaryOut).
-template <class F>
-GLINT_INLINE void storeLit(const V3<F>& primary, const V3<F>& secondary, ColorBatch& out, int lane0,
-                           ColorBatch* secondaryOut) {
+template <class F, class Out>
+GLINT_INLINE void storeLit(const V3<F>& primary, const V3<F>& secondary, Out& out, int lane0,
+                           std::type_identity_t<Out*> secondaryOut) {
   if (secondaryOut) {  // the two colours apart, each clamped: the caller textures, then sums
     store(out.r + lane0, clamp01(primary.x));
     store(out.g + lane0, clamp01(primary.y));
@@ -222,6 +300,12 @@ GLINT_INLINE F rangeWindow(F dist, float range) {  // rangeWindow() of lighting.
   return select(t > 0.0f, t * t, splat<F>(0.0f));
 }
 template <class F>
+GLINT_INLINE bool allZero(F x);
+template <class V>
+GLINT_INLINE bool allZero(P2<V> x) {
+  return allZero(x.a) && allZero(x.b);
+}
+template <class F>
 GLINT_INLINE bool allZero(F x) {
   using I = typename LaneTraits<F>::I;
   const I z = x == 0.0f;
@@ -233,10 +317,11 @@ GLINT_INLINE bool allZero(F x) {
 // Cook-Torrance GGX: shadeGgx() of lighting_model.cpp statement by statement, with its `continue`s
 // per lane turned into selects. Colour material (col not null): each lane's base colour is its
 // colour (rgb and alpha), and what derives from it is derived per lane as setGgxBaseColor does.
-template <class F, bool Fma = false>
-GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                                ColorBatch& out, int lane0, const ColorBatch* col, ColorBatch* secondaryOut,
-                                LightSet set, const ColorBatch* vis) {
+// In and Out: SurfaceBatch and ColorBatch, or (the AVX-512 path's pairs) their double-width kin.
+template <class F, bool Fma = false, class In, class Out>
+GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const In& in, Out& out, int lane0,
+                                std::type_identity_t<const Out*> col, std::type_identity_t<Out*> secondaryOut, LightSet set,
+                                std::type_identity_t<const Out*> vis) {
   using I = typename LaneTraits<F>::I;
   using V = V3<F>;
   constexpr float kPi = 3.14159265358979323846f;  // glm::pi<float>()
@@ -346,10 +431,11 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
 // Lanes lane0 .. lane0 + LaneTraits<F>::n - 1 of the batch.
 // Colour material (unit and col not null): each lane's material is applyColor()'s base + c * unit,
 // m being the base; without, the material is the same for every lane.
-template <class F, bool Fma = false>
-GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch& in,
-                             ColorBatch& out, int lane0, LightSet set, const PreparedMaterial* unit = nullptr,
-                             const ColorBatch* col = nullptr, ColorBatch* secondaryOut = nullptr, const ColorBatch* vis = nullptr) {
+template <class F, bool Fma = false, class In, class Out>
+GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial& m, const In& in, Out& out, int lane0,
+                             LightSet set, const PreparedMaterial* unit = nullptr,
+                             std::type_identity_t<const Out*> col = nullptr, std::type_identity_t<Out*> secondaryOut = nullptr,
+                             std::type_identity_t<const Out*> vis = nullptr) {
   using I = typename LaneTraits<F>::I;
   if (m.reflection == Reflection::Ggx) {  // once per batch; colour material's GGX branch is in shadeColor*
     shadeLanesGgx<F, Fma>(state, m, in, out, lane0, nullptr, secondaryOut, set, vis);
@@ -549,6 +635,16 @@ GLINT_AVX512 void litLinear8Avx512(const LightingState& state, const PreparedMat
                                    std::uint32_t* words, LightSet set, const ColorBatch* vis) {
   litLinear8Lanes<F16, true>(state, m, in, exposure, words, set, vis);
 }
+// The colours of 2 * kBatch lanes (shadeBatchLinear8x2's, in registers).
+struct ColorBatch2 {
+  alignas(64) float r[2 * kBatch], g[2 * kBatch], b[2 * kBatch], a[2 * kBatch];
+};
+GLINT_AVX512 void litLinear8x2Avx512(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch2& in,
+                                     float exposure, std::uint32_t* words, LightSet set) {
+  ColorBatch2 out;
+  shadeLanes<F16x2, true>(state, m, in, out, 0, set);
+  encodeLinear8<2 * kBatch>(out.r, out.g, out.b, out.a, exposure, words);
+}
 void colorSse2(const LightingState& state, const ColorMaterialTerms& t, const SurfaceBatch& in, const ColorBatch& colors,
                ColorBatch& out, ColorBatch* secondary, LightSet set, const ColorBatch* vis) {
   colorLanes<F4, false>(state, t, in, colors, out, secondary, set, vis);
@@ -691,6 +787,20 @@ void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& m, co
     case SimdPath::Avx2Fma: return litLinear8Avx2Fma(state, m, in, exposure, words, set, vis);
     case SimdPath::Avx2: return litLinear8Avx2(state, m, in, exposure, words, set, vis);
     case SimdPath::Sse2: return litLinear8Sse2(state, m, in, exposure, words, set, vis);
+  }
+}
+
+void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch2& in, float exposure,
+                         std::uint32_t* words, LightSet set) {
+  if (simdPath() == SimdPath::Avx512 && m.reflection != Reflection::Toon) return litLinear8x2Avx512(state, m, in, exposure, words, set);
+  for (int half = 0; half < 2; ++half) {  // elsewhere: each half on its own
+    SurfaceBatch h;
+    const int j0 = half * kBatch;
+    std::memcpy(h.px, in.px + j0, sizeof h.px), std::memcpy(h.py, in.py + j0, sizeof h.py), std::memcpy(h.pz, in.pz + j0, sizeof h.pz);
+    std::memcpy(h.nx, in.nx + j0, sizeof h.nx), std::memcpy(h.ny, in.ny + j0, sizeof h.ny), std::memcpy(h.nz, in.nz + j0, sizeof h.nz);
+    h.lanes = std::max(0, std::min(kBatch, in.lanes - j0));
+    if (h.lanes == 0) h.lanes = kBatch;  // a half past the lanes in use: lit as whole, never stored
+    shadeBatchLinear8(state, m, h, exposure, words + j0, set);
   }
 }
 

@@ -40,6 +40,18 @@ void shadeBatch(const LightingState& state, const PreparedMaterial& material, co
 // Encoder's Encoding::Linear. The colours are encoded where they are computed, not stored first.
 void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, float exposure,
                        std::uint32_t* words, LightSet lights = {}, const ColorBatch* visibility = nullptr);
+// Two batches' lanes, for shadeBatchLinear8x2.
+struct SurfaceBatch2 {
+  alignas(64) float px[2 * kBatch], py[2 * kBatch], pz[2 * kBatch];
+  alignas(64) float nx[2 * kBatch], ny[2 * kBatch], nz[2 * kBatch];
+  int lanes = 2 * kBatch;
+};
+// shadeBatchLinear8 on 2 * kBatch lanes (no shadow visibility): lane j's word is the one
+// shadeBatchLinear8 gives it in its half. On the AVX-512 path the two halves are lit in one
+// pass, their operations interleaved (lighting_batch.cpp's P2), so each waits less on the latency
+// of its own; on the others, one half after the other.
+void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch2& in,
+                         float exposure, std::uint32_t* words, LightSet lights = {});
 // Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
 // operations, per lane).
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,

@@ -349,5 +349,50 @@ TEST(LightingBatch, EncodedLanesAreShadeBatchThroughTheEncoder) {
   EXPECT_GE(compared, 16 * 3 * 10 * kBatch);  // the SSE2 path at least
 }
 
+// shadeBatchLinear8x2 (two batches lit at once, interleaved on AVX-512) against shadeBatchLinear8
+// on each half, byte for byte, on every path this CPU has: the four reflection models, both
+// viewers, separate specular, all lights and a subset, exposures 1 and 3.
+TEST(LightingBatch, PairedBatchesAreEachBatchAlone) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<float> pos(0.0f, 1.0f);
+  const std::uint32_t subset[] = {0, 3, 5};
+  int compared = 0;
+  for (SimdPath path : kSimdPaths) {
+    if (!simdSupported(path)) continue;
+    const ScopedSimd pinned(path);
+    for (int config = 0; config < 32; ++config) {
+      const Reflection r = config % 4 == 0 ? Reflection::BlinnPhong : config % 4 == 1 ? Reflection::Phong
+                         : config % 4 == 2 ? Reflection::Ggx : Reflection::Toon;
+      const LightingState state = randomState(rng, config & 4, r == Reflection::Toon ? Reflection::BlinnPhong : r, config & 8);
+      Material m;
+      m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
+      m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
+      m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+      m.shininess = (config & 16) ? 0.0f : 120.0f * pos(rng);
+      m.reflection = r;
+      const PreparedMaterial pm = prepareMaterial(state, m);
+      for (int batch = 0; batch < 8; ++batch) {
+        const RandomLanes lo = randomLanes(rng, state.lights.size()), hi = randomLanes(rng, state.lights.size());
+        SurfaceBatch2 in;
+        for (int j = 0; j < kBatch; ++j)
+          for (int h = 0; h < 2; ++h) {
+            const SurfaceBatch& b = h ? hi.in : lo.in;
+            const int k = j + h * kBatch;
+            in.px[k] = b.px[j], in.py[k] = b.py[j], in.pz[k] = b.pz[j], in.nx[k] = b.nx[j], in.ny[k] = b.ny[j], in.nz[k] = b.nz[j];
+          }
+        const LightSet set = (batch & 1) ? LightSet::only(subset) : LightSet{};
+        const float exposure = (batch & 2) ? 3.0f : 1.0f;
+        std::uint32_t pair[2 * kBatch], alone[2 * kBatch];
+        shadeBatchLinear8x2(state, pm, in, exposure, pair, set);
+        shadeBatchLinear8(state, pm, lo.in, exposure, alone, set);
+        shadeBatchLinear8(state, pm, hi.in, exposure, alone + kBatch, set);
+        for (int j = 0; j < 2 * kBatch; ++j, ++compared)
+          ASSERT_EQ(pair[j], alone[j]) << simdName(path) << " config " << config << " batch " << batch << " lane " << j;
+      }
+    }
+  }
+  EXPECT_GE(compared, 32 * 8 * 2 * kBatch);
+}
+
 }  // namespace
 }  // namespace glint
