@@ -2033,9 +2033,11 @@ struct RasterRenderer::Impl {
     w.putLanes(dst, c, count);
   }
 
-  // phongSpan's fragments (without `secondary`) queued on p, lit as its lanes fill.
+  // phongSpan's fragments (without `secondary`) queued on p, lit as its lanes fill. Not inlined:
+  // inside resolve() its registers pushed the run loop's own onto the stack, which cost the
+  // Gouraud and flat frames 3-10%.
   template <class Writer>
-  void queuePhong(const Writer& w, PendingFragments<Writer>& p, const Tri& t, const ObjectState& st, bool useBack, int x,
+  __attribute__((noinline)) void queuePhong(const Writer& w, PendingFragments<Writer>& p, const Tri& t, const ObjectState& st, bool useBack, int x,
                   int n, float xOff, float fy, typename Writer::Pixel* dst) const {
     const PreparedMaterial* material = st.colorMaterial ? nullptr : &(useBack ? st.back : st.front)[t.material];
     const ColorMaterialTerms* terms = st.colorMaterial ? &(useBack ? st.backTerms : st.frontTerms)[t.material] : nullptr;
