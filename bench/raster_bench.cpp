@@ -91,6 +91,47 @@ void BM_ShadeBatch(benchmark::State& state) {
 }
 BENCHMARK(BM_ShadeBatch)->DenseRange(0, 3);
 
+// BM_ShadeBatch's 64 batches as 32 pairs through shadeBatchLinear8x2, as the raster backend lights
+// Phong's fragments on AVX-512 (the two batches' operations interleaved; on the other paths one
+// after the other), the encoding to 8-bit words included. Same FLOP count per fragment (the
+// encoding's few operations are not counted).
+void BM_ShadeBatchPairs(benchmark::State& state) {
+  const SimdPath path = SimdPath(state.range(0));
+  if (!simdSupported(path)) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  struct Pinned {  // the path for shadeBatchLinear8x2's dispatch, restored after
+    SimdPath saved = simdPath();
+    explicit Pinned(SimdPath p) { setSimdPath(p); }
+    ~Pinned() { setSimdPath(saved); }
+  } pinned(path);
+  const Scene scene = loadScene(std::filesystem::path(GLINT_SOURCE_DIR) / "bench/scenes/torus.json");
+  const glm::mat4 view = scene.camera.eyeFromWorld();
+  const LightingState ls = makeLightingState(scene, view);
+  const PreparedMaterial pm = prepareMaterial(ls, scene.objects[0].material);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<SurfaceBatch2> in(32);
+  for (SurfaceBatch2& b : in)
+    for (int j = 0; j < 2 * kBatch; ++j) {
+      const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), 1.2f));
+      const glm::vec3 p = glm::vec3(0.0f, 0.0f, -4.2f) + 1.4f * n;
+      b.px[j] = p.x, b.py[j] = p.y, b.pz[j] = p.z, b.nx[j] = n.x, b.ny[j] = n.y, b.nz[j] = n.z;
+    }
+  std::uint32_t words[2 * kBatch];
+  for (auto _ : state)
+    for (const SurfaceBatch2& b : in) {
+      shadeBatchLinear8x2(ls, pm, b, 1.0f, words);
+      benchmark::DoNotOptimize(words);
+    }
+  const double fragments = double(state.iterations()) * double(in.size()) * 2 * kBatch;
+  state.SetItemsProcessed(std::int64_t(fragments));
+  state.counters["flops"] = benchmark::Counter(250.0 * fragments, benchmark::Counter::kIsRate);
+  state.SetLabel(simdName(path));
+}
+BENCHMARK(BM_ShadeBatchPairs)->DenseRange(0, 3);
+
 // The machine's peak for the FLOP fraction: AVX2 fused multiply-adds on 8 lanes, 12 independent
 // chains (more than the FMA units' latency times their count), 2 FLOPs per lane per FMA, one thread.
 __attribute__((target("avx2,fma"))) void BM_FmaPeakAvx2(benchmark::State& state) {

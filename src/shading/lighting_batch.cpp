@@ -469,6 +469,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
     I inside, lit;
     F attSpot, base;
     V c, cLit, prodSpecular, lv;
+    bool spot;  // a spot light: `inside` may exclude lanes (else it is every lane, and not selected on)
   };
   const std::size_t count = set.size(state.lights.size());
   for (std::size_t k0 = 0; k0 < count; k0 += kGroup) {
@@ -500,6 +501,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       Partial& q = part[used++];
       q.prodSpecular = term(prod.specular, uprod.specular);
       q.inside = I{} - 1;  // every lane
+      q.spot = l.spot;
       if (l.spot) {  // eq. 2.3; lanes outside the cone get nothing from this light
         const V minusL{-L.x, -L.y, -L.z};
         const F t = dot<Fma>(minusL, splat3<F>(l.spotDirection));
@@ -522,6 +524,8 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
         V h;
         if (l.directional && !state.model.localViewer)
           h = splat3<F>(l.halfInfinite);
+        else if (!state.model.localViewer)  // V = (0, 0, 1): L + V without adding the zeros
+          h = normalize<Fma>(V{L.x, L.y, L.z + 1.0f});
         else
           h = normalize<Fma>(V{L.x + v.x, L.y + v.y, L.z + v.z});
         base = dot<Fma>(n, h);
@@ -530,7 +534,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
         const V r{twoNDotL * n.x - L.x, twoNDotL * n.y - L.y, twoNDotL * n.z - L.z};
         base = dot<Fma>(r, v);
       }
-      q.base = select(base > 0.0f, base, splat<F>(0.0f));
+      q.base = base;  // powUnit gives base <= 0 (or NaN) what shade()'s max(base, 0) does
     }
     F power[kGroup];
     for (int g = 0; g < used; ++g) power[g] = powUnit<Fma>(part[g].base, m.shininess);
@@ -540,7 +544,7 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
       if (vis) spec = {q.lv.x * spec.x, q.lv.y * spec.y, q.lv.z * spec.z};
       V cLit = q.cLit;
       if (separate) {
-        const I add = q.lit & q.inside;
+        const I add = q.spot ? q.lit & q.inside : q.lit;
         secondary = {select(add, secondary.x + q.attSpot * spec.x, secondary.x),
                      select(add, secondary.y + q.attSpot * spec.y, secondary.y),
                      select(add, secondary.z + q.attSpot * spec.z, secondary.z)};
@@ -548,9 +552,8 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
         cLit = {cLit.x + spec.x, cLit.y + spec.y, cLit.z + spec.z};
       }
       const V c{select(q.lit, cLit.x, q.c.x), select(q.lit, cLit.y, q.c.y), select(q.lit, cLit.z, q.c.z)};
-      primary = {select(q.inside, madd<Fma>(q.attSpot, c.x, primary.x), primary.x),
-                 select(q.inside, madd<Fma>(q.attSpot, c.y, primary.y), primary.y),
-                 select(q.inside, madd<Fma>(q.attSpot, c.z, primary.z), primary.z)};
+      const V sum{madd<Fma>(q.attSpot, c.x, primary.x), madd<Fma>(q.attSpot, c.y, primary.y), madd<Fma>(q.attSpot, c.z, primary.z)};
+      primary = q.spot ? V{select(q.inside, sum.x, primary.x), select(q.inside, sum.y, primary.y), select(q.inside, sum.z, primary.z)} : sum;
     }
   }
 
