@@ -6,6 +6,7 @@
 #include <glint/raster.h>
 #include <glint/io.h>
 #include <glint/scene.h>
+#include <glint/shapes.h>
 
 #include "simd_guard.h"
 #include "test_util.h"
@@ -269,6 +270,35 @@ TEST(SimdPaths, GeometryOnAvx512IsTheScalarGeometry) {
         }
   }
   EXPECT_EQ(compared, 36);
+}
+
+// A frame of many small triangles: one sphere of 262,144 triangles (bench/scenes/spheres.json's
+// lights and material) filling a 1024 x 1024 view, 259,299 triangle records after set-up (counted),
+// over the count (128k) above which the resolve prefetches each run's planes two rows ahead. The
+// prefetching only reads ahead, so the images are those of every other frame: AVX-512's item
+// buffer is SSE2's, AVX-512's Gouraud and Phong bytes are AVX2 with FMA's, and one thread gives
+// two threads' bytes. Under the sanitizers this runs the prefetching loop's reads of the records.
+TEST(SimdPaths, DenseFrameOverThePrefetchThreshold) {
+  Scene s = loadScene(fs::path(GLINT_SOURCE_DIR) / "bench/scenes/spheres.json");
+  Object o = s.objects.front();
+  o.sphere.reset();
+  o.mesh = std::make_shared<Mesh>(makeSphere(3.0f, 8, SphereBase::Tetrahedron, SphereNormals::Vertex));
+  o.worldFromObject = glm::mat4(1.0f);
+  s.objects = {o};
+  s.image.width = s.image.height = 1024;
+  ASSERT_EQ(o.mesh->indices.size(), 3u * 262144u);
+  const SimdPath best = bestSimd();
+  const std::vector<std::uint32_t> items = itemsOn(SimdPath::Sse2, s);
+  const auto background = std::count(items.begin(), items.end(), RasterRenderer::kNoItem);
+  EXPECT_GT(background, std::ptrdiff_t(items.size() / 10)) << "the sphere should leave the corners empty";
+  EXPECT_LT(background, std::ptrdiff_t(items.size() / 2)) << "the sphere should fill most of the view";
+  if (best != SimdPath::Sse2) EXPECT_EQ(itemsOn(best, s), items) << simdName(best) << " items are not SSE2's";
+  for (Shading shading : {Shading::Gouraud, Shading::Phong}) {
+    s.render.shading = shading;
+    const Image image = renderOn(best, s, 2);
+    EXPECT_EQ(renderOn(best, s, 1).rgba, image.rgba) << nameOf(shading) << ": 1 thread against 2";
+    if (best == SimdPath::Avx512) EXPECT_EQ(renderOn(SimdPath::Avx2Fma, s, 2).rgba, image.rgba) << nameOf(shading) << ": AVX-512 against AVX2 with FMA";
+  }
 }
 
 }  // namespace
