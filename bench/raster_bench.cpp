@@ -59,29 +59,44 @@ BENCHMARK(BM_ShadeVertex)->Args({1, 0})->Args({3, 0})->Args({8, 0})->Args({8, 1}
 // fused multiply-add as 2) of that configuration as lighting_batch.cpp writes it: 91 per
 // positional light, 65 for the directional one, 3 for the colour sum, 250 in all
 // (docs/PERFORMANCE.md spells the count out).
+// The torus's lights and material, and n points on its side facing the eye (and their normals)
+// handed to put(i, p, n) in order, the same points for every benchmark.
+struct TorusLighting {
+  LightingState lights;
+  PreparedMaterial material;
+};
+TorusLighting torusLighting() {
+  const Scene scene = loadScene(std::filesystem::path(GLINT_SOURCE_DIR) / "bench/scenes/torus.json");
+  const LightingState ls = makeLightingState(scene, scene.camera.eyeFromWorld());
+  return {ls, prepareMaterial(ls, scene.objects[0].material)};
+}
+template <class Put>
+void torusPoints(int count, Put put) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < count; ++i) {
+    const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), 1.2f));
+    put(i, glm::vec3(0.0f, 0.0f, -4.2f) + 1.4f * n, n);
+  }
+}
+template <int N>
+void putLane(SurfaceLanes<N>& b, int j, const glm::vec3& p, const glm::vec3& n) {
+  b.px[j] = p.x, b.py[j] = p.y, b.pz[j] = p.z, b.nx[j] = n.x, b.ny[j] = n.y, b.nz[j] = n.z;
+}
+
 void BM_ShadeBatch(benchmark::State& state) {
   const SimdPath path = SimdPath(state.range(0));
   if (!simdSupported(path)) {
     state.SkipWithError("this CPU lacks the instruction set");
     return;
   }
-  const Scene scene = loadScene(std::filesystem::path(GLINT_SOURCE_DIR) / "bench/scenes/torus.json");
-  const glm::mat4 view = scene.camera.eyeFromWorld();
-  const LightingState ls = makeLightingState(scene, view);
-  const PreparedMaterial pm = prepareMaterial(ls, scene.objects[0].material);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const TorusLighting torus = torusLighting();
   std::vector<SurfaceBatch> in(64);
-  for (SurfaceBatch& b : in)
-    for (int j = 0; j < kBatch; ++j) {
-      const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), 1.2f));
-      const glm::vec3 p = glm::vec3(0.0f, 0.0f, -4.2f) + 1.4f * n;
-      b.px[j] = p.x, b.py[j] = p.y, b.pz[j] = p.z, b.nx[j] = n.x, b.ny[j] = n.y, b.nz[j] = n.z;
-    }
+  torusPoints(64 * kBatch, [&](int i, const glm::vec3& p, const glm::vec3& n) { putLane(in[std::size_t(i / kBatch)], i % kBatch, p, n); });
   ColorBatch out;
   for (auto _ : state)
     for (const SurfaceBatch& b : in) {
-      detail::shadeBatchOn(path, ls, pm, b, out);
+      detail::shadeBatchOn(path, torus.lights, torus.material, b, out);
       benchmark::DoNotOptimize(out);
     }
   const double fragments = double(state.iterations()) * double(in.size()) * kBatch;
@@ -101,28 +116,15 @@ void BM_ShadeBatchPairs(benchmark::State& state) {
     state.SkipWithError("this CPU lacks the instruction set");
     return;
   }
-  struct Pinned {  // the path for shadeBatchLinear8x2's dispatch, restored after
-    SimdPath saved = simdPath();
-    explicit Pinned(SimdPath p) { setSimdPath(p); }
-    ~Pinned() { setSimdPath(saved); }
-  } pinned(path);
-  const Scene scene = loadScene(std::filesystem::path(GLINT_SOURCE_DIR) / "bench/scenes/torus.json");
-  const glm::mat4 view = scene.camera.eyeFromWorld();
-  const LightingState ls = makeLightingState(scene, view);
-  const PreparedMaterial pm = prepareMaterial(ls, scene.objects[0].material);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const ScopedSimd pinned(path);  // shadeBatchLinear8x2 dispatches on simdPath()
+  const TorusLighting torus = torusLighting();
   std::vector<SurfaceBatch2> in(32);
-  for (SurfaceBatch2& b : in)
-    for (int j = 0; j < 2 * kBatch; ++j) {
-      const glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), 1.2f));
-      const glm::vec3 p = glm::vec3(0.0f, 0.0f, -4.2f) + 1.4f * n;
-      b.px[j] = p.x, b.py[j] = p.y, b.pz[j] = p.z, b.nx[j] = n.x, b.ny[j] = n.y, b.nz[j] = n.z;
-    }
+  torusPoints(64 * kBatch,
+              [&](int i, const glm::vec3& p, const glm::vec3& n) { putLane(in[std::size_t(i / (2 * kBatch))], i % (2 * kBatch), p, n); });
   std::uint32_t words[2 * kBatch];
   for (auto _ : state)
     for (const SurfaceBatch2& b : in) {
-      shadeBatchLinear8x2(ls, pm, b, 1.0f, words);
+      shadeBatchLinear8x2(torus.lights, torus.material, b, 1.0f, words);
       benchmark::DoNotOptimize(words);
     }
   const double fragments = double(state.iterations()) * double(in.size()) * 2 * kBatch;

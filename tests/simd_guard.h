@@ -1,19 +1,8 @@
-// Pins the lanes' instruction set (lighting_batch.h) for one test and restores it after.
+// The tests' bound on the fused paths (ScopedSimd, which pins a path, is lighting_batch.h's).
 #pragma once
 #include "shading/lighting_batch.h"
 
 namespace glint {
-
-class ScopedSimd {
-public:
-  explicit ScopedSimd(SimdPath path) : saved_(simdPath()) { setSimdPath(path); }
-  ~ScopedSimd() { setSimdPath(saved_); }
-  ScopedSimd(const ScopedSimd&) = delete;
-  ScopedSimd& operator=(const ScopedSimd&) = delete;
-
-private:
-  SimdPath saved_;
-};
 
 // The largest difference the FMA path may show from shade() at a colour channel (each channel is
 // at most 1): the fused roundings and the one division for three move a dot product or a

@@ -2037,8 +2037,8 @@ struct RasterRenderer::Impl {
   // inside resolve() its registers pushed the run loop's own onto the stack, which cost the
   // Gouraud and flat frames 3-10%.
   template <class Writer>
-  __attribute__((noinline)) void queuePhong(const Writer& w, PendingFragments<Writer>& p, const Tri& t, const ObjectState& st, bool useBack, int x,
-                  int n, float xOff, float fy, typename Writer::Pixel* dst) const {
+  __attribute__((noinline)) void queuePhong(const Writer& w, PendingFragments<Writer>& p, const Tri& t, const ObjectState& st,
+                                            bool useBack, int x, int n, float xOff, float fy, typename Writer::Pixel* dst) const {
     const PreparedMaterial* material = st.colorMaterial ? nullptr : &(useBack ? st.back : st.front)[t.material];
     const ColorMaterialTerms* terms = st.colorMaterial ? &(useBack ? st.backTerms : st.frontTerms)[t.material] : nullptr;
     if (p.count && (p.material != material || p.terms != terms || p.negate != useBack || p.renormalize != st.renormalize ||

@@ -317,7 +317,8 @@ GLINT_INLINE bool allZero(F x) {
 // Cook-Torrance GGX: shadeGgx() of lighting_model.cpp statement by statement, with its `continue`s
 // per lane turned into selects. Colour material (col not null): each lane's base colour is its
 // colour (rgb and alpha), and what derives from it is derived per lane as setGgxBaseColor does.
-// In and Out: SurfaceBatch and ColorBatch, or (the AVX-512 path's pairs) their double-width kin.
+// In and Out: SurfaceBatch and ColorBatch, or (the AVX-512 path's pairs) SurfaceLanes and
+// ColorLanes of 2 kBatch.
 template <class F, bool Fma = false, class In, class Out>
 GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMaterial& m, const In& in, Out& out, int lane0,
                                 std::type_identity_t<const Out*> col, std::type_identity_t<Out*> secondaryOut, LightSet set,
@@ -638,13 +639,9 @@ GLINT_AVX512 void litLinear8Avx512(const LightingState& state, const PreparedMat
                                    std::uint32_t* words, LightSet set, const ColorBatch* vis) {
   litLinear8Lanes<F16, true>(state, m, in, exposure, words, set, vis);
 }
-// The colours of 2 * kBatch lanes (shadeBatchLinear8x2's, in registers).
-struct ColorBatch2 {
-  alignas(64) float r[2 * kBatch], g[2 * kBatch], b[2 * kBatch], a[2 * kBatch];
-};
 GLINT_AVX512 void litLinear8x2Avx512(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch2& in,
                                      float exposure, std::uint32_t* words, LightSet set) {
-  ColorBatch2 out;
+  ColorLanes<2 * kBatch> out;  // in registers
   shadeLanes<F16x2, true>(state, m, in, out, 0, set);
   encodeLinear8<2 * kBatch>(out.r, out.g, out.b, out.a, exposure, words);
 }

@@ -17,16 +17,22 @@ constexpr int kBatch = 16;
 // already flipped for back faces under two-sided lighting. Unused lanes may hold anything finite.
 // `lanes`: how many are in use, from lane 0; paths narrower than the batch (SSE2, AVX2) skip the
 // groups of 4 or 8 past them, whose outputs are then left as they were.
-struct SurfaceBatch {
-  alignas(64) float px[kBatch], py[kBatch], pz[kBatch];
-  alignas(64) float nx[kBatch], ny[kBatch], nz[kBatch];
-  int lanes = kBatch;
+// SurfaceLanes<kBatch> is the batch; SurfaceBatch2, two batches' lanes, is shadeBatchLinear8x2's.
+template <int N>
+struct SurfaceLanes {
+  alignas(64) float px[N], py[N], pz[N];
+  alignas(64) float nx[N], ny[N], nz[N];
+  int lanes = N;
 };
+using SurfaceBatch = SurfaceLanes<kBatch>;
+using SurfaceBatch2 = SurfaceLanes<2 * kBatch>;
 
 // combine(shade(...)) per lane: RGBA in [0, 1].
-struct ColorBatch {
-  alignas(64) float r[kBatch], g[kBatch], b[kBatch], a[kBatch];
+template <int N>
+struct ColorLanes {
+  alignas(64) float r[N], g[N], b[N], a[N];
 };
+using ColorBatch = ColorLanes<kBatch>;
 
 // With `secondary`, the colour sum is left to the caller (texturing comes between, §3.9): `out`
 // gets clamp01(primary) and its alpha, *secondary clamp01(secondary) (alpha 0).
@@ -40,12 +46,6 @@ void shadeBatch(const LightingState& state, const PreparedMaterial& material, co
 // Encoder's Encoding::Linear. The colours are encoded where they are computed, not stored first.
 void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch& in, float exposure,
                        std::uint32_t* words, LightSet lights = {}, const ColorBatch* visibility = nullptr);
-// Two batches' lanes, for shadeBatchLinear8x2.
-struct SurfaceBatch2 {
-  alignas(64) float px[2 * kBatch], py[2 * kBatch], pz[2 * kBatch];
-  alignas(64) float nx[2 * kBatch], ny[2 * kBatch], nz[2 * kBatch];
-  int lanes = 2 * kBatch;
-};
 // shadeBatchLinear8 on 2 * kBatch lanes (no shadow visibility): lane j's word is the one
 // shadeBatchLinear8 gives it in its half. On the AVX-512 path the two halves are lit in one
 // pass, their operations interleaved (lighting_batch.cpp's P2), so each waits less on the latency
@@ -75,6 +75,18 @@ SimdPath simdPath();                 // the path in use
 void setSimdPath(SimdPath path);     // throws glint::Error naming --simd if the CPU lacks it
 const char* simdName(SimdPath path);  // "sse2", "avx2", "avx2-fma", "avx512"
 std::optional<SimdPath> parseSimd(std::string_view name);
+
+// Pins the lanes' instruction set for a scope (a test, a benchmark) and restores it after.
+class ScopedSimd {
+public:
+  explicit ScopedSimd(SimdPath path) : saved_(simdPath()) { setSimdPath(path); }
+  ~ScopedSimd() { setSimdPath(saved_); }
+  ScopedSimd(const ScopedSimd&) = delete;
+  ScopedSimd& operator=(const ScopedSimd&) = delete;
+
+private:
+  SimdPath saved_;
+};
 
 namespace detail {
 // shadeBatch on a given path (tests hold the paths to each other and to shade()).

@@ -302,29 +302,43 @@ void fusedLanesWithinBound(SimdPath path) {
   EXPECT_EQ(compared, 48 * 60 * 4 * kBatch);
 }
 
+// A model for the tests of the encoded and paired lanes: config % 4 picks Blinn-Phong, Phong, GGX
+// or toon, config & 4 the local viewer, config & 8 separate specular; random lights and a random
+// material, its shininess 0 (flat) or up to `shininess`.
+struct Model {
+  LightingState state;
+  PreparedMaterial material;
+};
+Model modelOf(std::mt19937& rng, int config, bool flat, float shininess) {
+  std::uniform_real_distribution<float> pos(0.0f, 1.0f);
+  const Reflection r = config % 4 == 0 ? Reflection::BlinnPhong : config % 4 == 1 ? Reflection::Phong
+                     : config % 4 == 2 ? Reflection::Ggx : Reflection::Toon;
+  Model model{randomState(rng, config & 4, r == Reflection::Toon ? Reflection::BlinnPhong : r, config & 8), {}};
+  Material m;
+  m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
+  m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
+  m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
+  m.shininess = flat ? 0.0f : shininess * pos(rng);
+  m.reflection = r;
+  model.material = prepareMaterial(model.state, m);
+  return model;
+}
+
 // shadeBatchLinear8 (the lanes lit and encoded in one function, as the raster backend's Phong
 // fragments are) against shadeBatch's colours through the image's Encoder, byte for byte, on every
 // path this CPU has: Blinn-Phong, Phong, GGX and Toon, exposures 1, 0.37 and 3 (which pushes
 // channels past 1, so the clamp is reached), shadows per lane, all lights and a subset.
 TEST(LightingBatch, EncodedLanesAreShadeBatchThroughTheEncoder) {
   std::mt19937 rng(41);
-  std::uniform_real_distribution<float> pos(0.0f, 1.0f);
   const std::uint32_t subset[] = {1, 2, 4};
   int compared = 0;
   for (SimdPath path : kSimdPaths) {
     if (!simdSupported(path)) continue;
     const ScopedSimd pinned(path);
     for (int config = 0; config < 16; ++config) {
-      const Reflection r = config % 4 == 0 ? Reflection::BlinnPhong : config % 4 == 1 ? Reflection::Phong
-                         : config % 4 == 2 ? Reflection::Ggx : Reflection::Toon;
-      const LightingState state = randomState(rng, config & 4, r == Reflection::Toon ? Reflection::BlinnPhong : r, config & 8);
-      Material m;
-      m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
-      m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
-      m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
-      m.shininess = 100.0f * pos(rng);
-      m.reflection = r;
-      const PreparedMaterial pm = prepareMaterial(state, m);
+      const Model model = modelOf(rng, config, false, 100.0f);
+      const LightingState& state = model.state;
+      const PreparedMaterial& pm = model.material;
       for (float exposure : {1.0f, 0.37f, 3.0f})
         for (int batch = 0; batch < 10; ++batch) {
           const RandomLanes lanes = randomLanes(rng, state.lights.size());
@@ -354,23 +368,15 @@ TEST(LightingBatch, EncodedLanesAreShadeBatchThroughTheEncoder) {
 // viewers, separate specular, all lights and a subset, exposures 1 and 3.
 TEST(LightingBatch, PairedBatchesAreEachBatchAlone) {
   std::mt19937 rng(43);
-  std::uniform_real_distribution<float> pos(0.0f, 1.0f);
   const std::uint32_t subset[] = {0, 3, 5};
   int compared = 0;
   for (SimdPath path : kSimdPaths) {
     if (!simdSupported(path)) continue;
     const ScopedSimd pinned(path);
     for (int config = 0; config < 32; ++config) {
-      const Reflection r = config % 4 == 0 ? Reflection::BlinnPhong : config % 4 == 1 ? Reflection::Phong
-                         : config % 4 == 2 ? Reflection::Ggx : Reflection::Toon;
-      const LightingState state = randomState(rng, config & 4, r == Reflection::Toon ? Reflection::BlinnPhong : r, config & 8);
-      Material m;
-      m.ambient = {pos(rng), pos(rng), pos(rng), 1.0f};
-      m.diffuse = {pos(rng), pos(rng), pos(rng), pos(rng)};
-      m.specular = {pos(rng), pos(rng), pos(rng), 1.0f};
-      m.shininess = (config & 16) ? 0.0f : 120.0f * pos(rng);
-      m.reflection = r;
-      const PreparedMaterial pm = prepareMaterial(state, m);
+      const Model model = modelOf(rng, config, config & 16, 120.0f);
+      const LightingState& state = model.state;
+      const PreparedMaterial& pm = model.material;
       for (int batch = 0; batch < 8; ++batch) {
         const RandomLanes lo = randomLanes(rng, state.lights.size()), hi = randomLanes(rng, state.lights.size());
         SurfaceBatch2 in;
