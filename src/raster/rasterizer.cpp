@@ -918,77 +918,53 @@ struct PhongQueue {
 };
 
 // The planes at `lanes` (1..kBatch) pixels of a row from x on, into lanes at .. at + kBatch - 1 of
-// q (those past `lanes` repeat the last pixel); the colour's only with `colors`.
+// q (those past `lanes` repeat the last pixel); the colour's only with `colors`. Written with GCC's
+// vector types, so each clone evaluates a plane in whole registers (one on AVX-512) and stores it
+// at once; per lane the operations of Tri::Plane::at. (The plain loops, which GCC vectorized in
+// quarter registers with shuffles between, cost 40 cycles a run, 8% of the torus' Phong frame.)
+typedef float Lanes16 __attribute__((vector_size(4 * kBatch)));
+typedef std::int32_t Ints16 __attribute__((vector_size(4 * kBatch)));
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongPlanes(const Tri& t, int x, int lanes, float xOff,
                                                                   float fy, bool colors, PhongQueue& q, int at) {
-  float fx[kBatch];
-  for (int j = 0; j < kBatch; ++j) fx[j] = float(x + std::min(j, lanes - 1)) + xOff;
-  for (int j = 0; j < kBatch; ++j) q.v[PhongQueue::kInvW][at + j] = t.invW.at(fx[j], fy);
-  for (int k = 0; k < 6; ++k) {  // kPhongPos 0..2, then kPhongNormal 3..5
-    const Tri::Plane& plane = t.var[kPhongPos + k];
-    for (int j = 0; j < kBatch; ++j) q.v[PhongQueue::kPos + k][at + j] = plane.at(fx[j], fy);
-  }
-  if (!colors) return;
-  for (int k = 0; k < 4; ++k) {
-    const Tri::Plane& plane = t.var[kPhongColor + k];
-    for (int j = 0; j < kBatch; ++j) q.v[PhongQueue::kColor + k][at + j] = plane.at(fx[j], fy);
+  static_assert(kBatch == 16, "Lanes16 is one batch");
+  const Ints16 j = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+  const Ints16 last = j - j + (lanes - 1);
+  const Lanes16 fx = __builtin_convertvector(x + (j < last ? j : last), Lanes16) + xOff;
+  static_assert(PhongQueue::kPos == 1 && kPhongPos == 0 && PhongQueue::kColor == 7 && kPhongColor == 6,
+                "row k + 1 is varying k");
+  const int rows = colors ? PhongQueue::kRows : PhongQueue::kColor;
+  for (int k = 0; k < rows; ++k) {
+    const Tri::Plane& plane = k == PhongQueue::kInvW ? t.invW : t.var[k - 1];
+    const Lanes16 v = (plane.c + plane.dx * fx) + plane.dy * fy;  // Plane::at, lane by lane
+    std::memcpy(q.v[k] + at, &v, sizeof v);
   }
 }
 
-// Lanes 0 .. N - 1 of q made Phong's inputs: the eye position and eye normal (negated for a
-// back face) perspective-correct, and with `colors` the vertex colour into *colors. The
-// interpolated normal is renormalized for render.normalize "always" and used as it is for
-// "rescale" and "off" (no normalization anywhere, as a per-fragment shader without normalize()
-// does). The AVX-512 clone computes 16 lanes in one register, the same IEEE operations as the
-// others.
-template <int N, class In>
-inline __attribute__((always_inline)) void phongFinishLanes(const PhongQueue& q, bool negate, bool renormalize, In& in,
-                                                            ColorBatch* colors) {
-  float w[N], nx[N], ny[N], nz[N];
-  for (int j = 0; j < N; ++j) w[j] = 1.0f / q.v[PhongQueue::kInvW][j];
-  for (int j = 0; j < N; ++j) {
-    in.px[j] = q.v[PhongQueue::kPos + 0][j] * w[j];
-    in.py[j] = q.v[PhongQueue::kPos + 1][j] * w[j];
-    in.pz[j] = q.v[PhongQueue::kPos + 2][j] * w[j];
-    nx[j] = q.v[PhongQueue::kNormal + 0][j] * w[j];
-    ny[j] = q.v[PhongQueue::kNormal + 1][j] * w[j];
-    nz[j] = q.v[PhongQueue::kNormal + 2][j] * w[j];
-  }
-  if constexpr (N == kBatch) {
-    if (colors) {
-      float* dst[4] = {colors->r, colors->g, colors->b, colors->a};
-      for (int k = 0; k < 4; ++k)
-        for (int j = 0; j < kBatch; ++j) dst[k][j] = q.v[PhongQueue::kColor + k][j] * w[j];
-    }
-  }
-  const float sign = negate ? -1.0f : 1.0f;
-  if (!renormalize) {
-    for (int j = 0; j < N; ++j) {
-      in.nx[j] = nx[j] * sign;
-      in.ny[j] = ny[j] * sign;
-      in.nz[j] = nz[j] * sign;
-    }
-    return;
-  }
-  for (int j = 0; j < N; ++j) {
-    const float len = std::sqrt((nx[j] * nx[j] + ny[j] * ny[j]) + nz[j] * nz[j]);  // glm::length
-    const bool ok = len > 0.0f;
-    const float d = ok ? len : 1.0f;
-    in.nx[j] = ok ? (nx[j] / d) * sign : 0.0f;
-    in.ny[j] = ok ? (ny[j] / d) * sign : 0.0f;
-    in.nz[j] = ok ? (nz[j] / d) * sign : 0.0f;
-  }
+// The vertex colour of lanes 0 .. kBatch - 1 of q, perspective-correct (w rounded as
+// PerspectiveLanes' is).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongColors(const PhongQueue& q, ColorBatch& colors) {
+  float w[kBatch];
+  for (int j = 0; j < kBatch; ++j) w[j] = 1.0f / q.v[PhongQueue::kInvW][j];
+  float* dst[4] = {colors.r, colors.g, colors.b, colors.a};
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < kBatch; ++j) dst[k][j] = q.v[PhongQueue::kColor + k][j] * w[j];
 }
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFinish(const PhongQueue& q, bool negate, bool renormalize,
-                                                                  SurfaceBatch& in, ColorBatch* colors) {
-  phongFinishLanes<kBatch>(q, negate, renormalize, in, colors);
+// q's rows as the lighting's PerspectiveLanes: the division by w, the renormalization (for
+// render.normalize "always"; "rescale" and "off" use the interpolated normal as it is, as a
+// per-fragment shader without normalize() does) and a back face's negation are the lighting's.
+inline PerspectiveLanes perspectiveLanes(const PhongQueue& q, bool negate, bool renormalize) {
+  PerspectiveLanes in;
+  in.invW = q.v[PhongQueue::kInvW];
+  for (int k = 0; k < 3; ++k) in.p[k] = q.v[PhongQueue::kPos + k], in.n[k] = q.v[PhongQueue::kNormal + k];
+  in.negate = negate, in.renormalize = renormalize;
+  return in;
 }
-// Lanes 0 .. 2 kBatch - 1 of q so (no colour material), for the lanes lit in pairs.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void phongFinish2(const PhongQueue& q, bool negate, bool renormalize,
-                                                                   SurfaceBatch2& in) {
-  phongFinishLanes<2 * kBatch>(q, negate, renormalize, in, nullptr);
+// Lanes 0 .. kBatch - 1 of q made Phong's inputs, and with `colors` (colour material) the
+// perspective-correct vertex colour into *colors.
+void phongFinish(const PhongQueue& q, bool negate, bool renormalize, SurfaceBatch& in, ColorBatch* colors) {
+  perspectiveDivide(perspectiveLanes(q, negate, renormalize), 0, in);
+  if (colors) phongColors(q, *colors);
 }
-
 // Phong's inputs for `lanes` (1..kBatch) pixels of a row from x on (unused lanes repeat the last),
 // and with `colors` (colour material) the interpolated vertex colours.
 void phongInputs(const Tri& t, int x, int lanes, float xOff, float fy, bool negate, bool renormalize, SurfaceBatch& in,
@@ -1996,8 +1972,7 @@ struct RasterRenderer::Impl {
   void litQueued(const Writer& w, PendingFragments<Writer>& p, int count) const {
     if constexpr (Writer::kEncodes) {
       if (count > kBatch) {
-        SurfaceBatch2 in;
-        phongFinish2(p.q, p.negate, p.renormalize, in);
+        PerspectiveLanes in = perspectiveLanes(p.q, p.negate, p.renormalize);
         in.lanes = count;
         std::uint32_t v[2 * kBatch];
         shadeBatchLinear8x2(lighting, *p.material, in, w.encoder.exposure, v, p.lights);
@@ -2051,7 +2026,8 @@ struct RasterRenderer::Impl {
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongPlanes(t, x + i0, lanes, xOff, fy, terms != nullptr, p.q, p.count);
-      for (int j = 0; j < lanes; ++j) p.dst[p.count + j] = dst + 4 * std::size_t(i0 + j);
+      for (int j = 0; j < kBatch; ++j)  // a whole batch of pointers (past `lanes`, the last pixel's), never read past count
+        p.dst[p.count + j] = dst + 4 * std::size_t(i0 + std::min(j, lanes - 1));
       p.count += lanes;
       if (p.count < full) continue;
       litQueued(w, p, full);

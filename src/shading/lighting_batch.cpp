@@ -160,6 +160,29 @@ template <class F>
 struct V3 {
   F x, y, z;
 };
+
+// The eye position and normal of lanes lane0 .. lane0 + n - 1: loaded, or perspective-divided as
+// PerspectiveLanes says (the same IEEE operations per lane on every F).
+template <class F, int N>
+GLINT_INLINE void pointAt(const SurfaceLanes<N>& in, int lane0, V3<F>& p, V3<F>& n) {
+  p = {load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
+  n = {load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
+}
+template <class F>
+GLINT_INLINE void pointAt(const PerspectiveLanes& in, int lane0, V3<F>& p, V3<F>& n) {
+  const F w = 1.0f / load<F>(in.invW + lane0);
+  p = {load<F>(in.p[0] + lane0) * w, load<F>(in.p[1] + lane0) * w, load<F>(in.p[2] + lane0) * w};
+  const V3<F> m{load<F>(in.n[0] + lane0) * w, load<F>(in.n[1] + lane0) * w, load<F>(in.n[2] + lane0) * w};
+  const float sign = in.negate ? -1.0f : 1.0f;
+  if (!in.renormalize) {
+    n = {m.x * sign, m.y * sign, m.z * sign};
+    return;
+  }
+  const F len = vsqrt((m.x * m.x + m.y * m.y) + m.z * m.z);  // glm::length
+  const auto ok = len > 0.0f;
+  const F d = select(ok, len, splat<F>(1.0f)), zero = splat<F>(0.0f);
+  n = {select(ok, (m.x / d) * sign, zero), select(ok, (m.y / d) * sign, zero), select(ok, (m.z / d) * sign, zero)};
+}
 // a * b + c: rounded twice, or once (fused) on the FMA path.
 template <bool Fma = false, class F>
 GLINT_INLINE F madd(F a, F b, F c) {
@@ -327,8 +350,8 @@ GLINT_INLINE void shadeLanesGgx(const LightingState& state, const PreparedMateri
   using V = V3<F>;
   constexpr float kPi = 3.14159265358979323846f;  // glm::pi<float>()
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
-  const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
-  const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
+  V p, n;
+  pointAt<F>(in, lane0, p, n);
   const V v = normalize<Fma>(V{-p.x, -p.y, -p.z});  // shade(): GGX sees along normalize(-pEye)
   V baseColor, f0, primary;
   if (col) {  // setGgxBaseColor per lane
@@ -455,8 +478,8 @@ GLINT_INLINE void shadeLanes(const LightingState& state, const PreparedMaterial&
   };
   const bool separate = state.model.colorControl == ColorControl::SeparateSpecular;
   using V = V3<F>;
-  const V p{load<F>(in.px + lane0), load<F>(in.py + lane0), load<F>(in.pz + lane0)};
-  const V n{load<F>(in.nx + lane0), load<F>(in.ny + lane0), load<F>(in.nz + lane0)};
+  V p, n;
+  pointAt<F>(in, lane0, p, n);
   // V: normalize(-pEye) for the local viewer, else (0, 0, 1).
   const V v = state.model.localViewer ? normalize<Fma>(V{-p.x, -p.y, -p.z}) : splat3<F>(glm::vec3(0.0f, 0.0f, 1.0f));
   V primary = term(m.sceneColor, unit ? unit->sceneColor : glm::vec3(0.0f));
@@ -639,8 +662,9 @@ GLINT_AVX512 void litLinear8Avx512(const LightingState& state, const PreparedMat
                                    std::uint32_t* words, LightSet set, const ColorBatch* vis) {
   litLinear8Lanes<F16, true>(state, m, in, exposure, words, set, vis);
 }
-GLINT_AVX512 void litLinear8x2Avx512(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch2& in,
-                                     float exposure, std::uint32_t* words, LightSet set) {
+template <class In>
+GLINT_AVX512 void litLinear8x2Avx512(const LightingState& state, const PreparedMaterial& m, const In& in, float exposure,
+                                     std::uint32_t* words, LightSet set) {
   ColorLanes<2 * kBatch> out;  // in registers
   shadeLanes<F16x2, true>(state, m, in, out, 0, set);
   encodeLinear8<2 * kBatch>(out.r, out.g, out.b, out.a, exposure, words);
@@ -802,6 +826,43 @@ void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& m, 
     if (h.lanes == 0) h.lanes = kBatch;  // a half past the lanes in use: lit as whole, never stored
     shadeBatchLinear8(state, m, h, exposure, words + j0, set);
   }
+}
+
+void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& m, const PerspectiveLanes& in, float exposure,
+                         std::uint32_t* words, LightSet set) {
+  if (simdPath() == SimdPath::Avx512 && m.reflection != Reflection::Toon) return litLinear8x2Avx512(state, m, in, exposure, words, set);
+  SurfaceBatch2 points;
+  perspectiveDivide(in, 0, points);
+  points.lanes = in.lanes;
+  shadeBatchLinear8x2(state, m, points, exposure, words, set);
+}
+
+namespace {
+template <int N>
+GLINT_INLINE void divideLanes(const PerspectiveLanes& in, int lane0, SurfaceLanes<N>& out) {
+  V3<F16> p, n;
+  for (int j = 0; j < N; j += kBatch) {
+    pointAt<F16>(in, lane0 + j, p, n);
+    store(out.px + j, p.x), store(out.py + j, p.y), store(out.pz + j, p.z);
+    store(out.nx + j, n.x), store(out.ny + j, n.y), store(out.nz + j, n.z);
+  }
+}
+// Whole registers where the CPU has them; the bits do not depend on the clone.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void divide16(const PerspectiveLanes& in, int lane0,
+                                                                               SurfaceBatch& out) {
+  divideLanes(in, lane0, out);
+}
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void divide32(const PerspectiveLanes& in, int lane0,
+                                                                               SurfaceBatch2& out) {
+  divideLanes(in, lane0, out);
+}
+}  // namespace
+
+void perspectiveDivide(const PerspectiveLanes& in, int lane0, SurfaceBatch& out) {
+  divide16(in, lane0, out);
+}
+void perspectiveDivide(const PerspectiveLanes& in, int lane0, SurfaceBatch2& out) {
+  divide32(in, lane0, out);
 }
 
 void shadeBatch(const LightingState& state, const ColorMaterialTerms& terms, const SurfaceBatch& in,

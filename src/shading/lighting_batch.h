@@ -27,6 +27,24 @@ struct SurfaceLanes {
 using SurfaceBatch = SurfaceLanes<kBatch>;
 using SurfaceBatch2 = SurfaceLanes<2 * kBatch>;
 
+// Surface points before their perspective division, as the raster's Phong fragment queue keeps
+// them: per lane the interpolated planes of 1/w and of the eye position and eye normal times 1/w
+// (§3.5.1 eq. 3.9), in rows that hold the lanes asked for. Lane j's point is position * w and its
+// normal normal * w, w = 1 / (1/w) (each rounded once), then with `renormalize` (render.normalize
+// "always") divided by its length (glm::length; a zero normal stays zero), negated for a back
+// face: perspectiveDivide() gives the points, the x2 lighting divides them where it lights them.
+struct PerspectiveLanes {
+  const float* invW = nullptr;
+  const float* p[3] = {};
+  const float* n[3] = {};
+  bool negate = false, renormalize = false;
+  int lanes = 2 * kBatch;  // as SurfaceLanes::lanes
+};
+// Lanes lane0 .. lane0 + kBatch - 1 (or 2 kBatch - 1) of `in` as points, into out's lanes from 0
+// (the same bits on every instruction set). out.lanes is left as it was.
+void perspectiveDivide(const PerspectiveLanes& in, int lane0, SurfaceBatch& out);
+void perspectiveDivide(const PerspectiveLanes& in, int lane0, SurfaceBatch2& out);
+
 // combine(shade(...)) per lane: RGBA in [0, 1].
 template <int N>
 struct ColorLanes {
@@ -51,6 +69,10 @@ void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& mater
 // pass, their operations interleaved (lighting_batch.cpp's P2), so each waits less on the latency
 // of its own; on the others, one half after the other.
 void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& material, const SurfaceBatch2& in,
+                         float exposure, std::uint32_t* words, LightSet lights = {});
+// The same on 2 kBatch lanes before their perspective division: the words shadeBatchLinear8x2
+// gives perspectiveDivide()'s points. On AVX-512 the division is done in the lighting's registers.
+void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& material, const PerspectiveLanes& in,
                          float exposure, std::uint32_t* words, LightSet lights = {});
 // Colour material: lane j lit with the material applyColor(terms, colors[j]) gives (the same
 // operations, per lane).

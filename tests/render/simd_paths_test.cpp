@@ -292,12 +292,16 @@ TEST(SimdPaths, DenseFrameOverThePrefetchThreshold) {
   const auto background = std::count(items.begin(), items.end(), RasterRenderer::kNoItem);
   EXPECT_GT(background, std::ptrdiff_t(items.size() / 10)) << "the sphere should leave the corners empty";
   EXPECT_LT(background, std::ptrdiff_t(items.size() / 2)) << "the sphere should fill most of the view";
-  if (best != SimdPath::Sse2) EXPECT_EQ(itemsOn(best, s), items) << simdName(best) << " items are not SSE2's";
+  if (best != SimdPath::Sse2) {
+    EXPECT_EQ(itemsOn(best, s), items) << simdName(best) << " items are not SSE2's";
+  }
   for (Shading shading : {Shading::Gouraud, Shading::Phong}) {
     s.render.shading = shading;
     const Image image = renderOn(best, s, 2);
     EXPECT_EQ(renderOn(best, s, 1).rgba, image.rgba) << nameOf(shading) << ": 1 thread against 2";
-    if (best == SimdPath::Avx512) EXPECT_EQ(renderOn(SimdPath::Avx2Fma, s, 2).rgba, image.rgba) << nameOf(shading) << ": AVX-512 against AVX2 with FMA";
+    if (best == SimdPath::Avx512) {
+      EXPECT_EQ(renderOn(SimdPath::Avx2Fma, s, 2).rgba, image.rgba) << nameOf(shading) << ": AVX-512 against AVX2 with FMA";
+    }
   }
 }
 

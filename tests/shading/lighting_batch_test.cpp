@@ -400,5 +400,106 @@ TEST(LightingBatch, PairedBatchesAreEachBatchAlone) {
   EXPECT_GE(compared, 32 * 8 * 2 * kBatch);
 }
 
+// Phong fragments before their perspective division, as the raster's queue keeps them: 1/w in
+// [0.05, 20], the position over w, the normal over w (lane % 7 == 3: a zero normal, lane % 7 == 5:
+// one of length about 1e-15, whose squares are still normal floats), rows of 2 kBatch lanes.
+struct PerspectiveRows {
+  alignas(64) float invW[2 * kBatch], p[3][2 * kBatch], n[3][2 * kBatch];
+  PerspectiveLanes lanes(bool negate, bool renormalize) const {
+    PerspectiveLanes in;
+    in.invW = invW;
+    for (int k = 0; k < 3; ++k) in.p[k] = p[k], in.n[k] = n[k];
+    in.negate = negate, in.renormalize = renormalize;
+    return in;
+  }
+};
+PerspectiveRows randomRows(std::mt19937& rng) {
+  std::uniform_real_distribution<float> logW(std::log(0.05f), std::log(20.0f)), unit(-1.0f, 1.0f);
+  PerspectiveRows r;
+  for (int j = 0; j < 2 * kBatch; ++j) {
+    r.invW[j] = std::exp(logW(rng));
+    const float scale = j % 7 == 3 ? 0.0f : j % 7 == 5 ? 1e-15f : 1.0f;
+    for (int k = 0; k < 3; ++k) {
+      r.p[k][j] = (k == 2 ? -3.0f + unit(rng) : unit(rng)) * r.invW[j];
+      r.n[k][j] = unit(rng) * scale * r.invW[j];
+    }
+  }
+  return r;
+}
+bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// perspectiveDivide against the division written out lane by lane (PerspectiveLanes' rule:
+// w = 1 / (1/w), position * w, normal * w, divided by glm::length's value when renormalized, a
+// zero normal left zero, negated for a back face), bit for bit, on 16 and 32 lanes from lanes 0
+// and kBatch.
+TEST(LightingBatch, PerspectiveDivideIsTheDivisionLaneByLane) {
+  std::mt19937 rng(47);
+  int compared = 0;
+  for (int round = 0; round < 20; ++round) {
+    const PerspectiveRows rows = randomRows(rng);
+    for (int mode = 0; mode < 4; ++mode) {
+      const bool negate = mode & 1, renormalize = mode & 2;
+      const PerspectiveLanes in = rows.lanes(negate, renormalize);
+      SurfaceBatch one, two;
+      SurfaceBatch2 pair;
+      perspectiveDivide(in, 0, one);
+      perspectiveDivide(in, kBatch, two);
+      perspectiveDivide(in, 0, pair);
+      for (int j = 0; j < 2 * kBatch; ++j, ++compared) {
+        const float w = 1.0f / rows.invW[j];
+        const float want[3] = {rows.p[0][j] * w, rows.p[1][j] * w, rows.p[2][j] * w};
+        float m[3] = {rows.n[0][j] * w, rows.n[1][j] * w, rows.n[2][j] * w};
+        const float len = std::sqrt((m[0] * m[0] + m[1] * m[1]) + m[2] * m[2]);
+        const float sign = negate ? -1.0f : 1.0f;
+        for (float& c : m) c = !renormalize ? c * sign : len > 0.0f ? (c / len) * sign : 0.0f;
+        const SurfaceBatch& half = j < kBatch ? one : two;
+        const int h = j % kBatch;
+        const float gotHalf[6] = {half.px[h], half.py[h], half.pz[h], half.nx[h], half.ny[h], half.nz[h]};
+        const float gotPair[6] = {pair.px[j], pair.py[j], pair.pz[j], pair.nx[j], pair.ny[j], pair.nz[j]};
+        for (int k = 0; k < 6; ++k) {
+          const float expected = k < 3 ? want[k] : m[k - 3];
+          ASSERT_TRUE(sameBits(gotHalf[k], expected)) << "mode " << mode << " lane " << j << " component " << k << ": "
+                                                      << gotHalf[k] << " != " << expected;
+          ASSERT_TRUE(sameBits(gotPair[k], expected)) << "pair, mode " << mode << " lane " << j << " component " << k;
+        }
+        if (renormalize && j % 7 == 3) {
+          EXPECT_EQ(m[0], 0.0f);  // zero stays zero
+        }
+        if (renormalize && j % 7 == 5) {
+          EXPECT_NEAR(m[0] * m[0] + m[1] * m[1] + m[2] * m[2], 1.0f, 1e-5f);  // tiny: unit
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 20 * 4 * 2 * kBatch);
+}
+
+// shadeBatchLinear8x2 on lanes before their division (AVX-512 divides in the lighting's registers)
+// against the same on perspectiveDivide's points, byte for byte, on every path this CPU has: the
+// four reflection models, both viewers, negated and renormalized normals, zero normals.
+TEST(LightingBatch, PerspectivePairsAreTheirDividedPoints) {
+  std::mt19937 rng(53);
+  int compared = 0;
+  for (SimdPath path : kSimdPaths) {
+    if (!simdSupported(path)) continue;
+    const ScopedSimd pinned(path);
+    for (int config = 0; config < 16; ++config) {
+      const Model model = modelOf(rng, config, false, 120.0f);
+      for (int mode = 0; mode < 4; ++mode) {
+        const PerspectiveRows rows = randomRows(rng);
+        const PerspectiveLanes in = rows.lanes(mode & 1, mode & 2);
+        SurfaceBatch2 points;
+        perspectiveDivide(in, 0, points);
+        std::uint32_t direct[2 * kBatch], divided[2 * kBatch];
+        shadeBatchLinear8x2(model.state, model.material, in, 1.0f, direct);
+        shadeBatchLinear8x2(model.state, model.material, points, 1.0f, divided);
+        for (int j = 0; j < 2 * kBatch; ++j, ++compared)
+          ASSERT_EQ(direct[j], divided[j]) << simdName(path) << " config " << config << " mode " << mode << " lane " << j;
+      }
+    }
+  }
+  EXPECT_GE(compared, 16 * 4 * 2 * kBatch);
+}
+
 }  // namespace
 }  // namespace glint
