@@ -1935,8 +1935,12 @@ struct RasterRenderer::Impl {
   template <class Writer>
   struct PendingFragments {
     PhongQueue q{};  // lanes 0 .. count - 1 (zeroed: the lanes moved down are always initialized)
-    typename Writer::Pixel* dst[PhongQueue::kLanes];
-    int count = 0;
+    struct Run {       // where lanes go: `lanes` pixels of a row from dst on, in queue order
+      typename Writer::Pixel* dst;
+      int lanes;
+    };
+    Run runs[PhongQueue::kLanes];
+    int count = 0, runCount = 0;
     bool pairs = false;  // lit 2 kBatch at a time without colour material (pairLanes)
     bool negate = false, renormalize = false;    // the lanes' face and render.normalize
     const PreparedMaterial* material = nullptr;  // or, under colour material, terms
@@ -1956,7 +1960,7 @@ struct RasterRenderer::Impl {
     for (auto& row : p.q.v)  // the unused lanes repeat lane 0
       for (int j = p.count; j < lanes; ++j) row[j] = row[0];
     litQueued(w, p, p.count);
-    p.count = 0;
+    p.count = p.runCount = 0;
   }
   // Whether the Phong queue lights its lanes in pairs of batches (shadeBatchLinear8x2, which
   // interleaves the two on AVX-512): the AVX-512 path, 8-bit linear output, no shadow maps.
@@ -1976,7 +1980,8 @@ struct RasterRenderer::Impl {
         in.lanes = count;
         std::uint32_t v[2 * kBatch];
         shadeBatchLinear8x2(lighting, *p.material, in, w.encoder.exposure, v, p.lights);
-        for (int j = 0; j < count; ++j) std::memcpy(p.dst[j], &v[j], 4);
+        for (int r = 0, j = 0; j < count; j += p.runs[r++].lanes)  // a run's words at once
+          std::memcpy(p.runs[r].dst, &v[j], 4 * std::size_t(std::min(p.runs[r].lanes, count - j)));
         return;
       }
     }
@@ -1984,7 +1989,10 @@ struct RasterRenderer::Impl {
     ColorBatch colors;
     phongFinish(p.q, p.negate, p.renormalize, in, p.terms ? &colors : nullptr);
     in.lanes = count;
-    litFragments(w, in, colors, p.dst, count, p.material, p.terms, p.lights);
+    typename Writer::Pixel* dst[kBatch];  // count <= kBatch here: pairs only for the encoded writer
+    for (int r = 0, j = 0; j < count; ++r)
+      for (int i = 0; i < p.runs[r].lanes && j < count; ++i) dst[j++] = p.runs[r].dst + 4 * std::size_t(i);
+    litFragments(w, in, colors, dst, count, p.material, p.terms, p.lights);
   }
 
   // `count` fragments lit (unused lanes hold lane 0's point) and written to dst[j].
@@ -2026,15 +2034,16 @@ struct RasterRenderer::Impl {
     for (int i0 = 0; i0 < n; i0 += kBatch) {
       const int lanes = std::min(kBatch, n - i0);
       phongPlanes(t, x + i0, lanes, xOff, fy, terms != nullptr, p.q, p.count);
-      for (int j = 0; j < kBatch; ++j)  // a whole batch of pointers (past `lanes`, the last pixel's), never read past count
-        p.dst[p.count + j] = dst + 4 * std::size_t(i0 + std::min(j, lanes - 1));
+      p.runs[p.runCount++] = {dst + 4 * std::size_t(i0), lanes};
       p.count += lanes;
       if (p.count < full) continue;
       litQueued(w, p, full);
       p.count -= full;
+      p.runCount = 0;
       if (!p.count) continue;
       for (int k = 0; k < rows; ++k) std::memcpy(p.q.v[k], p.q.v[k] + full, sizeof(float) * kBatch);  // the overflow down
-      std::memcpy(p.dst, p.dst + full, sizeof(p.dst[0]) * std::size_t(p.count));
+      // The overflow is the end of the run just queued.
+      p.runs[p.runCount++] = {dst + 4 * std::size_t(i0 + lanes - p.count), p.count};
     }
   }
 
