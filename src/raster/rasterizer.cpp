@@ -1369,16 +1369,26 @@ struct RasterRenderer::Impl {
   // shadeBatch takes it. The unused lanes get lane 0's values (their results are never stored), in
   // the same loop: a separate fill of the lanes past `lanes` over these arrays is what GCC 12 -O3
   // once stored with misaligned movaps (issue 13's note).
+  // Light by light, the lanes' footprints are found first and their rows prefetched, then counted:
+  // the maps' texels miss the caches, and so the lanes' misses overlap instead of one after the
+  // other (the values are visibility()'s).
   const ColorBatch* laneVisibility(const SurfaceBatch& in, int lanes) const {
     thread_local std::vector<ColorBatch> vis;
     vis.resize(lighting.lights.size());
-    for (int j = 0; j < lanes; ++j) {
-      const std::vector<glm::vec3>& v =
-          visibilityAt(glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
-      for (std::size_t i = 0; i < vis.size(); ++i) vis[i].r[j] = v[i].r, vis[i].g[j] = v[i].g, vis[i].b[j] = v[i].b;
-      if (j + 1 == lanes)
-        for (int k = lanes; k < kBatch; ++k)
-          for (std::size_t i = 0; i < vis.size(); ++i) vis[i].r[k] = vis[i].r[0], vis[i].g[k] = vis[i].g[0], vis[i].b[k] = vis[i].b[0];
+    GLINT_CHECK(shadows->lightCount() == vis.size());
+    for (std::size_t i = 0; i < vis.size(); ++i) {
+      ShadowMaps::Footprint f[kBatch];
+      for (int j = 0; j < lanes; ++j) {
+        f[j] = shadows->footprint(i, lighting.lights[i], glm::vec3(in.px[j], in.py[j], in.pz[j]),
+                                  glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
+        shadows->prefetch(f[j]);
+      }
+      ColorBatch& v = vis[i];
+      for (int j = 0; j < lanes; ++j) {
+        v.r[j] = v.g[j] = v.b[j] = shadows->visibility(f[j]);
+        if (j + 1 == lanes)
+          for (int k = lanes; k < kBatch; ++k) v.r[k] = v.g[k] = v.b[k] = v.r[0];
+      }
     }
     return vis.data();
   }

@@ -159,9 +159,9 @@ ShadowMaps::ShadowMaps(const Scene& scene, const View& frameView, int threads, b
   }
 }
 
-float ShadowMaps::visibility(std::size_t i, const EyeLight& l, const glm::vec3& p, const glm::vec3& n) const {
+ShadowMaps::Footprint ShadowMaps::footprint(std::size_t i, const EyeLight& l, const glm::vec3& p, const glm::vec3& n) const {
   const LightShadow& ls = lights_[i];
-  if (!ls.on) return 1.0f;
+  if (!ls.on) return {};
   const ShadowView* v = &ls.views[0];
   glm::vec3 toLight;
   if (l.directional) {
@@ -169,7 +169,7 @@ float ShadowMaps::visibility(std::size_t i, const EyeLight& l, const glm::vec3& 
   } else {
     const glm::vec3 d = ls.positionEye - p;
     const float len = glm::length(d);
-    if (!(len > 0.0f)) return 1.0f;
+    if (!(len > 0.0f)) return {};
     toLight = d / len;
     if (ls.cube) {  // the face of the direction from the light: its largest world component
       const glm::vec3 w = ls.worldFromEye * -toLight;
@@ -181,9 +181,9 @@ float ShadowMaps::visibility(std::size_t i, const EyeLight& l, const glm::vec3& 
   const glm::vec4 q = v->viewFromEye * glm::vec4(p, 1.0f);
   const float depth = -q.z;
   const glm::vec4 clip = v->clipFromView * q;
-  if (!(clip.w > 0.0f)) return 1.0f;
+  if (!(clip.w > 0.0f)) return {};
   const float xn = clip.x / clip.w, yn = clip.y / clip.w;
-  if (!(xn >= -1.0f && xn <= 1.0f && yn >= -1.0f && yn <= 1.0f) || !(depth <= v->far)) return 1.0f;
+  if (!(xn >= -1.0f && xn <= 1.0f && yn >= -1.0f && yn <= 1.0f) || !(depth <= v->far)) return {};
   // The bias (ShadowMapSettings): the texel's size at the point times the slope the kernel spans.
   // A plane with normal n seen along rays d = -L changes its view depth (measured along the
   // view's axis a) by at most texel x sin(n, a) / cos(n, L) per texel: tan(theta) for an
@@ -197,13 +197,30 @@ float ShadowMaps::visibility(std::size_t i, const EyeLight& l, const glm::vec3& 
   const int size = v->size;
   const int ix = std::clamp(int(std::floor((xn * 0.5f + 0.5f) * float(size))), 0, size - 1);
   const int iy = std::clamp(int(std::floor((0.5f - yn * 0.5f) * float(size))), 0, size - 1);
+  return {v->depth.data(), size, ix, iy, lowered};
+}
+
+float ShadowMaps::visibility(const Footprint& f) const {
+  if (!f.depth) return 1.0f;
+  const int r = settings_.pcf / 2;
   int lit = 0;
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
-      const int tx = std::clamp(ix + dx, 0, size - 1), ty = std::clamp(iy + dy, 0, size - 1);
-      lit += lowered <= v->depth[std::size_t(ty) * std::size_t(size) + std::size_t(tx)];
+      const int tx = std::clamp(f.ix + dx, 0, f.size - 1), ty = std::clamp(f.iy + dy, 0, f.size - 1);
+      lit += f.lowered <= f.depth[std::size_t(ty) * std::size_t(f.size) + std::size_t(tx)];
     }
   return float(lit) / float((2 * r + 1) * (2 * r + 1));
+}
+
+void ShadowMaps::prefetch(const Footprint& f) const {
+  if (!f.depth) return;
+  const int r = settings_.pcf / 2;
+  const int x0 = std::max(f.ix - r, 0), x1 = std::min(f.ix + r, f.size - 1);
+  for (int dy = -r; dy <= r; ++dy) {
+    const float* row = f.depth + std::size_t(std::clamp(f.iy + dy, 0, f.size - 1)) * std::size_t(f.size);
+    __builtin_prefetch(row + x0);
+    __builtin_prefetch(row + x1);  // the row's end, when it is in the next cache line
+  }
 }
 
 void ShadowMaps::visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const {
