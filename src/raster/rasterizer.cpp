@@ -1369,9 +1369,11 @@ struct RasterRenderer::Impl {
   // shadeBatch takes it. The unused lanes get lane 0's values (their results are never stored), in
   // the same loop: a separate fill of the lanes past `lanes` over these arrays is what GCC 12 -O3
   // once stored with misaligned movaps (issue 13's note).
-  // Light by light, the lanes' footprints are found first and their rows prefetched, then counted:
-  // the maps' texels miss the caches, and so the lanes' misses overlap instead of one after the
-  // other (the values are visibility()'s).
+  // Light by light, the lanes' footprints are found first, then their texels counted: the maps'
+  // texels miss the caches, and in a loop of lookups alone (independent from lane to lane, no
+  // arithmetic between) the lanes' misses overlap instead of waiting one after the other. (Explicit
+  // prefetches of the kernels' rows were slower: 4.8 against 4.3 ms on scenes/shadows.json.) The
+  // values are visibility()'s.
   const ColorBatch* laneVisibility(const SurfaceBatch& in, int lanes) const {
     thread_local std::vector<ColorBatch> vis;
     vis.resize(lighting.lights.size());
@@ -1381,7 +1383,6 @@ struct RasterRenderer::Impl {
       for (int j = 0; j < lanes; ++j) {
         f[j] = shadows->footprint(i, lighting.lights[i], glm::vec3(in.px[j], in.py[j], in.pz[j]),
                                   glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
-        shadows->prefetch(f[j]);
       }
       ColorBatch& v = vis[i];
       for (int j = 0; j < lanes; ++j) {

@@ -212,17 +212,6 @@ float ShadowMaps::visibility(const Footprint& f) const {
   return float(lit) / float((2 * r + 1) * (2 * r + 1));
 }
 
-void ShadowMaps::prefetch(const Footprint& f) const {
-  if (!f.depth) return;
-  const int r = settings_.pcf / 2;
-  const int x0 = std::max(f.ix - r, 0), x1 = std::min(f.ix + r, f.size - 1);
-  for (int dy = -r; dy <= r; ++dy) {
-    const float* row = f.depth + std::size_t(std::clamp(f.iy + dy, 0, f.size - 1)) * std::size_t(f.size);
-    __builtin_prefetch(row + x0);
-    __builtin_prefetch(row + x1);  // the row's end, when it is in the next cache line
-  }
-}
-
 void ShadowMaps::visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const {
   GLINT_CHECK(state.lights.size() == lights_.size());
   out.resize(lights_.size());

@@ -49,9 +49,9 @@ public:
   float visibility(std::size_t light, const EyeLight& l, const glm::vec3& p, const glm::vec3& n) const {
     return visibility(footprint(light, l, p, n));
   }
-  // visibility() in two halves, so that a batch of points can find its texels first and fetch
-  // them together (the lookups miss the caches: a 2048² map is 16 MB): where p's kernel lies,
-  // then the share of its texels that see the light.
+  // visibility() in two halves, so that a batch of points can find its texels first and then
+  // look them up together (the lookups miss the caches: a 2048² map is 16 MB): where p's kernel
+  // lies, then the share of its texels that see the light.
   struct Footprint {
     const float* depth = nullptr;  // the map; null: visibility 1 (no map, or outside it)
     int size = 0, ix = 0, iy = 0;  // its size, the texel p falls in
@@ -59,7 +59,6 @@ public:
   };
   Footprint footprint(std::size_t light, const EyeLight& l, const glm::vec3& p, const glm::vec3& n) const;
   float visibility(const Footprint& f) const;
-  void prefetch(const Footprint& f) const;  // asks for the kernel's rows (a hint; no effect on results)
   // Every light's, as shade() takes them (RGB equal).
   void visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const;
 
