@@ -1364,16 +1364,15 @@ struct RasterRenderer::Impl {
     }
   }
 
-  // Shadow maps for a batch: each of the first `lanes` lanes' visibility of every light
-  // (visibilityAt at its point and normal), one batch per light of LightingState::lights, as
-  // shadeBatch takes it. The unused lanes get lane 0's values (their results are never stored), in
-  // the same loop: a separate fill of the lanes past `lanes` over these arrays is what GCC 12 -O3
-  // once stored with misaligned movaps (issue 13's note).
-  // Light by light, the lanes' footprints are found first, then their texels counted: the maps'
-  // texels miss the caches, and in a loop of lookups alone (independent from lane to lane, no
-  // arithmetic between) the lanes' misses overlap instead of waiting one after the other. (Explicit
-  // prefetches of the kernels' rows were slower: 4.8 against 4.3 ms on scenes/shadows.json.) The
-  // values are visibility()'s.
+  // Shadow maps for a batch: each of the first `lanes` lanes' visibility of every light (the
+  // values visibilityAt gives at its point and normal), one batch per light of
+  // LightingState::lights, as shadeBatch takes it. Light by light, the lanes' footprints are found
+  // first, then their texels counted: the maps' texels miss the caches, and in a loop of lookups
+  // alone (independent from lane to lane, no arithmetic between) the lanes' misses overlap instead
+  // of waiting one after the other. (Explicit prefetches of the kernels' rows were slower: 4.8
+  // against 4.3 ms on scenes/shadows.json.) The unused lanes get lane 0's values (their results
+  // are never stored), in the counting loop: a separate fill of the lanes past `lanes` over these
+  // arrays is what GCC 12 -O3 once stored with misaligned movaps (issue 13's note).
   const ColorBatch* laneVisibility(const SurfaceBatch& in, int lanes) const {
     thread_local std::vector<ColorBatch> vis;
     vis.resize(lighting.lights.size());

@@ -814,9 +814,15 @@ void shadeBatchLinear8(const LightingState& state, const PreparedMaterial& m, co
   }
 }
 
+// Whether shadeBatchLinear8x2 lights its two halves in one interleaved pass: on AVX-512, for
+// every reflection but toon (which is lit lane by lane, one half after the other).
+static bool interleavesPairs(const PreparedMaterial& m) {
+  return simdPath() == SimdPath::Avx512 && m.reflection != Reflection::Toon;
+}
+
 void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& m, const SurfaceBatch2& in, float exposure,
                          std::uint32_t* words, LightSet set) {
-  if (simdPath() == SimdPath::Avx512 && m.reflection != Reflection::Toon) return litLinear8x2Avx512(state, m, in, exposure, words, set);
+  if (interleavesPairs(m)) return litLinear8x2Avx512(state, m, in, exposure, words, set);
   for (int half = 0; half < 2; ++half) {  // elsewhere: each half on its own
     SurfaceBatch h;
     const int j0 = half * kBatch;
@@ -830,7 +836,7 @@ void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& m, 
 
 void shadeBatchLinear8x2(const LightingState& state, const PreparedMaterial& m, const PerspectiveLanes& in, float exposure,
                          std::uint32_t* words, LightSet set) {
-  if (simdPath() == SimdPath::Avx512 && m.reflection != Reflection::Toon) return litLinear8x2Avx512(state, m, in, exposure, words, set);
+  if (interleavesPairs(m)) return litLinear8x2Avx512(state, m, in, exposure, words, set);
   SurfaceBatch2 points;
   perspectiveDivide(in, 0, points);
   points.lanes = in.lanes;
