@@ -1366,29 +1366,17 @@ struct RasterRenderer::Impl {
 
   // Shadow maps for a batch: each of the first `lanes` lanes' visibility of every light (the
   // values visibilityAt gives at its point and normal), one batch per light of
-  // LightingState::lights, as shadeBatch takes it. Light by light, the lanes' footprints are found
-  // first, then their texels counted: the maps' texels miss the caches, and in a loop of lookups
-  // alone (independent from lane to lane, no arithmetic between) the lanes' misses overlap instead
-  // of waiting one after the other. (Explicit prefetches of the kernels' rows were slower: 4.8
-  // against 4.3 ms on scenes/shadows.json.) The unused lanes get lane 0's values (their results
-  // are never stored), in the counting loop: a separate fill of the lanes past `lanes` over these
-  // arrays is what GCC 12 -O3 once stored with misaligned movaps (issue 13's note).
+  // LightingState::lights, as shadeBatch takes it; the unused lanes get lane 0's (their results
+  // are never stored). ShadowMaps::visibilityLanes looks a light up for all lanes at once.
   const ColorBatch* laneVisibility(const SurfaceBatch& in, int lanes) const {
     thread_local std::vector<ColorBatch> vis;
     vis.resize(lighting.lights.size());
     GLINT_CHECK(shadows->lightCount() == vis.size());
     for (std::size_t i = 0; i < vis.size(); ++i) {
-      ShadowMaps::Footprint f[kBatch];
-      for (int j = 0; j < lanes; ++j) {
-        f[j] = shadows->footprint(i, lighting.lights[i], glm::vec3(in.px[j], in.py[j], in.pz[j]),
-                                  glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
-      }
       ColorBatch& v = vis[i];
-      for (int j = 0; j < lanes; ++j) {
-        v.r[j] = v.g[j] = v.b[j] = shadows->visibility(f[j]);
-        if (j + 1 == lanes)
-          for (int k = lanes; k < kBatch; ++k) v.r[k] = v.g[k] = v.b[k] = v.r[0];
-      }
+      shadows->visibilityLanes(i, lighting.lights[i], in, lanes, v.r);
+      std::copy(v.r, v.r + kBatch, v.g);
+      std::copy(v.r, v.r + kBatch, v.b);
     }
     return vis.data();
   }

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <immintrin.h>
 #include <limits>
 
 namespace glint {
@@ -210,6 +212,223 @@ float ShadowMaps::visibility(const Footprint& f) const {
       lit += f.lowered <= f.depth[std::size_t(ty) * std::size_t(f.size) + std::size_t(tx)];
     }
   return float(lit) / float((2 * r + 1) * (2 * r + 1));
+}
+
+namespace {
+
+typedef float Lanes16 __attribute__((vector_size(4 * kBatch)));
+typedef std::int32_t Ints16 __attribute__((vector_size(4 * kBatch)));
+
+// One light's lookups for a batch of points, as visibilityLanes takes them.
+struct LookupLanes {
+  const LightShadow* shadow = nullptr;
+  const EyeLight* light = nullptr;
+  const ShadowMapSettings* settings = nullptr;
+  const SurfaceBatch* in = nullptr;
+  int lanes = 0;
+  SimdPath path = SimdPath::Sse2;  // the count's: gathers on AVX-512 and AVX2
+  float* out = nullptr;
+};
+
+// The lanes' kernels: the texel each lane's point falls in and its lowered depth, and the count of
+// the kernel's texels not nearer than that (visibility()'s `lit`).
+struct Kernels {
+  alignas(64) std::int32_t ix[kBatch], iy[kBatch];
+  alignas(64) float lowered[kBatch];
+  alignas(64) std::int32_t lit[kBatch];
+};
+
+// visibility()'s count, lane after lane.
+void countLit(Kernels& k, const float* map, int size, int r) {
+  for (int j = 0; j < kBatch; ++j) {
+    int lit = 0;
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const int tx = std::clamp(k.ix[j] + dx, 0, size - 1), ty = std::clamp(k.iy[j] + dy, 0, size - 1);
+        lit += k.lowered[j] <= map[std::size_t(ty) * std::size_t(size) + std::size_t(tx)];
+      }
+    k.lit[j] = lit;
+  }
+}
+
+// The same count on AVX-512, the 16 lanes' texels of each kernel offset in one gather (the ordered
+// <= of the scalar compare: false for NaN; the lanes' path, simdPath(), picks the count). Indices ty size + tx stay below 2^26 (resolution <= 8192).
+// GCC 12 warns that the intrinsics' own _mm512_undefined_* merge operands are uninitialized (GCC
+// bug 105593, fixed in 13); they are never read.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+__attribute__((target("avx512f"))) void countLitAvx512(Kernels& k, const float* map, int size, int r) {
+  const __m512i ix = _mm512_load_si512(k.ix), iy = _mm512_load_si512(k.iy);
+  const __m512 lowered = _mm512_load_ps(k.lowered);
+  const __m512i zero = _mm512_setzero_si512(), last = _mm512_set1_epi32(size - 1), one = _mm512_set1_epi32(1);
+  const __m512i width = _mm512_set1_epi32(size);
+  __m512i lit = zero;
+  for (int dy = -r; dy <= r; ++dy) {
+    const __m512i ty = _mm512_min_epi32(_mm512_max_epi32(_mm512_add_epi32(iy, _mm512_set1_epi32(dy)), zero), last);
+    const __m512i row = _mm512_mullo_epi32(ty, width);
+    for (int dx = -r; dx <= r; ++dx) {
+      const __m512i tx = _mm512_min_epi32(_mm512_max_epi32(_mm512_add_epi32(ix, _mm512_set1_epi32(dx)), zero), last);
+      const __m512 depth = _mm512_i32gather_ps(_mm512_add_epi32(row, tx), map, 4);
+      lit = _mm512_mask_add_epi32(lit, _mm512_cmp_ps_mask(lowered, depth, _CMP_LE_OQ), lit, one);
+    }
+  }
+  _mm512_store_si512(k.lit, lit);
+}
+
+// On AVX2, the same in two halves of 8 lanes.
+__attribute__((target("avx2"))) void countLitAvx2(Kernels& k, const float* map, int size, int r) {
+  const __m256i zero = _mm256_setzero_si256(), last = _mm256_set1_epi32(size - 1);
+  const __m256i width = _mm256_set1_epi32(size);
+  for (int half = 0; half < kBatch; half += 8) {
+    const __m256i ix = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.ix + half));
+    const __m256i iy = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.iy + half));
+    const __m256 lowered = _mm256_load_ps(k.lowered + half);
+    __m256i lit = zero;
+    for (int dy = -r; dy <= r; ++dy) {
+      const __m256i ty = _mm256_min_epi32(_mm256_max_epi32(_mm256_add_epi32(iy, _mm256_set1_epi32(dy)), zero), last);
+      const __m256i row = _mm256_mullo_epi32(ty, width);
+      for (int dx = -r; dx <= r; ++dx) {
+        const __m256i tx = _mm256_min_epi32(_mm256_max_epi32(_mm256_add_epi32(ix, _mm256_set1_epi32(dx)), zero), last);
+        const __m256 depth = _mm256_i32gather_ps(map, _mm256_add_epi32(row, tx), 4);
+        lit = _mm256_sub_epi32(lit, _mm256_castps_si256(_mm256_cmp_ps(lowered, depth, _CMP_LE_OQ)));  // true is -1
+      }
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(k.lit + half), lit);
+  }
+}
+#pragma GCC diagnostic pop
+
+// footprint() and visibility() of every lane at once: each operation is the scalar code's, lane
+// by lane, in the same order (glm's dot is (x x' + y y') + z z', its mat4 x vec4 (m0 x + m1 y) +
+// (m2 z + m3 w), its mat3 x vec3 m0 x + m1 y + m2 z left to right; std::max(a, b) is a < b ? b : a
+// and std::min(a, b) is b < a ? b : a), so every lane's value is the scalar one's. A lane whose
+// scalar lookup returns early (no length to the light, behind or outside the view, past its far
+// plane) gets 1, as there. The views of a cube are taken one at a time, over the lanes that fall
+// in each. The floor of the texel coordinates is a truncation: they are not negative there.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupLanes(const LookupLanes& q) {
+  const LightShadow& ls = *q.shadow;
+  const EyeLight& l = *q.light;
+  const SurfaceBatch& in = *q.in;
+  Lanes16 px, py, pz, nx, ny, nz;
+  __builtin_memcpy(&px, in.px, sizeof px);
+  __builtin_memcpy(&py, in.py, sizeof py);
+  __builtin_memcpy(&pz, in.pz, sizeof pz);
+  __builtin_memcpy(&nx, in.nx, sizeof nx);
+  __builtin_memcpy(&ny, in.ny, sizeof ny);
+  __builtin_memcpy(&nz, in.nz, sizeof nz);
+  const Lanes16 zero = px - px, one = zero + 1.0f;
+  const Ints16 j = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+  Ints16 live = j < q.lanes;
+  Lanes16 lx, ly, lz;
+  Ints16 face = j - j;
+  if (l.directional) {
+    lx = zero + l.position.x;
+    ly = zero + l.position.y;
+    lz = zero + l.position.z;
+  } else {
+    const Lanes16 dx = ls.positionEye.x - px, dy = ls.positionEye.y - py, dz = ls.positionEye.z - pz;
+    const Lanes16 sq = (dx * dx + dy * dy) + dz * dz;
+    Lanes16 len;
+    for (int k = 0; k < kBatch; ++k) len[k] = __builtin_sqrtf(sq[k]);
+    live &= len > 0.0f;
+    len = live ? len : one;
+    lx = dx / len;
+    ly = dy / len;
+    lz = dz / len;
+    if (ls.cube) {
+      const glm::mat3& m = ls.worldFromEye;
+      const Lanes16 vx = -lx, vy = -ly, vz = -lz;
+      const Lanes16 wx = m[0][0] * vx + m[1][0] * vy + m[2][0] * vz;
+      const Lanes16 wy = m[0][1] * vx + m[1][1] * vy + m[2][1] * vz;
+      const Lanes16 wz = m[0][2] * vx + m[1][2] * vy + m[2][2] * vz;
+      Lanes16 ax, ay, az;
+      for (int k = 0; k < kBatch; ++k) {
+        ax[k] = __builtin_fabsf(wx[k]);
+        ay[k] = __builtin_fabsf(wy[k]);
+        az[k] = __builtin_fabsf(wz[k]);
+      }
+      const Ints16 isX = (ax >= ay) & (ax >= az), isY = ~isX & (ay >= az);
+      const Lanes16 wAxis = isX ? wx : isY ? wy : wz;
+      face = (isX ? j - j : isY ? j - j + 2 : j - j + 4) + (wAxis < 0.0f ? j - j + 1 : j - j);
+    }
+  }
+  const ShadowMapSettings& s = *q.settings;
+  const int r = s.pcf / 2;
+  const float kernelBias = s.slopeBias * (float(r) + 0.5f);
+  const float texels = float((2 * r + 1) * (2 * r + 1));
+  Lanes16 result = one;
+  const int views = ls.cube ? 6 : 1;
+  for (int f = 0; f < views; ++f) {
+    const Ints16 in_view = live & (face == f);
+    bool anyLane = false;
+    for (int k = 0; k < kBatch; ++k) anyLane |= in_view[k] != 0;
+    if (!anyLane) continue;
+    const ShadowView& v = ls.views[std::size_t(f)];
+    const glm::mat4& m = v.viewFromEye;
+    const glm::mat4& c = v.clipFromView;
+    Lanes16 qv[4];
+    for (int i = 0; i < 4; ++i) qv[i] = (m[0][i] * px + m[1][i] * py) + (m[2][i] * pz + m[3][i] * 1.0f);
+    const Lanes16 depth = -qv[2];
+    Lanes16 clip[4];
+    for (int i = 0; i < 4; ++i) clip[i] = (c[0][i] * qv[0] + c[1][i] * qv[1]) + (c[2][i] * qv[2] + c[3][i] * qv[3]);
+    Ints16 ok = in_view & (clip[3] > 0.0f);
+    const Lanes16 w = ok ? clip[3] : one;
+    const Lanes16 xn = clip[0] / w, yn = clip[1] / w;
+    ok &= (xn >= -1.0f) & (xn <= 1.0f) & (yn >= -1.0f) & (yn <= 1.0f) & (depth <= v.far);
+    const Lanes16 dotNL = (nx * lx + ny * ly) + nz * lz;
+    const Lanes16 cosine = dotNL < 0.05f ? zero + 0.05f : dotNL;
+    const Lanes16 na = (nx * v.axisEye.x + ny * v.axisEye.y) + nz * v.axisEye.z;
+    const Lanes16 sinSq = 1.0f - na * na;
+    const Lanes16 clamped = 0.0f < sinSq ? sinSq : zero;
+    Lanes16 sine;
+    for (int k = 0; k < kBatch; ++k) sine[k] = __builtin_sqrtf(clamped[k]);
+    const Lanes16 ratio = sine / cosine;
+    const Lanes16 tanTheta = 20.0f < ratio ? zero + 20.0f : ratio;
+    const Lanes16 texel = v.ortho ? zero + v.texel : v.texel * depth;
+    const Lanes16 lowered = depth - texel * (s.bias + kernelBias * tanTheta);
+    const int size = v.size;
+    const Lanes16 fx = ok ? (xn * 0.5f + 0.5f) * float(size) : zero, fy = ok ? (0.5f - yn * 0.5f) * float(size) : zero;
+    Ints16 ix = __builtin_convertvector(fx, Ints16), iy = __builtin_convertvector(fy, Ints16);
+    ix = ix < size - 1 ? ix : j - j + (size - 1);
+    iy = iy < size - 1 ? iy : j - j + (size - 1);
+    Kernels kernels;
+    __builtin_memcpy(kernels.ix, &ix, sizeof ix);
+    __builtin_memcpy(kernels.iy, &iy, sizeof iy);
+    __builtin_memcpy(kernels.lowered, &lowered, sizeof lowered);
+    if (q.path == SimdPath::Avx512)
+      countLitAvx512(kernels, v.depth.data(), size, r);
+    else if (q.path != SimdPath::Sse2)
+      countLitAvx2(kernels, v.depth.data(), size, r);
+    else
+      countLit(kernels, v.depth.data(), size, r);
+    Ints16 lit;
+    __builtin_memcpy(&lit, kernels.lit, sizeof lit);
+    const Lanes16 seen = __builtin_convertvector(lit, Lanes16) / texels;
+    result = ok ? seen : result;
+  }
+  for (int k = 0; k < kBatch; ++k) q.out[k] = result[k < q.lanes ? k : 0];
+}
+
+}  // namespace
+
+void ShadowMaps::visibilityLanes(std::size_t light, const EyeLight& l, const SurfaceBatch& in, int lanes, float* out) const {
+  const LightShadow& ls = lights_[light];
+  if (!ls.on) {
+    for (int k = 0; k < kBatch; ++k) out[k] = 1.0f;
+    return;
+  }
+  LookupLanes q;
+  q.shadow = &ls;
+  q.light = &l;
+  q.settings = &settings_;
+  q.in = &in;
+  q.lanes = lanes;
+  q.path = simdPath();
+  q.out = out;
+  lookupLanes(q);
 }
 
 void ShadowMaps::visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const {

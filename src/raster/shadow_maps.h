@@ -5,6 +5,8 @@
 #include <glint/lighting.h>
 #include <glint/scene.h>
 
+#include "shading/lighting_batch.h"
+
 #include <vector>
 
 namespace glint {
@@ -49,9 +51,8 @@ public:
   float visibility(std::size_t light, const EyeLight& l, const glm::vec3& p, const glm::vec3& n) const {
     return visibility(footprint(light, l, p, n));
   }
-  // visibility() in two halves, so that a batch of points can find its texels first and then
-  // look them up together (the lookups miss the caches: a 2048² map is 16 MB): where p's kernel
-  // lies, then the share of its texels that see the light.
+  // visibility() in two halves: where p's kernel lies, then the share of its texels that see the
+  // light.
   struct Footprint {
     const float* depth = nullptr;  // the map; null: visibility 1 (no map, or outside it)
     int size = 0, ix = 0, iy = 0;  // its size, the texel p falls in
@@ -59,6 +60,10 @@ public:
   };
   Footprint footprint(std::size_t light, const EyeLight& l, const glm::vec3& p, const glm::vec3& n) const;
   float visibility(const Footprint& f) const;
+  // visibility(light, l, p, n) for lanes [0, lanes) of a batch (lane j's point p and normal n),
+  // into out[j], the same bits; the lanes from `lanes` on get lane 0's. All lanes at once: the
+  // footprints in vector registers, the kernels' texels gathered 16 at a time on AVX-512.
+  void visibilityLanes(std::size_t light, const EyeLight& l, const SurfaceBatch& in, int lanes, float* out) const;
   // Every light's, as shade() takes them (RGB equal).
   void visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const;
 

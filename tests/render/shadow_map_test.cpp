@@ -10,13 +10,17 @@
 #include <glint/trace.h>
 
 #include "../test_util.h"
+#include "raster/shadow_maps.h"
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -207,6 +211,70 @@ TEST(ShadowMap, GouraudLooksTheMapUpPerVertex) {
   Scene none = s;
   none.render.shadows = Shadows::None;
   EXPECT_NE(rasterize(s).rgba, rasterize(none).rgba);  // the objects' vertices in their shadows
+}
+
+// ShadowMaps::visibilityLanes, the raster's batches' lookups, against the one-point lookup lane by
+// lane, bit for bit: a spot, a point light's cube (lanes falling in different faces of one batch)
+// and a directional light; 1 x 1, 3 x 3 and 5 x 5 kernels; points on the scene's surfaces and off
+// them (in shadow, lit, outside the maps, at the light, behind it), normals towards the light and
+// away; every lane count; every instruction set the machine has (the count's gathers on AVX-512).
+TEST(ShadowMap, LanesAreTheOnePointLookupLaneByLane) {
+  int checked = 0, fractions = 0, outside = 0;
+  for (const char* light : {kSpot, kPoint, kSun})
+    for (int pcf : {1, 3, 5}) {
+      Scene s = shadowScene(light, pcf);
+      s.render.shadowMap.resolution = 256;
+      const View view = sceneView(s);
+      const glm::mat4 eyeFromWorld = view.camera.eyeFromWorld();
+      const ShadowMaps maps(s, view, 2);
+      const LightingState state = makeLightingState(s, eyeFromWorld);
+      ASSERT_EQ(maps.lightCount(), 1u);
+      const EyeLight& l = state.lights[0];
+      std::mt19937 rng(7u + unsigned(pcf));
+      std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+      const glm::vec3 lightAt = glm::vec3(glm::inverse(eyeFromWorld) * glm::vec4(s.lights[0].position));
+      for (int batch = 0; batch < 200; ++batch) {
+        SurfaceBatch in;
+        for (int j = 0; j < kBatch; ++j) {
+          // Mostly points near the floor, the ball and the ring (world y in [0, 2]), some far out.
+          glm::vec3 w(3.0f * u(rng), 1.0f + u(rng), 3.0f * u(rng));
+          if (batch % 10 == 9) w *= 6.0f;
+          if (batch == 0 && j == 0 && s.lights[0].position.w != 0.0f) w = lightAt;  // no direction to the light
+          const glm::vec3 p = glm::vec3(eyeFromWorld * glm::vec4(w, 1.0f));
+          glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng) + 1.2f, u(rng)));
+          if (j % 5 == 4) n = -n;
+          n = glm::mat3(eyeFromWorld) * n;
+          in.px[j] = p.x, in.py[j] = p.y, in.pz[j] = p.z;
+          in.nx[j] = n.x, in.ny[j] = n.y, in.nz[j] = n.z;
+        }
+        const int lanes = 1 + batch % kBatch;
+        std::vector<float> want(kBatch);
+        for (int j = 0; j < kBatch; ++j) {
+          const int k = j < lanes ? j : 0;
+          want[std::size_t(j)] = maps.visibility(0, l, glm::vec3(in.px[k], in.py[k], in.pz[k]), glm::vec3(in.nx[k], in.ny[k], in.nz[k]));
+        }
+        for (SimdPath path : kSimdPaths) {
+          if (!simdSupported(path)) continue;
+          ScopedSimd simd(path);
+          alignas(64) float got[kBatch];
+          maps.visibilityLanes(0, l, in, lanes, got);
+          for (int j = 0; j < kBatch; ++j) {
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(got[j]), std::bit_cast<std::uint32_t>(want[std::size_t(j)]))
+                << simdName(path) << ", pcf " << pcf << ", batch " << batch << ", lane " << j << " of " << lanes << ": "
+                << got[j] << " against " << want[std::size_t(j)];
+            ++checked;
+          }
+        }
+        for (int j = 0; j < lanes; ++j) {
+          fractions += want[std::size_t(j)] > 0.0f && want[std::size_t(j)] < 1.0f;
+          outside += maps.footprint(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j])).depth == nullptr;
+        }
+      }
+    }
+  // The points reach every case: inside and outside the maps, between lit and shadowed.
+  EXPECT_GT(checked, 9 * 200 * kBatch);
+  EXPECT_GT(fractions, 100);
+  EXPECT_GT(outside, 100);
 }
 
 TEST(ShadowMap, SameBytesForAnyThreadCount) {
