@@ -362,9 +362,9 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
   Lanes16 result = one;
   const int views = ls.cube ? 6 : 1;
   for (int f = 0; f < views; ++f) {
-    const Ints16 in_view = live & (face == f);
+    const Ints16 inView = live & (face == f);
     bool anyLane = false;
-    for (int k = 0; k < kBatch; ++k) anyLane |= in_view[k] != 0;
+    for (int k = 0; k < kBatch; ++k) anyLane |= inView[k] != 0;
     if (!anyLane) continue;
     const ShadowView& v = ls.views[std::size_t(f)];
     const glm::mat4& m = v.viewFromEye;
@@ -374,7 +374,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
     const Lanes16 depth = -qv[2];
     Lanes16 clip[4];
     for (int i = 0; i < 4; ++i) clip[i] = (c[0][i] * qv[0] + c[1][i] * qv[1]) + (c[2][i] * qv[2] + c[3][i] * qv[3]);
-    Ints16 ok = in_view & (clip[3] > 0.0f);
+    Ints16 ok = inView & (clip[3] > 0.0f);
     const Lanes16 w = ok ? clip[3] : one;
     const Lanes16 xn = clip[0] / w, yn = clip[1] / w;
     ok &= (xn >= -1.0f) & (xn <= 1.0f) & (yn >= -1.0f) & (yn <= 1.0f) & (depth <= v.far);
