@@ -236,6 +236,7 @@ struct Kernels {
   alignas(64) std::int32_t ix[kBatch], iy[kBatch];
   alignas(64) float lowered[kBatch];
   alignas(64) std::int32_t lit[kBatch];
+  alignas(64) std::int32_t used[kBatch];  // -1: the lane's count is used; 0: it is not (any texel will do)
 };
 
 // visibility()'s count, lane after lane.
@@ -252,7 +253,11 @@ void countLit(Kernels& k, const float* map, int size, int r) {
 }
 
 // The same count on AVX-512, the 16 lanes' texels of each kernel offset in one gather (the ordered
-// <= of the scalar compare: false for NaN; the lanes' path, simdPath(), picks the count). Indices ty size + tx stay below 2^26 (resolution <= 8192).
+// <= of the scalar compare: false for NaN; the lanes' path, simdPath(), picks the count). Indices
+// ty size + tx stay below 2^26 (resolution <= 8192). When every used lane's kernel lies inside the
+// map's columns (the usual case), a row's texels go two at a time where they pair up: one 8-byte
+// gather per 8 lanes, split into the pairs' first and second texels, the same loads as one at a
+// time with half as many gathered elements.
 // GCC 12 warns that the intrinsics' own _mm512_undefined_* merge operands are uninitialized (GCC
 // bug 105593, fixed in 13); they are never read.
 #pragma GCC diagnostic push
@@ -266,6 +271,33 @@ __attribute__((target("avx512f"))) void countLitAvx512(Kernels& k, const float* 
   const __m512i zero = _mm512_setzero_si512(), last = _mm512_set1_epi32(size - 1), one = _mm512_set1_epi32(1);
   const __m512i width = _mm512_set1_epi32(size);
   __m512i lit = zero;
+  const __mmask16 unused = _mm512_cmpeq_epi32_mask(_mm512_load_si512(k.used), zero);
+  const __mmask16 inside = _mm512_cmpge_epi32_mask(ix, _mm512_set1_epi32(r)) & _mm512_cmple_epi32_mask(ix, _mm512_set1_epi32(size - 1 - r));
+  if (r > 0 && __mmask16(inside | unused) == 0xFFFF) {
+    // The unused lanes load nothing: their ix need not leave room for the kernel.
+    const __mmask16 used = __mmask16(~unused);
+    const __m512d none = _mm512_setzero_pd();
+    const __m512i firsts = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    const __m512i seconds = _mm512_add_epi32(firsts, one);
+    for (int dy = -r; dy <= r; ++dy) {
+      const __m512i ty = _mm512_min_epi32(_mm512_max_epi32(_mm512_add_epi32(iy, _mm512_set1_epi32(dy)), zero), last);
+      const __m512i start = _mm512_add_epi32(_mm512_mullo_epi32(ty, width), _mm512_sub_epi32(ix, _mm512_set1_epi32(r)));
+      int dx = 0;  // from the kernel's left column
+      for (; dx + 1 < 2 * r + 1; dx += 2) {
+        const __m512i at = _mm512_add_epi32(start, _mm512_set1_epi32(dx));
+        const __m512 lo = _mm512_castpd_ps(_mm512_mask_i32gather_pd(none, __mmask8(used), _mm512_castsi512_si256(at), map, 4));
+        const __m512 hi = _mm512_castpd_ps(_mm512_mask_i32gather_pd(none, __mmask8(used >> 8), _mm512_extracti64x4_epi64(at, 1), map, 4));
+        lit = _mm512_mask_add_epi32(lit, _mm512_cmp_ps_mask(lowered, _mm512_permutex2var_ps(lo, firsts, hi), _CMP_LE_OQ), lit, one);
+        lit = _mm512_mask_add_epi32(lit, _mm512_cmp_ps_mask(lowered, _mm512_permutex2var_ps(lo, seconds, hi), _CMP_LE_OQ), lit, one);
+      }
+      if (dx < 2 * r + 1) {  // the row's last texel, alone
+        const __m512 depth = _mm512_mask_i32gather_ps(_mm512_castpd_ps(none), used, _mm512_add_epi32(start, _mm512_set1_epi32(dx)), map, 4);
+        lit = _mm512_mask_add_epi32(lit, _mm512_cmp_ps_mask(lowered, depth, _CMP_LE_OQ), lit, one);
+      }
+    }
+    _mm512_store_si512(k.lit, lit);
+    return;
+  }
   for (int dy = -r; dy <= r; ++dy) {
     const __m512i ty = _mm512_min_epi32(_mm512_max_epi32(_mm512_add_epi32(iy, _mm512_set1_epi32(dy)), zero), last);
     const __m512i row = _mm512_mullo_epi32(ty, width);
@@ -278,7 +310,7 @@ __attribute__((target("avx512f"))) void countLitAvx512(Kernels& k, const float* 
   _mm512_store_si512(k.lit, lit);
 }
 
-// On AVX2, the same in two halves of 8 lanes.
+// On AVX2, the same in two halves of 8 lanes (the pairs: 4 lanes to an 8-byte gather).
 __attribute__((target("avx2"))) void countLitAvx2(Kernels& k, const float* map, int size, int r) {
   const __m256i zero = _mm256_setzero_si256(), last = _mm256_set1_epi32(size - 1);
   const __m256i width = _mm256_set1_epi32(size);
@@ -286,7 +318,41 @@ __attribute__((target("avx2"))) void countLitAvx2(Kernels& k, const float* map, 
     const __m256i ix = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.ix + half));
     const __m256i iy = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.iy + half));
     const __m256 lowered = _mm256_load_ps(k.lowered + half);
+    const __m256i used = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.used + half));
+    const __m256i inside = _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(r), ix),
+                                                               _mm256_cmpgt_epi32(ix, _mm256_set1_epi32(size - 1 - r))),
+                                               _mm256_set1_epi32(-1));
     __m256i lit = zero;
+    if (r > 0 && _mm256_movemask_epi8(_mm256_or_si256(inside, _mm256_cmpeq_epi32(used, zero))) == -1) {
+      // The pairs' gathers load the used lanes only (the mask's sign bits, one per 8-byte pair).
+      const __m256d usedLo = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(used)));
+      const __m256d usedHi = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(used, 1)));
+      const __m256d none = _mm256_setzero_pd();
+      const double* pairs = reinterpret_cast<const double*>(map);  // the gather's base address (scale 4: texels)
+      for (int dy = -r; dy <= r; ++dy) {
+        const __m256i ty = _mm256_min_epi32(_mm256_max_epi32(_mm256_add_epi32(iy, _mm256_set1_epi32(dy)), zero), last);
+        const __m256i start = _mm256_add_epi32(_mm256_mullo_epi32(ty, width), _mm256_sub_epi32(ix, _mm256_set1_epi32(r)));
+        int dx = 0;  // from the kernel's left column
+        for (; dx + 1 < 2 * r + 1; dx += 2) {
+          const __m256i at = _mm256_add_epi32(start, _mm256_set1_epi32(dx));
+          const __m256 lo = _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(at), usedLo, 4));
+          const __m256 hi = _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(at, 1), usedHi, 4));
+          // lo: lanes 0-3's pairs, hi: lanes 4-7's; the shuffle takes each 128-bit half's firsts
+          // (seconds), the permute puts lanes 0-3 before lanes 4-7.
+          const __m256 firsts = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, 0x88)), 0xD8));
+          const __m256 seconds = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, 0xDD)), 0xD8));
+          lit = _mm256_sub_epi32(lit, _mm256_castps_si256(_mm256_cmp_ps(lowered, firsts, _CMP_LE_OQ)));
+          lit = _mm256_sub_epi32(lit, _mm256_castps_si256(_mm256_cmp_ps(lowered, seconds, _CMP_LE_OQ)));
+        }
+        if (dx < 2 * r + 1) {  // the row's last texel, alone
+          const __m256 depth = _mm256_mask_i32gather_ps(_mm256_castpd_ps(none), map, _mm256_add_epi32(start, _mm256_set1_epi32(dx)),
+                                                        _mm256_castsi256_ps(used), 4);
+          lit = _mm256_sub_epi32(lit, _mm256_castps_si256(_mm256_cmp_ps(lowered, depth, _CMP_LE_OQ)));
+        }
+      }
+      _mm256_store_si256(reinterpret_cast<__m256i*>(k.lit + half), lit);
+      continue;
+    }
     for (int dy = -r; dy <= r; ++dy) {
       const __m256i ty = _mm256_min_epi32(_mm256_max_epi32(_mm256_add_epi32(iy, _mm256_set1_epi32(dy)), zero), last);
       const __m256i row = _mm256_mullo_epi32(ty, width);
@@ -398,6 +464,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
     __builtin_memcpy(kernels.ix, &ix, sizeof ix);
     __builtin_memcpy(kernels.iy, &iy, sizeof iy);
     __builtin_memcpy(kernels.lowered, &lowered, sizeof lowered);
+    __builtin_memcpy(kernels.used, &ok, sizeof ok);
     if (q.path == SimdPath::Avx512)
       countLitAvx512(kernels, v.depth.data(), size, r);
     else if (q.path != SimdPath::Sse2)

@@ -216,10 +216,11 @@ TEST(ShadowMap, GouraudLooksTheMapUpPerVertex) {
 // ShadowMaps::visibilityLanes, the raster's batches' lookups, against the one-point lookup lane by
 // lane, bit for bit: a spot, a point light's cube (lanes falling in different faces of one batch)
 // and a directional light; 1 x 1, 3 x 3 and 5 x 5 kernels; points on the scene's surfaces and off
-// them (in shadow, lit, outside the maps, at the light, behind it), normals towards the light and
-// away; every lane count; every instruction set the machine has (the count's gathers on AVX-512).
+// them (in shadow, lit, outside the maps, at a map's side, at the light, behind it), normals
+// towards the light and away; every lane count; every instruction set the machine has (the
+// count's gathers on AVX-512 and AVX2, in pairs when a batch's kernels lie inside the map).
 TEST(ShadowMap, LanesAreTheOnePointLookupLaneByLane) {
-  int checked = 0, fractions = 0, outside = 0;
+  int checked = 0, fractions = 0, outside = 0, edge = 0;
   for (const char* light : {kSpot, kPoint, kSun})
     for (int pcf : {1, 3, 5}) {
       Scene s = shadowScene(light, pcf);
@@ -267,14 +268,56 @@ TEST(ShadowMap, LanesAreTheOnePointLookupLaneByLane) {
         }
         for (int j = 0; j < lanes; ++j) {
           fractions += want[std::size_t(j)] > 0.0f && want[std::size_t(j)] < 1.0f;
-          outside += maps.footprint(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j])).depth == nullptr;
+          const ShadowMaps::Footprint f = maps.footprint(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
+          outside += f.depth == nullptr;
+          edge += f.depth && pcf > 1 && (f.ix < pcf / 2 || f.ix > f.size - 1 - pcf / 2);  // a kernel cut by the map's side
         }
       }
     }
-  // The points reach every case: inside and outside the maps, between lit and shadowed.
+  // The points reach every case: inside and outside the maps, between lit and shadowed, kernels
+  // cut by a map's side (the clamped texels).
   EXPECT_GT(checked, 9 * 200 * kBatch);
   EXPECT_GT(fractions, 100);
   EXPECT_GT(outside, 100);
+  EXPECT_GT(edge, 0);
+}
+
+// A texel exactly at a point's lowered depth sees the light (visibility()'s <=): with the kernels
+// of 16 points on the floor set to their points' lowered depths, every path gives 1 in every lane.
+TEST(ShadowMap, LanesCountATexelAtTheLoweredDepthAsLit) {
+  for (int pcf : {1, 3, 5}) {
+    Scene s = shadowScene(kSpot, pcf);
+    s.render.shadowMap.resolution = 256;
+    const View view = sceneView(s);
+    const glm::mat4 eyeFromWorld = view.camera.eyeFromWorld();
+    ShadowMaps maps(s, view, 2);
+    const LightingState state = makeLightingState(s, eyeFromWorld);
+    const EyeLight& l = state.lights[0];
+    SurfaceBatch in;
+    for (int j = 0; j < kBatch; ++j) {  // a 4 x 4 grid on the floor, half a unit (about 12 texels) apart
+      const glm::vec3 p = glm::vec3(eyeFromWorld * glm::vec4(-0.75f + 0.5f * float(j % 4), 0.0f, -0.75f + 0.5f * float(j / 4), 1.0f));
+      const glm::vec3 n = glm::mat3(eyeFromWorld) * glm::vec3(0.0f, 1.0f, 0.0f);
+      in.px[j] = p.x, in.py[j] = p.y, in.pz[j] = p.z;
+      in.nx[j] = n.x, in.ny[j] = n.y, in.nz[j] = n.z;
+    }
+    ShadowView& v = const_cast<LightShadow&>(maps.light(0)).views[0];
+    const int r = pcf / 2;
+    for (int j = 0; j < kBatch; ++j) {
+      const ShadowMaps::Footprint f = maps.footprint(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
+      ASSERT_NE(f.depth, nullptr) << "lane " << j << " falls outside the map";
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) v.depth[std::size_t(f.iy + dy) * std::size_t(v.size) + std::size_t(f.ix + dx)] = f.lowered;
+    }
+    for (int j = 0; j < kBatch; ++j)
+      ASSERT_EQ(maps.visibility(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j])), 1.0f) << "lane " << j;
+    for (SimdPath path : kSimdPaths) {
+      if (!simdSupported(path)) continue;
+      ScopedSimd simd(path);
+      alignas(64) float got[kBatch];
+      maps.visibilityLanes(0, l, in, kBatch, got);
+      for (int j = 0; j < kBatch; ++j) EXPECT_EQ(got[j], 1.0f) << simdName(path) << ", pcf " << pcf << ", lane " << j;
+    }
+  }
 }
 
 TEST(ShadowMap, SameBytesForAnyThreadCount) {
