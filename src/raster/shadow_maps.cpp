@@ -202,33 +202,31 @@ ShadowMaps::Footprint ShadowMaps::footprint(std::size_t i, const EyeLight& l, co
   return {v->depth.data(), size, ix, iy, lowered};
 }
 
-float ShadowMaps::visibility(const Footprint& f) const {
-  if (!f.depth) return 1.0f;
-  const int r = settings_.pcf / 2;
+namespace {
+
+// The texels of the (2r + 1)² kernel around (ix, iy), clamped to the map, not nearer than `lowered`.
+int litTexels(const float* map, int size, int ix, int iy, float lowered, int r) {
   int lit = 0;
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
-      const int tx = std::clamp(f.ix + dx, 0, f.size - 1), ty = std::clamp(f.iy + dy, 0, f.size - 1);
-      lit += f.lowered <= f.depth[std::size_t(ty) * std::size_t(f.size) + std::size_t(tx)];
+      const int tx = std::clamp(ix + dx, 0, size - 1), ty = std::clamp(iy + dy, 0, size - 1);
+      lit += lowered <= map[std::size_t(ty) * std::size_t(size) + std::size_t(tx)];
     }
-  return float(lit) / float((2 * r + 1) * (2 * r + 1));
+  return lit;
+}
+
+}  // namespace
+
+float ShadowMaps::visibility(const Footprint& f) const {
+  if (!f.depth) return 1.0f;
+  const int r = settings_.pcf / 2;
+  return float(litTexels(f.depth, f.size, f.ix, f.iy, f.lowered, r)) / float((2 * r + 1) * (2 * r + 1));
 }
 
 namespace {
 
 typedef float Lanes16 __attribute__((vector_size(4 * kBatch)));
 typedef std::int32_t Ints16 __attribute__((vector_size(4 * kBatch)));
-
-// One light's lookups for a batch of points, as visibilityLanes takes them.
-struct LookupLanes {
-  const LightShadow* shadow = nullptr;
-  const EyeLight* light = nullptr;
-  const ShadowMapSettings* settings = nullptr;
-  const SurfaceBatch* in = nullptr;
-  int lanes = 0;
-  SimdPath path = SimdPath::Sse2;  // the count's: gathers on AVX-512 and AVX2
-  float* out = nullptr;
-};
 
 // The lanes' kernels: the texel each lane's point falls in and its lowered depth, and the count of
 // the kernel's texels not nearer than that (visibility()'s `lit`).
@@ -241,15 +239,7 @@ struct Kernels {
 
 // visibility()'s count, lane after lane.
 void countLit(Kernels& k, const float* map, int size, int r) {
-  for (int j = 0; j < kBatch; ++j) {
-    int lit = 0;
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx) {
-        const int tx = std::clamp(k.ix[j] + dx, 0, size - 1), ty = std::clamp(k.iy[j] + dy, 0, size - 1);
-        lit += k.lowered[j] <= map[std::size_t(ty) * std::size_t(size) + std::size_t(tx)];
-      }
-    k.lit[j] = lit;
-  }
+  for (int j = 0; j < kBatch; ++j) k.lit[j] = litTexels(map, size, k.ix[j], k.iy[j], k.lowered[j], r);
 }
 
 // The same count on AVX-512, the 16 lanes' texels of each kernel offset in one gather (the ordered
@@ -319,11 +309,10 @@ __attribute__((target("avx2"))) void countLitAvx2(Kernels& k, const float* map, 
     const __m256i iy = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.iy + half));
     const __m256 lowered = _mm256_load_ps(k.lowered + half);
     const __m256i used = _mm256_load_si256(reinterpret_cast<const __m256i*>(k.used + half));
-    const __m256i inside = _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(r), ix),
-                                                               _mm256_cmpgt_epi32(ix, _mm256_set1_epi32(size - 1 - r))),
-                                               _mm256_set1_epi32(-1));
+    const __m256i outside =
+        _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(r), ix), _mm256_cmpgt_epi32(ix, _mm256_set1_epi32(size - 1 - r)));
     __m256i lit = zero;
-    if (r > 0 && _mm256_movemask_epi8(_mm256_or_si256(inside, _mm256_cmpeq_epi32(used, zero))) == -1) {
+    if (r > 0 && _mm256_testz_si256(outside, used)) {  // no used lane's kernel crosses a side
       // The pairs' gathers load the used lanes only (the mask's sign bits, one per 8-byte pair).
       const __m256d usedLo = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(used)));
       const __m256d usedHi = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(used, 1)));
@@ -374,10 +363,10 @@ __attribute__((target("avx2"))) void countLitAvx2(Kernels& k, const float* map, 
 // scalar lookup returns early (no length to the light, behind or outside the view, past its far
 // plane) gets 1, as there. The views of a cube are taken one at a time, over the lanes that fall
 // in each. The floor of the texel coordinates is a truncation: they are not negative there.
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupLanes(const LookupLanes& q) {
-  const LightShadow& ls = *q.shadow;
-  const EyeLight& l = *q.light;
-  const SurfaceBatch& in = *q.in;
+// `path` picks the count: gathers on AVX-512 and AVX2, lane by lane on SSE2.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupLanes(
+    const LightShadow& ls, const EyeLight& l, const ShadowMapSettings& s, const SurfaceBatch& in, int lanes, SimdPath path,
+    float* out) {
   Lanes16 px, py, pz, nx, ny, nz;
   __builtin_memcpy(&px, in.px, sizeof px);
   __builtin_memcpy(&py, in.py, sizeof py);
@@ -387,7 +376,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
   __builtin_memcpy(&nz, in.nz, sizeof nz);
   const Lanes16 zero = px - px, one = zero + 1.0f;
   const Ints16 j = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
-  Ints16 live = j < q.lanes;
+  Ints16 live = j < lanes;
   Lanes16 lx, ly, lz;
   Ints16 face = j - j;
   if (l.directional) {
@@ -421,7 +410,6 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
       face = (isX ? j - j : isY ? j - j + 2 : j - j + 4) + (wAxis < 0.0f ? j - j + 1 : j - j);
     }
   }
-  const ShadowMapSettings& s = *q.settings;
   const int r = s.pcf / 2;
   const float kernelBias = s.slopeBias * (float(r) + 0.5f);
   const float texels = float((2 * r + 1) * (2 * r + 1));
@@ -465,9 +453,9 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
     __builtin_memcpy(kernels.iy, &iy, sizeof iy);
     __builtin_memcpy(kernels.lowered, &lowered, sizeof lowered);
     __builtin_memcpy(kernels.used, &ok, sizeof ok);
-    if (q.path == SimdPath::Avx512)
+    if (path == SimdPath::Avx512)
       countLitAvx512(kernels, v.depth.data(), size, r);
-    else if (q.path != SimdPath::Sse2)
+    else if (path != SimdPath::Sse2)
       countLitAvx2(kernels, v.depth.data(), size, r);
     else
       countLit(kernels, v.depth.data(), size, r);
@@ -476,7 +464,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void lookupL
     const Lanes16 seen = __builtin_convertvector(lit, Lanes16) / texels;
     result = ok ? seen : result;
   }
-  for (int k = 0; k < kBatch; ++k) q.out[k] = result[k < q.lanes ? k : 0];
+  for (int k = 0; k < kBatch; ++k) out[k] = result[k < lanes ? k : 0];
 }
 
 }  // namespace
@@ -487,15 +475,7 @@ void ShadowMaps::visibilityLanes(std::size_t light, const EyeLight& l, const Sur
     for (int k = 0; k < kBatch; ++k) out[k] = 1.0f;
     return;
   }
-  LookupLanes q;
-  q.shadow = &ls;
-  q.light = &l;
-  q.settings = &settings_;
-  q.in = &in;
-  q.lanes = lanes;
-  q.path = simdPath();
-  q.out = out;
-  lookupLanes(q);
+  lookupLanes(ls, l, settings_, in, lanes, simdPath(), out);
 }
 
 void ShadowMaps::visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const {

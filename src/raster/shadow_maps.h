@@ -62,7 +62,8 @@ public:
   float visibility(const Footprint& f) const;
   // visibility(light, l, p, n) for lanes [0, lanes) of a batch (lane j's point p and normal n),
   // into out[j], the same bits; the lanes from `lanes` on get lane 0's. All lanes at once: the
-  // footprints in vector registers, the kernels' texels gathered 16 at a time on AVX-512.
+  // footprints in vector registers, the kernels' texels gathered 16 lanes at a time on AVX-512 and
+  // 8 on AVX2 (simdPath()), two texels to a gather where no kernel crosses the map's side.
   void visibilityLanes(std::size_t light, const EyeLight& l, const SurfaceBatch& in, int lanes, float* out) const;
   // Every light's, as shade() takes them (RGB equal).
   void visibilities(const LightingState& state, const glm::vec3& p, const glm::vec3& n, std::vector<glm::vec3>& out) const;
