@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -213,6 +214,10 @@ TEST(ShadowMap, GouraudLooksTheMapUpPerVertex) {
   EXPECT_NE(rasterize(s).rgba, rasterize(none).rgba);  // the objects' vertices in their shadows
 }
 
+// Lane j's point and normal.
+glm::vec3 pointOf(const SurfaceBatch& in, int j) { return {in.px[j], in.py[j], in.pz[j]}; }
+glm::vec3 normalOf(const SurfaceBatch& in, int j) { return {in.nx[j], in.ny[j], in.nz[j]}; }
+
 // ShadowMaps::visibilityLanes, the raster's batches' lookups, against the one-point lookup lane by
 // lane, bit for bit: a spot, a point light's cube (lanes falling in different faces of one batch)
 // and a directional light; 1 x 1, 3 x 3 and 5 x 5 kernels; points on the scene's surfaces and off
@@ -252,7 +257,7 @@ TEST(ShadowMap, LanesAreTheOnePointLookupLaneByLane) {
         std::vector<float> want(kBatch);
         for (int j = 0; j < kBatch; ++j) {
           const int k = j < lanes ? j : 0;
-          want[std::size_t(j)] = maps.visibility(0, l, glm::vec3(in.px[k], in.py[k], in.pz[k]), glm::vec3(in.nx[k], in.ny[k], in.nz[k]));
+          want[std::size_t(j)] = maps.visibility(0, l, pointOf(in, k), normalOf(in, k));
         }
         for (SimdPath path : kSimdPaths) {
           if (!simdSupported(path)) continue;
@@ -268,7 +273,7 @@ TEST(ShadowMap, LanesAreTheOnePointLookupLaneByLane) {
         }
         for (int j = 0; j < lanes; ++j) {
           fractions += want[std::size_t(j)] > 0.0f && want[std::size_t(j)] < 1.0f;
-          const ShadowMaps::Footprint f = maps.footprint(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
+          const ShadowMaps::Footprint f = maps.footprint(0, l, pointOf(in, j), normalOf(in, j));
           outside += f.depth == nullptr;
           edge += f.depth && pcf > 1 && (f.ix < pcf / 2 || f.ix > f.size - 1 - pcf / 2);  // a kernel cut by the map's side
         }
@@ -282,42 +287,90 @@ TEST(ShadowMap, LanesAreTheOnePointLookupLaneByLane) {
   EXPECT_GT(edge, 0);
 }
 
-// A texel exactly at a point's lowered depth sees the light (visibility()'s <=): with the kernels
-// of 16 points on the floor set to their points' lowered depths, every path gives 1 in every lane.
-TEST(ShadowMap, LanesCountATexelAtTheLoweredDepthAsLit) {
-  for (int pcf : {1, 3, 5}) {
+// The spot light's scene with a 256² map and a pcf x pcf kernel, its maps and its lighting, for
+// the tests below that write the map's texels themselves.
+struct SpotMaps {
+  explicit SpotMaps(int pcf)
+      : scene(spotScene(pcf)), view(sceneView(scene)), eyeFromWorld(view.camera.eyeFromWorld()), maps(scene, view, 2),
+        state(makeLightingState(scene, eyeFromWorld)) {}
+  static Scene spotScene(int pcf) {
     Scene s = shadowScene(kSpot, pcf);
     s.render.shadowMap.resolution = 256;
-    const View view = sceneView(s);
-    const glm::mat4 eyeFromWorld = view.camera.eyeFromWorld();
-    ShadowMaps maps(s, view, 2);
-    const LightingState state = makeLightingState(s, eyeFromWorld);
-    const EyeLight& l = state.lights[0];
-    SurfaceBatch in;
-    for (int j = 0; j < kBatch; ++j) {  // a 4 x 4 grid on the floor, half a unit (about 12 texels) apart
-      const glm::vec3 p = glm::vec3(eyeFromWorld * glm::vec4(-0.75f + 0.5f * float(j % 4), 0.0f, -0.75f + 0.5f * float(j / 4), 1.0f));
-      const glm::vec3 n = glm::mat3(eyeFromWorld) * glm::vec3(0.0f, 1.0f, 0.0f);
-      in.px[j] = p.x, in.py[j] = p.y, in.pz[j] = p.z;
-      in.nx[j] = n.x, in.ny[j] = n.y, in.nz[j] = n.z;
-    }
-    ShadowView& v = const_cast<LightShadow&>(maps.light(0)).views[0];
-    const int r = pcf / 2;
-    for (int j = 0; j < kBatch; ++j) {
-      const ShadowMaps::Footprint f = maps.footprint(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j]));
-      ASSERT_NE(f.depth, nullptr) << "lane " << j << " falls outside the map";
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dx = -r; dx <= r; ++dx) v.depth[std::size_t(f.iy + dy) * std::size_t(v.size) + std::size_t(f.ix + dx)] = f.lowered;
-    }
-    for (int j = 0; j < kBatch; ++j)
-      ASSERT_EQ(maps.visibility(0, l, glm::vec3(in.px[j], in.py[j], in.pz[j]), glm::vec3(in.nx[j], in.ny[j], in.nz[j])), 1.0f) << "lane " << j;
+    return s;
+  }
+  const EyeLight& light() const { return state.lights[0]; }
+  ShadowView& map() { return const_cast<LightShadow&>(maps.light(0)).views[0]; }
+  // The one-point lookup and visibilityLanes on every path give 1 in every lane of `in`.
+  void expectEveryLaneLit(const SurfaceBatch& in, const std::string& what) const {
+    for (int j = 0; j < kBatch; ++j) ASSERT_EQ(maps.visibility(0, light(), pointOf(in, j), normalOf(in, j)), 1.0f) << what << ", lane " << j;
     for (SimdPath path : kSimdPaths) {
       if (!simdSupported(path)) continue;
       ScopedSimd simd(path);
       alignas(64) float got[kBatch];
-      maps.visibilityLanes(0, l, in, kBatch, got);
-      for (int j = 0; j < kBatch; ++j) EXPECT_EQ(got[j], 1.0f) << simdName(path) << ", pcf " << pcf << ", lane " << j;
+      maps.visibilityLanes(0, light(), in, kBatch, got);
+      for (int j = 0; j < kBatch; ++j) EXPECT_EQ(got[j], 1.0f) << simdName(path) << ", " << what << ", lane " << j;
     }
   }
+  Scene scene;
+  View view;
+  glm::mat4 eyeFromWorld;
+  ShadowMaps maps;
+  LightingState state;
+};
+
+// A texel exactly at a point's lowered depth sees the light (visibility()'s <=): with the kernels
+// of 16 points on the floor set to their points' lowered depths, every path gives 1 in every lane.
+TEST(ShadowMap, LanesCountATexelAtTheLoweredDepthAsLit) {
+  for (int pcf : {1, 3, 5}) {
+    SpotMaps spot(pcf);
+    SurfaceBatch in;
+    for (int j = 0; j < kBatch; ++j) {  // a 4 x 4 grid on the floor, half a unit (about 12 texels) apart
+      const glm::vec3 p = glm::vec3(spot.eyeFromWorld * glm::vec4(-0.75f + 0.5f * float(j % 4), 0.0f, -0.75f + 0.5f * float(j / 4), 1.0f));
+      const glm::vec3 n = glm::mat3(spot.eyeFromWorld) * glm::vec3(0.0f, 1.0f, 0.0f);
+      in.px[j] = p.x, in.py[j] = p.y, in.pz[j] = p.z;
+      in.nx[j] = n.x, in.ny[j] = n.y, in.nz[j] = n.z;
+    }
+    ShadowView& v = spot.map();
+    const int r = pcf / 2;
+    for (int j = 0; j < kBatch; ++j) {
+      const ShadowMaps::Footprint f = spot.maps.footprint(0, spot.light(), pointOf(in, j), normalOf(in, j));
+      ASSERT_NE(f.depth, nullptr) << "lane " << j << " falls outside the map";
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) v.depth[std::size_t(f.iy + dy) * std::size_t(v.size) + std::size_t(f.ix + dx)] = f.lowered;
+    }
+    spot.expectEveryLaneLit(in, "pcf " + std::to_string(pcf));
+  }
+}
+
+// A kernel that crosses a map's left or right side reads the side's texels again (clamped), never
+// the row beside: with every texel lit but the far side's column, 16 points whose texels lie on
+// one side (at every height) see all of the light, on every path and for 3 x 3 and 5 x 5 kernels.
+TEST(ShadowMap, LanesClampKernelsAtTheMapsSides) {
+  for (int pcf : {3, 5})
+    for (bool left : {true, false}) {
+      SpotMaps spot(pcf);
+      ShadowView& v = spot.map();
+      const int size = v.size, side = left ? 0 : size - 1;
+      // Lit everywhere but the other side's column, which the row before (or after) ends (begins) with.
+      for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x)
+          v.depth[std::size_t(y) * std::size_t(size) + std::size_t(x)] = x == size - 1 - side ? 0.0f : std::numeric_limits<float>::infinity();
+      const glm::mat4 eyeFromClip = glm::inverse(v.clipFromView * v.viewFromEye);
+      SurfaceBatch in;
+      for (int j = 0; j < kBatch; ++j) {  // the centres of texels (side, 8 + 15 j), halfway into the view's depth
+        const float xn = (float(side) + 0.5f) / float(size) * 2.0f - 1.0f, yn = 1.0f - (8.5f + 15.0f * float(j)) / float(size) * 2.0f;
+        const glm::vec4 q = eyeFromClip * glm::vec4(xn, yn, 0.5f, 1.0f);
+        const glm::vec3 p = glm::vec3(q) / q.w, n = glm::normalize(glm::vec3(spot.light().position) - p);
+        in.px[j] = p.x, in.py[j] = p.y, in.pz[j] = p.z;
+        in.nx[j] = n.x, in.ny[j] = n.y, in.nz[j] = n.z;
+      }
+      for (int j = 0; j < kBatch; ++j) {
+        const ShadowMaps::Footprint f = spot.maps.footprint(0, spot.light(), pointOf(in, j), normalOf(in, j));
+        ASSERT_NE(f.depth, nullptr) << "lane " << j;
+        ASSERT_EQ(f.ix, side) << "lane " << j;
+      }
+      spot.expectEveryLaneLit(in, "pcf " + std::to_string(pcf) + (left ? ", left side" : ", right side"));
+    }
 }
 
 TEST(ShadowMap, SameBytesForAnyThreadCount) {
